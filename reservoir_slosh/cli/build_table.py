@@ -1,0 +1,28 @@
+"""``reservoir-slosh build-table``: regenerate the shipped trapezoid table from the exact solver."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from .common import console, handle_errors
+
+
+@handle_errors
+def build_table(
+    out: Path = typer.Option(
+        Path(__file__).resolve().parent.parent / "data" / "trapezoid_table.npz", "--out", help="Output .npz file."
+    ),
+    workers: int = typer.Option(2, "--workers", help="Processes to use."),
+    resolution: int = typer.Option(8, "--resolution", help="FE resolution of the exact solves (default 8)."),
+):
+    """Rebuild the dimensionless table of exact modes for symmetric trapezoids."""
+    from rich.progress import Progress
+
+    from ..rom import table
+
+    with Progress(console=console(stderr=True)) as prog:
+        task = prog.add_task("exact solves", total=None)
+        table.build(out, resolution, workers, progress=lambda k, n: prog.update(task, completed=k, total=n))
+    console().print(f"wrote {out}")

@@ -1,0 +1,57 @@
+"""Shared CLI plumbing: error handling, consoles, exit codes."""
+
+from __future__ import annotations
+
+import functools
+import sys
+import traceback
+
+import typer
+
+from ..errors import InputError, InputErrors, ReservoirSloshError
+
+EXIT_OK = 0
+EXIT_BAD_INPUT = 2
+EXIT_EXCEEDS = 3
+EXIT_FAILED = 4
+
+STATE = {"debug": False}
+
+
+def console(stderr: bool = False):
+    from rich.console import Console
+
+    return Console(stderr=stderr, highlight=False, soft_wrap=True)
+
+
+def handle_errors(fn):
+    """Turn project exceptions into one clear message and an exit code.
+
+    Bad input exits with 2, other project errors with 4; the traceback is shown
+    only with ``--debug``.
+    """
+
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        try:
+            return fn(*args, **kwargs)
+        except (typer.Exit, typer.Abort, SystemExit):
+            raise
+        except (InputError, InputErrors) as e:
+            _report(e, "error")
+            raise typer.Exit(EXIT_BAD_INPUT) from None
+        except ReservoirSloshError as e:
+            _report(e, "failed")
+            raise typer.Exit(EXIT_FAILED) from None
+
+    return wrapper
+
+
+def _report(e: Exception, word: str) -> None:
+    if STATE["debug"]:
+        traceback.print_exception(e, file=sys.stderr)
+    msg = str(e)
+    lines = msg.splitlines() or [msg]
+    err = console(stderr=True)
+    for line in lines:
+        err.print(f"[bold red]{word}:[/] {line}", markup=True, highlight=False)

@@ -1,0 +1,45 @@
+"""The ``reservoir-slosh`` command."""
+
+from __future__ import annotations
+
+import typer
+
+from .. import __version__
+from .common import STATE
+
+app = typer.Typer(
+    name="reservoir-slosh",
+    help="Earthquake sloshing assessment of reservoirs with sloping side walls.",
+    no_args_is_help=True,
+    add_completion=False,
+    pretty_exceptions_enable=False,
+)
+
+
+def _version(value: bool):
+    if value:
+        typer.echo(f"reservoir-slosh {__version__}")
+        raise typer.Exit()
+
+
+@app.callback()
+def main(
+    debug: bool = typer.Option(False, "--debug", help="Show tracebacks for errors."),
+    version: bool = typer.Option(False, "--version", callback=_version, is_eager=True, help="Print the version."),
+):
+    """Earthquake sloshing assessment of reservoirs with sloping side walls."""
+    STATE["debug"] = debug
+
+
+def _register():
+    from .build_table import build_table
+    from .frequency import frequency
+
+    app.command("frequency")(frequency)
+    app.command("build-table")(build_table)
+
+
+_register()
+
+if __name__ == "__main__":  # pragma: no cover
+    app()

@@ -1,0 +1,54 @@
+"""Project exceptions.
+
+Library code raises :class:`InputError` for bad input; the message names the
+quantity, the value received and the valid range, so the CLI can print it as
+one line and exit with code 2.
+"""
+
+from __future__ import annotations
+
+
+class ReservoirSloshError(Exception):
+    """Base class of every error this package raises on purpose."""
+
+
+class InputError(ReservoirSloshError, ValueError):
+    """Invalid input: names the field, the value and what is allowed.
+
+    Parameters
+    ----------
+    field:
+        Dotted path of the offending quantity, e.g. ``"reservoir.depth"``.
+    value:
+        The value that was received (shown with ``repr``-like formatting).
+    expected:
+        The valid range or form, e.g. ``"> 0"`` or ``"in [0, 90) degrees"``.
+    """
+
+    def __init__(self, field: str, value: object, expected: str, *, source: str | None = None):
+        self.field = field
+        self.value = value
+        self.expected = expected
+        self.source = source
+        where = f"{source}: " if source else ""
+        super().__init__(f"{where}{field}: must be {expected}, got {_fmt(value)}")
+
+
+class InputErrors(ReservoirSloshError, ValueError):
+    """Several input errors reported at once (e.g. every problem of a config)."""
+
+    def __init__(self, errors: list[InputError]):
+        self.errors = list(errors)
+        super().__init__("\n".join(str(e) for e in self.errors))
+
+
+class SolverError(ReservoirSloshError, RuntimeError):
+    """A numerical method failed; the message says why and what to try."""
+
+
+def _fmt(value: object) -> str:
+    if isinstance(value, float):
+        return f"{value:g}"
+    if isinstance(value, str):
+        return repr(value)
+    return str(value)

@@ -1,0 +1,346 @@
+"""Reservoir cross-sections: the one geometry object both tiers read.
+
+Conventions (see ``docs/theory.md``): the section lies in the x-z plane, z up,
+still water level at z = 0, bed below. Wall angles ``theta`` are measured from
+the vertical (Ono, Ogata & Scawthorn 2008); a bank slope ``1:n`` (1 vertical to
+n horizontal) is ``theta = atan(n)``. Freeboard is the crest elevation above
+still water [m].
+
+A :class:`Section` is immutable. It is described by its bed polyline from the
+left crest to the right crest (points ``(x, z)`` [m], z relative to still water)
+and the freeboard on each side. Constructors:
+
+* :meth:`Section.trapezoid` -- symmetric or asymmetric trapezoid;
+* :meth:`Section.from_profile` -- a surveyed bed profile with a water level.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from .errors import InputError
+from .units import parse_slope
+
+
+@dataclass(frozen=True, eq=False)
+class Section:
+    """A reservoir cross-section with still water at z = 0.
+
+    Attributes
+    ----------
+    kind:
+        ``"trapezoid"`` or ``"polygon"``.
+    bed:
+        ``(N, 2)`` bed polyline ``x, z`` [m] from the left bank to the right bank;
+        the part below z = 0 is wet.
+    freeboard_left, freeboard_right:
+        Crest elevation above still water on each bank [m] (``nan`` if unknown).
+    bottom_width, theta_left_deg, theta_right_deg:
+        Trapezoid parameters (``nan`` for a polygon) [m], [deg from vertical].
+    """
+
+    kind: str
+    bed: np.ndarray
+    freeboard_left: float = math.nan
+    freeboard_right: float = math.nan
+    bottom_width: float = math.nan
+    theta_left_deg: float = math.nan
+    theta_right_deg: float = math.nan
+    _wet: np.ndarray = field(default=None, repr=False)  # type: ignore[assignment]
+
+    # ------------------------------------------------------------------ constructors
+    @classmethod
+    def trapezoid(
+        cls,
+        bottom_width: float,
+        depth: float,
+        slope: object = 0.0,
+        slope_right: object | None = None,
+        freeboard: float | None = None,
+        freeboard_right: float | None = None,
+    ) -> "Section":
+        """Trapezoidal section.
+
+        Parameters
+        ----------
+        bottom_width: bed width ``L`` [m], ``>= 0`` (0 gives a V-shaped section).
+        depth: still-water depth ``h`` [m], ``> 0``.
+        slope: left wall (and right, unless ``slope_right`` is given): theta in
+            degrees from the vertical, or ``"1:n"``.
+        slope_right: right wall, same forms; default equal to ``slope``.
+        freeboard: crest height above still water [m], ``>= 0``; optional.
+        freeboard_right: right crest, default equal to ``freeboard``.
+        """
+        L = _finite("bottom_width", bottom_width)
+        h = _finite("depth", depth)
+        if L < 0:
+            raise InputError("bottom_width", L, ">= 0 m")
+        if h <= 0:
+            raise InputError("depth", h, "> 0 m")
+        tl = parse_slope(slope, "slope")
+        tr = parse_slope(slope if slope_right is None else slope_right, "slope_right")
+        if L == 0 and (tl == 0 or tr == 0):
+            raise InputError("bottom_width", L, "> 0 m when a wall is vertical (theta = 0)")
+        fl = math.nan if freeboard is None else _finite("freeboard", freeboard)
+        fr = fl if freeboard_right is None else _finite("freeboard_right", freeboard_right)
+        for name, f in (("freeboard", fl), ("freeboard_right", fr)):
+            if not math.isnan(f) and f < 0:
+                raise InputError(name, f, ">= 0 m")
+        ttl, ttr = math.tan(math.radians(tl)), math.tan(math.radians(tr))
+        # bed: left crest, left toe, right toe, right crest (crest at max(freeboard, 0))
+        ztl = 0.0 if math.isnan(fl) else fl
+        ztr = 0.0 if math.isnan(fr) else fr
+        xl0, xr0 = -L / 2 - h * ttl, L / 2 + h * ttr  # shorelines
+        pts = [(xl0 - ztl * ttl, ztl), (-L / 2, -h)]
+        if L > 0:
+            pts.append((L / 2, -h))
+        pts.append((xr0 + ztr * ttr, ztr))
+        bed = np.array(pts, dtype=float)
+        return cls("trapezoid", bed, fl, fr, L, tl, tr)
+
+    @classmethod
+    def from_profile(
+        cls,
+        x,
+        z,
+        water_level: float,
+        freeboard: float | None = None,
+    ) -> "Section":
+        """Section from a surveyed bed profile.
+
+        Parameters
+        ----------
+        x, z: bed points [m] from one bank to the other (either direction);
+            elevations in any datum.
+        water_level: still-water elevation in the same datum [m].
+        freeboard: crest height above still water [m]; default: each end point's
+            elevation above the water level.
+
+        The bed must cross the water level exactly twice, enclosing one basin,
+        and must not intersect itself.
+        """
+        x = np.asarray(x, dtype=float).ravel()
+        z = np.asarray(z, dtype=float).ravel()
+        if x.shape != z.shape:
+            raise InputError("profile", f"{x.size} x values and {z.size} z values", "equal numbers of x and z")
+        if x.size < 3:
+            raise InputError("profile", f"{x.size} points", "at least 3 points")
+        bad = np.flatnonzero(~(np.isfinite(x) & np.isfinite(z)))
+        if bad.size:
+            raise InputError(f"profile[{bad[0]}]", (x[bad[0]], z[bad[0]]), "finite numbers")
+        zw = _finite("water_level", water_level)
+        if x[0] > x[-1]:
+            x, z = x[::-1].copy(), z[::-1].copy()
+        pts = np.column_stack([x, z - zw])
+        _check_simple_polyline(pts)
+        s = pts[:, 1]
+        if s[0] < 0 or s[-1] < 0:
+            end = 0 if s[0] < 0 else len(s) - 1
+            raise InputError(
+                f"profile[{end}].z", float(pts[end, 1] + zw), f">= water level {zw:g} m (both ends must be banks above the water)"
+            )
+        wet = np.flatnonzero(s < 0)
+        if wet.size == 0:
+            raise InputError("water_level", zw, f"> lowest bed point {float(z.min()):g} m (no water in the section)")
+        if np.any(np.diff(wet) != 1):
+            gap = wet[np.flatnonzero(np.diff(wet) != 1)[0]] + 1
+            raise InputError(
+                "profile",
+                f"bed above the water level at point {gap} between wet points",
+                "one basin below the water level (the bed crosses the water level exactly twice)",
+            )
+        fb = None if freeboard is None else _finite("freeboard", freeboard)
+        if fb is not None and fb < 0:
+            raise InputError("freeboard", fb, ">= 0 m")
+        fl = float(s[0]) if fb is None else fb
+        fr = float(s[-1]) if fb is None else fb
+        sec = cls("polygon", pts, fl, fr)
+        _check_simple_polygon(sec.wet_polygon())
+        return sec
+
+    # ------------------------------------------------------------------ derived
+    def wet_polygon(self) -> np.ndarray:
+        """``(M, 2)`` wet region, counter-clockwise: left shoreline, bed, right shoreline [m].
+
+        The free surface is the closing edge from the right shoreline back to the left.
+        """
+        if self._wet is not None:
+            return self._wet
+        p = self.bed
+        s = p[:, 1]
+        wet = np.flatnonzero(s < 0)
+        i0, i1 = wet[0], wet[-1]
+        left = _cross_zero(p[i0 - 1], p[i0])
+        right = _cross_zero(p[i1], p[i1 + 1])
+        poly = np.vstack([left, p[i0 : i1 + 1], right])
+        object.__setattr__(self, "_wet", poly)
+        return poly
+
+    @property
+    def x_left(self) -> float:
+        """Left shoreline x [m]."""
+        return float(self.wet_polygon()[0, 0])
+
+    @property
+    def x_right(self) -> float:
+        """Right shoreline x [m]."""
+        return float(self.wet_polygon()[-1, 0])
+
+    @property
+    def surface_width(self) -> float:
+        """Free-surface width ``W`` [m] (``L + 2 h tan(theta)`` for a symmetric trapezoid)."""
+        return self.x_right - self.x_left
+
+    @property
+    def depth(self) -> float:
+        """Maximum still-water depth ``h`` [m]."""
+        return float(-self.wet_polygon()[:, 1].min())
+
+    @property
+    def area(self) -> float:
+        """Wet cross-section area [m^2]."""
+        p = self.wet_polygon()
+        x, z = p[:, 0], p[:, 1]
+        return float(0.5 * abs(np.dot(x, np.roll(z, -1)) - np.dot(z, np.roll(x, -1))))
+
+    @property
+    def mean_depth(self) -> float:
+        """Area over surface width [m]."""
+        return self.area / self.surface_width
+
+    @property
+    def is_symmetric(self) -> bool:
+        """True if the wet region is mirror-symmetric about its centre line."""
+        if self.kind == "trapezoid":
+            return bool(np.isclose(self.theta_left_deg, self.theta_right_deg, rtol=0, atol=1e-12))
+        p = self.wet_polygon()
+        xc = 0.5 * (self.x_left + self.x_right)
+        mirrored = np.column_stack([2 * xc - p[::-1, 0], p[::-1, 1]])
+        if mirrored.shape != p.shape:
+            return False
+        return bool(np.allclose(mirrored, p, atol=1e-9 * max(1.0, self.surface_width)))
+
+    @property
+    def freeboard(self) -> float:
+        """The smaller crest height above still water [m] (``nan`` if not given)."""
+        return float(min(self.freeboard_left, self.freeboard_right))
+
+    def equivalent_tank(self) -> tuple[float, float]:
+        """Ono et al. (2008) equivalent rectangular tank ``(L', h)`` [m].
+
+        ``L' = L + h (tan theta_l + tan theta_r)``, the free-surface width; for a
+        polygon the surface width and the maximum depth are used (a
+        generalisation the paper does not make).
+        """
+        return self.surface_width, self.depth
+
+    def describe(self) -> dict:
+        """Plain-dict summary of the section (SI units, unit-suffixed keys)."""
+        d = {
+            "kind": self.kind,
+            "depth_m": self.depth,
+            "surface_width_m": self.surface_width,
+            "area_m2": self.area,
+            "shoreline_left_x_m": self.x_left,
+            "shoreline_right_x_m": self.x_right,
+            "freeboard_left_m": _none_if_nan(self.freeboard_left),
+            "freeboard_right_m": _none_if_nan(self.freeboard_right),
+        }
+        if self.kind == "trapezoid":
+            d.update(
+                bottom_width_m=self.bottom_width,
+                theta_left_deg=self.theta_left_deg,
+                theta_right_deg=self.theta_right_deg,
+            )
+        return d
+
+
+# ---------------------------------------------------------------------- helpers
+def _none_if_nan(v: float):
+    return None if math.isnan(v) else v
+
+
+def _finite(name: str, value) -> float:
+    try:
+        v = float(value)
+    except (TypeError, ValueError):
+        raise InputError(name, value, "a number") from None
+    if not math.isfinite(v):
+        raise InputError(name, v, "a finite number")
+    return v
+
+
+def _cross_zero(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Point where segment a-b crosses z = 0 (``a`` or ``b`` may lie on it)."""
+    za, zb = a[1], b[1]
+    if za == zb:
+        return a.copy()
+    t = za / (za - zb)
+    return np.array([a[0] + t * (b[0] - a[0]), 0.0])
+
+
+def _segments_cross(p: np.ndarray, q: np.ndarray, adjacent_ok: np.ndarray) -> tuple[int, int] | None:
+    """First pair (i, j) of segments ``p[i]-q[i]`` and ``p[j]-q[j]`` that intersect."""
+    n = len(p)
+    d = q - p
+    scale = max(1.0, float(np.abs(np.vstack([p, q])).max()))
+    eps = 1e-12 * scale * scale
+    for i in range(n - 1):
+        j = np.arange(i + 1, n)
+        j = j[~adjacent_ok[i, j]]
+        if j.size == 0:
+            continue
+        r = d[i]
+        s = d[j]
+        qp = p[j] - p[i]
+        rxs = r[0] * s[:, 1] - r[1] * s[:, 0]
+        qpxr = qp[:, 0] * r[1] - qp[:, 1] * r[0]
+        qpxs = qp[:, 0] * s[:, 1] - qp[:, 1] * s[:, 0]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = qpxs / rxs
+            u = qpxr / rxs
+        hit = (np.abs(rxs) > eps) & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
+        # collinear overlapping
+        col = (np.abs(rxs) <= eps) & (np.abs(qpxr) <= eps)
+        if np.any(col):
+            rr = float(r @ r) or 1.0
+            t0 = (qp[col] @ r) / rr
+            t1 = t0 + (s[col] @ r) / rr
+            lo, hi = np.minimum(t0, t1), np.maximum(t0, t1)
+            ov = (hi >= 0) & (lo <= 1)
+            hit[np.flatnonzero(col)[ov]] = True
+        if np.any(hit):
+            return i, int(j[np.argmax(hit)])
+    return None
+
+
+def _check_simple_polyline(pts: np.ndarray) -> None:
+    n = len(pts) - 1
+    seg_len = np.hypot(*np.diff(pts, axis=0).T)
+    zero = np.flatnonzero(seg_len == 0)
+    if zero.size:
+        raise InputError(f"profile[{zero[0] + 1}]", tuple(pts[zero[0] + 1]), "a point distinct from the previous one")
+    idx = np.arange(n)
+    adjacent = np.abs(idx[:, None] - idx[None, :]) <= 1
+    hit = _segments_cross(pts[:-1], pts[1:], adjacent)
+    if hit:
+        raise InputError(
+            "profile", f"segments {hit[0]}-{hit[0] + 1} and {hit[1]}-{hit[1] + 1} intersect", "a non-self-intersecting bed profile"
+        )
+
+
+def _check_simple_polygon(poly: np.ndarray) -> None:
+    p = poly
+    q = np.roll(poly, -1, axis=0)
+    n = len(p)
+    idx = np.arange(n)
+    diff = np.abs(idx[:, None] - idx[None, :])
+    adjacent = (diff <= 1) | (diff == n - 1)
+    hit = _segments_cross(p, q, adjacent)
+    if hit:
+        raise InputError(
+            "profile", "the bed crosses the free surface between the shorelines", "one basin below the water level"
+        )

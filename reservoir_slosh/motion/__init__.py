@@ -1,0 +1,5 @@
+"""Ground motions: records, readers, response spectra and design spectra."""
+
+from .record import Record
+
+__all__ = ["Record"]

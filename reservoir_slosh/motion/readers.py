@@ -1,0 +1,228 @@
+"""Readers for ground-motion files, auto-detected from content.
+
+Formats:
+
+* ``knet`` -- NIED K-NET / KiK-net ASCII: 17 header lines, then integer counts;
+  ``acc [gal] = (count - mean(count)) * A / B`` from ``Scale Factor A(gal)/B``.
+  The header's ``Max. Acc. (gal)`` is reproduced (``tests/test_readers.py``).
+* ``at2`` -- PEER NGA AT2: 4 header lines, ``NPTS = n, DT = dt SEC``, values in g.
+* ``columns`` -- plain text/CSV columns: either a time column (``time_column``)
+  or a time step (``dt``), the acceleration column(s) and the units (``g``,
+  ``gal``, ``m/s2``).
+
+Every error names the file and, where it applies, the line.
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..units import GAL, G, acceleration_factor
+from .record import Record
+
+FORMATS = ("auto", "knet", "at2", "columns")
+_KNET_COMPONENT = {"N-S": "NS", "E-W": "EW", "U-D": "UD", "1": "NS", "2": "EW", "3": "UD", "4": "NS", "5": "EW", "6": "UD"}
+
+
+def detect_format(text: str) -> str:
+    """``knet``, ``at2`` or ``columns`` from the first lines of a file."""
+    head = text[:3000]
+    if "Scale Factor" in head and "Sampling Freq" in head:
+        return "knet"
+    if re.search(r"NPTS\s*=", head, re.I) and re.search(r"DT\s*=", head, re.I):
+        return "at2"
+    return "columns"
+
+
+def read_record(
+    path: str | Path,
+    format: str = "auto",
+    units: str | None = None,
+    dt: float | None = None,
+    time_column: int | None = None,
+    column: int | None = None,
+) -> Record:
+    """Read one acceleration component from ``path`` (see module docstring).
+
+    For ``columns``: ``column`` is the 0-based acceleration column (default: the
+    last column, or column 1 with a time column 0); ``units`` is required.
+    """
+    p = Path(path)
+    if format not in FORMATS:
+        raise InputError("format", format, "one of " + ", ".join(FORMATS))
+    if not p.is_file():
+        raise InputError("record", str(p), "an existing file")
+    try:
+        text = p.read_text(encoding="utf-8-sig", errors="strict")
+    except UnicodeDecodeError:
+        text = p.read_text(encoding="latin-1")
+    fmt = detect_format(text) if format == "auto" else format
+    if fmt == "knet":
+        return _read_knet(text, str(p))
+    if fmt == "at2":
+        return _read_at2(text, str(p))
+    return _read_columns(text, str(p), units, dt, time_column, column)
+
+
+def _num(s: str, src: str, lineno: int, what: str) -> float:
+    try:
+        v = float(s)
+    except ValueError:
+        raise InputError(f"line {lineno}", s, f"a number ({what})", source=src) from None
+    if not np.isfinite(v):
+        raise InputError(f"line {lineno}", s, f"a finite number ({what})", source=src)
+    return v
+
+
+def _read_knet(text: str, src: str) -> Record:
+    lines = text.splitlines()
+    if len(lines) < 18:
+        raise InputError("header", f"{len(lines)} lines", "17 K-NET header lines and data", source=src)
+    hdr = {}
+    for k, line in enumerate(lines[:17], start=1):
+        key, val = line[:18].strip(), line[18:].strip()
+        hdr[key] = (val, k)
+
+    def field(name):
+        if name not in hdr:
+            raise InputError(f"header '{name}'", "missing", "present in a K-NET/KiK-net header", source=src)
+        return hdr[name]
+
+    fs_txt, ln = field("Sampling Freq(Hz)")
+    fs = _num(fs_txt.lower().replace("hz", ""), src, ln, "sampling frequency [Hz]")
+    if fs <= 0:
+        raise InputError(f"line {ln}", fs_txt, "a sampling frequency > 0 Hz", source=src)
+    sf_txt, ln = field("Scale Factor")
+    m = re.match(r"\s*([0-9.eE+-]+)\s*\(gal\)\s*/\s*([0-9.eE+-]+)", sf_txt)
+    if not m:
+        raise InputError(f"line {ln}", sf_txt, "a scale factor 'A(gal)/B'", source=src)
+    factor = float(m.group(1)) / float(m.group(2))
+    dur_txt, ln_d = field("Duration Time(s)")
+    duration = _num(dur_txt, src, ln_d, "duration [s]")
+    counts = []
+    for k, line in enumerate(lines[17:], start=18):
+        for tok in line.split():
+            try:
+                counts.append(int(tok))
+            except ValueError:
+                raise InputError(f"line {k}", tok, "an integer count", source=src) from None
+    n_expect = int(round(duration * fs))
+    if len(counts) < n_expect:
+        raise InputError(
+            "data", f"{len(counts)} samples", f"{n_expect} samples (Duration {duration:g} s x {fs:g} Hz): file truncated?", source=src
+        )
+    c = np.array(counts, dtype=float)
+    acc_gal = (c - c.mean()) * factor
+    comp_txt = hdr.get("Dir.", ("", 0))[0]
+    meta = {"format": "knet", "scale_factor_gal_per_count": factor, "sampling_hz": fs}
+    for key, name in (("Station Code", "station"), ("Origin Time", "origin_time"), ("Mag.", "magnitude")):
+        if key in hdr:
+            meta[name] = hdr[key][0]
+    if "Max. Acc. (gal)" in hdr:
+        meta["header_pga_m_s2"] = _num(hdr["Max. Acc. (gal)"][0], src, hdr["Max. Acc. (gal)"][1], "Max. Acc.") * GAL
+    return Record(1.0 / fs, acc_gal * GAL, _KNET_COMPONENT.get(comp_txt, comp_txt or "unknown"), meta, src, ("K-NET counts - mean, x scale factor",))
+
+
+def _read_at2(text: str, src: str) -> Record:
+    lines = text.splitlines()
+    hline = None
+    for k, line in enumerate(lines[:10]):
+        if re.search(r"NPTS\s*=", line, re.I):
+            hline = k
+            break
+    if hline is None:
+        raise InputError("header", "no NPTS line", "an AT2 header with 'NPTS = n, DT = dt SEC'", source=src)
+    m = re.search(r"NPTS\s*=\s*([0-9]+)\s*,?\s*DT\s*=\s*([0-9.eE+-]+)", lines[hline], re.I)
+    if not m:
+        raise InputError(f"line {hline + 1}", lines[hline].strip(), "'NPTS = n, DT = dt SEC'", source=src)
+    npts, dt = int(m.group(1)), float(m.group(2))
+    if dt <= 0:
+        raise InputError(f"line {hline + 1}", dt, "DT > 0 s", source=src)
+    units_line = " ".join(lines[:hline]).upper()
+    factor = G
+    if "UNITS OF G" not in units_line and "IN G" not in units_line:
+        if "CM/S" in units_line or "GAL" in units_line:
+            factor = GAL
+    vals = []
+    for k, line in enumerate(lines[hline + 1 :], start=hline + 2):
+        for tok in line.replace(",", " ").split():
+            vals.append(_num(tok, src, k, "acceleration"))
+    if len(vals) != npts:
+        raise InputError("NPTS", npts, f"equal to the {len(vals)} values in the file (truncated or corrupt?)", source=src)
+    title = lines[1].strip() if len(lines) > 1 else ""
+    comp = title.split(",")[-1].strip() if "," in title else "unknown"
+    return Record(dt, np.array(vals) * factor, comp, {"format": "at2", "title": title}, src, ("AT2 values x g",))
+
+
+def _read_columns(text, src, units, dt, time_column, column) -> Record:
+    if units is None:
+        raise InputError("units", None, "given for a plain column file: g, gal or m/s2", source=src)
+    factor = acceleration_factor(units)
+    rows = []
+    first_line = None
+    for k, raw in enumerate(text.splitlines(), start=1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        toks = [t for t in re.split(r"[,\s;]+", line) if t]
+        try:
+            vals = [float(t) for t in toks]
+        except ValueError:
+            if not rows:
+                continue  # header line
+            bad = next(t for t in toks if not _is_float(t))
+            raise InputError(f"line {k}", bad, "a number", source=src) from None
+        if rows and len(vals) != len(rows[0][1]):
+            raise InputError(f"line {k}", f"{len(vals)} columns", f"{len(rows[0][1])} columns like line {rows[0][0]}", source=src)
+        nonfinite = [v for v in vals if not np.isfinite(v)]
+        if nonfinite:
+            raise InputError(f"line {k}", raw.strip(), "finite numbers (no NaN/inf)", source=src)
+        rows.append((k, vals))
+        first_line = first_line or k
+    if len(rows) < 2:
+        raise InputError("data", f"{len(rows)} rows", "at least 2 rows of numbers", source=src)
+    data = np.array([r[1] for r in rows])
+    ncol = data.shape[1]
+    if time_column is None and dt is None:
+        if ncol >= 2 and _looks_like_time(data[:, 0]):
+            time_column = 0
+        else:
+            raise InputError("dt", None, "given (no time column detected)", source=src)
+    if column is None:
+        column = 1 if (time_column == 0 and ncol >= 2) else ncol - 1
+    if not (0 <= column < ncol):
+        raise InputError("column", column, f"in [0, {ncol - 1}]", source=src)
+    if time_column is not None:
+        if not (0 <= time_column < ncol) or time_column == column:
+            raise InputError("time_column", time_column, f"in [0, {ncol - 1}] and not the acceleration column", source=src)
+        t = data[:, time_column]
+        steps = np.diff(t)
+        if np.any(steps <= 0):
+            k = rows[int(np.flatnonzero(steps <= 0)[0]) + 1][0]
+            raise InputError(f"line {k}", float(t[np.flatnonzero(steps <= 0)[0] + 1]), "a time after the previous line's", source=src)
+        dt_t = float(np.median(steps))
+        if np.max(np.abs(steps - dt_t)) > 1e-3 * dt_t:
+            k = rows[int(np.argmax(np.abs(steps - dt_t))) + 1][0]
+            raise InputError(f"line {k}", "uneven time step", f"a uniform time step {dt_t:g} s", source=src)
+        if dt is not None and abs(dt - dt_t) > 1e-6 * dt_t:
+            raise InputError("dt", dt, f"equal to the file's time step {dt_t:g} s", source=src)
+        dt = float(np.round(dt_t, 12))
+    meta = {"format": "columns", "units": units, "column": column}
+    return Record(float(dt), data[:, column] * factor, "unknown", meta, src, (f"columns x {units}",))
+
+
+def _is_float(t: str) -> bool:
+    try:
+        float(t)
+        return True
+    except ValueError:
+        return False
+
+
+def _looks_like_time(c: np.ndarray) -> bool:
+    d = np.diff(c)
+    return bool(c.size > 2 and np.all(d > 0) and np.max(np.abs(d - d.mean())) < 1e-3 * abs(d.mean()))

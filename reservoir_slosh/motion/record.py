@@ -1,0 +1,171 @@
+"""The ground-motion record type and its processing.
+
+A :class:`Record` is immutable; every processing step returns a new record and
+appends a line to ``history`` so results can say exactly what was done.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from ..errors import InputError
+
+
+@dataclass(frozen=True, eq=False)
+class Record:
+    """Uniformly sampled ground acceleration.
+
+    Attributes
+    ----------
+    dt: time step [s].
+    acc: ``(n,)`` acceleration [m/s^2].
+    component: ``"NS"``, ``"EW"``, ``"UD"``, an azimuth label, or ``"unknown"``.
+    metadata: reader-specific facts (station, event, header PGA [m/s^2], ...).
+    source: file name or description.
+    history: processing steps applied, in order.
+    """
+
+    dt: float
+    acc: np.ndarray
+    component: str = "unknown"
+    metadata: dict = field(default_factory=dict)
+    source: str = ""
+    history: tuple[str, ...] = ()
+
+    def __post_init__(self):
+        a = np.asarray(self.acc, dtype=float)
+        if a.ndim != 1 or a.size < 2:
+            raise InputError("record.acc", f"{a.size} samples", "at least 2 samples", source=self.source or None)
+        if not (math.isfinite(self.dt) and self.dt > 0):
+            raise InputError("record.dt", self.dt, "> 0 s", source=self.source or None)
+        if not np.all(np.isfinite(a)):
+            k = int(np.flatnonzero(~np.isfinite(a))[0])
+            raise InputError(f"record.acc[{k}]", float(a[k]), "a finite number", source=self.source or None)
+        a.setflags(write=False)
+        object.__setattr__(self, "acc", a)
+
+    # ------------------------------------------------------------------ derived
+    @property
+    def n(self) -> int:
+        return int(self.acc.size)
+
+    @property
+    def duration(self) -> float:
+        """Record length [s] (``(n - 1) dt``)."""
+        return (self.n - 1) * self.dt
+
+    @property
+    def time(self) -> np.ndarray:
+        """``(n,)`` sample times [s]."""
+        return np.arange(self.n) * self.dt
+
+    @property
+    def pga(self) -> float:
+        """Peak ground acceleration [m/s^2]."""
+        return float(np.abs(self.acc).max())
+
+    def _new(self, acc: np.ndarray, step: str, **kw) -> "Record":
+        return replace(self, acc=np.asarray(acc, float), history=self.history + (step,), **kw)
+
+    # ------------------------------------------------------------------ processing
+    def baseline_corrected(self, order: int = 0) -> "Record":
+        """Remove the mean (``order=0``) or a least-squares polynomial of ``order`` (1 = linear)."""
+        if order not in (0, 1, 2):
+            raise InputError("baseline", order, "0 (mean), 1 (linear) or 2 (quadratic)")
+        t = self.time
+        coef = np.polyfit(t, self.acc, order)
+        return self._new(self.acc - np.polyval(coef, t), f"baseline order {order}")
+
+    def bandpassed(self, f_low: float | None, f_high: float | None, order: int = 4) -> "Record":
+        """Zero-phase Butterworth band-pass (scipy ``sosfiltfilt``) between ``f_low`` and ``f_high`` [Hz].
+
+        Either corner may be ``None`` (high-pass or low-pass only). ``order`` is the
+        filter order of each pass (the zero-phase response is squared).
+        """
+        from scipy.signal import butter, sosfiltfilt
+
+        nyq = 0.5 / self.dt
+        if f_low is not None and not (0 < f_low < nyq):
+            raise InputError("bandpass.f_low", f_low, f"in (0, {nyq:g}) Hz")
+        if f_high is not None and not (0 < f_high < nyq):
+            raise InputError("bandpass.f_high", f_high, f"in (0, {nyq:g}) Hz (below Nyquist)")
+        if f_low is not None and f_high is not None and f_low >= f_high:
+            raise InputError("bandpass", (f_low, f_high), "f_low < f_high")
+        if f_low is None and f_high is None:
+            return self
+        fs = 1.0 / self.dt
+        if f_low is not None and f_high is not None:
+            sos = butter(order, [f_low, f_high], btype="bandpass", fs=fs, output="sos")
+        elif f_low is not None:
+            sos = butter(order, f_low, btype="highpass", fs=fs, output="sos")
+        else:
+            sos = butter(order, f_high, btype="lowpass", fs=fs, output="sos")
+        pad = min(self.n - 1, int(3 * fs / (f_low or f_high)))
+        return self._new(sosfiltfilt(sos, self.acc, padlen=pad), f"butterworth {f_low}-{f_high} Hz order {order}")
+
+    def scaled(self, factor: float) -> "Record":
+        """Multiply the acceleration by ``factor``."""
+        return self._new(self.acc * float(factor), f"scaled x{float(factor):.6g}")
+
+    def scaled_to_pga(self, pga: float) -> "Record":
+        """Scale to a target peak ground acceleration ``pga`` [m/s^2]."""
+        if not (pga > 0 and math.isfinite(pga)):
+            raise InputError("scale_to_pga", pga, "> 0 m/s^2")
+        if self.pga == 0:
+            raise InputError("record", "all-zero acceleration", "a record with motion to scale")
+        return self._new(self.acc * (pga / self.pga), f"scaled to PGA {pga:.6g} m/s2")
+
+    def resampled(self, dt: float) -> "Record":
+        """Resample to time step ``dt`` [s] (anti-aliased polyphase when decimating, linear otherwise)."""
+        from fractions import Fraction
+
+        from scipy.signal import resample_poly
+
+        if not (dt > 0 and math.isfinite(dt)):
+            raise InputError("dt", dt, "> 0 s")
+        ratio = Fraction(self.dt / dt).limit_denominator(1000)
+        if abs(float(ratio) - self.dt / dt) < 1e-9 * self.dt / dt and ratio.numerator <= 1000:
+            acc = resample_poly(self.acc, ratio.numerator, ratio.denominator)
+        else:
+            t_new = np.arange(0.0, self.duration + 1e-12 * self.dt, dt)
+            acc = np.interp(t_new, self.time, self.acc)
+        return self._new(acc, f"resampled to dt {dt:g} s", dt=float(dt))
+
+    def padded(self, seconds: float) -> "Record":
+        """Append ``seconds`` of zero acceleration (free vibration after the shaking)."""
+        k = int(math.ceil(seconds / self.dt))
+        return self._new(np.concatenate([self.acc, np.zeros(k)]), f"padded {seconds:g} s")
+
+    def projected(self, other: "Record", azimuth_deg: float, self_azimuth_deg: float | None = None) -> "Record":
+        """Component along azimuth ``azimuth_deg`` [deg clockwise from north] of two horizontals.
+
+        ``self`` and ``other`` are orthogonal horizontal components; by default
+        ``self`` is NS (azimuth 0) and ``other`` EW (azimuth 90). Records are
+        truncated to the shorter length; time steps must match.
+        """
+        if not math.isclose(self.dt, other.dt, rel_tol=1e-9):
+            raise InputError("components.dt", (self.dt, other.dt), "equal time steps (resample first)")
+        a0 = 0.0 if self_azimuth_deg is None else float(self_azimuth_deg)
+        n = min(self.n, other.n)
+        th = math.radians(azimuth_deg - a0)
+        acc = math.cos(th) * self.acc[:n] + math.sin(th) * other.acc[:n]
+        return replace(
+            self,
+            acc=acc,
+            component=f"az{azimuth_deg:g}",
+            history=self.history + (f"projected onto azimuth {azimuth_deg:g} deg from {self.component}/{other.component}",),
+        )
+
+    def describe(self) -> dict:
+        return {
+            "source": self.source,
+            "component": self.component,
+            "dt_s": self.dt,
+            "samples": self.n,
+            "duration_s": self.duration,
+            "pga_m_s2": self.pga,
+            "history": list(self.history),
+        }

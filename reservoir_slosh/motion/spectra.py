@@ -1,0 +1,191 @@
+r"""Elastic response spectra of a damped SDOF oscillator: exact for piecewise-linear excitation.
+
+The oscillator ``u'' + 2 zeta omega u' + omega^2 u = -a_g(t)`` with ``a_g``
+linear between samples has an exact one-step solution (Nigam & Jennings 1969,
+"Calculation of response spectra from strong-motion earthquake records",
+BSSA 59(2)): ``[u, v]_{i+1} = A [u, v]_i + B0 a_i + B1 a_{i+1}``. ``A`` is taken in closed
+form and ``B0, B1`` by Gauss-Legendre quadrature of the convolution integral
+(:func:`step_matrices`), which equals the Nigam-Jennings closed form but does
+not lose digits to cancellation when ``omega dt`` is tiny (periods of 100-1000 s
+sampled at 100 Hz). The recursion runs as a second-order IIR filter (scipy
+``lfilter``), one period at a time, all samples in C.
+
+The free vibration after the record ends is included analytically: the
+response from the last state is a decaying sinusoid whose first extremum is the
+largest, so the post-record peak of ``u``, ``v`` and the absolute acceleration is
+exact without padding (a lightly damped long-period oscillator often peaks after
+the shaking stops).
+
+Returned: ``Sd`` (peak relative displacement) [m], ``Sv`` (peak relative
+velocity) [m/s], ``Sa`` (peak absolute acceleration) [m/s^2], and the
+pseudo-spectral values ``PSv = omega Sd``, ``PSa = omega^2 Sd``. Tier 1 uses
+``PSa`` (the wave height is ``F Sd omega^2 / g``).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+import scipy.linalg
+from scipy.signal import lfilter
+
+from ..errors import InputError
+from .record import Record
+
+#: default period grid [s]: 0.02 s to 200 s, log-spaced
+DEFAULT_PERIODS = np.geomspace(0.02, 200.0, 300)
+
+
+@dataclass(frozen=True)
+class ResponseSpectrum:
+    """Response spectrum of one record at one damping ratio.
+
+    Arrays have the shape of ``period_s``.
+    """
+
+    period_s: np.ndarray
+    damping: float
+    sd_m: np.ndarray
+    sv_m_s: np.ndarray
+    sa_m_s2: np.ndarray
+    psv_m_s: np.ndarray
+    psa_m_s2: np.ndarray
+    pga_m_s2: float
+    peak_after_record: np.ndarray  # bool: Sd reached in the free vibration after the record
+
+    def to_dict(self) -> dict:
+        return {
+            "damping": self.damping,
+            "pga_m_s2": self.pga_m_s2,
+            "period_s": self.period_s.tolist(),
+            "sa_m_s2": self.psa_m_s2.tolist(),
+            "sa_true_m_s2": self.sa_m_s2.tolist(),
+            "sd_m": self.sd_m.tolist(),
+            "sv_m_s": self.sv_m_s.tolist(),
+            "psv_m_s": self.psv_m_s.tolist(),
+            "peak_after_record": self.peak_after_record.tolist(),
+        }
+
+
+_GL_X, _GL_W = np.polynomial.legendre.leggauss(20)
+
+
+def step_matrices(omega: float, zeta: float, dt: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Exact one-step matrices ``A`` (2x2), ``B0``, ``B1`` (2,) for piecewise-linear ``a_g``.
+
+    ``A`` is the free-vibration transition matrix (closed form). The input
+    matrices are the convolution integrals
+    ``B0 = int_0^dt Phi(dt - s) b (1 - s/dt) ds`` and ``B1 = int_0^dt Phi(dt - s) b s/dt ds``
+    with ``b = (0, -1)``; the integrands are analytic, so 20-point Gauss-Legendre
+    quadrature evaluates them to round-off for ``omega dt <= 2 pi`` and, unlike the
+    Nigam-Jennings closed form, loses no digits when ``omega dt`` is tiny.
+    """
+    wd = omega * math.sqrt(1.0 - zeta * zeta)
+    zw = zeta * omega
+    e, c, s = math.exp(-zw * dt), math.cos(wd * dt), math.sin(wd * dt)
+    A = np.array([[e * (c + zw / wd * s), e * s / wd], [-e * omega * omega / wd * s, e * (c - zw / wd * s)]])
+    tau = 0.5 * dt * (_GL_X + 1.0)  # quadrature nodes in (0, dt); integrand at elapsed time dt - tau
+    w = 0.5 * dt * _GL_W
+    r = dt - tau
+    er = np.exp(-zw * r)
+    phi_u = -er * np.sin(wd * r) / wd  # response to a unit impulse of -1 in acceleration
+    phi_v = -er * (np.cos(wd * r) - zw / wd * np.sin(wd * r))
+    l1 = tau / dt
+    l0 = 1.0 - l1
+    B0 = np.array([np.dot(w, phi_u * l0), np.dot(w, phi_v * l0)])
+    B1 = np.array([np.dot(w, phi_u * l1), np.dot(w, phi_v * l1)])
+    return A, B0, B1
+
+
+def sdof_response(acc: np.ndarray, dt: float, omega: float, zeta: float) -> tuple[np.ndarray, np.ndarray]:
+    """Relative displacement ``u`` [m] and velocity ``v`` [m/s] at the samples, from rest.
+
+    ``acc`` [m/s^2] is the ground acceleration (piecewise linear between samples).
+    """
+    from scipy.signal import lfiltic
+
+    A, B0, B1 = step_matrices(omega, zeta, dt)
+    acc = np.asarray(acc, float)
+    # r_n = s_n - B1 a_n obeys r_{n+1} = A r_n + Bt a_n (strictly causal); s_n = r_n + B1 a_n.
+    Bt = A @ B1 + B0
+    den = np.array([1.0, -(A[0, 0] + A[1, 1]), A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]])
+    num_u = np.array([0.0, Bt[0], A[0, 1] * Bt[1] - A[1, 1] * Bt[0]])
+    num_v = np.array([0.0, Bt[1], A[1, 0] * Bt[0] - A[0, 0] * Bt[1]])
+    zi_u = zi_v = None
+    if acc[0] != 0.0:
+        # from rest, s_0 = 0, so r_0 = -B1 a_0: give the filter the past outputs of that state
+        r0 = -B1 * acc[0]
+        Ai = np.linalg.inv(A)
+        rm1 = Ai @ r0
+        rm2 = Ai @ rm1
+        zi_u = lfiltic(num_u, den, [rm1[0], rm2[0]], [0.0, 0.0])
+        zi_v = lfiltic(num_v, den, [rm1[1], rm2[1]], [0.0, 0.0])
+    if zi_u is None:
+        ru = lfilter(num_u, den, acc)
+        rv = lfilter(num_v, den, acc)
+    else:
+        ru = lfilter(num_u, den, acc, zi=zi_u)[0]
+        rv = lfilter(num_v, den, acc, zi=zi_v)[0]
+    return ru + B1[0] * acc, rv + B1[1] * acc
+
+
+def free_vibration_peak(y0: float, dy0: float, omega: float, zeta: float) -> float:
+    """Largest ``|y(t)|`` for ``t > 0`` of a free damped response with ``y(0) = y0``, ``y'(0) = dy0``.
+
+    Any linear combination of displacement and velocity of the free oscillator is
+    ``R exp(-zeta omega t) cos(omega_d t - phi)``; its envelope decays, so the
+    first extremum after ``t = 0`` is the largest (compare with ``|y0|``).
+    """
+    wd = omega * math.sqrt(1.0 - zeta * zeta)
+    Bc = (dy0 + zeta * omega * y0) / wd
+    R = math.hypot(y0, Bc)
+    if R == 0.0:
+        return 0.0
+    phi = math.atan2(Bc, y0)
+    psi = math.atan2(zeta * omega, wd)
+    tau = (phi - psi) / wd
+    while tau <= 0.0:
+        tau += math.pi / wd
+    return max(abs(y0), R * math.exp(-zeta * omega * tau) * math.cos(psi))
+
+
+def response_spectrum(record: Record, periods=None, damping: float = 0.005, free_vibration: bool = True) -> ResponseSpectrum:
+    """Response spectrum of ``record`` at ``periods`` [s] and ``damping`` (ratio of critical).
+
+    ``free_vibration=True`` includes the peak of the free vibration after the
+    record ends (see module docstring).
+    """
+    T = np.atleast_1d(np.asarray(DEFAULT_PERIODS if periods is None else periods, dtype=float))
+    if T.size == 0 or np.any(~np.isfinite(T)) or np.any(T <= 0):
+        raise InputError("periods", T.tolist()[:5], "positive periods [s]")
+    if not (0.0 <= damping < 1.0):
+        raise InputError("damping", damping, "in [0, 1) (ratio of critical)")
+    acc = record.acc
+    dt = record.dt
+    sd = np.empty(T.size)
+    sv = np.empty(T.size)
+    sa = np.empty(T.size)
+    after = np.zeros(T.size, bool)
+    for k, Tk in enumerate(T):
+        w = 2.0 * math.pi / Tk
+        u, v = sdof_response(acc, dt, w, damping)
+        aa = -(w * w * u + 2.0 * damping * w * v)  # absolute acceleration
+        sd[k] = np.abs(u).max()
+        sv[k] = np.abs(v).max()
+        sa[k] = np.abs(aa).max()
+        if free_vibration:
+            u1, v1 = u[-1], v[-1]
+            # derivative of u is v; of v is -w^2 u - 2 zeta w v (no ground motion after the end)
+            dv1 = -(w * w * u1 + 2.0 * damping * w * v1)
+            fu = free_vibration_peak(u1, v1, w, damping)
+            fv = free_vibration_peak(v1, dv1, w, damping)
+            fa = free_vibration_peak(aa[-1], -(w * w * v1 + 2.0 * damping * w * dv1), w, damping)
+            if fu > sd[k]:
+                sd[k] = fu
+                after[k] = True
+            sv[k] = max(sv[k], fv)
+            sa[k] = max(sa[k], fa)
+    w = 2.0 * math.pi / T
+    return ResponseSpectrum(T, float(damping), sd, sv, sa, w * sd, w * w * sd, record.pga, after)

@@ -1,0 +1,1 @@
+"""Renderers: tables, JSON and plots of result objects (never imported by physics code)."""

@@ -1,0 +1,37 @@
+"""JSON rendering of result objects (numpy-aware, NaN as null)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+
+
+def _clean(o):
+    if isinstance(o, dict):
+        return {str(k): _clean(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [_clean(v) for v in o]
+    if isinstance(o, np.ndarray):
+        return _clean(o.tolist())
+    if isinstance(o, (np.floating,)):
+        o = float(o)
+    if isinstance(o, (np.integer,)):
+        return int(o)
+    if isinstance(o, (np.bool_,)):
+        return bool(o)
+    if isinstance(o, float) and not math.isfinite(o):
+        return None
+    if hasattr(o, "to_dict"):
+        return _clean(o.to_dict())
+    return o
+
+
+def to_jsonable(obj):
+    """Plain JSON-compatible structure from result objects, dicts and numpy values."""
+    return _clean(obj)
+
+
+def dumps(obj, indent: int | None = 2) -> str:
+    return json.dumps(to_jsonable(obj), indent=indent, ensure_ascii=False)

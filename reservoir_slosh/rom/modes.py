@@ -1,0 +1,216 @@
+r"""Natural sloshing modes of a cross-section: one entry point, three methods.
+
+``natural_modes(section, method, n_modes)`` with ``method`` one of
+
+* ``"exact"`` -- linear potential theory solved by finite elements
+  (:mod:`reservoir_slosh.rom.fem`), any section;
+* ``"table"`` -- the shipped dimensionless table of exact results for
+  symmetric trapezoids (:mod:`reservoir_slosh.rom.table`), instant;
+* ``"equivalent"`` -- the equivalent rectangular tank of Ono, Ogata &
+  Scawthorn (2008) (:mod:`reservoir_slosh.rom.equivalent`).
+
+Modal response to horizontal ground acceleration (derivation in
+``docs/theory.md``): with free-surface mode shapes ``psi_n(x)``, the surface
+elevation is ``eta = sum_n q_n(t) psi_n(x)`` and each modal coordinate obeys
+
+.. math:: \ddot q_n + 2\zeta\omega_n\dot q_n + \omega_n^2 q_n = -\frac{\omega_n^2}{g}\Gamma_n a_g(t),
+          \qquad \Gamma_n = \frac{\int_S x\,\psi_n\,dx}{\int_S \psi_n^2\,dx},
+
+so the peak shoreline elevation of mode ``n`` is ``|Gamma_n psi_n(x_s)| Sa(T_n)/g``.
+``F_n(x_s) = Gamma_n psi_n(x_s)`` [m] is the *wave-height factor*; for a rectangle
+of width ``L`` it is ``4 L / pi^2`` for mode 1.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..errors import InputError
+from ..geometry import Section
+from ..units import G
+from . import equivalent
+
+METHODS = ("exact", "table", "equivalent")
+#: the equivalent-tank formula is flagged when its omega differs from exact by more than this [%]
+FORMULA_WARNING_PCT = 2.0
+
+
+@dataclass(frozen=True)
+class Mode:
+    """One sloshing mode.
+
+    Attributes
+    ----------
+    number: mode number, 1-based, ascending frequency.
+    omega_rad_s: natural circular frequency [rad/s].
+    symmetry: ``"antisymmetric"``, ``"symmetric"`` or ``"none"`` (asymmetric section).
+    participation_m: ``Gamma_n`` [m], projection of ``x`` on the mode over the free surface.
+    wave_height_factor_left_m, wave_height_factor_right_m: ``F_n`` at each shoreline [m]
+        (signed; peak elevation = ``|F_n| Sa / g``).
+    surface_x_m, surface_shape: free-surface mode shape (``max |shape| = 1``), or ``None``.
+    """
+
+    number: int
+    omega_rad_s: float
+    symmetry: str
+    participation_m: float
+    wave_height_factor_left_m: float
+    wave_height_factor_right_m: float
+    surface_x_m: np.ndarray | None = field(default=None, repr=False)
+    surface_shape: np.ndarray | None = field(default=None, repr=False)
+
+    @property
+    def period_s(self) -> float:
+        """Natural period [s]."""
+        return 2.0 * math.pi / self.omega_rad_s
+
+    def to_dict(self, shapes: bool = False) -> dict:
+        d = {
+            "number": self.number,
+            "omega_rad_s": self.omega_rad_s,
+            "period_s": self.period_s,
+            "symmetry": self.symmetry,
+            "participation_m": self.participation_m,
+            "wave_height_factor_left_m": self.wave_height_factor_left_m,
+            "wave_height_factor_right_m": self.wave_height_factor_right_m,
+        }
+        if shapes and self.surface_x_m is not None:
+            d["surface_x_m"] = self.surface_x_m.tolist()
+            d["surface_shape"] = self.surface_shape.tolist()
+        return d
+
+
+@dataclass(frozen=True)
+class ModalResult:
+    """Modes of one section by one method, with the equivalent-tank comparison.
+
+    ``formula_error_pct[n]`` is ``100 (omega'_n / omega_n - 1)``: how wrong the
+    equivalent-tank formula is for mode ``n`` relative to the exact linear
+    answer (this result for ``exact`` and ``table``; for ``equivalent`` the
+    table where it applies, else the exact solver: ``info["reference"]``).
+    """
+
+    method: str
+    section: Section
+    modes: tuple[Mode, ...]
+    equivalent_omega_rad_s: tuple[float, ...]
+    formula_error_pct: tuple[float, ...]
+    warnings: tuple[str, ...] = ()
+    info: dict = field(default_factory=dict)
+
+    @property
+    def omega_rad_s(self) -> list[float]:
+        return [m.omega_rad_s for m in self.modes]
+
+    @property
+    def period_s(self) -> list[float]:
+        return [m.period_s for m in self.modes]
+
+    def to_dict(self, shapes: bool = False) -> dict:
+        return {
+            "method": self.method,
+            "section": self.section.describe(),
+            "omega_rad_s": self.omega_rad_s,
+            "period_s": self.period_s,
+            "equivalent_omega_rad_s": list(self.equivalent_omega_rad_s),
+            "formula_error_pct": list(self.formula_error_pct),
+            "modes": [m.to_dict(shapes) for m in self.modes],
+            "warnings": list(self.warnings),
+            "info": dict(self.info),
+        }
+
+
+def natural_modes(section: Section, method: str = "exact", n_modes: int = 3, g: float = G, **options) -> ModalResult:
+    """First ``n_modes`` sloshing modes of ``section`` by ``method`` (see module docstring).
+
+    ``options`` go to the method (``resolution`` for ``exact``).
+    """
+    if method not in METHODS:
+        raise InputError("method", method, "one of " + ", ".join(METHODS))
+    n_modes = int(n_modes)
+    if not (1 <= n_modes <= 20):
+        raise InputError("modes", n_modes, "an integer in [1, 20]")
+    Lp, h = section.equivalent_tank()
+    n = np.arange(1, n_modes + 1)
+    w_eq = tuple(float(w) for w in equivalent.omega(Lp, h, n, g))
+    info: dict = {}
+    if method == "equivalent":
+        F = equivalent.wave_height_factor(Lp, n)
+        modes = tuple(
+            Mode(
+                int(k),
+                w_eq[k - 1],
+                "antisymmetric" if k % 2 else "symmetric",
+                float(F[k - 1]) if k % 2 else 0.0,
+                float(-F[k - 1]) if k % 2 else 0.0,
+                float(F[k - 1]) if k % 2 else 0.0,
+            )
+            for k in n
+        )
+        ref = None
+        try:  # the instant exact reference where it applies
+            from . import table
+
+            ref, _ = table.modes(section, min(n_modes, table.N_MODES), g)
+            info["reference"] = "table"
+        except InputError:
+            ref, _ = _exact_modes(section, n_modes, g, **options)
+            info["reference"] = "exact"
+        err = tuple(100.0 * (w_eq[m.number - 1] / m.omega_rad_s - 1.0) for m in ref)
+        err = err + (float("nan"),) * (n_modes - len(err))
+        return ModalResult(method, section, modes, w_eq, err, _formula_warnings(err), info)
+    if method == "exact":
+        modes, info = _exact_modes(section, n_modes, g, **options)
+    else:
+        from . import table
+
+        modes, info = table.modes(section, n_modes, g)
+    err = tuple(100.0 * (we / m.omega_rad_s - 1.0) for we, m in zip(w_eq, modes))
+    return ModalResult(method, section, modes, w_eq, err, _formula_warnings(err), info)
+
+
+def _formula_warnings(err: tuple[float, ...]) -> tuple[str, ...]:
+    if abs(err[0]) > FORMULA_WARNING_PCT:
+        return (
+            f"equivalent-tank formula (Ono et al. 2008) is off by {err[0]:+.1f} % in omega_1 for this section "
+            f"(> {FORMULA_WARNING_PCT:g} %); use the exact modes",
+        )
+    return ()
+
+
+def _exact_modes(section: Section, n_modes: int, g: float, resolution: int | None = None):
+    from .fem import DEFAULT_RESOLUTION, solve_surface_modes
+
+    r = DEFAULT_RESOLUTION if resolution is None else int(resolution)
+    sm = solve_surface_modes(section, n_modes, r)
+    x = sm.x
+    M = sm.weights
+    symmetric_section = section.is_symmetric
+    xc = 0.5 * (section.x_left + section.x_right)
+    modes = []
+    for k in range(len(sm.lam)):
+        psi = sm.shape[k]
+        gamma = float(psi @ M @ x) / float(psi @ M @ psi)
+        sym = "none"
+        if symmetric_section:
+            mirrored = np.interp(2 * xc - x, x, psi)
+            sym = "antisymmetric" if np.abs(psi + mirrored).max() < np.abs(psi - mirrored).max() else "symmetric"
+            if sym == "symmetric":
+                gamma = 0.0  # exactly zero by symmetry; removes round-off
+        modes.append(
+            Mode(
+                k + 1,
+                float(math.sqrt(g * sm.lam[k])),
+                sym,
+                gamma,
+                gamma * float(psi[0]),
+                gamma * float(psi[-1]),
+                x.copy(),
+                psi.copy(),
+            )
+        )
+    info = {"resolution": r, "elements": sm.n_elements, "nodes": sm.n_nodes}
+    return tuple(modes), info

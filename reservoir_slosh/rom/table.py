@@ -1,0 +1,162 @@
+r"""The ``table`` method: instant exact modes of symmetric trapezoids.
+
+A symmetric trapezoid is fixed, up to scale, by ``theta`` and ``L / h``. For
+modes ``n = 1..3`` the table stores, on a grid of
+
+* ``theta`` in [0, 80] deg (step ``THETA_STEP``), and
+* ``t = sqrt(q)``, ``q = h / (h + L)`` in [``Q_MIN``, 1] (``q = 1`` is the V shape;
+  ``Q_MIN`` corresponds to ``L / h = 1000``),
+
+the ratio ``R_n = omega_n / omega'_n`` of the exact frequency to the equivalent
+tank's (Ono et al. 2008), and the shoreline wave-height factor divided by the
+surface width, ``F_n / W``. Both are smooth; ``R_n = 1`` and ``F_n / W = 4 / (n pi)^2``
+(odd ``n``) at ``theta = 0``, the rectangle, exactly. Lookups interpolate with
+bicubic splines (scipy ``RectBivariateSpline``); the interpolation error is
+below 0.2 % in omega everywhere in the range (``tests/test_table.py``).
+
+The table is generated from the ``exact`` solver by ``reservoir-slosh
+build-table`` and shipped as ``reservoir_slosh/data/trapezoid_table.npz``.
+Outside the range (``theta > 80`` deg or ``L / h > 1000``) the lookup raises
+:class:`~reservoir_slosh.errors.InputError`; :func:`modes` then falls back to
+the exact solver.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from ..errors import InputError
+from ..geometry import Section
+from ..units import G
+from . import equivalent
+
+THETA_MAX = 80.0
+THETA_STEP = 2.5
+L_OVER_H_MAX = 1000.0
+Q_MIN = 1.0 / (1.0 + L_OVER_H_MAX)
+N_T = 41
+N_MODES = 3
+TABLE_FILE = "trapezoid_table.npz"
+#: FE resolution used to build the table (finer than the exact method's default)
+BUILD_RESOLUTION = 8
+
+
+def grid() -> tuple[np.ndarray, np.ndarray]:
+    """Table nodes: ``theta`` [deg] and ``t = sqrt(h / (h + L))``."""
+    theta = np.arange(0.0, THETA_MAX + 1e-9, THETA_STEP)
+    t = np.linspace(math.sqrt(Q_MIN), 1.0, N_T)
+    return theta, t
+
+
+def _node_values(args):
+    theta, t, resolution = args
+    from .fem import solve_surface_modes
+
+    n = np.arange(1, N_MODES + 1)
+    if theta == 0.0:  # the rectangle, exactly
+        F = np.where(n % 2 == 1, 4.0 / (n * np.pi) ** 2, 0.0)
+        return np.ones(N_MODES), F
+    h = 1.0
+    q = t * t
+    L = h * (1.0 / q - 1.0)
+    sec = Section.trapezoid(max(L, 0.0), h, theta)
+    sm = solve_surface_modes(sec, N_MODES, resolution)
+    W = sec.surface_width
+    w = np.sqrt(G * sm.lam)
+    R = w / equivalent.omega(W, h, n, G)
+    F = np.empty(N_MODES)
+    for k in range(N_MODES):
+        psi = sm.shape[k]
+        gamma = float(psi @ sm.weights @ sm.x) / float(psi @ sm.weights @ psi)
+        F[k] = abs(gamma * psi[-1]) / W if k % 2 == 0 else 0.0
+    return R, F
+
+
+def build(path: str | Path, resolution: int = BUILD_RESOLUTION, workers: int = 0, progress=None) -> Path:
+    """Compute the table with the exact solver and save it as ``.npz`` at ``path``."""
+    theta, t = grid()
+    jobs = [(float(a), float(b), resolution) for a in theta for b in t]
+    if workers and workers > 1:
+        from concurrent.futures import ProcessPoolExecutor
+
+        with ProcessPoolExecutor(workers) as ex:
+            out = []
+            for k, r in enumerate(ex.map(_node_values, jobs, chunksize=8)):
+                out.append(r)
+                if progress:
+                    progress(k + 1, len(jobs))
+    else:
+        out = []
+        for k, j in enumerate(jobs):
+            out.append(_node_values(j))
+            if progress:
+                progress(k + 1, len(jobs))
+    R = np.array([o[0] for o in out]).reshape(len(theta), len(t), N_MODES)
+    F = np.array([o[1] for o in out]).reshape(len(theta), len(t), N_MODES)
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    np.savez_compressed(path, theta_deg=theta, t=t, R=R, F_over_W=F, resolution=resolution, g=G)
+    return path
+
+
+@functools.lru_cache(maxsize=1)
+def _splines():
+    from scipy.interpolate import RectBivariateSpline
+
+    with resources.files("reservoir_slosh.data").joinpath(TABLE_FILE).open("rb") as f:
+        d = np.load(f)
+        theta, t, R, F = d["theta_deg"], d["t"], d["R"], d["F_over_W"]
+    sR = [RectBivariateSpline(theta, t, R[:, :, k], kx=3, ky=3, s=0) for k in range(N_MODES)]
+    sF = [RectBivariateSpline(theta, t, F[:, :, k], kx=3, ky=3, s=0) for k in range(N_MODES)]
+    return sR, sF
+
+
+def lookup(bottom_width, depth, theta_deg, n: int = 1, g: float = G):
+    """Vectorised exact ``omega_n`` [rad/s] and wave-height factor ``F_n`` [m].
+
+    Parameters are arrays (broadcast) of ``L`` [m], ``h`` [m], theta [deg from
+    vertical]; ``n`` in 1..3. Raises :class:`InputError` outside the table range.
+    """
+    if not (1 <= n <= N_MODES):
+        raise InputError("modes", n, f"1..{N_MODES} for the table method")
+    L, h, th = np.broadcast_arrays(
+        np.asarray(bottom_width, float), np.asarray(depth, float), np.asarray(theta_deg, float)
+    )
+    q = h / (h + L)
+    if np.any(th < 0) or np.any(th > THETA_MAX):
+        bad = th[(th < 0) | (th > THETA_MAX)].flat[0]
+        raise InputError("slope", float(bad), f"in [0, {THETA_MAX:g}] degrees for the table method (use exact)")
+    if np.any(q < Q_MIN * (1 - 1e-12)):
+        bad = (L / h)[q < Q_MIN].flat[0]
+        raise InputError("bottom_width / depth", float(bad), f"<= {L_OVER_H_MAX:g} for the table method (use exact)")
+    if np.any(~(h > 0)) or np.any(L < 0) or np.any((L == 0) & (th == 0)):
+        raise InputError("section", "zero-width or non-positive depth", "L >= 0, h > 0 and L > 0 when theta = 0")
+    t = np.sqrt(q)
+    sR, sF = _splines()
+    W = L + 2.0 * h * np.tan(np.radians(th))
+    R = sR[n - 1].ev(th.ravel(), t.ravel()).reshape(th.shape)
+    F = sF[n - 1].ev(th.ravel(), t.ravel()).reshape(th.shape) * W
+    return R * equivalent.omega(W, h, n, g), F
+
+
+def modes(section: Section, n_modes: int, g: float = G):
+    """Modes of a symmetric trapezoid from the table (see module docstring)."""
+    from .modes import Mode
+
+    if section.kind != "trapezoid" or not section.is_symmetric:
+        raise InputError("method", "table", "used only for symmetric trapezoids (use exact for this section)")
+    if n_modes > N_MODES:
+        raise InputError("modes", n_modes, f"<= {N_MODES} for the table method (use exact for more)")
+    out = []
+    for n in range(1, n_modes + 1):
+        w, F = lookup(section.bottom_width, section.depth, section.theta_left_deg, n, g)
+        w, F = float(w), float(F)
+        anti = n % 2 == 1
+        gamma = F if anti else 0.0
+        out.append(Mode(n, w, "antisymmetric" if anti else "symmetric", gamma, -F if anti else F, F if anti else 0.0))
+    return tuple(out), {"table": TABLE_FILE}

@@ -1,0 +1,137 @@
+"""Exact linear modes (FE) against closed-form solutions, limits and refinement.
+
+Tolerances: the FE solution at the default resolution is converged to better
+than 0.05 % in omega (issue 2); closed forms are checked to 0.05 % (first
+modes) unless stated.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq
+
+from reservoir_slosh.geometry import Section
+from reservoir_slosh.rom.fem import DEFAULT_RESOLUTION, solve_surface_modes
+from reservoir_slosh.rom.modes import natural_modes
+
+G = 9.81
+
+
+def rectangle_omega(L, h, n):
+    """Rectangular tank, linear theory (Lamb 1932, sec. 257): omega^2 = g k tanh(k h), k = n pi / L."""
+    k = n * np.pi / L
+    return np.sqrt(G * k * np.tanh(k * h))
+
+
+@pytest.mark.parametrize("L, h", [(0.06, 0.03), (60.0, 30.0), (60.0, 10.0), (1.0, 0.5), (100.0, 2.0), (1.0, 5.0)])
+def test_rectangle_all_first_modes(L, h):
+    n = 6
+    res = natural_modes(Section.trapezoid(L, h, 0.0), "exact", n)
+    w = np.array(res.omega_rad_s)
+    expect = rectangle_omega(L, h, np.arange(1, n + 1))
+    np.testing.assert_allclose(w, expect, rtol=5e-4)
+    sym = [m.symmetry for m in res.modes]
+    assert sym == ["antisymmetric", "symmetric"] * 3
+
+
+def test_rectangle_done_when_number():
+    # issue 2, done-when: L = 60 m, h = 30 m -> 0.6864 rad/s (Table 4 of Ono et al. 2008: 0.686)
+    res = natural_modes(Section.trapezoid(60.0, 30.0, 0.0), "exact", 1)
+    assert round(res.omega_rad_s[0], 4) == 0.6864
+
+
+@pytest.mark.parametrize("L, h", [(60.0, 30.0), (60.0, 10.0), (4.0, 1.0)])
+def test_rectangle_wave_height_factor(L, h):
+    """Mode 1 shoreline factor of a rectangle is 4 L / pi^2 (docs/theory.md); mode 3 is 4 L / (9 pi^2)."""
+    res = natural_modes(Section.trapezoid(L, h, 0.0), "exact", 3)
+    m1, m2, m3 = res.modes
+    assert m1.wave_height_factor_right_m == pytest.approx(4 * L / math.pi**2, rel=5e-4)
+    assert m1.wave_height_factor_left_m == pytest.approx(-4 * L / math.pi**2, rel=5e-4)
+    assert m1.participation_m == pytest.approx(4 * L / math.pi**2, rel=5e-4)
+    assert m2.participation_m == 0.0
+    assert abs(m3.wave_height_factor_right_m) == pytest.approx(4 * L / (9 * math.pi**2), rel=2e-3)
+
+
+def _v45_roots():
+    """Exact modes of a V-shaped channel with walls at 45 deg to the vertical.
+
+    Kirchhoff (1879); Lamb (1932), Hydrodynamics, sec. 258; all modes are known in
+    closed form for this semi-angle (McIver & McIver 2009 review it). With depth h:
+      antisymmetric, phi = x (z + h):                       omega^2 h / g = 1
+      symmetric, phi = cosh kx cos kz' + cos kx cosh kz':  tanh kh = -tan kh, omega^2 h/g = kh tanh kh
+      antisymmetric, phi = sinh kx sin kz' + sin kx sinh kz': tanh kh = tan kh, omega^2 h/g = kh coth kh
+    """
+    sym = [brentq(lambda a: math.tanh(a) + math.tan(a), (j + 0.5) * math.pi + 1e-9, (j + 1) * math.pi - 1e-9) for j in range(2)]
+    anti = [brentq(lambda a: math.tanh(a) - math.tan(a), j * math.pi + 1e-3, (j + 0.5) * math.pi - 1e-9) for j in range(1, 3)]
+    lam = sorted([1.0] + [a * math.tanh(a) for a in sym] + [a / math.tanh(a) for a in anti])
+    return lam
+
+
+@pytest.mark.parametrize("h", [1.0, 7.0])
+def test_v45_exact_solutions(h):
+    lam = np.array(_v45_roots())  # omega^2 h / g for the first 5 modes
+    assert lam[:3] == pytest.approx([1.0, 2.3236, 3.9297], abs=2e-4)
+    res = natural_modes(Section.trapezoid(0.0, h, 45.0), "exact", 5)
+    w = np.array(res.omega_rad_s)
+    np.testing.assert_allclose(w**2 * h / G, lam, rtol=1e-3)  # 0.05 % in omega
+    assert [m.symmetry for m in res.modes] == ["antisymmetric", "symmetric"] * 2 + ["antisymmetric"]
+
+
+def test_slope_to_zero_limit_gives_rectangle():
+    rect = rectangle_omega(20.0, 5.0, 1)
+    w = [natural_modes(Section.trapezoid(20.0, 5.0, th), "exact", 1, resolution=16).omega_rad_s[0] for th in (1.0, 0.1, 0.01)]
+    errs = [abs(x / rect - 1) for x in w]
+    # omega departs linearly in theta (about -0.76 % per degree here): error falls tenfold per decade
+    assert errs[0] / errs[1] == pytest.approx(10.0, rel=0.05)
+    assert errs[1] / errs[2] == pytest.approx(10.0, rel=0.05)
+    assert errs[2] < 1e-4
+
+
+def test_polygon_equals_trapezoid_and_mirror_invariance():
+    t = Section.trapezoid(12.0, 3.0, 30.0, 55.0, freeboard=1.0)
+    p = Section.from_profile(t.bed[:, 0], t.bed[:, 1] + 5.0, water_level=5.0)
+    m = Section.trapezoid(12.0, 3.0, 55.0, 30.0)
+    wt = natural_modes(t, "exact", 3).omega_rad_s
+    wp = natural_modes(p, "exact", 3).omega_rad_s
+    wm = natural_modes(m, "exact", 3).omega_rad_s
+    np.testing.assert_allclose(wp, wt, rtol=2e-4)
+    np.testing.assert_allclose(wm, wt, rtol=2e-4)
+    # mirrored section: shoreline factors swap sides
+    ft = natural_modes(t, "exact", 1).modes[0]
+    fm = natural_modes(m, "exact", 1).modes[0]
+    assert abs(ft.wave_height_factor_right_m) == pytest.approx(abs(fm.wave_height_factor_left_m), rel=2e-3)
+
+
+def test_scale_invariance():
+    """omega^2 scales as 1/length for geometrically similar sections."""
+    a = natural_modes(Section.trapezoid(6.0, 2.0, 35.0), "exact", 3).omega_rad_s
+    b = natural_modes(Section.trapezoid(600.0, 200.0, 35.0), "exact", 3).omega_rad_s
+    np.testing.assert_allclose(np.array(a) ** 2 / 100.0, np.array(b) ** 2, rtol=1e-5)  # Triangle meshes differ in round-off
+
+
+@pytest.mark.parametrize(
+    "L, h, theta",
+    [
+        (60.0, 10.0, 40.0),
+        (0.0, 1.0, 80.0),
+        (0.0, 1.0, 5.0),
+        (60.0, 30.0, 60.0),
+        (200.0, 1.0, 80.0),
+        (10.0, 1.0, 70.0),
+        (1998.0, 2.0, 0.7),
+    ],
+)
+def test_convergence_under_refinement(L, h, theta):
+    """Convergence study: the error vs a fine mesh (resolution 24) does not grow with refinement,
+    and the default resolution is within 0.05 % for modes 1-3 (issue 2 target).
+    (Where the along-surface rule sets the mesh, coarse resolutions give the same mesh.)"""
+    s = Section.trapezoid(L, h, theta)
+    ref = np.sqrt(G * solve_surface_modes(s, 3, 24).lam)
+    errs = []
+    for r in (2, DEFAULT_RESOLUTION, 12):
+        w = np.sqrt(G * solve_surface_modes(s, 3, r).lam)
+        errs.append(np.abs(w / ref - 1))
+    assert errs[1][0] <= errs[0][0] * (1 + 1e-6) + 1e-12
+    assert errs[2][0] <= errs[1][0] * (1 + 1e-6) + 1e-12
+    assert np.all(errs[1] < 5e-4), errs[1]  # default resolution
