@@ -15,7 +15,7 @@ $(STAMP): pyproject.toml
 venv: $(STAMP)
 
 demo: $(STAMP)
-	$(BIN)/reservoir-slosh frequency --bottom-width 60 --depth 10 --slope 1:2.5 --method all
+	$(BIN)/reservoir-slosh assess configs/tameike_jra_level2.yaml
 
 test: $(STAMP)
 	$(BIN)/python -m pytest -q

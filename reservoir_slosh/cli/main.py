@@ -32,10 +32,17 @@ def main(
 
 
 def _register():
+    from .assess import assess
     from .build_table import build_table
+    from .check import check, schema
     from .frequency import frequency
+    from .spectrum import spectrum
 
+    app.command("assess")(assess)
     app.command("frequency")(frequency)
+    app.command("spectrum")(spectrum)
+    app.command("check")(check)
+    app.command("schema")(schema)
     app.command("build-table")(build_table)
 
 

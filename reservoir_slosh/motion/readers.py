@@ -161,7 +161,10 @@ def _read_at2(text: str, src: str) -> Record:
 def _read_columns(text, src, units, dt, time_column, column) -> Record:
     if units is None:
         raise InputError("units", None, "given for a plain column file: g, gal or m/s2", source=src)
-    factor = acceleration_factor(units)
+    try:
+        factor = acceleration_factor(units)
+    except InputError as e:
+        raise InputError(e.field, e.value, e.expected, source=src) from None
     rows = []
     first_line = None
     for k, raw in enumerate(text.splitlines(), start=1):

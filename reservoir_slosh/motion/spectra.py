@@ -28,8 +28,6 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-import scipy.linalg
-from scipy.signal import lfilter
 
 from ..errors import InputError
 from .record import Record
@@ -104,7 +102,7 @@ def sdof_response(acc: np.ndarray, dt: float, omega: float, zeta: float) -> tupl
 
     ``acc`` [m/s^2] is the ground acceleration (piecewise linear between samples).
     """
-    from scipy.signal import lfiltic
+    from scipy.signal import lfilter, lfiltic  # lazy: scipy.signal costs ~1 s to import
 
     A, B0, B1 = step_matrices(omega, zeta, dt)
     acc = np.asarray(acc, float)

@@ -44,3 +44,112 @@ def plot_modes(result, path: str | Path) -> Path:
     fig.savefig(path, dpi=120)
     plt.close(fig)
     return path
+
+
+def plot_record_spectrum(rs, record, path) -> Path:
+    """Pseudo-acceleration and displacement spectra of a record."""
+    plt = _plt()
+    fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
+    a1.loglog(rs.period_s, rs.psa_m_s2, "k-")
+    a1.set_xlabel("period T [s]")
+    a1.set_ylabel("PSa [m/s2]")
+    a1.grid(True, which="both", alpha=0.3)
+    a2.loglog(rs.period_s, rs.sd_m, "b-")
+    a2.set_xlabel("period T [s]")
+    a2.set_ylabel("Sd [m]")
+    a2.grid(True, which="both", alpha=0.3)
+    fig.suptitle(f"{Path(record.source).name}: damping {100 * rs.damping:g} %, PGA {record.pga:.3g} m/s2")
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_assessment_spectrum(result: dict, path) -> Path:
+    """Spectrum with each mode's period marked and the freeboard-equivalent Sa drawn."""
+    plt = _plt()
+    sa_at = result["_spectrum_fn"]
+    T = np.geomspace(0.05, max(300.0, 2 * result["modes"][0]["period_s"]), 400)
+    sa, ext = sa_at(T)
+    fig, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
+    ax.loglog(T[~ext], sa[~ext], "k-", label="spectrum")
+    if np.any(ext):
+        ax.loglog(T[ext], sa[ext], "k--", label="long-period rule (constant Sd)")
+    for m in result["modes"]:
+        if m["wave_height_right_m"] == 0 and m["wave_height_left_m"] == 0:
+            ax.axvline(m["period_s"], color="0.7", lw=0.8, ls=":")
+            continue
+        ax.axvline(m["period_s"], color="C0", lw=1)
+        ax.plot(m["period_s"], m["sa_m_s2"], "o", color="C0")
+        ax.annotate(f"T{m['number']} = {m['period_s']:.3g} s", (m["period_s"], m["sa_m_s2"]), textcoords="offset points", xytext=(5, 5), fontsize=8)
+    fe = result.get("freeboard_equivalent_sa_m_s2")
+    if fe:
+        ax.axhline(fe, color="C3", lw=1.2, label=f"freeboard-equivalent Sa (mode 1) = {fe:.3g} m/s2")
+    ax.set_xlabel("period T [s]")
+    ax.set_ylabel(f"Sa [m/s2], damping {100 * result['damping']:g} %")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    name = result["ground_motion"].get("spectrum", {}).get("name") or Path(result["ground_motion"].get("record", {}).get("source", "record")).name
+    ax.set_title(name)
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_section_wave(result: dict, path) -> Path:
+    """Cross-section with still water, crest and the predicted linear wave (mode shapes scaled)."""
+    plt = _plt()
+    sec = result["_section"]
+    modal = result["_modal"]
+    fig, ax = plt.subplots(figsize=(9, 3.8), constrained_layout=True)
+    wet = sec.wet_polygon()
+    ax.fill(wet[:, 0], wet[:, 1], color="#cfe3f5", lw=0)
+    ax.plot(sec.bed[:, 0], sec.bed[:, 1], color="#6b4f2a", lw=2, label="bed / bank")
+    ax.axhline(0, color="#2b6cb0", lw=0.8, ls="--", label="still water")
+    fb = result["freeboard_m"]
+    ax.plot([sec.bed[0, 0]], [fb["left"]], "v", color="k")
+    ax.plot([sec.bed[-1, 0]], [fb["right"]], "v", color="k", label="crest")
+    # an envelope: SRSS of modal contributions along the surface
+    x = np.linspace(sec.x_left, sec.x_right, 300)
+    env2 = np.zeros_like(x)
+    for m, md in zip(modal.modes, result["modes"]):
+        if md["wave_height_right_m"] == 0 and md["wave_height_left_m"] == 0:
+            continue
+        if m.surface_x_m is not None:
+            shape = np.interp(x, m.surface_x_m, m.surface_shape)
+        else:
+            shape = -np.cos(m.number * np.pi * (x - sec.x_left) / sec.surface_width)
+        amp = md["sa_m_s2"] / 9.81 * m.participation_m
+        env2 += (amp * shape) ** 2
+    env = np.sqrt(env2)
+    ax.plot(x, env, color="C3", lw=1.5, label="linear wave envelope (SRSS)")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("z [m]")
+    ax.set_title(f"verdict {result['verdict']}: wave {result['wave_height_m']['max']:.2f} m vs freeboard {min(fb['left'], fb['right']):.2f} m")
+    ax.legend(fontsize=8, loc="lower center", ncol=4)
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_time_history(result: dict, path) -> Path:
+    """Linear shoreline elevation time histories with the freeboard lines."""
+    plt = _plt()
+    th = result["_time_history"]
+    fb = result["freeboard_m"]
+    fig, ax = plt.subplots(figsize=(9, 3.5), constrained_layout=True)
+    ax.plot(th.time_s, th.eta_left_m, lw=0.9, label="left shoreline")
+    ax.plot(th.time_s, th.eta_right_m, lw=0.9, label="right shoreline")
+    ax.axhline(fb["left"], color="C3", lw=1, ls="--", label="freeboard")
+    ax.axhline(-fb["left"], color="0.6", lw=0.6, ls=":")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("elevation [m]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    ax.set_title("Tier 1 linear modal time history")
+    path = Path(path)
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

@@ -1,0 +1,287 @@
+"""Assessment configuration: the documented YAML schema, validated all at once.
+
+Every field has a unit, a default and a range (``SCHEMA`` below is the single
+source; ``docs/config.md`` is generated from it by ``reservoir-slosh schema``).
+Unknown keys are rejected. All problems are collected and reported together,
+each with its path, e.g. ``reservoir.depth: must be > 0 m, got -3``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from .errors import InputError, InputErrors
+
+
+@dataclass(frozen=True)
+class F:
+    """One config field: kind, default (``REQUIRED`` if none), unit, range check, description."""
+
+    kind: str  # number | int | str | slope | choice | list | map | bool
+    default: Any = None
+    unit: str = ""
+    doc: str = ""
+    check: Callable[[Any], str | None] | None = None
+    choices: tuple = ()
+    sub: dict | None = None
+
+
+REQUIRED = object()
+
+
+def gt(lo):
+    return lambda v: None if v > lo else f"> {lo:g}"
+
+
+def ge(lo):
+    return lambda v: None if v >= lo else f">= {lo:g}"
+
+
+def between(lo, hi, open_hi=False):
+    def c(v):
+        ok = lo <= v < hi if open_hi else lo <= v <= hi
+        return None if ok else f"in [{lo:g}, {hi:g}{')' if open_hi else ']'}"
+
+    return c
+
+
+RECORD = {
+    "file": F("str", REQUIRED, "", "Record file (K-NET/KiK-net, PEER AT2 or columns), relative to the config file."),
+    "file_2": F("str", None, "", "Second horizontal component (for projection onto the section axis)."),
+    "components_azimuth_deg": F("list", [0.0, 90.0], "deg", "Azimuths of file and file_2 (clockwise from north)."),
+    "format": F("choice", "auto", "", "File format.", choices=("auto", "knet", "at2", "columns")),
+    "units": F("choice", None, "", "Units of a column file.", choices=("g", "gal", "m/s2")),
+    "dt": F("number", None, "s", "Time step of a column file without a time column.", gt(0)),
+    "column": F("int", None, "", "0-based acceleration column of a column file.", ge(0)),
+    "time_column": F("int", None, "", "0-based time column of a column file.", ge(0)),
+    "baseline": F("int", 0, "", "Baseline removal: 0 mean, 1 linear, 2 quadratic.", between(0, 2)),
+    "bandpass_hz": F("list", None, "Hz", "Butterworth band-pass [f_low, f_high] (either may be null)."),
+    "scale_to_pga": F("number", None, "m/s2", "Scale the (projected) record to this PGA.", gt(0)),
+    "scale_to_pga_g": F("number", None, "g", "Scale the (projected) record to this PGA in g.", gt(0)),
+    "tail_s": F("number", None, "s", "Free-vibration tail for the time history (default: 3 first-mode periods).", ge(0)),
+}
+
+SPECTRUM = {
+    "type": F("choice", REQUIRED, "", "Spectrum type.", choices=("jra", "eurocode8", "asce7", "table")),
+    "level": F("str", "2-I", "", "JRA: 1, 2-I or 2-II."),
+    "ground": F("str", None, "", "Ground type: JRA I-III (default II); Eurocode 8 A-E (default B)."),
+    "zone": F("choice", "A", "", "JRA zone (c_Z: A 1.0, B 0.85, C 0.7).", choices=("A", "B", "C")),
+    "ec8_type": F("int", 1, "", "Eurocode 8 spectrum type 1 or 2.", between(1, 2)),
+    "agR_g": F("number", None, "g", "Eurocode 8 reference PGA on rock.", between(0.0, 2.0)),
+    "importance": F("choice", "II", "", "Eurocode 8 importance class.", choices=("I", "II", "III", "IV")),
+    "SDS_g": F("number", None, "g", "ASCE 7 S_DS.", gt(0)),
+    "SD1_g": F("number", None, "g", "ASCE 7 S_D1.", gt(0)),
+    "TL_s": F("number", None, "s", "ASCE 7 long-period transition T_L.", gt(0)),
+    "file": F("str", None, "", "Spectrum table file (period [s], Sa), relative to the config file."),
+    "units": F("choice", "g", "", "Units of the table's Sa.", choices=("g", "gal", "m/s2")),
+    "damping": F("number", 0.05, "", "Damping ratio the table is given at.", between(0.0, 0.5)),
+}
+
+SCHEMA = {
+    "name": F("str", "", "", "A name for the reservoir (shown in reports)."),
+    "reservoir": F(
+        "map",
+        REQUIRED,
+        doc="The cross-section.",
+        sub={
+            "bottom_width": F("number", None, "m", "Bed width L (give this or surface_width).", ge(0)),
+            "surface_width": F("number", None, "m", "Free-surface width W at still water.", gt(0)),
+            "depth": F("number", None, "m", "Still-water depth h.", gt(0)),
+            "slope": F("slope", 0.0, "deg or 1:n", "Wall angle from the vertical, or bank slope '1:n'."),
+            "slope_right": F("slope", None, "deg or 1:n", "Right wall, if different."),
+            "freeboard": F("number", REQUIRED, "m", "Crest height above still water.", ge(0)),
+            "freeboard_right": F("number", None, "m", "Right crest, if different.", ge(0)),
+            "profile": F("str", None, "", "Surveyed bed profile CSV (x, z), instead of a trapezoid."),
+            "water_level": F("number", None, "m", "Water level in the profile's datum (with profile)."),
+            "length": F("number", None, "m", "Pond length along the embankment (for volumes).", gt(0)),
+            "azimuth_deg": F("number", 0.0, "deg", "Azimuth of the section axis (clockwise from north).", between(-360, 360)),
+        },
+    ),
+    "ground_motion": F(
+        "map",
+        REQUIRED,
+        doc="Either a design spectrum or a record.",
+        sub={
+            "spectrum": F("map", None, doc="A design spectrum.", sub=SPECTRUM),
+            "record": F("map", None, doc="A ground-motion record.", sub=RECORD),
+        },
+    ),
+    "analysis": F(
+        "map",
+        {},
+        doc="Tier 1 settings.",
+        sub={
+            "modes": F("int", 3, "", "Number of sloshing modes.", between(1, 20)),
+            "damping": F("number", 0.005, "", "Sloshing damping ratio (of critical).", between(0.0001, 0.2)),
+            "mode_method": F("choice", "exact", "", "Natural-mode method.", choices=("exact", "table", "equivalent")),
+            "combination": F("choice", "srss", "", "Modal combination.", choices=("srss", "abs")),
+            "marginal_utilisation": F("number", 0.8, "", "Utilisation above which the verdict is MARGINAL.", between(0.1, 1.0)),
+            "g": F("number", 9.81, "m/s2", "Gravitational acceleration.", between(9.7, 9.9)),
+        },
+    ),
+}
+
+
+def validate(data: Any, schema: dict = SCHEMA, path: str = "") -> dict:
+    """Return ``data`` with defaults filled in; raise :class:`InputErrors` listing every problem."""
+    errors: list[InputError] = []
+    out = _validate_map(data, schema, path, errors)
+    if errors:
+        raise InputErrors(errors)
+    return out
+
+
+def _validate_map(data, schema, path, errors) -> dict:
+    if data is None:
+        data = {}
+    if not isinstance(data, dict):
+        errors.append(InputError(path or "config", type(data).__name__, "a mapping of keys to values"))
+        return {}
+    out = {}
+    for key in data:
+        if key not in schema:
+            errors.append(InputError(_join(path, str(key)), "unknown key", "one of: " + ", ".join(schema)))
+    for key, f in schema.items():
+        p = _join(path, key)
+        if key not in data or data[key] is None:
+            if f.default is REQUIRED:
+                errors.append(InputError(p, "missing", "given" + (f" ({f.unit})" if f.unit else "")))
+                continue
+            if f.kind == "map" and f.default is not None:
+                out[key] = _validate_map(f.default, f.sub, p, errors)
+            else:
+                out[key] = f.default
+            continue
+        out[key] = _validate_value(data[key], f, p, errors)
+    return out
+
+
+def _validate_value(v, f: F, p: str, errors):
+    unit = f" {f.unit}" if f.unit and f.kind in ("number", "int") else ""
+    if f.kind == "map":
+        return _validate_map(v, f.sub, p, errors)
+    if f.kind == "bool":
+        if not isinstance(v, bool):
+            errors.append(InputError(p, v, "true or false"))
+        return v
+    if f.kind in ("number", "int"):
+        if isinstance(v, bool) or not isinstance(v, (int, float)):
+            errors.append(InputError(p, v, "a number" + unit))
+            return None
+        if f.kind == "int" and int(v) != v:
+            errors.append(InputError(p, v, "an integer"))
+            return None
+        v = int(v) if f.kind == "int" else float(v)
+        if f.kind == "number" and not math.isfinite(v):
+            errors.append(InputError(p, v, "a finite number" + unit))
+            return None
+        if f.check:
+            msg = f.check(v)
+            if msg:
+                errors.append(InputError(p, v, msg + unit))
+        return v
+    if f.kind == "choice":
+        key = str(v)
+        if key not in f.choices and key.upper() in f.choices:
+            key = key.upper()
+        if key not in f.choices:
+            errors.append(InputError(p, v, "one of " + ", ".join(map(str, f.choices))))
+        return key
+    if f.kind == "slope":
+        from .units import parse_slope
+
+        try:
+            return parse_slope(v, p)
+        except InputError as e:
+            errors.append(e)
+            return None
+    if f.kind == "list":
+        if not isinstance(v, (list, tuple)):
+            errors.append(InputError(p, v, "a list"))
+        return list(v) if isinstance(v, (list, tuple)) else None
+    if f.kind == "str":
+        if not isinstance(v, (str, int, float)) or isinstance(v, bool):
+            errors.append(InputError(p, v, "a text value"))
+        return str(v)
+    raise AssertionError(f.kind)
+
+
+def _join(path: str, key: str) -> str:
+    return f"{path}.{key}" if path else key
+
+
+def load(path: str | Path) -> tuple[dict, Path]:
+    """Read and validate a YAML config; returns the resolved dict and the config's folder."""
+    import yaml
+
+    p = Path(path)
+    if not p.is_file():
+        raise InputError("config", str(p), "an existing YAML file")
+    try:
+        data = yaml.safe_load(p.read_text(encoding="utf-8"))
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        where = f"line {mark.line + 1}" if mark else "config"
+        raise InputError(where, getattr(e, "problem", str(e)), "valid YAML", source=str(p)) from None
+    cfg = validate(data)
+    _check_cross_fields(cfg, p.parent)
+    return cfg, p.parent
+
+
+def _check_cross_fields(cfg: dict, base: Path) -> None:
+    errs = []
+    r = cfg["reservoir"]
+    if r["profile"] is None:
+        if r["depth"] is None:
+            errs.append(InputError("reservoir.depth", "missing", "given (> 0 m) unless reservoir.profile is used"))
+        if (r["bottom_width"] is None) == (r["surface_width"] is None):
+            errs.append(InputError("reservoir.bottom_width", "both or neither of bottom_width/surface_width", "exactly one of them"))
+    else:
+        if r["water_level"] is None:
+            errs.append(InputError("reservoir.water_level", "missing", "given with reservoir.profile"))
+        if not (base / r["profile"]).is_file():
+            errs.append(InputError("reservoir.profile", r["profile"], "an existing file (relative to the config)"))
+    gm = cfg["ground_motion"]
+    if (gm["spectrum"] is None) == (gm["record"] is None):
+        errs.append(InputError("ground_motion", "both or neither of spectrum/record", "exactly one of spectrum or record"))
+    sp = gm["spectrum"]
+    if sp is not None:
+        need = {"eurocode8": ["agR_g"], "asce7": ["SDS_g", "SD1_g", "TL_s"], "table": ["file"], "jra": []}[sp["type"]]
+        for k in need:
+            if sp[k] is None:
+                errs.append(InputError(f"ground_motion.spectrum.{k}", "missing", f"given for type {sp['type']}"))
+        if sp["type"] == "table" and sp["file"] and not (base / sp["file"]).is_file():
+            errs.append(InputError("ground_motion.spectrum.file", sp["file"], "an existing file (relative to the config)"))
+    rec = gm["record"]
+    if rec is not None:
+        for k in ("file", "file_2"):
+            if rec[k] is not None and not (base / rec[k]).is_file():
+                errs.append(InputError(f"ground_motion.record.{k}", rec[k], "an existing file (relative to the config)"))
+        if rec["scale_to_pga"] is not None and rec["scale_to_pga_g"] is not None:
+            errs.append(InputError("ground_motion.record.scale_to_pga", "both scale_to_pga and scale_to_pga_g", "only one of them"))
+        if rec["bandpass_hz"] is not None and len(rec["bandpass_hz"]) != 2:
+            errs.append(InputError("ground_motion.record.bandpass_hz", rec["bandpass_hz"], "[f_low, f_high]"))
+    if errs:
+        raise InputErrors(errs)
+
+
+def schema_markdown(schema: dict = SCHEMA, prefix: str = "") -> str:
+    """The schema as a Markdown table (for ``docs/config.md``)."""
+    rows = []
+    for key, f in schema.items():
+        p = _join(prefix, key)
+        if f.kind == "map":
+            rows.append(f"| `{p}` | section | | {'required' if f.default is REQUIRED else 'optional'} | {f.doc} |")
+            rows.append(schema_markdown(f.sub, p))
+            continue
+        default = "required" if f.default is REQUIRED else ("" if f.default is None else f"`{f.default}`")
+        rng = ""
+        if f.check is not None:
+            rng = f.check(float("nan")) or ""
+        if f.choices:
+            rng = ", ".join(map(str, f.choices))
+        rows.append(f"| `{p}` | {f.unit} | {rng} | {default} | {f.doc} |")
+    return "\n".join(r for r in rows if r)

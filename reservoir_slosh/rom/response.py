@@ -1,0 +1,136 @@
+r"""Tier 1 linear response: spectral wave heights, modal time histories, checks.
+
+Wave height at a shoreline (docs/theory.md §4): mode ``n`` gives the peak
+elevation ``|F_n(x_s)| Sa(T_n, zeta) / g``; modes combine by SRSS (default) or
+ABS. The linear modal time history integrates each mode as an SDOF driven by
+``a_g(t)`` with the exact piecewise-linear recursion
+(:func:`reservoir_slosh.motion.spectra.sdof_response`):
+``eta(x_s, t) = sum_n F_n(x_s) (omega_n^2 / g) u_n(t)``.
+
+Nonlinearity indicators (Tier 1 is linear; these say when it stops being safe):
+
+* wave steepness relative to depth ``H / h`` (``H`` the larger shoreline height):
+  above 0.1 the trough-crest asymmetry and the shoreline run-up of a sloping bank
+  grow beyond linear theory (Faltinsen & Timokha 2009, *Sloshing*, ch. 8, use
+  amplitude/depth of order 0.1 as the limit of the linear and weakly nonlinear
+  regimes for finite depth);
+* Ursell number ``U = H lambda^2 / h^3`` with ``lambda = 2 W`` (first-mode
+  wavelength): above about 26 (``32 pi^2 / 12``, the order of magnitude where
+  cnoidal effects matter) shallow-water nonlinearity is significant;
+* resonance: a mode within +/- 20 % of the spectrum's peak band, where a long,
+  narrow-band record builds the wave up over many cycles.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..errors import InputError
+from ..motion.spectra import sdof_response
+from ..units import G
+from .modes import ModalResult
+
+COMBINATIONS = ("srss", "abs")
+URSELL_LIMIT = 26.0
+STEEPNESS_LIMIT = 0.1
+
+
+def combine(values: np.ndarray, method: str = "srss") -> float:
+    """Combine modal peaks (``(n,)`` magnitudes) by SRSS or ABS."""
+    v = np.abs(np.asarray(values, float))
+    if method == "srss":
+        return float(math.sqrt(float(np.sum(v * v))))
+    if method == "abs":
+        return float(np.sum(v))
+    raise InputError("analysis.combination", method, "srss or abs")
+
+
+@dataclass(frozen=True)
+class ShorelineHeights:
+    """Peak linear wave heights [m] at each shoreline, with the modal contributions."""
+
+    left_m: float
+    right_m: float
+    modal_left_m: tuple[float, ...]
+    modal_right_m: tuple[float, ...]
+
+    @property
+    def max_m(self) -> float:
+        return max(self.left_m, self.right_m)
+
+
+def spectral_wave_heights(modes: ModalResult, sa_m_s2, combination: str = "srss", g: float = G) -> ShorelineHeights:
+    """Peak shoreline heights from spectral accelerations ``sa_m_s2[n]`` at each mode's period."""
+    sa = np.asarray(sa_m_s2, float)
+    Fl = np.array([m.wave_height_factor_left_m for m in modes.modes])
+    Fr = np.array([m.wave_height_factor_right_m for m in modes.modes])
+    hl = np.abs(Fl) * sa / g
+    hr = np.abs(Fr) * sa / g
+    return ShorelineHeights(combine(hl, combination), combine(hr, combination), tuple(hl), tuple(hr))
+
+
+@dataclass(frozen=True)
+class ModalTimeHistory:
+    """Linear shoreline elevation time histories [m] (sum of modes) and per-mode terms."""
+
+    time_s: np.ndarray
+    eta_left_m: np.ndarray
+    eta_right_m: np.ndarray
+    modal_left_m: np.ndarray  # (n_modes, n_t)
+    modal_right_m: np.ndarray
+
+    def peaks(self) -> dict:
+        return {
+            "left_m": float(np.abs(self.eta_left_m).max()),
+            "right_m": float(np.abs(self.eta_right_m).max()),
+            "modal_left_m": np.abs(self.modal_left_m).max(axis=1).tolist(),
+            "modal_right_m": np.abs(self.modal_right_m).max(axis=1).tolist(),
+        }
+
+
+def modal_time_history(modes: ModalResult, acc: np.ndarray, dt: float, damping: float = 0.005, g: float = G) -> ModalTimeHistory:
+    """Linear modal time history of shoreline elevation under ground acceleration ``acc`` [m/s^2].
+
+    ``acc`` should already include any zero tail for the free vibration after
+    the shaking (``Record.padded``).
+    """
+    n_t = len(acc)
+    t = np.arange(n_t) * dt
+    L = np.zeros((len(modes.modes), n_t))
+    R = np.zeros_like(L)
+    for k, m in enumerate(modes.modes):
+        if m.wave_height_factor_left_m == 0 and m.wave_height_factor_right_m == 0:
+            continue
+        u, _ = sdof_response(acc, dt, m.omega_rad_s, damping)
+        q = (m.omega_rad_s**2 / g) * u
+        L[k] = m.wave_height_factor_left_m * q
+        R[k] = m.wave_height_factor_right_m * q
+    return ModalTimeHistory(t, L.sum(axis=0), R.sum(axis=0), L, R)
+
+
+def nonlinearity(height_m: float, depth_m: float, surface_width_m: float) -> dict:
+    """Nonlinearity indicators (see module docstring) and whether each is exceeded."""
+    steep = height_m / depth_m
+    ursell = height_m * (2.0 * surface_width_m) ** 2 / depth_m**3
+    return {
+        "height_over_depth": steep,
+        "height_over_depth_limit": STEEPNESS_LIMIT,
+        "ursell": ursell,
+        "ursell_limit": URSELL_LIMIT,
+        "steep": steep > STEEPNESS_LIMIT,
+        "shallow_nonlinear": ursell > URSELL_LIMIT,
+    }
+
+
+def verdict(utilisation: float, marginal: float = 0.8) -> str:
+    """``PASS`` below ``marginal``, ``MARGINAL`` up to 1, ``EXCEEDS`` above 1."""
+    if not math.isfinite(utilisation):
+        return "UNKNOWN"
+    if utilisation > 1.0:
+        return "EXCEEDS"
+    if utilisation >= marginal:
+        return "MARGINAL"
+    return "PASS"

@@ -1,0 +1,128 @@
+"""Ground-motion readers and processing on real records (tests/data/README.md gives provenance)."""
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from reservoir_slosh.errors import InputError
+from reservoir_slosh.motion.readers import detect_format, read_record
+from reservoir_slosh.motion.record import Record
+from reservoir_slosh.units import G
+
+DATA = Path(__file__).parent / "data"
+
+# header PGA [gal] of each K-NET/KiK-net file; AT2 PGA [g] from the PEER flatfile (shared/data/README.md)
+KNET_PGA_GAL = {
+    "AOM0170806140843.NS": 20.557,
+    "AOM0170806140843.EW": 16.452,
+    "AOM0170806140843.UD": 6.922,
+    "AICH040010061330.NS2": 5.605,
+    "AICH040010061330.EW2": 3.896,
+    "AICH040010061330.UD2": 1.488,
+}
+AT2_PGA_G = {"RSN1106_KOBE_KJM000.AT2": 0.8342, "RSN1106_KOBE_KJM090.AT2": 0.6297}
+
+
+@pytest.mark.parametrize("name, pga_gal", KNET_PGA_GAL.items())
+def test_knet_header_pga_reproduced(name, pga_gal):
+    r = read_record(DATA / name)
+    assert r.metadata["format"] == "knet"
+    # the header's Max. Acc. is given to 3 decimals in gal
+    assert r.pga / 0.01 == pytest.approx(pga_gal, abs=0.0015)
+    assert r.metadata["header_pga_m_s2"] == pytest.approx(pga_gal * 0.01)
+    assert r.component in ("NS", "EW", "UD")
+
+
+@pytest.mark.parametrize("name, pga_g", AT2_PGA_G.items())
+def test_at2_pga(name, pga_g):
+    r = read_record(DATA / name)
+    assert r.n == 7500 and r.dt == pytest.approx(0.02)
+    assert r.pga / G == pytest.approx(pga_g, abs=5e-5)
+
+
+def test_columns_with_time_column():
+    r = read_record(DATA / "elcentro1940_NS_g.dat", units="g")
+    assert r.dt == pytest.approx(0.02, rel=1e-9)
+    assert r.pga / G == pytest.approx(0.3487, abs=5e-4)
+    assert detect_format((DATA / "elcentro1940_NS_g.dat").read_text()) == "columns"
+
+
+def test_columns_dt_and_units(tmp_path):
+    f = tmp_path / "a.csv"
+    f.write_text("acc_gal\n0\n10\n-20\n5\n")
+    r = read_record(f, units="gal", dt=0.01)
+    assert r.pga == pytest.approx(0.2)
+    assert r.dt == 0.01
+
+
+@pytest.mark.parametrize(
+    "content, kwargs, needle",
+    [
+        ("0 0.1\n0.01 abc\n", dict(units="g"), "line 2"),
+        ("0 0.1\n0.01 nan\n0.02 0.1\n", dict(units="g"), "line 2"),
+        ("0 0.1\n0.01 0.2\n", dict(), "units"),
+        ("0 0.1\n0.01 0.2\n", dict(units="furlongs"), "units"),
+        ("0 0.1\n0.01 0.2 0.3\n", dict(units="g"), "columns"),
+        ("0.1\n0.2\n0.3\n", dict(units="g"), "dt"),
+        ("0 0.1\n0.02 0.2\n0.01 0.2\n", dict(units="g", time_column=0), "line 3"),
+    ],
+)
+def test_malformed_columns(tmp_path, content, kwargs, needle):
+    f = tmp_path / "bad.txt"
+    f.write_text(content)
+    with pytest.raises(InputError) as e:
+        read_record(f, **kwargs)
+    assert needle in str(e.value) and str(f) in str(e.value)
+
+
+def test_truncated_knet(tmp_path):
+    lines = (DATA / "AOM0170806140843.NS").read_text().splitlines()
+    f = tmp_path / "trunc.NS"
+    f.write_text("\n".join(lines[:500]))
+    with pytest.raises(InputError, match="truncated"):
+        read_record(f)
+    bad = tmp_path / "bad.NS"
+    bad.write_text("\n".join(lines[:30] + ["  12 x4 5"] + lines[31:]))
+    with pytest.raises(InputError, match="line 31"):
+        read_record(bad)
+
+
+def test_at2_npts_mismatch(tmp_path):
+    lines = (DATA / "RSN1106_KOBE_KJM000.AT2").read_text().splitlines()
+    f = tmp_path / "short.AT2"
+    f.write_text("\n".join(lines[:-10]))
+    with pytest.raises(InputError, match="NPTS"):
+        read_record(f)
+
+
+def _sine(T=2.0, dt=0.01, dur=60.0, amp=1.0):
+    t = np.arange(0, dur, dt)
+    return Record(dt, amp * np.sin(2 * np.pi * t / T))
+
+
+def test_processing_steps():
+    r = _sine()
+    assert r.scaled_to_pga(3.0).pga == pytest.approx(3.0)
+    shifted = Record(r.dt, r.acc + 0.5 + 0.01 * r.time)
+    assert abs(shifted.baseline_corrected(1).acc.mean()) < 1e-12
+    # zero-phase band-pass leaves a mid-band sine unchanged (amplitude and phase) away from the ends
+    bp = r.bandpassed(0.05, 5.0)
+    mid = slice(1000, 5000)
+    np.testing.assert_allclose(bp.acc[mid], r.acc[mid], atol=0.01)
+    # resampling keeps the waveform
+    rs = r.resampled(0.02)
+    assert rs.dt == 0.02 and rs.pga == pytest.approx(1.0, abs=0.01)
+    assert len(rs.history) == 1
+
+
+def test_projection_onto_azimuth():
+    ns = read_record(DATA / "AOM0170806140843.NS")
+    ew = read_record(DATA / "AOM0170806140843.EW")
+    np.testing.assert_allclose(ns.projected(ew, 0.0).acc, ns.acc[: min(ns.n, ew.n)])
+    np.testing.assert_allclose(ns.projected(ew, 90.0).acc, ew.acc[: min(ns.n, ew.n)], atol=1e-15)
+    p45 = ns.projected(ew, 45.0).acc
+    np.testing.assert_allclose(p45, (ns.acc + ew.acc) / math.sqrt(2.0))
+    with pytest.raises(InputError):
+        ns.projected(ew.resampled(0.02), 30.0)

@@ -1,0 +1,197 @@
+"""Tier 1 assessment: hand-checkable numbers, time history vs spectrum, config validation, CLI."""
+
+import json
+import math
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from reservoir_slosh import api, config
+from reservoir_slosh.cli.main import app
+from reservoir_slosh.errors import InputErrors
+from reservoir_slosh.geometry import Section
+from reservoir_slosh.motion.readers import read_record
+from reservoir_slosh.motion.spectra import response_spectrum
+from reservoir_slosh.render.jsonout import to_jsonable
+from reservoir_slosh.rom import response
+from reservoir_slosh.rom.modes import natural_modes
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = Path(__file__).parent / "data"
+runner = CliRunner()
+
+
+def write_cfg(tmp_path, cfg, name="c.yaml"):
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(cfg))
+    return p
+
+
+def rect_cfg(**over):
+    c = {
+        "name": "rectangle",
+        "reservoir": {"bottom_width": 20.0, "depth": 5.0, "slope": 0, "freeboard": 1.0},
+        "ground_motion": {"spectrum": {"type": "eurocode8", "agR_g": 0.3, "ground": "C"}},
+        "analysis": {"modes": 1, "damping": 0.005},
+    }
+    for k, v in over.items():
+        c[k] = v
+    return c
+
+
+def test_rectangle_by_hand(tmp_path):
+    """Rectangle, mode 1: eta = (4 L / pi^2) Sa(T1) / g, with EC8 Sa at 0.5 % read by hand (docs/tier1.md)."""
+    p = write_cfg(tmp_path, rect_cfg())
+    cfg, base = config.load(p)
+    r = api.assess(cfg, base)
+    L, h, g = 20.0, 5.0, 9.81
+    k = math.pi / L
+    T1 = 2 * math.pi / math.sqrt(g * k * math.tanh(k * h))
+    assert r["modes"][0]["period_s"] == pytest.approx(T1, rel=1e-4)
+    # EC8 type 1 ground C: S 1.15, TC 0.6, TD 2.0; T1 > 4 s -> constant-Sd rule from 4 s
+    ag = 0.3 * g
+    sa = ag * 1.15 * math.sqrt(10 / 5.5) * 2.5 * 0.6 * 2.0 / 16.0 * (4.0 / T1) ** 2
+    assert r["modes"][0]["sa_m_s2"] == pytest.approx(sa, rel=1e-4)  # Sa ~ T^-2; FE T1 to 1e-5
+    assert r["wave_height_m"]["right"] == pytest.approx(4 * L / math.pi**2 * sa / g, rel=5e-4)
+    assert r["modes"][0]["long_period_rule"]
+    assert any("long-period rule" in w for w in r["warnings"])
+
+
+def test_single_mode_time_history_matches_spectrum():
+    """The peak of the linear modal time history equals F Sa / g for a single mode (same recursion)."""
+    rec = read_record(DATA / "RSN1106_KOBE_KJM000.AT2")
+    modal = natural_modes(Section.trapezoid(30.0, 5.0, "1:0.5"), "exact", 1)
+    T1 = modal.period_s[0]
+    th = response.modal_time_history(modal, rec.padded(3 * T1).acc, rec.dt, 0.005)
+    rs = response_spectrum(rec, [T1], 0.005)
+    hs = response.spectral_wave_heights(modal, rs.psa_m_s2)
+    # the padded tail is sampled at dt; the spectrum's post-record peak is analytic
+    assert np.abs(th.eta_right_m).max() == pytest.approx(hs.right_m, rel=1e-4)
+    assert np.abs(th.eta_left_m).max() == pytest.approx(hs.left_m, rel=1e-4)
+
+
+def test_verdicts_and_utilisation():
+    assert response.verdict(0.5) == "PASS"
+    assert response.verdict(0.85) == "MARGINAL"
+    assert response.verdict(1.01) == "EXCEEDS"
+    assert response.verdict(0.85, marginal=0.9) == "PASS"
+    assert response.combine([3.0, 4.0]) == 5.0
+    assert response.combine([3.0, -4.0], "abs") == 7.0
+
+
+def test_example_configs_run():
+    for name in ("tameike_jra_level2.yaml", "treatment_basin_kobe.yaml"):
+        cfg, base = config.load(ROOT / "configs" / name)
+        r = api.public(api.assess(cfg, base))
+        assert r["verdict"] in ("PASS", "MARGINAL", "EXCEEDS")
+        assert len(r["modes"]) == 3
+        json.dumps(to_jsonable(r))
+
+
+def test_config_errors_reported_at_once(tmp_path):
+    bad = rect_cfg()
+    bad["reservoir"]["depth"] = -3
+    bad["reservoir"]["slope"] = 95
+    bad["reservoir"]["colour"] = "blue"
+    bad["analysis"]["damping"] = 2
+    p = write_cfg(tmp_path, bad)
+    with pytest.raises(InputErrors) as e:
+        config.load(p)
+    msg = str(e.value)
+    assert "reservoir.depth: must be > 0 m, got -3" in msg
+    assert "reservoir.slope" in msg
+    assert "reservoir.colour" in msg and "unknown key" in msg
+    assert "analysis.damping" in msg
+    assert len(e.value.errors) == 4
+
+
+def test_cross_field_errors(tmp_path):
+    c = rect_cfg()
+    c["reservoir"]["surface_width"] = 30.0
+    c["ground_motion"]["record"] = {"file": "missing.AT2"}
+    with pytest.raises(InputErrors) as e:
+        config.load(write_cfg(tmp_path, c))
+    msg = str(e.value)
+    assert "bottom_width" in msg and "ground_motion" in msg and "missing.AT2" in msg
+
+
+def test_surface_width_form_and_too_narrow(tmp_path):
+    c = rect_cfg()
+    del c["reservoir"]["bottom_width"]
+    c["reservoir"].update(surface_width=80.0, depth=4.0, slope="1:2.5")
+    cfg, base = config.load(write_cfg(tmp_path, c))
+    assert api.build_section(cfg["reservoir"], base).bottom_width == pytest.approx(60.0)
+    c["reservoir"]["surface_width"] = 10.0
+    cfg, base = config.load(write_cfg(tmp_path, c))
+    with pytest.raises(Exception, match="surface_width"):
+        api.build_section(cfg["reservoir"], base)
+
+
+def _record_cfg(tmp_path, freeboard=0.6, scale=None):
+    shutil.copy(DATA / "RSN1106_KOBE_KJM000.AT2", tmp_path / "kobe.AT2")
+    c = rect_cfg()
+    c["reservoir"] = {"bottom_width": 30.0, "depth": 5.0, "slope": "1:0.5", "freeboard": freeboard}
+    c["ground_motion"] = {"record": {"file": "kobe.AT2"}}
+    if scale:
+        c["ground_motion"]["record"]["scale_to_pga_g"] = scale
+    c["analysis"] = {"modes": 3}
+    return write_cfg(tmp_path, c)
+
+
+def test_cli_assess_json_equals_api(tmp_path):
+    p = _record_cfg(tmp_path)
+    res = runner.invoke(app, ["assess", str(p), "--json"])
+    assert res.exit_code == 0, res.output
+    d = json.loads(res.stdout)
+    cfg, base = config.load(p)
+    expect = json.loads(json.dumps(to_jsonable(api.public(api.assess(cfg, base)))))
+    d.pop("wall_time_s")
+    expect.pop("wall_time_s")
+    assert d == expect
+    assert d["verdict"] and d["modes"][0]["period_s"] > 0 and "wave_height_m" in d
+    assert "time_history" in d
+
+
+def test_cli_exit_codes_and_outputs(tmp_path):
+    p = _record_cfg(tmp_path, freeboard=0.1)
+    out = tmp_path / "run"
+    res = runner.invoke(app, ["assess", str(p), "--out", str(out), "--fail-on-exceed"])
+    assert res.exit_code == 3, res.output
+    for f in ("result.json", "report.html", "spectrum.png", "section.png", "time_history.png"):
+        assert (out / f).stat().st_size > 500, f
+    html = (out / "report.html").read_text()
+    assert "EXCEEDS" in html and "data:image/png;base64" in html
+    assert json.loads((out / "result.json").read_text())["verdict"] == "EXCEEDS"
+    # bad config: exit 2, one message per problem, nothing written
+    bad = rect_cfg()
+    bad["reservoir"]["depth"] = -3
+    pb = write_cfg(tmp_path, bad, "bad.yaml")
+    out2 = tmp_path / "run2"
+    res = runner.invoke(app, ["assess", str(pb), "--out", str(out2)])
+    assert res.exit_code == 2
+    assert "reservoir.depth: must be > 0 m, got -3" in res.output and "Traceback" not in res.output
+    assert not out2.exists()
+    res = runner.invoke(app, ["check", str(pb)])
+    assert res.exit_code == 2
+    assert runner.invoke(app, ["check", str(p)]).exit_code == 0
+
+
+def test_cli_spectrum_json_keys():
+    res = runner.invoke(app, ["spectrum", str(DATA / "elcentro1940_NS_g.dat"), "--units", "g", "--json", "--periods", "0.5,1,50"])
+    assert res.exit_code == 0, res.output
+    d = json.loads(res.stdout)
+    assert d["pga_m_s2"] == pytest.approx(0.3487 * 9.81, rel=2e-3)
+    assert len(d["period_s"]) == len(d["sa_m_s2"]) == len(d["sd_m"]) == 3
+    res = runner.invoke(app, ["spectrum", str(DATA / "elcentro1940_NS_g.dat"), "--json"])
+    assert res.exit_code == 2 and "units" in res.output
+
+
+def test_nonlinearity_flags_fire():
+    nl = response.nonlinearity(height_m=1.0, depth_m=4.0, surface_width_m=80.0)
+    assert nl["steep"] and nl["shallow_nonlinear"]
+    nl = response.nonlinearity(height_m=0.05, depth_m=10.0, surface_width_m=20.0)
+    assert not nl["steep"] and not nl["shallow_nonlinear"]
