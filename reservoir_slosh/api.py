@@ -164,7 +164,7 @@ def assess(cfg: dict, base: _Path | None = None) -> dict:
     modal = natural_modes(section, method, n_modes, g)
     warnings += list(modal.warnings)
     periods = _np.array(modal.period_s)
-    eq_modal = natural_modes(section, "equivalent", n_modes, g) if method != "equivalent" else modal
+    eq_modal = natural_modes(section, "equivalent", n_modes, g, reference=modal) if method != "equivalent" else modal
 
     gm = cfg["ground_motion"]
     record = None

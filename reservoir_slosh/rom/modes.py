@@ -126,7 +126,8 @@ class ModalResult:
 def natural_modes(section: Section, method: str = "exact", n_modes: int = 3, g: float = G, **options) -> ModalResult:
     """First ``n_modes`` sloshing modes of ``section`` by ``method`` (see module docstring).
 
-    ``options`` go to the method (``resolution`` for ``exact``).
+    ``options`` go to the method (``resolution`` for ``exact``; for ``equivalent``,
+    ``reference=`` an exact :class:`ModalResult` to measure the formula against).
     """
     if method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(METHODS))
@@ -150,15 +151,19 @@ def natural_modes(section: Section, method: str = "exact", n_modes: int = 3, g: 
             )
             for k in n
         )
-        ref = None
-        try:  # the instant exact reference where it applies
-            from . import table
+        ref = options.pop("reference", None)
+        if ref is not None:  # an exact result the caller already has
+            info["reference"] = ref.method
+            ref = ref.modes
+        else:
+            try:  # the instant exact reference where it applies
+                from . import table
 
-            ref, _ = table.modes(section, min(n_modes, table.N_MODES), g)
-            info["reference"] = "table"
-        except InputError:
-            ref, _ = _exact_modes(section, n_modes, g, **options)
-            info["reference"] = "exact"
+                ref, _ = table.modes(section, min(n_modes, table.N_MODES), g)
+                info["reference"] = "table"
+            except InputError:
+                ref, _ = _exact_modes(section, n_modes, g, **options)
+                info["reference"] = "exact"
         err = tuple(100.0 * (w_eq[m.number - 1] / m.omega_rad_s - 1.0) for m in ref)
         err = err + (float("nan"),) * (n_modes - len(err))
         return ModalResult(method, section, modes, w_eq, err, _formula_warnings(err), info)
