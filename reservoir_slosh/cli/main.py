@@ -36,11 +36,13 @@ def _register():
     from .build_table import build_table
     from .check import check, schema
     from .frequency import frequency
+    from .screen import screen
     from .spectrum import spectrum
 
     app.command("assess")(assess)
     app.command("frequency")(frequency)
     app.command("spectrum")(spectrum)
+    app.command("screen")(screen)
     app.command("check")(check)
     app.command("schema")(schema)
     app.command("build-table")(build_table)

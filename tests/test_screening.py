@@ -1,0 +1,143 @@
+"""Batch screening: row validation, agreement with single assessments, Dask, kill-and-resume."""
+
+import csv
+import json
+import os
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from reservoir_slosh import api, config
+from reservoir_slosh.batch.inventory import read_inventory
+from reservoir_slosh.batch.runner import run, tier2_cost_hours
+from reservoir_slosh.cli.main import app
+
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "configs" / "inventory_example.csv"
+runner = CliRunner()
+
+
+def synthetic(path: Path, rows: int, seed: int = 1) -> Path:
+    sys.path.insert(0, str(ROOT / "benchmarks"))
+    from screen_inventory import synthetic_inventory
+
+    synthetic_inventory(path, rows, seed)
+    return path
+
+
+def read_csv(p):
+    with open(p, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+def test_bad_rows_reported_good_rows_screened(tmp_path):
+    res = runner.invoke(app, ["screen", str(EXAMPLE), "--out", str(tmp_path / "o"), "--json", "--no-plots"])
+    assert res.exit_code == 2, res.output  # some rows invalid
+    d = json.loads(res.stdout)
+    assert d["screened"] == 7 and d["failed_rows"] == 2
+    errs = read_csv(tmp_path / "o" / "errors.csv")
+    assert [(e["row"], e["column"]) for e in errs] == [("9", "depth"), ("10", "slope")]
+    assert errs[0]["value"] == "-2" and "> 0" in errs[0]["why"]
+    rows = read_csv(tmp_path / "o" / "results.csv")
+    assert [r["id"] for r in rows] == [f"P000{k}" for k in range(1, 8)]
+    for col in ("id", "period_s", "sa_m_s2", "wave_height_m", "freeboard_m", "utilisation", "verdict", "tier", "warnings"):
+        assert col in rows[0]
+
+
+def test_batch_equals_single_assessment(tmp_path):
+    """Pond P0001 is the example tameike: the table-based batch result equals `assess` (exact) within 0.2 %."""
+    run(EXAMPLE, tmp_path / "o", plots=False)
+    row = read_csv(tmp_path / "o" / "results.csv")[0]
+    cfg, base = config.load(ROOT / "configs" / "tameike_jra_level2.yaml")
+    r = api.public(api.assess(cfg, base))
+    assert float(row["period_s"]) == pytest.approx(r["modes"][0]["period_s"], rel=2e-3)
+    assert float(row["wave_height_m"]) == pytest.approx(r["wave_height_m"]["max"], rel=4e-3)
+    assert row["verdict"] == r["verdict"]
+
+
+def test_japanese_columns_with_bom(tmp_path):
+    src = (ROOT / "configs" / "inventory_japanese.csv").read_text(encoding="utf-8")
+    f = tmp_path / "jp.csv"
+    f.write_text(src, encoding="utf-8-sig")  # Excel-style BOM
+    inv, errors = read_inventory(f)
+    assert errors == [] and inv.id == ["J001", "J002"] and inv.name[0] == "上池"
+    assert inv.bottom_width[0] == pytest.approx(60.0)
+
+
+def test_rerun_identical_and_resume_skips(tmp_path):
+    inv = synthetic(tmp_path / "inv.csv", 500)
+    a = run(inv, tmp_path / "a", chunk_size=100, plots=False)
+    b = run(inv, tmp_path / "b", chunk_size=37, plots=False)
+    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
+    c = run(inv, tmp_path / "a", resume=True, plots=False)
+    assert c.skipped_resume == 500 and a.screened == c.screened == 500
+    assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
+
+
+def test_killed_run_resumes_without_loss_or_duplication(tmp_path):
+    inv = synthetic(tmp_path / "inv.csv", 400)
+    out = tmp_path / "killed"
+    env = dict(os.environ, RESERVOIR_SLOSH_TEST_CHUNK_DELAY="0.5")
+    cmd = [sys.executable, "-m", "reservoir_slosh.cli.main", "screen", str(inv), "--out", str(out), "--chunk-size", "50", "--no-plots"]
+    p = subprocess.Popen(cmd, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    db = out / "results.sqlite"
+    deadline = time.time() + 60
+    done = 0
+    while time.time() < deadline:
+        if db.exists():
+            try:
+                done = sqlite3.connect(db).execute("SELECT COUNT(*) FROM results").fetchone()[0]
+            except sqlite3.OperationalError:
+                done = 0
+            if done >= 100:
+                break
+        time.sleep(0.05)
+    p.send_signal(signal.SIGKILL)
+    p.wait()
+    partial = sqlite3.connect(db).execute("SELECT COUNT(*) FROM results").fetchone()[0]
+    assert 100 <= partial < 400, partial  # killed midway, finished chunks kept
+    s = run(inv, out, resume=True, chunk_size=50, plots=False)
+    assert s.skipped_resume == partial and s.screened == 400
+    n, distinct = sqlite3.connect(db).execute("SELECT COUNT(*), COUNT(DISTINCT id) FROM results").fetchone()
+    assert n == distinct == 400
+    ref = run(inv, tmp_path / "clean", plots=False)
+    assert ref.screened == 400
+    assert (out / "results.csv").read_bytes() == (tmp_path / "clean" / "results.csv").read_bytes()
+
+
+@pytest.mark.slow
+def test_dask_local_cluster_equals_local(tmp_path):
+    distributed = pytest.importorskip("distributed")
+    inv = synthetic(tmp_path / "inv.csv", 600)
+    local = run(inv, tmp_path / "local", chunk_size=100, plots=False)
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        # the address string takes the same path as `--scheduler tcp://host:8786`
+        dist = run(inv, tmp_path / "dask", chunk_size=100, plots=False, scheduler=cluster.scheduler_address)
+    assert local.screened == dist.screened == 600
+    a = read_csv(tmp_path / "local" / "results.csv")
+    b = read_csv(tmp_path / "dask" / "results.csv")
+    assert a == b  # row by row
+
+
+def test_escalation_budget_and_plots(tmp_path):
+    s = run(EXAMPLE, tmp_path / "o", tier2_max=2)
+    q = read_csv(tmp_path / "o" / "tier2_queue.csv")
+    assert s.tier2_candidates >= 4 and len(q) == 2
+    assert [r["id"] for r in q] == ["P0004", "P0005"]  # highest utilisation first
+    assert float(q[0]["utilisation"]) >= float(q[1]["utilisation"])
+    s2 = run(EXAMPLE, tmp_path / "o2", tier2_budget_hours=0.3, plots=False)
+    assert s2.tier2_budget_hours <= 0.3
+    s3 = run(EXAMPLE, tmp_path / "o3", tier2="never", plots=False)
+    assert s3.tier2_queued == 0
+    for f in ("utilisation_hist.png", "period_vs_utilisation.png", "map.png"):
+        assert (tmp_path / "o" / f).stat().st_size > 1000
+    # the cost estimate is proportional to the section width (particles) at a fixed spacing
+    c = tier2_cost_hours(np.array([4.0, 4.0]), np.array([1.0, 1.0]), np.array([50.0, 200.0]), np.array([10.0, 10.0]))
+    assert c[1] == pytest.approx(4 * c[0]) and c[0] > 0
