@@ -1,0 +1,364 @@
+r"""Numba kernels of the SPH engine (one module: see package docstring).
+
+Scheme (``docs/sph.md``):
+
+* kernel: Wendland C2 (Wendland 1995; 2D normalisation ``7 / (4 pi h^2)``),
+  support ``2h``; or the cubic spline (Monaghan 1992, ``10 / (7 pi h^2)``);
+* density by continuity with the delta-SPH diffusion term (Molteni & Colagrossi
+  2009) using the dynamic density (Fourtakas et al. 2019: the hydrostatic part
+  ``rho0 b . (x_j - x_i) / c0^2`` is removed before diffusing);
+* Tait equation of state ``p = B ((rho/rho0)^7 - 1)``, ``B = rho0 c0^2 / 7``;
+* momentum: symmetric pressure gradient, Monaghan artificial viscosity
+  (``alpha``, fluid-fluid only: free-slip walls), body force ``b(t)`` in the tank
+  frame ``(-a_g(t), -g - a_v(t))``;
+* walls: dummy particles with pressure extrapolated from the fluid including the
+  body force (Adami, Hu & Adams 2012, eq. 27), fixed in the tank frame;
+* integrator: kick-drift-kick (velocity Verlet) in which the density is a
+  position-like variable: ``v`` is kicked by half steps with the accelerations
+  at full steps, ``x`` and ``rho`` drift over a full step with the half-step
+  velocity. The acoustic pair (rho, v) is then integrated by leapfrog, which is
+  stable and non-dissipative up to CFL ~ 0.3 (kicking rho with v at the same
+  time, as a one-pass scheme must, is Heun's method for that oscillator and
+  grows: measured unstable at CFL 0.25). Two neighbour passes per step.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba as nb
+import numpy as np
+
+WENDLAND = 0
+CUBIC = 1
+
+
+@nb.njit(inline="always", cache=True, fastmath=True)
+def _dw(r, h, kind):
+    """dW/dr / r  (so that grad W = _dw * r_vec) for the 2D kernel ``kind``."""
+    q = r / h
+    if kind == WENDLAND:
+        if q >= 2.0:
+            return 0.0
+        a = 7.0 / (4.0 * math.pi * h * h)
+        t = 1.0 - 0.5 * q
+        return a * (-5.0 * q) * t * t * t / (h * r + 1e-300)
+    a = 10.0 / (7.0 * math.pi * h * h)
+    if q < 1.0:
+        return a * (-3.0 * q + 2.25 * q * q) / (h * r + 1e-300)
+    if q < 2.0:
+        t = 2.0 - q
+        return a * (-0.75 * t * t) / (h * r + 1e-300)
+    return 0.0
+
+
+@nb.njit(inline="always", cache=True, fastmath=True)
+def _w(r, h, kind):
+    q = r / h
+    if kind == WENDLAND:
+        if q >= 2.0:
+            return 0.0
+        t = 1.0 - 0.5 * q
+        return 7.0 / (4.0 * math.pi * h * h) * t * t * t * t * (1.0 + 2.0 * q)
+    a = 10.0 / (7.0 * math.pi * h * h)
+    if q < 1.0:
+        return a * (1.0 - 1.5 * q * q + 0.75 * q * q * q)
+    if q < 2.0:
+        t = 2.0 - q
+        return a * 0.25 * t * t * t
+    return 0.0
+
+
+@nb.njit(cache=True)
+def kernel_values(r, h, kind):
+    """Vectorised W(r) and dW/dr (for tests)."""
+    w = np.empty(r.size)
+    d = np.empty(r.size)
+    for i in range(r.size):
+        w[i] = _w(r[i], h, kind)
+        d[i] = _dw(r[i], h, kind) * r[i]
+    return w, d
+
+
+@nb.njit(cache=True)
+def build_cells(x, z, x0, z0, cell, nx, nz):
+    """Cell list: particles sorted by cell; returns (order, start, end) with start/end per cell."""
+    n = x.size
+    cid = np.empty(n, np.int64)
+    for i in range(n):
+        ix = int((x[i] - x0) / cell)
+        iz = int((z[i] - z0) / cell)
+        ix = min(max(ix, 0), nx - 1)
+        iz = min(max(iz, 0), nz - 1)
+        cid[i] = iz * nx + ix
+    order = np.argsort(cid)
+    start = np.full(nx * nz, -1, np.int64)
+    end = np.full(nx * nz, -1, np.int64)
+    for k in range(n):
+        c = cid[order[k]]
+        if start[c] < 0:
+            start[c] = k
+        end[c] = k + 1
+    return order, start, end, cid
+
+
+@nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
+def wall_pressure(x, z, rho, p, is_wall, order, start, end, cid, nx, nz, h, kind, bx, bz, rho0, B, gamma):
+    """Adami et al. (2012) eq. 27: wall pressure from the fluid neighbours, with the body force."""
+    n = x.size
+    for i in nb.prange(n):
+        if not is_wall[i]:
+            continue
+        c = cid[i]
+        cx = c % nx
+        cz = c // nx
+        sw = 0.0
+        sp = 0.0
+        for dz in range(-1, 2):
+            jz = cz + dz
+            if jz < 0 or jz >= nz:
+                continue
+            for dx in range(-1, 2):
+                jx = cx + dx
+                if jx < 0 or jx >= nx:
+                    continue
+                cc = jz * nx + jx
+                if start[cc] < 0:
+                    continue
+                for kk in range(start[cc], end[cc]):
+                    j = order[kk]
+                    if is_wall[j]:
+                        continue
+                    rx = x[i] - x[j]
+                    rz = z[i] - z[j]
+                    r = math.sqrt(rx * rx + rz * rz)
+                    if r >= 2.0 * h:
+                        continue
+                    w = _w(r, h, kind)
+                    sw += w
+                    sp += (p[j] + rho[j] * (bx * rx + bz * rz)) * w
+        if sw > 0.0:
+            pw = sp / sw
+        else:
+            pw = 0.0
+        p[i] = pw
+        rho[i] = rho0 * (max(pw / B + 1.0, 1e-6)) ** (1.0 / gamma)
+
+
+@nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
+def density_rate(x, z, u, w, rho, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, rho0, delta, bx, bz, drho):
+    """Continuity with delta-SPH diffusion of the dynamic density (fluid particles)."""
+    n = x.size
+    eta2 = 0.01 * h * h
+    for i in nb.prange(n):
+        if is_wall[i]:
+            drho[i] = 0.0
+            continue
+        c = cid[i]
+        cx = c % nx
+        cz = c // nx
+        dr = 0.0
+        for dzc in range(-1, 2):
+            jz = cz + dzc
+            if jz < 0 or jz >= nz:
+                continue
+            for dxc in range(-1, 2):
+                jx = cx + dxc
+                if jx < 0 or jx >= nx:
+                    continue
+                cc = jz * nx + jx
+                if start[cc] < 0:
+                    continue
+                for kk in range(start[cc], end[cc]):
+                    j = order[kk]
+                    if j == i:
+                        continue
+                    rx = x[i] - x[j]
+                    rz = z[i] - z[j]
+                    r2 = rx * rx + rz * rz
+                    if r2 >= 4.0 * h * h:
+                        continue
+                    g = _dw(math.sqrt(r2), h, kind)
+                    if is_wall[j]:
+                        dr += m[j] * (u[i] * rx + w[i] * rz) * g
+                    else:
+                        dr += m[j] * ((u[i] - u[j]) * rx + (w[i] - w[j]) * rz) * g
+                        drho_d = (rho[j] - rho[i]) - rho0 * (bx * (-rx) + bz * (-rz)) / (c0 * c0)
+                        dr += delta * h * c0 * 2.0 * drho_d * (-g * r2) / (r2 + eta2) * m[j] / rho[j]
+        drho[i] = dr
+
+
+@nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
+def accelerations(x, z, u, w, rho, p, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, alpha, bx, bz, ax, az):
+    """Pressure gradient, artificial viscosity (fluid-fluid) and body force on the fluid particles."""
+    n = x.size
+    eta2 = 0.01 * h * h
+    for i in nb.prange(n):
+        if is_wall[i]:
+            ax[i] = 0.0
+            az[i] = 0.0
+            continue
+        c = cid[i]
+        cx = c % nx
+        cz = c // nx
+        fx = 0.0
+        fz = 0.0
+        pi_r2 = p[i] / (rho[i] * rho[i])
+        for dzc in range(-1, 2):
+            jz = cz + dzc
+            if jz < 0 or jz >= nz:
+                continue
+            for dxc in range(-1, 2):
+                jx = cx + dxc
+                if jx < 0 or jx >= nx:
+                    continue
+                cc = jz * nx + jx
+                if start[cc] < 0:
+                    continue
+                for kk in range(start[cc], end[cc]):
+                    j = order[kk]
+                    if j == i:
+                        continue
+                    rx = x[i] - x[j]
+                    rz = z[i] - z[j]
+                    r2 = rx * rx + rz * rz
+                    if r2 >= 4.0 * h * h:
+                        continue
+                    g = _dw(math.sqrt(r2), h, kind)
+                    coef = pi_r2 + p[j] / (rho[j] * rho[j])
+                    if not is_wall[j] and alpha > 0.0:
+                        vr = (u[i] - u[j]) * rx + (w[i] - w[j]) * rz
+                        if vr < 0.0:
+                            coef += -alpha * c0 * (h * vr / (r2 + eta2)) / (0.5 * (rho[i] + rho[j]))
+                    fx -= m[j] * coef * g * rx
+                    fz -= m[j] * coef * g * rz
+        ax[i] = fx + bx
+        az[i] = fz + bz
+
+
+@nb.njit(cache=True)
+def eos(rho, rho0, B, gamma, p, is_wall, p_min):
+    """Tait equation of state; pressures below ``p_min`` are clipped (``-inf``: no clipping)."""
+    for i in range(rho.size):
+        if not is_wall[i]:
+            p[i] = max(B * ((rho[i] / rho0) ** gamma - 1.0), p_min)
+
+
+@nb.njit(parallel=True, cache=True)
+def kick(u, w, ax, az, is_wall, half_dt):
+    for i in nb.prange(u.size):
+        if not is_wall[i]:
+            u[i] += half_dt * ax[i]
+            w[i] += half_dt * az[i]
+
+
+@nb.njit(parallel=True, cache=True)
+def advance_density(rho, drho, is_wall, dt):
+    for i in nb.prange(rho.size):
+        if not is_wall[i]:
+            rho[i] += dt * drho[i]
+
+
+@nb.njit(parallel=True, cache=True)
+def drift(x, z, u, w, is_wall, dt):
+    for i in nb.prange(x.size):
+        if not is_wall[i]:
+            x[i] += dt * u[i]
+            z[i] += dt * w[i]
+
+
+@nb.njit(cache=True)
+def column_height(x, z, rho, m, is_wall, xp, hw):
+    """Water column height [m] at stations ``xp``: sum of particle areas weighted by a 1D Wendland C2 in x."""
+    out = np.zeros(xp.size)
+    a = 5.0 / (8.0 * hw)  # 1D Wendland C2 normalisation on support 2 hw
+    for k in range(xp.size):
+        s = 0.0
+        for i in range(x.size):
+            if is_wall[i]:
+                continue
+            q = abs(x[i] - xp[k]) / hw
+            if q < 2.0:
+                t = 1.0 - 0.5 * q
+                s += a * t * t * t * (1.5 * q + 1.0) * m[i] / rho[i]
+        out[k] = s
+    return out
+
+
+@nb.njit(cache=True)
+def max_abs(a, is_wall):
+    v = 0.0
+    for i in range(a.size):
+        if not is_wall[i]:
+            t = abs(a[i])
+            if t > v:
+                v = t
+    return v
+
+
+@nb.njit(cache=True)
+def counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count):
+    """O(N) cell list (counting sort); fills order/start/end/cid in place."""
+    n = x.size
+    ncell = nx * nz
+    for c in range(ncell):
+        count[c] = 0
+    for i in range(n):
+        ix = int((x[i] - x0) / cell)
+        iz = int((z[i] - z0) / cell)
+        ix = min(max(ix, 0), nx - 1)
+        iz = min(max(iz, 0), nz - 1)
+        c = iz * nx + ix
+        cid[i] = c
+        count[c] += 1
+    acc = 0
+    for c in range(ncell):
+        start[c] = acc
+        acc += count[c]
+        end[c] = start[c]  # fill pointer
+    for i in range(n):
+        c = cid[i]
+        order[end[c]] = i
+        end[c] += 1
+    for c in range(ncell):
+        if count[c] == 0:
+            start[c] = -1
+            end[c] = -1
+
+
+@nb.njit(inline="always", cache=True)
+def _interp(tab, dt_tab, t):
+    if tab.size == 0:
+        return 0.0
+    s = t / dt_tab
+    k = int(s)
+    if k >= tab.size - 1:
+        return 0.0  # after the record: no ground motion
+    f = s - k
+    return (1.0 - f) * tab[k] + f * tab[k + 1]
+
+
+@nb.njit(cache=True)
+def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab, av_tab, dt_tab, g,
+            x0, z0, cell, nx, nz, h, kind, c0, rho0, B, gamma, alpha, delta, p_min, order, start, end, cid, count):
+    """``n_steps`` kick-drift-kick steps in compiled code; returns the new time.
+
+    On entry ``ax, az`` hold the accelerations at ``t``.
+    """
+    for _ in range(n_steps):
+        kick(u, w, ax, az, is_wall, 0.5 * dt)
+        drift(x, z, u, w, is_wall, dt)
+        t_half = t + 0.5 * dt
+        t = t + dt
+        counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count)
+        bx = -_interp(ag_tab, dt_tab, t_half)
+        bz = -g - _interp(av_tab, dt_tab, t_half)
+        density_rate(x, z, u, w, rho, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, rho0, delta, bx, bz, drho)
+        advance_density(rho, drho, is_wall, dt)
+        bx = -_interp(ag_tab, dt_tab, t)
+        bz = -g - _interp(av_tab, dt_tab, t)
+        eos(rho, rho0, B, gamma, p, is_wall, p_min)
+        wall_pressure(x, z, rho, p, is_wall, order, start, end, cid, nx, nz, h, kind, bx, bz, rho0, B, gamma)
+        accelerations(x, z, u, w, rho, p, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, alpha, bx, bz, ax, az)
+        kick(u, w, ax, az, is_wall, 0.5 * dt)
+    return t

@@ -1,0 +1,181 @@
+"""Particles from a cross-section: fluid on a lattice, walls in layers along the bed.
+
+* Fluid: lattice points ``((i + 1/2) dx, -(j + 1/2) dx)`` inside the wet polygon and
+  at least ``dx / 2`` from the bed, so that a vertical or horizontal wall lies
+  exactly half a spacing from the first fluid layer. An initial free-surface
+  elevation ``eta0(x)`` is imposed by stretching each column vertically by
+  ``1 + eta0(x) / d(x)`` (``d`` the local depth), with the particle volume
+  stretched alike; densities are hydrostatic below the deformed surface.
+* Walls: ``layers`` rows of dummy particles at ``(k + 1/2) dx`` outside each bed
+  segment (spacing ``dx`` along it) up to the crest, plus a lattice block that
+  closes the wedge outside each convex corner; points closer than ``dx / 2`` to another
+  wall particle are dropped, so corners have no gaps and no clumps.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..geometry import Section
+
+
+@dataclass
+class Particles:
+    x: np.ndarray
+    z: np.ndarray
+    u: np.ndarray
+    w: np.ndarray
+    rho: np.ndarray
+    p: np.ndarray
+    m: np.ndarray
+    is_wall: np.ndarray
+    dx: float
+    vol: np.ndarray = None  # particle volume [m^2] (per metre of section)
+    p0: np.ndarray = None  # initial (hydrostatic) pressure [Pa]
+
+    def init_density(self, rho0: float, B: float, gamma: float = 7.0) -> None:
+        """Densities from the initial pressures for the run's equation of state; masses = rho x volume."""
+        self.rho = rho0 * (1.0 + self.p0 / B) ** (1.0 / gamma)
+        self.m = self.rho * self.vol
+
+    @property
+    def n_fluid(self) -> int:
+        return int((~self.is_wall).sum())
+
+    @property
+    def n(self) -> int:
+        return int(self.x.size)
+
+    def reorder(self, idx) -> None:
+        for k in ("x", "z", "u", "w", "rho", "p", "m", "is_wall", "vol", "p0"):
+            setattr(self, k, np.ascontiguousarray(getattr(self, k)[idx]))
+
+
+def _dist_to_polyline(px, pz, poly):
+    d = np.full(px.shape, np.inf)
+    for a, b in zip(poly[:-1], poly[1:]):
+        ab = b - a
+        L2 = float(ab @ ab)
+        t = np.clip(((px - a[0]) * ab[0] + (pz - a[1]) * ab[1]) / L2, 0.0, 1.0)
+        qx = a[0] + t * ab[0] - px
+        qz = a[1] + t * ab[1] - pz
+        d = np.minimum(d, np.hypot(qx, qz))
+    return d
+
+
+def _inside(px, pz, poly):
+    """Point-in-polygon (even-odd) for a closed polygon given as (M, 2)."""
+    inside = np.zeros(px.shape, bool)
+    n = len(poly)
+    for k in range(n):
+        x1, z1 = poly[k]
+        x2, z2 = poly[(k + 1) % n]
+        cond = (z1 > pz) != (z2 > pz)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xi = x1 + (pz - z1) * (x2 - x1) / (z2 - z1)
+        inside ^= cond & (px < xi)
+    return inside
+
+
+def build_particles(section: Section, dx: float, crest: float, eta0=None, rho0: float = 1000.0, g: float = 9.81, layers: int = 3, fluid_x_max: float | None = None) -> Particles:
+    """Fluid and wall particles for ``section`` with spacing ``dx`` [m]; walls up to ``crest`` [m above still water].
+
+    ``fluid_x_max`` keeps only the fluid left of that x (a dam-break column).
+    """
+    wet = section.wet_polygon()
+    bed = section.bed.copy()
+    # extend the banks up to the crest height
+    for end, nb in ((0, 1), (-1, -2)):
+        a, b = bed[nb], bed[end]
+        if b[1] < crest:
+            t = (crest - a[1]) / (b[1] - a[1]) if b[1] != a[1] else 1.0
+            bed[end] = a + t * (b - a) if b[1] > a[1] else np.array([b[0], crest])
+    xl, xr = wet[:, 0].min(), wet[:, 0].max()
+    zb = wet[:, 1].min()
+    nx = int(math.ceil((xr - xl) / dx))
+    nz = int(math.ceil(-zb / dx))
+    ix, iz = np.meshgrid(np.arange(nx), np.arange(nz))
+    px = xl + (ix.ravel() + 0.5) * dx
+    pz = -(iz.ravel() + 0.5) * dx
+    keep = _inside(px, pz, wet) & (_dist_to_polyline(px, pz, bed) >= 0.5 * dx - 1e-9 * dx)
+    if fluid_x_max is not None:
+        keep &= px < fluid_x_max
+    px, pz = px[keep], pz[keep]
+    vol = np.full(px.size, dx * dx)
+    surf = np.zeros(px.size)
+    if eta0 is not None:
+        e = np.asarray(eta0(px), float)
+        # local depth below still water (bed elevation under the column)
+        zbed = _bed_below(px, bed)
+        d = -zbed
+        fac = 1.0 + e / np.maximum(d, dx)
+        pz = zbed + (pz - zbed) * fac
+        vol = vol * fac
+        surf = e
+    ph = rho0 * g * (surf - pz)
+    wx, wz = _wall_points(bed, dx, layers)
+    nw = wx.size
+    x = np.concatenate([px, wx])
+    z = np.concatenate([pz, wz])
+    is_wall = np.concatenate([np.zeros(px.size, bool), np.ones(nw, bool)])
+    vol_all = np.concatenate([vol, np.full(nw, dx * dx)])
+    p0 = np.concatenate([ph, np.zeros(nw)])
+    n = x.size
+    P = Particles(x, z, np.zeros(n), np.zeros(n), np.full(n, rho0), np.zeros(n), rho0 * vol_all, is_wall, dx, vol_all, p0)
+    return P
+
+
+def _bed_below(px, bed):
+    """Bed elevation under each x (lowest bed crossing of the vertical line)."""
+    zb = np.full(px.shape, np.inf)
+    for a, b in zip(bed[:-1], bed[1:]):
+        lo, hi = min(a[0], b[0]), max(a[0], b[0])
+        if hi - lo < 1e-12:
+            continue
+        sel = (px >= lo) & (px <= hi)
+        t = (px[sel] - a[0]) / (b[0] - a[0])
+        zb[sel] = np.minimum(zb[sel], a[1] + t * (b[1] - a[1]))
+    return np.where(np.isfinite(zb), zb, 0.0)
+
+
+def _wall_points(bed, dx, layers):
+    pts = []
+    segs = list(zip(bed[:-1], bed[1:]))
+    normals = []
+    for a, b in segs:
+        t = (b - a) / np.hypot(*(b - a))
+        nrm = np.array([t[1], -t[0]])  # outward (fluid on the left of a bed running left -> right)
+        normals.append(nrm)
+        L = np.hypot(*(b - a))
+        ns = max(1, int(round(L / dx)))
+        s = (np.arange(ns) + 0.5) / ns * L
+        for k in range(layers):
+            off = (k + 0.5) * dx
+            pts.append(a + np.outer(s, t) + off * nrm)
+    # close the wedge outside each convex corner with a lattice aligned to the first segment
+    for k in range(1, len(segs)):
+        n1, n2 = normals[k - 1], normals[k]
+        a, c = segs[k - 1]
+        t1 = (c - a) / np.hypot(*(c - a))
+        t2 = (segs[k][1] - c) / np.hypot(*(segs[k][1] - c))
+        if t1[0] * t2[1] - t1[1] * t2[0] <= 1e-12:  # not convex from the fluid side
+            continue
+        ii, jj = np.meshgrid(np.arange(layers), np.arange(layers))
+        q = c + np.outer((ii.ravel() + 0.5) * dx, t1) + np.outer((jj.ravel() + 0.5) * dx, n1)
+        rel = q - c
+        sel = (rel @ t2 < 0) & (rel @ n2 > -0.25 * dx)
+        pts.append(q[sel])
+    P = np.vstack(pts)
+    # drop near-duplicates (overlaps at concave corners)
+    keep = np.ones(len(P), bool)
+    from scipy.spatial import cKDTree
+
+    tree = cKDTree(P)
+    for i, j in sorted(tree.query_pairs(0.5 * dx)):
+        if keep[i] and keep[j]:
+            keep[j] = False
+    P = P[keep]
+    return P[:, 0].copy(), P[:, 1].copy()

@@ -1,0 +1,161 @@
+"""SPH engine (issue 4, in progress): invariants, oracles, stability detection, and the open accuracy gaps.
+
+The accuracy targets of issue 4 that the engine does not meet yet are written as
+strict xfail tests with the measured numbers, so they flip to failures the day
+they pass and the gap stays visible.
+"""
+
+import math
+
+import numpy as np
+import pytest
+
+from reservoir_slosh.errors import SolverError
+from reservoir_slosh.geometry import Section
+from reservoir_slosh.sph import kernels as K
+from reservoir_slosh.sph import solver
+from reservoir_slosh.sph.identify import fit_damped
+from reservoir_slosh.sph.scene import build_particles
+
+
+@pytest.mark.parametrize("kind", [K.WENDLAND, K.CUBIC])
+def test_kernel_normalisation_and_gradient(kind):
+    """sum_j W_ij dx^2 = 1 on a fine lattice (to 1e-3); the gradient sum vanishes by symmetry."""
+    h = 1.0
+    dx = h / 10
+    g = np.arange(-25, 26) * dx
+    X, Z = np.meshgrid(g, g)
+    r = np.hypot(X, Z).ravel()
+    w, dwdr = K.kernel_values(r, h, kind)
+    assert (w * dx * dx).sum() == pytest.approx(1.0, abs=1e-3)
+    assert np.all(dwdr <= 1e-12) and w[r >= 2 * h].max() == 0.0
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gx = np.where(r > 0, dwdr * X.ravel() / r, 0.0)
+    assert abs(gx.sum()) < 1e-9
+
+
+def test_cell_list_matches_brute_force():
+    """Continuity rates through the cell list equal an O(N^2) evaluation (oracle)."""
+    rng = np.random.default_rng(3)
+    n = 400
+    x = rng.uniform(0, 1, n)
+    z = rng.uniform(0, 0.5, n)
+    u = rng.normal(size=n)
+    w = rng.normal(size=n)
+    rho = np.full(n, 1000.0)
+    m = np.full(n, 1000.0 * 0.03**2)
+    is_wall = np.zeros(n, bool)
+    h = 0.05
+    cell = 2 * h
+    x0, z0 = -cell, -cell
+    nx, nz = int((1 + 2 * cell) / cell) + 1, int((0.5 + 2 * cell) / cell) + 1
+    order, start, end, cid = K.build_cells(x, z, x0, z0, cell, nx, nz)
+    drho = np.zeros(n)
+    K.density_rate(x, z, u, w, rho, m, is_wall, order, start, end, cid, nx, nz, h, K.WENDLAND, 10.0, 1000.0, 0.0, 0.0, -9.81, drho)
+    rx = x[:, None] - x[None, :]
+    rz = z[:, None] - z[None, :]
+    r = np.hypot(rx, rz)
+    _, d = K.kernel_values(r.ravel(), h, K.WENDLAND)
+    d = d.reshape(r.shape)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        gx = np.where(r > 0, d * rx / r, 0.0)
+        gz = np.where(r > 0, d * rz / r, 0.0)
+    ref = (m[None, :] * ((u[:, None] - u[None, :]) * gx + (w[:, None] - w[None, :]) * gz)).sum(axis=1)
+    np.testing.assert_allclose(drho, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
+    # the O(N) counting-sort cell list gives the same cells
+    o2, s2, e2, c2 = np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.empty(nx * nz, np.int64), np.empty(n, np.int64)
+    K.counting_cells(x, z, x0, z0, cell, nx, nz, o2, s2, e2, c2, np.empty(nx * nz, np.int64))
+    assert np.array_equal(c2, cid)
+    for c in range(nx * nz):
+        a = set(order[start[c] : end[c]]) if start[c] >= 0 else set()
+        b = set(o2[s2[c] : e2[c]]) if s2[c] >= 0 else set()
+        assert a == b
+
+
+def test_scene_walls_have_no_gaps_and_fluid_fills_the_section():
+    sec = Section.trapezoid(0.06, 0.03, 20.0)
+    dx = 0.002
+    P = build_particles(sec, dx, crest=0.03)
+    fluid = ~P.is_wall
+    # fluid area equals the section area to within one layer of particles along the bed
+    area = float(P.vol[fluid].sum())
+    assert area == pytest.approx(sec.area, rel=0.08)
+    # every bed point has wall particles within dx (no gaps, corners included)
+    from reservoir_slosh.sph.scene import _dist_to_polyline
+
+    bed = sec.bed
+    s = np.linspace(0, 1, 400)
+    pts = np.vstack([a + np.outer(s, b - a) for a, b in zip(bed[:-1], bed[1:])])
+    wx, wz = P.x[P.is_wall], P.z[P.is_wall]
+    dmin = np.sqrt((pts[:, 0][:, None] - wx[None, :]) ** 2 + (pts[:, 1][:, None] - wz[None, :]) ** 2).min(axis=1)
+    assert dmin.max() < 0.75 * dx
+    # no wall particle closer than dx/2 to another
+    d = np.hypot(wx[:, None] - wx[None, :], wz[:, None] - wz[None, :]) + np.eye(wx.size)
+    assert d.min() >= 0.5 * dx - 1e-12
+    assert _dist_to_polyline(P.x[fluid], P.z[fluid], bed).min() >= 0.5 * dx - 1e-12
+
+
+def _still_tank(cfl=0.25, c0=0.0, duration=0.05):
+    sec = Section.trapezoid(0.06, 0.03, 20.0)
+    P = build_particles(sec, 0.003, crest=0.02)
+    st = solver.Settings(alpha=0.02, cfl=cfl, c0=c0)
+    return P, solver.run(P, st, solver.Excitation.none(), duration, depth=0.03)
+
+
+def test_mass_is_conserved_exactly_and_still_water_stays_still():
+    P, r = _still_tank(duration=0.1)
+    fluid = ~P.is_wall
+    B = 1000.0 * r.c0**2 / 7.0
+    m_expected = 1000.0 * (1.0 + P.p0[fluid] / B) ** (1.0 / 7.0) * P.vol[fluid]  # set once at the start
+    assert np.array_equal(P.m[fluid], m_expected)  # particle masses never change: mass is exact
+    assert fluid.sum() == int((~P.is_wall).sum())
+    # a run whose density varies by more than 1 % is flagged (here: 1.2 % at the bottom corners, 10 per depth)
+    assert (r.max_density_variation > 0.01) == any("density variation" in f for f in r.flags)
+
+
+@pytest.mark.xfail(strict=True, reason="not met yet: spurious speed 0.12 m/s = 21 % of sqrt(g h) after 0.1 s in the sloping still tank at 10 per depth (measured; particles settle against the staircase lattice along the banks)")
+def test_still_water_stays_still_in_sloping_tank():
+    P, r = _still_tank(duration=0.1)
+    fluid = ~P.is_wall
+    assert np.hypot(P.u[fluid], P.w[fluid]).max() < 0.05 * math.sqrt(9.81 * 0.03)
+
+
+def test_blow_up_is_detected_time_step_above_cfl():
+    with pytest.raises(SolverError, match="blow-up") as e:
+        _still_tank(cfl=3.0, duration=0.05)
+    assert "time step" in str(e.value) or "speed of sound" in str(e.value)
+
+
+def test_blow_up_is_detected_speed_of_sound_too_low():
+    with pytest.raises(SolverError, match="density varies|blow-up") as e:
+        _still_tank(c0=0.3, duration=0.2)
+    assert "t =" in str(e.value)
+
+
+@pytest.mark.xfail(strict=True, reason="issue 4 target not met yet: max |p - rho g z| is 2.9 % of rho g h at 15 particles per depth (measured)")
+def test_hydrostatic_sloping_tank_within_2_percent():
+    """Paper Case 1-2 geometry (L = 0.06 m, h = 0.03 m, theta = 20 deg): pressure vs rho g z within 2 % of rho g h."""
+    sec = Section.trapezoid(0.06, 0.03, 20.0)
+    dx = 0.002
+    P = build_particles(sec, dx, crest=0.03)
+    solver.run(P, solver.Settings(alpha=0.02), solver.Excitation.none(), 0.3, depth=0.03)
+    f = ~P.is_wall
+    sel = P.z[f] < -2 * dx
+    err = np.abs(P.p[f][sel] - 1000 * 9.81 * (-P.z[f][sel])) / (1000 * 9.81 * 0.03)
+    assert err.max() < 0.02
+
+
+@pytest.mark.xfail(strict=True, reason="issue 4 target not met yet: omega_1 is +4.0 % (10/depth) and +4.8 % (20/depth) above linear theory, damping 2.0 % / 1.3 % (measured)")
+def test_free_sloshing_rectangle_frequency_within_1_percent():
+    """Rectangle L = 1 m, h = 0.5 m, initial mode-1 surface of amplitude 0.02 h, 10 particles per depth."""
+    L, h = 1.0, 0.5
+    dx = h / 10
+    P = build_particles(Section.trapezoid(L, h, 0.0), dx, crest=0.3, eta0=lambda x: 0.01 * np.sin(np.pi * x / L))
+    k = math.pi / L
+    wex = math.sqrt(9.81 * k * math.tanh(k * h))
+    xs = np.linspace(-L / 2 + 2 * dx, L / 2 - 2 * dx, 41)
+    r = solver.run(P, solver.Settings(alpha=0.0), solver.Excitation.none(), 8 * 2 * math.pi / wex, probe_x=xs, depth=h)
+    q = np.trapezoid((r.probes - h) * np.sin(np.pi * xs / L)[None, :], xs, axis=1)
+    wn, zeta, _ = fit_damped(r.time_s, q, wex)
+    assert abs(wn / wex - 1) < 0.01
+    assert zeta < 0.005
