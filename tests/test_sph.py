@@ -109,11 +109,11 @@ def test_mass_is_conserved_exactly_and_still_water_stays_still():
     m_expected = 1000.0 * (1.0 + P.p0[fluid] / B) ** (1.0 / 7.0) * P.vol[fluid]  # set once at the start
     assert np.array_equal(P.m[fluid], m_expected)  # particle masses never change: mass is exact
     assert fluid.sum() == int((~P.is_wall).sum())
-    # a run whose density varies by more than 1 % is flagged (here: 1.2 % at the bottom corners, 10 per depth)
+    # a run whose density varies by more than 1 % is flagged (and only then)
     assert (r.max_density_variation > 0.01) == any("density variation" in f for f in r.flags)
 
 
-@pytest.mark.xfail(strict=True, reason="not met yet: spurious speed 0.12 m/s = 21 % of sqrt(g h) after 0.1 s in the sloping still tank at 10 per depth (measured; particles settle against the staircase lattice along the banks)")
+@pytest.mark.xfail(strict=True, reason="not met yet: spurious speed 0.098 m/s = 18 % of sqrt(g h) after 0.1 s in the sloping still tank at 10 per depth (measured; particles settle against the staircase lattice along the banks)")
 def test_still_water_stays_still_in_sloping_tank():
     P, r = _still_tank(duration=0.1)
     fluid = ~P.is_wall
@@ -132,30 +132,80 @@ def test_blow_up_is_detected_speed_of_sound_too_low():
     assert "t =" in str(e.value)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 4 target not met yet: max |p - rho g z| is 2.9 % of rho g h at 15 particles per depth (measured)")
+@pytest.mark.xfail(strict=True, reason="issue 4 target not met yet: max |p - rho g z| is 2.6 % of rho g h at 15 particles per depth, alpha 0.02 (8.7 % with alpha 0); measured")
 def test_hydrostatic_sloping_tank_within_2_percent():
     """Paper Case 1-2 geometry (L = 0.06 m, h = 0.03 m, theta = 20 deg): pressure vs rho g z within 2 % of rho g h."""
     sec = Section.trapezoid(0.06, 0.03, 20.0)
     dx = 0.002
     P = build_particles(sec, dx, crest=0.03)
-    solver.run(P, solver.Settings(alpha=0.02), solver.Excitation.none(), 0.3, depth=0.03)
+    solver.run(P, solver.Settings(alpha=0.02), solver.Excitation.none(), 0.3, depth=0.03)  # alpha 0.02: settling
     f = ~P.is_wall
     sel = P.z[f] < -2 * dx
     err = np.abs(P.p[f][sel] - 1000 * 9.81 * (-P.z[f][sel])) / (1000 * 9.81 * 0.03)
     assert err.max() < 0.02
 
 
-@pytest.mark.xfail(strict=True, reason="issue 4 target not met yet: omega_1 is +4.0 % (10/depth) and +4.8 % (20/depth) above linear theory, damping 2.0 % / 1.3 % (measured)")
-def test_free_sloshing_rectangle_frequency_within_1_percent():
-    """Rectangle L = 1 m, h = 0.5 m, initial mode-1 surface of amplitude 0.02 h, 10 particles per depth."""
-    L, h = 1.0, 0.5
-    dx = h / 10
-    P = build_particles(Section.trapezoid(L, h, 0.0), dx, crest=0.3, eta0=lambda x: 0.01 * np.sin(np.pi * x / L))
-    k = math.pi / L
-    wex = math.sqrt(9.81 * k * math.tanh(k * h))
-    xs = np.linspace(-L / 2 + 2 * dx, L / 2 - 2 * dx, 41)
-    r = solver.run(P, solver.Settings(alpha=0.0), solver.Excitation.none(), 8 * 2 * math.pi / wex, probe_x=xs, depth=h)
-    q = np.trapezoid((r.probes - h) * np.sin(np.pi * xs / L)[None, :], xs, axis=1)
-    wn, zeta, _ = fit_damped(r.time_s, q, wex)
+def _free_decay(section, ppd, periods=6, amplitude=0.01, settings=None):
+    """Free decay from the exact first-mode surface; returns (omega_sph, zeta_sph, omega_exact)."""
+    from reservoir_slosh.rom.modes import natural_modes
+
+    m1 = natural_modes(section, "exact", 1).modes[0]
+    dx = section.depth / ppd
+    P = build_particles(section, dx, crest=0.6 * section.depth, eta0=lambda x: amplitude * np.interp(x, m1.surface_x_m, m1.surface_shape))
+    xs = np.linspace(section.x_left + 0.15 * section.surface_width, section.x_right - 0.15 * section.surface_width, 41)
+    zb = np.interp(xs, section.bed[:, 0], section.bed[:, 1])
+    r = solver.run(P, settings or solver.Settings(), solver.Excitation.none(), periods * 2 * math.pi / m1.omega_rad_s, probe_x=xs, depth=section.depth)
+    psi = np.interp(xs, m1.surface_x_m, m1.surface_shape)
+    q = np.trapezoid((r.probes + zb[None, :]) * psi[None, :], xs, axis=1)  # modal coordinate of mode 1
+    wn, zeta, _ = fit_damped(r.time_s, q, m1.omega_rad_s)
+    return wn, zeta, m1.omega_rad_s
+
+
+@pytest.mark.slow
+def test_free_sloshing_rectangle_frequency_and_damping():
+    """Rectangle L = 1 m, h = 0.5 m, 20 particles per depth (issue 4): omega_1 within 1 % of linear
+    theory (Lamb 1932, sec. 257) and numerical damping below 0.5 %. Measured: +0.95 %, 0.05 %."""
+    wn, zeta, wex = _free_decay(Section.trapezoid(1.0, 0.5, 0.0), 20)
+    assert wex == pytest.approx(math.sqrt(9.81 * math.pi * math.tanh(math.pi / 2)), rel=1e-4)
     assert abs(wn / wex - 1) < 0.01
     assert zeta < 0.005
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("theta", [20.0, 40.0, 60.0])
+def test_free_sloshing_sloping_walls_match_exact_modes(theta):
+    """Sloping-wall tanks (L = 1 m, h = 0.5 m), 10 per depth: omega_1 within 2 % of the exact linear
+    modes (Tier 1 FE). Measured: +0.07 % (20 deg), -1.21 % (40 deg), +1.43 % (60 deg)."""
+    wn, zeta, wex = _free_decay(Section.trapezoid(1.0, 0.5, theta), 10)
+    assert abs(wn / wex - 1) < 0.02
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 4 target not met yet: the surge front runs ahead of Martin & Moyce (1952) by +6 to +16 % "
+    "for T <= 3 (40 particles over the column height, alpha 0.02; measured)",
+)
+def test_dam_break_front_vs_martin_moyce():
+    """2:1 column (a = 0.05 m wide, 2a high): front Z = z/a vs T = t sqrt(2 g / a) within 5 %, T <= 3.
+
+    Data: Martin & Moyce (1952) Fig. 3, digitised in pypr/pysph (tests/data, BSD-3, LICENSE_pysph.txt).
+    """
+    from pathlib import Path
+
+    a = 0.05
+    dx = 2 * a / 40
+    P = build_particles(Section.trapezoid(8 * a, 2 * a, 0.0), dx, crest=0.05, fluid_x_max=-3 * a)
+    Ts = math.sqrt(2 * 9.81 / a)
+    fronts = []
+
+    def prog(t, d, step, w):
+        f = ~P.is_wall
+        fronts.append((t * Ts, (P.x[f].max() + 0.5 * dx + 4 * a) / a))
+
+    solver.run(P, solver.Settings(alpha=0.02, block_steps=10), solver.Excitation.none(), 3.2 / Ts, depth=2 * a, progress=prog)
+    fr = np.array(fronts)
+    for name in ("MartinMoyce1952_surge_front_a1.125in.txt", "MartinMoyce1952_surge_front_a2.25in.txt"):
+        mm = np.loadtxt(Path(__file__).parent / "data" / name)
+        mm = mm[mm[:, 0] <= 3.0]
+        Z = np.interp(mm[:, 0], fr[:, 0], fr[:, 1])
+        assert np.all(np.abs(Z / mm[:, 1] - 1) < 0.05)

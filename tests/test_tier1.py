@@ -195,3 +195,22 @@ def test_nonlinearity_flags_fire():
     assert nl["steep"] and nl["shallow_nonlinear"]
     nl = response.nonlinearity(height_m=0.05, depth_m=10.0, surface_width_m=20.0)
     assert not nl["steep"] and not nl["shallow_nonlinear"]
+
+
+def test_tier1_path_does_not_import_numba():
+    """The CLI's Tier 1 path stays free of numba (no compilation on `assess` / `frequency`)."""
+    import subprocess
+    import sys
+
+    code = (
+        "import sys\n"
+        "from typer.testing import CliRunner\n"
+        "from reservoir_slosh.cli.main import app\n"
+        f"r = CliRunner().invoke(app, ['assess', {str(ROOT / 'configs' / 'tameike_jra_level2.yaml')!r}, '--json'])\n"
+        "assert r.exit_code == 0, r.output\n"
+        "r = CliRunner().invoke(app, ['frequency', '-L', '10', '-h', '2', '-s', '30', '--json'])\n"
+        "assert r.exit_code == 0, r.output\n"
+        "print('numba' in sys.modules)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip().splitlines()[-1] == "False"

@@ -25,10 +25,10 @@ from .scene import Particles
 class Settings:
     """Numerical settings (defaults in ``docs/sph.md``)."""
 
-    h_factor: float = 1.3  # smoothing length / dx
+    h_factor: float = 2.0  # smoothing length / dx (1.3 gives +4 % in omega_1; see docs/sph.md)
     kernel: str = "wendland"  # or "cubic"
     c0: float = 0.0  # speed of sound [m/s]; 0 = automatic (10 x expected max speed)
-    alpha: float = 0.01  # artificial viscosity (fluid-fluid)
+    alpha: float = 0.0  # artificial viscosity (fluid-fluid); 0.01 adds ~0.7 % damping to sloshing
     delta: float = 0.1  # delta-SPH coefficient
     cfl: float = 0.25
     rho0: float = 1000.0
@@ -180,11 +180,17 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
         rf = P.rho[fluid]
         if not (np.all(np.isfinite(rf)) and np.all(np.isfinite(P.x)) and np.all(np.isfinite(P.z))):
             raise SolverError(f"SPH blow-up at t = {t:.4g} s: NaN/inf in the particle state; reduce the time step (cfl) or raise the speed of sound")
-        var = float(np.abs(rf / s.rho0 - 1.0).max())
+        # compression is what the speed of sound must keep small; splashing free-surface particles
+        # expand (their pressure is clipped at p_min), so expansion is checked with a looser bound
+        var = float(rf.max() / s.rho0 - 1.0)
+        if rf.min() / s.rho0 - 1.0 < -0.3:
+            raise SolverError(
+                f"SPH blow-up at t = {t:.4g} s: density fell by {100 * (1 - rf.min() / s.rho0):.0f} %; reduce the time step"
+            )
         max_var = max(max_var, var)
         if var > s.max_density_variation:
             raise SolverError(
-                f"SPH blow-up at t = {t:.4g} s: density varies by {100 * var:.1f} % (> {100 * s.max_density_variation:g} %); "
+                f"SPH blow-up at t = {t:.4g} s: density varies by {100 * var:.1f} % (> {100 * s.max_density_variation:g} %, compression); "
                 f"raise the speed of sound (c0 = {c0:.3g} m/s) or reduce the time step"
             )
         if P.x.min() < x0 or P.x.max() > x1 or P.z.min() < z0:
