@@ -310,3 +310,97 @@ def assess(cfg: dict, base: _Path | None = None) -> dict:
 def public(result: dict) -> dict:
     """The JSON-serialisable part of a result (drops keys starting with ``_``)."""
     return {k: v for k, v in result.items() if not k.startswith("_")}
+
+
+# ---------------------------------------------------------------------- Tier 2 engine runs (issue 4)
+def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
+    """Run an SPH scene (validated by :func:`reservoir_slosh.config.load_scene`).
+
+    Returns a JSON-ready summary (resolved settings, identified frequency and
+    damping, particles, steps, wall time, maximum density variation) plus
+    ``_probes`` (time and elevations near both walls) for the renderers.
+    """
+    import math
+
+    from .sph import solver
+    from .sph.identify import fit_damped
+    from .sph.scene import build_particles
+
+    section = build_section(scene["section"], base)
+    res = scene["resolution"]
+    h = section.depth
+    dx = res["spacing_m"] or h / res["particles_per_depth"]
+    modal = natural_modes(section, "exact", max(3, scene["excitation"]["mode"]))
+    w1 = modal.omega_rad_s[0]
+    T1 = 2 * math.pi / w1
+    ex = scene["excitation"]
+    eta0 = None
+    if ex["type"] == "free_decay":
+        m = modal.modes[ex["mode"] - 1]
+        A = ex["amplitude_m"]
+        eta0 = lambda x: A * _np.interp(x, m.surface_x_m, m.surface_shape)  # noqa: E731
+        excitation = solver.Excitation.none()
+        forcing = 0.0
+        duration = ex["duration_s"] or 8 * 2 * math.pi / m.omega_rad_s
+        tail = 0.0
+    elif ex["type"] == "harmonic":
+        excitation = solver.Excitation.harmonic(ex["amplitude_m"], ex["period_s"], ex["duration_s"])
+        forcing = ex["duration_s"]
+        tail = 6 * T1 if ex["tail_s"] is None else ex["tail_s"]
+        duration = forcing + tail
+    else:
+        rec = load_record(ex["record"], base, scene["section"]["azimuth_deg"])
+        excitation = solver.Excitation.from_record(rec)
+        forcing = rec.duration
+        tail = 6 * T1 if ex["tail_s"] is None else ex["tail_s"]
+        duration = forcing + tail
+    crest = max(section.freeboard_left, section.freeboard_right)
+    P = build_particles(section, dx, crest=max(crest, 2 * dx), eta0=eta0)
+    st = scene["settings"]
+    settings = solver.Settings(h_factor=st["h_factor"], alpha=st["alpha"], delta=st["delta"], cfl=st["cfl"], c0=st["c0"])
+    W = section.surface_width
+    xs = _np.array([section.x_left + 0.1 * W, section.x_right - 0.1 * W])
+    # elevation = column height minus the still-water column of the same particle lattice (removes the
+    # bias of the lattice along sloping banks)
+    from .sph import kernels as _K
+
+    still = build_particles(section, dx, crest=max(crest, 2 * dx))
+    col0 = _K.column_height(still.x, still.z, _np.full(still.n, 1000.0), 1000.0 * still.vol, still.is_wall, xs, dx)
+    r = solver.run(P, settings, excitation, duration, probe_x=xs, depth=h, progress=progress)
+    eta = r.probes - col0[None, :]
+    after = r.time_s >= forcing
+    omega = zeta = None
+    if after.sum() > 20:
+        sig = 0.5 * (eta[after, 1] - eta[after, 0])  # antisymmetric part: mode 1 of a symmetric section
+        try:
+            omega, zeta, _ = fit_damped(r.time_s[after], sig, w1)
+        except Exception:  # noqa: BLE001 - a fit that fails is reported as null, not as a crash
+            omega = zeta = None
+    return {
+        "name": scene.get("name", ""),
+        "section": section.describe(),
+        "resolved": {
+            "spacing_m": dx,
+            "particles_per_depth": h / dx,
+            "h_factor": settings.h_factor,
+            "c0_m_s": r.c0,
+            "dt_s": r.dt,
+            "duration_s": duration,
+            "forcing_s": forcing,
+            "alpha": settings.alpha,
+            "delta": settings.delta,
+            "cfl": settings.cfl,
+        },
+        "omega_exact_rad_s": w1,
+        "omega_identified_rad_s": omega,
+        "damping_ratio_identified": zeta,
+        "omega_error_pct": None if omega is None else 100 * (omega / w1 - 1),
+        "particles": r.particles,
+        "fluid_particles": int((~P.is_wall).sum()),
+        "steps": r.steps,
+        "wall_time_s": r.wall_time_s,
+        "max_density_variation": r.max_density_variation,
+        "flags": r.flags,
+        "probe_x_m": xs.tolist(),
+        "_probes": (r.time_s, eta),
+    }

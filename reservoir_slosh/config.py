@@ -125,10 +125,10 @@ SCHEMA = {
 }
 
 
-def validate(data: Any, schema: dict = SCHEMA, path: str = "") -> dict:
+def validate(data: Any, schema: dict | None = None, path: str = "") -> dict:
     """Return ``data`` with defaults filled in; raise :class:`InputErrors` listing every problem."""
     errors: list[InputError] = []
-    out = _validate_map(data, schema, path, errors)
+    out = _validate_map(data, SCHEMA if schema is None else schema, path, errors)
     if errors:
         raise InputErrors(errors)
     return out
@@ -285,3 +285,78 @@ def schema_markdown(schema: dict = SCHEMA, prefix: str = "") -> str:
             rng = ", ".join(map(str, f.choices))
         rows.append(f"| `{p}` | {f.unit} | {rng} | {default} | {f.doc} |")
     return "\n".join(r for r in rows if r)
+
+
+# ---------------------------------------------------------------------- SPH scenes (reservoir-slosh simulate)
+SCENE = {
+    "name": F("str", "", "", "A name for the scene."),
+    "section": F("map", REQUIRED, doc="The cross-section (same fields as `reservoir`).", sub=SCHEMA["reservoir"].sub),
+    "resolution": F(
+        "map",
+        {},
+        doc="Particle spacing.",
+        sub={
+            "particles_per_depth": F("int", 20, "", "Particles over the still-water depth.", between(4, 400)),
+            "spacing_m": F("number", None, "m", "Particle spacing (overrides particles_per_depth).", gt(0)),
+        },
+    ),
+    "scheme": F("choice", "default", "", "SPH scheme (the paper scheme is not implemented yet).", choices=("default",)),
+    "excitation": F(
+        "map",
+        REQUIRED,
+        doc="free_decay, harmonic or record.",
+        sub={
+            "type": F("choice", REQUIRED, "", "Excitation type.", choices=("free_decay", "harmonic", "record")),
+            "amplitude_m": F("number", None, "m", "free_decay: initial surface amplitude; harmonic: displacement amplitude.", gt(0)),
+            "mode": F("int", 1, "", "free_decay: mode number of the initial surface.", between(1, 5)),
+            "period_s": F("number", None, "s", "harmonic: period of the table motion.", gt(0)),
+            "duration_s": F("number", None, "s", "Forcing duration (free_decay: whole run; default 8 periods).", gt(0)),
+            "tail_s": F("number", None, "s", "Free decay after the forcing (default 6 first-mode periods).", ge(0)),
+            "record": F("map", None, doc="record: a ground-motion record.", sub=RECORD),
+        },
+    ),
+    "settings": F(
+        "map",
+        {},
+        doc="Numerical settings (docs/sph.md).",
+        sub={
+            "h_factor": F("number", 2.0, "", "Smoothing length / spacing.", between(1.0, 3.0)),
+            "alpha": F("number", 0.0, "", "Artificial viscosity.", between(0.0, 1.0)),
+            "delta": F("number", 0.1, "", "delta-SPH coefficient.", between(0.0, 1.0)),
+            "cfl": F("number", 0.25, "", "CFL number.", between(0.01, 1.0)),
+            "c0": F("number", 0.0, "m/s", "Speed of sound (0: automatic, 10 x sqrt(2 g h)).", ge(0)),
+        },
+    ),
+}
+
+
+def load_scene(path: str | Path) -> tuple[dict, Path]:
+    """Read and validate an SPH scene YAML (schema ``SCENE``)."""
+    import yaml
+
+    p = Path(path)
+    if not p.is_file():
+        raise InputError("scene", str(p), "an existing YAML file")
+    try:
+        data = yaml.safe_load(p.read_text(encoding="utf-8"))
+    except yaml.YAMLError as e:
+        raise InputError("scene", getattr(e, "problem", str(e)), "valid YAML", source=str(p)) from None
+    cfg = validate(data, SCENE)
+    ex = cfg["excitation"]
+    errs = []
+    if ex["type"] == "free_decay" and ex["amplitude_m"] is None:
+        errs.append(InputError("excitation.amplitude_m", "missing", "given for free_decay (m)"))
+    if ex["type"] == "harmonic":
+        for k in ("amplitude_m", "period_s", "duration_s"):
+            if ex[k] is None:
+                errs.append(InputError(f"excitation.{k}", "missing", "given for harmonic"))
+    if ex["type"] == "record":
+        if ex["record"] is None:
+            errs.append(InputError("excitation.record", "missing", "a record block for type record"))
+        elif not (p.parent / ex["record"]["file"]).is_file():
+            errs.append(InputError("excitation.record.file", ex["record"]["file"], "an existing file (relative to the scene)"))
+    if cfg["section"]["freeboard"] is None:
+        errs.append(InputError("section.freeboard", "missing", "given (m): the walls reach the crest"))
+    if errs:
+        raise InputErrors(errs)
+    return cfg, p.parent

@@ -37,12 +37,14 @@ def _register():
     from .check import check, schema
     from .frequency import frequency
     from .screen import screen
+    from .simulate import simulate
     from .spectrum import spectrum
 
     app.command("assess")(assess)
     app.command("frequency")(frequency)
     app.command("spectrum")(spectrum)
     app.command("screen")(screen)
+    app.command("simulate")(simulate)
     app.command("check")(check)
     app.command("schema")(schema)
     app.command("build-table")(build_table)
