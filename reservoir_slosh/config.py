@@ -213,19 +213,23 @@ def _join(path: str, key: str) -> str:
     return f"{path}.{key}" if path else key
 
 
-def load(path: str | Path) -> tuple[dict, Path]:
-    """Read and validate a YAML config; returns the resolved dict and the config's folder."""
+def _read_yaml(path: str | Path, what: str) -> tuple[Any, Path]:
     import yaml
 
     p = Path(path)
     if not p.is_file():
-        raise InputError("config", str(p), "an existing YAML file")
+        raise InputError(what, str(p), "an existing YAML file")
     try:
-        data = yaml.safe_load(p.read_text(encoding="utf-8"))
+        return yaml.safe_load(p.read_text(encoding="utf-8")), p
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None)
-        where = f"line {mark.line + 1}" if mark else "config"
+        where = f"line {mark.line + 1}" if mark else what
         raise InputError(where, getattr(e, "problem", str(e)), "valid YAML", source=str(p)) from None
+
+
+def load(path: str | Path) -> tuple[dict, Path]:
+    """Read and validate a YAML config; returns the resolved dict and the config's folder."""
+    data, p = _read_yaml(path, "config")
     cfg = validate(data)
     _check_cross_fields(cfg, p.parent)
     return cfg, p.parent
@@ -332,15 +336,7 @@ SCENE = {
 
 def load_scene(path: str | Path) -> tuple[dict, Path]:
     """Read and validate an SPH scene YAML (schema ``SCENE``)."""
-    import yaml
-
-    p = Path(path)
-    if not p.is_file():
-        raise InputError("scene", str(p), "an existing YAML file")
-    try:
-        data = yaml.safe_load(p.read_text(encoding="utf-8"))
-    except yaml.YAMLError as e:
-        raise InputError("scene", getattr(e, "problem", str(e)), "valid YAML", source=str(p)) from None
+    data, p = _read_yaml(path, "scene")
     cfg = validate(data, SCENE)
     ex = cfg["excitation"]
     errs = []

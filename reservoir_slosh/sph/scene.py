@@ -51,7 +51,9 @@ class Particles:
 
     def reorder(self, idx) -> None:
         for k in ("x", "z", "u", "w", "rho", "p", "m", "is_wall", "vol", "p0"):
-            setattr(self, k, np.ascontiguousarray(getattr(self, k)[idx]))
+            v = getattr(self, k)
+            if v is not None:
+                setattr(self, k, np.ascontiguousarray(v[idx]))
 
 
 def _dist_to_polyline(px, pz, poly):
