@@ -357,7 +357,10 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
     crest = max(section.freeboard_left, section.freeboard_right)
     P = build_particles(section, dx, crest=max(crest, 2 * dx), eta0=eta0)
     st = scene["settings"]
-    settings = solver.Settings(h_factor=st["h_factor"], alpha=st["alpha"], delta=st["delta"], cfl=st["cfl"], c0=st["c0"])
+    if scene.get("scheme") == "paper":
+        settings = solver.paper_settings(cfl=st["cfl"], c0=st["c0"])
+    else:
+        settings = solver.Settings(h_factor=st["h_factor"], alpha=st["alpha"], delta=st["delta"], cfl=st["cfl"], c0=st["c0"])
     W = section.surface_width
     xs = _np.array([section.x_left + 0.1 * W, section.x_right - 0.1 * W])
     # elevation = column height minus the still-water column of the same particle lattice (removes the
@@ -387,7 +390,10 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
             "dt_s": r.dt,
             "duration_s": duration,
             "forcing_s": forcing,
+            "scheme": settings.scheme,
+            "kernel": settings.kernel,
             "alpha": settings.alpha,
+            "alpha_w": settings.alpha_w,
             "delta": settings.delta,
             "cfl": settings.cfl,
         },

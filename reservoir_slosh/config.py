@@ -304,7 +304,7 @@ SCENE = {
             "spacing_m": F("number", None, "m", "Particle spacing (overrides particles_per_depth).", gt(0)),
         },
     ),
-    "scheme": F("choice", "default", "", "SPH scheme (the paper scheme is not implemented yet).", choices=("default",)),
+    "scheme": F("choice", "default", "", "SPH scheme: default, or paper (Ono et al. 2008; ignores h_factor, alpha, delta).", choices=("default", "paper")),
     "excitation": F(
         "map",
         REQUIRED,

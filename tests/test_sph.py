@@ -209,3 +209,17 @@ def test_dam_break_front_vs_martin_moyce():
         mm = mm[mm[:, 0] <= 3.0]
         Z = np.interp(mm[:, 0], fr[:, 0], fr[:, 1])
         assert np.all(np.abs(Z / mm[:, 1] - 1) < 0.05)
+
+
+@pytest.mark.slow
+def test_paper_scheme_runs_and_overdamps_as_the_literature_says():
+    """The paper's formulation (Ono et al. 2008: summation density, cubic spline, alpha'_t = 0.49,
+    alpha'_w = 3.4) on its Table 4 small tank (L = 0.06 m, h = 0.03 m; theory 21.7 rad/s):
+    stable, and its artificial viscosity damps the sloshing by an order of magnitude more than
+    the default scheme (measured at 15/depth: paper +9.1 %, damping 22 %; default +0.5 %, ~0 %)."""
+    sec = Section.trapezoid(0.06, 0.03, 0.0)
+    wp, zp, wex = _free_decay(sec, 10, periods=5, amplitude=0.0006, settings=solver.paper_settings())
+    wd, zd, _ = _free_decay(sec, 10, periods=5, amplitude=0.0006)
+    assert wex == pytest.approx(21.70, abs=0.01)
+    assert zp > 0.05 and zp > 10 * zd
+    assert abs(wd / wex - 1) < 0.02

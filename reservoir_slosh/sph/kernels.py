@@ -189,8 +189,40 @@ def density_rate(x, z, u, w, rho, m, is_wall, order, start, end, cid, nx, nz, h,
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
-def accelerations(x, z, u, w, rho, p, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, alpha, bx, bz, ax, az):
-    """Pressure gradient, artificial viscosity (fluid-fluid) and body force on the fluid particles."""
+def summation_density(x, z, m, is_wall, order, start, end, cid, nx, nz, h, kind, rho):
+    """Classical summation density ``rho_i = sum_j m_j W_ij`` (fluid and wall neighbours, self included)."""
+    n = x.size
+    for i in nb.prange(n):
+        if is_wall[i]:
+            continue
+        c = cid[i]
+        cx = c % nx
+        cz = c // nx
+        s = 0.0
+        for dzc in range(-1, 2):
+            jz = cz + dzc
+            if jz < 0 or jz >= nz:
+                continue
+            for dxc in range(-1, 2):
+                jx = cx + dxc
+                if jx < 0 or jx >= nx:
+                    continue
+                cc = jz * nx + jx
+                if start[cc] < 0:
+                    continue
+                for kk in range(start[cc], end[cc]):
+                    j = order[kk]
+                    rx = x[i] - x[j]
+                    rz = z[i] - z[j]
+                    r2 = rx * rx + rz * rz
+                    if r2 < 4.0 * h * h:
+                        s += m[j] * _w(math.sqrt(r2), h, kind)
+        rho[i] = s
+
+
+@nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
+def accelerations(x, z, u, w, rho, p, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, alpha, alpha_w, bx, bz, ax, az):
+    """Pressure gradient, artificial viscosity (``alpha`` fluid-fluid, ``alpha_w`` fluid-wall) and body force."""
     n = x.size
     eta2 = 0.01 * h * h
     for i in nb.prange(n):
@@ -226,10 +258,15 @@ def accelerations(x, z, u, w, rho, p, m, is_wall, order, start, end, cid, nx, nz
                         continue
                     g = _dw(math.sqrt(r2), h, kind)
                     coef = pi_r2 + p[j] / (rho[j] * rho[j])
-                    if not is_wall[j] and alpha > 0.0:
-                        vr = (u[i] - u[j]) * rx + (w[i] - w[j]) * rz
+                    if not is_wall[j]:
+                        if alpha > 0.0:
+                            vr = (u[i] - u[j]) * rx + (w[i] - w[j]) * rz
+                            if vr < 0.0:
+                                coef += -alpha * c0 * (h * vr / (r2 + eta2)) / (0.5 * (rho[i] + rho[j]))
+                    elif alpha_w > 0.0:
+                        vr = u[i] * rx + w[i] * rz  # walls at rest in the tank frame
                         if vr < 0.0:
-                            coef += -alpha * c0 * (h * vr / (r2 + eta2)) / (0.5 * (rho[i] + rho[j]))
+                            coef += -alpha_w * c0 * (h * vr / (r2 + eta2)) / (0.5 * (rho[i] + rho[j]))
                     fx -= m[j] * coef * g * rx
                     fz -= m[j] * coef * g * rz
         ax[i] = fx + bx
@@ -340,10 +377,11 @@ def _interp(tab, dt_tab, t):
 
 @nb.njit(cache=True)
 def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab, av_tab, dt_tab, g,
-            x0, z0, cell, nx, nz, h, kind, c0, rho0, B, gamma, alpha, delta, p_min, order, start, end, cid, count):
+            x0, z0, cell, nx, nz, h, kind, c0, rho0, B, gamma, alpha, alpha_w, delta, p_min, summation, order, start, end, cid, count):
     """``n_steps`` kick-drift-kick steps in compiled code; returns the new time.
 
-    On entry ``ax, az`` hold the accelerations at ``t``.
+    On entry ``ax, az`` hold the accelerations at ``t``. ``summation`` selects the
+    classical summation density (paper scheme) instead of continuity + delta-SPH.
     """
     for _ in range(n_steps):
         kick(u, w, ax, az, is_wall, 0.5 * dt)
@@ -353,12 +391,15 @@ def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab
         counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count)
         bx = -_interp(ag_tab, dt_tab, t_half)
         bz = -g - _interp(av_tab, dt_tab, t_half)
-        density_rate(x, z, u, w, rho, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, rho0, delta, bx, bz, drho)
-        advance_density(rho, drho, is_wall, dt)
+        if summation:
+            summation_density(x, z, m, is_wall, order, start, end, cid, nx, nz, h, kind, rho)
+        else:
+            density_rate(x, z, u, w, rho, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, rho0, delta, bx, bz, drho)
+            advance_density(rho, drho, is_wall, dt)
         bx = -_interp(ag_tab, dt_tab, t)
         bz = -g - _interp(av_tab, dt_tab, t)
         eos(rho, rho0, B, gamma, p, is_wall, p_min)
         wall_pressure(x, z, rho, p, is_wall, order, start, end, cid, nx, nz, h, kind, bx, bz, rho0, B, gamma)
-        accelerations(x, z, u, w, rho, p, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, alpha, bx, bz, ax, az)
+        accelerations(x, z, u, w, rho, p, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, alpha, alpha_w, bx, bz, ax, az)
         kick(u, w, ax, az, is_wall, 0.5 * dt)
     return t

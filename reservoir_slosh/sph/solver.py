@@ -37,7 +37,20 @@ class Settings:
     dt: float = 0.0  # 0 = from CFL / force criteria
     max_density_variation: float = 0.05  # blow-up threshold (1 % is the accuracy flag)
     block_steps: int = 50
+    scheme: str = "default"  # or "paper" (Ono et al. 2008): see paper_settings()
+    alpha_w: float = 0.0  # artificial viscosity fluid-wall (paper: 3.4)
     p_min_factor: float = 0.0  # clip p below p_min_factor x B (0: no tension; -inf: none)
+
+
+def paper_settings(**over) -> "Settings":
+    """The formulation of Ono, Ogata & Scawthorn (2008): summation density, cubic spline,
+    Tait gamma = 7, artificial viscosity alpha'_t = 0.49 (fluid-fluid) and alpha'_w = 3.4
+    (fluid-wall), beta = 0, negative pressure clipped to zero. (Their laminar viscosity,
+    mu = 0.001 Pa s, is negligible at these scales and omitted; their wall particles are
+    replaced by this engine's dummy walls.)"""
+    base = dict(scheme="paper", kernel="cubic", h_factor=1.3, alpha=0.49, alpha_w=3.4, delta=0.0, p_min_factor=0.0)
+    base.update(over)
+    return Settings(**base)
 
 
 @dataclass
@@ -144,7 +157,7 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
         order, start, end, cid = cl
         K.eos(P.rho, s.rho0, B, s.gamma, P.p, P.is_wall, s.p_min_factor * B)
         K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, order, start, end, cid, nx, nz, h, kind, bx, bz, s.rho0, B, s.gamma)
-        K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, order, start, end, cid, nx, nz, h, kind, c0, s.alpha, bx, bz, ax, az)
+        K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, order, start, end, cid, nx, nz, h, kind, c0, s.alpha, s.alpha_w, bx, bz, ax, az)
 
     def density(tt, cl):
         bx, bz = force(tt)
@@ -158,6 +171,9 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
     az = np.zeros(P.n)
     drho = np.zeros(P.n)
     fluid = ~P.is_wall
+    if s.scheme == "paper":
+        o0, st0, en0, ci0 = cells()
+        K.summation_density(P.x, P.z, P.m, P.is_wall, o0, st0, en0, ci0, nx, nz, h, kind, P.rho)
     accel(0.0, cells())
     c_order = np.empty(P.n, np.int64)
     c_start = np.empty(nx * nz, np.int64)
@@ -173,7 +189,7 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
         t = K.advance(
             P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, ax, az, drho, t, dt, nb,
             excitation.ag, excitation.av, excitation.dt, s.g, x0, z0, cell, nx, nz, h, kind, c0, s.rho0, B, s.gamma,
-            s.alpha, s.delta, p_min, c_order, c_start, c_end, c_cid, c_count,
+            s.alpha, s.alpha_w, s.delta, p_min, s.scheme == "paper", c_order, c_start, c_end, c_cid, c_count,
         )  # fmt: skip
         step += nb
         # --- checks
