@@ -141,3 +141,29 @@ def test_escalation_budget_and_plots(tmp_path):
     # the cost estimate is proportional to the section width (particles) at a fixed spacing
     c = tier2_cost_hours(np.array([4.0, 4.0]), np.array([1.0, 1.0]), np.array([50.0, 200.0]), np.array([10.0, 10.0]))
     assert c[1] == pytest.approx(4 * c[0]) and c[0] > 0
+
+
+def test_record_and_table_spectrum_references(tmp_path):
+    """`record:FILE` (0.5 % spectrum on a log grid, interpolated) and `table:FILE` references agree with
+    the single-pond assessment using the same ground motion."""
+    import shutil
+
+    shutil.copy(ROOT / "tests" / "data" / "RSN1106_KOBE_KJM000.AT2", tmp_path / "kobe.AT2")
+    (tmp_path / "spec.csv").write_text("T,Sa\n0.1,0.5\n1.0,1.0\n4.0,0.25\n")
+    inv = tmp_path / "inv.csv"
+    inv.write_text(
+        "id,bottom_width,depth,slope,freeboard,spectrum\n"
+        "R1,30,5,1:0.5,0.6,record:kobe.AT2\n"
+        "T1,30,5,1:0.5,0.6,table:spec.csv:0.05:g\n"
+    )
+    run(inv, tmp_path / "o", plots=False)
+    rows = {r["id"]: r for r in read_csv(tmp_path / "o" / "results.csv")}
+    cfg, base = config.load(ROOT / "configs" / "treatment_basin_kobe.yaml")
+    single = api.public(api.assess(cfg, base))
+    # the batch interpolates the record's spectrum on a 240-period grid: within 1 %
+    assert float(rows["R1"]["wave_height_m"]) == pytest.approx(single["wave_height_m"]["max"], rel=0.01)
+    # table: Sa at T1 follows the constant-Sd rule beyond 4 s, converted from 5 % to 0.5 % with eta
+    T1 = float(rows["T1"]["period_s"])
+    eta = (10 / 5.5) ** 0.5
+    assert float(rows["T1"]["sa_m_s2"]) == pytest.approx(0.25 * 9.81 * (4.0 / T1) ** 2 * eta, rel=1e-6)
+    assert "long-period rule" in rows["T1"]["warnings"]

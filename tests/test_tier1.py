@@ -214,3 +214,21 @@ def test_tier1_path_does_not_import_numba():
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip().splitlines()[-1] == "False"
+
+
+def test_assess_surveyed_profile_and_table_spectrum(tmp_path):
+    """A surveyed bed profile (asymmetric) under a user spectrum table: both shorelines are checked
+    and the larger utilisation governs."""
+    (tmp_path / "bed.csv").write_text("x,z\n0,101.5\n6,99\n20,97\n28,97\n31,101.5\n")
+    (tmp_path / "spec.csv").write_text("T,Sa\n0.1,0.4\n1.0,0.8\n5.0,0.2\n")
+    c = {
+        "reservoir": {"profile": "bed.csv", "water_level": 100.8, "freeboard": 0.7},
+        "ground_motion": {"spectrum": {"type": "table", "file": "spec.csv", "units": "g", "damping": 0.05}},
+    }
+    cfg, base = config.load(write_cfg(tmp_path, c))
+    r = api.public(api.assess(cfg, base))
+    assert r["section"]["kind"] == "polygon"
+    assert r["modes"][0]["symmetry"] == "none"
+    hl, hr = r["wave_height_m"]["left"], r["wave_height_m"]["right"]
+    assert hl != pytest.approx(hr, rel=1e-3)  # asymmetric banks: different run-up factors
+    assert r["utilisation"]["max"] == pytest.approx(max(hl, hr) / 0.7)
