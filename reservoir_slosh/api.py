@@ -406,6 +406,7 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
         "steps": r.steps,
         "wall_time_s": r.wall_time_s,
         "max_density_variation": r.max_density_variation,
+        "mechanical_energy_change_j_per_m": r.energy_end_j_per_m - r.energy_start_j_per_m,
         "flags": r.flags,
         "probe_x_m": xs.tolist(),
         "_probes": (r.time_s, eta),

@@ -223,3 +223,41 @@ def test_paper_scheme_runs_and_overdamps_as_the_literature_says():
     assert wex == pytest.approx(21.70, abs=0.01)
     assert zp > 0.05 and zp > 10 * zd
     assert abs(wd / wex - 1) < 0.02
+
+
+def test_momentum_conserved_without_walls_or_gravity():
+    """Pairwise forces are antisymmetric: a free blob with random velocities keeps its total momentum."""
+    from reservoir_slosh.sph.scene import Particles
+
+    rng = np.random.default_rng(5)
+    dx = 0.01
+    ix, iz = np.meshgrid(np.arange(20), np.arange(20))
+    x = (ix.ravel() + 0.5) * dx + rng.normal(0, 0.05 * dx, ix.size)
+    z = (iz.ravel() + 0.5) * dx + rng.normal(0, 0.05 * dx, ix.size)
+    n = x.size
+    P = Particles(x, z, rng.normal(0, 0.05, n), rng.normal(0, 0.05, n), np.full(n, 1000.0), np.zeros(n), np.full(n, 0.1), np.zeros(n, bool), dx, np.full(n, dx * dx), rng.uniform(0, 50, n))
+    P.init_density(1000.0, 1000.0 * 5.0**2 / 7.0)  # what the run sets: masses fixed from here on
+    px0, pz0 = float(np.sum(P.m * P.u)), float(np.sum(P.m * P.w))
+    st = solver.Settings(g=0.0, c0=5.0, alpha=0.05)
+    r = solver.run(P, st, solver.Excitation.none(), 200 * 0.25 * 2 * dx / 5.0, depth=0.2)
+    assert r.energy_end_j_per_m < r.energy_start_j_per_m  # artificial viscosity dissipates; reported
+    scale = float(np.sum(P.m * np.hypot(P.u, P.w)))
+    assert abs(np.sum(P.m * P.u) - px0) < 1e-10 * scale
+    assert abs(np.sum(P.m * P.w) - pz0) < 1e-10 * scale
+
+
+def test_constant_ground_acceleration_tilts_the_surface():
+    """Tank-frame body force: under a steady a_g the free surface of a rectangle tilts to slope -a_g/g
+    (hydrostatics in the accelerating frame). a_g = 0.05 g ramped over 1 s, held, motion damped by alpha."""
+    L, h = 1.0, 0.5
+    dx = h / 10
+    P = build_particles(Section.trapezoid(L, h, 0.0), dx, crest=0.3)
+    dt_e = 0.01
+    t = np.arange(0, 6.0, dt_e)
+    ag = 0.05 * 9.81 * np.clip(t / 1.0, 0, 1)
+    ex = solver.Excitation(ag, np.zeros_like(ag), dt_e)
+    xs = np.array([-0.3, 0.3])
+    r = solver.run(P, solver.Settings(alpha=0.3), ex, 5.5, probe_x=xs, depth=h)
+    late = r.time_s > 4.0
+    slope = np.mean((r.probes[late, 1] - r.probes[late, 0]) / (xs[1] - xs[0]))
+    assert slope == pytest.approx(-0.05, abs=0.005)  # 10 % of the imposed slope

@@ -64,6 +64,8 @@ class RunResult:
     c0: float
     particles: int
     flags: list = field(default_factory=list)
+    energy_start_j_per_m: float = 0.0  # kinetic + potential energy of the fluid [J/m]
+    energy_end_j_per_m: float = 0.0
 
 
 def auto_c0(depth: float, extra_speed: float = 0.0, g: float = 9.81) -> float:
@@ -119,11 +121,14 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
     h = s.h_factor * dx
     kind = K.WENDLAND if s.kernel == "wendland" else K.CUBIC
     c0 = s.c0 if s.c0 > 0 else auto_c0(depth, 0.0, s.g)
+    if not c0 > 0:
+        raise InputError("settings.c0", c0, "> 0 m/s (give c0 when there is no gravity)")
     B = s.rho0 * c0 * c0 / s.gamma
     if P.p0 is not None:
         P.init_density(s.rho0, B, s.gamma)
     dt = s.dt if s.dt > 0 else s.cfl * h / c0
-    dt = min(dt, 0.25 * math.sqrt(h / s.g))
+    if s.g > 0:
+        dt = min(dt, 0.25 * math.sqrt(h / s.g))  # force criterion
     cell = 2.0 * h
     x0 = float(P.x.min() - cell)
     z0 = float(P.z.min() - cell)
@@ -175,6 +180,7 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
         o0, st0, en0, ci0 = cells()
         K.summation_density(P.x, P.z, P.m, P.is_wall, o0, st0, en0, ci0, nx, nz, h, kind, P.rho)
     accel(0.0, cells())
+    e_start = 0.5 * float(np.sum(P.m[fluid] * (P.u[fluid] ** 2 + P.w[fluid] ** 2))) + s.g * float(np.sum(P.m[fluid] * P.z[fluid]))
     c_order = np.empty(P.n, np.int64)
     c_start = np.empty(nx * nz, np.int64)
     c_end = np.empty(nx * nz, np.int64)
@@ -235,6 +241,8 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
         if progress:
             progress(t, duration, step, time.perf_counter() - t_wall)
     wall = time.perf_counter() - t_wall
+    fl = ~P.is_wall
+    e_end = 0.5 * float(np.sum(P.m[fl] * (P.u[fl] ** 2 + P.w[fl] ** 2))) + s.g * float(np.sum(P.m[fl] * P.z[fl]))
     if max_var > 0.01:
         flags.append(f"maximum density variation {100 * max_var:.2f} % exceeds 1 %: raise the speed of sound for accuracy")
-    return RunResult(times[:k_out], probes[:k_out], step, wall, max_var, dt, c0, P.n, flags)
+    return RunResult(times[:k_out], probes[:k_out], step, wall, max_var, dt, c0, P.n, flags, e_start, e_end)
