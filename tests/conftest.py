@@ -11,3 +11,9 @@ G = 9.81
 @pytest.fixture(scope="session")
 def g():
     return G
+
+# hypothesis keeps no example database in the working tree (tests write only under tmp_path)
+from hypothesis import settings as _hyp_settings
+
+_hyp_settings.register_profile("no-db", database=None)
+_hyp_settings.load_profile("no-db")
