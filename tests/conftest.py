@@ -1,6 +1,10 @@
 import os
+import tempfile
 
 import pytest
+
+# hypothesis' storage (example database, caches) goes to a temporary folder, not the working tree
+os.environ.setdefault("HYPOTHESIS_STORAGE_DIRECTORY", os.path.join(tempfile.gettempdir(), "reservoir-slosh-hypothesis"))
 
 # Tests must never write outside tmp_path; keep matplotlib's cache there too.
 os.environ.setdefault("MPLBACKEND", "Agg")
