@@ -75,8 +75,8 @@ def test_vectorised_and_ranges():
 )
 def test_property_omega_falls_with_slope_and_width(L, h, th, dth, dL):
     """At fixed h, omega_1 decreases as theta grows and as L grows (wider basin, longer period)."""
-    if L == 0.0 and th == 0.0:
-        L = 1.0  # a zero-width slot is not a section
+    if L < 1e-3 * h and th < 1.0:
+        L = h  # a (near) zero-width slot is not a reservoir section
     if L / h > table.L_OVER_H_MAX / 1.6:
         L = h * table.L_OVER_H_MAX / 1.6
     w0, _ = table.lookup(L, h, th)
