@@ -6,6 +6,12 @@ Every function takes domain objects (or plain values), returns plain results
 
 from __future__ import annotations
 
+import math as _math
+import time as _time
+from pathlib import Path as _Path
+
+import numpy as _np
+
 from .errors import InputError
 from .geometry import Section
 from .rom.modes import METHODS, ModalResult, natural_modes
@@ -36,12 +42,6 @@ def frequency(section: Section, method: str = "exact", n_modes: int = 3, g: floa
 
 
 # ---------------------------------------------------------------------- Tier 1 assessment
-import math as _math
-import time as _time
-from pathlib import Path as _Path
-
-import numpy as _np
-
 REFERENCES = [
     "Ono, K., Ogata, M., Scawthorn, C. (2008). Sloshing of water in reservoirs with sloping walls (equivalent tank, eqs. 18-20).",
     "Nigam, N. C., Jennings, P. C. (1969). Calculation of response spectra from strong-motion earthquake records. BSSA 59(2).",
@@ -51,8 +51,6 @@ REFERENCES = [
 
 def build_section(res: dict, base: _Path | None = None) -> Section:
     """Section from a validated ``reservoir`` config block."""
-    import math
-
     base = base or _Path(".")
     if res.get("profile"):
         from .profile_io import section_from_profile_file
@@ -65,7 +63,7 @@ def build_section(res: dict, base: _Path | None = None) -> Section:
     L = res.get("bottom_width")
     if L is None:
         W = res["surface_width"]
-        L = W - h * (math.tan(math.radians(tl)) + math.tan(math.radians(tr)))
+        L = W - h * (_math.tan(_math.radians(tl)) + _math.tan(_math.radians(tr)))
         if L < -1e-9 * W:
             raise InputError(
                 "reservoir.surface_width", W, f">= {W - L:g} m, the width of the banks alone at depth {h:g} m and these slopes"
@@ -182,13 +180,7 @@ def assess(cfg: dict, base: _Path | None = None) -> dict:
         record = load_record(gm["record"], base, cfg["reservoir"]["azimuth_deg"])
         rs_grid = response_spectrum(record, None, zeta)
         i = int(_np.argmax(rs_grid.psa_m_s2))
-        hi = rs_grid.psa_m_s2 >= rs_grid.psa_m_s2[i] / _math.sqrt(2.0)
-        lo_i, hi_i = i, i
-        while lo_i > 0 and hi[lo_i - 1]:
-            lo_i -= 1
-        while hi_i < hi.size - 1 and hi[hi_i + 1]:
-            hi_i += 1
-        band = (float(rs_grid.period_s[lo_i]), float(rs_grid.period_s[hi_i]))
+        band = rs_grid.peak_band()
 
         def sa_at(T):
             rs = response_spectrum(record, T, zeta)
@@ -212,9 +204,7 @@ def assess(cfg: dict, base: _Path | None = None) -> dict:
     r = cfg["reservoir"]
     fb_l = section.freeboard_left
     fb_r = section.freeboard_right
-    ut_l = heights.left_m / fb_l if fb_l > 0 else _math.inf
-    ut_r = heights.right_m / fb_r if fb_r > 0 else _math.inf
-    ut = max(ut_l, ut_r)
+    ut_l, ut_r, ut = resp.utilisation(heights.left_m, heights.right_m, fb_l, fb_r)
     verdict = resp.verdict(ut, an["marginal_utilisation"])
 
     modes_out = []
@@ -237,7 +227,7 @@ def assess(cfg: dict, base: _Path | None = None) -> dict:
     T_eq = _np.array(eq_modal.period_s)
     sa_eq, _ = sa_at(T_eq)
     h_eq = resp.spectral_wave_heights(eq_modal, sa_eq, an["combination"], g)
-    ut_eq = max(h_eq.left_m / fb_l if fb_l > 0 else _math.inf, h_eq.right_m / fb_r if fb_r > 0 else _math.inf)
+    ut_eq = resp.utilisation(h_eq.left_m, h_eq.right_m, fb_l, fb_r)[2]
     comparison = {
         "mode_method": method,
         "period_1_s": float(periods[0]),
@@ -320,8 +310,6 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
     damping, particles, steps, wall time, maximum density variation) plus
     ``_probes`` (time and elevations near both walls) for the renderers.
     """
-    import math
-
     from .sph import solver
     from .sph.identify import fit_damped
     from .sph.scene import build_particles
@@ -332,7 +320,7 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
     dx = res["spacing_m"] or h / res["particles_per_depth"]
     modal = natural_modes(section, "exact", max(3, scene["excitation"]["mode"]))
     w1 = modal.omega_rad_s[0]
-    T1 = 2 * math.pi / w1
+    T1 = 2 * _math.pi / w1
     ex = scene["excitation"]
     eta0 = None
     if ex["type"] == "free_decay":
@@ -341,8 +329,7 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
         eta0 = lambda x: A * _np.interp(x, m.surface_x_m, m.surface_shape)  # noqa: E731
         excitation = solver.Excitation.none()
         forcing = 0.0
-        duration = ex["duration_s"] or 8 * 2 * math.pi / m.omega_rad_s
-        tail = 0.0
+        duration = ex["duration_s"] or 8 * 2 * _math.pi / m.omega_rad_s
     elif ex["type"] == "harmonic":
         excitation = solver.Excitation.harmonic(ex["amplitude_m"], ex["period_s"], ex["duration_s"])
         forcing = ex["duration_s"]

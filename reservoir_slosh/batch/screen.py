@@ -23,7 +23,7 @@ from ..errors import InputError
 from ..geometry import Section
 from ..rom import equivalent, table
 from ..rom.modes import FORMULA_WARNING_PCT, natural_modes
-from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT
+from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT, nonlinearity, utilisation, verdicts
 from .inventory import Inventory
 
 RESULT_COLUMNS = (
@@ -88,13 +88,12 @@ def _record_spectrum(path: str, units, damping):
     grid = np.geomspace(0.05, 500.0, 240)
     rs = response_spectrum(rec, grid, damping)
     lT, lS = np.log(grid), np.log(np.maximum(rs.psa_m_s2, 1e-300))
-    i = int(np.argmax(rs.psa_m_s2))
 
     def fn(T):
         T = np.asarray(T, float)
         return np.exp(np.interp(np.log(T), lT, lS)), np.zeros(T.shape, bool)
 
-    return fn, math.inf, (float(grid[max(i - 3, 0)]), float(grid[min(i + 3, grid.size - 1)]))
+    return fn, math.inf, rs.peak_band()
 
 
 def screen(inv: Inventory, settings: Settings) -> dict:
@@ -140,11 +139,10 @@ def screen(inv: Inventory, settings: Settings) -> dict:
     H = np.maximum(Hl, Hr)
     sa1, sa3 = sa[0], sa[2]
     fb = inv.freeboard
-    with np.errstate(divide="ignore", invalid="ignore"):
-        ut = np.where(fb > 0, H / fb, np.inf)
-    verdict = np.where(ut > 1.0, "EXCEEDS", np.where(ut >= settings.marginal, "MARGINAL", "PASS"))
-    steep = H / h
-    urs = H * (2 * W) ** 2 / h**3
+    ut = utilisation(Hl, Hr, fb, fb)[2]
+    verdict = verdicts(ut, settings.marginal)
+    nl = nonlinearity(H, h, W)
+    steep, urs = nl["height_over_depth"], nl["ursell"]
     big_err = np.abs(ferr) > FORMULA_WARNING_PCT
     warn = []
     for k in range(n):

@@ -53,6 +53,18 @@ class ResponseSpectrum:
     pga_m_s2: float
     peak_after_record: np.ndarray  # bool: Sd reached in the free vibration after the record
 
+    def peak_band(self) -> tuple[float, float]:
+        """Periods [s] bounding the contiguous band around the PSa peak where PSa >= peak / sqrt(2)."""
+        psa = self.psa_m_s2
+        i = int(np.argmax(psa))
+        hi = psa >= psa[i] / math.sqrt(2.0)
+        lo_i = hi_i = i
+        while lo_i > 0 and hi[lo_i - 1]:
+            lo_i -= 1
+        while hi_i < hi.size - 1 and hi[hi_i + 1]:
+            hi_i += 1
+        return float(self.period_s[lo_i]), float(self.period_s[hi_i])
+
     def to_dict(self) -> dict:
         return {
             "damping": self.damping,

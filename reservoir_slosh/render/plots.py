@@ -16,34 +16,47 @@ def _plt():
     return plt
 
 
+def save(fig, path, dpi: int = 110) -> Path:
+    """Write ``fig`` as PNG to ``path`` and close it."""
+    import matplotlib.pyplot as plt
+
+    path = Path(path)
+    fig.savefig(path, dpi=dpi)
+    plt.close(fig)
+    return path
+
+
+def _draw_section(ax, sec, bed_label: str = "bed", still_ls: str = "-") -> None:
+    """Wet area, bed polyline and the still-water line."""
+    wet = sec.wet_polygon()
+    ax.fill(wet[:, 0], wet[:, 1], color="#cfe3f5", lw=0)
+    ax.plot(sec.bed[:, 0], sec.bed[:, 1], color="#6b4f2a", lw=2, label=bed_label)
+    ax.axhline(0, color="#2b6cb0", lw=0.8, ls=still_ls, label="still water" if still_ls != "-" else None)
+
+
+def _surface_shape(mode, sec, x) -> np.ndarray:
+    """Free-surface shape of ``mode`` at ``x`` (the FE shape, or the equivalent rectangle's)."""
+    if mode.surface_x_m is not None:
+        return np.interp(x, mode.surface_x_m, mode.surface_shape)
+    return -np.cos(mode.number * np.pi * (x - sec.x_left) / sec.surface_width)
+
+
 def plot_modes(result, path: str | Path) -> Path:
     """Cross-section with still water and the free-surface shapes of the modes."""
     plt = _plt()
     sec = result.section
     fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
-    bed = sec.bed
-    wet = sec.wet_polygon()
-    ax.fill(wet[:, 0], wet[:, 1], color="#cfe3f5", lw=0)
-    ax.plot(bed[:, 0], bed[:, 1], color="#6b4f2a", lw=2, label="bed")
-    ax.axhline(0, color="#2b6cb0", lw=0.8)
+    _draw_section(ax, sec)
     amp = 0.15 * sec.depth
     for m in result.modes:
-        if m.surface_x_m is not None:
-            x, s = m.surface_x_m, m.surface_shape
-        else:
-            x = np.linspace(sec.x_left, sec.x_right, 200)
-            xi = (x - sec.x_left) / sec.surface_width
-            s = -np.cos(m.number * np.pi * xi)
-        ax.plot(x, amp * s, lw=1.5, label=f"mode {m.number}: T = {m.period_s:.3g} s")
+        x = m.surface_x_m if m.surface_x_m is not None else np.linspace(sec.x_left, sec.x_right, 200)
+        ax.plot(x, amp * _surface_shape(m, sec, x), lw=1.5, label=f"mode {m.number}: T = {m.period_s:.3g} s")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("z [m]")
     ax.set_title(f"Sloshing modes ({result.method}); shapes not to scale")
     ax.legend(fontsize=8, loc="lower right")
     ax.set_aspect("auto")
-    path = Path(path)
-    fig.savefig(path, dpi=120)
-    plt.close(fig)
-    return path
+    return save(fig, path, dpi=120)
 
 
 def plot_record_spectrum(rs, record, path) -> Path:
@@ -59,10 +72,7 @@ def plot_record_spectrum(rs, record, path) -> Path:
     a2.set_ylabel("Sd [m]")
     a2.grid(True, which="both", alpha=0.3)
     fig.suptitle(f"{Path(record.source).name}: damping {100 * rs.damping:g} %, PGA {record.pga:.3g} m/s2")
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save(fig, path)
 
 
 def plot_assessment_spectrum(result: dict, path) -> Path:
@@ -91,10 +101,7 @@ def plot_assessment_spectrum(result: dict, path) -> Path:
     ax.legend(fontsize=8)
     name = result["ground_motion"].get("spectrum", {}).get("name") or Path(result["ground_motion"].get("record", {}).get("source", "record")).name
     ax.set_title(name)
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save(fig, path)
 
 
 def plot_section_wave(result: dict, path) -> Path:
@@ -103,10 +110,7 @@ def plot_section_wave(result: dict, path) -> Path:
     sec = result["_section"]
     modal = result["_modal"]
     fig, ax = plt.subplots(figsize=(9, 3.8), constrained_layout=True)
-    wet = sec.wet_polygon()
-    ax.fill(wet[:, 0], wet[:, 1], color="#cfe3f5", lw=0)
-    ax.plot(sec.bed[:, 0], sec.bed[:, 1], color="#6b4f2a", lw=2, label="bed / bank")
-    ax.axhline(0, color="#2b6cb0", lw=0.8, ls="--", label="still water")
+    _draw_section(ax, sec, "bed / bank", "--")
     fb = result["freeboard_m"]
     ax.plot([sec.bed[0, 0]], [fb["left"]], "v", color="k")
     ax.plot([sec.bed[-1, 0]], [fb["right"]], "v", color="k", label="crest")
@@ -116,22 +120,15 @@ def plot_section_wave(result: dict, path) -> Path:
     for m, md in zip(modal.modes, result["modes"]):
         if md["wave_height_right_m"] == 0 and md["wave_height_left_m"] == 0:
             continue
-        if m.surface_x_m is not None:
-            shape = np.interp(x, m.surface_x_m, m.surface_shape)
-        else:
-            shape = -np.cos(m.number * np.pi * (x - sec.x_left) / sec.surface_width)
-        amp = md["sa_m_s2"] / 9.81 * m.participation_m
-        env2 += (amp * shape) ** 2
+        amp = md["sa_g"] * m.participation_m  # Gamma_n Sa / g, with the run's g
+        env2 += (amp * _surface_shape(m, sec, x)) ** 2
     env = np.sqrt(env2)
     ax.plot(x, env, color="C3", lw=1.5, label="linear wave envelope (SRSS)")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("z [m]")
     ax.set_title(f"verdict {result['verdict']}: wave {result['wave_height_m']['max']:.2f} m vs freeboard {min(fb['left'], fb['right']):.2f} m")
     ax.legend(fontsize=8, loc="lower center", ncol=4)
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save(fig, path)
 
 
 def plot_time_history(result: dict, path) -> Path:
@@ -149,7 +146,4 @@ def plot_time_history(result: dict, path) -> Path:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     ax.set_title("Tier 1 linear modal time history")
-    path = Path(path)
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-    return path
+    return save(fig, path)

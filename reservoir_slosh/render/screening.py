@@ -16,6 +16,7 @@ def plot_screening(res: dict, out: Path, settings) -> list[Path]:
     import matplotlib.pyplot as plt
 
     from ..batch.screen import resolve_spectrum
+    from .plots import save
 
     out = Path(out)
     ut = np.array([np.nan if v is None else v for v in res["utilisation"]], float)
@@ -32,9 +33,7 @@ def plot_screening(res: dict, out: Path, settings) -> list[Path]:
     ax.set_xlabel("utilisation = wave height / freeboard")
     ax.set_ylabel("ponds")
     ax.legend()
-    paths.append(out / "utilisation_hist.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(save(fig, out / "utilisation_hist.png"))
 
     fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
     common = max(set(res["spectrum"]), key=res["spectrum"].count)
@@ -48,9 +47,7 @@ def plot_screening(res: dict, out: Path, settings) -> list[Path]:
     ax.set_xlabel("first-mode period [s]")
     ax.set_ylabel("utilisation")
     ax.legend(fontsize=8)
-    paths.append(out / "period_vs_utilisation.png")
-    fig.savefig(paths[-1], dpi=110)
-    plt.close(fig)
+    paths.append(save(fig, out / "period_vs_utilisation.png"))
 
     lat = np.array([np.nan if v is None else v for v in res["lat"]], float)
     lon = np.array([np.nan if v is None else v for v in res["lon"]], float)
@@ -63,7 +60,5 @@ def plot_screening(res: dict, out: Path, settings) -> list[Path]:
         ax.set_ylabel("latitude [deg]")
         ax.set_aspect(1.0 / np.cos(np.radians(np.nanmean(lat))))
         ax.legend(fontsize=8)
-        paths.append(out / "map.png")
-        fig.savefig(paths[-1], dpi=110)
-        plt.close(fig)
+        paths.append(save(fig, out / "map.png"))
     return paths

@@ -125,12 +125,26 @@ def nonlinearity(height_m: float, depth_m: float, surface_width_m: float) -> dic
     }
 
 
+def verdicts(utilisation, marginal: float = 0.8) -> np.ndarray:
+    """Vectorised verdict: ``PASS`` below ``marginal``, ``MARGINAL`` up to 1, ``EXCEEDS`` above 1
+    (an infinite utilisation, a wave against zero freeboard, exceeds), ``UNKNOWN`` for NaN."""
+    u = np.asarray(utilisation, dtype=float)
+    return np.where(
+        np.isnan(u), "UNKNOWN", np.where(u > 1.0, "EXCEEDS", np.where(u >= marginal, "MARGINAL", "PASS"))
+    )
+
+
 def verdict(utilisation: float, marginal: float = 0.8) -> str:
-    """``PASS`` below ``marginal``, ``MARGINAL`` up to 1, ``EXCEEDS`` above 1."""
-    if not math.isfinite(utilisation):
-        return "UNKNOWN"
-    if utilisation > 1.0:
-        return "EXCEEDS"
-    if utilisation >= marginal:
-        return "MARGINAL"
-    return "PASS"
+    """The verdict of one utilisation (see :func:`verdicts`)."""
+    return str(verdicts(utilisation, marginal))
+
+
+def utilisation(height_left_m: float, height_right_m: float, freeboard_left_m: float, freeboard_right_m: float):
+    """Wave height over freeboard at each shoreline and the governing (larger) one;
+    ``inf`` where the freeboard is zero. Works on scalars and arrays."""
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ul = np.where(np.asarray(freeboard_left_m) > 0, np.asarray(height_left_m) / freeboard_left_m, np.inf)
+        ur = np.where(np.asarray(freeboard_right_m) > 0, np.asarray(height_right_m) / freeboard_right_m, np.inf)
+    if ul.ndim == 0:
+        return float(ul), float(ur), float(max(ul, ur))
+    return ul, ur, np.maximum(ul, ur)
