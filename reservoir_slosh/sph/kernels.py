@@ -363,8 +363,9 @@ def counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count):
             end[c] = -1
 
 
-@nb.njit(inline="always", cache=True)
-def _interp(tab, dt_tab, t):
+@nb.njit(cache=True)
+def interp(tab, dt_tab, t):
+    """Tabulated excitation at time ``t``: linear between samples, 0 after the table ends."""
     if tab.size == 0:
         return 0.0
     s = t / dt_tab
@@ -389,15 +390,15 @@ def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab
         t_half = t + 0.5 * dt
         t = t + dt
         counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count)
-        bx = -_interp(ag_tab, dt_tab, t_half)
-        bz = -g - _interp(av_tab, dt_tab, t_half)
+        bx = -interp(ag_tab, dt_tab, t_half)
+        bz = -g - interp(av_tab, dt_tab, t_half)
         if summation:
             summation_density(x, z, m, is_wall, order, start, end, cid, nx, nz, h, kind, rho)
         else:
             density_rate(x, z, u, w, rho, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, rho0, delta, bx, bz, drho)
             advance_density(rho, drho, is_wall, dt)
-        bx = -_interp(ag_tab, dt_tab, t)
-        bz = -g - _interp(av_tab, dt_tab, t)
+        bx = -interp(ag_tab, dt_tab, t)
+        bz = -g - interp(av_tab, dt_tab, t)
         eos(rho, rho0, B, gamma, p, is_wall, p_min)
         wall_pressure(x, z, rho, p, is_wall, order, start, end, cid, nx, nz, h, kind, bx, bz, rho0, B, gamma)
         accelerations(x, z, u, w, rho, p, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, alpha, alpha_w, bx, bz, ax, az)

@@ -102,14 +102,15 @@ class Excitation:
         return Excitation(np.asarray(record.acc, float), av, record.dt)
 
     def __call__(self, t: float) -> tuple[float, float]:
-        if self.ag.size == 0:
-            return 0.0, 0.0
-        s = t / self.dt
-        k = int(s)
-        if k >= self.ag.size - 1:
-            return 0.0, 0.0
-        f = s - k
-        return (1 - f) * self.ag[k] + f * self.ag[k + 1], (1 - f) * self.av[k] + f * self.av[k + 1]
+        """(a_g, a_v) at time ``t`` [m/s^2], interpolated exactly as the compiled loop does."""
+        return K.interp(self.ag, self.dt, t), K.interp(self.av, self.dt, t)
+
+
+def _energies(P: Particles, g: float) -> tuple[float, float]:
+    """Kinetic and mechanical (kinetic + potential) energy of the fluid [J/m]."""
+    f = ~P.is_wall
+    ke = 0.5 * float(np.sum(P.m[f] * (P.u[f] ** 2 + P.w[f] ** 2)))
+    return ke, ke + g * float(np.sum(P.m[f] * P.z[f]))
 
 
 def run(P: Particles, settings: Settings, excitation: "Excitation", duration: float, probe_x=None, depth: float = 1.0, progress=None) -> RunResult:
@@ -141,53 +142,34 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
     n_out = n_steps // s.block_steps + 2
     times = np.zeros(n_out)
     probes = np.zeros((n_out, probe_x.size))
-    ax = np.zeros(P.n)
-    az = np.zeros(P.n)
-    drho = np.zeros(P.n)
     flags: list[str] = []
-    fluid = ~P.is_wall
     max_var = 0.0
     t = 0.0
     k_out = 0
 
-    def force(tt):
-        ag, av = excitation(tt)
-        return -ag, -s.g - av
+    p_min = s.p_min_factor * B
 
-    def cells():
-        return K.build_cells(P.x, P.z, x0, z0, cell, nx, nz)
-
-    def accel(tt, cl):
-        bx, bz = force(tt)
-        order, start, end, cid = cl
-        K.eos(P.rho, s.rho0, B, s.gamma, P.p, P.is_wall, s.p_min_factor * B)
-        K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, order, start, end, cid, nx, nz, h, kind, bx, bz, s.rho0, B, s.gamma)
-        K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, order, start, end, cid, nx, nz, h, kind, c0, s.alpha, s.alpha_w, bx, bz, ax, az)
-
-    def density(tt, cl):
-        bx, bz = force(tt)
-        order, start, end, cid = cl
-        K.density_rate(P.x, P.z, P.u, P.w, P.rho, P.m, P.is_wall, order, start, end, cid, nx, nz, h, kind, c0, s.rho0, s.delta, bx, bz, drho)
-
-    # initial sort for locality
+    # initial sort for locality, then the accelerations at t = 0 (advance() expects them on entry)
     order, _, _, _ = K.build_cells(P.x, P.z, x0, z0, cell, nx, nz)
     P.reorder(order)
     ax = np.zeros(P.n)
     az = np.zeros(P.n)
     drho = np.zeros(P.n)
     fluid = ~P.is_wall
+    order, start, end, cid = K.build_cells(P.x, P.z, x0, z0, cell, nx, nz)
     if s.scheme == "paper":
-        o0, st0, en0, ci0 = cells()
-        K.summation_density(P.x, P.z, P.m, P.is_wall, o0, st0, en0, ci0, nx, nz, h, kind, P.rho)
-    accel(0.0, cells())
-    e_start = 0.5 * float(np.sum(P.m[fluid] * (P.u[fluid] ** 2 + P.w[fluid] ** 2))) + s.g * float(np.sum(P.m[fluid] * P.z[fluid]))
+        K.summation_density(P.x, P.z, P.m, P.is_wall, order, start, end, cid, nx, nz, h, kind, P.rho)
+    ag0, av0 = excitation(0.0)
+    bx, bz = -ag0, -s.g - av0
+    K.eos(P.rho, s.rho0, B, s.gamma, P.p, P.is_wall, p_min)
+    K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, order, start, end, cid, nx, nz, h, kind, bx, bz, s.rho0, B, s.gamma)
+    K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, order, start, end, cid, nx, nz, h, kind, c0, s.alpha, s.alpha_w, bx, bz, ax, az)
+    ke_max, e_start = _energies(P, s.g)
     c_order = np.empty(P.n, np.int64)
     c_start = np.empty(nx * nz, np.int64)
     c_end = np.empty(nx * nz, np.int64)
     c_cid = np.empty(P.n, np.int64)
     c_count = np.empty(nx * nz, np.int64)
-    p_min = s.p_min_factor * B
-    ke0 = None
     t_wall = time.perf_counter()
     step = 0
     while step < n_steps:
@@ -217,17 +199,13 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
             )
         if P.x.min() < x0 or P.x.max() > x1 or P.z.min() < z0:
             raise SolverError(f"SPH blow-up at t = {t:.4g} s: particles left the domain (through a wall); reduce the time step or check the wall layers")
-        ke = 0.5 * float(np.sum(P.m[fluid] * (P.u[fluid] ** 2 + P.w[fluid] ** 2)))
-        em = ke + s.g * float(np.sum(P.m[fluid] * P.z[fluid]))  # mechanical energy (no compression part)
-        ag, av = excitation(t)
-        if ke0 is None:
-            ke0 = em
-            ke_max = ke
+        ke, em = _energies(P, s.g)  # mechanical energy (no compression part)
         ke_max = max(ke_max, ke)
+        ag, av = excitation(t)
         # a rise of the centre of mass by 2 % of the depth without forcing is not physics
-        if ag == 0.0 and av == 0.0 and (em - ke0) > 0.02 * float(np.sum(P.m[fluid])) * s.g * depth + ke_max:
+        if ag == 0.0 and av == 0.0 and (em - e_start) > 0.02 * float(np.sum(P.m[fluid])) * s.g * depth + ke_max:
             raise SolverError(
-                f"SPH blow-up at t = {t:.4g} s: mechanical energy grew by {em - ke0:.3g} J/m with no forcing; reduce the time step"
+                f"SPH blow-up at t = {t:.4g} s: mechanical energy grew by {em - e_start:.3g} J/m with no forcing; reduce the time step"
             )
         # re-sort for locality
         order, _, _, _ = K.build_cells(P.x, P.z, x0, z0, cell, nx, nz)
@@ -241,8 +219,7 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
         if progress:
             progress(t, duration, step, time.perf_counter() - t_wall)
     wall = time.perf_counter() - t_wall
-    fl = ~P.is_wall
-    e_end = 0.5 * float(np.sum(P.m[fl] * (P.u[fl] ** 2 + P.w[fl] ** 2))) + s.g * float(np.sum(P.m[fl] * P.z[fl]))
+    e_end = _energies(P, s.g)[1]
     if max_var > 0.01:
         flags.append(f"maximum density variation {100 * max_var:.2f} % exceeds 1 %: raise the speed of sound for accuracy")
     return RunResult(times[:k_out], probes[:k_out], step, wall, max_var, dt, c0, P.n, flags, e_start, e_end)
