@@ -50,8 +50,10 @@ def test_cell_list_matches_brute_force():
     x0, z0 = -cell, -cell
     nx, nz = int((1 + 2 * cell) / cell) + 1, int((0.5 + 2 * cell) / cell) + 1
     order, start, end, cid = K.build_cells(x, z, x0, z0, cell, nx, nz)
+    nbr, nnb = np.empty((n, 64), np.int64), np.empty(n, np.int64)
+    assert K.neighbour_list(x, z, order, start, end, cid, nx, nz, h, nbr, nnb) <= 64
     drho = np.zeros(n)
-    K.density_rate(x, z, u, w, rho, m, is_wall, order, start, end, cid, nx, nz, h, K.WENDLAND, 10.0, 1000.0, 0.0, 0.0, -9.81, drho)
+    K.density_rate(x, z, u, w, rho, m, is_wall, nbr, nnb, h, K.WENDLAND, 10.0, 1000.0, 0.0, 0.0, -9.81, drho)
     rx = x[:, None] - x[None, :]
     rz = z[:, None] - z[None, :]
     r = np.hypot(rx, rz)
@@ -62,6 +64,14 @@ def test_cell_list_matches_brute_force():
         gz = np.where(r > 0, d * rz / r, 0.0)
     ref = (m[None, :] * ((u[:, None] - u[None, :]) * gx + (w[:, None] - w[None, :]) * gz)).sum(axis=1)
     np.testing.assert_allclose(drho, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
+    # a too-small neighbour capacity is enlarged, with the same lists
+    small = K.neighbours(x, z, x0, z0, cell, nx, nz, h, np.empty(n, np.int64), np.empty(nx * nz, np.int64),
+                         np.empty(nx * nz, np.int64), np.empty(n, np.int64), np.empty(nx * nz, np.int64),
+                         np.empty((n, 2), np.int64), nnb2 := np.empty(n, np.int64))  # fmt: skip
+    assert small.shape[1] >= nnb2.max() > 2
+    assert np.array_equal(nnb2, nnb)
+    for i in range(n):
+        assert set(small[i, : nnb2[i]]) == set(nbr[i, : nnb[i]])
     # the O(N) counting-sort cell list gives the same cells
     o2, s2, e2, c2 = np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.empty(nx * nz, np.int64), np.empty(n, np.int64)
     K.counting_cells(x, z, x0, z0, cell, nx, nz, o2, s2, e2, c2, np.empty(nx * nz, np.int64))

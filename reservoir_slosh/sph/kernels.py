@@ -13,13 +13,15 @@ Scheme (``docs/sph.md``):
   frame ``(-a_g(t), -g - a_v(t))``;
 * walls: dummy particles with pressure extrapolated from the fluid including the
   body force (Adami, Hu & Adams 2012, eq. 27), fixed in the tank frame;
+* neighbours: one cell-list traversal per step builds each particle's neighbour list;
+  the density, wall and momentum passes loop over those lists;
 * integrator: kick-drift-kick (velocity Verlet) in which the density is a
   position-like variable: ``v`` is kicked by half steps with the accelerations
   at full steps, ``x`` and ``rho`` drift over a full step with the half-step
   velocity. The acoustic pair (rho, v) is then integrated by leapfrog, which is
   stable and non-dissipative up to CFL ~ 0.3 (kicking rho with v at the same
   time, as a one-pass scheme must, is Heun's method for that oscillator and
-  grows: measured unstable at CFL 0.25). Two neighbour passes per step.
+  grows: measured unstable at CFL 0.25).
 """
 
 from __future__ import annotations
@@ -102,24 +104,28 @@ def build_cells(x, z, x0, z0, cell, nx, nz):
     return order, start, end, cid
 
 
-@nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
-def wall_pressure(x, z, rho, p, is_wall, order, start, end, cid, nx, nz, h, kind, bx, bz, rho0, B, gamma):
-    """Adami et al. (2012) eq. 27: wall pressure from the fluid neighbours, with the body force."""
+@nb.njit(parallel=True, cache=True)
+def neighbour_list(x, z, order, start, end, cid, nx, nz, h, nbr, nnb):
+    """Neighbours within ``2h`` of every particle (itself excluded), in cell-traversal order.
+
+    The one cell-list traversal per step: fills ``nbr[i, :nnb[i]]`` and returns the largest
+    count; a count above ``nbr.shape[1]`` means the capacity was too small (the caller
+    enlarges it and calls again). The fluid and wall passes then loop over these lists.
+    """
     n = x.size
+    cap = nbr.shape[1]
+    h4 = 4.0 * h * h
     for i in nb.prange(n):
-        if not is_wall[i]:
-            continue
         c = cid[i]
         cx = c % nx
         cz = c // nx
-        sw = 0.0
-        sp = 0.0
-        for dz in range(-1, 2):
-            jz = cz + dz
+        k = 0
+        for dzc in range(-1, 2):
+            jz = cz + dzc
             if jz < 0 or jz >= nz:
                 continue
-            for dx in range(-1, 2):
-                jx = cx + dx
+            for dxc in range(-1, 2):
+                jx = cx + dxc
                 if jx < 0 or jx >= nx:
                     continue
                 cc = jz * nx + jx
@@ -127,16 +133,36 @@ def wall_pressure(x, z, rho, p, is_wall, order, start, end, cid, nx, nz, h, kind
                     continue
                 for kk in range(start[cc], end[cc]):
                     j = order[kk]
-                    if is_wall[j]:
+                    if j == i:
                         continue
                     rx = x[i] - x[j]
                     rz = z[i] - z[j]
-                    r = math.sqrt(rx * rx + rz * rz)
-                    if r >= 2.0 * h:
-                        continue
-                    w = _w(r, h, kind)
-                    sw += w
-                    sp += (p[j] + rho[j] * (bx * rx + bz * rz)) * w
+                    if rx * rx + rz * rz < h4:
+                        if k < cap:
+                            nbr[i, k] = j
+                        k += 1
+        nnb[i] = k
+    return nnb.max() if n > 0 else 0
+
+
+@nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
+def wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma):
+    """Adami et al. (2012) eq. 27: wall pressure from the fluid neighbours, with the body force."""
+    n = x.size
+    for i in nb.prange(n):
+        if not is_wall[i]:
+            continue
+        sw = 0.0
+        sp = 0.0
+        for k in range(nnb[i]):
+            j = nbr[i, k]
+            if is_wall[j]:
+                continue
+            rx = x[i] - x[j]
+            rz = z[i] - z[j]
+            w = _w(math.sqrt(rx * rx + rz * rz), h, kind)
+            sw += w
+            sp += (p[j] + rho[j] * (bx * rx + bz * rz)) * w
         if sw > 0.0:
             pw = sp / sw
         else:
@@ -146,7 +172,7 @@ def wall_pressure(x, z, rho, p, is_wall, order, start, end, cid, nx, nz, h, kind
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
-def density_rate(x, z, u, w, rho, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, rho0, delta, bx, bz, drho):
+def density_rate(x, z, u, w, rho, m, is_wall, nbr, nnb, h, kind, c0, rho0, delta, bx, bz, drho):
     """Continuity with delta-SPH diffusion of the dynamic density (fluid particles)."""
     n = x.size
     eta2 = 0.01 * h * h
@@ -154,74 +180,40 @@ def density_rate(x, z, u, w, rho, m, is_wall, order, start, end, cid, nx, nz, h,
         if is_wall[i]:
             drho[i] = 0.0
             continue
-        c = cid[i]
-        cx = c % nx
-        cz = c // nx
         dr = 0.0
-        for dzc in range(-1, 2):
-            jz = cz + dzc
-            if jz < 0 or jz >= nz:
-                continue
-            for dxc in range(-1, 2):
-                jx = cx + dxc
-                if jx < 0 or jx >= nx:
-                    continue
-                cc = jz * nx + jx
-                if start[cc] < 0:
-                    continue
-                for kk in range(start[cc], end[cc]):
-                    j = order[kk]
-                    if j == i:
-                        continue
-                    rx = x[i] - x[j]
-                    rz = z[i] - z[j]
-                    r2 = rx * rx + rz * rz
-                    if r2 >= 4.0 * h * h:
-                        continue
-                    g = _dw(math.sqrt(r2), h, kind)
-                    if is_wall[j]:
-                        dr += m[j] * (u[i] * rx + w[i] * rz) * g
-                    else:
-                        dr += m[j] * ((u[i] - u[j]) * rx + (w[i] - w[j]) * rz) * g
-                        drho_d = (rho[j] - rho[i]) - rho0 * (bx * (-rx) + bz * (-rz)) / (c0 * c0)
-                        dr += delta * h * c0 * 2.0 * drho_d * (-g * r2) / (r2 + eta2) * m[j] / rho[j]
+        for k in range(nnb[i]):
+            j = nbr[i, k]
+            rx = x[i] - x[j]
+            rz = z[i] - z[j]
+            r2 = rx * rx + rz * rz
+            g = _dw(math.sqrt(r2), h, kind)
+            if is_wall[j]:
+                dr += m[j] * (u[i] * rx + w[i] * rz) * g
+            else:
+                dr += m[j] * ((u[i] - u[j]) * rx + (w[i] - w[j]) * rz) * g
+                drho_d = (rho[j] - rho[i]) - rho0 * (bx * (-rx) + bz * (-rz)) / (c0 * c0)
+                dr += delta * h * c0 * 2.0 * drho_d * (-g * r2) / (r2 + eta2) * m[j] / rho[j]
         drho[i] = dr
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
-def summation_density(x, z, m, is_wall, order, start, end, cid, nx, nz, h, kind, rho):
+def summation_density(x, z, m, is_wall, nbr, nnb, h, kind, rho):
     """Classical summation density ``rho_i = sum_j m_j W_ij`` (fluid and wall neighbours, self included)."""
     n = x.size
     for i in nb.prange(n):
         if is_wall[i]:
             continue
-        c = cid[i]
-        cx = c % nx
-        cz = c // nx
-        s = 0.0
-        for dzc in range(-1, 2):
-            jz = cz + dzc
-            if jz < 0 or jz >= nz:
-                continue
-            for dxc in range(-1, 2):
-                jx = cx + dxc
-                if jx < 0 or jx >= nx:
-                    continue
-                cc = jz * nx + jx
-                if start[cc] < 0:
-                    continue
-                for kk in range(start[cc], end[cc]):
-                    j = order[kk]
-                    rx = x[i] - x[j]
-                    rz = z[i] - z[j]
-                    r2 = rx * rx + rz * rz
-                    if r2 < 4.0 * h * h:
-                        s += m[j] * _w(math.sqrt(r2), h, kind)
+        s = m[i] * _w(0.0, h, kind)
+        for k in range(nnb[i]):
+            j = nbr[i, k]
+            rx = x[i] - x[j]
+            rz = z[i] - z[j]
+            s += m[j] * _w(math.sqrt(rx * rx + rz * rz), h, kind)
         rho[i] = s
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
-def accelerations(x, z, u, w, rho, p, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, alpha, alpha_w, bx, bz, ax, az):
+def accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, alpha_w, bx, bz, ax, az):
     """Pressure gradient, artificial viscosity (``alpha`` fluid-fluid, ``alpha_w`` fluid-wall) and body force."""
     n = x.size
     eta2 = 0.01 * h * h
@@ -230,45 +222,27 @@ def accelerations(x, z, u, w, rho, p, m, is_wall, order, start, end, cid, nx, nz
             ax[i] = 0.0
             az[i] = 0.0
             continue
-        c = cid[i]
-        cx = c % nx
-        cz = c // nx
         fx = 0.0
         fz = 0.0
         pi_r2 = p[i] / (rho[i] * rho[i])
-        for dzc in range(-1, 2):
-            jz = cz + dzc
-            if jz < 0 or jz >= nz:
-                continue
-            for dxc in range(-1, 2):
-                jx = cx + dxc
-                if jx < 0 or jx >= nx:
-                    continue
-                cc = jz * nx + jx
-                if start[cc] < 0:
-                    continue
-                for kk in range(start[cc], end[cc]):
-                    j = order[kk]
-                    if j == i:
-                        continue
-                    rx = x[i] - x[j]
-                    rz = z[i] - z[j]
-                    r2 = rx * rx + rz * rz
-                    if r2 >= 4.0 * h * h:
-                        continue
-                    g = _dw(math.sqrt(r2), h, kind)
-                    coef = pi_r2 + p[j] / (rho[j] * rho[j])
-                    if not is_wall[j]:
-                        if alpha > 0.0:
-                            vr = (u[i] - u[j]) * rx + (w[i] - w[j]) * rz
-                            if vr < 0.0:
-                                coef += -alpha * c0 * (h * vr / (r2 + eta2)) / (0.5 * (rho[i] + rho[j]))
-                    elif alpha_w > 0.0:
-                        vr = u[i] * rx + w[i] * rz  # walls at rest in the tank frame
-                        if vr < 0.0:
-                            coef += -alpha_w * c0 * (h * vr / (r2 + eta2)) / (0.5 * (rho[i] + rho[j]))
-                    fx -= m[j] * coef * g * rx
-                    fz -= m[j] * coef * g * rz
+        for k in range(nnb[i]):
+            j = nbr[i, k]
+            rx = x[i] - x[j]
+            rz = z[i] - z[j]
+            r2 = rx * rx + rz * rz
+            g = _dw(math.sqrt(r2), h, kind)
+            coef = pi_r2 + p[j] / (rho[j] * rho[j])
+            if not is_wall[j]:
+                if alpha > 0.0:
+                    vr = (u[i] - u[j]) * rx + (w[i] - w[j]) * rz
+                    if vr < 0.0:
+                        coef += -alpha * c0 * (h * vr / (r2 + eta2)) / (0.5 * (rho[i] + rho[j]))
+            elif alpha_w > 0.0:
+                vr = u[i] * rx + w[i] * rz  # walls at rest in the tank frame
+                if vr < 0.0:
+                    coef += -alpha_w * c0 * (h * vr / (r2 + eta2)) / (0.5 * (rho[i] + rho[j]))
+            fx -= m[j] * coef * g * rx
+            fz -= m[j] * coef * g * rz
         ax[i] = fx + bx
         az[i] = fz + bz
 
@@ -377,9 +351,22 @@ def interp(tab, dt_tab, t):
 
 
 @nb.njit(cache=True)
+def neighbours(x, z, x0, z0, cell, nx, nz, h, order, start, end, cid, count, nbr, nnb):
+    """Cell list and neighbour lists for the current positions; returns ``nbr`` (enlarged if needed)."""
+    counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count)
+    most = neighbour_list(x, z, order, start, end, cid, nx, nz, h, nbr, nnb)
+    if most > nbr.shape[1]:
+        nbr = np.empty((x.size, most + 16), np.int64)
+        neighbour_list(x, z, order, start, end, cid, nx, nz, h, nbr, nnb)
+    return nbr
+
+
+@nb.njit(cache=True)
 def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab, av_tab, dt_tab, g,
-            x0, z0, cell, nx, nz, h, kind, c0, rho0, B, gamma, alpha, alpha_w, delta, p_min, summation, order, start, end, cid, count):
-    """``n_steps`` kick-drift-kick steps in compiled code; returns the new time.
+            x0, z0, cell, nx, nz, h, kind, c0, rho0, B, gamma, alpha, alpha_w, delta, p_min, summation,
+            order, start, end, cid, count, nbr, nnb):
+    """``n_steps`` kick-drift-kick steps in compiled code; returns the new time and the
+    (possibly enlarged) neighbour-list array.
 
     On entry ``ax, az`` hold the accelerations at ``t``. ``summation`` selects the
     classical summation density (paper scheme) instead of continuity + delta-SPH.
@@ -389,18 +376,18 @@ def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab
         drift(x, z, u, w, is_wall, dt)
         t_half = t + 0.5 * dt
         t = t + dt
-        counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count)
+        nbr = neighbours(x, z, x0, z0, cell, nx, nz, h, order, start, end, cid, count, nbr, nnb)
         bx = -interp(ag_tab, dt_tab, t_half)
         bz = -g - interp(av_tab, dt_tab, t_half)
         if summation:
-            summation_density(x, z, m, is_wall, order, start, end, cid, nx, nz, h, kind, rho)
+            summation_density(x, z, m, is_wall, nbr, nnb, h, kind, rho)
         else:
-            density_rate(x, z, u, w, rho, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, rho0, delta, bx, bz, drho)
+            density_rate(x, z, u, w, rho, m, is_wall, nbr, nnb, h, kind, c0, rho0, delta, bx, bz, drho)
             advance_density(rho, drho, is_wall, dt)
         bx = -interp(ag_tab, dt_tab, t)
         bz = -g - interp(av_tab, dt_tab, t)
         eos(rho, rho0, B, gamma, p, is_wall, p_min)
-        wall_pressure(x, z, rho, p, is_wall, order, start, end, cid, nx, nz, h, kind, bx, bz, rho0, B, gamma)
-        accelerations(x, z, u, w, rho, p, m, is_wall, order, start, end, cid, nx, nz, h, kind, c0, alpha, alpha_w, bx, bz, ax, az)
+        wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma)
+        accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, alpha_w, bx, bz, ax, az)
         kick(u, w, ax, az, is_wall, 0.5 * dt)
-    return t
+    return t, nbr

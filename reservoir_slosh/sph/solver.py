@@ -156,28 +156,31 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
     az = np.zeros(P.n)
     drho = np.zeros(P.n)
     fluid = ~P.is_wall
-    order, start, end, cid = K.build_cells(P.x, P.z, x0, z0, cell, nx, nz)
-    if s.scheme == "paper":
-        K.summation_density(P.x, P.z, P.m, P.is_wall, order, start, end, cid, nx, nz, h, kind, P.rho)
-    ag0, av0 = excitation(0.0)
-    bx, bz = -ag0, -s.g - av0
-    K.eos(P.rho, s.rho0, B, s.gamma, P.p, P.is_wall, p_min)
-    K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, order, start, end, cid, nx, nz, h, kind, bx, bz, s.rho0, B, s.gamma)
-    K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, order, start, end, cid, nx, nz, h, kind, c0, s.alpha, s.alpha_w, bx, bz, ax, az)
-    ke_max, e_start = _energies(P, s.g)
     c_order = np.empty(P.n, np.int64)
     c_start = np.empty(nx * nz, np.int64)
     c_end = np.empty(nx * nz, np.int64)
     c_cid = np.empty(P.n, np.int64)
     c_count = np.empty(nx * nz, np.int64)
+    nnb = np.empty(P.n, np.int64)
+    cap = int(1.5 * math.pi * (2.0 * h / dx) ** 2) + 16  # ~1.5 x the neighbours of a regular lattice
+    nbr = np.empty((P.n, cap), np.int64)
+    nbr = K.neighbours(P.x, P.z, x0, z0, cell, nx, nz, h, c_order, c_start, c_end, c_cid, c_count, nbr, nnb)
+    if s.scheme == "paper":
+        K.summation_density(P.x, P.z, P.m, P.is_wall, nbr, nnb, h, kind, P.rho)
+    ag0, av0 = excitation(0.0)
+    bx, bz = -ag0, -s.g - av0
+    K.eos(P.rho, s.rho0, B, s.gamma, P.p, P.is_wall, p_min)
+    K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, nbr, nnb, h, kind, bx, bz, s.rho0, B, s.gamma)
+    K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, nbr, nnb, h, kind, c0, s.alpha, s.alpha_w, bx, bz, ax, az)
+    ke_max, e_start = _energies(P, s.g)
     t_wall = time.perf_counter()
     step = 0
     while step < n_steps:
         nb = min(s.block_steps, n_steps - step)
-        t = K.advance(
+        t, nbr = K.advance(
             P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, ax, az, drho, t, dt, nb,
             excitation.ag, excitation.av, excitation.dt, s.g, x0, z0, cell, nx, nz, h, kind, c0, s.rho0, B, s.gamma,
-            s.alpha, s.alpha_w, s.delta, p_min, s.scheme == "paper", c_order, c_start, c_end, c_cid, c_count,
+            s.alpha, s.alpha_w, s.delta, p_min, s.scheme == "paper", c_order, c_start, c_end, c_cid, c_count, nbr, nnb,
         )  # fmt: skip
         step += nb
         # --- checks
