@@ -14,7 +14,6 @@ utilisation (highest risk first) and cut by ``--tier2-max`` and
 from __future__ import annotations
 
 import csv
-import math
 import os
 import time
 from dataclasses import dataclass, field
@@ -206,8 +205,9 @@ def _escalate(res, mode, threshold, tier2_max, budget_h, inv) -> dict:
     idx = np.flatnonzero(cand)
     idx = idx[np.argsort(-ut[idx], kind="stable")]
     pos = {pid: k for k, pid in enumerate(inv.id)}
-    depth = np.array([inv.depth[pos[res["id"][k]]] for k in idx])
-    W = np.array([inv.bottom_width[pos[res["id"][k]]] + inv.depth[pos[res["id"][k]]] * (math.tan(math.radians(inv.theta_left[pos[res["id"][k]]])) + math.tan(math.radians(inv.theta_right[pos[res["id"][k]]]))) for k in idx])
+    at = np.array([pos[res["id"][k]] for k in idx], dtype=int)  # inventory rows of the candidates
+    depth = inv.depth[at]
+    W = inv.bottom_width[at] + depth * (np.tan(np.radians(inv.theta_left[at])) + np.tan(np.radians(inv.theta_right[at])))
     fb = np.array([res["freeboard_m"][k] for k in idx], float)
     T1 = np.array([res["period_s"][k] for k in idx], float)
     cost = tier2_cost_hours(depth, fb, W, T1) if idx.size else np.array([])
