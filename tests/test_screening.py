@@ -167,3 +167,13 @@ def test_record_and_table_spectrum_references(tmp_path):
     eta = (10 / 5.5) ** 0.5
     assert float(rows["T1"]["sa_m_s2"]) == pytest.approx(0.25 * 9.81 * (4.0 / T1) ** 2 * eta, rel=1e-6)
     assert "long-period rule" in rows["T1"]["warnings"]
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [(["--tier2", "sometimes"], "--tier2: must be auto, never or all"), (["--chunk-size", "0"], "--chunk-size: must be >= 1")],
+)
+def test_screen_bad_options_exit_2(tmp_path, args, needle):
+    r = runner.invoke(app, ["screen", str(EXAMPLE), "--out", str(tmp_path / "o"), *args])
+    assert r.exit_code == 2 and needle in r.output and "Traceback" not in r.output
+    assert not (tmp_path / "o").exists()

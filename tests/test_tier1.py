@@ -232,3 +232,8 @@ def test_assess_surveyed_profile_and_table_spectrum(tmp_path):
     hl, hr = r["wave_height_m"]["left"], r["wave_height_m"]["right"]
     assert hl != pytest.approx(hr, rel=1e-3)  # asymmetric banks: different run-up factors
     assert r["utilisation"]["max"] == pytest.approx(max(hl, hr) / 0.7)
+
+
+def test_assess_tier_2_not_available_is_bad_input():
+    r = CliRunner().invoke(app, ["assess", str(ROOT / "configs" / "tameike_jra_level2.yaml"), "--tier", "2"])
+    assert r.exit_code == 2 and "--tier: must be 1" in r.output
