@@ -85,6 +85,8 @@ def load_record(rec: dict, base: _Path | None = None, section_azimuth_deg: float
         if len(az) != 2 or abs(((az[1] - az[0]) % 180.0) - 90.0) > 1e-6:
             raise InputError("ground_motion.record.components_azimuth_deg", az, "two azimuths 90 degrees apart")
         r = r.projected(r2, section_azimuth_deg, az[0]) if az[1] - az[0] in (90.0, -270.0) else r.projected(r2.scaled(-1.0), section_azimuth_deg, az[0])
+    if rec.get("window_s"):
+        r = r.windowed(*rec["window_s"])
     r = r.baseline_corrected(rec.get("baseline", 0) or 0)
     bp = rec.get("bandpass_hz")
     if bp:

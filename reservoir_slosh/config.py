@@ -62,6 +62,7 @@ RECORD = {
     "scale_to_pga": F("number", None, "m/s2", "Scale the (projected) record to this PGA.", gt(0)),
     "scale_to_pga_g": F("number", None, "g", "Scale the (projected) record to this PGA in g.", gt(0)),
     "tail_s": F("number", None, "s", "Free-vibration tail for the time history (default: 3 first-mode periods).", ge(0)),
+    "window_s": F("list", None, "s", "Use only [t_start, t_end] of the record (before baseline correction and scaling)."),
 }
 
 SPECTRUM = {
@@ -98,6 +99,8 @@ SCHEMA = {
             "water_level": F("number", None, "m", "Water level in the profile's datum (with profile)."),
             "length": F("number", None, "m", "Pond length along the embankment (for volumes).", gt(0)),
             "azimuth_deg": F("number", 0.0, "deg", "Azimuth of the section axis (clockwise from north).", between(-360, 360)),
+            "crest_width": F("number", 3.0, "m", "Tier 2: crest width; water that crosses it has overflowed.", gt(0)),
+            "lid_height": F("number", None, "m", "Tier 2: a lid (cover) this far above still water, over the whole surface.", gt(0)),
         },
     ),
     "ground_motion": F(
@@ -107,6 +110,7 @@ SCHEMA = {
         sub={
             "spectrum": F("map", None, doc="A design spectrum.", sub=SPECTRUM),
             "record": F("map", None, doc="A ground-motion record.", sub=RECORD),
+            "vertical": F("map", None, doc="Tier 2: vertical component (same fields as record; azimuth ignored).", sub=RECORD),
         },
     ),
     "analysis": F(
@@ -120,6 +124,32 @@ SCHEMA = {
             "combination": F("choice", "srss", "", "Modal combination.", choices=("srss", "abs")),
             "marginal_utilisation": F("number", 0.8, "", "Utilisation above which the verdict is MARGINAL.", between(0.1, 1.0)),
             "g": F("number", 9.81, "m/s2", "Gravitational acceleration.", between(9.7, 9.9)),
+        },
+    ),
+    "tier2": F(
+        "map",
+        {},
+        doc="Tier 2 (SPH) run; every value left empty is resolved by the documented rule (docs/tier2.md).",
+        sub={
+            "particles_per_depth": F("number", None, "", "Particles over the depth (default: the spacing rule).", between(4, 200)),
+            "spacing_m": F("number", None, "m", "Particle spacing (overrides the rule and particles_per_depth).", gt(0)),
+            "min_particles_per_depth": F("number", 8, "", "Spacing rule: at least this many particles over the depth.", between(4, 100)),
+            "min_particles_over_freeboard": F("number", 2, "", "Spacing rule: at least this many particles over the smaller freeboard.", between(0, 20)),
+            "max_particles_per_depth": F("number", 30, "", "Spacing rule: never finer than this (caps the cost when the freeboard is tiny).", between(4, 400)),
+            "tail_s": F("number", None, "s", "Free decay after the record (default: 2 first-mode periods, enough to identify omega_1).", ge(0)),
+            "settle_s": F("number", None, "s", "Damped settling before the record (default 0.6 first-mode periods).", ge(0)),
+            "stations_x_m": F("list", None, "m", "Extra free-surface stations (x from the section centre line)."),
+            "snapshot_interval_s": F("number", None, "s", "Snapshot interval (default: T_1 / 8, at least 0.02 s)).", gt(0)),
+            "checkpoint_interval_s": F("number", 30.0, "s", "Wall-clock time between checkpoints (for --resume).", gt(0)),
+            "scheme": F("choice", "default", "", "SPH scheme (docs/sph.md).", choices=("default", "paper")),
+            "h_factor": F("number", 2.0, "", "Smoothing length / spacing.", between(1.0, 3.0)),
+            "alpha": F("number", 0.01, "", "Artificial viscosity (a little keeps splashing run-up stable).", between(0.0, 1.0)),
+            "delta": F("number", 0.1, "", "delta-SPH coefficient.", between(0.0, 1.0)),
+            "cfl": F("number", 0.25, "", "CFL number.", between(0.01, 1.0)),
+            "c0": F("number", 0.0, "m/s", "Speed of sound (0: automatic, 10 x max(sqrt(2 g h), expected flow speed)).", ge(0)),
+            "overflow_zone": F("choice", "auto", "", "Crest platform + sink: auto (where Tier 1 reaches half the freeboard), both, none.", choices=("auto", "both", "none")),
+            "animation": F("bool", False, "", "Write animation.gif from the snapshots."),
+            "vtk": F("bool", False, "", "Write the snapshots as VTK files (ParaView)."),
         },
     ),
 }
@@ -268,8 +298,29 @@ def _check_cross_fields(cfg: dict, base: Path) -> None:
             errs.append(InputError("ground_motion.record.scale_to_pga", "both scale_to_pga and scale_to_pga_g", "only one of them"))
         if rec["bandpass_hz"] is not None and len(rec["bandpass_hz"]) != 2:
             errs.append(InputError("ground_motion.record.bandpass_hz", rec["bandpass_hz"], "[f_low, f_high]"))
+        errs += _window_errors(rec, "ground_motion.record")
+    vert = gm.get("vertical")
+    if vert is not None:
+        if rec is None:
+            errs.append(InputError("ground_motion.vertical", "given without a horizontal record", "ground_motion.record as well"))
+        if not (base / vert["file"]).is_file():
+            errs.append(InputError("ground_motion.vertical.file", vert["file"], "an existing file (relative to the config)"))
+        errs += _window_errors(vert, "ground_motion.vertical")
+    t2 = cfg["tier2"]
+    if t2["min_particles_per_depth"] > t2["max_particles_per_depth"]:
+        errs.append(InputError("tier2.min_particles_per_depth", t2["min_particles_per_depth"], f"<= tier2.max_particles_per_depth ({t2['max_particles_per_depth']:g})"))
+    if t2["stations_x_m"] is not None and not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in t2["stations_x_m"]):
+        errs.append(InputError("tier2.stations_x_m", t2["stations_x_m"], "a list of numbers (m)"))
     if errs:
         raise InputErrors(errs)
+
+
+def _window_errors(rec: dict, path: str) -> list:
+    w = rec.get("window_s")
+    if w is None:
+        return []
+    ok = len(w) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in w) and 0 <= w[0] < w[1]
+    return [] if ok else [InputError(f"{path}.window_s", w, "[t_start, t_end] with 0 <= t_start < t_end (s)")]
 
 
 def schema_markdown(schema: dict = SCHEMA, prefix: str = "") -> str:

@@ -13,30 +13,55 @@ from .common import EXIT_EXCEEDS, console, handle_errors
 @handle_errors
 def assess(
     config_file: Path = typer.Argument(..., metavar="CONFIG", help="Assessment config (YAML)."),
-    tier: str = typer.Option("1", "--tier", help="Tier: 1 (linear, instant). Tier 2 (SPH) is not available yet."),
+    tier: str = typer.Option("1", "--tier", help="1 (linear, instant), 2 (SPH under the record) or auto (Tier 2 only when Tier 1 calls for it)."),
     json_out: bool = typer.Option(False, "--json", help="Print the full result as JSON."),
-    out: Optional[Path] = typer.Option(None, "--out", help="Write result.json, plots and report.html here."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Write result.json, plots and report.html here (Tier 2: the run folder)."),
     fail_on_exceed: bool = typer.Option(False, "--fail-on-exceed", help="Exit with code 3 when the verdict is EXCEEDS."),
+    resume: bool = typer.Option(False, "--resume", help="Tier 2: continue the run in --out from its last checkpoint."),
+    animate: bool = typer.Option(False, "--animate", help="Tier 2: also write animation.gif."),
+    vtk: bool = typer.Option(False, "--vtk", help="Tier 2: also write the snapshots as VTK files."),
 ):
-    """Sloshing periods, resonance and freeboard check of a reservoir (Tier 1)."""
+    """Sloshing periods, resonance and freeboard check of a reservoir (Tier 1; Tier 2 runs SPH)."""
     from .. import api, config
     from ..errors import InputError
     from ..render.jsonout import dumps
 
-    if tier not in ("1",):
-        raise InputError("--tier", tier, "1 (Tier 2 SPH is not implemented in this version)")
+    if tier not in ("1", "2", "auto"):
+        raise InputError("--tier", tier, "1, 2 or auto")
     cfg, base = config.load(config_file)
+    if tier != "1":
+        if out is None:
+            raise InputError("--out", "missing", "a run folder for Tier 2 (summary, probes, snapshots, plots)")
+        if cfg["ground_motion"]["record"] is None:
+            raise InputError("ground_motion.record", "missing (a design spectrum only)", "a ground-motion record for Tier 2 (a spectrum has no time history)")
     result = api.assess(cfg, base)
     pub = api.public(result)
-    if out is not None:
+    run2 = tier == "2" or (tier == "auto" and pub["tier2_recommended"])
+    if out is not None and not run2:
         from ..render.report import write_outputs
 
         write_outputs(result, cfg, out, config_file)
-    if json_out:
-        typer.echo(dumps(pub))
+    if run2:
+        from .tier2 import render_summary, run_tier2
+
+        if not json_out:
+            _render(pub, None)
+        summary = run_tier2(cfg, base, out, config_file, resume, json_out, animate, vtk)
+        spub = api.public(summary)
+        if json_out:
+            typer.echo(dumps(spub))
+        else:
+            render_summary(spub, out)
+        verdict = spub["verdict"]
     else:
-        _render(pub, out)
-    if fail_on_exceed and pub["verdict"] == "EXCEEDS":
+        if json_out:
+            typer.echo(dumps(pub))
+        else:
+            _render(pub, out)
+            if tier == "auto":
+                console().print("Tier 2 not needed: Tier 1 raises no flag that calls for it (--tier 2 runs it anyway)")
+        verdict = pub["verdict"]
+    if fail_on_exceed and verdict == "EXCEEDS":
         raise typer.Exit(EXIT_EXCEEDS)
 
 

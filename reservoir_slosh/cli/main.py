@@ -36,6 +36,7 @@ def _register():
     from .build_table import build_table
     from .check import check, schema
     from .frequency import frequency
+    from .probe import probe
     from .screen import screen
     from .simulate import simulate
     from .spectrum import spectrum
@@ -45,6 +46,7 @@ def _register():
     app.command("spectrum")(spectrum)
     app.command("screen")(screen)
     app.command("simulate")(simulate)
+    app.command("probe")(probe)
     app.command("check")(check)
     app.command("schema")(schema)
     app.command("build-table")(build_table)

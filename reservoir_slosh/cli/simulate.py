@@ -11,19 +11,37 @@ from .common import console, handle_errors
 
 @handle_errors
 def simulate(
-    scene_file: Path = typer.Argument(..., metavar="SCENE", help="SPH scene (YAML, docs/sph.md)."),
-    out: Path = typer.Option(..., "--out", help="Run folder: summary.json, probes.csv."),
+    scene_file: Path = typer.Argument(..., metavar="SCENE|CONFIG", help="SPH scene (docs/sph.md) or an assessment config (Tier 2, docs/tier2.md)."),
+    out: Path = typer.Option(..., "--out", help="Run folder: summary.json, probes.csv (and for a config: snapshots, plots)."),
     json_out: bool = typer.Option(False, "--json", help="Print summary.json."),
+    resume: bool = typer.Option(False, "--resume", help="Config: continue the run in --out from its last checkpoint."),
+    animate: bool = typer.Option(False, "--animate", help="Config: also write animation.gif."),
+    vtk: bool = typer.Option(False, "--vtk", help="Config: also write the snapshots as VTK files."),
 ):
-    """Run the SPH engine on a scene; write summary.json and probes.csv."""
+    """Run the SPH engine on a scene, or Tier 2 on an assessment config; write the run folder."""
     import csv
     import json
 
+    import yaml
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from .. import api, config
     from ..render.jsonout import dumps
 
+    try:
+        raw = yaml.safe_load(scene_file.read_text(encoding="utf-8")) if scene_file.is_file() else None
+    except yaml.YAMLError:
+        raw = None
+    if isinstance(raw, dict) and "reservoir" in raw:
+        from .tier2 import render_summary, run_tier2
+
+        cfg, base = config.load(scene_file)
+        summary = api.public(run_tier2(cfg, base, out, scene_file, resume, json_out, animate, vtk))
+        if json_out:
+            typer.echo(dumps(summary))
+        else:
+            render_summary(summary, out)
+        return
     scene, base = config.load_scene(scene_file)
     err = console(stderr=True)
     with Progress(

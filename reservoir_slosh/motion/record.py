@@ -134,6 +134,14 @@ class Record:
             acc = np.interp(t_new, self.time, self.acc)
         return self._new(acc, f"resampled to dt {dt:g} s", dt=float(dt))
 
+    def windowed(self, t_start: float, t_end: float) -> "Record":
+        """Only the samples with ``t_start <= t <= t_end`` [s] (time restarts at 0)."""
+        i0 = max(0, int(math.floor(t_start / self.dt + 1e-9)))
+        i1 = min(self.n, int(math.floor(t_end / self.dt + 1e-9)) + 1)
+        if i1 - i0 < 2:
+            raise InputError("record.window_s", [t_start, t_end], f"a window inside the record (0-{self.duration:g} s) with at least 2 samples")
+        return self._new(self.acc[i0:i1].copy(), f"window {t_start:g}-{t_end:g} s")
+
     def padded(self, seconds: float) -> "Record":
         """Append ``seconds`` of zero acceleration (free vibration after the shaking)."""
         k = int(math.ceil(seconds / self.dt))

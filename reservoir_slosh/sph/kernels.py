@@ -13,8 +13,9 @@ Scheme (``docs/sph.md``):
   frame ``(-a_g(t), -g - a_v(t))``;
 * walls: dummy particles with pressure extrapolated from the fluid including the
   body force (Adami, Hu & Adams 2012, eq. 27), fixed in the tank frame;
-* neighbours: one cell-list traversal per step builds each particle's neighbour list;
-  the density, wall and momentum passes loop over those lists;
+* neighbours: a cell-list traversal builds each particle's Verlet list (pairs within
+  ``2h + skin``), reused until a particle has moved ``skin / 2``; the density, wall and
+  momentum passes loop over those lists;
 * integrator: kick-drift-kick (velocity Verlet) in which the density is a
   position-like variable: ``v`` is kicked by half steps with the accelerations
   at full steps, ``x`` and ``rho`` drift over a full step with the half-step
@@ -105,8 +106,10 @@ def build_cells(x, z, x0, z0, cell, nx, nz):
 
 
 @nb.njit(parallel=True, cache=True)
-def neighbour_list(x, z, order, start, end, cid, nx, nz, h, nbr, nnb):
-    """Neighbours within ``2h`` of every particle (itself excluded), in cell-traversal order.
+def neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb):
+    """Neighbours within ``radius`` of every particle (itself excluded), in cell-traversal order.
+
+    ``radius`` is the kernel support ``2h`` plus a Verlet skin; cells must be at least that wide.
 
     The one cell-list traversal per step: fills ``nbr[i, :nnb[i]]`` and returns the largest
     count; a count above ``nbr.shape[1]`` means the capacity was too small (the caller
@@ -114,7 +117,7 @@ def neighbour_list(x, z, order, start, end, cid, nx, nz, h, nbr, nnb):
     """
     n = x.size
     cap = nbr.shape[1]
-    h4 = 4.0 * h * h
+    h4 = radius * radius
     for i in nb.prange(n):
         c = cid[i]
         cx = c % nx
@@ -351,32 +354,55 @@ def interp(tab, dt_tab, t):
 
 
 @nb.njit(cache=True)
-def neighbours(x, z, x0, z0, cell, nx, nz, h, order, start, end, cid, count, nbr, nnb):
-    """Cell list and neighbour lists for the current positions; returns ``nbr`` (enlarged if needed)."""
+def neighbours(x, z, x0, z0, cell, nx, nz, radius, order, start, end, cid, count, nbr, nnb):
+    """Cell list and neighbour lists within ``radius`` for the current positions; returns ``nbr`` (enlarged if needed)."""
     counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count)
-    most = neighbour_list(x, z, order, start, end, cid, nx, nz, h, nbr, nnb)
+    most = neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb)
     if most > nbr.shape[1]:
         nbr = np.empty((x.size, most + 16), np.int64)
-        neighbour_list(x, z, order, start, end, cid, nx, nz, h, nbr, nnb)
+        neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb)
     return nbr
+
+
+@nb.njit(cache=True, fastmath=True)
+def max_displacement2(x, z, xb, zb):
+    """Largest squared displacement since the positions ``xb, zb`` of the last neighbour build."""
+    v = 0.0
+    for i in range(x.size):
+        dx = x[i] - xb[i]
+        dz = z[i] - zb[i]
+        v = max(v, dx * dx + dz * dz)
+    return v
 
 
 @nb.njit(cache=True)
 def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab, av_tab, dt_tab, g,
             x0, z0, cell, nx, nz, h, kind, c0, rho0, B, gamma, alpha, alpha_w, delta, p_min, summation,
-            order, start, end, cid, count, nbr, nnb):
-    """``n_steps`` kick-drift-kick steps in compiled code; returns the new time and the
-    (possibly enlarged) neighbour-list array.
+            order, start, end, cid, count, nbr, nnb, skin):
+    """``n_steps`` kick-drift-kick steps in compiled code; returns the new time, the
+    (possibly enlarged) neighbour-list array and the number of neighbour-list builds.
 
     On entry ``ax, az`` hold the accelerations at ``t``. ``summation`` selects the
     classical summation density (paper scheme) instead of continuity + delta-SPH.
+    Neighbour lists (Verlet lists) hold every pair within ``2h + skin`` and are rebuilt
+    when a particle has moved more than ``skin / 2`` since the last build (so no pair
+    within ``2h`` can be missing), and on entry (the caller re-sorts between blocks).
     """
-    for _ in range(n_steps):
+    xb = x.copy()
+    zb = z.copy()
+    builds = 0
+    radius = 2.0 * h + skin
+    lim2 = 0.25 * skin * skin
+    for k in range(n_steps):
         kick(u, w, ax, az, is_wall, 0.5 * dt)
         drift(x, z, u, w, is_wall, dt)
         t_half = t + 0.5 * dt
         t = t + dt
-        nbr = neighbours(x, z, x0, z0, cell, nx, nz, h, order, start, end, cid, count, nbr, nnb)
+        if k == 0 or skin <= 0.0 or max_displacement2(x, z, xb, zb) > lim2:
+            nbr = neighbours(x, z, x0, z0, cell, nx, nz, radius, order, start, end, cid, count, nbr, nnb)
+            xb[:] = x
+            zb[:] = z
+            builds += 1
         bx = -interp(ag_tab, dt_tab, t_half)
         bz = -g - interp(av_tab, dt_tab, t_half)
         if summation:
@@ -390,4 +416,4 @@ def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab
         wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma)
         accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, alpha_w, bx, bz, ax, az)
         kick(u, w, ax, az, is_wall, 0.5 * dt)
-    return t, nbr
+    return t, nbr, builds

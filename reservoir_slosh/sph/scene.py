@@ -82,19 +82,22 @@ def _inside(px, pz, poly):
     return inside
 
 
-def build_particles(section: Section, dx: float, crest: float, eta0=None, rho0: float = 1000.0, g: float = 9.81, layers: int = 3, fluid_x_max: float | None = None) -> Particles:
-    """Fluid and wall particles for ``section`` with spacing ``dx`` [m]; walls up to ``crest`` [m above still water].
+def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float = 1000.0, g: float = 9.81, layers: int = 3,
+                    fluid_x_max: float | None = None, platform=(0.0, 0.0), lid: float | None = None,
+                    packed: bool = False, h_factor: float = 2.0) -> Particles:  # fmt: skip
+    """Fluid and wall particles for ``section`` with spacing ``dx`` [m].
 
-    ``fluid_x_max`` keeps only the fluid left of that x (a dam-break column).
+    ``crest`` [m above still water] (one value, or ``(left, right)``): the banks are walled up
+    to it. ``platform = (w_left, w_right)`` [m]: a horizontal crest of that width outside
+    each bank top (the overflow zone; water beyond it has left the reservoir). ``lid`` [m
+    above still water]: a horizontal cover across the basin. ``fluid_x_max`` keeps only
+    the fluid left of that x (a dam-break column). ``packed``: relax the fluid lattice
+    against the walls and a temporary lid at the free surface (:func:`pack`) before the
+    initial surface is imposed, so that no particle starts next to a staircase gap.
     """
+    cl, cr = (crest, crest) if np.isscalar(crest) else crest
     wet = section.wet_polygon()
-    bed = section.bed.copy()
-    # extend the banks up to the crest height
-    for end, nb in ((0, 1), (-1, -2)):
-        a, b = bed[nb], bed[end]
-        if b[1] < crest:
-            t = (crest - a[1]) / (b[1] - a[1]) if b[1] != a[1] else 1.0
-            bed[end] = a + t * (b - a) if b[1] > a[1] else np.array([b[0], crest])
+    bed = crest_bed(section, (cl, cr), platform)
     xl, xr = wet[:, 0].min(), wet[:, 0].max()
     zb = wet[:, 1].min()
     nx = int(math.ceil((xr - xl) / dx))
@@ -106,6 +109,16 @@ def build_particles(section: Section, dx: float, crest: float, eta0=None, rho0: 
     if fluid_x_max is not None:
         keep &= px < fluid_x_max
     px, pz = px[keep], pz[keep]
+    extra = []
+    if lid is not None:
+        xa, xb = _bank_x_at(bed, lid)
+        nl = int(math.ceil((xb - xa) / dx)) + 2 * layers
+        xs = xa - layers * dx + (np.arange(nl) + 0.5) * dx
+        for k in range(layers):
+            extra.append(np.column_stack([xs, np.full(nl, lid + (k + 0.5) * dx)]))
+    wx, wz = _wall_points(bed, dx, layers, extra)
+    if packed and fluid_x_max is None:
+        px, pz = pack(px, pz, wx, wz, dx, h_factor, layers)
     vol = np.full(px.size, dx * dx)
     surf = np.zeros(px.size)
     if eta0 is not None:
@@ -118,7 +131,6 @@ def build_particles(section: Section, dx: float, crest: float, eta0=None, rho0: 
         vol = vol * fac
         surf = e
     ph = rho0 * g * (surf - pz)
-    wx, wz = _wall_points(bed, dx, layers)
     nw = wx.size
     x = np.concatenate([px, wx])
     z = np.concatenate([pz, wz])
@@ -128,6 +140,90 @@ def build_particles(section: Section, dx: float, crest: float, eta0=None, rho0: 
     n = x.size
     P = Particles(x, z, np.zeros(n), np.zeros(n), np.full(n, rho0), np.zeros(n), rho0 * vol_all, is_wall, dx, vol_all, p0)
     return P
+
+
+def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iterations: int = 1000):
+    """Relax fluid particles to a uniform arrangement against the walls (particle packing).
+
+    The fluid is enclosed by the walls and a temporary lid of ``layers`` rows at
+    ``z = (k + 1/2) dx`` above still water, and moved down the gradient of the zeroth-moment
+    residual ``sum_j V_j grad W_ij`` (a uniform background pressure), the quantity whose
+    non-zero value near a staircase gap drives spurious flow along sloping banks.
+    Steps are limited to ``0.02 dx``; the walls and lid stay fixed. (Colagrossi et al.
+    2012, "Particle packing algorithm for SPH schemes", CPC 183.)
+    """
+    from . import kernels as K
+
+    xl, xr = min(px.min(), wx.min()) - layers * dx, max(px.max(), wx.max()) + layers * dx
+    nl = int(math.ceil((xr - xl) / dx))
+    lx = np.concatenate([xl + (np.arange(nl) + 0.5) * dx for _ in range(layers)])
+    lz = np.concatenate([np.full(nl, (k + 0.5) * dx) for k in range(layers)])
+    far = _min_dist(lx, lz, wx, wz) > 0.5 * dx
+    x = np.concatenate([px, wx, lx[far]])
+    z = np.concatenate([pz, wz, lz[far]])
+    nf = px.size
+    is_wall = np.zeros(x.size, bool)
+    is_wall[nf:] = True
+    n = x.size
+    h = h_factor * dx
+    cell = 2.0 * h
+    x0, z0 = x.min() - cell, z.min() - cell
+    nx, nz = int((x.max() + cell - x0) / cell) + 1, int((z.max() + cell - z0) / cell) + 1
+    bufs = [np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.empty(nx * nz, np.int64), np.empty(n, np.int64), np.empty(nx * nz, np.int64)]
+    nnb = np.empty(n, np.int64)
+    nbr = np.empty((n, int(1.5 * math.pi * (2 * h / dx) ** 2) + 16), np.int64)
+    rho = np.ones(n)
+    p = np.full(n, 0.5)
+    m = np.full(n, dx * dx)
+    u = np.zeros(n)
+    ax, az = np.zeros(n), np.zeros(n)
+    for _ in range(iterations):
+        nbr = K.neighbours(x, z, x0, z0, cell, nx, nz, 2 * h, *bufs, nbr, nnb)
+        K.accelerations(x, z, u, u, rho, p, m, is_wall, nbr, nnb, h, K.WENDLAND, 1.0, 0.0, 0.0, 0.0, 0.0, ax, az)
+        a = np.hypot(ax[:nf], az[:nf])
+        step = np.minimum(0.02 * dx, 0.1 * dx * dx * a) / np.maximum(a, 1e-300)
+        x[:nf] += step * ax[:nf]
+        z[:nf] += step * az[:nf]
+    return x[:nf].copy(), z[:nf].copy()
+
+
+def _min_dist(px, pz, qx, qz):
+    from scipy.spatial import cKDTree
+
+    d, _ = cKDTree(np.column_stack([qx, qz])).query(np.column_stack([px, pz]))
+    return d
+
+
+def crest_bed(section: Section, crest, platform=(0.0, 0.0)) -> np.ndarray:
+    """The bed polyline with the banks extended up to ``crest = (left, right)`` [m] and a
+    horizontal crest platform of width ``platform = (left, right)`` [m] outside each bank top."""
+    bed = section.bed.copy()
+    for (end, nb), c in zip(((0, 1), (-1, -2)), crest):
+        a, b = bed[nb], bed[end]
+        if b[1] < c:
+            t = (c - a[1]) / (b[1] - a[1]) if b[1] != a[1] else 1.0
+            bed[end] = a + t * (b - a) if b[1] > a[1] else np.array([b[0], c])
+    pts = [bed]
+    if platform[0] > 0:
+        pts.insert(0, np.array([[bed[0, 0] - platform[0], bed[0, 1]]]))
+    if platform[1] > 0:
+        pts.append(np.array([[bed[-1, 0] + platform[1], bed[-1, 1]]]))
+    return np.vstack(pts)
+
+
+def _bank_x_at(bed, zl):
+    """x of the left and right bank at elevation ``zl`` (clipped to the bank tops)."""
+    k = int(np.argmin(bed[:, 1]))
+    left, right = bed[: k + 1][::-1], bed[k:]
+    out = []
+    for line in (left, right):
+        x = line[-1, 0]
+        for a, b in zip(line[:-1], line[1:]):
+            if (a[1] - zl) * (b[1] - zl) <= 0 and a[1] != b[1]:
+                x = a[0] + (zl - a[1]) / (b[1] - a[1]) * (b[0] - a[0])
+                break
+        out.append(x)
+    return out[0], out[1]
 
 
 def _bed_below(px, bed):
@@ -143,8 +239,8 @@ def _bed_below(px, bed):
     return np.where(np.isfinite(zb), zb, 0.0)
 
 
-def _wall_points(bed, dx, layers):
-    pts = []
+def _wall_points(bed, dx, layers, extra=()):
+    pts = list(extra)
     segs = list(zip(bed[:-1], bed[1:]))
     normals = []
     for a, b in segs:

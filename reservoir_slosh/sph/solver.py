@@ -40,6 +40,7 @@ class Settings:
     scheme: str = "default"  # or "paper" (Ono et al. 2008): see paper_settings()
     alpha_w: float = 0.0  # artificial viscosity fluid-wall (paper: 3.4)
     p_min_factor: float = 0.0  # clip p below p_min_factor x B (0: no tension; -inf: none)
+    skin_factor: float = 0.1  # Verlet-list skin / h (0: rebuild the neighbour lists every step)
 
 
 def paper_settings(**over) -> "Settings":
@@ -66,6 +67,7 @@ class RunResult:
     flags: list = field(default_factory=list)
     energy_start_j_per_m: float = 0.0  # kinetic + potential energy of the fluid [J/m]
     energy_end_j_per_m: float = 0.0
+    neighbour_builds: int = 0
 
 
 def auto_c0(depth: float, extra_speed: float = 0.0, g: float = 9.81) -> float:
@@ -113,116 +115,237 @@ def _energies(P: Particles, g: float) -> tuple[float, float]:
     return ke, ke + g * float(np.sum(P.m[f] * P.z[f]))
 
 
-def run(P: Particles, settings: Settings, excitation: "Excitation", duration: float, probe_x=None, depth: float = 1.0, progress=None) -> RunResult:
-    """Integrate ``duration`` seconds under ``excitation`` (an :class:`Excitation`)."""
-    s = settings
-    if duration <= 0:
-        raise InputError("duration", duration, "> 0 s")
-    dx = P.dx
-    h = s.h_factor * dx
-    kind = K.WENDLAND if s.kernel == "wendland" else K.CUBIC
-    c0 = s.c0 if s.c0 > 0 else auto_c0(depth, 0.0, s.g)
-    if not c0 > 0:
-        raise InputError("settings.c0", c0, "> 0 m/s (give c0 when there is no gravity)")
-    B = s.rho0 * c0 * c0 / s.gamma
-    if P.p0 is not None:
-        P.init_density(s.rho0, B, s.gamma)
-    dt = s.dt if s.dt > 0 else s.cfl * h / c0
-    if s.g > 0:
-        dt = min(dt, 0.25 * math.sqrt(h / s.g))  # force criterion
-    cell = 2.0 * h
-    x0 = float(P.x.min() - cell)
-    z0 = float(P.z.min() - cell)
-    x1 = float(P.x.max() + cell)
-    z1 = float(P.z.max() + 40 * cell)
-    nx = int((x1 - x0) / cell) + 1
-    nz = int((z1 - z0) / cell) + 1
-    n_steps = int(math.ceil(duration / dt))
-    probe_x = np.asarray([] if probe_x is None else probe_x, float)
-    n_out = n_steps // s.block_steps + 2
-    times = np.zeros(n_out)
-    probes = np.zeros((n_out, probe_x.size))
-    flags: list[str] = []
-    max_var = 0.0
-    t = 0.0
-    k_out = 0
+class Simulation:
+    """One SPH run that can be advanced block by block, checkpointed and resumed.
 
-    p_min = s.p_min_factor * B
+    ``sinks = (x_left, x_right)``: fluid particles that pass beyond these abscissae
+    (outside the crests: the overflow zone) are removed between blocks and their mass and
+    volume are counted as overflow on that side. Walls are fixed in the tank frame.
+    """
 
-    # initial sort for locality, then the accelerations at t = 0 (advance() expects them on entry)
-    order, _, _, _ = K.build_cells(P.x, P.z, x0, z0, cell, nx, nz)
-    P.reorder(order)
-    ax = np.zeros(P.n)
-    az = np.zeros(P.n)
-    drho = np.zeros(P.n)
-    fluid = ~P.is_wall
-    c_order = np.empty(P.n, np.int64)
-    c_start = np.empty(nx * nz, np.int64)
-    c_end = np.empty(nx * nz, np.int64)
-    c_cid = np.empty(P.n, np.int64)
-    c_count = np.empty(nx * nz, np.int64)
-    nnb = np.empty(P.n, np.int64)
-    cap = int(1.5 * math.pi * (2.0 * h / dx) ** 2) + 16  # ~1.5 x the neighbours of a regular lattice
-    nbr = np.empty((P.n, cap), np.int64)
-    nbr = K.neighbours(P.x, P.z, x0, z0, cell, nx, nz, h, c_order, c_start, c_end, c_cid, c_count, nbr, nnb)
-    if s.scheme == "paper":
-        K.summation_density(P.x, P.z, P.m, P.is_wall, nbr, nnb, h, kind, P.rho)
-    ag0, av0 = excitation(0.0)
-    bx, bz = -ag0, -s.g - av0
-    K.eos(P.rho, s.rho0, B, s.gamma, P.p, P.is_wall, p_min)
-    K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, nbr, nnb, h, kind, bx, bz, s.rho0, B, s.gamma)
-    K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, nbr, nnb, h, kind, c0, s.alpha, s.alpha_w, bx, bz, ax, az)
-    ke_max, e_start = _energies(P, s.g)
-    t_wall = time.perf_counter()
-    step = 0
-    while step < n_steps:
-        nb = min(s.block_steps, n_steps - step)
-        t, nbr = K.advance(
-            P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, ax, az, drho, t, dt, nb,
-            excitation.ag, excitation.av, excitation.dt, s.g, x0, z0, cell, nx, nz, h, kind, c0, s.rho0, B, s.gamma,
-            s.alpha, s.alpha_w, s.delta, p_min, s.scheme == "paper", c_order, c_start, c_end, c_cid, c_count, nbr, nnb,
+    def __init__(self, P: Particles, settings: Settings, excitation: "Excitation", depth: float = 1.0,
+                 sinks: tuple[float, float] | None = None, margin: float = 0.0):  # fmt: skip
+        s = self.settings = settings
+        self.P = P
+        self.excitation = excitation
+        self.depth = depth
+        self.sinks = sinks
+        dx = P.dx
+        self.h = h = s.h_factor * dx
+        self.kind = K.WENDLAND if s.kernel == "wendland" else K.CUBIC
+        self.c0 = c0 = s.c0 if s.c0 > 0 else auto_c0(depth, 0.0, s.g)
+        if not c0 > 0:
+            raise InputError("settings.c0", c0, "> 0 m/s (give c0 when there is no gravity)")
+        self.B = s.rho0 * c0 * c0 / s.gamma
+        if P.p0 is not None:
+            P.init_density(s.rho0, self.B, s.gamma)
+        dt = s.dt if s.dt > 0 else s.cfl * h / c0
+        if s.g > 0:
+            dt = min(dt, 0.25 * math.sqrt(h / s.g))  # force criterion
+        self.dt = dt
+        self.skin = s.skin_factor * h
+        self.cell = cell = 2.0 * h + self.skin
+        pad = max(cell, margin)
+        self.x0 = float(P.x.min() - pad)
+        self.z0 = float(P.z.min() - cell)
+        self.x1 = float(P.x.max() + pad)
+        z1 = float(P.z.max() + 40 * cell)
+        self.nx = int((self.x1 - self.x0) / cell) + 1
+        self.nz = int((z1 - self.z0) / cell) + 1
+        self.p_min = s.p_min_factor * self.B
+        self.t = 0.0
+        self.step = 0
+        self.builds = 0
+        self.max_var = 0.0
+        self.overflow_mass = np.zeros(2)  # kg/m removed on the left / right
+        self.overflow_volume = np.zeros(2)  # m^2 (per metre of embankment), at the rest density
+        self.wall_time_s = 0.0
+        self.mass0 = float(np.sum(P.m[~P.is_wall]))
+        self._allocate()
+        order, _, _, _ = K.build_cells(P.x, P.z, self.x0, self.z0, cell, self.nx, self.nz)
+        self._reorder(order)
+        self._initial_accelerations()
+        self.ke_max, self.e_start = _energies(P, s.g)
+
+    # ------------------------------------------------------------------ set-up
+    def _allocate(self) -> None:
+        n, nc = self.P.n, self.nx * self.nz
+        self.c_order = np.empty(n, np.int64)
+        self.c_start = np.empty(nc, np.int64)
+        self.c_end = np.empty(nc, np.int64)
+        self.c_cid = np.empty(n, np.int64)
+        self.c_count = np.empty(nc, np.int64)
+        self.nnb = np.empty(n, np.int64)
+        r = 2.0 * self.h + self.skin
+        cap = int(1.5 * math.pi * (r / self.P.dx) ** 2) + 16  # ~1.5 x the neighbours of a regular lattice
+        self.nbr = np.empty((n, cap), np.int64)
+        if not hasattr(self, "ax") or self.ax.size != n:
+            self.ax, self.az, self.drho = np.zeros(n), np.zeros(n), np.zeros(n)
+
+    def _reorder(self, order) -> None:
+        self.P.reorder(order)
+        self.ax, self.az, self.drho = self.ax[order], self.az[order], self.drho[order]
+        self.fluid = ~self.P.is_wall
+
+    def _initial_accelerations(self) -> None:
+        """Accelerations at the current time (``advance`` expects them on entry)."""
+        P, s = self.P, self.settings
+        self.nbr = K.neighbours(P.x, P.z, self.x0, self.z0, self.cell, self.nx, self.nz, 2.0 * self.h + self.skin,
+                                self.c_order, self.c_start, self.c_end, self.c_cid, self.c_count, self.nbr, self.nnb)  # fmt: skip
+        if s.scheme == "paper":
+            K.summation_density(P.x, P.z, P.m, P.is_wall, self.nbr, self.nnb, self.h, self.kind, P.rho)
+        ag0, av0 = self.excitation(self.t)
+        bx, bz = -ag0, -s.g - av0
+        K.eos(P.rho, s.rho0, self.B, s.gamma, P.p, P.is_wall, self.p_min)
+        K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, self.nbr, self.nnb, self.h, self.kind, bx, bz, s.rho0, self.B, s.gamma)
+        K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, self.nbr, self.nnb, self.h, self.kind, self.c0,
+                        s.alpha, s.alpha_w, bx, bz, self.ax, self.az)  # fmt: skip
+
+    # ------------------------------------------------------------------ stepping
+    def advance(self, n_steps: int) -> None:
+        """Advance ``n_steps`` steps, then check for blow-up, apply the sinks and re-sort."""
+        P, s = self.P, self.settings
+        t_wall = time.perf_counter()
+        self.t, self.nbr, nb_ = K.advance(
+            P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, self.ax, self.az, self.drho, self.t, self.dt, n_steps,
+            self.excitation.ag, self.excitation.av, self.excitation.dt, s.g, self.x0, self.z0, self.cell, self.nx, self.nz,
+            self.h, self.kind, self.c0, s.rho0, self.B, s.gamma, s.alpha, s.alpha_w, s.delta, self.p_min, s.scheme == "paper",
+            self.c_order, self.c_start, self.c_end, self.c_cid, self.c_count, self.nbr, self.nnb, self.skin,
         )  # fmt: skip
-        step += nb
-        # --- checks
+        self.builds += nb_
+        self.step += n_steps
+        removed = self._apply_sinks()
+        self._check()
+        order, _, _, _ = K.build_cells(P.x, P.z, self.x0, self.z0, self.cell, self.nx, self.nz)
+        self._reorder(order)
+        if removed:
+            self._allocate()
+        self.wall_time_s += time.perf_counter() - t_wall
+
+    def _apply_sinks(self) -> bool:
+        if self.sinks is None:
+            return False
+        P = self.P
+        out_l = self.fluid & (P.x < self.sinks[0])
+        out_r = self.fluid & (P.x > self.sinks[1])
+        if not (out_l.any() or out_r.any()):
+            return False
+        rho0 = self.settings.rho0
+        for k, sel in enumerate((out_l, out_r)):
+            self.overflow_mass[k] += float(P.m[sel].sum())
+            self.overflow_volume[k] += float(P.m[sel].sum()) / rho0
+        keep = ~(out_l | out_r)
+        self.P.reorder(np.flatnonzero(keep))
+        self.ax, self.az, self.drho = self.ax[keep], self.az[keep], self.drho[keep]
+        self.fluid = ~self.P.is_wall
+        return True
+
+    def _check(self) -> None:
+        P, s, t, c0 = self.P, self.settings, self.t, self.c0
+        fluid = self.fluid
         rf = P.rho[fluid]
         if not (np.all(np.isfinite(rf)) and np.all(np.isfinite(P.x)) and np.all(np.isfinite(P.z))):
             raise SolverError(f"SPH blow-up at t = {t:.4g} s: NaN/inf in the particle state; reduce the time step (cfl) or raise the speed of sound")
+        if rf.size == 0:
+            return
         # compression is what the speed of sound must keep small; splashing free-surface particles
         # expand (their pressure is clipped at p_min), so expansion is checked with a looser bound
         var = float(rf.max() / s.rho0 - 1.0)
         if rf.min() / s.rho0 - 1.0 < -0.3:
-            raise SolverError(
-                f"SPH blow-up at t = {t:.4g} s: density fell by {100 * (1 - rf.min() / s.rho0):.0f} %; reduce the time step"
-            )
-        max_var = max(max_var, var)
+            raise SolverError(f"SPH blow-up at t = {t:.4g} s: density fell by {100 * (1 - rf.min() / s.rho0):.0f} %; reduce the time step")
+        self.max_var = max(self.max_var, var)
         if var > s.max_density_variation:
             raise SolverError(
                 f"SPH blow-up at t = {t:.4g} s: density varies by {100 * var:.1f} % (> {100 * s.max_density_variation:g} %, compression); "
                 f"raise the speed of sound (c0 = {c0:.3g} m/s) or reduce the time step"
             )
-        if P.x.min() < x0 or P.x.max() > x1 or P.z.min() < z0:
+        if P.x.min() < self.x0 or P.x.max() > self.x1 or P.z.min() < self.z0:
             raise SolverError(f"SPH blow-up at t = {t:.4g} s: particles left the domain (through a wall); reduce the time step or check the wall layers")
         ke, em = _energies(P, s.g)  # mechanical energy (no compression part)
-        ke_max = max(ke_max, ke)
-        ag, av = excitation(t)
-        # a rise of the centre of mass by 2 % of the depth without forcing is not physics
-        if ag == 0.0 and av == 0.0 and (em - e_start) > 0.02 * float(np.sum(P.m[fluid])) * s.g * depth + ke_max:
-            raise SolverError(
-                f"SPH blow-up at t = {t:.4g} s: mechanical energy grew by {em - e_start:.3g} J/m with no forcing; reduce the time step"
-            )
-        # re-sort for locality
-        order, _, _, _ = K.build_cells(P.x, P.z, x0, z0, cell, nx, nz)
-        P.reorder(order)
-        ax, az, drho = ax[order], az[order], drho[order]
-        fluid = ~P.is_wall
+        self.ke_max = max(self.ke_max, ke)
+        ag, av = self.excitation(t)
+        # a rise of the centre of mass by 2 % of the depth without forcing is not physics (sinks remove
+        # energy, so this bound stays conservative with overflow)
+        if ag == 0.0 and av == 0.0 and (em - self.e_start) > 0.02 * float(np.sum(P.m[fluid])) * s.g * self.depth + self.ke_max:
+            raise SolverError(f"SPH blow-up at t = {t:.4g} s: mechanical energy grew by {em - self.e_start:.3g} J/m with no forcing; reduce the time step")
+
+    def settle(self, duration: float, rate: float, block: int = 10) -> int:
+        """Damped settling before the run: integrate ``duration`` [s] without forcing,
+        multiplying velocities by ``exp(-rate * block * dt)`` every ``block`` steps
+        (``rate = 2 omega_1`` damps the first mode critically), then zero the velocities and
+        restart the clock at t = 0. The water finds the discrete equilibrium of its particle
+        arrangement (on sloping banks the lattice start is off it by up to 0.3 m of run-up
+        at 8 particles per depth, measured); returns the settling steps."""
+        exc, self.excitation = self.excitation, Excitation.none()
+        fac = math.exp(-rate * block * self.dt)
+        n = int(math.ceil(duration / self.dt / block))
+        for _ in range(n):
+            self.advance(block)
+            self.P.u *= fac
+            self.P.w *= fac
+        steps = self.step
+        self.P.u[:] = 0.0
+        self.P.w[:] = 0.0
+        self.excitation = exc
+        self.t, self.step, self.wall_time_s = 0.0, 0, 0.0
+        self._initial_accelerations()
+        self.ke_max, self.e_start = _energies(self.P, self.settings.g)
+        return steps
+
+    def flags(self) -> list[str]:
+        if self.max_var > 0.01:
+            return [f"maximum density variation {100 * self.max_var:.2f} % exceeds 1 %: raise the speed of sound for accuracy"]
+        return []
+
+    # ------------------------------------------------------------------ checkpoints
+    _STATE = ("x", "z", "u", "w", "rho", "p", "m", "is_wall", "vol")
+
+    def save(self, path) -> None:
+        """Write the full state to ``path`` (.npz), atomically."""
+        import os
+
+        P = self.P
+        arrays = {k: getattr(P, k) for k in self._STATE if getattr(P, k) is not None}
+        arrays.update(ax=self.ax, az=self.az, drho=self.drho, overflow_mass=self.overflow_mass, overflow_volume=self.overflow_volume)
+        scalars = np.array([self.t, self.step, self.builds, self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0, P.dx])
+        tmp = str(path) + ".tmp.npz"
+        np.savez(tmp, scalars=scalars, **arrays)
+        os.replace(tmp, path)
+
+    def restore(self, path) -> None:
+        """Continue from a state written by :meth:`save` (same scene and settings)."""
+        d = np.load(path)
+        P = self.P
+        for k in self._STATE:
+            if k in d:
+                setattr(P, k, np.ascontiguousarray(d[k]))
+        P.p0 = None
+        self.ax, self.az, self.drho = d["ax"].copy(), d["az"].copy(), d["drho"].copy()
+        self.overflow_mass, self.overflow_volume = d["overflow_mass"].copy(), d["overflow_volume"].copy()
+        sc = d["scalars"]
+        self.t, self.step, self.builds = float(sc[0]), int(sc[1]), int(sc[2])
+        self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0 = map(float, sc[3:8])
+        self.fluid = ~P.is_wall
+        self._allocate()
+
+
+def run(P: Particles, settings: Settings, excitation: "Excitation", duration: float, probe_x=None, depth: float = 1.0, progress=None) -> RunResult:
+    """Integrate ``duration`` seconds under ``excitation`` (an :class:`Excitation`),
+    recording water-column heights at ``probe_x`` after every block."""
+    if duration <= 0:
+        raise InputError("duration", duration, "> 0 s")
+    sim = Simulation(P, settings, excitation, depth)
+    n_steps = int(math.ceil(duration / sim.dt))
+    probe_x = np.asarray([] if probe_x is None else probe_x, float)
+    times, probes = [], []
+    while sim.step < n_steps:
+        sim.advance(min(settings.block_steps, n_steps - sim.step))
+        P = sim.P
         if probe_x.size:
-            probes[k_out] = K.column_height(P.x, P.z, P.rho, P.m, P.is_wall, probe_x, 1.0 * dx)
-        times[k_out] = t
-        k_out += 1
+            probes.append(K.column_height(P.x, P.z, P.rho, P.m, P.is_wall, probe_x, 1.0 * P.dx))
+        times.append(sim.t)
         if progress:
-            progress(t, duration, step, time.perf_counter() - t_wall)
-    wall = time.perf_counter() - t_wall
-    e_end = _energies(P, s.g)[1]
-    if max_var > 0.01:
-        flags.append(f"maximum density variation {100 * max_var:.2f} % exceeds 1 %: raise the speed of sound for accuracy")
-    return RunResult(times[:k_out], probes[:k_out], step, wall, max_var, dt, c0, P.n, flags, e_start, e_end)
+            progress(sim.t, duration, sim.step, sim.wall_time_s)
+    e_end = _energies(sim.P, settings.g)[1]
+    pr = np.array(probes) if probes else np.zeros((len(times), probe_x.size))
+    return RunResult(np.array(times), pr, sim.step, sim.wall_time_s, sim.max_var, sim.dt, sim.c0, sim.P.n, sim.flags(), sim.e_start, e_end, sim.builds)

@@ -1,0 +1,90 @@
+"""Tier 2 plumbing shared by ``assess --tier 2`` and ``simulate CONFIG``: plan display,
+progress bar, Ctrl-C, outputs."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from .common import console
+
+EXIT_INTERRUPTED = 130
+
+
+def show_plan(plan, con) -> None:
+    from rich.table import Table
+
+    t = Table(title="Tier 2 plan (resolved; every value can be set in the config's tier2 block)")
+    t.add_column("quantity")
+    t.add_column("value", justify="right")
+    t.add_column("rule")
+    t.add_row("particle spacing", f"{plan.spacing_m:.3g} m", plan.spacing_rule)
+    t.add_row("particles over depth / freeboard", f"{plan.particles_per_depth:.1f} / {plan.particles_over_freeboard:.1f}", "")
+    t.add_row("fluid particles", f"{plan.fluid_particles_estimate}", "")
+    t.add_row("record + tail", f"{plan.record_duration_s:.1f} + {plan.tail_s:.1f} s", "tail: 2 T_1")
+    t.add_row("settling before the record", f"{plan.settle_s:.1f} s", "0.6 T_1, damped")
+    t.add_row("overflow zone left / right", " / ".join("yes" if z else "no" for z in plan.overflow_zone), "Tier 1 height >= freeboard / 2")
+    t.add_row("speed of sound, time step", f"{plan.c0_m_s:.3g} m/s, {plan.dt_s:.3g} s", "10 x max(sqrt(2gh), 2 sqrt(g f))")
+    t.add_row("steps (estimate)", f"{plan.steps_estimate}", "")
+    t.add_row("wall time (estimate)", f"{plan.wall_time_estimate_s:.0f} s", "0.9 M particle-steps/s")
+    con.print(t)
+    for w in plan.warnings:
+        con.print(f"[yellow]warning:[/] {w}")
+
+
+def run_tier2(cfg, base, out: Path, config_file: Path, resume: bool, quiet: bool, animation: bool, vtk: bool) -> dict:
+    """Run Tier 2 with a progress bar; Ctrl-C keeps a checkpoint and exits 130."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from ..render.tier2 import write_all
+    from ..tier2.run import Interrupted, run
+
+    err = console(stderr=True)
+    with Progress(
+        TextColumn("SPH t = {task.fields[t]:.1f} / {task.fields[T]:.1f} s"), BarColumn(), TextColumn("{task.fields[rate]:.0f} steps/s"),
+        TimeRemainingColumn(), console=err, transient=True, disable=quiet,
+    ) as prog:  # fmt: skip
+        task = prog.add_task("sph", total=1.0, t=0.0, T=0.0, rate=0.0)
+
+        def cb(t, duration, step, wall):
+            prog.update(task, completed=t / duration, t=t, T=duration, rate=step / max(wall, 1e-9))
+
+        def on_plan(plan):
+            if not quiet:
+                show_plan(plan, err)
+
+        try:
+            summary = run(cfg, base, out, progress=cb, resume=resume, on_plan=on_plan, config_file=config_file)
+        except Interrupted as e:
+            err.print(f"[yellow]{e}[/]")
+            raise typer.Exit(EXIT_INTERRUPTED) from None
+    t2 = cfg["tier2"]
+    write_all(summary, out, animation or t2["animation"], vtk or t2["vtk"])
+    return summary
+
+
+def render_summary(s: dict, out: Path) -> None:
+    con = console()
+    colour = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(s["verdict"], "white")
+    ru = s["runup_max_m"]
+    fb = s["freeboard_m"]
+    con.print(f"[bold]{s['name'] or 'reservoir'}[/]: Tier 2 SPH, {s['particles']} particles, {s['steps']} steps, {s['wall_time_s']:.1f} s wall, "
+              f"max density variation {100 * s['max_density_variation']:.2f} %")  # fmt: skip
+    con.print(f"run-up: left {ru['left']:.3f} m / right {ru['right']:.3f} m against freeboard {fb['left']:.3f} / {fb['right']:.3f} m")
+    if s["exceedance_events"]:
+        for e in s["exceedance_events"]:
+            con.print(f"  crest exceeded ({e['side']}): {e['start_s']:.1f}-{e['end_s']:.1f} s, peak {e['peak_exceedance_m']:.3f} m above the crest")
+    v3 = s["overflow_volume_m3"]
+    con.print(f"overflow: {s['overflow_volume_m3_per_m']:.4g} m3 per m of embankment" + (f", {v3:.4g} m3 in total" if v3 is not None else ""))
+    d = s["tier_discrepancy"]
+    w = d["omega_1_rad_s"]
+    ws = "n/a" if w["sph_identified"] is None else f"{w['sph_identified']:.4f}"
+    con.print(f"omega_1 (rad/s): equivalent tank {w['equivalent_tank']:.4f}, exact linear {w['exact_linear']:.4f}, SPH {ws}")
+    hh = d["wave_height_m"]
+    con.print(f"peak height (m): Tier 1 spectral {hh['tier1_spectral']:.3f}, Tier 1 linear history {hh['tier1_linear_time_history']:.3f}, SPH {hh['sph_runup']:.3f}")
+    con.print(f"tier discrepancy: {d['statement']}")
+    con.print(f"[bold {colour}]Tier 2 verdict: {s['verdict']}[/] (run-up utilisation {s['utilisation']:.2f})")
+    for wmsg in s["warnings"]:
+        con.print(f"[yellow]warning:[/] {wmsg}")
+    con.print(f"wrote {out}: summary.json, probes.csv, runup.png, snapshots.png, snapshots/")

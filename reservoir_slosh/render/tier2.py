@@ -1,0 +1,140 @@
+"""Tier 2 figures and exports: run-up histories, snapshots at peak run-up, animation, VTK."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from .plots import save
+
+
+def _snapshots(out: Path) -> list[Path]:
+    return sorted((Path(out) / "snapshots").glob("*.npz"))
+
+
+def plot_runup(summary: dict, path: Path) -> None:
+    """Run-up on both banks with the freeboard line and Tier 1's linear time history."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    rows, lin = summary["_rows"], summary["_linear"]
+    fb = summary["freeboard_m"]
+    fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
+    for ax, side, col, lin_eta in ((axes[0], "left", 1, lin.eta_left_m), (axes[1], "right", 2, lin.eta_right_m)):
+        ax.plot(rows[:, 0], rows[:, col], color="C0", lw=1.2, label="SPH run-up (vertical)")
+        ax.plot(lin.time_s, lin_eta, color="C1", lw=1.0, ls="--", label="Tier 1 linear modal history")
+        ax.axhline(fb[side], color="C3", lw=1.2, label=f"freeboard {fb[side]:.2f} m")
+        ax.axvline(summary["plan"]["record_duration_s"], color="0.6", lw=0.8, ls=":")
+        for e in summary["exceedance_events"]:
+            if e["side"] == side:
+                ax.axvspan(e["start_s"], e["end_s"], color="C3", alpha=0.15)
+        ax.set_ylabel(f"{side} bank [m]")
+        ax.grid(alpha=0.3)
+    axes[0].legend(loc="upper right", fontsize=8)
+    axes[1].set_xlabel("time [s] (dotted: end of record)")
+    fig.suptitle(f"{summary.get('name') or 'reservoir'}: Tier 2 verdict {summary['verdict']}")
+    save(fig, path)
+
+
+def _draw_state(ax, d, section, title):
+    f = ~d["is_wall"]
+    v = np.hypot(d["u"][f], d["w"][f])
+    ax.scatter(d["x"][~f], d["z"][~f], s=2, color="0.55", lw=0)
+    sc = ax.scatter(d["x"][f], d["z"][f], s=3, c=v, cmap="viridis", lw=0)
+    ax.set_aspect("auto")
+    ax.set_title(title, fontsize=9)
+    return sc
+
+
+def plot_peak_snapshots(summary: dict, out: Path, path: Path) -> None:
+    """The section at the snapshots nearest the peak run-up on each bank."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    snaps = _snapshots(out)
+    if not snaps:
+        return
+    times = np.array([float(np.load(s)["t"]) for s in snaps])
+    rows = summary["_rows"]
+    fig, axes = plt.subplots(2, 1, figsize=(10, 5.5), sharex=True)
+    sc = None
+    for ax, side, col in ((axes[0], "left", 1), (axes[1], "right", 2)):
+        k = int(np.nanargmax(rows[:, col]))
+        tk = rows[k, 0]
+        j = int(np.argmin(np.abs(times - tk)))
+        d = np.load(snaps[j])
+        sc = _draw_state(ax, d, summary["_section"], f"{side} peak run-up {rows[k, col]:.2f} m at t = {tk:.1f} s (snapshot t = {times[j]:.1f} s)")
+        ax.set_ylabel("z [m]")
+    axes[1].set_xlabel("x [m]")
+    if sc is not None:
+        fig.colorbar(sc, ax=axes, label="speed [m/s]", shrink=0.8)
+    save(fig, path)
+
+
+def write_animation(out: Path, path: Path, fps: int = 10) -> None:
+    """animation.gif from the snapshots (Pillow writer)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from matplotlib.animation import FuncAnimation, PillowWriter
+
+    snaps = _snapshots(out)
+    if not snaps:
+        return
+    first = np.load(snaps[0])
+    fig, ax = plt.subplots(figsize=(9, 3))
+    f = ~first["is_wall"]
+    ax.scatter(first["x"][~f], first["z"][~f], s=2, color="0.55", lw=0)
+    pts = ax.scatter(first["x"][f], first["z"][f], s=3, color="C0", lw=0)
+    title = ax.set_title("")
+
+    def frame(k):
+        d = np.load(snaps[k])
+        ff = ~d["is_wall"]
+        pts.set_offsets(np.column_stack([d["x"][ff], d["z"][ff]]))
+        title.set_text(f"t = {float(d['t']):.1f} s")
+        return pts, title
+
+    FuncAnimation(fig, frame, frames=len(snaps), blit=False).save(str(path), writer=PillowWriter(fps=fps))
+    plt.close(fig)
+
+
+def write_vtk(out: Path) -> int:
+    """Legacy-VTK point files (``vtk/NNNNN.vtk``) of the snapshots for ParaView; returns the count."""
+    snaps = _snapshots(out)
+    vdir = Path(out) / "vtk"
+    vdir.mkdir(exist_ok=True)
+    for s in snaps:
+        d = np.load(s)
+        n = d["x"].size
+        lines = ["# vtk DataFile Version 3.0", f"reservoir-slosh t={float(d['t']):.6g}", "ASCII", "DATASET POLYDATA", f"POINTS {n} float"]
+        lines += [f"{x:.6g} 0 {z:.6g}" for x, z in zip(d["x"], d["z"])]
+        lines += [f"VERTICES {n} {2 * n}"] + [f"1 {i}" for i in range(n)]
+        lines += [f"POINT_DATA {n}", "VECTORS velocity float"] + [f"{u:.6g} 0 {w:.6g}" for u, w in zip(d["u"], d["w"])]
+        for name in ("rho", "p"):
+            lines += [f"SCALARS {name} float 1", "LOOKUP_TABLE default"] + [f"{v:.6g}" for v in d[name]]
+        lines += ["SCALARS wall int 1", "LOOKUP_TABLE default"] + [str(int(v)) for v in d["is_wall"]]
+        (vdir / (s.stem + ".vtk")).write_text("\n".join(lines) + "\n")
+    return len(snaps)
+
+
+def write_all(summary: dict, out: Path, animation: bool = False, vtk: bool = False) -> list[str]:
+    out = Path(out)
+    written = ["summary.json", "probes.csv"]
+    plot_runup(summary, out / "runup.png")
+    written.append("runup.png")
+    plot_peak_snapshots(summary, out, out / "snapshots.png")
+    written.append("snapshots.png")
+    if animation:
+        write_animation(out, out / "animation.gif")
+        written.append("animation.gif")
+    if vtk:
+        write_vtk(out)
+        written.append("vtk/")
+    return written

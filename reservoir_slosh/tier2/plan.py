@@ -1,0 +1,168 @@
+"""The Tier 2 plan: everything the SPH run needs, resolved from the assessment config.
+
+No more than the answer needs (``docs/tier2.md``):
+
+* **spacing**: ``dx = min(h / n_h, f_min / n_f)`` with ``n_h = min_particles_per_depth``
+  (8: the sloping-tank frequencies are within 1.5 % of exact at 10 per depth, docs/sph.md)
+  and ``n_f = min_particles_over_freeboard`` (2) over the smaller freeboard ``f_min``, so
+  that the crest is resolved; never finer than ``h / max_particles_per_depth`` (30), with a
+  warning when that cap leaves the freeboard under-resolved;
+* **duration**: the (windowed) record plus a free-decay tail of two first-mode periods,
+  enough to identify omega_1 from the wall elevations;
+* **overflow zone**: a crest platform of ``reservoir.crest_width`` with a sink beyond it,
+  only on a side where Tier 1's linear wave reaches half the freeboard (``auto``); on the
+  other sides the bank stops at the crest, and water that still gets over it is caught at
+  the crest line and reported;
+* **stations**: the centre line, 10 % of the surface width in from each shore, and any
+  the config adds;
+* **settling**: 0.6 T_1 of damped motion without forcing before the record (damping
+  2 omega_1, critical for the first mode), so the shaking starts from the particles'
+  equilibrium and not from the lattice (``Simulation.settle``);
+* **snapshots**: every ``T_1 / 8`` (for the probe recomputation, plots and animation).
+
+Every resolved value is written to the run folder (``plan.json``) and shown before the
+run; every one can be overridden in the config's ``tier2`` block.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, field
+
+from ..errors import InputError
+
+EXPECTED_PPS = 0.9e6  # particle-steps per second on the reference 2-core machine (benchmarks/sph_throughput.py)
+
+
+@dataclass
+class Plan:
+    spacing_m: float
+    particles_per_depth: float
+    particles_over_freeboard: float
+    spacing_rule: str
+    record_duration_s: float
+    tail_s: float
+    settle_s: float
+    duration_s: float
+    omega_1_rad_s: float
+    period_1_s: float
+    crest_m: tuple  # (left, right) above still water
+    crest_width_m: float
+    overflow_zone: tuple  # (left, right) booleans: crest platform built
+    sinks_x_m: tuple  # (left, right): fluid beyond these has overflowed
+    lid_height_m: float | None
+    stations_x_m: list
+    snapshot_interval_s: float
+    checkpoint_interval_s: float
+    settings: dict
+    c0_m_s: float
+    dt_s: float
+    fluid_particles_estimate: int
+    steps_estimate: int
+    wall_time_estimate_s: float
+    pond_length_m: float | None
+    warnings: list = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @staticmethod
+    def from_dict(d: dict) -> "Plan":
+        d = dict(d)
+        for k in ("crest_m", "overflow_zone", "sinks_x_m"):
+            d[k] = tuple(d[k])
+        return Plan(**d)
+
+
+def spacing(depth: float, freeboard_min: float, t2: dict) -> tuple[float, str, list]:
+    """Particle spacing [m] by the documented rule; returns (dx, rule, warnings)."""
+    warnings = []
+    if t2.get("spacing_m"):
+        return float(t2["spacing_m"]), "given (tier2.spacing_m)", warnings
+    if t2.get("particles_per_depth"):
+        return depth / float(t2["particles_per_depth"]), "given (tier2.particles_per_depth)", warnings
+    n_h, n_f, n_max = t2["min_particles_per_depth"], t2["min_particles_over_freeboard"], t2["max_particles_per_depth"]
+    dx = depth / n_h
+    rule = f"h / {n_h:g}"
+    if n_f > 0 and freeboard_min > 0 and freeboard_min / n_f < dx:
+        dx = freeboard_min / n_f
+        rule = f"freeboard / {n_f:g}"
+    if dx < depth / n_max:
+        dx = depth / n_max
+        rule = f"h / {n_max:g} (cap)"
+        if freeboard_min > 0:
+            warnings.append(
+                f"the freeboard ({freeboard_min:.3g} m) is resolved by only {freeboard_min / dx:.1f} particles "
+                f"(cap tier2.max_particles_per_depth = {n_max:g}); overflow volumes are coarse"
+            )
+    return dx, rule, warnings
+
+
+def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan:
+    """Resolve the Tier 2 run from the validated config, the section and the Tier 1 result."""
+    from ..sph.scene import build_particles
+    from ..sph.solver import auto_c0
+
+    t2 = cfg["tier2"]
+    res = cfg["reservoir"]
+    g = cfg["analysis"]["g"]
+    h = section.depth
+    fb = (section.freeboard_left, section.freeboard_right)
+    dx, rule, warnings = spacing(h, min(fb), t2)
+    if dx >= h / 2:
+        raise InputError("tier2.spacing_m", dx, f"< {h / 4:g} m (at least 4 particles over the depth {h:g} m)")
+    w1 = tier1["_modal"].omega_rad_s[0]
+    T1 = 2 * math.pi / w1
+    tail = 2.0 * T1 if t2["tail_s"] is None else float(t2["tail_s"])
+    duration = record_duration_s + tail
+    settle = 0.6 * T1 if t2.get("settle_s") is None else float(t2["settle_s"])
+    # crest height: at least 2 spacings above still water so the walls contain the fluid
+    crest = tuple(max(f, 2 * dx) for f in fb)
+    heights = (tier1["wave_height_m"]["left"], tier1["wave_height_m"]["right"])
+    oz = t2["overflow_zone"]
+    zone = tuple(oz == "both" or (oz == "auto" and hh >= 0.5 * f) for hh, f in zip(heights, fb))
+    cw = float(res.get("crest_width") or 3.0)
+    platform = tuple(cw if z else 0.0 for z in zone)
+    from ..sph.scene import crest_bed
+
+    bed = crest_bed(section, crest, platform)
+    sinks = (float(bed[0, 0]), float(bed[-1, 0]))
+    W = section.surface_width
+    xc = 0.5 * (section.x_left + section.x_right)
+    stations = [section.x_left + 0.1 * W, xc, section.x_right - 0.1 * W]
+    for x in t2["stations_x_m"] or []:
+        x = float(x)
+        if not section.x_left < x < section.x_right:
+            raise InputError("tier2.stations_x_m", x, f"inside the free surface ({section.x_left:g} to {section.x_right:g} m)")
+        stations.append(x)
+    snap = t2["snapshot_interval_s"] or max(0.02, T1 / 8)
+    settings = dict(scheme=t2["scheme"], h_factor=t2["h_factor"], alpha=t2["alpha"], delta=t2["delta"], cfl=t2["cfl"], c0=t2["c0"])
+    if t2["scheme"] == "paper":
+        settings.update(h_factor=1.3, alpha=0.49, delta=0.0)
+    # run-up speeds: a bore of the freeboard height runs at ~2 sqrt(g f); the speed of sound is 10 x the larger
+    c0 = t2["c0"] or auto_c0(h, 2.0 * math.sqrt(g * max(fb)), g)
+    hh = settings["h_factor"] * dx
+    dt = min(settings["cfl"] * hh / c0, 0.25 * math.sqrt(hh / g))
+    n_fluid = build_particles(section, dx, crest=crest).n_fluid
+    steps = int(math.ceil((duration + settle) / dt))
+    n_all = n_fluid * 1.5  # walls add roughly half again (measured on the example configs)
+    est = n_all * steps / EXPECTED_PPS
+    lid = res.get("lid_height")
+    return Plan(
+        spacing_m=dx, particles_per_depth=h / dx, particles_over_freeboard=min(fb) / dx, spacing_rule=rule,
+        record_duration_s=record_duration_s, tail_s=tail, settle_s=settle, duration_s=duration, omega_1_rad_s=w1, period_1_s=T1,
+        crest_m=crest, crest_width_m=cw, overflow_zone=zone, sinks_x_m=sinks, lid_height_m=lid, stations_x_m=stations,
+        snapshot_interval_s=snap, checkpoint_interval_s=t2["checkpoint_interval_s"], settings=settings, c0_m_s=c0, dt_s=dt,
+        fluid_particles_estimate=n_fluid, steps_estimate=steps, wall_time_estimate_s=est, pond_length_m=res.get("length"),
+        warnings=warnings,
+    )  # fmt: skip
+
+
+def solver_settings(plan: Plan):
+    """The :class:`~reservoir_slosh.sph.solver.Settings` of a plan."""
+    from ..sph import solver
+
+    s = plan.settings
+    if s["scheme"] == "paper":
+        return solver.paper_settings(cfl=s["cfl"], c0=plan.c0_m_s)
+    return solver.Settings(h_factor=s["h_factor"], alpha=s["alpha"], delta=s["delta"], cfl=s["cfl"], c0=plan.c0_m_s)

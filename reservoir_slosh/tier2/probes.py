@@ -1,0 +1,141 @@
+"""Tier 2 probes: measured on a particle state, the same code during a run and from snapshots.
+
+All elevations are vertical [m] above still water (z = 0).
+
+* **run-up** on each bank: the highest fluid particle within ``1.5 dx`` of that bank
+  (the bed from the deepest point up to the crest) that has at least two fluid
+  neighbours within ``1.6 dx`` (so a lone spray droplet does not count), plus ``dx / 2``
+  (the particle's own extent), minus the same measure on the still-water lattice;
+* **free-surface elevation** at stations: water-column height (``kernels.column_height``)
+  minus the still-water column of the same lattice;
+* **crest exceedance** on each side: the larger of (run-up - freeboard) and the depth of
+  water standing on the crest (fluid beyond the bank top, above the crest level); positive
+  means water is above the crest;
+* **lid pressure**: the largest pressure on the first layer of lid particles [Pa];
+* **fluid mass** in the basin [kg/m] (what has not overflowed).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+NEIGHBOUR_RADIUS = 1.6  # x dx: "attached" water
+MIN_NEIGHBOURS = 2
+BANK_BAND = 1.5  # x dx
+
+
+@dataclass
+class ProbeGeometry:
+    dx: float
+    banks: tuple  # (left, right) polylines (M, 2) from the deepest point up to the crest
+    bank_top_x: tuple  # x of the bank tops (the crest's inner edges)
+    crest_m: tuple  # crest elevation (left, right)
+    stations_x: np.ndarray
+    lid_height: float | None = None
+    still_runup: tuple = (0.0, 0.0)
+    still_column: np.ndarray | None = None
+
+    @staticmethod
+    def from_plan(section, plan, still) -> "ProbeGeometry":
+        """Probe geometry of a plan; ``still`` is the initial (still-water) particle state,
+        whose measure is the zero of every elevation."""
+        from ..sph.scene import crest_bed
+
+        bed = crest_bed(section, plan.crest_m)
+        k = int(np.argmin(bed[:, 1]))
+        g = ProbeGeometry(
+            plan.spacing_m, (bed[: k + 1][::-1].copy(), bed[k:].copy()), (float(bed[0, 0]), float(bed[-1, 0])),
+            tuple(plan.crest_m), np.asarray(plan.stations_x_m, float), plan.lid_height_m,
+        )  # fmt: skip
+        rho = np.full(still.n, 1000.0)
+        m0 = measure(still.x, still.z, rho, rho * still.vol, np.zeros(still.n), still.is_wall, g)
+        g.still_runup = (m0["runup_left_m"], m0["runup_right_m"])
+        g.still_column = m0["_column"]
+        return g
+
+
+def _dist_to_polyline(px, pz, line):
+    d = np.full(px.shape, np.inf)
+    for a, b in zip(line[:-1], line[1:]):
+        ab = b - a
+        L2 = float(ab @ ab)
+        t = np.clip(((px - a[0]) * ab[0] + (pz - a[1]) * ab[1]) / L2, 0.0, 1.0)
+        d = np.minimum(d, np.hypot(a[0] + t * ab[0] - px, a[1] + t * ab[1] - pz))
+    return d
+
+
+def measure(x, z, rho, m, p, is_wall, geom: ProbeGeometry) -> dict:
+    """All probes on one particle state (arrays as in :class:`~reservoir_slosh.sph.scene.Particles`)."""
+    from scipy.spatial import cKDTree
+
+    from ..sph import kernels as K
+
+    dx = geom.dx
+    f = ~np.asarray(is_wall, bool)
+    fx, fz = x[f], z[f]
+    out: dict = {"fluid_mass_kg_per_m": float(np.sum(m[f]))}
+    tree = cKDTree(np.column_stack([fx, fz])) if fx.size else None
+    xc = 0.5 * (geom.bank_top_x[0] + geom.bank_top_x[1])
+    for side, line, crest, top_x, still in zip(("left", "right"), geom.banks, geom.crest_m, geom.bank_top_x, geom.still_runup):
+        near = _dist_to_polyline(fx, fz, line) <= BANK_BAND * dx
+        near &= (fx <= xc) if side == "left" else (fx >= xc)
+        idx = np.flatnonzero(near)
+        ru = np.nan
+        if idx.size:
+            counts = tree.query_ball_point(np.column_stack([fx[idx], fz[idx]]), NEIGHBOUR_RADIUS * dx, return_length=True) - 1
+            idx = idx[counts >= MIN_NEIGHBOURS]
+            if idx.size:
+                ru = float(fz[idx].max() + 0.5 * dx)
+        ru = ru - still if np.isfinite(ru) else np.nan
+        out[f"runup_{side}_m"] = ru
+        beyond = (fx < top_x) if side == "left" else (fx > top_x)
+        beyond &= fz > crest - 0.5 * dx
+        on_crest = float(fz[beyond].max() + 0.5 * dx - crest) if beyond.any() else -np.inf
+        exc = max((ru - crest) if np.isfinite(ru) else -np.inf, on_crest)
+        out[f"exceedance_{side}_m"] = float(exc) if np.isfinite(exc) else float(-crest)
+    col = K.column_height(x, z, rho, m, np.asarray(is_wall, bool), geom.stations_x, dx)
+    out["_column"] = col
+    base = geom.still_column if geom.still_column is not None else np.zeros_like(col)
+    out["eta_m"] = (col - base).tolist()
+    if geom.lid_height is not None:
+        lid = np.asarray(is_wall, bool) & (np.abs(z - (geom.lid_height + 0.5 * dx)) < 0.25 * dx)
+        out["lid_pressure_pa"] = float(p[lid].max()) if lid.any() else 0.0
+    return out
+
+
+COLUMNS = ("time_s", "runup_left_m", "runup_right_m", "exceedance_left_m", "exceedance_right_m", "fluid_mass_kg_per_m")
+
+
+def row(t: float, meas: dict, lid: bool) -> list:
+    """One probes.csv row: the fixed columns, the stations, the lid pressure if any."""
+    r = [t] + [meas[c] for c in COLUMNS[1:]] + list(meas["eta_m"])
+    if lid:
+        r.append(meas["lid_pressure_pa"])
+    return r
+
+
+def header(stations_x, lid: bool) -> list:
+    h = list(COLUMNS) + [f"eta_x{x:+.3f}_m" for x in stations_x]
+    return h + (["lid_pressure_pa"] if lid else [])
+
+
+def events(t: np.ndarray, exceedance: np.ndarray, side: str) -> list[dict]:
+    """Crest exceedance events on one side: contiguous spans with exceedance > 0."""
+    on = exceedance > 0.0
+    out = []
+    k = 0
+    n = len(t)
+    while k < n:
+        if not on[k]:
+            k += 1
+            continue
+        j = k
+        while j + 1 < n and on[j + 1]:
+            j += 1
+        seg = exceedance[k : j + 1]
+        out.append({"side": side, "start_s": float(t[k]), "end_s": float(t[j]), "peak_exceedance_m": float(seg.max()),
+                    "peak_time_s": float(t[k + int(np.argmax(seg))])})  # fmt: skip
+        k = j + 1
+    return out
