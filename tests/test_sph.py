@@ -123,9 +123,13 @@ def test_mass_is_conserved_exactly_and_still_water_stays_still():
     assert (r.max_density_variation > 0.01) == any("density variation" in f for f in r.flags)
 
 
-@pytest.mark.xfail(strict=True, reason="not met yet: spurious speed 0.098 m/s = 18 % of sqrt(g h) after 0.1 s in the sloping still tank at 10 per depth (measured; particles settle against the staircase lattice along the banks)")
 def test_still_water_stays_still_in_sloping_tank():
-    P, r = _still_tank(duration=0.1)
+    """Paper Case 1-2 tank (L = 0.06, h = 0.03 m, 20 deg) at 10 per depth, 0.1 s: spurious speed
+    below 5 % of sqrt(g h). Packed particles (scene.pack): measured 0.9 %; the raw lattice gives
+    18 % (its staircase along the banks is off equilibrium)."""
+    sec = Section.trapezoid(0.06, 0.03, 20.0)
+    P = build_particles(sec, 0.003, crest=0.02, packed=True)
+    solver.run(P, solver.Settings(alpha=0.02), solver.Excitation.none(), 0.1, depth=0.03)
     fluid = ~P.is_wall
     assert np.hypot(P.u[fluid], P.w[fluid]).max() < 0.05 * math.sqrt(9.81 * 0.03)
 
@@ -142,12 +146,12 @@ def test_blow_up_is_detected_speed_of_sound_too_low():
     assert "t =" in str(e.value)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 4 target not met yet: max |p - rho g z| is 2.6 % of rho g h at 15 particles per depth, alpha 0.02 (8.7 % with alpha 0); measured")
+@pytest.mark.xfail(strict=True, reason="issue 4 target not met yet: max |p - rho g z| is 3.4 % of rho g h (mean 1.2 %) at 15 particles per depth with packed particles, alpha 0.02, after 0.3 s; 13.6 % (mean 1.9 %) from the raw lattice; measured, the worst particle near the shoreline")
 def test_hydrostatic_sloping_tank_within_2_percent():
     """Paper Case 1-2 geometry (L = 0.06 m, h = 0.03 m, theta = 20 deg): pressure vs rho g z within 2 % of rho g h."""
     sec = Section.trapezoid(0.06, 0.03, 20.0)
     dx = 0.002
-    P = build_particles(sec, dx, crest=0.03)
+    P = build_particles(sec, dx, crest=0.03, packed=True)
     solver.run(P, solver.Settings(alpha=0.02), solver.Excitation.none(), 0.3, depth=0.03)  # alpha 0.02: settling
     f = ~P.is_wall
     sel = P.z[f] < -2 * dx

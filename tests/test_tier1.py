@@ -234,6 +234,15 @@ def test_assess_surveyed_profile_and_table_spectrum(tmp_path):
     assert r["utilisation"]["max"] == pytest.approx(max(hl, hr) / 0.7)
 
 
-def test_assess_tier_2_not_available_is_bad_input():
-    r = CliRunner().invoke(app, ["assess", str(ROOT / "configs" / "tameike_jra_level2.yaml"), "--tier", "2"])
-    assert r.exit_code == 2 and "--tier: must be 1" in r.output
+def test_assess_tier_2_needs_a_record_and_a_run_folder(tmp_path):
+    cfg = str(ROOT / "configs" / "tameike_jra_level2.yaml")
+    r = CliRunner().invoke(app, ["assess", cfg, "--tier", "3"])
+    assert r.exit_code == 2 and "--tier: must be 1, 2 or auto" in r.output
+    r = CliRunner().invoke(app, ["assess", cfg, "--tier", "2"])
+    assert r.exit_code == 2 and "--out" in r.output
+    r = CliRunner().invoke(app, ["assess", cfg, "--tier", "2", "--out", str(tmp_path / "run")])
+    assert r.exit_code == 2 and "ground_motion.record" in r.output and "spectrum has no time history" in r.output
+    assert not (tmp_path / "run").exists()  # nothing half-written
+    # auto: Tier 1 does not call for Tier 2 here (PASS), so no record is needed
+    r = CliRunner().invoke(app, ["assess", cfg, "--tier", "auto"])
+    assert r.exit_code == 0 and "Tier 2 not needed" in r.output

@@ -29,14 +29,18 @@ def assess(
     if tier not in ("1", "2", "auto"):
         raise InputError("--tier", tier, "1, 2 or auto")
     cfg, base = config.load(config_file)
-    if tier != "1":
-        if out is None:
-            raise InputError("--out", "missing", "a run folder for Tier 2 (summary, probes, snapshots, plots)")
-        if cfg["ground_motion"]["record"] is None:
-            raise InputError("ground_motion.record", "missing (a design spectrum only)", "a ground-motion record for Tier 2 (a spectrum has no time history)")
+    if tier == "2" and out is None:
+        raise InputError("--out", "missing", "a run folder for Tier 2 (summary, probes, snapshots, plots)")
+    if tier == "2" and cfg["ground_motion"]["record"] is None:
+        raise InputError("ground_motion.record", "missing (a design spectrum only)", "a ground-motion record for Tier 2 (a spectrum has no time history)")
     result = api.assess(cfg, base)
     pub = api.public(result)
     run2 = tier == "2" or (tier == "auto" and pub["tier2_recommended"])
+    if run2 and tier == "auto":
+        if cfg["ground_motion"]["record"] is None:
+            raise InputError("ground_motion.record", "missing", "a record: Tier 1 calls for Tier 2 (" + "; ".join(pub["tier2_reasons"]) + ")")
+        if out is None:
+            raise InputError("--out", "missing", "a run folder: Tier 1 calls for Tier 2 (" + "; ".join(pub["tier2_reasons"]) + ")")
     if out is not None and not run2:
         from ..render.report import write_outputs
 

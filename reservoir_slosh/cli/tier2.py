@@ -25,7 +25,7 @@ def show_plan(plan, con) -> None:
     t.add_row("record + tail", f"{plan.record_duration_s:.1f} + {plan.tail_s:.1f} s", "tail: 2 T_1")
     t.add_row("settling before the record", f"{plan.settle_s:.1f} s", "0.6 T_1, damped")
     t.add_row("overflow zone left / right", " / ".join("yes" if z else "no" for z in plan.overflow_zone), "Tier 1 height >= freeboard / 2")
-    t.add_row("speed of sound, time step", f"{plan.c0_m_s:.3g} m/s, {plan.dt_s:.3g} s", "10 x max(sqrt(2gh), 2 sqrt(g f))")
+    t.add_row("speed of sound, time step", f"{plan.c0_m_s:.3g} m/s, {plan.dt_s:.3g} s", "max(10 x 2 sqrt(g f), sqrt(g h / 0.008))")
     t.add_row("steps (estimate)", f"{plan.steps_estimate}", "")
     t.add_row("wall time (estimate)", f"{plan.wall_time_estimate_s:.0f} s", "0.9 M particle-steps/s")
     con.print(t)

@@ -43,9 +43,9 @@ def _dw(r, h, kind):
     if kind == WENDLAND:
         if q >= 2.0:
             return 0.0
-        a = 7.0 / (4.0 * math.pi * h * h)
+        # dW/dr = a (-5 q / h) t^3 with t = 1 - q/2; divided by r = q h: the r cancels
         t = 1.0 - 0.5 * q
-        return a * (-5.0 * q) * t * t * t / (h * r + 1e-300)
+        return (-35.0 / (4.0 * math.pi * h * h * h * h)) * t * t * t
     a = 10.0 / (7.0 * math.pi * h * h)
     if q < 1.0:
         return a * (-3.0 * q + 2.25 * q * q) / (h * r + 1e-300)

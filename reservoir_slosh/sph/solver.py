@@ -160,6 +160,7 @@ class Simulation:
         self.overflow_mass = np.zeros(2)  # kg/m removed on the left / right
         self.overflow_volume = np.zeros(2)  # m^2 (per metre of embankment), at the rest density
         self.wall_time_s = 0.0
+        self.splash_floored = 0  # splash-particle density floorings (count)
         self.mass0 = float(np.sum(P.m[~P.is_wall]))
         self._allocate()
         order, _, _, _ = K.build_cells(P.x, P.z, self.x0, self.z0, cell, self.nx, self.nz)
@@ -237,6 +238,7 @@ class Simulation:
         keep = ~(out_l | out_r)
         self.P.reorder(np.flatnonzero(keep))
         self.ax, self.az, self.drho = self.ax[keep], self.az[keep], self.drho[keep]
+        self.nnb = self.nnb[keep]
         self.fluid = ~self.P.is_wall
         return True
 
@@ -251,8 +253,16 @@ class Simulation:
         # compression is what the speed of sound must keep small; splashing free-surface particles
         # expand (their pressure is clipped at p_min), so expansion is checked with a looser bound
         var = float(rf.max() / s.rho0 - 1.0)
-        if rf.min() / s.rho0 - 1.0 < -0.3:
-            raise SolverError(f"SPH blow-up at t = {t:.4g} s: density fell by {100 * (1 - rf.min() / s.rho0):.0f} %; reduce the time step")
+        # expansion is checked on particles inside the water (at least 0.8 x the median neighbour count);
+        # splash droplets expand freely (their pressure is clipped at p_min) and are floored at rho0 / 2
+        nn = self.nnb[fluid]
+        inside = nn >= 0.8 * np.median(nn)
+        if rf[inside].min() / s.rho0 - 1.0 < -0.3:
+            raise SolverError(f"SPH blow-up at t = {t:.4g} s: density fell by {100 * (1 - rf[inside].min() / s.rho0):.0f} %; reduce the time step")
+        low = fluid & (P.rho < 0.5 * s.rho0)
+        if low.any():
+            P.rho[low] = 0.5 * s.rho0
+            self.splash_floored += int(low.sum())
         self.max_var = max(self.max_var, var)
         if var > s.max_density_variation:
             raise SolverError(

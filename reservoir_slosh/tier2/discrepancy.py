@@ -34,7 +34,7 @@ def tier_discrepancy(tier1: dict, linear, sph: dict, plan) -> dict:
         w_eq = float(2 * np.pi / mc["equivalent_period_1_s"])
     w_sph = sph.get("omega_identified_rad_s")
     pk = linear.peaks()
-    h_lin = max(pk["left_m"], pk["right_m"])
+    h_lin = float(max(linear.eta_left_m.max(), linear.eta_right_m.max()))  # rise above still water, like the run-up
     h_spec = float(tier1["wave_height_m"]["max"])
     h_sph = max(sph["runup_max_m"].values())
     ratio = h_sph / h_lin if h_lin > 0 else None
@@ -62,8 +62,10 @@ def tier_discrepancy(tier1: dict, linear, sph: dict, plan) -> dict:
     if ratio is not None and ratio < 1 - AGREE and not overflow:
         z = sph.get("damping_ratio_identified")
         reasons.append(
-            f"SPH run-up {100 * (1 - ratio):.0f} % below linear: energy lost to breaking and bed friction on the slopes"
-            + (f" (and the model's own damping, identified {100 * z:.2f} % of critical)" if z else "")
+            f"SPH run-up {100 * (1 - ratio):.0f} % below linear: the peak is built by short-period waves, which the linear model sums "
+            "without nonlinear dispersion or breaking and which SPH damps at this particle spacing"
+            + (f" (first-mode damping identified {100 * z:.2f} % of critical)" if z else "")
+            + "; the linear value is the conservative one, a finer tier2.particles_per_depth tells how much is physical"
         )
     if ratio is not None and abs(ratio - 1) <= AGREE and not overflow:
         statement = f"the tiers agree: SPH run-up is {ratio:.2f} x the linear time history; Tier 1 alone suffices for this case"

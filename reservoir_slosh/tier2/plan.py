@@ -98,10 +98,20 @@ def spacing(depth: float, freeboard_min: float, t2: dict) -> tuple[float, str, l
     return dx, rule, warnings
 
 
+HYDROSTATIC_COMPRESSION = 0.008  # target hydrostatic density variation g h / c0^2 (the 1 % flag stays clear)
+
+
+def sound_speed(depth: float, freeboard: float, g: float = 9.81) -> float:
+    """Speed of sound for a sloshing run [m/s]: 10 x the fastest expected flow, a run-up tongue or
+    bore of the freeboard height (``2 sqrt(g f)``), and at least ``sqrt(g h / 0.008)`` so the
+    hydrostatic compression ``g h / c0^2`` stays at 0.8 %. (The engine's generic default,
+    ``10 sqrt(2 g h)``, is the dam-break speed: 27 % more steps than sloshing needs.)"""
+    return max(10.0 * 2.0 * math.sqrt(g * max(freeboard, 0.0)), math.sqrt(g * depth / HYDROSTATIC_COMPRESSION))
+
+
 def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan:
     """Resolve the Tier 2 run from the validated config, the section and the Tier 1 result."""
     from ..sph.scene import build_particles
-    from ..sph.solver import auto_c0
 
     t2 = cfg["tier2"]
     res = cfg["reservoir"]
@@ -118,6 +128,9 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
     settle = 0.6 * T1 if t2.get("settle_s") is None else float(t2["settle_s"])
     # crest height: at least 2 spacings above still water so the walls contain the fluid
     crest = tuple(max(f, 2 * dx) for f in fb)
+    if min(fb) < 2 * dx:
+        warnings.append(f"freeboard {min(fb):.3g} m is under 2 particle spacings ({2 * dx:.3g} m): the SPH crest is raised to {2 * dx:.3g} m; "
+                        "refine tier2.particles_per_depth for overflow volumes")  # fmt: skip
     heights = (tier1["wave_height_m"]["left"], tier1["wave_height_m"]["right"])
     oz = t2["overflow_zone"]
     zone = tuple(oz == "both" or (oz == "auto" and hh >= 0.5 * f) for hh, f in zip(heights, fb))
@@ -139,8 +152,7 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
     settings = dict(scheme=t2["scheme"], h_factor=t2["h_factor"], alpha=t2["alpha"], delta=t2["delta"], cfl=t2["cfl"], c0=t2["c0"])
     if t2["scheme"] == "paper":
         settings.update(h_factor=1.3, alpha=0.49, delta=0.0)
-    # run-up speeds: a bore of the freeboard height runs at ~2 sqrt(g f); the speed of sound is 10 x the larger
-    c0 = t2["c0"] or auto_c0(h, 2.0 * math.sqrt(g * max(fb)), g)
+    c0 = t2["c0"] or sound_speed(h, max(fb), g)
     hh = settings["h_factor"] * dx
     dt = min(settings["cfl"] * hh / c0, 0.25 * math.sqrt(hh / g))
     n_fluid = build_particles(section, dx, crest=crest).n_fluid

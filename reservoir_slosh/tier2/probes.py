@@ -6,8 +6,9 @@ All elevations are vertical [m] above still water (z = 0).
   (the bed from the deepest point up to the crest) that has at least two fluid
   neighbours within ``1.6 dx`` (so a lone spray droplet does not count), plus ``dx / 2``
   (the particle's own extent), minus the same measure on the still-water lattice;
-* **free-surface elevation** at stations: water-column height (``kernels.column_height``)
-  minus the still-water column of the same lattice;
+* **free-surface elevation** at stations: water-column height (``kernels.column_height``,
+  a 1D Wendland C2 of half-width ``2 dx`` whose sum over a lattice is 1 to 0.1 % at any
+  offset; 1.6 % with ``dx``, i.e. 6 cm on a 4 m column) minus the still-water column;
 * **crest exceedance** on each side: the larger of (run-up - freeboard) and the depth of
   water standing on the crest (fluid beyond the bank top, above the crest level); positive
   means water is above the crest;
@@ -24,6 +25,7 @@ import numpy as np
 NEIGHBOUR_RADIUS = 1.6  # x dx: "attached" water
 MIN_NEIGHBOURS = 2
 BANK_BAND = 1.5  # x dx
+COLUMN_HW = 2.0  # x dx: 1D Wendland half-width of the column height (partition-of-unity error 0.1 %; 1.6 % at 1 dx)
 
 
 @dataclass
@@ -95,7 +97,7 @@ def measure(x, z, rho, m, p, is_wall, geom: ProbeGeometry) -> dict:
         on_crest = float(fz[beyond].max() + 0.5 * dx - crest) if beyond.any() else -np.inf
         exc = max((ru - crest) if np.isfinite(ru) else -np.inf, on_crest)
         out[f"exceedance_{side}_m"] = float(exc) if np.isfinite(exc) else float(-crest)
-    col = K.column_height(x, z, rho, m, np.asarray(is_wall, bool), geom.stations_x, dx)
+    col = K.column_height(x, z, rho, m, np.asarray(is_wall, bool), geom.stations_x, COLUMN_HW * dx)
     out["_column"] = col
     base = geom.still_column if geom.still_column is not None else np.zeros_like(col)
     out["eta_m"] = (col - base).tolist()

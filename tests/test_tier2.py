@@ -1,0 +1,276 @@
+"""Tier 2: plan rules, probes, run folder, resume, overflow mass balance, and the validations
+against linear theory (issue 5). Tolerances and sources beside each test."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from reservoir_slosh import api, config
+from reservoir_slosh.cli.main import app
+from reservoir_slosh.rom.modes import natural_modes
+from reservoir_slosh.geometry import Section
+from reservoir_slosh.tier2 import plan as PL
+from reservoir_slosh.tier2 import probes as PR
+from reservoir_slosh.tier2 import run as R
+
+G = 9.81
+
+
+def _harmonic_record(path, amplitude_m, period_s, duration_s, dt=0.002):
+    """Columns file (t, a [m/s2]) of the table motion A sin(2 pi t / T): a = -A w^2 sin(w t)."""
+    t = np.arange(0.0, duration_s + 0.5 * dt, dt)
+    w = 2 * math.pi / period_s
+    np.savetxt(path, np.column_stack([t, -amplitude_m * w * w * np.sin(w * t)]), fmt="%.8g")
+    return path
+
+
+def _config(tmp_path, record, reservoir, tier2=None, name="test"):
+    cfg = {
+        "name": name,
+        "reservoir": reservoir,
+        "ground_motion": {"record": {"file": str(record), "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}},
+        "analysis": {"modes": 3, "damping": 0.005},
+        "tier2": tier2 or {},
+    }
+    p = tmp_path / "cfg.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    return p
+
+
+RECT = {"bottom_width": 1.0, "depth": 0.5, "slope": 0.0, "freeboard": 0.3}
+
+
+def _omega1(L=1.0, h=0.5):
+    k = math.pi / L
+    return math.sqrt(G * k * math.tanh(k * h))
+
+
+# ------------------------------------------------------------------ plan rules (docs/tier2.md)
+def test_spacing_rule_depth_freeboard_and_cap():
+    t2 = config.validate({"reservoir": {"depth": 1, "bottom_width": 1, "freeboard": 1}, "ground_motion": {}})["tier2"]
+    assert PL.spacing(4.0, 1.0, t2)[0] == pytest.approx(0.5)  # h / 8 and freeboard / 2 coincide
+    dx, rule, w = PL.spacing(4.0, 0.3, t2)
+    assert dx == pytest.approx(0.15) and rule.startswith("freeboard")
+    dx, rule, w = PL.spacing(4.0, 0.05, t2)  # freeboard / 2 = 0.025 < h / 30: capped, with a warning
+    assert dx == pytest.approx(4.0 / 30) and "cap" in rule and "resolved by only" in w[0]
+    assert PL.spacing(4.0, 1.0, dict(t2, spacing_m=0.2))[0] == 0.2
+
+
+def test_plan_duration_zone_and_stations(tmp_path):
+    rec = _harmonic_record(tmp_path / "h.txt", 0.001, 2.0, 3.0)
+    cfg, base = config.load(_config(tmp_path, rec, dict(RECT, freeboard=0.3)))
+    tier1, r, v, section, plan = R.prepare(cfg, base)
+    T1 = 2 * math.pi / _omega1()
+    assert plan.record_duration_s == pytest.approx(3.0, abs=0.003)
+    assert plan.duration_s == pytest.approx(3.0 + 2 * T1, rel=1e-3)
+    assert plan.settle_s == pytest.approx(0.6 * T1, rel=1e-3)
+    assert plan.overflow_zone == (False, False)  # a 1 mm table motion does not reach half the freeboard
+    assert plan.stations_x_m == pytest.approx([-0.4, 0.0, 0.4])
+    assert plan.spacing_m == pytest.approx(0.5 / 8)
+
+
+def test_bad_tier2_inputs_exit_2_and_write_nothing(tmp_path):
+    rec = _harmonic_record(tmp_path / "h.txt", 0.001, 2.0, 3.0)
+    cfgp = _config(tmp_path, rec, RECT, {"stations_x_m": [5.0]})
+    out = tmp_path / "run"
+    r = CliRunner().invoke(app, ["assess", str(cfgp), "--tier", "2", "--out", str(out)])
+    assert r.exit_code == 2 and "tier2.stations_x_m: must be inside the free surface" in r.output
+    assert not (out / "summary.json").exists()
+    bad = yaml.safe_load(cfgp.read_text())
+    bad["ground_motion"]["record"]["window_s"] = [5, 1]
+    bad["tier2"] = {"min_particles_per_depth": 50, "max_particles_per_depth": 20}
+    cfgp.write_text(yaml.safe_dump(bad))
+    r = CliRunner().invoke(app, ["assess", str(cfgp), "--tier", "2", "--out", str(out)])
+    assert r.exit_code == 2
+    assert "ground_motion.record.window_s" in r.output and "tier2.min_particles_per_depth" in r.output
+
+
+# ------------------------------------------------------------------ probes
+def test_events_from_an_exceedance_series():
+    t = np.arange(10.0)
+    e = np.array([-1, -0.5, 0.1, 0.3, -0.2, -0.1, 0.05, 0.2, 0.1, -1.0])
+    ev = PR.events(t, e, "left")
+    assert [(x["start_s"], x["end_s"], x["peak_exceedance_m"], x["peak_time_s"]) for x in ev] == [(2, 3, 0.3, 3), (6, 8, 0.2, 7)]
+
+
+def test_probes_read_zero_on_the_still_state_and_rise_with_the_water():
+    sec = Section.trapezoid(1.0, 0.5, 30.0, freeboard=0.2)
+    from types import SimpleNamespace
+
+    from reservoir_slosh.sph.scene import build_particles
+
+    dx = 0.025
+    plan = SimpleNamespace(crest_m=(0.2, 0.2), spacing_m=dx, stations_x_m=[0.0], lid_height_m=None)
+    P = build_particles(sec, dx, crest=(0.2, 0.2))
+    geom = PR.ProbeGeometry.from_plan(sec, plan, P)
+    rho = np.full(P.n, 1000.0)
+    m0 = PR.measure(P.x, P.z, rho, rho * P.vol, np.zeros(P.n), P.is_wall, geom)
+    assert m0["runup_left_m"] == 0 and m0["eta_m"][0] == pytest.approx(0.0, abs=1e-12)
+    assert m0["exceedance_left_m"] < 0
+    # the same tank filled 3 dx higher (the deeper section's lattice, lifted so the beds coincide):
+    # the run-up and the centre column read +3 dx, to the lattice's half-spacing quantisation
+    Q = build_particles(Section.trapezoid(1.0, 0.5 + 3 * dx, 30.0, freeboard=0.2), dx, crest=(0.2, 0.2))
+    rq = np.full(Q.n, 1000.0)
+    m1 = PR.measure(Q.x, Q.z + 3 * dx, rq, rq * Q.vol, np.zeros(Q.n), Q.is_wall, geom)
+    assert m1["runup_left_m"] == pytest.approx(3 * dx, abs=0.5 * dx)
+    assert m1["runup_right_m"] == pytest.approx(3 * dx, abs=0.5 * dx)
+    assert m1["eta_m"][0] == pytest.approx(3 * dx, rel=0.02)
+    # a lone droplet above the bank does not count as run-up
+    x2, z2 = np.append(P.x, sec.x_left - 0.05), np.append(P.z, 0.15)
+    m2 = PR.measure(x2, z2, np.append(rho, 1000.0), np.append(rho * P.vol, 1000.0 * dx * dx), np.zeros(P.n + 1), np.append(P.is_wall, False), geom)
+    assert m2["runup_left_m"] == pytest.approx(0.0, abs=1e-12)
+
+
+# ------------------------------------------------------------------ the run folder, resume, probe recomputation
+@pytest.fixture(scope="module")
+def quick_cfg(tmp_path_factory):
+    d = tmp_path_factory.mktemp("quick")
+    w1 = _omega1()
+    rec = _harmonic_record(d / "h.txt", 0.004, 2 * math.pi / w1 * 1.4, 1.2)
+    return _config(d, rec, RECT, {"particles_per_depth": 10, "tail_s": 0.3, "settle_s": 0.2, "checkpoint_interval_s": 1000})
+
+
+def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path):
+    out = tmp_path / "run"
+    r = CliRunner().invoke(app, ["assess", str(quick_cfg), "--tier", "2", "--out", str(out), "--json"])
+    assert r.exit_code == 0, r.output
+    s = json.loads((out / "summary.json").read_text())
+    for k in ("verdict", "runup_max_m", "exceedance_events", "overflow_volume_m3_per_m", "overflow_volume_m3", "omega_identified_rad_s",
+              "particles", "steps", "wall_time_s", "max_density_variation", "tier_discrepancy"):  # fmt: skip
+        assert k in s
+    assert set(s["runup_max_m"]) == {"left", "right"}
+    assert abs(s["mass_balance"]["relative_error"]) < 1e-12  # particle masses: exact to round-off
+    td = s["tier_discrepancy"]
+    assert td["omega_1_rad_s"]["exact_linear"] == pytest.approx(_omega1(), rel=1e-3)
+    assert td["statement"]
+    for f in ("probes.csv", "plan.json", "config.resolved.yaml", "runup.png", "snapshots.png", "checkpoint.npz", "reference.json"):
+        assert (out / f).is_file(), f
+    assert len(list((out / "snapshots").glob("*.npz"))) >= 2
+    # the probes recomputed from the snapshots with the same code agree with the run's probes at those times
+    r = CliRunner().invoke(app, ["probe", str(out)])
+    assert r.exit_code == 0, r.output
+    a = np.genfromtxt(out / "probes.csv", delimiter=",", names=True)
+    b = np.genfromtxt(out / "probes_from_snapshots.csv", delimiter=",", names=True)
+    for row in b[1:]:
+        k = int(np.argmin(np.abs(a["time_s"] - row["time_s"])))
+        assert a["time_s"][k] == pytest.approx(row["time_s"], abs=1e-3)
+        assert a["runup_right_m"][k] == pytest.approx(row["runup_right_m"], abs=1e-4)  # float32 snapshots
+        assert a["fluid_mass_kg_per_m"][k] == pytest.approx(row["fluid_mass_kg_per_m"], rel=1e-9)
+
+
+def test_interrupted_run_resumes_to_the_same_answer(quick_cfg, tmp_path):
+    cfg, base = config.load(quick_cfg)
+    full = R.run(cfg, base, tmp_path / "full")
+
+    def stop(t, duration, step, wall):
+        if t > 0.5 * duration:
+            raise KeyboardInterrupt
+
+    with pytest.raises(R.Interrupted, match="--resume"):
+        R.run(cfg, base, tmp_path / "cut", progress=stop)
+    assert (tmp_path / "cut" / "checkpoint.npz").is_file() and (tmp_path / "cut" / "probes.csv").is_file()
+    resumed = R.run(cfg, base, tmp_path / "cut", resume=True)
+    assert resumed["steps"] == full["steps"]
+    np.testing.assert_allclose(resumed["_rows"], full["_rows"], rtol=0, atol=1e-12)
+
+
+def test_resume_without_checkpoint_is_bad_input(quick_cfg, tmp_path):
+    r = CliRunner().invoke(app, ["assess", str(quick_cfg), "--tier", "2", "--out", str(tmp_path / "none"), "--resume"])
+    assert r.exit_code == 2 and "--resume" in r.output
+
+
+def test_simulate_accepts_an_assessment_config(quick_cfg, tmp_path):
+    r = CliRunner().invoke(app, ["simulate", str(quick_cfg), "--out", str(tmp_path / "sim")])
+    assert r.exit_code == 0, r.output
+    assert "Tier 2 verdict" in r.output and (tmp_path / "sim" / "summary.json").is_file()
+
+
+# ------------------------------------------------------------------ validations (issue 5)
+def _linear(cfg, base, plan, rec):
+    tier1 = api.assess(cfg, base)
+    return R.linear_history(tier1, rec, plan, G)
+
+
+@pytest.mark.slow
+def test_harmonic_below_resonance_matches_linear_modal_history(tmp_path):
+    """Rectangle 1 x 0.5 m, 20 particles per depth, table motion 2 cm at 1.6 T_1 for 4 periods.
+    Source: linear potential theory (Tier 1 modal time history, exact modes; Lamb 1932 sec. 257).
+    Tolerances from issue 5: amplitude (half peak-to-peak) 5 %, frequency 1 %; the mean offset of the
+    contact line (measured +4 mm on the right wall, 0.16 dx) within a quarter spacing."""
+    w1 = _omega1()
+    Tf = 1.6 * 2 * math.pi / w1
+    rec = _harmonic_record(tmp_path / "h.txt", 0.02, Tf, 4 * Tf)
+    cfg, base = config.load(_config(tmp_path, rec, RECT, {"particles_per_depth": 20, "tail_s": 0.0}))
+    s = R.run(cfg, base, tmp_path / "run")
+    rows, lin = s["_rows"], s["_linear"]
+    t = rows[:, 0]
+    sph = rows[:, 2]  # run-up on the right wall (vertical: the contact-line elevation)
+    lin_r = np.interp(t, lin.time_s, lin.eta_right_m)
+    # amplitude = half the peak-to-peak range; the mean offset is reported and bounded separately
+    amp_err = np.ptp(sph) / np.ptp(lin_r) - 1
+    offset = float(np.mean(sph - lin_r))
+    dx = 0.5 / 20
+    # frequency: the time scale that best maps the linear history onto the SPH one
+    from scipy.optimize import minimize_scalar
+
+    def misfit(sc):
+        y = np.interp(t * sc, lin.time_s, lin.eta_right_m)
+        a = (y @ sph) / (y @ y)
+        return float(np.sum((sph - a * y) ** 2))
+
+    sc = minimize_scalar(misfit, bounds=(0.9, 1.1), method="bounded").x
+    print(f"amplitude error {100 * amp_err:+.2f} %, frequency error {100 * (sc - 1):+.2f} %, mean offset {offset * 1000:+.2f} mm")
+    assert abs(amp_err) < 0.05
+    assert abs(sc - 1) < 0.01
+    assert abs(offset) < 0.25 * dx  # contact-line quantisation: a quarter of the particle spacing
+
+
+@pytest.mark.slow
+def test_resonant_forcing_grows_at_the_linear_rate_for_the_first_cycles(tmp_path):
+    """Rectangle 1 x 0.5 m at 16 particles per depth, forced at omega_1 (table motion 2 mm).
+    Linear theory: the wall elevation grows linearly, each cycle's peak within 10 % of the modal
+    history for cycles 2-4 (cycle 1 is below 1 particle spacing). Later cycles depart: docs/tier2.md."""
+    w1 = _omega1()
+    T1 = 2 * math.pi / w1
+    rec = _harmonic_record(tmp_path / "h.txt", 0.002, T1, 5 * T1)
+    cfg, base = config.load(_config(tmp_path, rec, RECT, {"particles_per_depth": 16, "tail_s": 0.0}))
+    s = R.run(cfg, base, tmp_path / "run")
+    rows, lin = s["_rows"], s["_linear"]
+    t = rows[:, 0]
+    ratios = []
+    for c in range(1, 5):
+        sel = (t >= c * T1) & (t < (c + 1) * T1)
+        ls = (lin.time_s >= c * T1) & (lin.time_s < (c + 1) * T1)
+        ratios.append(rows[sel, 2].max() / lin.eta_right_m[ls].max())
+    print("cycle peak ratios SPH / linear:", np.round(ratios, 3))
+    assert np.all(np.abs(np.array(ratios[:3]) - 1) < 0.10)
+    assert lin.eta_right_m.max() > 2.5 * lin.eta_right_m[lin.time_s < 2 * T1].max()  # it does grow
+
+
+@pytest.mark.slow
+def test_overflow_converges_under_refinement_and_conserves_mass(tmp_path):
+    """Rectangle 1 x 0.5 m with 10 cm freeboard forced at resonance (table motion 15 mm, 4 periods)
+    at 14, 20 and 28 particles per depth (2.8, 4 and 5.6 particles over the freeboard). Mass: basin +
+    overflowed = initial, to round-off. Convergence: the change from 20 to 28 per depth is under half
+    the change from 14 to 20 (measured 0.0179, 0.0206, 0.0211 m3/m: ratio 0.19; 10 per depth gives
+    0.0150; docs/tier2.md)."""
+    w1 = _omega1()
+    T1 = 2 * math.pi / w1
+    rec = _harmonic_record(tmp_path / "h.txt", 0.015, T1, 4 * T1)
+    vols = []
+    for ppd in (14, 20, 28):
+        cfg, base = config.load(_config(tmp_path, rec, dict(RECT, freeboard=0.1, crest_width=0.1),
+                                        {"particles_per_depth": ppd, "tail_s": 0.5, "overflow_zone": "both", "max_particles_per_depth": 40}))  # fmt: skip
+        s = R.run(cfg, base, tmp_path / f"run{ppd}")
+        mb = s["mass_balance"]
+        assert abs(mb["relative_error"]) < 1e-12
+        vols.append(s["overflow_volume_m3_per_m"])
+    print("overflow volume per metre at 14/20/28 per depth:", vols)
+    assert min(vols) > 0
+    assert abs(vols[2] - vols[1]) < 0.5 * abs(vols[1] - vols[0])
