@@ -12,7 +12,7 @@ from pathlib import Path as _Path
 
 import numpy as _np
 
-from .errors import InputError
+from .errors import InputError, SolverError
 from .geometry import Section
 from .rom.modes import METHODS, ModalResult, natural_modes
 from .units import G
@@ -357,8 +357,12 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
     from .sph import kernels as _K
 
     still = build_particles(section, dx, crest=max(crest, 2 * dx))
-    col0 = _K.column_height(still.x, still.z, _np.full(still.n, 1000.0), 1000.0 * still.vol, still.is_wall, xs, dx)
-    r = solver.run(P, settings, excitation, duration, probe_x=xs, depth=h, progress=progress)
+    col0 = _K.column_height(still.x, still.z, _np.full(still.n, 1000.0), 1000.0 * still.vol, still.is_wall, xs, 2.0 * dx)
+    pre = solver.settings_warnings(settings, h)
+    try:
+        r = solver.run(P, settings, excitation, duration, probe_x=xs, depth=h, progress=progress)
+    except SolverError as e:
+        raise SolverError(str(e) + "".join(f"\nnote: {w}" for w in pre)) from None
     eta = r.probes - col0[None, :]
     after = r.time_s >= forcing
     omega = zeta = None
@@ -396,7 +400,7 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
         "wall_time_s": r.wall_time_s,
         "max_density_variation": r.max_density_variation,
         "mechanical_energy_change_j_per_m": r.energy_end_j_per_m - r.energy_start_j_per_m,
-        "flags": r.flags,
+        "flags": pre + r.flags,
         "probe_x_m": xs.tolist(),
         "_probes": (r.time_s, eta),
     }

@@ -275,3 +275,14 @@ def test_constant_ground_acceleration_tilts_the_surface():
     late = r.time_s > 4.0
     slope = np.mean((r.probes[late, 1] - r.probes[late, 0]) / (xs[1] - xs[0]))
     assert slope == pytest.approx(-0.05, abs=0.005)  # 10 % of the imposed slope
+
+
+@pytest.mark.parametrize("theta", [45.0, 50.0])
+def test_no_leak_at_the_toe_of_45_to_50_degree_banks(theta):
+    """Regression: the wedge outside the toe (convex from the fluid side) had a one-particle hole at
+    45-50 deg, through which particles leaked within 5-9 s of free decay (60 x 10 m, 6 per depth).
+    Arcs of wall particles now close it; the run completes and stays within 2 % of exact."""
+    from reservoir_slosh.validation.cases import free_decay
+
+    r = free_decay(Section.trapezoid(60.0, 10.0, theta), 6, periods=4)
+    assert abs(r["error_pct"]) < 2.0

@@ -274,3 +274,42 @@ def test_overflow_converges_under_refinement_and_conserves_mass(tmp_path):
     print("overflow volume per metre at 14/20/28 per depth:", vols)
     assert min(vols) > 0
     assert abs(vols[2] - vols[1]) < 0.5 * abs(vols[1] - vols[0])
+
+
+def test_lid_is_walled_and_its_impact_pressure_is_probed(tmp_path):
+    """A lid 5 cm above still water in the 1 x 0.5 m tank, resonant forcing (15 mm, 3 periods) at
+    10 per depth: the water strikes the lid, so its probed pressure rises above the hydrostatic
+    value of a 5 cm column (rho g 0.05 = 490 Pa would need the lid submerged by 5 cm)."""
+    w1 = _omega1()
+    rec = _harmonic_record(tmp_path / "h.txt", 0.015, 2 * math.pi / w1, 3 * 2 * math.pi / w1)
+    cfg, base = config.load(_config(tmp_path, rec, dict(RECT, lid_height=0.05), {"particles_per_depth": 10, "tail_s": 0.2, "settle_s": 0.2}))
+    s = R.run(cfg, base, tmp_path / "run")
+    header = (tmp_path / "run" / "probes.csv").read_text().splitlines()[0].split(",")
+    assert header[-1] == "lid_pressure_pa"
+    lid_p = s["_rows"][:, -1]
+    assert lid_p[0] == 0.0 and lid_p.max() > 100.0
+    assert max(s["runup_max_m"].values()) <= 0.05 + 0.06  # the lid stops the run-up (within a spacing)
+
+
+def test_vertical_component_enters_the_body_force(tmp_path):
+    """ground_motion.vertical: resampled to the horizontal record's step, padded with zeros, and used
+    as a_v in the tank-frame body force (-a_g, -g - a_v)."""
+    from reservoir_slosh.motion.record import Record
+
+    h = Record(0.01, np.sin(np.arange(400) * 0.01), source="h")
+    tv = np.arange(100) * 0.02
+    v = Record(0.02, np.sin(2 * np.pi * 0.5 * tv) ** 2, source="v")  # coarser and shorter (2 s of 4 s)
+    ex = R.excitation(h, v)
+    assert ex.dt == 0.01 and ex.ag.size == ex.av.size == 400
+    t = np.arange(400) * 0.01
+    np.testing.assert_allclose(ex.av[20:180], np.sin(np.pi * t[20:180]) ** 2, atol=0.02)
+    assert np.all(ex.av[200:] == 0.0)
+    assert np.all(R.excitation(h, None).av == 0.0)
+    rec = _harmonic_record(tmp_path / "h.txt", 0.001, 1.0, 2.0)
+    cfgp = _config(tmp_path, rec, RECT)
+    raw = yaml.safe_load(cfgp.read_text())
+    raw["ground_motion"]["vertical"] = dict(raw["ground_motion"]["record"])
+    cfgp.write_text(yaml.safe_dump(raw))
+    cfg, base = config.load(cfgp)
+    _, r, vert, _, _ = R.prepare(cfg, base)
+    assert vert is not None and np.allclose(R.excitation(r, vert).av, r.acc)

@@ -40,6 +40,7 @@ def _register():
     from .screen import screen
     from .simulate import simulate
     from .spectrum import spectrum
+    from .validate import validate
 
     app.command("assess")(assess)
     app.command("frequency")(frequency)
@@ -50,6 +51,7 @@ def _register():
     app.command("check")(check)
     app.command("schema")(schema)
     app.command("build-table")(build_table)
+    app.command("validate")(validate)
 
 
 _register()

@@ -36,6 +36,7 @@ from . import equivalent
 METHODS = ("exact", "table", "equivalent")
 #: the equivalent-tank formula is flagged when its omega differs from exact by more than this [%]
 FORMULA_WARNING_PCT = 2.0
+FORMULA_SEVERE_PCT = 5.0  # beyond this the formula is outside its trustworthy region (docs/validation.md map)
 
 
 @dataclass(frozen=True)
@@ -178,6 +179,11 @@ def natural_modes(section: Section, method: str = "exact", n_modes: int = 3, g: 
 
 
 def _formula_warnings(err: tuple[float, ...]) -> tuple[str, ...]:
+    if abs(err[0]) > FORMULA_SEVERE_PCT:
+        return (
+            f"equivalent-tank formula (Ono et al. 2008) is off by {err[0]:+.1f} % in omega_1 for this section "
+            f"(> {FORMULA_SEVERE_PCT:g} %: outside the region where the formula can be trusted, see the map in docs/validation.md); use the exact modes",
+        )
     if abs(err[0]) > FORMULA_WARNING_PCT:
         return (
             f"equivalent-tank formula (Ono et al. 2008) is off by {err[0]:+.1f} % in omega_1 for this section "

@@ -149,8 +149,11 @@ def neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb):
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
-def wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma):
-    """Adami et al. (2012) eq. 27: wall pressure from the fluid neighbours, with the body force."""
+def wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma, p_min):
+    """Adami et al. (2012) eq. 27: wall pressure from the fluid neighbours, with the body force,
+    clipped at ``p_min`` like the fluid's. (Unclipped, a wall particle above the water line on a
+    sloping bank extrapolates a negative pressure and pulls the fluid into the bank: measured as
+    particles leaking through 45-50 degree banks.)"""
     n = x.size
     for i in nb.prange(n):
         if not is_wall[i]:
@@ -167,7 +170,7 @@ def wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gam
             sw += w
             sp += (p[j] + rho[j] * (bx * rx + bz * rz)) * w
         if sw > 0.0:
-            pw = sp / sw
+            pw = max(sp / sw, p_min)
         else:
             pw = 0.0
         p[i] = pw
@@ -413,7 +416,7 @@ def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab
         bx = -interp(ag_tab, dt_tab, t)
         bz = -g - interp(av_tab, dt_tab, t)
         eos(rho, rho0, B, gamma, p, is_wall, p_min)
-        wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma)
+        wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma, p_min)
         accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, alpha_w, bx, bz, ax, az)
         kick(u, w, ax, az, is_wall, 0.5 * dt)
     return t, nbr, builds

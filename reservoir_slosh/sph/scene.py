@@ -7,8 +7,8 @@
   ``1 + eta0(x) / d(x)`` (``d`` the local depth), with the particle volume
   stretched alike; densities are hydrostatic below the deformed surface.
 * Walls: ``layers`` rows of dummy particles at ``(k + 1/2) dx`` outside each bed
-  segment (spacing ``dx`` along it) up to the crest, plus a lattice block that
-  closes the wedge outside each convex corner; points closer than ``dx / 2`` to another
+  segment (spacing ``dx`` along it) up to the crest, plus arcs of radius ``(k + 1/2) dx``
+  that close the wedge outside each convex corner; points closer than ``dx / 2`` to another
   wall particle are dropped, so corners have no gaps and no clumps.
 """
 
@@ -253,7 +253,10 @@ def _wall_points(bed, dx, layers, extra=()):
         for k in range(layers):
             off = (k + 0.5) * dx
             pts.append(a + np.outer(s, t) + off * nrm)
-    # close the wedge outside each convex corner with a lattice aligned to the first segment
+    # close the wedge outside each corner that is convex from the fluid side: for each layer, points
+    # on the arc of radius (k + 1/2) dx between the two segments' normals, about dx apart (a lattice
+    # block aligned to one segment left a one-particle hole at the toe of 45-50 degree banks, through
+    # which particles leaked)
     for k in range(1, len(segs)):
         n1, n2 = normals[k - 1], normals[k]
         a, c = segs[k - 1]
@@ -261,11 +264,15 @@ def _wall_points(bed, dx, layers, extra=()):
         t2 = (segs[k][1] - c) / np.hypot(*(segs[k][1] - c))
         if t1[0] * t2[1] - t1[1] * t2[0] <= 1e-12:  # not convex from the fluid side
             continue
-        ii, jj = np.meshgrid(np.arange(layers), np.arange(layers))
-        q = c + np.outer((ii.ravel() + 0.5) * dx, t1) + np.outer((jj.ravel() + 0.5) * dx, n1)
-        rel = q - c
-        sel = (rel @ t2 < 0) & (rel @ n2 > -0.25 * dx)
-        pts.append(q[sel])
+        a1 = math.atan2(n1[1], n1[0])
+        phi = math.atan2(n1[0] * n2[1] - n1[1] * n2[0], float(n1 @ n2))  # signed angle n1 -> n2
+        for j in range(layers):
+            # the layer's last point before the corner and first after it are dx/2 along the segments
+            # from the arc's ends: m interior arc points leave gaps of about (dx + r phi) / (m + 1)
+            r = (j + 0.5) * dx
+            m = max(1, int(math.ceil(abs(phi) * r / dx)))
+            ang = a1 + phi * np.arange(1, m + 1) / (m + 1)
+            pts.append(c + r * np.column_stack([np.cos(ang), np.sin(ang)]))
     P = np.vstack(pts)
     # drop near-duplicates (overlaps at concave corners)
     keep = np.ones(len(P), bool)

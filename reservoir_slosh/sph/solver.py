@@ -43,6 +43,26 @@ class Settings:
     skin_factor: float = 0.1  # Verlet-list skin / h (0: rebuild the neighbour lists every step)
 
 
+CFL_STABLE_MAX = 0.3  # measured stability limit of the kick-drift-kick scheme (docs/validation.md, stability map)
+COMPRESSION_WARN = 0.01  # hydrostatic compression g h / c0^2 above 1 %: inaccurate, and blow-ups follow (stability map)
+ALPHA_DAMPING_WARN = 0.05  # artificial viscosity above this damps sloshing visibly (docs/sph.md)
+
+
+def settings_warnings(s: "Settings", depth: float) -> list[str]:
+    """Warnings for settings in the regions where the stability map shows failure or loss of accuracy."""
+    out = []
+    if s.dt <= 0 and s.cfl > CFL_STABLE_MAX:
+        out.append(f"CFL {s.cfl:g} is above the measured stability limit {CFL_STABLE_MAX:g} (docs/validation.md): expect a blow-up")
+    if s.c0 > 0 and s.g > 0 and s.g * depth / s.c0**2 > COMPRESSION_WARN:
+        out.append(
+            f"speed of sound {s.c0:.3g} m/s compresses the water by about {100 * s.g * depth / s.c0**2:.1f} % under its own weight "
+            f"(> {100 * COMPRESSION_WARN:g} %; needs c0 >= {math.sqrt(s.g * depth / COMPRESSION_WARN):.3g} m/s): inaccurate and liable to blow up (docs/validation.md)"
+        )
+    if s.alpha > ALPHA_DAMPING_WARN:
+        out.append(f"artificial viscosity alpha = {s.alpha:g} (> {ALPHA_DAMPING_WARN:g}) damps the sloshing: wave heights will be low (unsafe)")
+    return out
+
+
 def paper_settings(**over) -> "Settings":
     """The formulation of Ono, Ogata & Scawthorn (2008): summation density, cubic spline,
     Tait gamma = 7, artificial viscosity alpha'_t = 0.49 (fluid-fluid) and alpha'_w = 3.4
@@ -198,7 +218,7 @@ class Simulation:
         ag0, av0 = self.excitation(self.t)
         bx, bz = -ag0, -s.g - av0
         K.eos(P.rho, s.rho0, self.B, s.gamma, P.p, P.is_wall, self.p_min)
-        K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, self.nbr, self.nnb, self.h, self.kind, bx, bz, s.rho0, self.B, s.gamma)
+        K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, self.nbr, self.nnb, self.h, self.kind, bx, bz, s.rho0, self.B, s.gamma, self.p_min)
         K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, self.nbr, self.nnb, self.h, self.kind, self.c0,
                         s.alpha, s.alpha_w, bx, bz, self.ax, self.az)  # fmt: skip
 
@@ -352,7 +372,7 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
         sim.advance(min(settings.block_steps, n_steps - sim.step))
         P = sim.P
         if probe_x.size:
-            probes.append(K.column_height(P.x, P.z, P.rho, P.m, P.is_wall, probe_x, 1.0 * P.dx))
+            probes.append(K.column_height(P.x, P.z, P.rho, P.m, P.is_wall, probe_x, 2.0 * P.dx))
         times.append(sim.t)
         if progress:
             progress(sim.t, duration, sim.step, sim.wall_time_s)

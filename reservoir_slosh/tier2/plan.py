@@ -160,6 +160,10 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
     n_all = n_fluid * 1.5  # walls add roughly half again (measured on the example configs)
     est = n_all * steps / EXPECTED_PPS
     lid = res.get("lid_height")
+    from ..sph.solver import settings_warnings
+
+    p_settings = dict(settings)
+    warnings += settings_warnings(_settings(p_settings, c0), h)
     return Plan(
         spacing_m=dx, particles_per_depth=h / dx, particles_over_freeboard=min(fb) / dx, spacing_rule=rule,
         record_duration_s=record_duration_s, tail_s=tail, settle_s=settle, duration_s=duration, omega_1_rad_s=w1, period_1_s=T1,
@@ -170,11 +174,14 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
     )  # fmt: skip
 
 
-def solver_settings(plan: Plan):
-    """The :class:`~reservoir_slosh.sph.solver.Settings` of a plan."""
+def _settings(s: dict, c0: float):
     from ..sph import solver
 
-    s = plan.settings
     if s["scheme"] == "paper":
-        return solver.paper_settings(cfl=s["cfl"], c0=plan.c0_m_s)
-    return solver.Settings(h_factor=s["h_factor"], alpha=s["alpha"], delta=s["delta"], cfl=s["cfl"], c0=plan.c0_m_s)
+        return solver.paper_settings(cfl=s["cfl"], c0=c0)
+    return solver.Settings(h_factor=s["h_factor"], alpha=s["alpha"], delta=s["delta"], cfl=s["cfl"], c0=c0)
+
+
+def solver_settings(plan: Plan):
+    """The :class:`~reservoir_slosh.sph.solver.Settings` of a plan."""
+    return _settings(plan.settings, plan.c0_m_s)

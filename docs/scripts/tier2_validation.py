@@ -1,0 +1,117 @@
+"""Regenerate the Tier 2 validation numbers and figures of docs/tier2.md.
+
+    python docs/scripts/tier2_validation.py            # ~6 min on 2 cores
+
+Writes docs/tier2_validation.json and docs/figures/tier2_*.png:
+* resonance: rectangle 1 x 0.5 m, 16 particles per depth, forced at omega_1 (table motion 5 mm)
+  for 10 periods: SPH vs the linear modal history, cycle by cycle;
+* overflow: rectangle with 10 cm freeboard forced at resonance (15 mm, 4 periods) at 10, 14, 20
+  and 28 particles per depth;
+* the example tameike under the Mexico City SCT 1985 EW record (configs/tameike_sct1985.yaml).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import shutil
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import yaml
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT))
+G = 9.81
+
+
+def _record(path, A, T, duration, dt=0.002):
+    t = np.arange(0.0, duration + 0.5 * dt, dt)
+    w = 2 * math.pi / T
+    np.savetxt(path, np.column_stack([t, -A * w * w * np.sin(w * t)]), fmt="%.8g")
+    return path
+
+
+def _cfg(d, rec, reservoir, tier2):
+    p = d / "cfg.yaml"
+    p.write_text(yaml.safe_dump({"name": "validation", "reservoir": reservoir,
+                                 "ground_motion": {"record": {"file": str(rec), "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}},
+                                 "analysis": {"modes": 3, "damping": 0.005}, "tier2": tier2}))  # fmt: skip
+    return p
+
+
+def main() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from reservoir_slosh import config
+    from reservoir_slosh.render.tier2 import plot_peak_snapshots, plot_runup
+    from reservoir_slosh.tier2 import run as R
+
+    figs = ROOT / "docs" / "figures"
+    out: dict = {}
+    w1 = math.sqrt(G * math.pi * math.tanh(math.pi * 0.5))
+    T1 = 2 * math.pi / w1
+    rect = {"bottom_width": 1.0, "depth": 0.5, "slope": 0.0, "freeboard": 0.3}
+    with tempfile.TemporaryDirectory() as tmp:
+        d = Path(tmp)
+        # --- resonance: growth, then departure
+        rec = _record(d / "res.txt", 0.005, T1, 10 * T1)
+        cfg, base = config.load(_cfg(d, rec, rect, {"particles_per_depth": 16, "tail_s": 0.0}))
+        t0 = time.perf_counter()
+        s = R.run(cfg, base, d / "res")
+        rows, lin = s["_rows"], s["_linear"]
+        t = rows[:, 0]
+        ratios = []
+        for c in range(10):
+            sel = (t >= c * T1) & (t < (c + 1) * T1)
+            ls = (lin.time_s >= c * T1) & (lin.time_s < (c + 1) * T1)
+            ratios.append(float(rows[sel, 2].max() / lin.eta_right_m[ls].max()))
+        out["resonance"] = {"cycle_peak_ratio_sph_to_linear": ratios, "linear_peak_m": float(lin.eta_right_m.max()),
+                            "sph_peak_m": float(rows[:, 2].max()), "wall_time_s": time.perf_counter() - t0}  # fmt: skip
+        fig, ax = plt.subplots(figsize=(9, 3.5))
+        ax.plot(t, rows[:, 2], label="SPH run-up, right wall (16 per depth)")
+        ax.plot(lin.time_s, lin.eta_right_m, "--", label="linear modal history")
+        ax.set_xlabel("time [s]")
+        ax.set_ylabel("wall elevation [m]")
+        ax.set_title("rectangle 1 x 0.5 m forced at omega_1 (table motion 5 mm)")
+        ax.grid(alpha=0.3)
+        ax.legend()
+        fig.savefig(figs / "tier2_resonance.png", dpi=110)
+        plt.close(fig)
+        # --- overflow convergence
+        rec = _record(d / "ovf.txt", 0.015, T1, 4 * T1)
+        ov = []
+        for ppd in (10, 14, 20, 28):
+            cfg, base = config.load(_cfg(d, rec, dict(rect, freeboard=0.1, crest_width=0.1),
+                                         {"particles_per_depth": ppd, "tail_s": 0.5, "overflow_zone": "both", "max_particles_per_depth": 60}))  # fmt: skip
+            t0 = time.perf_counter()
+            s = R.run(cfg, base, d / f"ovf{ppd}")
+            ov.append({"particles_per_depth": ppd, "overflow_m3_per_m": s["overflow_volume_m3_per_m"], "by_side": s["overflow_volume_m3_per_m_by_side"],
+                       "mass_balance_relative_error": s["mass_balance"]["relative_error"], "particles": s["particles"],
+                       "wall_time_s": time.perf_counter() - t0, "events": len(s["exceedance_events"])})  # fmt: skip
+            print(ov[-1], flush=True)
+        out["overflow"] = ov
+    # --- the tameike end to end
+    run_dir = ROOT / "runs" / "tameike_sct1985"
+    cfg, base = config.load(ROOT / "configs" / "tameike_sct1985.yaml")
+    t0 = time.perf_counter()
+    s = R.run(cfg, base, run_dir)
+    wall = time.perf_counter() - t0
+    plot_runup(s, figs / "tier2_tameike_runup.png")
+    plot_peak_snapshots(s, run_dir, figs / "tier2_tameike_snapshots.png")
+    pub = {k: v for k, v in s.items() if not k.startswith("_") and k not in ("plan", "section")}
+    pub["run_wall_time_s"] = wall
+    out["tameike_sct1985"] = pub
+    (ROOT / "docs" / "tier2_validation.json").write_text(json.dumps(out, indent=2, default=float))
+    shutil.rmtree(run_dir / "snapshots", ignore_errors=True)
+    print(json.dumps(out["resonance"]), json.dumps(pub["tier_discrepancy"]), sep="\n")
+
+
+if __name__ == "__main__":
+    main()

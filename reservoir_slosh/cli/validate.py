@@ -1,0 +1,34 @@
+"""``reservoir-slosh validate``: the validation suite against the paper, exact solutions and data."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import typer
+
+from .common import console, handle_errors
+
+
+@handle_errors
+def validate(
+    quick: bool = typer.Option(False, "--quick", help="Coarser resolutions (a few minutes on 2 cores); the report states them."),
+    out: Path = typer.Option(Path("validation"), "--out", help="Report folder: validation.md, validation.json, figures/."),
+):
+    """Reproduce the paper's four validations (hydrostatic, dam break, rectangular and sloping tanks),
+    chart speed against accuracy and map where each method fails."""
+    from ..validation.report import run
+
+    con = console(stderr=True)
+
+    def prog(k, n, name):
+        con.print(f"[{k}/{n}] {name}")
+
+    res = run(out, quick=quick, progress=prog)
+    c = console()
+    h = res["hydrostatic"]
+    t2 = res["table2"]["table"]
+    c.print(f"hydrostatic max error: Case 1 {h[0]['max_error_pct_of_rho_g_h']:.2f} %, Case 2 {h[1]['max_error_pct_of_rho_g_h']:.2f} % of rho g h")
+    c.print(f"dam break SF error at T = 0.71/1.39/2.10: " + ", ".join(f"{e:+.1f} %" for e in t2["SF_error_pct"]))
+    t5 = [abs(x["sph_error_pct"]) for x in res["table5"]]
+    c.print(f"Table 5 (21 tanks): mean |omega_1 error| {sum(t5) / len(t5):.2f} %, max {max(t5):.2f} %")
+    c.print(f"wrote {out}/validation.md, validation.json and figures/ in {res['wall_time_s']:.0f} s")

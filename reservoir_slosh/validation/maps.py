@@ -1,0 +1,170 @@
+"""Where each method fails, and what accuracy each second buys.
+
+* :func:`equivalent_error_map`: the equivalent-tank formula's omega_1 error over (theta, L/h),
+  from the shipped exact table (``rom.table``: R = omega_exact / omega'), so the map costs
+  milliseconds and agrees with the exact solver to 0.01 %;
+* :func:`stability_map`: SPH runs of a rectangle (free decay, 10 per depth, 1 s) over the
+  CFL number, the speed of sound (as a multiple of ``sqrt(2 g h)``) and the artificial
+  viscosity: stable or the blow-up cause, with the density variation;
+* :func:`nonlinearity_map`: SPH vs linear peak wall elevation as the forcing grows (rectangle,
+  0.9 T_1 forcing), i.e. where the linear Tier 1 height stops being safe;
+* :func:`speed_accuracy`: wall time and omega_1 error of every method on the same tanks.
+
+The thresholds found here are the warnings the tool gives (``FAILURE_LIMITS``), each tested.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+
+import numpy as np
+
+from ..errors import SolverError
+from ..geometry import Section
+from ..sph import solver
+from ..sph.scene import build_particles
+
+# measured limits (docs/validation.md), used by sph.solver.settings_warnings and rom.modes
+FAILURE_LIMITS = {"equivalent_error_warn_pct": 2.0, "equivalent_error_severe_pct": 5.0, "cfl_max_stable": 0.3, "c0_min_factor": 10.0}
+
+
+def equivalent_error_map(thetas=None, l_over_h=None) -> dict:
+    """Formula error [%] of omega_1 (equivalent tank vs exact) on a (theta, L/h) grid."""
+    from ..rom import table
+
+    thetas = np.linspace(0.0, 80.0, 81) if thetas is None else np.asarray(thetas, float)
+    l_over_h = np.logspace(-2, 2, 81) if l_over_h is None else np.asarray(l_over_h, float)
+    TH, LH = np.meshgrid(thetas, l_over_h, indexing="ij")
+    h = 1.0
+    L = LH * h
+    t0 = time.perf_counter()
+    from ..rom import equivalent
+
+    w_exact, _ = table.lookup(L.ravel(), np.full(L.size, h), TH.ravel(), 1)
+    W = L.ravel() + 2.0 * h * np.tan(np.radians(TH.ravel()))
+    err = (100.0 * (equivalent.omega(W, h, 1) / w_exact - 1.0)).reshape(TH.shape)
+    return {"theta_deg": thetas.tolist(), "L_over_h": l_over_h.tolist(), "error_pct": err.tolist(), "wall_time_s": time.perf_counter() - t0}
+
+
+def _rect_run(settings, duration=1.0, ppd=10):
+    sec = Section.trapezoid(1.0, 0.5, 0.0)
+    from ..rom.modes import natural_modes
+
+    m1 = natural_modes(sec, "exact", 1).modes[0]
+    P = build_particles(sec, 0.5 / ppd, crest=0.3, eta0=lambda x: 0.02 * np.interp(x, m1.surface_x_m, m1.surface_shape))
+    return solver.run(P, settings, solver.Excitation.none(), duration, depth=0.5)
+
+
+def stability_map(cfls=(0.1, 0.25, 0.4, 0.6, 1.0, 2.0), c0_factors=(2.0, 5.0, 10.0), alphas=(0.0, 0.01, 0.1, 0.5), duration=1.0) -> dict:
+    """Stable / blow-up over the CFL number, c0 / sqrt(2 g h) and alpha (one factor at a time)."""
+    base_c0 = math.sqrt(2 * 9.81 * 0.5)
+    out = {"cfl": [], "c0_factor": [], "alpha": []}
+
+    def one(**kw):
+        t0 = time.perf_counter()
+        try:
+            r = _rect_run(solver.Settings(**kw), duration)
+            return {"stable": True, "max_density_variation": r.max_density_variation, "flags": r.flags, "wall_time_s": time.perf_counter() - t0}
+        except SolverError as e:
+            return {"stable": False, "cause": str(e), "wall_time_s": time.perf_counter() - t0}
+
+    for c in cfls:
+        out["cfl"].append(dict(value=c, **one(cfl=c)))
+    for f in c0_factors:
+        out["c0_factor"].append(dict(value=f, **one(c0=f * base_c0)))
+    for a in alphas:
+        out["alpha"].append(dict(value=a, **one(alpha=a)))
+    return out
+
+
+def nonlinearity_map(amplitudes_m=(0.001, 0.004, 0.01, 0.02), ppd: int = 12, ratio: float = 0.9, periods: int = 6) -> dict:
+    """SPH vs linear peak wall elevation (rectangle 1 x 0.5 m) under table motion at ``ratio x T_1``."""
+    from ..rom.modes import natural_modes
+    from ..rom.response import modal_time_history
+
+    sec = Section.trapezoid(1.0, 0.5, 0.0)
+    modal = natural_modes(sec, "exact", 3)
+    T1 = 2 * math.pi / modal.omega_rad_s[0]
+    T = ratio * T1
+    rows = []
+    for A in amplitudes_m:
+        ex = solver.Excitation.harmonic(A, T, periods * T, dt=T / 200)
+        lin = modal_time_history(modal, ex.ag, ex.dt, 0.005)
+        P = build_particles(sec, 0.5 / ppd, crest=0.5)
+        xs = np.array([sec.x_right - 0.5 / ppd])
+        t0 = time.perf_counter()
+        r = solver.run(P, solver.Settings(alpha=0.01), ex, periods * T, probe_x=xs, depth=0.5)
+        eta = r.probes[:, 0] - r.probes[0, 0]
+        h_lin = float(np.abs(lin.eta_right_m).max())
+        h_sph = float(np.abs(eta).max())
+        rows.append({"amplitude_m": A, "linear_peak_m": h_lin, "sph_peak_m": h_sph, "H_over_h_linear": h_lin / 0.5, "ratio": h_sph / h_lin,
+                     "wall_time_s": time.perf_counter() - t0})  # fmt: skip
+    return {"forcing_period_over_T1": ratio, "particles_per_depth": ppd, "rows": rows}
+
+
+def speed_accuracy(sph_ppds=(6, 10, 16), section=None) -> dict:
+    """Wall time and omega_1 error [%] vs the converged exact solution for every method, on a
+    40-degree tank L = 1 m, h = 0.5 m (where the formula errs) unless ``section`` is given."""
+    from ..rom.modes import natural_modes
+    from . import cases as C
+
+    sec = section or Section.trapezoid(1.0, 0.5, 40.0)
+    ref = natural_modes(sec, "exact", 1, resolution=10).omega_rad_s[0]
+    rows = []
+
+    def timed(fn, n=1):
+        t0 = time.perf_counter()
+        for _ in range(n):
+            v = fn()
+        return v, (time.perf_counter() - t0) / n
+
+    r, t = timed(lambda: natural_modes(sec, "equivalent", 1), 200)
+    rows.append({"method": "equivalent tank", "wall_time_s": t, "omega_error_pct": 100 * (r.omega_rad_s[0] / ref - 1)})
+    r, t = timed(lambda: natural_modes(sec, "table", 1), 50)
+    rows.append({"method": "table", "wall_time_s": t, "omega_error_pct": 100 * (r.omega_rad_s[0] / ref - 1)})
+    for res in (2, 3, 5):
+        r, t = timed(lambda: natural_modes(sec, "exact", 1, resolution=res), 5)
+        rows.append({"method": f"exact FE (resolution {res})", "wall_time_s": t, "omega_error_pct": 100 * (r.omega_rad_s[0] / ref - 1)})
+    for ppd in sph_ppds:
+        fd = C.free_decay(sec, ppd, periods=4)
+        rows.append({"method": f"SPH default, free decay, {ppd}/depth", "wall_time_s": fd["wall_time_s"], "omega_error_pct": 100 * (fd["omega_rad_s"] / ref - 1),
+                     "damping_ratio": fd["damping_ratio"]})  # fmt: skip
+    fd = C.free_decay(sec, 10, periods=4, settings=solver.paper_settings())
+    rows.append({"method": "SPH paper scheme, free decay, 10/depth", "wall_time_s": fd["wall_time_s"], "omega_error_pct": 100 * (fd["omega_rad_s"] / ref - 1),
+                 "damping_ratio": fd["damping_ratio"]})  # fmt: skip
+    sw = C.sine_sweep(sec, 10)
+    rows.append({"method": "SPH default, sine sweep (7 x 10 periods), 10/depth", "wall_time_s": sw["wall_time_s"], "omega_error_pct": 100 * (sw["omega_rad_s"] / ref - 1)})
+    return {"section": sec.describe(), "omega_reference_rad_s": ref, "rows": rows}
+
+
+def wave_height_speed_accuracy(ppds=(6, 10, 16), ref_ppd: int = 24, periods: int = 3) -> dict:
+    """Peak wall elevation of the rectangle 1 x 0.5 m under 2 cm table motion at 1.6 T_1:
+    Tier 1 linear history and SPH at ``ppds``, each against the SPH run at ``ref_ppd``."""
+    from ..rom.modes import natural_modes
+    from ..rom.response import modal_time_history
+
+    sec = Section.trapezoid(1.0, 0.5, 0.0)
+    modal = natural_modes(sec, "exact", 3)
+    T = 1.6 * 2 * math.pi / modal.omega_rad_s[0]
+    ex = solver.Excitation.harmonic(0.02, T, periods * T, dt=T / 400)
+    peaks = {}
+    times = {}
+    for ppd in tuple(ppds) + (ref_ppd,):
+        dx = 0.5 / ppd
+        P = build_particles(sec, dx, crest=0.3)
+        xs = np.array([sec.x_right - 2 * dx])
+        t0 = time.perf_counter()
+        r = solver.run(P, solver.Settings(), ex, periods * T, probe_x=xs, depth=0.5)
+        times[ppd] = time.perf_counter() - t0
+        peaks[ppd] = float(np.abs(r.probes[:, 0] - r.probes[0, 0]).max())
+    t0 = time.perf_counter()
+    for _ in range(20):
+        lin = modal_time_history(modal, ex.ag, ex.dt, 0.005)
+    t_lin = (time.perf_counter() - t0) / 20
+    ref = peaks[ref_ppd]
+    rows = [{"method": "Tier 1 linear modal history", "wall_time_s": t_lin, "peak_m": float(np.abs(lin.eta_right_m).max()),
+             "error_pct": 100 * (float(np.abs(lin.eta_right_m).max()) / ref - 1)}]  # fmt: skip
+    for ppd in ppds:
+        rows.append({"method": f"SPH default, {ppd}/depth", "wall_time_s": times[ppd], "peak_m": peaks[ppd], "error_pct": 100 * (peaks[ppd] / ref - 1)})
+    return {"reference": f"SPH default, {ref_ppd}/depth", "reference_peak_m": ref, "reference_wall_time_s": times[ref_ppd], "rows": rows}

@@ -1,0 +1,245 @@
+"""``reservoir-slosh validate``: run the validation suite and write the report.
+
+Writes ``OUT/validation.md`` (every table, with the paper's numbers beside ours),
+``OUT/validation.json`` (every number) and ``OUT/figures/validation_*.png``;
+``reservoir-slosh validate --out docs`` regenerates ``docs/validation.md``. ``quick`` uses the coarser
+resolutions stated in the report (a few minutes on 2 cores); the full run states its time.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from . import cases as C
+from . import maps as M
+
+QUICK = {"table2_ppd": 25, "mm_ppd": 20, "table4_ppd": 10, "table5_ppd": 8, "sa_ppds": (6, 10, 16), "wh_ppds": (6, 10), "wh_ref": 16, "nl_ppd": 10}
+FULL = {"table2_ppd": 40, "mm_ppd": 40, "table4_ppd": 15, "table5_ppd": 12, "sa_ppds": (6, 10, 16, 24), "wh_ppds": (6, 10, 16), "wh_ref": 24, "nl_ppd": 16}
+
+
+def _mm_data() -> dict:
+    from importlib.resources import files
+
+    d = files("reservoir_slosh.validation") / "data"
+    return {n: np.loadtxt(str(d / f"MartinMoyce1952_surge_front_{n}.txt")) for n in ("a1.125in", "a2.25in")}
+
+
+def run(out: Path, quick: bool = True, progress=None) -> dict:
+    """Run every case; returns the results (also written to ``out``)."""
+    cfg = QUICK if quick else FULL
+    out = Path(out)
+    (out / "figures").mkdir(parents=True, exist_ok=True)
+    t_all = time.perf_counter()
+    res: dict = {"mode": "quick" if quick else "full", "resolutions": {k: list(v) if isinstance(v, tuple) else v for k, v in cfg.items()}}
+    steps = [
+        ("hydrostatic", lambda: [C.hydrostatic(1), C.hydrostatic(2)]),
+        ("table2", lambda: C.table2(cfg["table2_ppd"])),
+        ("martin_moyce", lambda: C.martin_moyce(_mm_data(), cfg["mm_ppd"])),
+        ("table4", lambda: C.table4(cfg["table4_ppd"], sweep=True) + C.table4(cfg["table4_ppd"], sweep=False, scheme="paper")),
+        ("table5", lambda: C.table5(cfg["table5_ppd"])),
+        ("speed_accuracy_frequency", lambda: M.speed_accuracy(cfg["sa_ppds"])),
+        ("speed_accuracy_wave_height", lambda: M.wave_height_speed_accuracy(cfg["wh_ppds"], cfg["wh_ref"])),
+        ("equivalent_error_map", M.equivalent_error_map),
+        ("stability_map", M.stability_map),
+        ("nonlinearity_map", lambda: M.nonlinearity_map(ppd=cfg["nl_ppd"])),
+    ]
+    for k, (name, fn) in enumerate(steps):
+        if progress:
+            progress(k, len(steps), name)
+        res[name] = fn()
+    res["wall_time_s"] = time.perf_counter() - t_all
+    _figures(res, out / "figures")
+    pub = _strip(res)
+    (out / "validation.json").write_text(json.dumps(pub, indent=2, default=float))
+    (out / "validation.md").write_text(markdown(pub))
+    if progress:
+        progress(len(steps), len(steps), "done")
+    return res
+
+
+def _strip(o):
+    if isinstance(o, dict):
+        return {k: _strip(v) for k, v in o.items() if not str(k).startswith("_")}
+    if isinstance(o, list):
+        return [_strip(v) for v in o]
+    return o
+
+
+def _figures(res: dict, figs: Path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from ..render.plots import save
+
+    # hydrostatic scatter (the paper's Fig. 2)
+    fig, axes = plt.subplots(1, 2, figsize=(9, 4))
+    for ax, h in zip(axes, res["hydrostatic"]):
+        depth, p = h["_scatter"]
+        ax.plot(depth * 1000, p, ".", ms=2, label="SPH")
+        d = np.linspace(0, 0.03, 10)
+        ax.plot(d * 1000, 1000 * 9.81 * d, "k-", lw=1, label="rho g z")
+        ax.set_xlabel("depth [mm]")
+        ax.set_ylabel("pressure [Pa]")
+        ax.set_title(f"Case {h['case']}: {h['fluid_particles']} particles (paper {h['paper_particles']})", fontsize=9)
+        ax.legend(fontsize=8)
+    save(fig, figs / "validation_hydrostatic.png")
+    # dam break, Table 2 and Martin & Moyce
+    t2 = res["table2"]
+    mm = res["martin_moyce"]
+    fig, axes = plt.subplots(1, 2, figsize=(10, 4))
+    axes[0].plot(t2["T"], t2["SF"], label="SF (front / H0), SPH")
+    axes[0].plot(t2["T"], t2["HT"], label="HT (height at wall / H0), SPH")
+    axes[0].plot(t2["table"]["T"], t2["table"]["SF_exp"], "ko", label="paper Table 2, experiment")
+    axes[0].plot(t2["table"]["T"], t2["table"]["HT_exp"], "ks", mfc="none")
+    axes[0].set_xlabel("T = t sqrt(g / H0)")
+    axes[0].set_title("0.025 m square column (paper Table 2)", fontsize=9)
+    axes[0].legend(fontsize=8)
+    axes[1].plot(mm["T"], mm["Z"], label=f"SPH, {mm['particles_per_height']} per height")
+    for name, s in mm["series"].items():
+        axes[1].plot(s["T"], s["Z_exp"], "o", ms=4, label=f"Martin & Moyce 1952, a = {name[1:]}")
+    axes[1].set_xlabel("T = t sqrt(2 g / a)")
+    axes[1].set_ylabel("Z = front / a")
+    axes[1].set_title("2:1 column", fontsize=9)
+    axes[1].legend(fontsize=8)
+    save(fig, figs / "validation_dam_break.png")
+    # Table 5
+    t5 = res["table5"]
+    fig, ax = plt.subplots(figsize=(8, 4))
+    idx = np.arange(len(t5))
+    ax.plot(idx, [r["equivalent_error_pct"] for r in t5], "s-", label="equivalent-tank formula")
+    ax.plot(idx, [r["paper_sph_error_pct"] for r in t5], "^-", label="paper's SPH")
+    ax.plot(idx, [r["sph_error_pct"] for r in t5], "o-", label="our SPH (free decay)")
+    ax.axhline(0, color="k", lw=0.8)
+    ax.set_xticks(idx, [f"{r['theta_deg']}/{r['h_m']:g}" for r in t5], rotation=90, fontsize=7)
+    ax.set_xlabel("theta [deg] / h [m]  (L = 60 m)")
+    ax.set_ylabel("omega_1 error vs exact [%]")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    save(fig, figs / "validation_table5.png")
+    # speed vs accuracy
+    for key, fname, ylab in (("speed_accuracy_frequency", "validation_speed_accuracy_frequency.png", "|omega_1 error| [%]"),
+                             ("speed_accuracy_wave_height", "validation_speed_accuracy_wave_height.png", "|peak height error| [%]")):  # fmt: skip
+        rows = res[key]["rows"]
+        err_key = "omega_error_pct" if "frequency" in key else "error_pct"
+        fig, ax = plt.subplots(figsize=(7, 4.5))
+        for r in rows:
+            e = max(abs(r[err_key]), 1e-4)
+            ax.loglog(r["wall_time_s"], e, "o")
+            ax.annotate(r["method"], (r["wall_time_s"], e), fontsize=7, xytext=(4, 2), textcoords="offset points")
+        ax.set_xlabel("wall time [s]")
+        ax.set_ylabel(ylab)
+        ax.grid(alpha=0.3, which="both")
+        save(fig, figs / fname)
+    # equivalent-tank error map
+    em = res["equivalent_error_map"]
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    E = np.array(em["error_pct"])
+    cs = ax.contourf(em["L_over_h"], em["theta_deg"], E, levels=20, cmap="RdBu_r")
+    ax.contour(em["L_over_h"], em["theta_deg"], np.abs(E), levels=[2, 5], colors=["k", "k"], linestyles=["--", "-"])
+    ax.set_xscale("log")
+    ax.set_xlabel("L / h (bottom width / depth)")
+    ax.set_ylabel("theta [deg from vertical]")
+    ax.set_title("equivalent-tank omega_1 error [%]; dashed |2 %|, solid |5 %|", fontsize=9)
+    fig.colorbar(cs, ax=ax)
+    save(fig, figs / "validation_equivalent_error_map.png")
+    # nonlinearity
+    nl = res["nonlinearity_map"]["rows"]
+    fig, ax = plt.subplots(figsize=(6, 4))
+    ax.semilogx([r["H_over_h_linear"] for r in nl], [r["ratio"] for r in nl], "o-")
+    ax.axhline(1, color="k", lw=0.8)
+    ax.axvline(0.1, color="C3", ls="--", label="Tier 1 flag H/h = 0.1")
+    ax.set_xlabel("linear peak H / h")
+    ax.set_ylabel("SPH / linear peak")
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    save(fig, figs / "validation_nonlinearity.png")
+
+
+def markdown(r: dict) -> str:
+    L = [f"# Validation report ({r['mode']})", "", f"Generated by `reservoir-slosh validate{' --quick' if r['mode'] == 'quick' else ''}` "
+         f"in {r['wall_time_s']:.0f} s on this machine; resolutions: `{json.dumps(r['resolutions'])}`.", ""]  # fmt: skip
+    L += ["## Hydrostatic tank (paper Cases 1-2: L = H = 0.06 m, h = 0.03 m, theta = 20 deg, 0.3 s)", "",
+          "| case | particles (paper) | max error [% of rho g h] | mean error | target |", "|---|---|---|---|---|"]  # fmt: skip
+    for h in r["hydrostatic"]:
+        L.append(f"| {h['case']} | {h['fluid_particles']} ({h['paper_particles']}) | {h['max_error_pct_of_rho_g_h']:.2f} | {h['mean_error_pct']:.2f} | 2 |")
+    L += ["", "![hydrostatic](figures/validation_hydrostatic.png)", ""]
+    t = r["table2"]["table"]
+    L += ["## Dam break (paper Table 2: 0.025 m square column, T = t sqrt(g / H0))", "",
+          "| T | SF ours | SF exp. | error [%] | HT ours | HT exp. | error [%] |", "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for k in range(3):
+        L.append(f"| {t['T'][k]} | {t['SF'][k]:.2f} | {t['SF_exp'][k]} | {t['SF_error_pct'][k]:+.1f} | {t['HT'][k]:.2f} | {t['HT_exp'][k]} | {t['HT_error_pct'][k]:+.1f} |")
+    mm = r["martin_moyce"]
+    errs = np.concatenate([np.array(s["error_pct"]) for s in mm["series"].values()])
+    L += ["", f"2:1 column vs Martin & Moyce (1952), {mm['particles_per_height']} particles per height: front error {errs.min():+.1f} to "
+          f"{errs.max():+.1f} % for T <= 3 (target 5 %).", "", "![dam break](figures/validation_dam_break.png)", ""]  # fmt: skip
+    L += ["## Rectangular tanks (paper Table 4)", "", "| tank | scheme | theory (paper) | paper SPH (sweep) | ours, free decay | ours, sine sweep | damping (free decay) |",
+          "|---|---|---|---|---|---|---|"]  # fmt: skip
+    for row in r["table4"]:
+        fd = row["free_decay"]
+        sw = row.get("sine_sweep")
+        sws = f"{sw['omega_rad_s']:.4g} ({sw['error_pct']:+.2f} %)" if sw else "-"
+        L.append(f"| {row['L_m']:g} x {row['h_m']:g} m | {row['scheme']} | {row['theory_paper']} | {row['paper_sph']} | {fd['omega_rad_s']:.4g} ({fd['error_pct']:+.2f} %) | {sws} | {100 * fd['damping_ratio']:.2f} % |")
+    L += ["", "## Sloping-wall tanks (paper Table 5, L = 60 m), omega_1 [rad/s]", "",
+          "| theta | h [m] | equivalent | exact | ours (SPH) | paper SPH | equivalent err [%] | ours err [%] | paper err [%] |", "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for x in r["table5"]:
+        L.append(f"| {x['theta_deg']} | {x['h_m']:g} | {x['omega_equivalent']:.4f} | {x['omega_exact']:.4f} | {x['omega_sph']:.4f} | {x['omega_paper_sph']:.3f} | "
+                 f"{x['equivalent_error_pct']:+.2f} | {x['sph_error_pct']:+.2f} | {x['paper_sph_error_pct']:+.2f} |")  # fmt: skip
+    ours = np.array([abs(x["sph_error_pct"]) for x in r["table5"]])
+    paper = np.array([abs(x["paper_sph_error_pct"]) for x in r["table5"]])
+    L += ["", f"Mean |error|: ours {ours.mean():.2f} % (max {ours.max():.2f} %), the paper's SPH {paper.mean():.2f} % (max {paper.max():.2f} %).", "",
+          "![table 5](figures/validation_table5.png)", ""]  # fmt: skip
+    L += ["## Speed against accuracy", "", f"Frequency (40 deg tank, 1 x 0.5 m; reference: exact FE at resolution 10, omega_1 = "
+          f"{r['speed_accuracy_frequency']['omega_reference_rad_s']:.5f} rad/s):", "", "| method | wall time [s] | omega_1 error [%] |", "|---|---|---|"]  # fmt: skip
+    for x in r["speed_accuracy_frequency"]["rows"]:
+        L.append(f"| {x['method']} | {x['wall_time_s']:.3g} | {x['omega_error_pct']:+.3f} |")
+    wh = r["speed_accuracy_wave_height"]
+    L += ["", f"Peak wall elevation (rectangle 1 x 0.5 m, 2 cm table motion at 1.6 T_1; reference: {wh['reference']}, {wh['reference_peak_m']:.4f} m):", "",
+          "| method | wall time [s] | peak [m] | error [%] |", "|---|---|---|---|"]  # fmt: skip
+    for x in wh["rows"]:
+        L.append(f"| {x['method']} | {x['wall_time_s']:.3g} | {x['peak_m']:.4f} | {x['error_pct']:+.2f} |")
+    L += ["", "![frequency](figures/validation_speed_accuracy_frequency.png) ![wave height](figures/validation_speed_accuracy_wave_height.png)", ""]
+    L += ["## Where methods fail", "", "![equivalent error](figures/validation_equivalent_error_map.png)", "",
+          "SPH stability (rectangle 1 x 0.5 m, 10 per depth, 1 s of free decay), one factor at a time:", "", "| factor | value | stable | note |", "|---|---|---|---|"]  # fmt: skip
+    for k, lab in (("cfl", "CFL"), ("c0_factor", "c0 / sqrt(2 g h)"), ("alpha", "alpha")):
+        for x in r["stability_map"][k]:
+            note = f"density variation {100 * x['max_density_variation']:.2f} %" if x["stable"] else x["cause"].split(";")[0]
+            L.append(f"| {lab} | {x['value']:g} | {'yes' if x['stable'] else 'no'} | {note} |")
+    L += ["", "Linear (Tier 1) vs SPH peak as the forcing grows (0.9 T_1):", "", "| table amplitude [m] | linear H/h | SPH / linear |", "|---|---|---|"]
+    for x in r["nonlinearity_map"]["rows"]:
+        L.append(f"| {x['amplitude_m']:g} | {x['H_over_h_linear']:.3f} | {x['ratio']:.3f} |")
+    L += ["", "![nonlinearity](figures/validation_nonlinearity.png)", ""]
+    L += _gaps(r)
+    return "\n".join(L) + "\n"
+
+
+def _gaps(r: dict) -> list[str]:
+    """Where we are worse than the paper, an anchor or a target (computed from this run's numbers)."""
+    out = ["## Where we are worse than the paper, an anchor or a target", ""]
+    h = max(x["max_error_pct_of_rho_g_h"] for x in r["hydrostatic"])
+    if h > 2:
+        out.append(f"* Hydrostatic pressure: max error {h:.1f} % of rho g h near the sloping shoreline (issue 4 asks 2 %; the paper's code "
+                   "failed at the bottom corners, ours is worst at the shoreline wedge).")  # fmt: skip
+    sf = r["table2"]["table"]["SF_error_pct"]
+    if max(abs(e) for e in sf) > 7:
+        out.append(f"* Dam-break front (Table 2): {min(sf):+.1f} to {max(sf):+.1f} % ahead of the experiment; the paper reports about 7 %. "
+                   "The front of a free-slip WCSPH surge runs ahead of experiments that have bed friction and a gate; Martin & Moyce: "
+                   f"{min(min(s['error_pct']) for s in r['martin_moyce']['series'].values()):+.1f} to "
+                   f"{max(max(s['error_pct']) for s in r['martin_moyce']['series'].values()):+.1f} % (issue 4 asks 5 %).")  # fmt: skip
+    for x in r["table4"]:
+        paper_err = 100 * (x["paper_sph"] / x["theory_paper"] - 1)
+        ours = x["free_decay"]["error_pct"]
+        if abs(ours) > abs(paper_err):
+            out.append(f"* Table 4 {x['L_m']:g} x {x['h_m']:g} m ({x['scheme']} scheme): free decay {ours:+.2f} % against the paper's {paper_err:+.2f} %.")
+    ours5 = [abs(x["sph_error_pct"]) for x in r["table5"]]
+    paper5 = [abs(x["paper_sph_error_pct"]) for x in r["table5"]]
+    worse = [x for x in r["table5"] if abs(x["sph_error_pct"]) > abs(x["paper_sph_error_pct"])]
+    out.append(f"* Table 5: ours is worse than the paper's SPH on {len(worse)} of 21 tanks at this resolution "
+               f"(mean |error| ours {np.mean(ours5):.2f} %, paper {np.mean(paper5):.2f} %).")  # fmt: skip
+    out.append("* Throughput: 1.2 M particle-steps/s at best on 2 cores (issue 4 asks 4.3 M): see docs/sph.md.")
+    return out + [""]

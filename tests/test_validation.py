@@ -1,0 +1,118 @@
+"""Issue 7: the failure regions become warnings (each put in its region here), the failure maps,
+and the validation suite itself (`reservoir-slosh validate --quick`, slow)."""
+
+from __future__ import annotations
+
+import json
+import math
+
+import numpy as np
+import pytest
+from typer.testing import CliRunner
+
+from reservoir_slosh import api
+from reservoir_slosh.cli.main import app
+from reservoir_slosh.errors import SolverError
+from reservoir_slosh.geometry import Section
+from reservoir_slosh.rom.modes import natural_modes
+from reservoir_slosh.sph import solver
+from reservoir_slosh.validation import maps
+
+
+# ------------------------------------------------------------------ equivalent-tank formula
+def test_formula_warnings_follow_the_error_map():
+    """Map (docs/validation.md): the formula's omega_1 error grows past 5 % for deep, steep sections.
+    A 2 x 10 m section at 30 deg (formula +11.7 %) gets the severe warning; the 60 x 30 m at 20 deg
+    (formula +3.2 %) the 2 % one; the wide tameike (+0.7 %) none."""
+    severe = natural_modes(Section.trapezoid(2.0, 10.0, 30.0), "exact", 1)
+    assert severe.formula_error_pct[0] > 5 and "outside the region where the formula can be trusted" in severe.warnings[0]
+    mild = natural_modes(Section.trapezoid(60.0, 30.0, 20.0), "exact", 1)
+    assert 2 < mild.formula_error_pct[0] < 5 and "> 2 %" in mild.warnings[0]
+    assert natural_modes(Section.trapezoid(60.0, 4.0, 68.2), "exact", 1).warnings == ()
+
+
+def test_equivalent_error_map_matches_the_exact_solver():
+    """The map comes from the shipped exact table; spot-check it against the FE solver (0.05 %)."""
+    m = maps.equivalent_error_map(thetas=[0.0, 30.0, 60.0], l_over_h=[0.2, 2.0, 20.0])
+    E = np.array(m["error_pct"])
+    for i, th in enumerate((0.0, 30.0, 60.0)):
+        for j, lh in enumerate((0.2, 2.0, 20.0)):
+            ex = natural_modes(Section.trapezoid(lh, 1.0, th), "exact", 1).formula_error_pct[0]
+            assert E[i, j] == pytest.approx(ex, abs=0.05)
+    assert abs(E[0]).max() < 0.01  # rectangle: the formula is exact
+
+
+# ------------------------------------------------------------------ SPH settings
+def test_sph_settings_in_failure_regions_warn():
+    assert any("stability limit" in w for w in solver.settings_warnings(solver.Settings(cfl=0.5), 0.5))
+    assert any("compresses the water" in w for w in solver.settings_warnings(solver.Settings(c0=5.0), 0.5))
+    assert any("damps the sloshing" in w for w in solver.settings_warnings(solver.Settings(alpha=0.2), 0.5))
+    assert solver.settings_warnings(solver.Settings(), 0.5) == []
+
+
+def test_a_blow_up_in_the_warned_region_names_the_warning(tmp_path):
+    scene = {"section": {"bottom_width": 1.0, "depth": 0.5, "slope": 0.0, "freeboard": 0.3}, "resolution": {"particles_per_depth": 6},
+             "excitation": {"type": "free_decay", "amplitude_m": 0.01, "duration_s": 0.5}, "settings": {"cfl": 1.0}}  # fmt: skip
+    from reservoir_slosh import config
+
+    sc = config.validate(scene, config.SCENE)
+    with pytest.raises(SolverError) as e:
+        api.simulate(sc)
+    assert "blow-up" in str(e.value) and "stability limit" in str(e.value)
+
+
+def test_tier2_plan_carries_the_settings_warnings(tmp_path):
+    import yaml
+
+    from reservoir_slosh import config
+    from reservoir_slosh.tier2 import run as R
+
+    t = np.arange(0, 2.0, 0.01)
+    np.savetxt(tmp_path / "r.txt", np.column_stack([t, 0.1 * np.sin(5 * t)]))
+    cfg = {"reservoir": {"bottom_width": 1.0, "depth": 0.5, "slope": 0.0, "freeboard": 0.3},
+           "ground_motion": {"record": {"file": "r.txt", "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}},
+           "tier2": {"cfl": 0.6, "alpha": 0.3}}  # fmt: skip
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(cfg))
+    c, base = config.load(tmp_path / "c.yaml")
+    plan = R.prepare(c, base)[-1]
+    assert any("stability limit" in w for w in plan.warnings) and any("damps the sloshing" in w for w in plan.warnings)
+
+
+# ------------------------------------------------------------------ nonlinearity
+def test_tier1_warns_where_linear_theory_stops_being_safe():
+    """Nonlinearity map: SPH departs from linear above H/h ~ 0.1 (docs/validation.md); Tier 1 says so."""
+    from reservoir_slosh.rom.response import nonlinearity
+
+    assert nonlinearity(0.2, 1.0, 20.0)["steep"] and not nonlinearity(0.05, 1.0, 2.0)["steep"]
+
+
+# ------------------------------------------------------------------ the suite itself
+@pytest.mark.slow
+def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
+    out = tmp_path / "val"
+    r = CliRunner().invoke(app, ["validate", "--quick", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    v = json.loads((out / "validation.json").read_text())
+    md = (out / "validation.md").read_text()
+    # 1. hydrostatic Cases 1-2 at the paper's particle counts (531 / 2,127)
+    assert [h["paper_particles"] for h in v["hydrostatic"]] == [531, 2127]
+    assert all(h["max_error_pct_of_rho_g_h"] < 15 for h in v["hydrostatic"])  # measured: see the report
+    # 2. dam break vs Table 2 (front within 20 %, height within 10 %: measured +8..+13 %, -4..+1 % at 25 per height)
+    t2 = v["table2"]["table"]
+    assert t2["SF_exp"] == [1.33, 2.25, 3.22] and max(abs(e) for e in t2["SF_error_pct"]) < 20
+    assert max(abs(e) for e in t2["HT_error_pct"]) < 10
+    # 3. Table 4 tanks, free decay and sine sweep (default scheme within 2 % of theory)
+    t4 = [x for x in v["table4"] if x["scheme"] == "default"]
+    assert {x["theory_paper"] for x in t4} == {21.7, 0.686}
+    assert all(abs(x["free_decay"]["error_pct"]) < 2 and abs(x["sine_sweep"]["error_pct"]) < 2 for x in t4)
+    # 4. all 21 Table 5 tanks at 8 per depth: ours within 5 % of exact (measured max 4.1 %, mean 1.6 %;
+    # the paper's SPH is off by up to 6.2 %)
+    assert len(v["table5"]) == 21 and max(abs(x["sph_error_pct"]) for x in v["table5"]) < 5
+    # speed-accuracy, maps, figures
+    assert len(v["speed_accuracy_frequency"]["rows"]) >= 7
+    for f in ("hydrostatic", "dam_break", "table5", "speed_accuracy_frequency", "speed_accuracy_wave_height", "equivalent_error_map", "nonlinearity"):
+        assert (out / "figures" / f"{f}.png").is_file()
+    assert "Table 2" in md and "Table 4" in md and "Table 5" in md
+    stab = v["stability_map"]
+    assert any(not x["stable"] for x in stab["cfl"]) and all(x["stable"] for x in stab["cfl"] if x["value"] <= 0.25)
+    assert math.isfinite(v["wall_time_s"])
