@@ -44,7 +44,7 @@ def test_equivalent_error_map_matches_the_exact_solver():
 
 # ------------------------------------------------------------------ SPH settings
 def test_sph_settings_in_failure_regions_warn():
-    assert any("stability limit" in w for w in solver.settings_warnings(solver.Settings(cfl=0.5), 0.5))
+    assert any("stability limit" in w for w in solver.settings_warnings(solver.Settings(cfl=1.5), 0.5))
     assert any("compresses the water" in w for w in solver.settings_warnings(solver.Settings(c0=5.0), 0.5))
     assert any("damps the sloshing" in w for w in solver.settings_warnings(solver.Settings(alpha=0.2), 0.5))
     assert solver.settings_warnings(solver.Settings(), 0.5) == []
@@ -52,7 +52,7 @@ def test_sph_settings_in_failure_regions_warn():
 
 def test_a_blow_up_in_the_warned_region_names_the_warning(tmp_path):
     scene = {"section": {"bottom_width": 1.0, "depth": 0.5, "slope": 0.0, "freeboard": 0.3}, "resolution": {"particles_per_depth": 6},
-             "excitation": {"type": "free_decay", "amplitude_m": 0.01, "duration_s": 0.5}, "settings": {"cfl": 1.0}}  # fmt: skip
+             "excitation": {"type": "free_decay", "amplitude_m": 0.01, "duration_s": 1.0}, "settings": {"cfl": 2.5}}  # fmt: skip
     from reservoir_slosh import config
 
     sc = config.validate(scene, config.SCENE)
@@ -71,7 +71,7 @@ def test_tier2_plan_carries_the_settings_warnings(tmp_path):
     np.savetxt(tmp_path / "r.txt", np.column_stack([t, 0.1 * np.sin(5 * t)]))
     cfg = {"reservoir": {"bottom_width": 1.0, "depth": 0.5, "slope": 0.0, "freeboard": 0.3},
            "ground_motion": {"record": {"file": "r.txt", "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}},
-           "tier2": {"cfl": 0.6, "alpha": 0.3}}  # fmt: skip
+           "tier2": {"cfl": 1.5, "alpha": 0.3}}  # fmt: skip
     (tmp_path / "c.yaml").write_text(yaml.safe_dump(cfg))
     c, base = config.load(tmp_path / "c.yaml")
     plan = R.prepare(c, base)[-1]
@@ -114,5 +114,5 @@ def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
         assert (out / "figures" / f"{f}.png").is_file()
     assert "Table 2" in md and "Table 4" in md and "Table 5" in md
     stab = v["stability_map"]
-    assert any(not x["stable"] for x in stab["cfl"]) and all(x["stable"] for x in stab["cfl"] if x["value"] <= 0.25)
+    assert any(not x["stable"] for x in stab["cfl"]) and all(x["stable"] for x in stab["cfl"] if x["value"] <= 1.0)
     assert math.isfinite(v["wall_time_s"])

@@ -20,9 +20,10 @@ Scheme (``docs/sph.md``):
   position-like variable: ``v`` is kicked by half steps with the accelerations
   at full steps, ``x`` and ``rho`` drift over a full step with the half-step
   velocity. The acoustic pair (rho, v) is then integrated by leapfrog, which is
-  stable and non-dissipative up to CFL ~ 0.3 (kicking rho with v at the same
-  time, as a one-pass scheme must, is Heun's method for that oscillator and
-  grows: measured unstable at CFL 0.25).
+  non-dissipative and measured stable to CFL 1.0 (blow-up at 2.0; the first-mode
+  frequency and damping of a 20-per-depth rectangle are the same to 0.01 % at CFL
+  0.25, 0.5 and 0.8). Kicking rho with v at the same time, as a one-pass scheme
+  must, is Heun's method for that oscillator and grows: measured unstable at CFL 0.25.
 """
 
 from __future__ import annotations
@@ -149,11 +150,12 @@ def neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb):
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
-def wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma, p_min):
-    """Adami et al. (2012) eq. 27: wall pressure from the fluid neighbours, with the body force,
-    clipped at ``p_min`` like the fluid's. (Unclipped, a wall particle above the water line on a
-    sloping bank extrapolates a negative pressure and pulls the fluid into the bank: measured as
-    particles leaking through 45-50 degree banks.)"""
+def wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma):
+    """Adami et al. (2012) eq. 27: wall pressure from the fluid neighbours, with the body force.
+
+    Not clipped: above the water line the extrapolated (negative) pressure is what holds the
+    contact line; clipping it at 0 made the water creep 1 cm (0.33 dx) up a vertical wall in the
+    resonance test (measured)."""
     n = x.size
     for i in nb.prange(n):
         if not is_wall[i]:
@@ -170,7 +172,7 @@ def wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gam
             sw += w
             sp += (p[j] + rho[j] * (bx * rx + bz * rz)) * w
         if sw > 0.0:
-            pw = max(sp / sw, p_min)
+            pw = sp / sw
         else:
             pw = 0.0
         p[i] = pw
@@ -416,7 +418,7 @@ def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab
         bx = -interp(ag_tab, dt_tab, t)
         bz = -g - interp(av_tab, dt_tab, t)
         eos(rho, rho0, B, gamma, p, is_wall, p_min)
-        wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma, p_min)
+        wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma)
         accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, alpha_w, bx, bz, ax, az)
         kick(u, w, ax, az, is_wall, 0.5 * dt)
     return t, nbr, builds

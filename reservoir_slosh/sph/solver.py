@@ -43,7 +43,7 @@ class Settings:
     skin_factor: float = 0.1  # Verlet-list skin / h (0: rebuild the neighbour lists every step)
 
 
-CFL_STABLE_MAX = 0.3  # measured stability limit of the kick-drift-kick scheme (docs/validation.md, stability map)
+CFL_STABLE_MAX = 1.0  # measured: stable at 1.0, blow-up at 2.0 (stability map, docs/validation.md); omega and damping unchanged 0.25-0.8
 COMPRESSION_WARN = 0.01  # hydrostatic compression g h / c0^2 above 1 %: inaccurate, and blow-ups follow (stability map)
 ALPHA_DAMPING_WARN = 0.05  # artificial viscosity above this damps sloshing visibly (docs/sph.md)
 
@@ -218,7 +218,7 @@ class Simulation:
         ag0, av0 = self.excitation(self.t)
         bx, bz = -ag0, -s.g - av0
         K.eos(P.rho, s.rho0, self.B, s.gamma, P.p, P.is_wall, self.p_min)
-        K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, self.nbr, self.nnb, self.h, self.kind, bx, bz, s.rho0, self.B, s.gamma, self.p_min)
+        K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, self.nbr, self.nnb, self.h, self.kind, bx, bz, s.rho0, self.B, s.gamma)
         K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, self.nbr, self.nnb, self.h, self.kind, self.c0,
                         s.alpha, s.alpha_w, bx, bz, self.ax, self.az)  # fmt: skip
 

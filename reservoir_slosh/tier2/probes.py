@@ -40,6 +40,14 @@ class ProbeGeometry:
     still_column: np.ndarray | None = None
 
     @staticmethod
+    def for_section(section, dx: float, crest, still, stations_x=()) -> "ProbeGeometry":
+        """Probe geometry without a Tier 2 plan (validation runs): crest ``(left, right)`` [m]."""
+        from types import SimpleNamespace
+
+        plan = SimpleNamespace(crest_m=tuple(crest), spacing_m=dx, stations_x_m=list(stations_x) or [0.0], lid_height_m=None)
+        return ProbeGeometry.from_plan(section, plan, still)
+
+    @staticmethod
     def from_plan(section, plan, still) -> "ProbeGeometry":
         """Probe geometry of a plan; ``still`` is the initial (still-water) particle state,
         whose measure is the zero of every elevation."""

@@ -122,26 +122,23 @@ def free_decay(section: Section, ppd: int, periods: float = 5, amplitude_frac: f
             "particles": r.particles, "steps": r.steps, "wall_time_s": time.perf_counter() - t0}  # fmt: skip
 
 
-def sine_sweep(section: Section, ppd: int, ratios=(0.9, 0.95, 0.98, 1.0, 1.02, 1.05, 1.1), periods: int = 10, amplitude_frac: float = 0.002,
+def sine_sweep(section: Section, ppd: int, ratios=(0.9, 0.95, 0.98, 1.0, 1.02, 1.05, 1.1), periods: int = 10, amplitude_frac: float = 0.003,
                settings=None) -> dict:  # fmt: skip
     """The paper's identification: harmonic table motion at frequencies ``ratios x omega_exact``,
-    ``periods`` periods each, peak wall elevation; omega_1 is the peak of a parabola through the
-    three largest responses (log amplitude)."""
+    ``periods`` periods each, peak run-up on the right bank (the Tier 2 contact-line probe);
+    omega_1 is the peak of a parabola through the three largest responses (log amplitude)."""
     m1 = natural_modes(section, "exact", 1).modes[0]
     w0 = m1.omega_rad_s
-    dx = section.depth / ppd
     A = amplitude_frac * section.depth
     t0 = time.perf_counter()
-    xs = np.array([section.x_right - 0.1 * section.surface_width])
+    from .maps import _runup_run
+
     peaks = []
     for rr in ratios:
-        w = rr * w0
-        T = 2 * math.pi / w
-        P = build_particles(section, dx, crest=0.6 * section.depth)
+        T = 2 * math.pi / (rr * w0)
         ex = solver.Excitation.harmonic(A, T, periods * T, dt=T / 200)
-        r = solver.run(P, settings or solver.Settings(), ex, periods * T, probe_x=xs, depth=section.depth)
-        eta = r.probes[:, 0] - r.probes[0, 0]
-        peaks.append(float(np.abs(eta).max()))
+        _, ru = _runup_run(section, ppd, ex, periods * T, settings)
+        peaks.append(float(np.nanmax(np.abs(ru))))
     pk = np.array(peaks)
     k = int(np.clip(np.argmax(pk), 1, len(pk) - 2))
     x3 = np.array(ratios[k - 1 : k + 2]) * w0

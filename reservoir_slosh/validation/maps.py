@@ -78,8 +78,26 @@ def stability_map(cfls=(0.1, 0.25, 0.4, 0.6, 1.0, 2.0), c0_factors=(2.0, 5.0, 10
     return out
 
 
+def _runup_run(sec, ppd: int, ex, duration: float, settings=None):
+    """SPH run of ``sec`` under ``ex``; returns (time, right-wall run-up) measured by the Tier 2
+    contact-line probe (a column probe next to a wall is truncated by it and under-reads)."""
+    from ..tier2 import probes as PR
+
+    dx = sec.depth / ppd
+    P = build_particles(sec, dx, crest=0.5 * sec.depth)
+    geom = PR.ProbeGeometry.for_section(sec, dx, (0.5 * sec.depth, 0.5 * sec.depth), P)
+    out = []
+
+    def prog(t, d, step, w):
+        out.append((t, PR.measure(P.x, P.z, P.rho, P.m, P.p, P.is_wall, geom)["runup_right_m"]))
+
+    solver.run(P, settings or solver.Settings(), ex, duration, depth=sec.depth, progress=prog)
+    a = np.array(out)
+    return a[:, 0], a[:, 1]
+
+
 def nonlinearity_map(amplitudes_m=(0.001, 0.004, 0.01, 0.02), ppd: int = 12, ratio: float = 0.9, periods: int = 6) -> dict:
-    """SPH vs linear peak wall elevation (rectangle 1 x 0.5 m) under table motion at ``ratio x T_1``."""
+    """SPH vs linear peak wall run-up (rectangle 1 x 0.5 m) under table motion at ``ratio x T_1``."""
     from ..rom.modes import natural_modes
     from ..rom.response import modal_time_history
 
@@ -91,13 +109,10 @@ def nonlinearity_map(amplitudes_m=(0.001, 0.004, 0.01, 0.02), ppd: int = 12, rat
     for A in amplitudes_m:
         ex = solver.Excitation.harmonic(A, T, periods * T, dt=T / 200)
         lin = modal_time_history(modal, ex.ag, ex.dt, 0.005)
-        P = build_particles(sec, 0.5 / ppd, crest=0.5)
-        xs = np.array([sec.x_right - 0.5 / ppd])
         t0 = time.perf_counter()
-        r = solver.run(P, solver.Settings(alpha=0.01), ex, periods * T, probe_x=xs, depth=0.5)
-        eta = r.probes[:, 0] - r.probes[0, 0]
-        h_lin = float(np.abs(lin.eta_right_m).max())
-        h_sph = float(np.abs(eta).max())
+        _, ru = _runup_run(sec, ppd, ex, periods * T, solver.Settings(alpha=0.01))
+        h_lin = float(lin.eta_right_m.max())  # crest: rise above still water, like the run-up
+        h_sph = float(np.nanmax(ru))
         rows.append({"amplitude_m": A, "linear_peak_m": h_lin, "sph_peak_m": h_sph, "H_over_h_linear": h_lin / 0.5, "ratio": h_sph / h_lin,
                      "wall_time_s": time.perf_counter() - t0})  # fmt: skip
     return {"forcing_period_over_T1": ratio, "particles_per_depth": ppd, "rows": rows}
@@ -139,7 +154,7 @@ def speed_accuracy(sph_ppds=(6, 10, 16), section=None) -> dict:
 
 
 def wave_height_speed_accuracy(ppds=(6, 10, 16), ref_ppd: int = 24, periods: int = 3) -> dict:
-    """Peak wall elevation of the rectangle 1 x 0.5 m under 2 cm table motion at 1.6 T_1:
+    """Peak wall run-up (contact line) of the rectangle 1 x 0.5 m under 2 cm table motion at 1.6 T_1:
     Tier 1 linear history and SPH at ``ppds``, each against the SPH run at ``ref_ppd``."""
     from ..rom.modes import natural_modes
     from ..rom.response import modal_time_history
@@ -151,20 +166,17 @@ def wave_height_speed_accuracy(ppds=(6, 10, 16), ref_ppd: int = 24, periods: int
     peaks = {}
     times = {}
     for ppd in tuple(ppds) + (ref_ppd,):
-        dx = 0.5 / ppd
-        P = build_particles(sec, dx, crest=0.3)
-        xs = np.array([sec.x_right - 2 * dx])
         t0 = time.perf_counter()
-        r = solver.run(P, solver.Settings(), ex, periods * T, probe_x=xs, depth=0.5)
+        _, ru = _runup_run(sec, ppd, ex, periods * T)
         times[ppd] = time.perf_counter() - t0
-        peaks[ppd] = float(np.abs(r.probes[:, 0] - r.probes[0, 0]).max())
+        peaks[ppd] = float(np.nanmax(ru))
     t0 = time.perf_counter()
     for _ in range(20):
         lin = modal_time_history(modal, ex.ag, ex.dt, 0.005)
     t_lin = (time.perf_counter() - t0) / 20
     ref = peaks[ref_ppd]
-    rows = [{"method": "Tier 1 linear modal history", "wall_time_s": t_lin, "peak_m": float(np.abs(lin.eta_right_m).max()),
-             "error_pct": 100 * (float(np.abs(lin.eta_right_m).max()) / ref - 1)}]  # fmt: skip
+    rows = [{"method": "Tier 1 linear modal history", "wall_time_s": t_lin, "peak_m": float(lin.eta_right_m.max()),
+             "error_pct": 100 * (float(lin.eta_right_m.max()) / ref - 1)}]  # fmt: skip
     for ppd in ppds:
         rows.append({"method": f"SPH default, {ppd}/depth", "wall_time_s": times[ppd], "peak_m": peaks[ppd], "error_pct": 100 * (peaks[ppd] / ref - 1)})
     return {"reference": f"SPH default, {ref_ppd}/depth", "reference_peak_m": ref, "reference_wall_time_s": times[ref_ppd], "rows": rows}
