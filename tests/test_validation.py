@@ -80,7 +80,9 @@ def test_tier2_plan_carries_the_settings_warnings(tmp_path):
 
 # ------------------------------------------------------------------ nonlinearity
 def test_tier1_warns_where_linear_theory_stops_being_safe():
-    """Nonlinearity map: SPH departs from linear above H/h ~ 0.1 (docs/validation.md); Tier 1 says so."""
+    """Where linear Tier 1 stops being safe: at resonance the SPH crest runs 10-20 % above linear once
+    H/h passes about 0.1 (docs/tier2.md, 5 mm resonance run); off resonance (0.9 T_1, the map in
+    docs/validation.md) SPH stays 5-13 % below linear up to H/h = 0.48. Tier 1 flags H/h > 0.1."""
     from reservoir_slosh.rom.response import nonlinearity
 
     assert nonlinearity(0.2, 1.0, 20.0)["steep"] and not nonlinearity(0.05, 1.0, 2.0)["steep"]
@@ -105,9 +107,10 @@ def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
     t4 = [x for x in v["table4"] if x["scheme"] == "default"]
     assert {x["theory_paper"] for x in t4} == {21.7, 0.686}
     assert all(abs(x["free_decay"]["error_pct"]) < 2 and abs(x["sine_sweep"]["error_pct"]) < 2 for x in t4)
-    # 4. all 21 Table 5 tanks at 8 per depth: ours within 5 % of exact (measured max 4.1 %, mean 1.6 %;
+    # 4. all 21 Table 5 tanks at 8 per depth: ours within 5 % of exact (measured max 3.2 %, mean 1.0 %;
     # the paper's SPH is off by up to 6.2 %)
-    assert len(v["table5"]) == 21 and max(abs(x["sph_error_pct"]) for x in v["table5"]) < 5
+    assert len(v["table5"]) == 21 and not any(x["failed"] for x in v["table5"])
+    assert max(abs(x["sph_error_pct"]) for x in v["table5"]) < 5
     # speed-accuracy, maps, figures
     assert len(v["speed_accuracy_frequency"]["rows"]) >= 7
     for f in ("hydrostatic", "dam_break", "table5", "speed_accuracy_frequency", "speed_accuracy_wave_height", "equivalent_error_map", "nonlinearity"):

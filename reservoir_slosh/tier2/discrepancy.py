@@ -15,6 +15,9 @@ The plain statement names what governs, in this order of evidence:
   linear history both grow over many cycles);
 * **higher modes**: modes >= 2 contribute more than 30 % of the linear peak;
 * otherwise the tiers agree to the stated ratio and Tier 1 alone would have sufficed.
+
+``governs`` is ``tier2`` when SPH is higher than linear by more than 15 % or water overtopped;
+``tier1`` when they agree or SPH is lower (Tier 1 is then the conservative answer).
 """
 
 from __future__ import annotations
@@ -67,9 +70,15 @@ def tier_discrepancy(tier1: dict, linear, sph: dict, plan) -> dict:
             + (f" (first-mode damping identified {100 * z:.2f} % of critical)" if z else "")
             + "; the linear value is the conservative one, a finer tier2.particles_per_depth tells how much is physical"
         )
+    amplified = overflow or (ratio is not None and ratio > 1 + AGREE)
     if ratio is not None and abs(ratio - 1) <= AGREE and not overflow:
+        governs = "tier1"
         statement = f"the tiers agree: SPH run-up is {ratio:.2f} x the linear time history; Tier 1 alone suffices for this case"
+    elif not amplified and ratio is not None:
+        governs = "tier1"
+        statement = f"Tier 1 is conservative here (SPH run-up {ratio:.2f} x the linear time history): " + "; ".join(reasons)
     else:
+        governs = "tier2"
         statement = "Tier 2 governs: " + ("; ".join(reasons) if reasons else "the tiers differ by more than 15 %")
     return {
         "omega_1_rad_s": {"equivalent_tank": w_eq, "exact_linear": w_exact, "sph_identified": w_sph},
@@ -78,7 +87,7 @@ def tier_discrepancy(tier1: dict, linear, sph: dict, plan) -> dict:
         "wave_height_m": {"tier1_spectral": h_spec, "tier1_linear_time_history": h_lin, "sph_runup": h_sph},
         "height_ratio_sph_to_linear": ratio,
         "height_ratio_spectral_to_linear": h_spec / h_lin if h_lin > 0 else None,
-        "governs": "tier1" if (ratio is not None and abs(ratio - 1) <= AGREE and not overflow) else "tier2",
+        "governs": governs,
         "reasons": reasons,
         "statement": statement,
     }

@@ -12,6 +12,7 @@ import time
 
 import numpy as np
 
+from ..errors import SolverError
 from ..geometry import Section
 from ..rom.modes import natural_modes
 from ..sph import solver
@@ -170,9 +171,12 @@ def table5(ppd: int = 8, thetas=(0, 10, 20, 30, 40, 50, 60), depths=(10.0, 20.0,
         for h, w_paper in zip(depths, paper[th]):
             sec = Section.trapezoid(60.0, h, float(th))
             r = natural_modes(sec, "exact", 1)
-            fd = free_decay(sec, ppd, periods=4)
+            try:
+                fd = free_decay(sec, ppd, periods=4)
+            except SolverError as e:  # reported in the table as a failure, never hidden
+                fd = {"omega_rad_s": None, "error_pct": None, "wall_time_s": None, "failed": str(e)}
             out.append({"theta_deg": th, "h_m": h, "omega_equivalent": r.equivalent_omega_rad_s[0], "omega_exact": r.omega_rad_s[0],
-                        "omega_sph": fd["omega_rad_s"], "omega_paper_sph": w_paper, "sph_error_pct": fd["error_pct"],
+                        "omega_sph": fd["omega_rad_s"], "omega_paper_sph": w_paper, "sph_error_pct": fd["error_pct"], "failed": fd.get("failed"),
                         "equivalent_error_pct": 100 * (r.equivalent_omega_rad_s[0] / r.omega_rad_s[0] - 1),
                         "paper_sph_error_pct": 100 * (w_paper / r.omega_rad_s[0] - 1), "wall_time_s": fd["wall_time_s"]})  # fmt: skip
     return out

@@ -191,11 +191,16 @@ def markdown(r: dict) -> str:
     L += ["", "## Sloping-wall tanks (paper Table 5, L = 60 m), omega_1 [rad/s]", "",
           "| theta | h [m] | equivalent | exact | ours (SPH) | paper SPH | equivalent err [%] | ours err [%] | paper err [%] |", "|---|---|---|---|---|---|---|---|---|"]  # fmt: skip
     for x in r["table5"]:
-        L.append(f"| {x['theta_deg']} | {x['h_m']:g} | {x['omega_equivalent']:.4f} | {x['omega_exact']:.4f} | {x['omega_sph']:.4f} | {x['omega_paper_sph']:.3f} | "
-                 f"{x['equivalent_error_pct']:+.2f} | {x['sph_error_pct']:+.2f} | {x['paper_sph_error_pct']:+.2f} |")  # fmt: skip
-    ours = np.array([abs(x["sph_error_pct"]) for x in r["table5"]])
+        sph = "blow-up" if x.get("failed") else f"{x['omega_sph']:.4f}"
+        err = "-" if x.get("failed") else f"{x['sph_error_pct']:+.2f}"
+        L.append(f"| {x['theta_deg']} | {x['h_m']:g} | {x['omega_equivalent']:.4f} | {x['omega_exact']:.4f} | {sph} | {x['omega_paper_sph']:.3f} | "
+                 f"{x['equivalent_error_pct']:+.2f} | {err} | {x['paper_sph_error_pct']:+.2f} |")  # fmt: skip
+    ok5 = [x for x in r["table5"] if not x.get("failed")]
+    ours = np.array([abs(x["sph_error_pct"]) for x in ok5])
     paper = np.array([abs(x["paper_sph_error_pct"]) for x in r["table5"]])
-    L += ["", f"Mean |error|: ours {ours.mean():.2f} % (max {ours.max():.2f} %), the paper's SPH {paper.mean():.2f} % (max {paper.max():.2f} %).", "",
+    fails = [x for x in r["table5"] if x.get("failed")]
+    L += ["", f"Mean |error|: ours {ours.mean():.2f} % (max {ours.max():.2f} %) over {len(ok5)} tanks, the paper's SPH {paper.mean():.2f} % (max {paper.max():.2f} %)."
+          + (f" **{len(fails)} run(s) blew up**: " + "; ".join(f"{x['theta_deg']} deg / {x['h_m']:g} m: {x['failed']}" for x in fails) if fails else ""), "",
           "![table 5](figures/validation_table5.png)", ""]  # fmt: skip
     L += ["## Speed against accuracy", "", f"Frequency (40 deg tank, 1 x 0.5 m; reference: exact FE at resolution 10, omega_1 = "
           f"{r['speed_accuracy_frequency']['omega_reference_rad_s']:.5f} rad/s):", "", "| method | wall time [s] | omega_1 error [%] |", "|---|---|---|"]  # fmt: skip
@@ -239,9 +244,13 @@ def _gaps(r: dict) -> list[str]:
         ours = x["free_decay"]["error_pct"]
         if abs(ours) > abs(paper_err):
             out.append(f"* Table 4 {x['L_m']:g} x {x['h_m']:g} m ({x['scheme']} scheme): free decay {ours:+.2f} % against the paper's {paper_err:+.2f} %.")
-    ours5 = [abs(x["sph_error_pct"]) for x in r["table5"]]
-    paper5 = [abs(x["paper_sph_error_pct"]) for x in r["table5"]]
-    worse = [x for x in r["table5"] if abs(x["sph_error_pct"]) > abs(x["paper_sph_error_pct"])]
+    ok5 = [x for x in r["table5"] if not x.get("failed")]
+    for x in r["table5"]:
+        if x.get("failed"):
+            out.append(f"* Table 5 {x['theta_deg']} deg / {x['h_m']:g} m: the SPH run blew up ({x['failed']}).")
+    ours5 = [abs(x["sph_error_pct"]) for x in ok5]
+    paper5 = [abs(x["paper_sph_error_pct"]) for x in ok5]
+    worse = [x for x in ok5 if abs(x["sph_error_pct"]) > abs(x["paper_sph_error_pct"])]
     out.append(f"* Table 5: ours is worse than the paper's SPH on {len(worse)} of 21 tanks at this resolution "
                f"(mean |error| ours {np.mean(ours5):.2f} %, paper {np.mean(paper5):.2f} %).")  # fmt: skip
     out.append("* Throughput: 1.2 M particle-steps/s at best on 2 cores (issue 4 asks 4.3 M): see docs/sph.md.")
