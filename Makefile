@@ -22,6 +22,10 @@ test: $(STAMP)
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/modes_speed.py
+	$(BIN)/python benchmarks/spectrum_speed.py
+	$(BIN)/python benchmarks/screen_inventory.py
+	$(BIN)/python benchmarks/sph_throughput.py
+	$(BIN)/python benchmarks/tier2_tameike.py
 
 table: $(STAMP)
 	$(BIN)/reservoir-slosh build-table

@@ -114,7 +114,7 @@ def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
     # speed-accuracy, maps, figures
     assert len(v["speed_accuracy_frequency"]["rows"]) >= 7
     for f in ("hydrostatic", "dam_break", "table5", "speed_accuracy_frequency", "speed_accuracy_wave_height", "equivalent_error_map", "nonlinearity"):
-        assert (out / "figures" / f"{f}.png").is_file()
+        assert (out / "figures" / f"validation_{f}.png").is_file()
     assert "Table 2" in md and "Table 4" in md and "Table 5" in md
     stab = v["stability_map"]
     assert any(not x["stable"] for x in stab["cfl"]) and all(x["stable"] for x in stab["cfl"] if x["value"] <= 1.0)

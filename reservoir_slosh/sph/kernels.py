@@ -240,6 +240,10 @@ def accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, 
             r2 = rx * rx + rz * rz
             g = _dw(math.sqrt(r2), h, kind)
             coef = pi_r2 + p[j] / (rho[j] * rho[j])
+            if is_wall[j] and coef < 0.0:
+                # a wall pushes but never pulls: above the water line the extrapolated wall pressure is
+                # negative, and a net attraction sucked surface particles through 10-degree banks
+                coef = 0.0
             if not is_wall[j]:
                 if alpha > 0.0:
                     vr = (u[i] - u[j]) * rx + (w[i] - w[j]) * rz
