@@ -107,7 +107,7 @@ def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
     t4 = [x for x in v["table4"] if x["scheme"] == "default"]
     assert {x["theory_paper"] for x in t4} == {21.7, 0.686}
     assert all(abs(x["free_decay"]["error_pct"]) < 2 and abs(x["sine_sweep"]["error_pct"]) < 2 for x in t4)
-    # 4. all 21 Table 5 tanks at 8 per depth: ours within 5 % of exact (measured max 3.2 %, mean 1.0 %;
+    # 4. all 21 Table 5 tanks at 8 per depth: ours within 5 % of exact (measured max 4.25 %, mean 1.63 %;
     # the paper's SPH is off by up to 6.2 %)
     assert len(v["table5"]) == 21 and not any(x["failed"] for x in v["table5"])
     assert max(abs(x["sph_error_pct"]) for x in v["table5"]) < 5
