@@ -16,15 +16,7 @@ import numpy as np
 from reservoir_slosh.geometry import Section
 from reservoir_slosh.rom.modes import natural_modes
 
-PAPER_SPH = {  # theta: (h=10, h=20, h=30), from the paper's Table 5
-    0: (0.520, 0.620, 0.659),
-    10: (0.500, 0.570, 0.593),
-    20: (0.469, 0.530, 0.530),
-    30: (0.439, 0.470, 0.467),
-    40: (0.400, 0.421, 0.414),
-    50: (0.363, 0.370, 0.351),
-    60: (0.316, 0.310, 0.288),
-}
+from reservoir_slosh.validation.cases import PAPER_TABLE5 as PAPER_SPH  # one source for the paper's values
 DEPTHS = (10.0, 20.0, 30.0)
 L = 60.0
 HERE = Path(__file__).resolve().parent.parent

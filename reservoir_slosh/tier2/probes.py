@@ -66,21 +66,12 @@ class ProbeGeometry:
         return g
 
 
-def _dist_to_polyline(px, pz, line):
-    d = np.full(px.shape, np.inf)
-    for a, b in zip(line[:-1], line[1:]):
-        ab = b - a
-        L2 = float(ab @ ab)
-        t = np.clip(((px - a[0]) * ab[0] + (pz - a[1]) * ab[1]) / L2, 0.0, 1.0)
-        d = np.minimum(d, np.hypot(a[0] + t * ab[0] - px, a[1] + t * ab[1] - pz))
-    return d
-
-
 def measure(x, z, rho, m, p, is_wall, geom: ProbeGeometry) -> dict:
     """All probes on one particle state (arrays as in :class:`~reservoir_slosh.sph.scene.Particles`)."""
     from scipy.spatial import cKDTree
 
     from ..sph import kernels as K
+    from ..sph.scene import _dist_to_polyline
 
     dx = geom.dx
     f = ~np.asarray(is_wall, bool)

@@ -172,14 +172,17 @@ def _checkpoint(sim, rows, out: Path) -> None:
     tmp.replace(out / "checkpoint_probes.npy")
 
 
-def _write_probes(out: Path, rows, plan: Plan, lid: bool) -> None:
-    tmp = out / "probes.csv.tmp"
+def _write_probes(out: Path, rows, plan: Plan, lid: bool, name: str = "probes.csv") -> Path:
+    """Write probe rows as CSV (atomically) and return the path."""
+    path = out / name
+    tmp = path.with_suffix(".csv.tmp")
     with tmp.open("w", newline="") as f:
         w = csv.writer(f)
         w.writerow(PR.header(plan.stations_x_m, lid))
         for r in rows:
             w.writerow([f"{v:.6g}" for v in r])
-    tmp.replace(out / "probes.csv")
+    tmp.replace(path)
+    return path
 
 
 def linear_history(tier1: dict, rec, plan: Plan, g: float):
@@ -297,10 +300,4 @@ def reprobe(out: Path) -> Path:
         d = np.load(sp)
         m = PR.measure(d["x"].astype(float), d["z"].astype(float), d["rho"].astype(float), d["m"], d["p"].astype(float), d["is_wall"], geom)
         rows.append(PR.row(float(d["t"]), m, lid))
-    path = out / "probes_from_snapshots.csv"
-    with path.open("w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(PR.header(plan.stations_x_m, lid))
-        for r in rows:
-            w.writerow([f"{v:.6g}" for v in r])
-    return path
+    return _write_probes(out, rows, plan, lid, "probes_from_snapshots.csv")

@@ -165,7 +165,7 @@ def table4(ppd: int = 10, sweep: bool = True, scheme: str = "default") -> list[d
 
 def table5(ppd: int = 8, thetas=(0, 10, 20, 30, 40, 50, 60), depths=(10.0, 20.0, 30.0)) -> list[dict]:
     """Table 5's sloping tanks (L = 60 m): equivalent tank, exact, our SPH (free decay), the paper's SPH."""
-    paper = _PAPER_TABLE5
+    paper = PAPER_TABLE5
     out = []
     for th in thetas:
         for h, w_paper in zip(depths, paper[th]):
@@ -182,7 +182,7 @@ def table5(ppd: int = 8, thetas=(0, 10, 20, 30, 40, 50, 60), depths=(10.0, 20.0,
     return out
 
 
-_PAPER_TABLE5 = {  # theta: (h = 10, 20, 30 m), Ono et al. (2008) Table 5 [rad/s]
+PAPER_TABLE5 = {  # theta: (h = 10, 20, 30 m), Ono et al. (2008) Table 5 [rad/s]; also used by docs/scripts/table5.py
     0: (0.520, 0.620, 0.659),
     10: (0.500, 0.570, 0.593),
     20: (0.469, 0.530, 0.530),
