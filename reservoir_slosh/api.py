@@ -294,6 +294,7 @@ def assess(cfg: dict, base: _Path | None = None) -> dict:
         out["pond_length_m"] = r["length"]
     out["wall_time_s"] = _time.perf_counter() - t0
     out["_section"] = section
+    out["_record"] = record  # the processed record (Tier 2 runs under it; None for a spectrum)
     out["_modal"] = modal
     out["_spectrum_fn"] = sa_at
     return out

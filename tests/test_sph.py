@@ -14,7 +14,6 @@ from reservoir_slosh.errors import SolverError
 from reservoir_slosh.geometry import Section
 from reservoir_slosh.sph import kernels as K
 from reservoir_slosh.sph import solver
-from reservoir_slosh.sph.identify import fit_damped
 from reservoir_slosh.sph.scene import build_particles
 
 
@@ -160,19 +159,12 @@ def test_hydrostatic_sloping_tank_within_2_percent():
 
 
 def _free_decay(section, ppd, periods=6, amplitude=0.01, settings=None):
-    """Free decay from the exact first-mode surface; returns (omega_sph, zeta_sph, omega_exact)."""
-    from reservoir_slosh.rom.modes import natural_modes
+    """Free decay from the exact first-mode surface (validation.cases.free_decay, amplitude in m);
+    returns (omega_sph, zeta_sph, omega_exact)."""
+    from reservoir_slosh.validation.cases import free_decay
 
-    m1 = natural_modes(section, "exact", 1).modes[0]
-    dx = section.depth / ppd
-    P = build_particles(section, dx, crest=0.6 * section.depth, eta0=lambda x: amplitude * np.interp(x, m1.surface_x_m, m1.surface_shape))
-    xs = np.linspace(section.x_left + 0.15 * section.surface_width, section.x_right - 0.15 * section.surface_width, 41)
-    zb = np.interp(xs, section.bed[:, 0], section.bed[:, 1])
-    r = solver.run(P, settings or solver.Settings(), solver.Excitation.none(), periods * 2 * math.pi / m1.omega_rad_s, probe_x=xs, depth=section.depth)
-    psi = np.interp(xs, m1.surface_x_m, m1.surface_shape)
-    q = np.trapezoid((r.probes + zb[None, :]) * psi[None, :], xs, axis=1)  # modal coordinate of mode 1
-    wn, zeta, _ = fit_damped(r.time_s, q, m1.omega_rad_s)
-    return wn, zeta, m1.omega_rad_s
+    r = free_decay(section, ppd, periods=periods, amplitude_frac=amplitude / section.depth, settings=settings)
+    return r["omega_rad_s"], r["damping_ratio"], r["omega_exact_rad_s"]
 
 
 @pytest.mark.slow

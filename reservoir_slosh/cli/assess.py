@@ -31,8 +31,10 @@ def assess(
     cfg, base = config.load(config_file)
     if tier == "2" and out is None:
         raise InputError("--out", "missing", "a run folder for Tier 2 (summary, probes, snapshots, plots)")
-    if tier == "2" and cfg["ground_motion"]["record"] is None:
-        raise InputError("ground_motion.record", "missing (a design spectrum only)", "a ground-motion record for Tier 2 (a spectrum has no time history)")
+    if tier == "2":
+        from ..tier2.run import require_record
+
+        require_record(cfg)  # before Tier 1 runs
     result = api.assess(cfg, base)
     pub = api.public(result)
     run2 = tier == "2" or (tier == "auto" and pub["tier2_recommended"])
@@ -50,7 +52,7 @@ def assess(
 
         if not json_out:
             _render(pub, None)
-        summary = run_tier2(cfg, base, out, config_file, resume, json_out, animate, vtk)
+        summary = run_tier2(cfg, base, out, config_file, resume, json_out, animate, vtk, tier1=result)
         spub = api.public(summary)
         if json_out:
             typer.echo(dumps(spub))

@@ -33,7 +33,7 @@ def show_plan(plan, con) -> None:
         con.print(f"[yellow]warning:[/] {w}")
 
 
-def run_tier2(cfg, base, out: Path, config_file: Path, resume: bool, quiet: bool, animation: bool, vtk: bool) -> dict:
+def run_tier2(cfg, base, out: Path, config_file: Path, resume: bool, quiet: bool, animation: bool, vtk: bool, tier1: dict | None = None) -> dict:
     """Run Tier 2 with a progress bar; Ctrl-C keeps a checkpoint and exits 130."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
@@ -55,7 +55,7 @@ def run_tier2(cfg, base, out: Path, config_file: Path, resume: bool, quiet: bool
                 show_plan(plan, err)
 
         try:
-            summary = run(cfg, base, out, progress=cb, resume=resume, on_plan=on_plan, config_file=config_file)
+            summary = run(cfg, base, out, progress=cb, resume=resume, on_plan=on_plan, config_file=config_file, tier1=tier1)
         except Interrupted as e:
             err.print(f"[yellow]{e}[/]")
             raise typer.Exit(EXIT_INTERRUPTED) from None

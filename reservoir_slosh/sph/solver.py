@@ -178,7 +178,6 @@ class Simulation:
         self.builds = 0
         self.max_var = 0.0
         self.overflow_mass = np.zeros(2)  # kg/m removed on the left / right
-        self.overflow_volume = np.zeros(2)  # m^2 (per metre of embankment), at the rest density
         self.wall_time_s = 0.0
         self.splash_floored = 0  # splash-particle density floorings (count)
         self.mass0 = float(np.sum(P.m[~P.is_wall]))
@@ -251,10 +250,8 @@ class Simulation:
         out_r = self.fluid & (P.x > self.sinks[1])
         if not (out_l.any() or out_r.any()):
             return False
-        rho0 = self.settings.rho0
         for k, sel in enumerate((out_l, out_r)):
             self.overflow_mass[k] += float(P.m[sel].sum())
-            self.overflow_volume[k] += float(P.m[sel].sum()) / rho0
         keep = ~(out_l | out_r)
         self.P.reorder(np.flatnonzero(keep))
         self.ax, self.az, self.drho = self.ax[keep], self.az[keep], self.drho[keep]
@@ -299,6 +296,11 @@ class Simulation:
         if ag == 0.0 and av == 0.0 and (em - self.e_start) > 0.02 * float(np.sum(P.m[fluid])) * s.g * self.depth + self.ke_max:
             raise SolverError(f"SPH blow-up at t = {t:.4g} s: mechanical energy grew by {em - self.e_start:.3g} J/m with no forcing; reduce the time step")
 
+    @property
+    def overflow_volume(self) -> np.ndarray:
+        """Overflowed volume (left, right) [m^2 per metre of embankment] at the rest density."""
+        return self.overflow_mass / self.settings.rho0
+
     def settle(self, duration: float, rate: float, block: int = 10) -> int:
         """Damped settling before the run: integrate ``duration`` [s] without forcing,
         multiplying velocities by ``exp(-rate * block * dt)`` every ``block`` steps
@@ -336,7 +338,7 @@ class Simulation:
 
         P = self.P
         arrays = {k: getattr(P, k) for k in self._STATE if getattr(P, k) is not None}
-        arrays.update(ax=self.ax, az=self.az, drho=self.drho, overflow_mass=self.overflow_mass, overflow_volume=self.overflow_volume)
+        arrays.update(ax=self.ax, az=self.az, drho=self.drho, overflow_mass=self.overflow_mass)
         scalars = np.array([self.t, self.step, self.builds, self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0, P.dx])
         tmp = str(path) + ".tmp.npz"
         np.savez(tmp, scalars=scalars, **arrays)
@@ -351,7 +353,7 @@ class Simulation:
                 setattr(P, k, np.ascontiguousarray(d[k]))
         P.p0 = None
         self.ax, self.az, self.drho = d["ax"].copy(), d["az"].copy(), d["drho"].copy()
-        self.overflow_mass, self.overflow_volume = d["overflow_mass"].copy(), d["overflow_volume"].copy()
+        self.overflow_mass = d["overflow_mass"].copy()
         sc = d["scalars"]
         self.t, self.step, self.builds = float(sc[0]), int(sc[1]), int(sc[2])
         self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0 = map(float, sc[3:8])

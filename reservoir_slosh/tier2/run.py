@@ -38,16 +38,21 @@ class Interrupted(Exception):
         self.out = out
 
 
-def prepare(cfg: dict, base: Path):
-    """Tier 1 result, records, section and plan of a validated assessment config."""
+def require_record(cfg: dict) -> None:
+    """Tier 2 needs a time history: a spectrum-only config is bad input."""
+    if cfg["ground_motion"]["record"] is None:
+        raise InputError("ground_motion.record", "missing (a design spectrum only)", "a ground-motion record for Tier 2 (a spectrum has no time history)")
+
+
+def prepare(cfg: dict, base: Path, tier1: dict | None = None):
+    """Tier 1 result (computed unless given), records, section and plan of a validated assessment config."""
     from .. import api
 
     gm = cfg["ground_motion"]
-    if gm["record"] is None:
-        raise InputError("ground_motion.record", "missing (a design spectrum only)", "a ground-motion record for Tier 2 (a spectrum has no time history)")
-    tier1 = api.assess(cfg, base)
+    require_record(cfg)
+    tier1 = tier1 if tier1 is not None else api.assess(cfg, base)
     section = tier1["_section"]
-    rec = api.load_record(gm["record"], base, cfg["reservoir"]["azimuth_deg"])
+    rec = tier1["_record"]
     vert = api.load_record(gm["vertical"], base, 0.0) if gm.get("vertical") else None
     plan = make_plan(cfg, section, tier1, rec.duration)
     return tier1, rec, vert, section, plan
@@ -89,12 +94,14 @@ def _write_json(path: Path, obj) -> None:
     tmp.replace(path)
 
 
-def run(cfg: dict, base: Path, out: Path, progress=None, resume: bool = False, on_plan=None, config_file: Path | None = None) -> dict:
-    """Run Tier 2 into ``out``; returns the summary (with ``_`` keys for the renderers)."""
+def run(cfg: dict, base: Path, out: Path, progress=None, resume: bool = False, on_plan=None, config_file: Path | None = None,
+        tier1: dict | None = None) -> dict:  # fmt: skip
+    """Run Tier 2 into ``out``; returns the summary (with ``_`` keys for the renderers).
+    ``tier1``: the Tier 1 result of the same config, if already computed."""
     import yaml
 
     out = Path(out)
-    tier1, rec, vert, section, plan = prepare(cfg, base)
+    tier1, rec, vert, section, plan = prepare(cfg, base, tier1)
     if resume:
         if not (out / "checkpoint.npz").is_file():
             raise InputError("--resume", str(out), "a run folder with checkpoint.npz")
