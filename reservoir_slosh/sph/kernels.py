@@ -106,15 +106,31 @@ def build_cells(x, z, x0, z0, cell, nx, nz):
     return order, start, end, cid
 
 
+# Pair loops. Every particle loops over its full neighbour list (a pair is evaluated from
+# both ends: storing it once and scattering the partner's share into thread-private buffers
+# was measured slower, 2.2 against 2.1 ms for the density pass, because the scatter stops the
+# compiler from vectorising the loop). The loops have no data-dependent branches (``max``/
+# ``min`` and 0/1 factors instead of ``if``), one loop per kernel: a mispredicted branch per
+# pair cost three times the arithmetic (measured with benchmarks/sph_throughput.py: 0.95 to
+# 2.2 million particle-steps/s). Walls are at rest in the tank frame (zero velocity).
+
+
+@nb.njit(inline="always", cache=True, fastmath=True)
+def _wendland_grad(r2, cw, inv2h):
+    """Wendland C2 ``dW/dr / r`` from the squared distance; ``cw = -35 / (4 pi h^4)``, ``inv2h = 1 / (2h)``."""
+    t = max(1.0 - inv2h * math.sqrt(r2), 0.0)
+    return cw * t * t * t
+
+
 @nb.njit(parallel=True, cache=True)
 def neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb):
     """Neighbours within ``radius`` of every particle (itself excluded), in cell-traversal order.
 
     ``radius`` is the kernel support ``2h`` plus a Verlet skin; cells must be at least that wide.
-
-    The one cell-list traversal per step: fills ``nbr[i, :nnb[i]]`` and returns the largest
-    count; a count above ``nbr.shape[1]`` means the capacity was too small (the caller
-    enlarges it and calls again). The fluid and wall passes then loop over these lists.
+    Fills ``nbr[i, :nnb[i]]`` and returns the largest count; a count of ``nbr.shape[1]`` or
+    more means the capacity was too small (the caller enlarges it and calls again).
+    Candidates are written unconditionally and the count advanced by the test (no branch),
+    so the last column is scratch.
     """
     n = x.size
     cap = nbr.shape[1]
@@ -123,6 +139,8 @@ def neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb):
         c = cid[i]
         cx = c % nx
         cz = c // nx
+        xi = x[i]
+        zi = z[i]
         k = 0
         for dzc in range(-1, 2):
             jz = cz + dzc
@@ -133,25 +151,20 @@ def neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb):
                 if jx < 0 or jx >= nx:
                     continue
                 cc = jz * nx + jx
-                if start[cc] < 0:
-                    continue
-                for kk in range(start[cc], end[cc]):
+                for kk in range(start[cc], end[cc]):  # empty cells have start = end = -1
                     j = order[kk]
-                    if j == i:
-                        continue
-                    rx = x[i] - x[j]
-                    rz = z[i] - z[j]
-                    if rx * rx + rz * rz < h4:
-                        if k < cap:
-                            nbr[i, k] = j
-                        k += 1
+                    rx = xi - x[j]
+                    rz = zi - z[j]
+                    nbr[i, min(k, cap - 1)] = j
+                    k += (rx * rx + rz * rz < h4) and (j != i)
         nnb[i] = k
     return nnb.max() if n > 0 else 0
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
 def wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma):
-    """Adami et al. (2012) eq. 27: wall pressure from the fluid neighbours, with the body force.
+    """Adami et al. (2012) eq. 27: wall pressure from the fluid neighbours, with the body force:
+    ``p_w = sum_f (p_f + rho_f b.(x_w - x_f)) W_wf / sum_f W_wf``.
 
     Not clipped: above the water line the extrapolated (negative) pressure is what holds the
     contact line; clipping it at 0 made the water creep 1 cm (0.33 dx) up a vertical wall in the
@@ -162,45 +175,67 @@ def wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gam
             continue
         sw = 0.0
         sp = 0.0
+        xi = x[i]
+        zi = z[i]
         for k in range(nnb[i]):
             j = nbr[i, k]
-            if is_wall[j]:
-                continue
-            rx = x[i] - x[j]
-            rz = z[i] - z[j]
-            w = _w(math.sqrt(rx * rx + rz * rz), h, kind)
+            rx = xi - x[j]
+            rz = zi - z[j]
+            w = _w(math.sqrt(rx * rx + rz * rz), h, kind) * (0.0 if is_wall[j] else 1.0)
             sw += w
             sp += (p[j] + rho[j] * (bx * rx + bz * rz)) * w
-        if sw > 0.0:
-            pw = sp / sw
-        else:
-            pw = 0.0
+        pw = sp / sw if sw > 0.0 else 0.0
         p[i] = pw
         rho[i] = rho0 * (max(pw / B + 1.0, 1e-6)) ** (1.0 / gamma)
 
 
+@nb.njit(inline="always", cache=True, fastmath=True)
+def _continuity_pair(rx, rz, r2, g, j, ui, wi, ri, u, w, rho, m, is_wall, dcoef, hyd, bx, bz, eta2):
+    """Pair term of the continuity equation with delta-SPH diffusion (``g = dW/dr / r``):
+    ``m_j v_ij . grad W_ij - 2 delta h c0 (m_j / rho_j) psi_ij r^2 g / (r^2 + eta^2)`` with the
+    dynamic density difference ``psi_ij = rho_j - rho_i + rho0 b.(x_i - x_j) / c0^2`` (the
+    hydrostatic part removed, Fourtakas et al. 2019). A wall neighbour enters with its zero
+    velocity and takes no part in the diffusion."""
+    fl = 0.0 if is_wall[j] else 1.0
+    rj = rho[j]
+    mg = m[j] * g
+    psi = (rj - ri) + hyd * (bx * rx + bz * rz)
+    return mg * ((ui - fl * u[j]) * rx + (wi - fl * w[j]) * rz) - fl * dcoef * psi * mg * r2 / ((r2 + eta2) * rj)
+
+
 @nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
 def density_rate(x, z, u, w, rho, m, is_wall, nbr, nnb, h, kind, c0, rho0, delta, bx, bz, drho):
-    """Continuity with delta-SPH diffusion of the dynamic density (fluid particles)."""
+    """Continuity with delta-SPH diffusion of the dynamic density (fluid particles; walls get 0)."""
     n = x.size
     eta2 = 0.01 * h * h
+    dcoef = delta * h * c0 * 2.0
+    hyd = rho0 / (c0 * c0)
+    cw = -35.0 / (4.0 * math.pi * h * h * h * h)
+    inv2h = 0.5 / h
     for i in nb.prange(n):
         if is_wall[i]:
             drho[i] = 0.0
             continue
+        xi = x[i]
+        zi = z[i]
+        ui = u[i]
+        wi = w[i]
+        ri = rho[i]
         dr = 0.0
-        for k in range(nnb[i]):
-            j = nbr[i, k]
-            rx = x[i] - x[j]
-            rz = z[i] - z[j]
-            r2 = rx * rx + rz * rz
-            g = _dw(math.sqrt(r2), h, kind)
-            if is_wall[j]:
-                dr += m[j] * (u[i] * rx + w[i] * rz) * g
-            else:
-                dr += m[j] * ((u[i] - u[j]) * rx + (w[i] - w[j]) * rz) * g
-                drho_d = (rho[j] - rho[i]) - rho0 * (bx * (-rx) + bz * (-rz)) / (c0 * c0)
-                dr += delta * h * c0 * 2.0 * drho_d * (-g * r2) / (r2 + eta2) * m[j] / rho[j]
+        if kind == WENDLAND:  # one loop per kernel: a kernel test inside the pair loop cost 30 % (measured)
+            for k in range(nnb[i]):
+                j = nbr[i, k]
+                rx = xi - x[j]
+                rz = zi - z[j]
+                r2 = rx * rx + rz * rz
+                dr += _continuity_pair(rx, rz, r2, _wendland_grad(r2, cw, inv2h), j, ui, wi, ri, u, w, rho, m, is_wall, dcoef, hyd, bx, bz, eta2)
+        else:
+            for k in range(nnb[i]):
+                j = nbr[i, k]
+                rx = xi - x[j]
+                rz = zi - z[j]
+                r2 = rx * rx + rz * rz
+                dr += _continuity_pair(rx, rz, r2, _dw(math.sqrt(r2), h, kind), j, ui, wi, ri, u, w, rho, m, is_wall, dcoef, hyd, bx, bz, eta2)
         drho[i] = dr
 
 
@@ -220,51 +255,81 @@ def summation_density(x, z, m, is_wall, nbr, nnb, h, kind, rho):
         rho[i] = s
 
 
+@nb.njit(inline="always", cache=True, fastmath=True)
+def _momentum_pair(rx, rz, r2, g, j, ui, wi, ri, pi_r2, u, w, rho, p, m, is_wall, h, c0, alpha, alpha_w, eta2):
+    """``m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) dW/dr / r`` for one pair (``g = dW/dr / r``).
+
+    A wall pushes but never pulls: for a fluid-wall pair the pressure term is clipped at 0
+    (above the water line the extrapolated wall pressure is negative, and a net attraction
+    sucked surface particles through 10-degree banks). The Monaghan viscosity ``Pi_ij`` acts
+    on approaching pairs only (``min(v.r, 0)``), with ``alpha`` between fluid particles and
+    ``alpha_w`` against walls."""
+    rj = rho[j]
+    wall = is_wall[j]
+    fl = 0.0 if wall else 1.0
+    coef = pi_r2 + p[j] / (rj * rj)
+    coef = max(coef, 0.0) if wall else coef
+    vr = min((ui - fl * u[j]) * rx + (wi - fl * w[j]) * rz, 0.0)
+    a = alpha_w + fl * (alpha - alpha_w)
+    coef -= a * c0 * h * vr / ((r2 + eta2) * 0.5 * (ri + rj))
+    return m[j] * coef * g
+
+
 @nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
 def accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, alpha_w, bx, bz, ax, az):
     """Pressure gradient, artificial viscosity (``alpha`` fluid-fluid, ``alpha_w`` fluid-wall) and body force."""
     n = x.size
     eta2 = 0.01 * h * h
+    cw = -35.0 / (4.0 * math.pi * h * h * h * h)
+    inv2h = 0.5 / h
     for i in nb.prange(n):
         if is_wall[i]:
             ax[i] = 0.0
             az[i] = 0.0
             continue
+        xi = x[i]
+        zi = z[i]
+        ui = u[i]
+        wi = w[i]
+        ri = rho[i]
+        pi_r2 = p[i] / (ri * ri)
         fx = 0.0
         fz = 0.0
-        pi_r2 = p[i] / (rho[i] * rho[i])
-        for k in range(nnb[i]):
-            j = nbr[i, k]
-            rx = x[i] - x[j]
-            rz = z[i] - z[j]
-            r2 = rx * rx + rz * rz
-            g = _dw(math.sqrt(r2), h, kind)
-            coef = pi_r2 + p[j] / (rho[j] * rho[j])
-            if is_wall[j] and coef < 0.0:
-                # a wall pushes but never pulls: above the water line the extrapolated wall pressure is
-                # negative, and a net attraction sucked surface particles through 10-degree banks
-                coef = 0.0
-            if not is_wall[j]:
-                if alpha > 0.0:
-                    vr = (u[i] - u[j]) * rx + (w[i] - w[j]) * rz
-                    if vr < 0.0:
-                        coef += -alpha * c0 * (h * vr / (r2 + eta2)) / (0.5 * (rho[i] + rho[j]))
-            elif alpha_w > 0.0:
-                vr = u[i] * rx + w[i] * rz  # walls at rest in the tank frame
-                if vr < 0.0:
-                    coef += -alpha_w * c0 * (h * vr / (r2 + eta2)) / (0.5 * (rho[i] + rho[j]))
-            fx -= m[j] * coef * g * rx
-            fz -= m[j] * coef * g * rz
+        if kind == WENDLAND:  # one loop per kernel (see density_rate)
+            for k in range(nnb[i]):
+                j = nbr[i, k]
+                rx = xi - x[j]
+                rz = zi - z[j]
+                r2 = rx * rx + rz * rz
+                c = _momentum_pair(rx, rz, r2, _wendland_grad(r2, cw, inv2h), j, ui, wi, ri, pi_r2, u, w, rho, p, m, is_wall, h, c0, alpha, alpha_w, eta2)
+                fx -= c * rx
+                fz -= c * rz
+        else:
+            for k in range(nnb[i]):
+                j = nbr[i, k]
+                rx = xi - x[j]
+                rz = zi - z[j]
+                r2 = rx * rx + rz * rz
+                c = _momentum_pair(rx, rz, r2, _dw(math.sqrt(r2), h, kind), j, ui, wi, ri, pi_r2, u, w, rho, p, m, is_wall, h, c0, alpha, alpha_w, eta2)
+                fx -= c * rx
+                fz -= c * rz
         ax[i] = fx + bx
         az[i] = fz + bz
 
 
-@nb.njit(cache=True)
+@nb.njit(parallel=True, cache=True, fastmath=True)
 def eos(rho, rho0, B, gamma, p, is_wall, p_min):
     """Tait equation of state; pressures below ``p_min`` are clipped (``-inf``: no clipping)."""
-    for i in range(rho.size):
+    seven = gamma == 7.0
+    for i in nb.prange(rho.size):
         if not is_wall[i]:
-            p[i] = max(B * ((rho[i] / rho0) ** gamma - 1.0), p_min)
+            r = rho[i] / rho0
+            if seven:
+                r2 = r * r
+                rg = r2 * r2 * r2 * r  # r**7 by multiplication (pow was a tenth of the step)
+            else:
+                rg = r**gamma
+            p[i] = max(B * (rg - 1.0), p_min)
 
 
 @nb.njit(parallel=True, cache=True)
@@ -367,7 +432,7 @@ def neighbours(x, z, x0, z0, cell, nx, nz, radius, order, start, end, cid, count
     """Cell list and neighbour lists within ``radius`` for the current positions; returns ``nbr`` (enlarged if needed)."""
     counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count)
     most = neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb)
-    if most > nbr.shape[1]:
+    if most >= nbr.shape[1]:  # the last column is the branch-free writer's scratch slot
         nbr = np.empty((x.size, most + 16), np.int64)
         neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb)
     return nbr
