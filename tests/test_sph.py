@@ -145,17 +145,34 @@ def test_blow_up_is_detected_speed_of_sound_too_low():
     assert "t =" in str(e.value)
 
 
-@pytest.mark.xfail(strict=True, reason="issue 4 target not met yet: max |p - rho g z| is 3.4 % of rho g h (mean 1.2 %) at 15 particles per depth with packed particles, alpha 0.02, after 0.3 s; 13.6 % (mean 1.9 %) from the raw lattice; measured, the worst particle near the shoreline")
 def test_hydrostatic_sloping_tank_within_2_percent():
-    """Paper Case 1-2 geometry (L = 0.06 m, h = 0.03 m, theta = 20 deg): pressure vs rho g z within 2 % of rho g h."""
+    """Paper Case 1 geometry (Ono et al. 2008: L = 0.06 m, h = 0.03 m, theta = 20 deg, dx = 2 mm):
+    pressure vs rho g (-z) within 2 % of rho g h at every particle below the top two layers,
+    bottom corners included, after 1 s of settling (about 30 first-mode periods; the paper's
+    code failed at the corners). Measured: max 1.10 %, mean 0.34 % (Case 2, dx = 1 mm, in
+    docs/validation.md: max 1.77 %). Before the packed particles' volumes were made to fill
+    the wet area, the lattice's 3 % area deficit made the gradient 2 % too steep: max 3.2 %."""
     sec = Section.trapezoid(0.06, 0.03, 20.0)
     dx = 0.002
     P = build_particles(sec, dx, crest=0.03, packed=True)
-    solver.run(P, solver.Settings(alpha=0.02), solver.Excitation.none(), 0.3, depth=0.03)  # alpha 0.02: settling
+    assert P.n_fluid == 532  # the wet area / dx^2 (531.9; the paper had 531)
+    solver.run(P, solver.Settings(alpha=0.02), solver.Excitation.none(), 1.0, depth=0.03)  # alpha 0.02: settling
     f = ~P.is_wall
     sel = P.z[f] < -2 * dx
     err = np.abs(P.p[f][sel] - 1000 * 9.81 * (-P.z[f][sel])) / (1000 * 9.81 * 0.03)
     assert err.max() < 0.02
+    assert err.mean() < 0.005
+
+
+def test_packed_particles_carry_the_mass_of_the_section():
+    """Packed particles fill the wet polygon: their total volume is its area (to round-off) and
+    their count is the area / dx^2 to within one particle, on every bank angle."""
+    for theta in (0.0, 20.0, 45.0, 60.0):
+        sec = Section.trapezoid(0.06, 0.03, theta)
+        P = build_particles(sec, 0.002, crest=0.03, packed=True)
+        f = ~P.is_wall
+        assert P.vol[f].sum() == pytest.approx(sec.area, rel=1e-12)
+        assert abs(P.n_fluid - sec.area / 0.002**2) <= 1.0
 
 
 def _free_decay(section, ppd, periods=6, amplitude=0.01, settings=None):

@@ -68,6 +68,38 @@ def _dist_to_polyline(px, pz, poly):
     return d
 
 
+def _polygon_area(poly) -> float:
+    """Area of a closed polygon (M, 2) by the shoelace formula [m^2]."""
+    x, z = poly[:, 0], poly[:, 1]
+    return 0.5 * abs(float(np.dot(x, np.roll(z, -1)) - np.dot(np.roll(x, -1), z)))
+
+
+def _fill_gaps(px, pz, wet, bed, dx: float, n_add: int):
+    """Add ``n_add`` points in the widest staircase gaps: half-offset lattice points inside the
+    wet polygon that lie farthest from both the bed and the existing points."""
+    if n_add <= 0:
+        return px, pz
+    from scipy.spatial import cKDTree
+
+    xl, xr = wet[:, 0].min(), wet[:, 0].max()
+    zb = wet[:, 1].min()
+    sub = 0.25 * dx
+    gx, gz = np.meshgrid(np.arange(xl + 0.5 * sub, xr, sub), np.arange(zb + 0.5 * sub, 0.0, sub))
+    gx, gz = gx.ravel(), gz.ravel()
+    ok = _inside(gx, gz, wet)
+    gx, gz = gx[ok], gz[ok]
+    room = np.minimum(cKDTree(np.column_stack([px, pz])).query(np.column_stack([gx, gz]))[0], _dist_to_polyline(gx, gz, bed) + 0.5 * dx)
+    ax, az = [], []
+    for _ in range(n_add):  # greedy: the roomiest candidate, then update the room around it
+        k = int(np.argmax(room))
+        if room[k] <= 0.25 * dx:
+            break
+        ax.append(gx[k])
+        az.append(gz[k])
+        room = np.minimum(room, np.hypot(gx - gx[k], gz - gz[k]))
+    return np.concatenate([px, ax]), np.concatenate([pz, az])
+
+
 def _inside(px, pz, poly):
     """Point-in-polygon (even-odd) for a closed polygon given as (M, 2)."""
     inside = np.zeros(px.shape, bool)
@@ -117,9 +149,18 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
         for k in range(layers):
             extra.append(np.column_stack([xs, np.full(nl, lid + (k + 0.5) * dx)]))
     wx, wz = _wall_points(bed, dx, layers, extra)
-    if packed and fluid_x_max is None:
-        px, pz = pack(px, pz, wx, wz, dx, h_factor, layers)
     vol = np.full(px.size, dx * dx)
+    if packed and fluid_x_max is None:
+        # The lattice leaves staircase gaps along sloping banks (3.2 % of the area at 15 particles
+        # per depth on 20-degree banks), and packing spreads the particles over the whole wet
+        # area: with volumes of dx^2 the SPH sums then see too few particles, and the pressure
+        # gradient of still water came out 2 % too steep (measured). Particles are added in the
+        # widest gaps to make up the area, and the volumes are the wet area / particle count, so
+        # the water's mass is that of the section.
+        area = _polygon_area(wet)
+        px, pz = _fill_gaps(px, pz, wet, bed, dx, int(round(area / (dx * dx))) - px.size)
+        px, pz = pack(px, pz, wx, wz, dx, h_factor, layers)
+        vol = np.full(px.size, area / px.size)
     surf = np.zeros(px.size)
     if eta0 is not None:
         e = np.asarray(eta0(px), float)

@@ -28,7 +28,7 @@ TABLE2 = {"T": (0.71, 1.39, 2.10), "SF_exp": (1.33, 2.25, 3.22), "HT_exp": (0.90
 TABLE4 = [{"L": 0.06, "h": 0.03, "theory": 21.7, "paper_sph": 22.1}, {"L": 60.0, "h": 30.0, "theory": 0.686, "paper_sph": 0.659}]
 
 
-def hydrostatic(case: int, settle_s: float = 0.3) -> dict:
+def hydrostatic(case: int, settle_s: float = 1.0) -> dict:
     """Paper Cases 1-2: L = H = 0.06 m, h = 0.03 m, theta = 20 deg, at the paper's spacing
     (dx = 2 mm: 531 fluid particles in the paper, Case 1; 1 mm: 2,127, Case 2). Returns the
     pressure scatter against rho g (-z) after ``settle_s`` seconds and its error in % of rho g h
