@@ -49,7 +49,7 @@ def test_cell_list_matches_brute_force():
     x0, z0 = -cell, -cell
     nx, nz = int((1 + 2 * cell) / cell) + 1, int((0.5 + 2 * cell) / cell) + 1
     order, start, end, cid = K.build_cells(x, z, x0, z0, cell, nx, nz)
-    nbr, nnb = np.empty((n, 64), np.int64), np.empty(n, np.int64)
+    nbr, nnb = np.empty((n, 64), np.int32), np.empty(n, np.int64)
     assert K.neighbour_list(x, z, order, start, end, cid, nx, nz, 2 * h, nbr, nnb) < 64  # the last column is scratch
     drho = np.zeros(n)
     K.density_rate(x, z, u, w, rho, m, is_wall, nbr, nnb, h, K.WENDLAND, 10.0, 1000.0, 0.0, 0.0, -9.81, drho)
@@ -66,7 +66,7 @@ def test_cell_list_matches_brute_force():
     # a too-small neighbour capacity is enlarged, with the same lists
     small = K.neighbours(x, z, x0, z0, cell, nx, nz, 2 * h, np.empty(n, np.int64), np.empty(nx * nz, np.int64),
                          np.empty(nx * nz, np.int64), np.empty(n, np.int64), np.empty(nx * nz, np.int64),
-                         np.empty((n, 2), np.int64), nnb2 := np.empty(n, np.int64))  # fmt: skip
+                         np.empty((n, 2), np.int32), nnb2 := np.empty(n, np.int64))  # fmt: skip
     assert small.shape[1] > nnb2.max() > 2
     assert np.array_equal(nnb2, nnb)
     for i in range(n):

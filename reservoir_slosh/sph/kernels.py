@@ -433,7 +433,7 @@ def neighbours(x, z, x0, z0, cell, nx, nz, radius, order, start, end, cid, count
     counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count)
     most = neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb)
     if most >= nbr.shape[1]:  # the last column is the branch-free writer's scratch slot
-        nbr = np.empty((x.size, most + 16), np.int64)
+        nbr = np.empty((x.size, most + 16), np.int32)
         neighbour_list(x, z, order, start, end, cid, nx, nz, radius, nbr, nnb)
     return nbr
 

@@ -212,7 +212,7 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
     nx, nz = int((x.max() + cell - x0) / cell) + 1, int((z.max() + cell - z0) / cell) + 1
     bufs = [np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.empty(nx * nz, np.int64), np.empty(n, np.int64), np.empty(nx * nz, np.int64)]
     nnb = np.empty(n, np.int64)
-    nbr = np.empty((n, int(1.5 * math.pi * (2 * h / dx) ** 2) + 16), np.int64)
+    nbr = np.empty((n, int(1.5 * math.pi * (2 * h / dx) ** 2) + 16), np.int32)
     rho = np.ones(n)
     p = np.full(n, 0.5)
     m = np.full(n, dx * dx)

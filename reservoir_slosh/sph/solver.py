@@ -198,7 +198,7 @@ class Simulation:
         self.nnb = np.empty(n, np.int64)
         r = 2.0 * self.h + self.skin
         cap = int(1.5 * math.pi * (r / self.P.dx) ** 2) + 16  # ~1.5 x the neighbours of a regular lattice
-        self.nbr = np.empty((n, cap), np.int64)
+        self.nbr = np.empty((n, cap), np.int32)
         if not hasattr(self, "ax") or self.ax.size != n:
             self.ax, self.az, self.drho = np.zeros(n), np.zeros(n), np.zeros(n)
 
