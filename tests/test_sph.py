@@ -164,6 +164,36 @@ def test_hydrostatic_sloping_tank_within_2_percent():
     assert err.mean() < 0.005
 
 
+def test_wall_contact_pushes_only_on_penetration():
+    """The wall contact term (kernels.accelerations): at r = 0.5 dx from a wall particle, with no
+    pressure anywhere, a fluid particle is pushed straight out with k_c r (1 - r^2/r_c^2)^2,
+    k_c = 0.12 c0^2 / r_c^2, r_c = 0.75 dx; at 0.8 dx (closer than any packed particle at rest,
+    0.82 dx) and with the term off it feels nothing. (A film at p = 0 crept through a wall in the
+    80-per-height dam break without it.)"""
+    dx, c0 = 0.01, 10.0
+    wx = np.arange(-5, 6) * dx
+    for dz, expect_push in ((0.5 * dx, True), (0.8 * dx, False)):
+        x = np.concatenate([[0.0], wx])
+        z = np.concatenate([[dz], np.zeros(wx.size)])
+        n = x.size
+        is_wall = np.arange(n) > 0
+        nbr = np.tile(np.arange(n, dtype=np.int32), (n, 1))
+        nbr[0, : n - 1] = np.arange(1, n)
+        nnb = np.zeros(n, np.int64)
+        nnb[0] = n - 1
+        zeros = np.zeros(n)
+        for rc, on in ((0.75 * dx, True), (0.0, False)):
+            ax, az = np.zeros(n), np.zeros(n)
+            K.accelerations(x, z, zeros, zeros, np.full(n, 1000.0), zeros, np.full(n, 0.1), is_wall, nbr, nnb, 2 * dx, K.WENDLAND,
+                            c0, 0.0, 0.0, rc, 0.0, 0.0, ax, az)  # fmt: skip
+            if on and expect_push:
+                kc = 0.12 * c0**2 / rc**2
+                assert az[0] == pytest.approx(kc * dz * (1 - dz**2 / rc**2) ** 2, rel=1e-9)
+                assert abs(ax[0]) < 1e-9 * az[0]
+            else:
+                assert az[0] == 0.0 and ax[0] == 0.0
+
+
 def test_packed_particles_carry_the_mass_of_the_section():
     """Packed particles fill the wet polygon: their total volume is its area (to round-off) and
     their count is the area / dx^2 to within one particle, on every bank angle."""
@@ -203,33 +233,58 @@ def test_free_sloshing_sloping_walls_match_exact_modes(theta):
     assert abs(wn / wex - 1) < 0.02
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="issue 4 target not met yet: the surge front runs ahead of Martin & Moyce (1952) by +6 to +16 % "
-    "for T <= 3 (40 particles over the column height, alpha 0.02; measured)",
-)
-def test_dam_break_front_vs_martin_moyce():
-    """2:1 column (a = 0.05 m wide, 2a high): front Z = z/a vs T = t sqrt(2 g / a) within 5 %, T <= 3.
-
-    Data: Martin & Moyce (1952) Fig. 3, digitised in pypr/pysph (tests/data, BSD-3, LICENSE_pysph.txt).
-    """
+@pytest.fixture(scope="module")
+def martin_moyce_run():
+    """2:1 column (a = 0.05 m wide, 2a high) in a 16 a tank, 40 particles over the height, alpha
+    0.02, to T = t sqrt(2 g / a) = 9.5 (the end of the published data); returns (T, Z = front / a)
+    and the two data series: Martin & Moyce (1952) Fig. 3, digitised in pypr/pysph (tests/data,
+    BSD-3, LICENSE_pysph.txt)."""
     from pathlib import Path
 
     a = 0.05
     dx = 2 * a / 40
-    P = build_particles(Section.trapezoid(8 * a, 2 * a, 0.0), dx, crest=0.05, fluid_x_max=-3 * a)
+    L = 16 * a
+    P = build_particles(Section.trapezoid(L, 2 * a, 0.0), dx, crest=0.05, fluid_x_max=-L / 2 + a)
     Ts = math.sqrt(2 * 9.81 / a)
     fronts = []
 
     def prog(t, d, step, w):
         f = ~P.is_wall
-        fronts.append((t * Ts, (P.x[f].max() + 0.5 * dx + 4 * a) / a))
+        fronts.append((t * Ts, (P.x[f].max() + 0.5 * dx + L / 2) / a))
 
-    solver.run(P, solver.Settings(alpha=0.02, block_steps=10), solver.Excitation.none(), 3.2 / Ts, depth=2 * a, progress=prog)
-    fr = np.array(fronts)
-    for name in ("MartinMoyce1952_surge_front_a1.125in.txt", "MartinMoyce1952_surge_front_a2.25in.txt"):
-        mm = np.loadtxt(Path(__file__).parent / "data" / name)
-        mm = mm[mm[:, 0] <= 3.0]
+    solver.run(P, solver.Settings(alpha=0.02, block_steps=10), solver.Excitation.none(), 9.5 / Ts, depth=2 * a, progress=prog)
+    data = {n: np.loadtxt(Path(__file__).parent / "data" / f"MartinMoyce1952_surge_front_{n}.txt") for n in ("a1.125in", "a2.25in")}
+    return np.array(fronts), data
+
+
+def test_dam_break_front_speed_between_experiment_and_inviscid_limit(martin_moyce_run):
+    """The surge front is not slowed numerically: its speed dZ/dT over T = 5-9 lies between the
+    experiment's (Martin & Moyce a = 2.25 in: 1.70, slowed by bed friction) and the inviscid
+    shallow-water limit 2 sqrt(g H) (dZ/dT = 2, Ritter 1892). Measured: 1.84 at 40 and 1.91 at 80
+    particles over the height."""
+    fr, data = martin_moyce_run
+    late = (fr[:, 0] >= 5.0) & (fr[:, 0] <= 9.0)
+    speed = np.polyfit(fr[late, 0], fr[late, 1], 1)[0]
+    mm = data["a2.25in"]
+    mm_late = (mm[:, 0] >= 5.0) & (mm[:, 0] <= 9.3)
+    speed_exp = np.polyfit(mm[mm_late, 0], mm[mm_late, 1], 1)[0]
+    assert speed_exp == pytest.approx(1.70, abs=0.01)
+    assert speed_exp < speed < 2.0
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 4 target not met: over the published range (T <= 9.2) the front runs ahead of Martin & Moyce (1952) "
+    "by +7 to +15 % (a = 2.25 in) and +6 to +18 % (a = 1.125 in) at 40 particles over the height; +10 to +18 % and "
+    "+7 to +20 % at 80 (not closer with resolution). The lead is a speed difference (dZ/dT 1.84-1.91 against 1.70), "
+    "the bed friction of the experiment, which a free-slip inviscid model does not have (measured)",
+)
+def test_dam_break_front_vs_martin_moyce(martin_moyce_run):
+    """2:1 column: front Z = z/a vs T = t sqrt(2 g / a) within 5 % of Martin & Moyce (1952) over the
+    published range (issue 4)."""
+    fr, data = martin_moyce_run
+    for mm in data.values():
+        mm = mm[mm[:, 0] <= fr[-1, 0]]
         Z = np.interp(mm[:, 0], fr[:, 0], fr[:, 1])
         assert np.all(np.abs(Z / mm[:, 1] - 1) < 0.05)
 

@@ -256,8 +256,9 @@ def summation_density(x, z, m, is_wall, nbr, nnb, h, kind, rho):
 
 
 @nb.njit(inline="always", cache=True, fastmath=True)
-def _momentum_pair(rx, rz, r2, g, j, ui, wi, ri, pi_r2, u, w, rho, p, m, is_wall, h, c0, alpha, alpha_w, eta2):
-    """``m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) dW/dr / r`` for one pair (``g = dW/dr / r``).
+def _momentum_pair(rx, rz, r2, g, j, ui, wi, ri, pi_r2, u, w, rho, p, m, is_wall, h, c0, alpha, alpha_w, eta2, kc, inv_rc2):
+    """``m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) dW/dr / r`` for one pair (``g = dW/dr / r``),
+    minus the wall contact term (see :func:`accelerations`).
 
     A wall pushes but never pulls: for a fluid-wall pair the pressure term is clipped at 0
     (above the water line the extrapolated wall pressure is negative, and a net attraction
@@ -272,14 +273,28 @@ def _momentum_pair(rx, rz, r2, g, j, ui, wi, ri, pi_r2, u, w, rho, p, m, is_wall
     vr = min((ui - fl * u[j]) * rx + (wi - fl * w[j]) * rz, 0.0)
     a = alpha_w + fl * (alpha - alpha_w)
     coef -= a * c0 * h * vr / ((r2 + eta2) * 0.5 * (ri + rj))
-    return m[j] * coef * g
+    q = max(1.0 - r2 * inv_rc2, 0.0)
+    return m[j] * coef * g - (1.0 - fl) * kc * q * q
 
 
 @nb.njit(parallel=True, cache=True, fastmath=True, error_model="numpy")
-def accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, alpha_w, bx, bz, ax, az):
-    """Pressure gradient, artificial viscosity (``alpha`` fluid-fluid, ``alpha_w`` fluid-wall) and body force."""
+def accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, alpha_w, contact_r, bx, bz, ax, az):
+    """Pressure gradient, artificial viscosity (``alpha`` fluid-fluid, ``alpha_w`` fluid-wall),
+    wall contact and body force.
+
+    Wall contact: a fluid particle closer than ``contact_r`` [m] to a wall particle is pushed
+    away with ``k_c r (1 - r^2 / r_c^2)^2``, ``k_c = 0.12 c0^2 / r_c^2`` (``contact_r`` = 0: none).
+    With ``r_c = 0.75 dx`` it never acts on water at rest (packed particles sit at least 0.82 dx
+    from the walls, the lattice at dx) but it guards every path through the first wall layer (a
+    gap between wall particles is at most 0.71 dx from them). Its energy barrier ``k_c r_c^2 /
+    6 = 0.02 c0^2`` stops a particle at 0.2 c0, twice the design flow speed, and its stiffness
+    is stable to CFL 1. Pressure alone does not stop a thin film at p = 0 running down a wall:
+    in the 80-per-height dam break a particle of the draining film crept through the wall.
+    (A safeguard in the manner of Monaghan's 1994 boundary force, acting only on penetration.)"""
     n = x.size
     eta2 = 0.01 * h * h
+    kc = 0.12 * c0 * c0 / (contact_r * contact_r) if contact_r > 0.0 else 0.0
+    inv_rc2 = 1.0 / (contact_r * contact_r) if contact_r > 0.0 else 0.0
     cw = -35.0 / (4.0 * math.pi * h * h * h * h)
     inv2h = 0.5 / h
     for i in nb.prange(n):
@@ -301,7 +316,7 @@ def accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, 
                 rx = xi - x[j]
                 rz = zi - z[j]
                 r2 = rx * rx + rz * rz
-                c = _momentum_pair(rx, rz, r2, _wendland_grad(r2, cw, inv2h), j, ui, wi, ri, pi_r2, u, w, rho, p, m, is_wall, h, c0, alpha, alpha_w, eta2)
+                c = _momentum_pair(rx, rz, r2, _wendland_grad(r2, cw, inv2h), j, ui, wi, ri, pi_r2, u, w, rho, p, m, is_wall, h, c0, alpha, alpha_w, eta2, kc, inv_rc2)
                 fx -= c * rx
                 fz -= c * rz
         else:
@@ -310,7 +325,7 @@ def accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, 
                 rx = xi - x[j]
                 rz = zi - z[j]
                 r2 = rx * rx + rz * rz
-                c = _momentum_pair(rx, rz, r2, _dw(math.sqrt(r2), h, kind), j, ui, wi, ri, pi_r2, u, w, rho, p, m, is_wall, h, c0, alpha, alpha_w, eta2)
+                c = _momentum_pair(rx, rz, r2, _dw(math.sqrt(r2), h, kind), j, ui, wi, ri, pi_r2, u, w, rho, p, m, is_wall, h, c0, alpha, alpha_w, eta2, kc, inv_rc2)
                 fx -= c * rx
                 fz -= c * rz
         ax[i] = fx + bx
@@ -451,7 +466,7 @@ def max_displacement2(x, z, xb, zb):
 
 @nb.njit(cache=True)
 def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab, av_tab, dt_tab, g,
-            x0, z0, cell, nx, nz, h, kind, c0, rho0, B, gamma, alpha, alpha_w, delta, p_min, summation,
+            x0, z0, cell, nx, nz, h, kind, c0, rho0, B, gamma, alpha, alpha_w, contact_r, delta, p_min, summation,
             order, start, end, cid, count, nbr, nnb, skin):
     """``n_steps`` kick-drift-kick steps in compiled code; returns the new time, the
     (possibly enlarged) neighbour-list array and the number of neighbour-list builds.
@@ -488,6 +503,6 @@ def advance(x, z, u, w, rho, p, m, is_wall, ax, az, drho, t, dt, n_steps, ag_tab
         bz = -g - interp(av_tab, dt_tab, t)
         eos(rho, rho0, B, gamma, p, is_wall, p_min)
         wall_pressure(x, z, rho, p, is_wall, nbr, nnb, h, kind, bx, bz, rho0, B, gamma)
-        accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, alpha_w, bx, bz, ax, az)
+        accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, alpha_w, contact_r, bx, bz, ax, az)
         kick(u, w, ax, az, is_wall, 0.5 * dt)
     return t, nbr, builds

@@ -41,6 +41,7 @@ class Settings:
     alpha_w: float = 0.0  # artificial viscosity fluid-wall (paper: 3.4)
     p_min_factor: float = 0.0  # clip p below p_min_factor x B (0: no tension; -inf: none)
     skin_factor: float = 0.1  # Verlet-list skin / h (0: rebuild the neighbour lists every step)
+    contact_factor: float = 0.75  # wall contact radius / dx: stops penetration, idle at rest (0: off)
 
 
 CFL_STABLE_MAX = 1.0  # measured: stable at 1.0, blow-up at 2.0 (stability map, docs/validation.md); omega and damping unchanged 0.25-0.8
@@ -164,6 +165,7 @@ class Simulation:
             dt = min(dt, 0.25 * math.sqrt(h / s.g))  # force criterion
         self.dt = dt
         self.skin = s.skin_factor * h
+        self.contact_r = s.contact_factor * dx  # wall contact radius [m] (kernels.accelerations)
         self.cell = cell = 2.0 * h + self.skin
         pad = max(cell, margin)
         self.x0 = float(P.x.min() - pad)
@@ -219,7 +221,7 @@ class Simulation:
         K.eos(P.rho, s.rho0, self.B, s.gamma, P.p, P.is_wall, self.p_min)
         K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, self.nbr, self.nnb, self.h, self.kind, bx, bz, s.rho0, self.B, s.gamma)
         K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, self.nbr, self.nnb, self.h, self.kind, self.c0,
-                        s.alpha, s.alpha_w, bx, bz, self.ax, self.az)  # fmt: skip
+                        s.alpha, s.alpha_w, self.contact_r, bx, bz, self.ax, self.az)  # fmt: skip
 
     # ------------------------------------------------------------------ stepping
     def advance(self, n_steps: int) -> None:
@@ -229,7 +231,7 @@ class Simulation:
         self.t, self.nbr, nb_ = K.advance(
             P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, self.ax, self.az, self.drho, self.t, self.dt, n_steps,
             self.excitation.ag, self.excitation.av, self.excitation.dt, s.g, self.x0, self.z0, self.cell, self.nx, self.nz,
-            self.h, self.kind, self.c0, s.rho0, self.B, s.gamma, s.alpha, s.alpha_w, s.delta, self.p_min, s.scheme == "paper",
+            self.h, self.kind, self.c0, s.rho0, self.B, s.gamma, s.alpha, s.alpha_w, self.contact_r, s.delta, self.p_min, s.scheme == "paper",
             self.c_order, self.c_start, self.c_end, self.c_cid, self.c_count, self.nbr, self.nnb, self.skin,
         )  # fmt: skip
         self.builds += nb_
