@@ -81,6 +81,18 @@ SPECTRUM = {
     "damping": F("number", 0.05, "", "Damping ratio the table is given at.", between(0.0, 0.5)),
 }
 
+
+def _sph_numerics(alpha: tuple, cfl: tuple, c0: str) -> dict:
+    """The SPH numerical settings shared by the ``tier2`` block and scene ``settings``
+    (``sph.solver.Settings``); the two differ only in their defaults and documentation."""
+    return {
+        "h_factor": F("number", 2.0, "", "Smoothing length / spacing.", between(1.0, 3.0)),
+        "alpha": F("number", alpha[0], "", alpha[1], between(0.0, 1.0)),
+        "delta": F("number", 0.1, "", "delta-SPH coefficient.", between(0.0, 1.0)),
+        "cfl": F("number", cfl[0], "", cfl[1], between(0.01, 3.0)),
+        "c0": F("number", 0.0, "m/s", c0, ge(0)),
+    }
+
 SCHEMA = {
     "name": F("str", "", "", "A name for the reservoir (shown in reports)."),
     "reservoir": F(
@@ -142,11 +154,11 @@ SCHEMA = {
             "snapshot_interval_s": F("number", None, "s", "Snapshot interval (default: T_1 / 8, at least 0.02 s)).", gt(0)),
             "checkpoint_interval_s": F("number", 30.0, "s", "Wall-clock time between checkpoints (for --resume).", gt(0)),
             "scheme": F("choice", "default", "", "SPH scheme (docs/sph.md).", choices=("default", "paper")),
-            "h_factor": F("number", 2.0, "", "Smoothing length / spacing.", between(1.0, 3.0)),
-            "alpha": F("number", 0.01, "", "Artificial viscosity (a little keeps splashing run-up stable).", between(0.0, 1.0)),
-            "delta": F("number", 0.1, "", "delta-SPH coefficient.", between(0.0, 1.0)),
-            "cfl": F("number", 0.5, "", "CFL number (measured stable to 1.0, docs/validation.md; 0.5 leaves a factor 2).", between(0.01, 3.0)),
-            "c0": F("number", 0.0, "m/s", "Speed of sound (0: automatic, 10 x max(sqrt(2 g h), expected flow speed)).", ge(0)),
+            **_sph_numerics(
+                alpha=(0.01, "Artificial viscosity (a little keeps splashing run-up stable)."),
+                cfl=(0.5, "CFL number (measured stable to 1.0, docs/validation.md; 0.5 leaves a factor 2)."),
+                c0="Speed of sound (0: automatic, max(20 sqrt(g f), sqrt(g h / 0.008)), tier2.plan.sound_speed).",
+            ),
             "overflow_zone": F("choice", "auto", "", "Crest platform + sink: auto (where Tier 1 reaches half the freeboard), both, none.", choices=("auto", "both", "none")),
             "animation": F("bool", False, "", "Write animation.gif from the snapshots."),
             "vtk": F("bool", False, "", "Write the snapshots as VTK files (ParaView)."),
@@ -375,11 +387,11 @@ SCENE = {
         {},
         doc="Numerical settings (docs/sph.md).",
         sub={
-            "h_factor": F("number", 2.0, "", "Smoothing length / spacing.", between(1.0, 3.0)),
-            "alpha": F("number", 0.0, "", "Artificial viscosity.", between(0.0, 1.0)),
-            "delta": F("number", 0.1, "", "delta-SPH coefficient.", between(0.0, 1.0)),
-            "cfl": F("number", 0.25, "", "CFL number (measured stable to 1.0; a warning above).", between(0.01, 3.0)),
-            "c0": F("number", 0.0, "m/s", "Speed of sound (0: automatic, 10 x sqrt(2 g h)).", ge(0)),
+            **_sph_numerics(
+                alpha=(0.0, "Artificial viscosity."),
+                cfl=(0.25, "CFL number (measured stable to 1.0; a warning above)."),
+                c0="Speed of sound (0: automatic, 10 x sqrt(2 g h), sph.solver.auto_c0).",
+            ),
         },
     ),
 }

@@ -15,6 +15,7 @@ from reservoir_slosh import api, config
 from reservoir_slosh.cli.main import app
 from reservoir_slosh.rom.modes import natural_modes
 from reservoir_slosh.geometry import Section
+from reservoir_slosh.motion.synthetic import write_harmonic_record
 from reservoir_slosh.tier2 import plan as PL
 from reservoir_slosh.tier2 import probes as PR
 from reservoir_slosh.tier2 import run as R
@@ -23,11 +24,8 @@ G = 9.81
 
 
 def _harmonic_record(path, amplitude_m, period_s, duration_s, dt=0.002):
-    """Columns file (t, a [m/s2]) of the table motion A sin(2 pi t / T): a = -A w^2 sin(w t)."""
-    t = np.arange(0.0, duration_s + 0.5 * dt, dt)
-    w = 2 * math.pi / period_s
-    np.savetxt(path, np.column_stack([t, -amplitude_m * w * w * np.sin(w * t)]), fmt="%.8g")
-    return path
+    """Columns file (t, a [m/s2]) of the table motion A sin(2 pi t / T)."""
+    return write_harmonic_record(path, amplitude_m, period_s, duration_s, dt)
 
 
 def _config(tmp_path, record, reservoir, tier2=None, name="test"):

@@ -29,9 +29,9 @@ G = 9.81
 
 
 def _record(path, A, T, duration, dt=0.002):
-    t = np.arange(0.0, duration + 0.5 * dt, dt)
-    w = 2 * math.pi / T
-    np.savetxt(path, np.column_stack([t, -A * w * w * np.sin(w * t)]), fmt="%.8g")
+    from reservoir_slosh.motion.synthetic import write_harmonic_record
+
+    write_harmonic_record(path, A, T, duration, dt)
     return path
 
 

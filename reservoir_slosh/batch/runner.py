@@ -26,9 +26,7 @@ from .inventory import Inventory, read_inventory, write_errors
 from .screen import RESULT_COLUMNS, Settings, screen
 from .store import Store, row_hashes
 
-#: assumed Tier 2 engine throughput for the cost estimate [particle-steps/s] (issue 4's goal)
-SPH_RATE = 4.3e6
-TIER2_UNAVAILABLE = "queued: the Tier 2 SPH engine is not available in this version"
+TIER2_QUEUED = "queued: assess with --tier 2 and a site accelerogram (the screen holds a spectrum only)"
 
 
 def screen_chunk(inv: Inventory, settings: Settings) -> dict:
@@ -55,19 +53,11 @@ class RunSummary:
 
 
 def tier2_cost_hours(depth, freeboard, surface_width, period_s, duration_s=60.0) -> np.ndarray:
-    """Estimated wall time [h] of a Tier 2 run per pond.
+    """Estimated wall time [h] of a Tier 2 run per pond, for a record of ``duration_s``:
+    the default Tier 2 plan rules and measured throughput (:func:`reservoir_slosh.tier2.plan.cost_estimate_s`)."""
+    from ..tier2.plan import cost_estimate_s
 
-    Particle spacing ``dx = min(h / 20, freeboard / 3)``; particles = area / dx^2
-    (fluid, with the area approximated by ``W h``) x 1.3 for walls; time step
-    ``0.25 x 1.3 dx / c0`` with ``c0 = 10 sqrt(2 g (h + freeboard))``; duration =
-    record + 10 first-mode periods; throughput ``SPH_RATE``.
-    """
-    dx = np.minimum(depth / 20.0, np.maximum(freeboard, 1e-3) / 3.0)
-    particles = 1.3 * surface_width * depth / dx**2
-    c0 = 10.0 * np.sqrt(2 * 9.81 * (depth + freeboard))
-    dt = 0.25 * 1.3 * dx / c0
-    steps = (duration_s + 10.0 * period_s) / dt
-    return particles * steps / SPH_RATE / 3600.0
+    return cost_estimate_s(depth, freeboard, surface_width, period_s, duration_s) / 3600.0
 
 
 def _client(scheduler: str | None):
@@ -219,8 +209,8 @@ def _escalate(res, mode, threshold, tier2_max, budget_h, inv) -> dict:
         if budget_h is not None and total + cost[j] > budget_h:
             continue
         total += cost[j]
-        rows.append({"rank": len(rows) + 1, "id": res["id"][k], "utilisation": ut[k], "verdict": res["verdict"][k], "est_cost_h": float(cost[j]), "status": TIER2_UNAVAILABLE})
-        res["tier2"][k] = TIER2_UNAVAILABLE
+        rows.append({"rank": len(rows) + 1, "id": res["id"][k], "utilisation": ut[k], "verdict": res["verdict"][k], "est_cost_h": float(cost[j]), "status": TIER2_QUEUED})
+        res["tier2"][k] = TIER2_QUEUED
     return {"candidates": int(idx.size), "rows": rows}
 
 

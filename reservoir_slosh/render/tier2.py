@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..tier2 import probes as PR
 from .plots import save
 
 
@@ -23,8 +24,8 @@ def plot_runup(summary: dict, path: Path) -> None:
     rows, lin = summary["_rows"], summary["_linear"]
     fb = summary["freeboard_m"]
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
-    for ax, side, col, lin_eta in ((axes[0], "left", 1, lin.eta_left_m), (axes[1], "right", 2, lin.eta_right_m)):
-        ax.plot(rows[:, 0], rows[:, col], color="C0", lw=1.2, label="SPH run-up (vertical)")
+    for ax, side, lin_eta in ((axes[0], "left", lin.eta_left_m), (axes[1], "right", lin.eta_right_m)):
+        ax.plot(rows[:, PR.col("time_s")], rows[:, PR.col(f"runup_{side}_m")], color="C0", lw=1.2, label="SPH run-up (vertical)")
         ax.plot(lin.time_s, lin_eta, color="C1", lw=1.0, ls="--", label="Tier 1 linear modal history")
         ax.axhline(fb[side], color="C3", lw=1.2, label=f"freeboard {fb[side]:.2f} m")
         ax.axvline(summary["plan"]["record_duration_s"], color="0.6", lw=0.8, ls=":")
@@ -63,9 +64,10 @@ def plot_peak_snapshots(summary: dict, out: Path, path: Path) -> None:
     rows = summary["_rows"]
     fig, axes = plt.subplots(2, 1, figsize=(10, 5.5), sharex=True)
     sc = None
-    for ax, side, col in ((axes[0], "left", 1), (axes[1], "right", 2)):
+    for ax, side in ((axes[0], "left"), (axes[1], "right")):
+        col = PR.col(f"runup_{side}_m")
         k = int(np.nanargmax(rows[:, col]))
-        tk = rows[k, 0]
+        tk = rows[k, PR.col("time_s")]
         j = int(np.argmin(np.abs(times - tk)))
         d = np.load(snaps[j])
         sc = _draw_state(ax, d, summary["_section"], f"{side} peak run-up {rows[k, col]:.2f} m at t = {tk:.1f} s (snapshot t = {times[j]:.1f} s)")

@@ -20,7 +20,7 @@ Scheme (``docs/sph.md``):
   position-like variable: ``v`` is kicked by half steps with the accelerations
   at full steps, ``x`` and ``rho`` drift over a full step with the half-step
   velocity. The acoustic pair (rho, v) is then integrated by leapfrog, which is
-  non-dissipative and measured stable to CFL 1.0 (blow-up at 2.0; the first-mode
+  non-dissipative and measured stable to CFL 1.0 (at 2.0 one run blew up, another reached 2.6 % density variation; the first-mode
   frequency and damping of a 20-per-depth rectangle are the same to 0.01 % at CFL
   0.25, 0.5 and 0.8). Kicking rho with v at the same time, as a one-pass scheme
   must, is Heun's method for that oscillator and grows: measured unstable at CFL 0.25.
@@ -284,13 +284,15 @@ def accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, 
 
     Wall contact: a fluid particle closer than ``contact_r`` [m] to a wall particle is pushed
     away with ``k_c r (1 - r^2 / r_c^2)^2``, ``k_c = 0.12 c0^2 / r_c^2`` (``contact_r`` = 0: none).
-    With ``r_c = 0.75 dx`` it never acts on water at rest (packed particles sit at least 0.82 dx
-    from the walls, the lattice at dx) but it guards every path through the first wall layer (a
-    gap between wall particles is at most 0.71 dx from them). Its energy barrier ``k_c r_c^2 /
-    6 = 0.02 c0^2`` stops a particle at 0.2 c0, twice the design flow speed, and its stiffness
-    is stable to CFL 1. Pressure alone does not stop a thin film at p = 0 running down a wall:
-    in the 80-per-height dam break a particle of the draining film crept through the wall.
-    (A safeguard in the manner of Monaghan's 1994 boundary force, acting only on penetration.)"""
+    With ``r_c = 0.55 dx`` it never acts on water at rest (packed particles sit at least 0.82 dx
+    from the wall particles, the lattice at dx) and closes the first wall layer (a particle
+    passing between two wall particles dx apart comes within 0.5 dx of both). Its energy
+    barrier ``k_c r_c^2 / 6 = 0.02 c0^2`` stops a particle at 0.2 c0, twice the design flow
+    speed, and its stiffness is stable to CFL 1. Pressure alone does not stop a thin film at
+    p = 0 running down a wall: in the 80-per-height dam break a particle of the draining film
+    crept through the wall. A radius of 0.75 dx also worked there but touched particles sliding
+    along sloping banks in sloshing. (A safeguard in the manner of Monaghan's 1994 boundary
+    force, acting only on penetration.)"""
     n = x.size
     eta2 = 0.01 * h * h
     kc = 0.12 * c0 * c0 / (contact_r * contact_r) if contact_r > 0.0 else 0.0

@@ -68,12 +68,6 @@ def _dist_to_polyline(px, pz, poly):
     return d
 
 
-def _polygon_area(poly) -> float:
-    """Area of a closed polygon (M, 2) by the shoelace formula [m^2]."""
-    x, z = poly[:, 0], poly[:, 1]
-    return 0.5 * abs(float(np.dot(x, np.roll(z, -1)) - np.dot(np.roll(x, -1), z)))
-
-
 def _fill_gaps(px, pz, wet, bed, dx: float, n_add: int):
     """Add ``n_add`` points in the widest staircase gaps: half-offset lattice points inside the
     wet polygon that lie farthest from both the bed and the existing points."""
@@ -157,7 +151,7 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
         # gradient of still water came out 2 % too steep (measured). Particles are added in the
         # widest gaps to make up the area, and the volumes are the wet area / particle count, so
         # the water's mass is that of the section.
-        area = _polygon_area(wet)
+        area = section.area  # of the wet polygon
         px, pz = _fill_gaps(px, pz, wet, bed, dx, int(round(area / (dx * dx))) - px.size)
         px, pz = pack(px, pz, wx, wz, dx, h_factor, layers)
         vol = np.full(px.size, area / px.size)

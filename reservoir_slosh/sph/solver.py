@@ -41,10 +41,10 @@ class Settings:
     alpha_w: float = 0.0  # artificial viscosity fluid-wall (paper: 3.4)
     p_min_factor: float = 0.0  # clip p below p_min_factor x B (0: no tension; -inf: none)
     skin_factor: float = 0.1  # Verlet-list skin / h (0: rebuild the neighbour lists every step)
-    contact_factor: float = 0.75  # wall contact radius / dx: stops penetration, idle at rest (0: off)
+    contact_factor: float = 0.55  # wall contact radius / dx: closes the gaps of the first wall layer, idle at rest (0: off)
 
 
-CFL_STABLE_MAX = 1.0  # measured: stable at 1.0, blow-up at 2.0 (stability map, docs/validation.md); omega and damping unchanged 0.25-0.8
+CFL_STABLE_MAX = 1.0  # measured: stable at 1.0; at 2.0 a blow-up or 2.6 % density variation (stability map, docs/validation.md); omega and damping unchanged 0.25-0.8
 COMPRESSION_WARN = 0.01  # hydrostatic compression g h / c0^2 above 1 %: inaccurate, and blow-ups follow (stability map)
 ALPHA_DAMPING_WARN = 0.05  # artificial viscosity above this damps sloshing visibly (docs/sph.md)
 
@@ -114,9 +114,9 @@ class Excitation:
     @staticmethod
     def harmonic(amplitude_m: float, period_s: float, duration_s: float, dt: float = 1e-3) -> "Excitation":
         """Horizontal displacement ``A sin(2 pi t / T)``: acceleration ``-A w^2 sin(w t)``."""
-        t = np.arange(0.0, duration_s + dt, dt)
-        w = 2 * math.pi / period_s
-        ag = -amplitude_m * w * w * np.sin(w * t)
+        from ..motion.synthetic import harmonic_acceleration
+
+        _, ag = harmonic_acceleration(amplitude_m, period_s, duration_s + 0.5 * dt, dt)
         return Excitation(ag, np.zeros_like(ag), dt)
 
     @staticmethod

@@ -29,9 +29,12 @@ from __future__ import annotations
 import math
 from dataclasses import asdict, dataclass, field
 
+import numpy as np
+
 from ..errors import InputError
 
-EXPECTED_PPS = 0.9e6  # particle-steps per second on the reference 2-core machine (benchmarks/sph_throughput.py)
+EXPECTED_PPS = 0.9e6  # particle-steps per second of a Tier 2 run on the 2-core machine (benchmarks/tier2_tameike.py)
+WALL_FACTOR = 1.5  # all particles / fluid particles (walls add about half again, measured on the example configs)
 
 
 @dataclass
@@ -98,6 +101,27 @@ def spacing(depth: float, freeboard_min: float, t2: dict) -> tuple[float, str, l
     return dx, rule, warnings
 
 
+def time_step(dx, c0, cfl: float, h_factor: float, g: float = 9.81):
+    """The engine's time step [s]: ``cfl h / c0`` with ``h = h_factor dx``, and at most
+    ``0.25 sqrt(h / g)`` (``sph.solver.Simulation``); works on arrays."""
+    hh = h_factor * np.asarray(dx, float)
+    return np.minimum(cfl * hh / c0, 0.25 * np.sqrt(hh / g))
+
+
+def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g: float = 9.81):
+    """Estimated wall time [s] of a Tier 2 run with the default plan rules, for screening many
+    ponds at once (arrays): spacing ``min(h / 8, f / 2)`` but not under ``h / 30``; fluid
+    particles ``W h / dx^2`` (the surface width times the depth: an upper bound on the wet area)
+    and ``WALL_FACTOR`` times that in all; ``c0`` by :func:`sound_speed`; CFL 0.5 with ``h = 2 dx``;
+    0.6 T_1 settling + the record + 2 T_1; throughput ``EXPECTED_PPS``."""
+    h = np.asarray(depth, float)
+    f = np.maximum(np.asarray(freeboard, float), 0.0)
+    dx = np.maximum(np.minimum(h / 8.0, np.where(f > 0, f / 2.0, np.inf)), h / 30.0)
+    c0 = np.maximum(20.0 * np.sqrt(g * f), np.sqrt(g * h / HYDROSTATIC_COMPRESSION))
+    steps = (np.asarray(record_s, float) + 2.6 * np.asarray(period_s, float)) / time_step(dx, c0, 0.5, 2.0, g)
+    return WALL_FACTOR * np.asarray(surface_width, float) * h / dx**2 * steps / EXPECTED_PPS
+
+
 HYDROSTATIC_COMPRESSION = 0.008  # target hydrostatic density variation g h / c0^2 (the 1 % flag stays clear)
 
 
@@ -111,8 +135,6 @@ def sound_speed(depth: float, freeboard: float, g: float = 9.81) -> float:
 
 def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan:
     """Resolve the Tier 2 run from the validated config, the section and the Tier 1 result."""
-    from ..sph.scene import build_particles
-
     t2 = cfg["tier2"]
     res = cfg["reservoir"]
     g = cfg["analysis"]["g"]
@@ -153,12 +175,10 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
     if t2["scheme"] == "paper":
         settings.update(h_factor=1.3, alpha=0.49, delta=0.0)
     c0 = t2["c0"] or sound_speed(h, max(fb), g)
-    hh = settings["h_factor"] * dx
-    dt = min(settings["cfl"] * hh / c0, 0.25 * math.sqrt(hh / g))
-    n_fluid = build_particles(section, dx, crest=crest).n_fluid
+    dt = float(time_step(dx, c0, settings["cfl"], settings["h_factor"], g))
+    n_fluid = max(1, round(section.area / dx**2))  # the packed particles fill the wet area (sph.scene.build_particles)
     steps = int(math.ceil((duration + settle) / dt))
-    n_all = n_fluid * 1.5  # walls add roughly half again (measured on the example configs)
-    est = n_all * steps / EXPECTED_PPS
+    est = WALL_FACTOR * n_fluid * steps / EXPECTED_PPS
     lid = res.get("lid_height")
     from ..sph.solver import settings_warnings
 

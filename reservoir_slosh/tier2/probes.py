@@ -107,6 +107,12 @@ def measure(x, z, rho, m, p, is_wall, geom: ProbeGeometry) -> dict:
 
 
 COLUMNS = ("time_s", "runup_left_m", "runup_right_m", "exceedance_left_m", "exceedance_right_m", "fluid_mass_kg_per_m")
+ETA_FIRST = len(COLUMNS)  # the station elevations follow the fixed columns
+
+
+def col(name: str) -> int:
+    """Index of a fixed column of a probes row (``COLUMNS``)."""
+    return COLUMNS.index(name)
 
 
 def row(t: float, meas: dict, lid: bool) -> list:

@@ -205,11 +205,11 @@ def summarise(cfg, tier1, rec, section, plan: Plan, sim, rows: np.ndarray) -> di
     from ..sph.identify import fit_damped
     from .discrepancy import tier_discrepancy
 
-    t = rows[:, 0]
-    ru = {"left": rows[:, 1], "right": rows[:, 2]}
-    exc = {"left": rows[:, 3], "right": rows[:, 4]}
+    t = rows[:, PR.col("time_s")]
+    ru = {s: rows[:, PR.col(f"runup_{s}_m")] for s in ("left", "right")}
+    exc = {s: rows[:, PR.col(f"exceedance_{s}_m")] for s in ("left", "right")}
     ns = len(plan.stations_x_m)
-    eta = rows[:, 6 : 6 + ns]
+    eta = rows[:, PR.ETA_FIRST : PR.ETA_FIRST + ns]
     events = PR.events(t, exc["left"], "left") + PR.events(t, exc["right"], "right")
     events.sort(key=lambda e: e["start_s"])
     fb = {"left": section.freeboard_left, "right": section.freeboard_right}
