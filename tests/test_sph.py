@@ -167,9 +167,9 @@ def test_hydrostatic_sloping_tank_within_2_percent():
 def test_wall_contact_pushes_only_on_penetration():
     """The wall contact term (kernels.accelerations): at r = 0.4 dx from a wall particle, with no
     pressure anywhere, a fluid particle is pushed straight out with k_c r (1 - r^2/r_c^2)^2,
-    k_c = 0.12 c0^2 / r_c^2, r_c = 0.55 dx (the solver's default); at 0.6 dx and with the term
-    off it feels nothing. (A film at p = 0 crept through a wall in the 80-per-height dam break
-    without it.)"""
+    k_c = 0.12 c0^2 / r_c^2, r_c = 0.55 dx (``Settings(contact_factor=0.55)``); at 0.6 dx and with
+    the term off (the default) it feels nothing. (A film at p = 0 crept through a wall in the
+    80-per-height dam break without it.)"""
     dx, c0 = 0.01, 10.0
     wx = np.arange(-5, 6) * dx
     for dz, expect_push in ((0.4 * dx, True), (0.6 * dx, False)):
@@ -182,7 +182,7 @@ def test_wall_contact_pushes_only_on_penetration():
         nnb = np.zeros(n, np.int64)
         nnb[0] = n - 1
         zeros = np.zeros(n)
-        for rc, on in ((solver.Settings().contact_factor * dx, True), (0.0, False)):
+        for rc, on in ((0.55 * dx, True), (0.0, False)):
             ax, az = np.zeros(n), np.zeros(n)
             K.accelerations(x, z, zeros, zeros, np.full(n, 1000.0), zeros, np.full(n, 0.1), is_wall, nbr, nnb, 2 * dx, K.WENDLAND,
                             c0, 0.0, 0.0, rc, 0.0, 0.0, ax, az)  # fmt: skip
@@ -276,7 +276,8 @@ def test_dam_break_front_speed_between_experiment_and_inviscid_limit(martin_moyc
     strict=True,
     reason="issue 4 target not met: over the published range (T <= 9.2) the front runs ahead of Martin & Moyce (1952) "
     "by +8 to +15 % (a = 2.25 in) and +6 to +18 % (a = 1.125 in) at 40 particles over the height; +10 to +18 % and "
-    "+7 to +20 % at 80 (not closer with resolution). The lead is a speed difference (dZ/dT 1.90-1.94 against 1.70), "
+    "+7 to +20 % at 80 (not closer with resolution; contact_factor 0.55, without which that run stops at T = 8.3 with a "
+    "particle through the wall). The lead is a speed difference (dZ/dT 1.90-1.94 against 1.70), "
     "the bed friction of the experiment, which a free-slip inviscid model does not have (measured)",
 )
 def test_dam_break_front_vs_martin_moyce(martin_moyce_run):

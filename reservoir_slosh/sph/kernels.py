@@ -282,17 +282,17 @@ def accelerations(x, z, u, w, rho, p, m, is_wall, nbr, nnb, h, kind, c0, alpha, 
     """Pressure gradient, artificial viscosity (``alpha`` fluid-fluid, ``alpha_w`` fluid-wall),
     wall contact and body force.
 
-    Wall contact: a fluid particle closer than ``contact_r`` [m] to a wall particle is pushed
-    away with ``k_c r (1 - r^2 / r_c^2)^2``, ``k_c = 0.12 c0^2 / r_c^2`` (``contact_r`` = 0: none).
-    With ``r_c = 0.55 dx`` it never acts on water at rest (packed particles sit at least 0.82 dx
-    from the wall particles, the lattice at dx) and closes the first wall layer (a particle
-    passing between two wall particles dx apart comes within 0.5 dx of both). Its energy
-    barrier ``k_c r_c^2 / 6 = 0.02 c0^2`` stops a particle at 0.2 c0, twice the design flow
-    speed, and its stiffness is stable to CFL 1. Pressure alone does not stop a thin film at
-    p = 0 running down a wall: in the 80-per-height dam break a particle of the draining film
-    crept through the wall. A radius of 0.75 dx also worked there but touched particles sliding
-    along sloping banks in sloshing. (A safeguard in the manner of Monaghan's 1994 boundary
-    force, acting only on penetration.)"""
+    Wall contact (optional, ``Settings.contact_factor``; off by default): a fluid particle
+    closer than ``contact_r`` [m] to a wall particle is pushed away with
+    ``k_c r (1 - r^2 / r_c^2)^2``, ``k_c = 0.12 c0^2 / r_c^2`` (``contact_r`` = 0: none). With
+    ``r_c = 0.55 dx`` it never acts on water at rest (packed particles sit at least 0.82 dx from
+    the wall particles, the lattice at dx) and closes the first wall layer (a particle passing
+    between two wall particles dx apart comes within 0.5 dx of both); its energy barrier
+    ``k_c r_c^2 / 6 = 0.02 c0^2`` stops a particle at 0.2 c0 and its stiffness is stable to CFL
+    1. It stopped a thin film at p = 0 creeping through the wall in the 80-per-height dam
+    break, but it also touches the thin sheet that slides over a crest platform and cut the
+    overflow volume of the Tier 2 overflow case by 40 % (measured): an unsafe error, so it is
+    not on by default. (In the manner of Monaghan's 1994 boundary force.)"""
     n = x.size
     eta2 = 0.01 * h * h
     kc = 0.12 * c0 * c0 / (contact_r * contact_r) if contact_r > 0.0 else 0.0

@@ -41,7 +41,7 @@ class Settings:
     alpha_w: float = 0.0  # artificial viscosity fluid-wall (paper: 3.4)
     p_min_factor: float = 0.0  # clip p below p_min_factor x B (0: no tension; -inf: none)
     skin_factor: float = 0.1  # Verlet-list skin / h (0: rebuild the neighbour lists every step)
-    contact_factor: float = 0.55  # wall contact radius / dx: closes the gaps of the first wall layer, idle at rest (0: off)
+    contact_factor: float = 0.0  # wall contact radius / dx (0: off, the default; 0.55 closes the first wall layer but cut overflow over a crest by 40 %, docs/sph.md)
 
 
 CFL_STABLE_MAX = 1.0  # measured: stable at 1.0; at 2.0 a blow-up or 2.6 % density variation (stability map, docs/validation.md); omega and damping unchanged 0.25-0.8

@@ -33,7 +33,7 @@ import numpy as np
 
 from ..errors import InputError
 
-EXPECTED_PPS = 0.9e6  # particle-steps per second of a Tier 2 run on the 2-core machine (benchmarks/tier2_tameike.py)
+EXPECTED_PPS = 2.0e6  # particle-steps/s of a Tier 2 run on the 2-core machine (benchmarks/tier2_tameike.py: 2.35 M measured; the machine varies)
 WALL_FACTOR = 1.5  # all particles / fluid particles (walls add about half again, measured on the example configs)
 
 

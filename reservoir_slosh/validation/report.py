@@ -167,7 +167,7 @@ def markdown(r: dict) -> str:
          "`--quick` runs the same cases coarser in about 5 minutes, and `tests/test_validation.py` runs it in CI. Reference: Ono, Ogata "
          "& Scawthorn (2008); every number is in `validation.json`. Errors of our SPH are against the exact linear modes (Tier 1 FE), "
          "which are converged to 0.01 %.", ""]  # fmt: skip
-    L += ["## Hydrostatic tank (paper Cases 1-2: L = H = 0.06 m, h = 0.03 m, theta = 20 deg, 0.3 s)", "",
+    L += [f"## Hydrostatic tank (paper Cases 1-2: L = H = 0.06 m, h = 0.03 m, theta = 20 deg, {r['hydrostatic'][0]['settle_s']:g} s of settling)", "",
           "| case | particles (paper) | max error [% of rho g h] | mean error | target |", "|---|---|---|---|---|"]  # fmt: skip
     for h in r["hydrostatic"]:
         L.append(f"| {h['case']} | {h['fluid_particles']} ({h['paper_particles']}) | {h['max_error_pct_of_rho_g_h']:.2f} | {h['mean_error_pct']:.2f} | 2 |")
