@@ -217,7 +217,7 @@ def _free_decay(section, ppd, periods=6, amplitude=0.01, settings=None):
 @pytest.mark.slow
 def test_free_sloshing_rectangle_frequency_and_damping():
     """Rectangle L = 1 m, h = 0.5 m, 20 particles per depth (issue 4): omega_1 within 1 % of linear
-    theory (Lamb 1932, sec. 257) and numerical damping below 0.5 %. Measured: +0.95 %, 0.05 %."""
+    theory (Lamb 1932, sec. 257) and numerical damping below 0.5 %. Measured (6 periods, 1 cm): +0.66 %, 0.16 %."""
     wn, zeta, wex = _free_decay(Section.trapezoid(1.0, 0.5, 0.0), 20)
     assert wex == pytest.approx(math.sqrt(9.81 * math.pi * math.tanh(math.pi / 2)), rel=1e-4)
     assert abs(wn / wex - 1) < 0.01
