@@ -348,9 +348,9 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
     P = build_particles(section, dx, crest=max(crest, 2 * dx), eta0=eta0)
     st = scene["settings"]
     if scene.get("scheme") == "paper":
-        settings = solver.paper_settings(cfl=st["cfl"], c0=st["c0"])
+        settings = solver.paper_settings(cfl=st["cfl"], c0=st["c0"], contact_factor=st["contact_factor"])
     else:
-        settings = solver.Settings(h_factor=st["h_factor"], alpha=st["alpha"], delta=st["delta"], cfl=st["cfl"], c0=st["c0"])
+        settings = solver.Settings(h_factor=st["h_factor"], alpha=st["alpha"], delta=st["delta"], cfl=st["cfl"], c0=st["c0"], contact_factor=st["contact_factor"])
     W = section.surface_width
     xs = _np.array([section.x_left + 0.1 * W, section.x_right - 0.1 * W])
     # elevation = column height minus the still-water column of the same particle lattice (removes the

@@ -91,6 +91,8 @@ def _sph_numerics(alpha: tuple, cfl: tuple, c0: str) -> dict:
         "delta": F("number", 0.1, "", "delta-SPH coefficient.", between(0.0, 1.0)),
         "cfl": F("number", cfl[0], "", cfl[1], between(0.01, 3.0)),
         "c0": F("number", 0.0, "m/s", c0, ge(0)),
+        "contact_factor": F("number", 0.0, "", "Wall contact radius / spacing (0: off; 0.55 stops a thin film creeping through a vertical wall "
+                            "but lowers overflow over a crest, docs/sph.md).", between(0.0, 1.0)),
     }
 
 SCHEMA = {

@@ -73,6 +73,21 @@ def test_plan_duration_zone_and_stations(tmp_path):
     assert plan.spacing_m == pytest.approx(0.5 / 8)
 
 
+def test_plan_settings_reach_the_solver_and_the_cost_estimate_follows_the_plan(tmp_path):
+    """tier2.contact_factor (off by default) reaches the solver settings; the batch cost estimate
+    (tier2.plan.cost_estimate_s) uses the plan's spacing, c0 and time step, so for this pond it
+    equals the plan's own estimate up to the particle count (W h against the wet area)."""
+    rec = _harmonic_record(tmp_path / "h.txt", 0.001, 2.0, 3.0)
+    cfg, base = config.load(_config(tmp_path, rec, RECT))
+    plan = R.prepare(cfg, base)[-1]
+    assert PL.solver_settings(plan).contact_factor == 0.0
+    cfg2, base2 = config.load(_config(tmp_path, rec, RECT, {"contact_factor": 0.55}))
+    assert PL.solver_settings(R.prepare(cfg2, base2)[-1]).contact_factor == 0.55
+    est = PL.cost_estimate_s(0.5, 0.3, 1.0, plan.period_1_s, plan.record_duration_s)
+    # the rectangle's wet area is W h, so the two estimates count the same particles
+    assert float(est) == pytest.approx(plan.wall_time_estimate_s, rel=0.01)
+
+
 def test_bad_tier2_inputs_exit_2_and_write_nothing(tmp_path):
     rec = _harmonic_record(tmp_path / "h.txt", 0.001, 2.0, 3.0)
     cfgp = _config(tmp_path, rec, RECT, {"stations_x_m": [5.0]})
@@ -87,6 +102,11 @@ def test_bad_tier2_inputs_exit_2_and_write_nothing(tmp_path):
     r = CliRunner().invoke(app, ["assess", str(cfgp), "--tier", "2", "--out", str(out)])
     assert r.exit_code == 2
     assert "ground_motion.record.window_s" in r.output and "tier2.min_particles_per_depth" in r.output
+    bad["tier2"] = {"contact_factor": 1.5}
+    cfgp.write_text(yaml.safe_dump(bad))
+    r = CliRunner().invoke(app, ["assess", str(cfgp), "--tier", "2", "--out", str(out)])
+    assert r.exit_code == 2 and "tier2.contact_factor: must be in [0, 1], got 1.5" in r.output
+    assert not (out / "summary.json").exists()
 
 
 # ------------------------------------------------------------------ probes

@@ -289,7 +289,8 @@ class Simulation:
                 f"raise the speed of sound (c0 = {c0:.3g} m/s) or reduce the time step"
             )
         if P.x.min() < self.x0 or P.x.max() > self.x1 or P.z.min() < self.z0:
-            raise SolverError(f"SPH blow-up at t = {t:.4g} s: particles left the domain (through a wall); reduce the time step or check the wall layers")
+            raise SolverError(f"SPH blow-up at t = {t:.4g} s: particles left the domain (through a wall); reduce the time step or check the wall layers; a thin film on a vertical wall "
+                              "is held by settings.contact_factor = 0.55 (docs/sph.md)")  # fmt: skip
         ke, em = _energies(P, s.g)  # mechanical energy (no compression part)
         self.ke_max = max(self.ke_max, ke)
         ag, av = self.excitation(t)

@@ -171,7 +171,8 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
             raise InputError("tier2.stations_x_m", x, f"inside the free surface ({section.x_left:g} to {section.x_right:g} m)")
         stations.append(x)
     snap = t2["snapshot_interval_s"] or max(0.02, T1 / 8)
-    settings = dict(scheme=t2["scheme"], h_factor=t2["h_factor"], alpha=t2["alpha"], delta=t2["delta"], cfl=t2["cfl"], c0=t2["c0"])
+    settings = dict(scheme=t2["scheme"], h_factor=t2["h_factor"], alpha=t2["alpha"], delta=t2["delta"], cfl=t2["cfl"], c0=t2["c0"],
+                    contact_factor=t2["contact_factor"])  # fmt: skip
     if t2["scheme"] == "paper":
         settings.update(h_factor=1.3, alpha=0.49, delta=0.0)
     c0 = t2["c0"] or sound_speed(h, max(fb), g)
@@ -197,9 +198,10 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
 def _settings(s: dict, c0: float):
     from ..sph import solver
 
+    contact = s.get("contact_factor", 0.0)  # plan.json files written before the option existed lack it
     if s["scheme"] == "paper":
-        return solver.paper_settings(cfl=s["cfl"], c0=c0)
-    return solver.Settings(h_factor=s["h_factor"], alpha=s["alpha"], delta=s["delta"], cfl=s["cfl"], c0=c0)
+        return solver.paper_settings(cfl=s["cfl"], c0=c0, contact_factor=contact)
+    return solver.Settings(h_factor=s["h_factor"], alpha=s["alpha"], delta=s["delta"], cfl=s["cfl"], c0=c0, contact_factor=contact)
 
 
 def solver_settings(plan: Plan):
