@@ -119,3 +119,26 @@ def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
     stab = v["stability_map"]
     assert any(not x["stable"] for x in stab["cfl"]) and all(x["stable"] for x in stab["cfl"] if x["value"] <= 1.0)
     assert math.isfinite(v["wall_time_s"])
+
+
+def test_a_blow_up_in_the_speed_accuracy_runs_is_reported_not_hidden(monkeypatch):
+    """The full report's 24-per-depth free decay of the 40-degree tank leaked a particle through the
+    bank (measured: t = 2.03 s); the run is reported as failed in the table and the gaps, and the
+    report still completes. (The SPH runs are replaced by stand-ins here: the wiring is tested.)"""
+    from reservoir_slosh.validation import cases as C
+    from reservoir_slosh.validation import report
+
+    def fake_decay(sec, ppd, periods=4, settings=None, **kw):
+        if ppd == 24:
+            raise SolverError("SPH blow-up at t = 2.029 s: particles left the domain (through a wall)")
+        return {"wall_time_s": 1.0, "omega_rad_s": 4.0, "damping_ratio": 0.001}
+
+    monkeypatch.setattr(C, "free_decay", fake_decay)
+    monkeypatch.setattr(C, "sine_sweep", lambda sec, ppd: {"wall_time_s": 2.0, "omega_rad_s": 4.0})
+    sa = maps.speed_accuracy((10, 24))
+    failed = [r for r in sa["rows"] if r.get("failed")]
+    assert len(failed) == 1 and "24/depth" in failed[0]["method"] and "t = 2.029 s" in failed[0]["failed"]
+    r = {"hydrostatic": [{"max_error_pct_of_rho_g_h": 1.0}], "table2": {"table": {"SF_error_pct": [1.0]}}, "martin_moyce": {"series": {}},
+         "table4": [], "table5": [{"sph_error_pct": 1.0, "paper_sph_error_pct": 2.0}], "speed_accuracy_frequency": sa}  # fmt: skip
+    gaps = "\n".join(report._gaps(r))
+    assert "Speed-accuracy tank (40 deg): SPH default, free decay, 24/depth blew up (SPH blow-up at t = 2.029 s" in gaps

@@ -142,7 +142,11 @@ def speed_accuracy(sph_ppds=(6, 10, 16), section=None) -> dict:
         r, t = timed(lambda: natural_modes(sec, "exact", 1, resolution=res), 5)
         rows.append({"method": f"exact FE (resolution {res})", "wall_time_s": t, "omega_error_pct": 100 * (r.omega_rad_s[0] / ref - 1)})
     for ppd in sph_ppds:
-        fd = C.free_decay(sec, ppd, periods=4)
+        try:
+            fd = C.free_decay(sec, ppd, periods=4)
+        except SolverError as e:  # reported as a failure in the table and the gaps, never hidden
+            rows.append({"method": f"SPH default, free decay, {ppd}/depth", "wall_time_s": None, "omega_error_pct": None, "failed": str(e)})
+            continue
         rows.append({"method": f"SPH default, free decay, {ppd}/depth", "wall_time_s": fd["wall_time_s"], "omega_error_pct": 100 * (fd["omega_rad_s"] / ref - 1),
                      "damping_ratio": fd["damping_ratio"]})  # fmt: skip
     fd = C.free_decay(sec, 10, periods=4, settings=solver.paper_settings())
