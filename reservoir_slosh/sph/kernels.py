@@ -38,15 +38,20 @@ CUBIC = 1
 
 
 @nb.njit(inline="always", cache=True, fastmath=True)
+def _wendland_grad(r2, cw, inv2h):
+    """Wendland C2 ``dW/dr / r`` from the squared distance; ``cw = -35 / (4 pi h^4)``, ``inv2h = 1 / (2h)``.
+
+    ``dW/dr = a (-5 q / h) t^3`` with ``t = 1 - q/2``: divided by ``r = q h`` the ``r`` cancels; 0 beyond ``2h``."""
+    t = max(1.0 - inv2h * math.sqrt(r2), 0.0)
+    return cw * t * t * t
+
+
+@nb.njit(inline="always", cache=True, fastmath=True)
 def _dw(r, h, kind):
     """dW/dr / r  (so that grad W = _dw * r_vec) for the 2D kernel ``kind``."""
-    q = r / h
     if kind == WENDLAND:
-        if q >= 2.0:
-            return 0.0
-        # dW/dr = a (-5 q / h) t^3 with t = 1 - q/2; divided by r = q h: the r cancels
-        t = 1.0 - 0.5 * q
-        return (-35.0 / (4.0 * math.pi * h * h * h * h)) * t * t * t
+        return _wendland_grad(r * r, -35.0 / (4.0 * math.pi * h * h * h * h), 0.5 / h)
+    q = r / h
     a = 10.0 / (7.0 * math.pi * h * h)
     if q < 1.0:
         return a * (-3.0 * q + 2.25 * q * q) / (h * r + 1e-300)
@@ -113,13 +118,6 @@ def build_cells(x, z, x0, z0, cell, nx, nz):
 # ``min`` and 0/1 factors instead of ``if``), one loop per kernel: a mispredicted branch per
 # pair cost three times the arithmetic (measured with benchmarks/sph_throughput.py: 0.95 to
 # 2.2 million particle-steps/s). Walls are at rest in the tank frame (zero velocity).
-
-
-@nb.njit(inline="always", cache=True, fastmath=True)
-def _wendland_grad(r2, cw, inv2h):
-    """Wendland C2 ``dW/dr / r`` from the squared distance; ``cw = -35 / (4 pi h^4)``, ``inv2h = 1 / (2h)``."""
-    t = max(1.0 - inv2h * math.sqrt(r2), 0.0)
-    return cw * t * t * t
 
 
 @nb.njit(parallel=True, cache=True)

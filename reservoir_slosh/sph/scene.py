@@ -73,8 +73,6 @@ def _fill_gaps(px, pz, wet, bed, dx: float, n_add: int):
     wet polygon that lie farthest from both the bed and the existing points."""
     if n_add <= 0:
         return px, pz
-    from scipy.spatial import cKDTree
-
     xl, xr = wet[:, 0].min(), wet[:, 0].max()
     zb = wet[:, 1].min()
     sub = 0.25 * dx
@@ -82,7 +80,7 @@ def _fill_gaps(px, pz, wet, bed, dx: float, n_add: int):
     gx, gz = gx.ravel(), gz.ravel()
     ok = _inside(gx, gz, wet)
     gx, gz = gx[ok], gz[ok]
-    room = np.minimum(cKDTree(np.column_stack([px, pz])).query(np.column_stack([gx, gz]))[0], _dist_to_polyline(gx, gz, bed) + 0.5 * dx)
+    room = np.minimum(_min_dist(gx, gz, px, pz), _dist_to_polyline(gx, gz, bed) + 0.5 * dx)
     ax, az = [], []
     for _ in range(n_add):  # greedy: the roomiest candidate, then update the room around it
         k = int(np.argmax(room))

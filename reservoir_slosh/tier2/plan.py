@@ -35,6 +35,8 @@ from ..errors import InputError
 
 EXPECTED_PPS = 2.0e6  # particle-steps/s of a Tier 2 run on the 2-core machine (benchmarks/tier2_tameike.py: 2.35 M measured; the machine varies)
 WALL_FACTOR = 1.5  # all particles / fluid particles (walls add about half again, measured on the example configs)
+TAIL_PERIODS = 2.0  # default free-decay tail after the record [first-mode periods]
+SETTLE_PERIODS = 0.6  # default damped settling before the record [first-mode periods]
 
 
 @dataclass
@@ -110,15 +112,23 @@ def time_step(dx, c0, cfl: float, h_factor: float, g: float = 9.81):
 
 def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g: float = 9.81):
     """Estimated wall time [s] of a Tier 2 run with the default plan rules, for screening many
-    ponds at once (arrays): spacing ``min(h / 8, f / 2)`` but not under ``h / 30``; fluid
-    particles ``W h / dx^2`` (the surface width times the depth: an upper bound on the wet area)
-    and ``WALL_FACTOR`` times that in all; ``c0`` by :func:`sound_speed`; CFL 0.5 with ``h = 2 dx``;
-    0.6 T_1 settling + the record + 2 T_1; throughput ``EXPECTED_PPS``."""
+    ponds at once (arrays): the spacing rule of :func:`spacing` with the ``tier2`` block's
+    defaults (``min(h / 8, f / 2)`` but not under ``h / 30``); fluid particles ``W h / dx^2``
+    (the surface width times the depth: an upper bound on the wet area) and ``WALL_FACTOR``
+    times that in all; ``c0`` by :func:`sound_speed`; the default CFL and ``h_factor``;
+    ``SETTLE_PERIODS`` T_1 of settling + the record + ``TAIL_PERIODS`` T_1; throughput
+    ``EXPECTED_PPS``."""
+    from ..config import SCHEMA
+
+    t2 = {k: f.default for k, f in SCHEMA["tier2"].sub.items()}
     h = np.asarray(depth, float)
     f = np.maximum(np.asarray(freeboard, float), 0.0)
-    dx = np.maximum(np.minimum(h / 8.0, np.where(f > 0, f / 2.0, np.inf)), h / 30.0)
-    c0 = np.maximum(20.0 * np.sqrt(g * f), np.sqrt(g * h / HYDROSTATIC_COMPRESSION))
-    steps = (np.asarray(record_s, float) + 2.6 * np.asarray(period_s, float)) / time_step(dx, c0, 0.5, 2.0, g)
+    n_f = t2["min_particles_over_freeboard"]
+    by_freeboard = np.where(f > 0, f / n_f, np.inf) if n_f > 0 else np.inf
+    dx = np.maximum(np.minimum(h / t2["min_particles_per_depth"], by_freeboard), h / t2["max_particles_per_depth"])
+    steps = (np.asarray(record_s, float) + (SETTLE_PERIODS + TAIL_PERIODS) * np.asarray(period_s, float)) / time_step(
+        dx, sound_speed(h, f, g), t2["cfl"], t2["h_factor"], g
+    )
     return WALL_FACTOR * np.asarray(surface_width, float) * h / dx**2 * steps / EXPECTED_PPS
 
 
@@ -129,8 +139,8 @@ def sound_speed(depth: float, freeboard: float, g: float = 9.81) -> float:
     """Speed of sound for a sloshing run [m/s]: 10 x the fastest expected flow, a run-up tongue or
     bore of the freeboard height (``2 sqrt(g f)``), and at least ``sqrt(g h / 0.008)`` so the
     hydrostatic compression ``g h / c0^2`` stays at 0.8 %. (The engine's generic default,
-    ``10 sqrt(2 g h)``, is the dam-break speed: 27 % more steps than sloshing needs.)"""
-    return max(10.0 * 2.0 * math.sqrt(g * max(freeboard, 0.0)), math.sqrt(g * depth / HYDROSTATIC_COMPRESSION))
+    ``10 sqrt(2 g h)``, is the dam-break speed: 27 % more steps than sloshing needs.) Works on arrays."""
+    return np.maximum(10.0 * 2.0 * np.sqrt(g * np.maximum(freeboard, 0.0)), np.sqrt(g * np.asarray(depth, float) / HYDROSTATIC_COMPRESSION))
 
 
 def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan:
@@ -145,9 +155,9 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
         raise InputError("tier2.spacing_m", dx, f"< {h / 4:g} m (at least 4 particles over the depth {h:g} m)")
     w1 = tier1["_modal"].omega_rad_s[0]
     T1 = 2 * math.pi / w1
-    tail = 2.0 * T1 if t2["tail_s"] is None else float(t2["tail_s"])
+    tail = TAIL_PERIODS * T1 if t2["tail_s"] is None else float(t2["tail_s"])
     duration = record_duration_s + tail
-    settle = 0.6 * T1 if t2.get("settle_s") is None else float(t2["settle_s"])
+    settle = SETTLE_PERIODS * T1 if t2.get("settle_s") is None else float(t2["settle_s"])
     # crest height: at least 2 spacings above still water so the walls contain the fluid
     crest = tuple(max(f, 2 * dx) for f in fb)
     if min(fb) < 2 * dx:
@@ -175,7 +185,7 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
                     contact_factor=t2["contact_factor"])  # fmt: skip
     if t2["scheme"] == "paper":
         settings.update(h_factor=1.3, alpha=0.49, delta=0.0)
-    c0 = t2["c0"] or sound_speed(h, max(fb), g)
+    c0 = t2["c0"] or float(sound_speed(h, max(fb), g))
     dt = float(time_step(dx, c0, settings["cfl"], settings["h_factor"], g))
     n_fluid = max(1, round(section.area / dx**2))  # the packed particles fill the wet area (sph.scene.build_particles)
     steps = int(math.ceil((duration + settle) / dt))
