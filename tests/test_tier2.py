@@ -190,7 +190,7 @@ def test_interrupted_run_resumes_to_the_same_answer(quick_cfg, tmp_path):
         if t > 0.5 * duration:
             raise KeyboardInterrupt
 
-    with pytest.raises(R.Interrupted, match="--resume"):
+    with pytest.raises(KeyboardInterrupt):
         R.run(cfg, base, tmp_path / "cut", progress=stop)
     assert (tmp_path / "cut" / "checkpoint.npz").is_file() and (tmp_path / "cut" / "probes.csv").is_file()
     resumed = R.run(cfg, base, tmp_path / "cut", resume=True)

@@ -273,7 +273,9 @@ def _slopes(raw: list[str], name: str, errors, bad, required: bool) -> np.ndarra
 
 
 def write_errors(errors: list[RowError], path: Path) -> None:
-    with Path(path).open("w", encoding="utf-8", newline="") as f:
+    from ..runfolder import atomic_writer
+
+    with atomic_writer(Path(path)) as f:
         w = csv.writer(f)
         w.writerow(["row", "column", "value", "why"])
         for e in errors:

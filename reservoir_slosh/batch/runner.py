@@ -22,10 +22,12 @@ from pathlib import Path
 import numpy as np
 
 from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT
+from ..runfolder import RunFolder, atomic_writer, write_text_atomic
 from .inventory import Inventory, read_inventory, write_errors
 from .screen import RESULT_COLUMNS, Settings, screen
 from .store import Store, row_hashes
 
+OUTPUTS = ("errors.csv", "results.sqlite", "results.csv", "tier2_queue.csv", "summary.json", "utilisation_hist.png", "period_vs_utilisation.png", "map.png")
 TIER2_QUEUED = "queued: assess with --tier 2 and a site accelerogram (the screen holds a spectrum only)"
 
 
@@ -86,13 +88,16 @@ def run(
     progress=None,
     plots: bool = True,
     worst_n: int = 10,
+    force: bool = False,
 ) -> RunSummary:
     """Screen an inventory into ``out`` (see module docstring). ``scheduler`` may be an address,
     a scheduler file or a ``distributed.Client``."""
     t0 = time.perf_counter()
     out = Path(out)
-    out.mkdir(parents=True, exist_ok=True)
+    folder = RunFolder(out, "screen", resume=resume, force=force)
     inv, errors = read_inventory(inventory, spectrum)
+    folder.claim()  # without --resume the previous screen's own files (its store included) are removed
+    folder.record(*OUTPUTS)
     write_errors(errors, out / "errors.csv")
     settings = Settings(damping=damping, marginal=marginal, base=str(Path(inventory).resolve().parent))
     store = Store(out / "results.sqlite")
@@ -174,7 +179,8 @@ def run(
         )
         import json
 
-        (out / "summary.json").write_text(json.dumps(summary.to_dict(), indent=2, default=float))
+        write_text_atomic(out / "summary.json", json.dumps(summary.to_dict(), indent=2, default=float))
+        folder.record(status="complete")
         return summary
     finally:
         store.close()
@@ -233,14 +239,14 @@ def _write_results(res: dict, path: Path) -> None:
             cols.append(["" if x is None else x for x in v])
         else:
             cols.append([fmt(x) if x is not None else "" for x in v])
-    with path.open("w", encoding="utf-8", newline="") as f:
+    with atomic_writer(path) as f:
         w = csv.writer(f)
         w.writerow(RESULT_COLUMNS)
         w.writerows(zip(*cols))
 
 
 def _write_queue(queue: dict, path: Path) -> None:
-    with path.open("w", encoding="utf-8", newline="") as f:
+    with atomic_writer(path) as f:
         w = csv.writer(f)
         w.writerow(["rank", "id", "utilisation", "verdict", "est_cost_h", "status"])
         for r in queue["rows"]:

@@ -20,21 +20,26 @@ def assess(
     resume: bool = typer.Option(False, "--resume", help="Tier 2: continue the run in --out from its last checkpoint."),
     animate: bool = typer.Option(False, "--animate", help="Tier 2: also write animation.gif."),
     vtk: bool = typer.Option(False, "--vtk", help="Tier 2: also write the snapshots as VTK files."),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous run (no file the tool did not write is touched)."),
 ):
     """Sloshing periods, resonance and freeboard check of a reservoir (Tier 1; Tier 2 runs SPH)."""
     from .. import api, config
     from ..errors import InputError
     from ..render.jsonout import dumps
+    from ..runfolder import RunFolder
 
     if tier not in ("1", "2", "auto"):
         raise InputError("--tier", tier, "1, 2 or auto")
     cfg, base = config.load(config_file)
     if tier == "2" and out is None:
         raise InputError("--out", "missing", "a run folder for Tier 2 (summary, probes, snapshots, plots)")
+    if resume and tier == "1":
+        raise InputError("--resume", "with --tier 1", "used with --tier 2 or auto (Tier 1 has nothing to resume)")
     if tier == "2":
         from ..tier2.run import require_record
 
         require_record(cfg)  # before Tier 1 runs
+    folder = RunFolder(out, "assess", force=force, resume=resume, resumable=_resumable) if out is not None else None
     result = api.assess(cfg, base)
     pub = api.public(result)
     run2 = tier == "2" or (tier == "auto" and pub["tier2_recommended"])
@@ -43,16 +48,12 @@ def assess(
             raise InputError("ground_motion.record", "missing", "a record: Tier 1 calls for Tier 2 (" + "; ".join(pub["tier2_reasons"]) + ")")
         if out is None:
             raise InputError("--out", "missing", "a run folder: Tier 1 calls for Tier 2 (" + "; ".join(pub["tier2_reasons"]) + ")")
-    if out is not None and not run2:
-        from ..render.report import write_outputs
-
-        write_outputs(result, cfg, out, config_file)
     if run2:
         from .tier2 import render_summary, run_tier2
 
         if not json_out:
             _render(pub, None)
-        summary = run_tier2(cfg, base, out, config_file, resume, json_out, animate, vtk, tier1=result)
+        summary = run_tier2(cfg, base, folder, config_file, json_out, animate, vtk, tier1=result)
         spub = api.public(summary)
         if json_out:
             typer.echo(dumps(spub))
@@ -60,6 +61,11 @@ def assess(
             render_summary(spub, out)
         verdict = spub["verdict"]
     else:
+        if folder is not None:
+            from ..render.report import write_outputs
+
+            with folder.staging() as stage:
+                write_outputs(result, cfg, stage, config_file)
         if json_out:
             typer.echo(dumps(pub))
         else:
@@ -69,6 +75,11 @@ def assess(
         verdict = pub["verdict"]
     if fail_on_exceed and verdict == "EXCEEDS":
         raise typer.Exit(EXIT_EXCEEDS)
+
+
+def _resumable(stage) -> bool:
+    """A Tier 2 staging folder with a checkpoint can be continued with --resume."""
+    return (stage / "checkpoint.npz").is_file()
 
 
 def _render(r: dict, out) -> None:

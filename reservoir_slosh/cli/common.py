@@ -14,6 +14,7 @@ EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 EXIT_EXCEEDS = 3
 EXIT_FAILED = 4
+EXIT_INTERRUPTED = 130
 
 STATE = {"debug": False}
 
@@ -43,6 +44,9 @@ def handle_errors(fn):
         except ReservoirSloshError as e:
             _report(e, "failed")
             raise typer.Exit(EXIT_FAILED) from None
+        except KeyboardInterrupt:
+            console(stderr=True).print("interrupted (Ctrl-C): nothing half-written was kept", markup=False)
+            raise typer.Exit(EXIT_INTERRUPTED) from None
 
     return wrapper
 

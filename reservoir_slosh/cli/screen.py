@@ -27,6 +27,7 @@ def screen(
     no_plots: bool = typer.Option(False, "--no-plots", help="Skip the plots."),
     fail_on_exceed: bool = typer.Option(False, "--fail-on-exceed", help="Exit 3 when any pond EXCEEDS."),
     json_out: bool = typer.Option(False, "--json", help="Print the run summary as JSON."),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous screen (no file the tool did not write is touched)."),
 ):
     """Screen a whole inventory with Tier 1 and rank it; exit 2 if any row was invalid (see errors.csv)."""
     from ..batch.runner import run
@@ -46,7 +47,7 @@ def screen(
             s = run(
                 inventory, out, spectrum, tier2, scheduler, resume, chunk_size, damping,
                 tier2_threshold=tier2_threshold, tier2_max=tier2_max, tier2_budget_hours=tier2_budget_hours,
-                progress=lambda k, n: prog.update(task, completed=k, total=n), plots=not no_plots, worst_n=worst,
+                progress=lambda k, n: prog.update(task, completed=k, total=n), plots=not no_plots, worst_n=worst, force=force,
             )  # fmt: skip
         except KeyboardInterrupt:
             err.print(f"[yellow]interrupted:[/] finished chunks are kept in {out}/results.sqlite; rerun with --resume")

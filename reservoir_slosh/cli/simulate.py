@@ -17,6 +17,7 @@ def simulate(
     resume: bool = typer.Option(False, "--resume", help="Config: continue the run in --out from its last checkpoint."),
     animate: bool = typer.Option(False, "--animate", help="Config: also write animation.gif."),
     vtk: bool = typer.Option(False, "--vtk", help="Config: also write the snapshots as VTK files."),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous run (no file the tool did not write is touched)."),
 ):
     """Run the SPH engine on a scene, or Tier 2 on an assessment config; write the run folder."""
     import csv
@@ -27,22 +28,26 @@ def simulate(
 
     from .. import api, config
     from ..render.jsonout import dumps
+    from ..runfolder import RunFolder
 
     try:
         raw = yaml.safe_load(scene_file.read_text(encoding="utf-8")) if scene_file.is_file() else None
     except yaml.YAMLError:
         raw = None
     if isinstance(raw, dict) and "reservoir" in raw:
+        from .assess import _resumable
         from .tier2 import render_summary, run_tier2
 
         cfg, base = config.load(scene_file)
-        summary = api.public(run_tier2(cfg, base, out, scene_file, resume, json_out, animate, vtk))
+        folder = RunFolder(out, "assess", force=force, resume=resume, resumable=_resumable)
+        summary = api.public(run_tier2(cfg, base, folder, scene_file, json_out, animate, vtk))
         if json_out:
             typer.echo(dumps(summary))
         else:
             render_summary(summary, out)
         return
     scene, base = config.load_scene(scene_file)
+    folder = RunFolder(out, "simulate", force=force)
     err = console(stderr=True)
     with Progress(
         TextColumn("t = {task.fields[t]:.2f} s"), BarColumn(), TextColumn("{task.fields[rate]:.0f} steps/s"), TimeRemainingColumn(),
@@ -54,16 +59,16 @@ def simulate(
             prog.update(task, completed=t / duration, t=t, rate=step / max(wall, 1e-9))
 
         result = api.simulate(scene, base, progress=cb)
-    out.mkdir(parents=True, exist_ok=True)
     t, eta = result.pop("_probes")
     pub = json.loads(dumps(result))
-    (out / "summary.json").write_text(json.dumps(pub, indent=2))
-    (out / "scene.resolved.json").write_text(dumps(scene))
-    with (out / "probes.csv").open("w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(["time_s", "eta_left_m", "eta_right_m"])
-        for k in range(len(t)):
-            w.writerow([f"{t[k]:.6g}", f"{eta[k, 0]:.6g}", f"{eta[k, 1]:.6g}"])
+    with folder.staging() as stage:
+        (stage / "summary.json").write_text(json.dumps(pub, indent=2))
+        (stage / "scene.resolved.json").write_text(dumps(scene))
+        with (stage / "probes.csv").open("w", newline="") as f:
+            w = csv.writer(f)
+            w.writerow(["time_s", "eta_left_m", "eta_right_m"])
+            for k in range(len(t)):
+                w.writerow([f"{t[k]:.6g}", f"{eta[k, 0]:.6g}", f"{eta[k, 1]:.6g}"])
     if json_out:
         typer.echo(json.dumps(pub, indent=2))
         return

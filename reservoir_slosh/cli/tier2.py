@@ -7,9 +7,7 @@ from pathlib import Path
 
 import typer
 
-from .common import console
-
-EXIT_INTERRUPTED = 130
+from .common import EXIT_INTERRUPTED, console
 
 
 def show_plan(plan, con) -> None:
@@ -33,34 +31,39 @@ def show_plan(plan, con) -> None:
         con.print(f"[yellow]warning:[/] {w}")
 
 
-def run_tier2(cfg, base, out: Path, config_file: Path, resume: bool, quiet: bool, animation: bool, vtk: bool, tier1: dict | None = None) -> dict:
-    """Run Tier 2 with a progress bar; Ctrl-C keeps a checkpoint and exits 130."""
+def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool, vtk: bool, tier1: dict | None = None) -> dict:
+    """Run Tier 2 into ``folder`` (a :class:`~reservoir_slosh.runfolder.RunFolder`) with a
+    progress bar; the outputs are staged and published when the run completes. Ctrl-C keeps
+    the checkpoint (``--resume`` continues) and exits 130."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from ..render.tier2 import write_all
-    from ..tier2.run import Interrupted, run
+    from ..tier2.run import run
 
     err = console(stderr=True)
-    with Progress(
-        TextColumn("SPH t = {task.fields[t]:.1f} / {task.fields[T]:.1f} s"), BarColumn(), TextColumn("{task.fields[rate]:.0f} steps/s"),
-        TimeRemainingColumn(), console=err, transient=True, disable=quiet,
-    ) as prog:  # fmt: skip
-        task = prog.add_task("sph", total=1.0, t=0.0, T=0.0, rate=0.0)
-
-        def cb(t, duration, step, wall):
-            prog.update(task, completed=t / duration, t=t, T=duration, rate=step / max(wall, 1e-9))
-
-        def on_plan(plan):
-            if not quiet:
-                show_plan(plan, err)
-
-        try:
-            summary = run(cfg, base, out, progress=cb, resume=resume, on_plan=on_plan, config_file=config_file, tier1=tier1)
-        except Interrupted as e:
-            err.print(f"[yellow]{e}[/]")
-            raise typer.Exit(EXIT_INTERRUPTED) from None
     t2 = cfg["tier2"]
-    write_all(summary, out, animation or t2["animation"], vtk or t2["vtk"])
+    try:
+        with folder.staging() as stage, Progress(
+            TextColumn("SPH t = {task.fields[t]:.1f} / {task.fields[T]:.1f} s"), BarColumn(), TextColumn("{task.fields[rate]:.0f} steps/s"),
+            TimeRemainingColumn(), console=err, transient=True, disable=quiet,
+        ) as prog:  # fmt: skip
+            task = prog.add_task("sph", total=1.0, t=0.0, T=0.0, rate=0.0)
+
+            def cb(t, duration, step, wall):
+                prog.update(task, completed=t / duration, t=t, T=duration, rate=step / max(wall, 1e-9))
+
+            def on_plan(plan):
+                if not quiet:
+                    show_plan(plan, err)
+
+            summary = run(cfg, base, stage, progress=cb, resume=folder.resume, on_plan=on_plan, config_file=config_file, tier1=tier1)
+            write_all(summary, stage, animation or t2["animation"], vtk or t2["vtk"])
+    except KeyboardInterrupt:
+        if (folder.stage / "checkpoint.npz").is_file():
+            err.print(f"interrupted: the checkpoint is kept in {folder.out}; continue with the same command and --resume", markup=False)
+        else:
+            err.print(f"interrupted before the first checkpoint: nothing was kept in {folder.out}", markup=False)
+        raise typer.Exit(EXIT_INTERRUPTED) from None
     return summary
 
 

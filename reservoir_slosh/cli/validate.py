@@ -13,17 +13,21 @@ from .common import console, handle_errors
 def validate(
     quick: bool = typer.Option(False, "--quick", help="Coarser resolutions (a few minutes on 2 cores); the report states them."),
     out: Path = typer.Option(Path("validation"), "--out", help="Report folder: validation.md, validation.json, figures/."),
+    force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous report (no file the tool did not write is touched)."),
 ):
     """Reproduce the paper's four validations (hydrostatic, dam break, rectangular and sloping tanks),
     chart speed against accuracy and map where each method fails."""
+    from ..runfolder import RunFolder
     from ..validation.report import run
 
+    folder = RunFolder(out, "validate", force=force)
     con = console(stderr=True)
 
     def prog(k, n, name):
-        con.print(f"[{k}/{n}] {name}")
+        con.print(f"[{k}/{n}] {name}", markup=False)
 
-    res = run(out, quick=quick, progress=prog)
+    with folder.staging() as stage:
+        res = run(stage, quick=quick, progress=prog)
     c = console()
     h = res["hydrostatic"]
     t2 = res["table2"]["table"]

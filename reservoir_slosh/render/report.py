@@ -4,40 +4,29 @@ from __future__ import annotations
 
 import base64
 import html
-import os
-import shutil
-import tempfile
 from pathlib import Path
 
 from .jsonout import dumps
 
 
-def write_outputs(result: dict, cfg: dict, out: Path, config_file: Path) -> Path:
-    """Write everything into ``out`` atomically (a temp folder renamed at the end: nothing half-written)."""
+def write_outputs(result: dict, cfg: dict, folder: Path, config_file: Path) -> Path:
+    """Write result.json, the plots and report.html into ``folder`` (a staging folder of
+    :class:`~reservoir_slosh.runfolder.RunFolder`, published by the caller)."""
     from .. import api
     from . import plots
 
-    out = Path(out)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=".tmp-", dir=out.parent))
-    try:
-        pub = api.public(result)
-        (tmp / "result.json").write_text(dumps(pub), encoding="utf-8")
-        (tmp / "config.resolved.json").write_text(dumps(cfg), encoding="utf-8")
-        figs = {
-            "spectrum.png": plots.plot_assessment_spectrum(result, tmp / "spectrum.png"),
-            "section.png": plots.plot_section_wave(result, tmp / "section.png"),
-        }
-        if "_time_history" in result:
-            figs["time_history.png"] = plots.plot_time_history(result, tmp / "time_history.png")
-        (tmp / "report.html").write_text(_html(pub, cfg, figs, config_file), encoding="utf-8")
-        if out.exists():
-            shutil.rmtree(out)
-        os.replace(tmp, out)
-    except BaseException:
-        shutil.rmtree(tmp, ignore_errors=True)
-        raise
-    return out
+    tmp = Path(folder)
+    pub = api.public(result)
+    (tmp / "result.json").write_text(dumps(pub), encoding="utf-8")
+    (tmp / "config.resolved.json").write_text(dumps(cfg), encoding="utf-8")
+    figs = {
+        "spectrum.png": plots.plot_assessment_spectrum(result, tmp / "spectrum.png"),
+        "section.png": plots.plot_section_wave(result, tmp / "section.png"),
+    }
+    if "_time_history" in result:
+        figs["time_history.png"] = plots.plot_time_history(result, tmp / "time_history.png")
+    (tmp / "report.html").write_text(_html(pub, cfg, figs, config_file), encoding="utf-8")
+    return tmp
 
 
 def _img(path: Path) -> str:

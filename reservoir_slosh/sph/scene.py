@@ -210,9 +210,12 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
     m = np.full(n, dx * dx)
     u = np.zeros(n)
     ax, az = np.zeros(n), np.zeros(n)
+    from .interrupt import uninterrupted
+
     for _ in range(iterations):
-        nbr = K.neighbours(x, z, x0, z0, cell, nx, nz, 2 * h, *bufs, nbr, nnb)
-        K.accelerations(x, z, u, u, rho, p, m, is_wall, nbr, nnb, h, K.WENDLAND, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, ax, az)
+        with uninterrupted():
+            nbr = K.neighbours(x, z, x0, z0, cell, nx, nz, 2 * h, *bufs, nbr, nnb)
+            K.accelerations(x, z, u, u, rho, p, m, is_wall, nbr, nnb, h, K.WENDLAND, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, ax, az)
         a = np.hypot(ax[:nf], az[:nf])
         step = np.minimum(0.02 * dx, 0.1 * dx * dx * a) / np.maximum(a, 1e-300)
         x[:nf] += step * ax[:nf]

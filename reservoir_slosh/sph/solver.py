@@ -18,6 +18,7 @@ import numpy as np
 
 from ..errors import InputError, SolverError
 from . import kernels as K
+from .interrupt import uninterrupted
 from .scene import Particles
 
 
@@ -226,23 +227,28 @@ class Simulation:
     # ------------------------------------------------------------------ stepping
     def advance(self, n_steps: int) -> None:
         """Advance ``n_steps`` steps, then check for blow-up, apply the sinks and re-sort."""
+        with uninterrupted():  # a Ctrl-C is raised after the whole block, on a consistent state (sph.interrupt)
+            P = self.P
+            t_wall = time.perf_counter()
+            self.t, self.nbr, nb_ = self._advance_compiled(n_steps)
+            self.builds += nb_
+            self.step += n_steps
+            removed = self._apply_sinks()
+            self._check()
+            order, _, _, _ = K.build_cells(P.x, P.z, self.x0, self.z0, self.cell, self.nx, self.nz)
+            self._reorder(order)
+            if removed:
+                self._allocate()
+            self.wall_time_s += time.perf_counter() - t_wall
+
+    def _advance_compiled(self, n_steps: int):
         P, s = self.P, self.settings
-        t_wall = time.perf_counter()
-        self.t, self.nbr, nb_ = K.advance(
+        return K.advance(
             P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, self.ax, self.az, self.drho, self.t, self.dt, n_steps,
             self.excitation.ag, self.excitation.av, self.excitation.dt, s.g, self.x0, self.z0, self.cell, self.nx, self.nz,
             self.h, self.kind, self.c0, s.rho0, self.B, s.gamma, s.alpha, s.alpha_w, self.contact_r, s.delta, self.p_min, s.scheme == "paper",
             self.c_order, self.c_start, self.c_end, self.c_cid, self.c_count, self.nbr, self.nnb, self.skin,
         )  # fmt: skip
-        self.builds += nb_
-        self.step += n_steps
-        removed = self._apply_sinks()
-        self._check()
-        order, _, _, _ = K.build_cells(P.x, P.z, self.x0, self.z0, self.cell, self.nx, self.nz)
-        self._reorder(order)
-        if removed:
-            self._allocate()
-        self.wall_time_s += time.perf_counter() - t_wall
 
     def _apply_sinks(self) -> bool:
         if self.sinks is None:

@@ -5,7 +5,8 @@ overflow zone, integrates block by block recording the probes (``probes.py``), s
 snapshots every ``plan.snapshot_interval_s`` and a checkpoint every
 ``plan.checkpoint_interval_s`` of wall time, and finally writes ``summary.json`` with
 the verdict and the tier discrepancy (``discrepancy.py``). ``Ctrl-C`` writes a
-checkpoint and the partial outputs; ``run(..., resume=True)`` continues from it.
+checkpoint and the partial probes and re-raises; ``run(..., resume=True)`` continues from it.
+``out`` is the staging folder of a :class:`~reservoir_slosh.runfolder.RunFolder`.
 
 Run folder::
 
@@ -28,14 +29,6 @@ import numpy as np
 from ..errors import InputError
 from . import probes as PR
 from .plan import Plan, make_plan, solver_settings
-
-
-class Interrupted(Exception):
-    """The run was stopped with Ctrl-C; a checkpoint and the partial outputs were written."""
-
-    def __init__(self, out: Path, t: float, duration: float):
-        super().__init__(f"interrupted at t = {t:.2f} s of {duration:.2f} s; outputs so far are in {out}; continue with --resume {out}")
-        self.out = out
 
 
 def require_record(cfg: dict) -> None:
@@ -108,11 +101,8 @@ def run(cfg: dict, base: Path, out: Path, progress=None, resume: bool = False, o
         plan = Plan.from_dict(json.loads((out / "plan.json").read_text()))
     if on_plan:
         on_plan(plan)
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "snapshots").mkdir(exist_ok=True)
+    (out / "snapshots").mkdir(parents=True, exist_ok=True)
     if not resume:
-        for old in (out / "snapshots").glob("*.npz"):
-            old.unlink()
         (out / "config.resolved.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
         _write_json(out / "plan.json", plan.to_dict())
     exc = excitation(rec, vert)
@@ -134,6 +124,7 @@ def run(cfg: dict, base: Path, out: Path, progress=None, resume: bool = False, o
         rows.append(PR.row(0.0, _measure(sim, geom), lid))
         _snapshot(sim, out, 0)
         n_snap = 1
+        _checkpoint(sim, rows, out)  # from here on a Ctrl-C leaves a run that --resume continues
     n_steps = int(math.ceil(plan.duration_s / sim.dt))
     block = sim.settings.block_steps
     last_ckpt = time.perf_counter()
@@ -152,7 +143,7 @@ def run(cfg: dict, base: Path, out: Path, progress=None, resume: bool = False, o
     except KeyboardInterrupt:
         _checkpoint(sim, rows, out)
         _write_probes(out, rows, plan, lid)
-        raise Interrupted(out, sim.t, plan.duration_s) from None
+        raise
     _checkpoint(sim, rows, out)
     _write_probes(out, rows, plan, lid)
     summary = summarise(cfg, tier1, rec, section, plan, sim, np.asarray(rows, float))

@@ -1,0 +1,175 @@
+"""The contract with the user's files (issue 13): the tool writes only inside the --out it was
+given, never deletes or overwrites what it did not write, leaves nothing half-written behind a
+failure or Ctrl-C, and creates folders with the normal permissions."""
+
+from __future__ import annotations
+
+import os
+import shutil
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+from typer.testing import CliRunner
+
+from reservoir_slosh.cli.main import app
+from reservoir_slosh.errors import InputError
+from reservoir_slosh.runfolder import MARKER, RunFolder
+
+ROOT = Path(__file__).resolve().parent.parent
+CFG = ROOT / "configs" / "tameike_jra_level2.yaml"
+runner = CliRunner()
+
+
+def _tree(folder: Path) -> dict:
+    """Every file under ``folder`` with its bytes (to prove nothing was touched)."""
+    return {str(p.relative_to(folder)): p.read_bytes() for p in sorted(folder.rglob("*")) if p.is_file()}
+
+
+def _user_folder(tmp_path: Path) -> Path:
+    d = tmp_path / "mine"
+    (d / "photos").mkdir(parents=True)
+    (d / "notes.txt").write_text("survey notes, not reproducible")
+    (d / "photos" / "crest.jpg").write_bytes(b"\xff\xd8 jpeg")
+    (d / "result.json").write_text('{"mine": true}')  # a file of one of the tool's names, not the tool's
+    return d
+
+
+def test_assess_refuses_a_folder_of_the_users_and_touches_nothing(tmp_path):
+    d = _user_folder(tmp_path)
+    before = _tree(d)
+    r = runner.invoke(app, ["assess", str(CFG), "--out", str(d)])
+    assert r.exit_code == 2 and "--out" in r.output and "did not write" in r.output
+    assert _tree(d) == before
+    # --force writes beside the user's files, but never over one of them: the clash is refused
+    r = runner.invoke(app, ["assess", str(CFG), "--out", str(d), "--force"])
+    assert r.exit_code == 2 and "result.json" in r.output
+    assert _tree(d) == before and not any(p.name.startswith(".partial") for p in d.iterdir())
+    (d / "result.json").unlink()
+    before = _tree(d)
+    r = runner.invoke(app, ["assess", str(CFG), "--out", str(d), "--force"])
+    assert r.exit_code == 0, r.output
+    after = _tree(d)
+    assert {k: after[k] for k in before} == before  # the user's files are unchanged
+    assert {"result.json", "report.html", "spectrum.png", MARKER} <= set(after)
+
+
+def test_assess_out_dot_in_the_config_folder_keeps_the_config_and_the_survey(tmp_path, monkeypatch):
+    """The hostile tester's case: `--out .` from the folder holding the config and a survey CSV."""
+    cfg = tmp_path / "pond.yaml"
+    shutil.copy(CFG, cfg)
+    (tmp_path / "survey.csv").write_text("x,z\n0,1\n10,-3\n20,1\n")
+    before = _tree(tmp_path)
+    monkeypatch.chdir(tmp_path)
+    r = runner.invoke(app, ["assess", "pond.yaml", "--out", "."])
+    assert r.exit_code == 2 and "--out" in r.output
+    assert _tree(tmp_path) == before
+
+
+def test_rerun_replaces_only_the_previous_runs_own_files_with_normal_permissions(tmp_path):
+    out = tmp_path / "runs" / "pond"
+    r = runner.invoke(app, ["assess", str(CFG), "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    umask = os.umask(0)
+    os.umask(umask)
+    for p in (out, out.parent):
+        assert (p.stat().st_mode & 0o777) == (0o777 & ~umask)  # not mkdtemp's 0o700
+    (out / "my_markup.txt").write_text("the engineer's own note beside the report")
+    r = runner.invoke(app, ["assess", str(CFG), "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    assert (out / "my_markup.txt").read_text() == "the engineer's own note beside the report"
+    assert (out / "report.html").is_file() and not any(p.name.startswith(".partial") for p in out.iterdir())
+
+
+def test_out_that_is_a_file_or_unwritable_is_one_clear_error(tmp_path):
+    f = tmp_path / "afile"
+    f.write_text("x")
+    r = runner.invoke(app, ["assess", str(CFG), "--out", str(f)])
+    assert r.exit_code == 2 and "is a file" in r.output and f.read_text() == "x"
+    r = runner.invoke(app, ["assess", str(CFG), "--out", str(f / "sub")])
+    assert r.exit_code == 2 and "is a file" in r.output
+    if os.geteuid() != 0:  # root ignores permissions
+        ro = tmp_path / "ro"
+        ro.mkdir()
+        ro.chmod(0o555)
+        try:
+            r = runner.invoke(app, ["assess", str(CFG), "--out", str(ro / "x")])
+            assert r.exit_code == 2 and "not writable" in r.output
+        finally:
+            ro.chmod(0o755)
+
+
+def test_a_failure_while_writing_leaves_nothing_behind(tmp_path):
+    out = tmp_path / "new" / "run"
+    rf = RunFolder(out, "assess")
+    with pytest.raises(RuntimeError):
+        with rf.staging() as stage:
+            (stage / "result.json").write_text("{}")
+            raise RuntimeError("renderer crashed")
+    assert not (tmp_path / "new").exists()  # the folders this run created are gone, nothing else was there
+    keep = tmp_path / "keep"
+    keep.mkdir()
+    with pytest.raises(KeyboardInterrupt):
+        with RunFolder(keep, "assess").staging() as stage:
+            (stage / "result.json").write_text("{}")
+            raise KeyboardInterrupt
+    assert keep.is_dir() and list(keep.iterdir()) == []  # the user's empty folder stays, empty
+
+
+def test_a_previous_run_of_another_kind_is_not_replaced(tmp_path):
+    out = tmp_path / "o"
+    with RunFolder(out, "screen").staging() as stage:
+        (stage / "results.csv").write_text("id\n")
+    with pytest.raises(InputError, match="previous 'screen' run"):
+        RunFolder(out, "assess")
+
+
+def test_screen_without_resume_starts_a_fresh_store(tmp_path):
+    """Issue 13: screening into an existing --out without --resume kept the previous run's rows
+    in results.sqlite while results.csv had the new ones."""
+    inv = tmp_path / "inv.csv"
+    src = (ROOT / "configs" / "inventory_example.csv").read_text().splitlines()
+    inv.write_text("\n".join(src[:8]) + "\n")  # 7 good ponds
+    out = tmp_path / "o"
+    assert runner.invoke(app, ["screen", str(inv), "--out", str(out), "--no-plots"]).exit_code == 0
+    inv.write_text("\n".join(src[:3]) + "\n")  # now 2 ponds
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(out), "--no-plots"])
+    assert r.exit_code == 0, r.output
+    n = sqlite3.connect(out / "results.sqlite").execute("SELECT COUNT(*) FROM results").fetchone()[0]
+    assert n == 2
+    assert len((out / "results.csv").read_text().strip().splitlines()) == 3
+
+
+@pytest.mark.slow
+def test_ctrl_c_during_tier2_keeps_a_checkpoint_exits_130_and_resumes(tmp_path):
+    """Ctrl-C (SIGINT) in the middle of `assess --tier 2`: one line, exit 130, no traceback, no
+    summary published; `--resume` finishes the run."""
+    from reservoir_slosh.motion.synthetic import write_harmonic_record
+
+    rec = write_harmonic_record(tmp_path / "h.txt", 0.004, 1.8, 6.0)
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(
+        "reservoir: {bottom_width: 1.0, depth: 0.5, slope: 0, freeboard: 0.3}\n"
+        f"ground_motion: {{record: {{file: {rec.name}, format: columns, units: m/s2, time_column: 0, column: 1}}}}\n"
+        "tier2: {particles_per_depth: 10, settle_s: 0.2, checkpoint_interval_s: 1000}\n"
+    )
+    out = tmp_path / "run"
+    cmd = [sys.executable, "-m", "reservoir_slosh.cli.main", "assess", str(cfg), "--tier", "2", "--out", str(out)]
+    env = dict(os.environ, NUMBA_NUM_THREADS="1")
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    t0 = time.time()
+    while not (out / ".partial-assess" / "checkpoint.npz").is_file() and p.poll() is None and time.time() - t0 < 300:
+        time.sleep(0.05)
+    time.sleep(0.5)
+    p.send_signal(signal.SIGINT)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 130, err
+    assert "Traceback" not in err and "--resume" in err
+    assert not (out / "summary.json").exists()
+    r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, env=env, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert (out / "summary.json").is_file() and not (out / ".partial-assess").exists()
