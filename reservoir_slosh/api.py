@@ -62,8 +62,10 @@ def build_section(res: dict, base: _Path | None = None) -> Section:
     tr = res["slope"] if res.get("slope_right") is None else res["slope_right"]
     L = res.get("bottom_width")
     if L is None:
+        from .geometry import trapezoid_bottom_width
+
         W = res["surface_width"]
-        L = W - h * (_math.tan(_math.radians(tl)) + _math.tan(_math.radians(tr)))
+        L = float(trapezoid_bottom_width(W, h, tl, tr))
         if L < -1e-9 * W:
             raise InputError(
                 "reservoir.surface_width", W, f">= {W - L:g} m, the width of the banks alone at depth {h:g} m and these slopes"

@@ -207,11 +207,6 @@ class Section:
         return float(0.5 * abs(np.dot(x, np.roll(z, -1)) - np.dot(z, np.roll(x, -1))))
 
     @property
-    def mean_depth(self) -> float:
-        """Area over surface width [m]."""
-        return self.area / self.surface_width
-
-    @property
     def is_symmetric(self) -> bool:
         """True if the wet region is mirror-symmetric about its centre line."""
         if self.kind == "trapezoid":
@@ -256,6 +251,26 @@ class Section:
                 theta_right_deg=self.theta_right_deg,
             )
         return d
+
+
+# ---------------------------------------------------------------------- trapezoid widths (vectorised)
+def trapezoid_surface_width(bottom_width, depth, theta_left_deg, theta_right_deg=None):
+    """Free-surface width ``W = L + h (tan theta_l + tan theta_r)`` [m] of a trapezoid (arrays
+    broadcast; ``theta_right_deg`` defaults to ``theta_left_deg``): the equivalent-tank width
+    ``L'`` of Ono et al. (2008)."""
+    return np.asarray(bottom_width, float) + _banks_width(depth, theta_left_deg, theta_right_deg)
+
+
+def trapezoid_bottom_width(surface_width, depth, theta_left_deg, theta_right_deg=None):
+    """Bed width ``L = W - h (tan theta_l + tan theta_r)`` [m] from the free-surface width
+    (negative when the banks alone are wider than ``W``)."""
+    return np.asarray(surface_width, float) - _banks_width(depth, theta_left_deg, theta_right_deg)
+
+
+def _banks_width(depth, theta_left_deg, theta_right_deg=None):
+    """Horizontal width of both banks at still water, ``h (tan theta_l + tan theta_r)`` [m]."""
+    tr = theta_left_deg if theta_right_deg is None else theta_right_deg
+    return np.asarray(depth, float) * (np.tan(np.radians(theta_left_deg)) + np.tan(np.radians(tr)))
 
 
 # ---------------------------------------------------------------------- helpers

@@ -41,6 +41,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..geometry import trapezoid_bottom_width
 
 COLUMNS = (
     "id", "name", "lat", "lon", "bottom_width", "surface_width", "depth", "water_level", "bottom_level",
@@ -210,8 +211,7 @@ def read_inventory(path: str | Path, default_spectrum: str | None = None) -> tup
     # depth from levels, freeboard from crest level
     h = np.where(np.isnan(h), wl - bl, h)
     fb = np.where(np.isnan(fb), cl - wl, fb)
-    tl, tr = np.tan(np.radians(thl)), np.tan(np.radians(thr))
-    L = np.where(np.isnan(L), W - h * (tl + tr), L)
+    L = np.where(np.isnan(L), trapezoid_bottom_width(W, h, thl, thr), L)
     for k in range(n):
         if bad[k]:
             continue

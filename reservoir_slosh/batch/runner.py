@@ -21,6 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..geometry import trapezoid_surface_width
 from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT
 from ..runfolder import RunFolder, atomic_writer, write_text_atomic
 from .inventory import Inventory, read_inventory, write_errors
@@ -203,7 +204,7 @@ def _escalate(res, mode, threshold, tier2_max, budget_h, inv) -> dict:
     pos = {pid: k for k, pid in enumerate(inv.id)}
     at = np.array([pos[res["id"][k]] for k in idx], dtype=int)  # inventory rows of the candidates
     depth = inv.depth[at]
-    W = inv.bottom_width[at] + depth * (np.tan(np.radians(inv.theta_left[at])) + np.tan(np.radians(inv.theta_right[at])))
+    W = trapezoid_surface_width(inv.bottom_width[at], depth, inv.theta_left[at], inv.theta_right[at])
     fb = np.array([res["freeboard_m"][k] for k in idx], float)
     T1 = np.array([res["period_s"][k] for k in idx], float)
     cost = tier2_cost_hours(depth, fb, W, T1) if idx.size else np.array([])

@@ -20,7 +20,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..geometry import Section
+from ..geometry import Section, trapezoid_surface_width
 from ..rom import equivalent, table
 from ..rom.modes import FORMULA_WARNING_PCT, natural_modes
 from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT, nonlinearity, utilisation, verdicts
@@ -101,7 +101,7 @@ def screen(inv: Inventory, settings: Settings) -> dict:
     n = len(inv)
     g = settings.g
     L, h, tl, tr = inv.bottom_width, inv.depth, inv.theta_left, inv.theta_right
-    W = L + h * (np.tan(np.radians(tl)) + np.tan(np.radians(tr)))
+    W = trapezoid_surface_width(L, h, tl, tr)
     w = np.full((3, n), np.nan)  # omega of modes 1-3 [rad/s]
     Fl = np.zeros((3, n))  # shoreline wave-height factors [m], left and right
     Fr = np.zeros((3, n))

@@ -55,9 +55,6 @@ class Store:
     def rows(self, tier: int = 1) -> list[tuple]:
         return list(self.db.execute(f"SELECT {', '.join(RESULT_COLUMNS)} FROM results WHERE tier = ? ORDER BY row_index", (tier,)))
 
-    def count(self, tier: int = 1) -> int:
-        return int(self.db.execute("SELECT COUNT(*) FROM results WHERE tier = ?", (tier,)).fetchone()[0])
-
     def close(self) -> None:
         self.db.close()
 

@@ -10,7 +10,6 @@ import typer
 
 from ..errors import InputError, InputErrors, ReservoirSloshError
 
-EXIT_OK = 0
 EXIT_BAD_INPUT = 2
 EXIT_EXCEEDS = 3
 EXIT_FAILED = 4

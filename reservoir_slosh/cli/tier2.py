@@ -13,6 +13,8 @@ from .common import EXIT_INTERRUPTED, console
 def show_plan(plan, con) -> None:
     from rich.table import Table
 
+    from ..tier2.plan import EXPECTED_PPS
+
     t = Table(title="Tier 2 plan (resolved; every value can be set in the config's tier2 block)")
     t.add_column("quantity")
     t.add_column("value", justify="right")
@@ -25,7 +27,7 @@ def show_plan(plan, con) -> None:
     t.add_row("overflow zone left / right", " / ".join("yes" if z else "no" for z in plan.overflow_zone), "Tier 1 height >= freeboard / 2")
     t.add_row("speed of sound, time step", f"{plan.c0_m_s:.3g} m/s, {plan.dt_s:.3g} s", "max(10 x 2 sqrt(g f), sqrt(g h / 0.008))")
     t.add_row("steps (estimate)", f"{plan.steps_estimate}", "")
-    t.add_row("wall time (estimate)", f"{plan.wall_time_estimate_s:.0f} s", "0.9 M particle-steps/s")
+    t.add_row("wall time (estimate)", f"{plan.wall_time_estimate_s:.0f} s", f"{EXPECTED_PPS / 1e6:.1f} M particle-steps/s")
     con.print(t)
     for w in plan.warnings:
         con.print(f"[yellow]warning:[/] {w}")

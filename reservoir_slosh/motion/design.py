@@ -237,5 +237,3 @@ def read_table(path, damping: float = 0.05, units: str = "g") -> DesignSpectrum:
     T, S = read_profile(path)
     return from_table(T, S, damping, units, source=str(path))
 
-
-SPECTRA = ("eurocode8", "asce7", "jra", "table")

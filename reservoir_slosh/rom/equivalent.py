@@ -36,8 +36,3 @@ def wave_height_factor(surface_width, n=1):
     n = np.asarray(n)
     return np.where(n % 2 == 1, 4.0 * np.asarray(surface_width, dtype=float) / (n * np.pi) ** 2, 0.0)
 
-
-def trapezoid_omega(bottom_width, depth, theta_deg, n=1, g: float = G):
-    """Eqs. (18)-(20) directly from ``L`` [m], ``h`` [m] and theta [deg from vertical]."""
-    Lp = np.asarray(bottom_width, float) + 2.0 * np.asarray(depth, float) * np.tan(np.radians(theta_deg))
-    return omega(Lp, depth, n, g)

@@ -33,7 +33,7 @@ from ..motion.spectra import sdof_response
 from ..units import G
 from .modes import ModalResult
 
-COMBINATIONS = ("srss", "abs")
+COMBINATIONS = ("srss", "abs")  #: modal combination rules (config ``analysis.combination``)
 URSELL_LIMIT = 26.0
 STEEPNESS_LIMIT = 0.1
 
@@ -45,7 +45,7 @@ def combine(values: np.ndarray, method: str = "srss") -> float:
         return float(math.sqrt(float(np.sum(v * v))))
     if method == "abs":
         return float(np.sum(v))
-    raise InputError("analysis.combination", method, "srss or abs")
+    raise InputError("analysis.combination", method, " or ".join(COMBINATIONS))
 
 
 @dataclass(frozen=True)

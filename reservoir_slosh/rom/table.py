@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..geometry import Section
+from ..geometry import Section, trapezoid_surface_width
 from ..units import G
 from . import equivalent
 
@@ -138,7 +138,7 @@ def lookup(bottom_width, depth, theta_deg, n: int = 1, g: float = G):
         raise InputError("section", "zero-width or non-positive depth", "L >= 0, h > 0 and L > 0 when theta = 0")
     t = np.sqrt(q)
     sR, sF = _splines()
-    W = L + 2.0 * h * np.tan(np.radians(th))
+    W = trapezoid_surface_width(L, h, th)
     R = sR[n - 1].ev(th.ravel(), t.ravel()).reshape(th.shape)
     F = sF[n - 1].ev(th.ravel(), t.ravel()).reshape(th.shape) * W
     return R * equivalent.omega(W, h, n, g), F

@@ -1,4 +1,4 @@
-"""Tier 2: 2D weakly-compressible SPH of a reservoir cross-section (work in progress, issue 4).
+"""Tier 2's engine: 2D weakly-compressible SPH of a reservoir cross-section (docs/sph.md).
 
 Modules: :mod:`.kernels` (all numba code: smoothing kernels, cell lists, fluid
 and wall equations, the integrator step; kept in one module because numba's

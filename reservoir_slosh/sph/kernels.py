@@ -389,17 +389,6 @@ def column_height(x, z, rho, m, is_wall, xp, hw):
 
 
 @nb.njit(cache=True)
-def max_abs(a, is_wall):
-    v = 0.0
-    for i in range(a.size):
-        if not is_wall[i]:
-            t = abs(a[i])
-            if t > v:
-                v = t
-    return v
-
-
-@nb.njit(cache=True)
 def counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count):
     """O(N) cell list (counting sort); fills order/start/end/cid in place."""
     n = x.size

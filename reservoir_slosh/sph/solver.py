@@ -182,7 +182,6 @@ class Simulation:
         self.max_var = 0.0
         self.overflow_mass = np.zeros(2)  # kg/m removed on the left / right
         self.wall_time_s = 0.0
-        self.splash_floored = 0  # splash-particle density floorings (count)
         self.mass0 = float(np.sum(P.m[~P.is_wall]))
         self._allocate()
         order, _, _, _ = K.build_cells(P.x, P.z, self.x0, self.z0, cell, self.nx, self.nz)
@@ -287,7 +286,6 @@ class Simulation:
         low = fluid & (P.rho < 0.5 * s.rho0)
         if low.any():
             P.rho[low] = 0.5 * s.rho0
-            self.splash_floored += int(low.sum())
         self.max_var = max(self.max_var, var)
         if var > s.max_density_variation:
             raise SolverError(

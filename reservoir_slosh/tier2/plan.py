@@ -35,6 +35,7 @@ from ..errors import InputError
 
 EXPECTED_PPS = 2.0e6  # particle-steps/s of a Tier 2 run on the 2-core machine (benchmarks/tier2_tameike.py: 2.35 M measured; the machine varies)
 WALL_FACTOR = 1.5  # all particles / fluid particles (walls add about half again, measured on the example configs)
+MIN_PARTICLES_PER_DEPTH = 4  # coarser than this the water column is not resolved at all
 TAIL_PERIODS = 2.0  # default free-decay tail after the record [first-mode periods]
 SETTLE_PERIODS = 0.6  # default damped settling before the record [first-mode periods]
 
@@ -151,8 +152,8 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
     h = section.depth
     fb = (section.freeboard_left, section.freeboard_right)
     dx, rule, warnings = spacing(h, min(fb), t2)
-    if dx >= h / 2:
-        raise InputError("tier2.spacing_m", dx, f"< {h / 4:g} m (at least 4 particles over the depth {h:g} m)")
+    if dx > h / MIN_PARTICLES_PER_DEPTH * (1 + 1e-12):
+        raise InputError("tier2.spacing_m", dx, f"<= {h / MIN_PARTICLES_PER_DEPTH:g} m (at least {MIN_PARTICLES_PER_DEPTH} particles over the depth {h:g} m)")
     w1 = tier1["_modal"].omega_rad_s[0]
     T1 = 2 * math.pi / w1
     tail = TAIL_PERIODS * T1 if t2["tail_s"] is None else float(t2["tail_s"])

@@ -10,7 +10,9 @@
   0.9 T_1 forcing), i.e. where the linear Tier 1 height stops being safe;
 * :func:`speed_accuracy`: wall time and omega_1 error of every method on the same tanks.
 
-The thresholds found here are the warnings the tool gives (``FAILURE_LIMITS``), each tested.
+The thresholds found here are the warnings the tool gives (``rom.modes.FORMULA_WARNING_PCT`` and
+``FORMULA_SEVERE_PCT``, ``sph.solver.CFL_STABLE_MAX``, ``COMPRESSION_WARN`` and
+``ALPHA_DAMPING_WARN``), each tested.
 """
 
 from __future__ import annotations
@@ -21,13 +23,9 @@ import time
 import numpy as np
 
 from ..errors import SolverError
-from ..geometry import Section
+from ..geometry import Section, trapezoid_surface_width
 from ..sph import solver
 from ..sph.scene import build_particles
-
-# measured limits (docs/validation.md), used by sph.solver.settings_warnings and rom.modes
-FAILURE_LIMITS = {"equivalent_error_warn_pct": 2.0, "equivalent_error_severe_pct": 5.0, "cfl_max_stable": 0.3, "c0_min_factor": 10.0}
-
 
 def equivalent_error_map(thetas=None, l_over_h=None) -> dict:
     """Formula error [%] of omega_1 (equivalent tank vs exact) on a (theta, L/h) grid."""
@@ -42,7 +40,7 @@ def equivalent_error_map(thetas=None, l_over_h=None) -> dict:
     from ..rom import equivalent
 
     w_exact, _ = table.lookup(L.ravel(), np.full(L.size, h), TH.ravel(), 1)
-    W = L.ravel() + 2.0 * h * np.tan(np.radians(TH.ravel()))
+    W = trapezoid_surface_width(L.ravel(), h, TH.ravel())
     err = (100.0 * (equivalent.omega(W, h, 1) / w_exact - 1.0)).reshape(TH.shape)
     return {"theta_deg": thetas.tolist(), "L_over_h": l_over_h.tolist(), "error_pct": err.tolist(), "wall_time_s": time.perf_counter() - t0}
 
