@@ -316,7 +316,7 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
     ``_probes`` (time and elevations near both walls) for the renderers.
     """
     from .sph import solver
-    from .sph.identify import fit_damped
+    from .sph.identify import first_mode
     from .sph.scene import build_particles
 
     section = build_section(scene["section"], base)
@@ -348,11 +348,9 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
         duration = forcing + tail
     crest = max(section.freeboard_left, section.freeboard_right)
     P = build_particles(section, dx, crest=max(crest, 2 * dx), eta0=eta0)
-    st = scene["settings"]
-    if scene.get("scheme") == "paper":
-        settings = solver.paper_settings(cfl=st["cfl"], c0=st["c0"], contact_factor=st["contact_factor"])
-    else:
-        settings = solver.Settings(h_factor=st["h_factor"], alpha=st["alpha"], delta=st["delta"], cfl=st["cfl"], c0=st["c0"], contact_factor=st["contact_factor"])
+    from .sph.settings import from_block, settings_warnings
+
+    settings = from_block(dict(scene["settings"], scheme=scene["scheme"]))
     W = section.surface_width
     xs = _np.array([section.x_left + 0.1 * W, section.x_right - 0.1 * W])
     # elevation = column height minus the still-water column of the same particle lattice (removes the
@@ -361,20 +359,15 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
 
     still = build_particles(section, dx, crest=max(crest, 2 * dx))
     col0 = _K.column_height(still.x, still.z, _np.full(still.n, 1000.0), 1000.0 * still.vol, still.is_wall, xs, 2.0 * dx)
-    pre = solver.settings_warnings(settings, h)
+    pre = settings_warnings(settings, h)
     try:
         r = solver.run(P, settings, excitation, duration, probe_x=xs, depth=h, progress=progress)
     except SolverError as e:
         raise SolverError(str(e) + "".join(f"\nnote: {w}" for w in pre)) from None
     eta = r.probes - col0[None, :]
-    after = r.time_s >= forcing
-    omega = zeta = None
-    if after.sum() > 20:
-        sig = 0.5 * (eta[after, 1] - eta[after, 0])  # antisymmetric part: mode 1 of a symmetric section
-        try:
-            omega, zeta, _ = fit_damped(r.time_s[after], sig, w1)
-        except Exception:  # noqa: BLE001 - a fit that fails is reported as null, not as a crash
-            omega = zeta = None
+    fm = first_mode(r.time_s, eta[:, 0], eta[:, 1], w1, t_start=forcing)
+    omega, zeta = fm.omega_rad_s, fm.damping_ratio
+    flags = pre + r.flags + ([] if fm.identified else [f"omega_1 not identified: {fm.reason}"])
     return {
         "name": scene.get("name", ""),
         "section": section.describe(),
@@ -403,7 +396,7 @@ def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
         "wall_time_s": r.wall_time_s,
         "max_density_variation": r.max_density_variation,
         "mechanical_energy_change_j_per_m": r.energy_end_j_per_m - r.energy_start_j_per_m,
-        "flags": pre + r.flags,
+        "flags": flags,
         "probe_x_m": xs.tolist(),
         "_probes": (r.time_s, eta),
     }

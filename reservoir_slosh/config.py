@@ -392,7 +392,7 @@ SCENE = {
             **_sph_numerics(
                 alpha=(0.0, "Artificial viscosity."),
                 cfl=(0.25, "CFL number (measured stable to 1.0; a warning above)."),
-                c0="Speed of sound (0: automatic, 10 x sqrt(2 g h), sph.solver.auto_c0).",
+                c0="Speed of sound (0: automatic, 10 x sqrt(2 g h), sph.settings.auto_c0).",
             ),
         },
     ),

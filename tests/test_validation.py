@@ -16,6 +16,7 @@ from reservoir_slosh.errors import SolverError
 from reservoir_slosh.geometry import Section
 from reservoir_slosh.rom.modes import natural_modes
 from reservoir_slosh.sph import solver
+from reservoir_slosh.sph.settings import settings_warnings
 from reservoir_slosh.validation import maps
 
 
@@ -44,10 +45,10 @@ def test_equivalent_error_map_matches_the_exact_solver():
 
 # ------------------------------------------------------------------ SPH settings
 def test_sph_settings_in_failure_regions_warn():
-    assert any("stability limit" in w for w in solver.settings_warnings(solver.Settings(cfl=1.5), 0.5))
-    assert any("compresses the water" in w for w in solver.settings_warnings(solver.Settings(c0=5.0), 0.5))
-    assert any("damps the sloshing" in w for w in solver.settings_warnings(solver.Settings(alpha=0.2), 0.5))
-    assert solver.settings_warnings(solver.Settings(), 0.5) == []
+    assert any("stability limit" in w for w in settings_warnings(solver.Settings(cfl=1.5), 0.5))
+    assert any("compresses the water" in w for w in settings_warnings(solver.Settings(c0=5.0), 0.5))
+    assert any("damps the sloshing" in w for w in settings_warnings(solver.Settings(alpha=0.2), 0.5))
+    assert settings_warnings(solver.Settings(), 0.5) == []
 
 
 def test_a_blow_up_in_the_warned_region_names_the_warning(tmp_path):

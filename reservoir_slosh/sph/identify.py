@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -39,3 +40,42 @@ def fit_damped(t, y, omega_guess: float):
     zeta = math.exp(lz)
     wn = wd / math.sqrt(max(1.0 - zeta * zeta, 1e-12))
     return float(wn), float(zeta), float(abs(A_))
+
+
+@dataclass(frozen=True)
+class FirstMode:
+    """omega_1 [rad/s] and damping ratio identified from a free-surface signal, or ``None`` with the reason."""
+
+    omega_rad_s: float | None
+    damping_ratio: float | None
+    reason: str = ""
+
+    @property
+    def identified(self) -> bool:
+        return self.omega_rad_s is not None
+
+
+MIN_SAMPLES = 20  # fewer samples than this after t_start: no fit
+
+
+def first_mode(t, eta_left, eta_right, omega_guess: float, t_start: float = 0.0) -> FirstMode:
+    """First sloshing mode from the elevations at a left and a right station [m] over
+    ``t >= t_start`` [s]: the fit of :func:`fit_damped` to the antisymmetric part
+    ``(eta_right - eta_left) / 2`` (mode 1 of a symmetric section, with the right shore positive
+    as in ``rom`` mode shapes). A fit that fails or lands outside a physical range
+    (``omega`` within a factor 2 of the guess, damping below 0.5) is reported with its reason,
+    never as a number."""
+    t = np.asarray(t, float)
+    sel = t >= t_start
+    if sel.sum() <= MIN_SAMPLES:
+        return FirstMode(None, None, f"only {int(sel.sum())} probe samples after t = {t_start:.3g} s (need {MIN_SAMPLES + 1})")
+    sig = 0.5 * (np.asarray(eta_right, float)[sel] - np.asarray(eta_left, float)[sel])
+    if not np.all(np.isfinite(sig)) or np.ptp(sig) == 0.0:
+        return FirstMode(None, None, "the free-surface signal is constant or not finite")
+    try:
+        w, z, _ = fit_damped(t[sel], sig, omega_guess)
+    except (ValueError, np.linalg.LinAlgError, RuntimeError) as e:
+        return FirstMode(None, None, f"the damped-cosine fit failed ({e})")
+    if not (math.isfinite(w) and math.isfinite(z) and 0.5 < w / omega_guess < 2.0 and 0.0 <= z < 0.5):
+        return FirstMode(None, None, f"the fit is not a first-mode oscillation (omega {w:.4g} rad/s against {omega_guess:.4g} expected, damping {z:.3g})")
+    return FirstMode(w, z)

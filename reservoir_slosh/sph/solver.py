@@ -20,60 +20,9 @@ from ..errors import InputError, SolverError
 from . import kernels as K
 from .interrupt import uninterrupted
 from .scene import Particles
+from .settings import Settings, auto_c0, paper_settings
 
-
-@dataclass(frozen=True)
-class Settings:
-    """Numerical settings (defaults in ``docs/sph.md``)."""
-
-    h_factor: float = 2.0  # smoothing length / dx (1.3 gives +4 % in omega_1; see docs/sph.md)
-    kernel: str = "wendland"  # or "cubic"
-    c0: float = 0.0  # speed of sound [m/s]; 0 = automatic (10 x expected max speed)
-    alpha: float = 0.0  # artificial viscosity (fluid-fluid); 0.01 adds ~0.7 % damping to sloshing
-    delta: float = 0.1  # delta-SPH coefficient
-    cfl: float = 0.25
-    rho0: float = 1000.0
-    g: float = 9.81
-    gamma: float = 7.0
-    dt: float = 0.0  # 0 = from CFL / force criteria
-    max_density_variation: float = 0.05  # blow-up threshold (1 % is the accuracy flag)
-    block_steps: int = 50
-    scheme: str = "default"  # or "paper" (Ono et al. 2008): see paper_settings()
-    alpha_w: float = 0.0  # artificial viscosity fluid-wall (paper: 3.4)
-    p_min_factor: float = 0.0  # clip p below p_min_factor x B (0: no tension; -inf: none)
-    skin_factor: float = 0.1  # Verlet-list skin / h (0: rebuild the neighbour lists every step)
-    contact_factor: float = 0.0  # wall contact radius / dx (0: off, the default; 0.55 closes the first wall layer but cut overflow over a crest by 40 %, docs/sph.md)
-
-
-CFL_STABLE_MAX = 1.0  # measured: stable at 1.0; at 2.0 a blow-up or 2.6 % density variation (stability map, docs/validation.md); omega and damping unchanged 0.25-0.8
-COMPRESSION_WARN = 0.01  # hydrostatic compression g h / c0^2 above 1 %: inaccurate, and blow-ups follow (stability map)
-ALPHA_DAMPING_WARN = 0.05  # artificial viscosity above this damps sloshing visibly (docs/sph.md)
-
-
-def settings_warnings(s: "Settings", depth: float) -> list[str]:
-    """Warnings for settings in the regions where the stability map shows failure or loss of accuracy."""
-    out = []
-    if s.dt <= 0 and s.cfl > CFL_STABLE_MAX:
-        out.append(f"CFL {s.cfl:g} is above the measured stability limit {CFL_STABLE_MAX:g} (docs/validation.md): expect a blow-up")
-    if s.c0 > 0 and s.g > 0 and s.g * depth / s.c0**2 > COMPRESSION_WARN:
-        out.append(
-            f"speed of sound {s.c0:.3g} m/s compresses the water by about {100 * s.g * depth / s.c0**2:.1f} % under its own weight "
-            f"(> {100 * COMPRESSION_WARN:g} %; needs c0 >= {math.sqrt(s.g * depth / COMPRESSION_WARN):.3g} m/s): inaccurate and liable to blow up (docs/validation.md)"
-        )
-    if s.alpha > ALPHA_DAMPING_WARN:
-        out.append(f"artificial viscosity alpha = {s.alpha:g} (> {ALPHA_DAMPING_WARN:g}) damps the sloshing: wave heights will be low (unsafe)")
-    return out
-
-
-def paper_settings(**over) -> "Settings":
-    """The formulation of Ono, Ogata & Scawthorn (2008): summation density, cubic spline,
-    Tait gamma = 7, artificial viscosity alpha'_t = 0.49 (fluid-fluid) and alpha'_w = 3.4
-    (fluid-wall), beta = 0, negative pressure clipped to zero. (Their laminar viscosity,
-    mu = 0.001 Pa s, is negligible at these scales and omitted; their wall particles are
-    replaced by this engine's dummy walls.)"""
-    base = dict(scheme="paper", kernel="cubic", h_factor=1.3, alpha=0.49, alpha_w=3.4, delta=0.0, p_min_factor=0.0)
-    base.update(over)
-    return Settings(**base)
+__all__ = ["Excitation", "RunResult", "Settings", "Simulation", "paper_settings", "run"]
 
 
 @dataclass
@@ -90,11 +39,6 @@ class RunResult:
     energy_start_j_per_m: float = 0.0  # kinetic + potential energy of the fluid [J/m]
     energy_end_j_per_m: float = 0.0
     neighbour_builds: int = 0
-
-
-def auto_c0(depth: float, extra_speed: float = 0.0, g: float = 9.81) -> float:
-    """Speed of sound: 10 x the larger of sqrt(2 g depth) and any expected flow speed [m/s]."""
-    return 10.0 * max(math.sqrt(2.0 * g * depth), extra_speed)
 
 
 @dataclass(frozen=True)
@@ -240,6 +184,15 @@ class Simulation:
                 self._allocate()
             self.wall_time_s += time.perf_counter() - t_wall
 
+    def run_steps(self, n_steps: int, on_block=None, block: int | None = None) -> None:
+        """The time loop: advance until ``self.step == n_steps`` in blocks of ``block`` steps
+        (default ``settings.block_steps``), calling ``on_block(self)`` after each block."""
+        block = block or self.settings.block_steps
+        while self.step < n_steps:
+            self.advance(min(block, n_steps - self.step))
+            if on_block is not None:
+                on_block(self)
+
     def _advance_compiled(self, n_steps: int):
         P, s = self.P, self.settings
         return K.advance(
@@ -317,11 +270,12 @@ class Simulation:
         at 8 particles per depth, measured); returns the settling steps."""
         exc, self.excitation = self.excitation, Excitation.none()
         fac = math.exp(-rate * block * self.dt)
-        n = int(math.ceil(duration / self.dt / block))
-        for _ in range(n):
-            self.advance(block)
-            self.P.u *= fac
-            self.P.w *= fac
+
+        def damp(sim):
+            sim.P.u *= fac
+            sim.P.w *= fac
+
+        self.run_steps(self.step + block * int(math.ceil(duration / self.dt / block)), damp, block)
         steps = self.step
         self.P.u[:] = 0.0
         self.P.w[:] = 0.0
@@ -374,17 +328,18 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
     if duration <= 0:
         raise InputError("duration", duration, "> 0 s")
     sim = Simulation(P, settings, excitation, depth)
-    n_steps = int(math.ceil(duration / sim.dt))
     probe_x = np.asarray([] if probe_x is None else probe_x, float)
     times, probes = [], []
-    while sim.step < n_steps:
-        sim.advance(min(settings.block_steps, n_steps - sim.step))
+
+    def record(sim):
         P = sim.P
         if probe_x.size:
             probes.append(K.column_height(P.x, P.z, P.rho, P.m, P.is_wall, probe_x, 2.0 * P.dx))
         times.append(sim.t)
         if progress:
             progress(sim.t, duration, sim.step, sim.wall_time_s)
+
+    sim.run_steps(int(math.ceil(duration / sim.dt)), record)
     e_end = _energies(sim.P, settings.g)[1]
     pr = np.array(probes) if probes else np.zeros((len(times), probe_x.size))
     return RunResult(np.array(times), pr, sim.step, sim.wall_time_s, sim.max_var, sim.dt, sim.c0, sim.P.n, sim.flags(), sim.e_start, e_end, sim.builds)

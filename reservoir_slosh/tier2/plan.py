@@ -32,6 +32,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..sph.settings import from_block, settings_warnings
 
 EXPECTED_PPS = 2.0e6  # particle-steps/s of a Tier 2 run on the 2-core machine (benchmarks/tier2_tameike.py: 2.35 M measured; the machine varies)
 WALL_FACTOR = 1.5  # all particles / fluid particles (walls add about half again, measured on the example configs)
@@ -182,20 +183,15 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
             raise InputError("tier2.stations_x_m", x, f"inside the free surface ({section.x_left:g} to {section.x_right:g} m)")
         stations.append(x)
     snap = t2["snapshot_interval_s"] or max(0.02, T1 / 8)
-    settings = dict(scheme=t2["scheme"], h_factor=t2["h_factor"], alpha=t2["alpha"], delta=t2["delta"], cfl=t2["cfl"], c0=t2["c0"],
-                    contact_factor=t2["contact_factor"])  # fmt: skip
-    if t2["scheme"] == "paper":
-        settings.update(h_factor=1.3, alpha=0.49, delta=0.0)
     c0 = t2["c0"] or float(sound_speed(h, max(fb), g))
-    dt = float(time_step(dx, c0, settings["cfl"], settings["h_factor"], g))
+    st = from_block(t2, c0)
+    settings = st.to_block()
+    dt = float(time_step(dx, c0, st.cfl, st.h_factor, g))
     n_fluid = max(1, round(section.area / dx**2))  # the packed particles fill the wet area (sph.scene.build_particles)
     steps = int(math.ceil((duration + settle) / dt))
     est = WALL_FACTOR * n_fluid * steps / EXPECTED_PPS
     lid = res.get("lid_height")
-    from ..sph.solver import settings_warnings
-
-    p_settings = dict(settings)
-    warnings += settings_warnings(_settings(p_settings, c0), h)
+    warnings += settings_warnings(st, h)
     return Plan(
         spacing_m=dx, particles_per_depth=h / dx, particles_over_freeboard=min(fb) / dx, spacing_rule=rule,
         record_duration_s=record_duration_s, tail_s=tail, settle_s=settle, duration_s=duration, omega_1_rad_s=w1, period_1_s=T1,
@@ -206,15 +202,6 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
     )  # fmt: skip
 
 
-def _settings(s: dict, c0: float):
-    from ..sph import solver
-
-    contact = s.get("contact_factor", 0.0)  # plan.json files written before the option existed lack it
-    if s["scheme"] == "paper":
-        return solver.paper_settings(cfl=s["cfl"], c0=c0, contact_factor=contact)
-    return solver.Settings(h_factor=s["h_factor"], alpha=s["alpha"], delta=s["delta"], cfl=s["cfl"], c0=c0, contact_factor=contact)
-
-
 def solver_settings(plan: Plan):
-    """The :class:`~reservoir_slosh.sph.solver.Settings` of a plan."""
-    return _settings(plan.settings, plan.c0_m_s)
+    """The :class:`~reservoir_slosh.sph.settings.Settings` of a plan."""
+    return from_block(plan.settings, plan.c0_m_s)

@@ -125,21 +125,22 @@ def run(cfg: dict, base: Path, out: Path, progress=None, resume: bool = False, o
         _snapshot(sim, out, 0)
         n_snap = 1
         _checkpoint(sim, rows, out)  # from here on a Ctrl-C leaves a run that --resume continues
-    n_steps = int(math.ceil(plan.duration_s / sim.dt))
-    block = sim.settings.block_steps
     last_ckpt = time.perf_counter()
+
+    def on_block(sim):
+        nonlocal n_snap, last_ckpt
+        rows.append(PR.row(sim.t, _measure(sim, geom), lid))
+        if sim.t >= n_snap * plan.snapshot_interval_s - 0.5 * sim.dt:
+            _snapshot(sim, out, n_snap)
+            n_snap += 1
+        if time.perf_counter() - last_ckpt > plan.checkpoint_interval_s:
+            _checkpoint(sim, rows, out)
+            last_ckpt = time.perf_counter()
+        if progress:
+            progress(sim.t, plan.duration_s, sim.step, sim.wall_time_s)
+
     try:
-        while sim.step < n_steps:
-            sim.advance(min(block, n_steps - sim.step))
-            rows.append(PR.row(sim.t, _measure(sim, geom), lid))
-            if sim.t >= n_snap * plan.snapshot_interval_s - 0.5 * sim.dt:
-                _snapshot(sim, out, n_snap)
-                n_snap += 1
-            if time.perf_counter() - last_ckpt > plan.checkpoint_interval_s:
-                _checkpoint(sim, rows, out)
-                last_ckpt = time.perf_counter()
-            if progress:
-                progress(sim.t, plan.duration_s, sim.step, sim.wall_time_s)
+        sim.run_steps(int(math.ceil(plan.duration_s / sim.dt)), on_block)
     except KeyboardInterrupt:
         _checkpoint(sim, rows, out)
         _write_probes(out, rows, plan, lid)
@@ -193,7 +194,7 @@ def linear_history(tier1: dict, rec, plan: Plan, g: float):
 def summarise(cfg, tier1, rec, section, plan: Plan, sim, rows: np.ndarray) -> dict:
     """summary.json of a finished run."""
     from ..rom.response import verdict as verdict_of
-    from ..sph.identify import fit_damped
+    from ..sph.identify import first_mode
     from .discrepancy import tier_discrepancy
 
     t = rows[:, PR.col("time_s")]
@@ -213,14 +214,8 @@ def summarise(cfg, tier1, rec, section, plan: Plan, sim, rows: np.ndarray) -> di
     util = max(runup_max[s] / fb[s] if fb[s] > 0 else math.inf for s in fb)
     verdict = "EXCEEDS" if (vol_m > 0 or events) else verdict_of(util, cfg["analysis"]["marginal_utilisation"])
     # identified first mode: antisymmetric part of the shore stations over the free-decay tail
-    after = t >= plan.record_duration_s
-    omega = zeta = None
-    if after.sum() > 20:
-        sig = 0.5 * (eta[after, 0] - eta[after, 2])
-        try:
-            omega, zeta, _ = fit_damped(t[after], sig, plan.omega_1_rad_s)
-        except Exception:  # noqa: BLE001 - a fit that fails is reported as null, not as a crash
-            omega = zeta = None
+    fm = first_mode(t, eta[:, 0], eta[:, 2], plan.omega_1_rad_s, t_start=plan.record_duration_s)
+    omega, zeta = fm.omega_rad_s, fm.damping_ratio
     g = cfg["analysis"]["g"]
     lin = linear_history(tier1, rec, plan, g)
     warnings = list(plan.warnings) + sim.flags()
@@ -229,7 +224,7 @@ def summarise(cfg, tier1, rec, section, plan: Plan, sim, rows: np.ndarray) -> di
             warnings.append(f"water overtopped the {side} crest, where Tier 1 did not expect it (no crest platform was built there): "
                             f"the volume is counted at the crest line; rerun with tier2.overflow_zone: both")  # fmt: skip
     if omega is None:
-        warnings.append("omega_1 could not be identified from the free-decay tail (too short or too small a motion): raise tier2.tail_s")
+        warnings.append(f"omega_1 could not be identified from the free-decay tail ({fm.reason}): raise tier2.tail_s")
     summary = {
         "name": cfg.get("name", ""),
         "tier": 2,

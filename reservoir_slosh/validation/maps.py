@@ -11,7 +11,7 @@
 * :func:`speed_accuracy`: wall time and omega_1 error of every method on the same tanks.
 
 The thresholds found here are the warnings the tool gives (``rom.modes.FORMULA_WARNING_PCT`` and
-``FORMULA_SEVERE_PCT``, ``sph.solver.CFL_STABLE_MAX``, ``COMPRESSION_WARN`` and
+``FORMULA_SEVERE_PCT``, ``sph.settings.CFL_STABLE_MAX``, ``COMPRESSION_WARN`` and
 ``ALPHA_DAMPING_WARN``), each tested.
 """
 
