@@ -1,20 +1,21 @@
 """The public API: the only place that combines the tiers.
 
-Every function takes domain objects (or plain values), returns plain results
-(dicts / dataclasses with unit-suffixed keys) and never prints.
+Entry points: :func:`frequency` (natural modes of a section), :func:`assess` (Tier 1 of a
+config, a :class:`~reservoir_slosh.tier1.results.Tier1Result`), :func:`run_tier2` (Tier 2 of a
+config into a run folder), :func:`simulate` (an SPH scene). Each takes a validated config
+(``config.py``) or domain objects, returns a typed result with ``to_json()`` and never prints.
+The builders below turn config blocks into domain objects (section, record, spectrum).
 """
 
 from __future__ import annotations
 
-import math as _math
-import time as _time
 from pathlib import Path as _Path
 
-import numpy as _np
-
-from .errors import InputError, SolverError
+from .errors import InputError
 from .geometry import Section
+from .provenance import provenance
 from .rom.modes import METHODS, ModalResult, natural_modes
+from .tier1.results import Tier1Result, Tier1Settings
 from .units import G
 
 
@@ -41,14 +42,7 @@ def frequency(section: Section, method: str = "exact", n_modes: int = 3, g: floa
     return natural_modes(section, method, n_modes, g, **(options if method == "exact" else {}))
 
 
-# ---------------------------------------------------------------------- Tier 1 assessment
-REFERENCES = [
-    "Ono, K., Ogata, M., Scawthorn, C. (2008). Sloshing of water in reservoirs with sloping walls (equivalent tank, eqs. 18-20).",
-    "Nigam, N. C., Jennings, P. C. (1969). Calculation of response spectra from strong-motion earthquake records. BSSA 59(2).",
-    "Lamb, H. (1932). Hydrodynamics, 6th ed., sec. 257-258 (rectangular and 45-degree V sections).",
-]
-
-
+# ---------------------------------------------------------------------- config blocks -> domain objects
 def build_section(res: dict, base: _Path | None = None) -> Section:
     """Section from a validated ``reservoir`` config block."""
     base = base or _Path(".")
@@ -117,286 +111,62 @@ def build_spectrum(sp: dict, base: _Path | None = None):
     return design.read_table(base / sp["file"], sp["damping"], sp["units"])
 
 
-def dominant_periods(record, n: int = 3, t_min: float = 0.05, t_max: float = 200.0) -> list[float]:
-    """Periods [s] of the ``n`` largest peaks of the record's smoothed Fourier amplitude spectrum."""
-    a = record.acc
-    nfft = 1 << int(_math.ceil(_math.log2(max(8 * a.size, 1024))))
-    amp = _np.abs(_np.fft.rfft(a, nfft))
-    f = _np.fft.rfftfreq(nfft, record.dt)
-    k = max(1, int(round(0.02 / (f[1] - f[0]))))  # 0.02 Hz running mean
-    sm = _np.convolve(amp, _np.ones(k) / k, mode="same")
-    sel = (f >= 1.0 / t_max) & (f <= 1.0 / t_min)
-    idx = _np.flatnonzero(sel)
-    if idx.size < 3:
-        return []
-    s = sm[idx]
-    peaks = idx[1:-1][(s[1:-1] > s[:-2]) & (s[1:-1] >= s[2:])]
-    peaks = peaks[_np.argsort(sm[peaks])[::-1]]
-    out: list[float] = []
-    for p in peaks:
-        T = 1.0 / f[p]
-        if all(abs(T / q - 1) > 0.15 for q in out):
-            out.append(float(T))
-        if len(out) == n:
-            break
-    return out
-
-
-def assess(cfg: dict, base: _Path | None = None) -> dict:
-    """Tier 1 assessment of a validated config (see ``docs/tier1.md``).
-
-    Returns a JSON-ready dict with the modes, spectral accelerations, shoreline
-    wave heights, freeboard utilisation and verdict, resonance ratios, the
-    equivalent-tank comparison, nonlinearity flags and warnings.
-    """
-    from .motion.spectra import response_spectrum
-    from .rom import response as resp
-
-    t0 = _time.perf_counter()
-    an = cfg["analysis"]
-    g = an["g"]
-    zeta = an["damping"]
-    section = build_section(cfg["reservoir"], base)
-    warnings: list[str] = []
-    method = an["mode_method"]
-    if method == "table" and not (section.kind == "trapezoid" and section.is_symmetric):
-        warnings.append("mode_method table applies to symmetric trapezoids only; exact used")
-        method = "exact"
-    n_modes = an["modes"] if method != "table" else min(an["modes"], 3)
-    modal = natural_modes(section, method, n_modes, g)
-    warnings += list(modal.warnings)
-    periods = _np.array(modal.period_s)
-    eq_modal = natural_modes(section, "equivalent", n_modes, g, reference=modal) if method != "equivalent" else modal
+def site_demand(cfg: dict, base: _Path | None = None):
+    """The Tier 1 site demand (:class:`~reservoir_slosh.motion.site.SpectralDemand`) of a validated
+    config: its design spectrum, or its processed record, at the sloshing damping ratio."""
+    from .motion import site
 
     gm = cfg["ground_motion"]
-    record = None
+    zeta = cfg["analysis"]["damping"]
     if gm["spectrum"] is not None:
-        spec = build_spectrum(gm["spectrum"], base)
-
-        def sa_at(T):
-            v = spec.sa(T, zeta)
-            return v.sa_m_s2, v.extrapolated
-
-        gm_out = {"kind": "spectrum", "spectrum": spec.describe()}
-        band = spec.plateau_s
-        dom: list[float] = []
-    else:
-        record = load_record(gm["record"], base, cfg["reservoir"]["azimuth_deg"])
-        rs_grid = response_spectrum(record, None, zeta)
-        i = int(_np.argmax(rs_grid.psa_m_s2))
-        band = rs_grid.peak_band()
-
-        def sa_at(T):
-            rs = response_spectrum(record, T, zeta)
-            return rs.psa_m_s2, _np.zeros(len(rs.period_s), bool)
-
-        dom = dominant_periods(record)
-        gm_out = {"kind": "record", "record": record.describe(), "spectrum_peak_period_s": float(rs_grid.period_s[i])}
-        if record.duration < periods[0]:
-            warnings.append(
-                f"the record ({record.duration:.1f} s) is shorter than the first sloshing period ({periods[0]:.1f} s): "
-                "the response is governed by the free vibration after the shaking"
-            )
-    sa, ext = sa_at(periods)
-    if _np.any(ext):
-        warnings.append(
-            "long-period rule used (constant spectral displacement beyond the spectrum's last period "
-            f"{spec.t_max:g} s) for mode(s) " + ", ".join(str(k + 1) for k in _np.flatnonzero(ext))
-        )
-    heights = resp.spectral_wave_heights(modal, sa, an["combination"], g)
-
-    r = cfg["reservoir"]
-    fb_l = section.freeboard_left
-    fb_r = section.freeboard_right
-    ut_l, ut_r, ut = resp.utilisation(heights.left_m, heights.right_m, fb_l, fb_r)
-    verdict = resp.verdict(ut, an["marginal_utilisation"])
-
-    modes_out = []
-    for k, m in enumerate(modal.modes):
-        d = m.to_dict()
-        d.update(
-            sa_m_s2=float(sa[k]),
-            sa_g=float(sa[k] / g),
-            long_period_rule=bool(ext[k]),
-            wave_height_left_m=heights.modal_left_m[k],
-            wave_height_right_m=heights.modal_right_m[k],
-            ratio_to_peak_band_low=float(periods[k] / band[0]),
-            ratio_to_peak_band_high=float(periods[k] / band[1]),
-            in_peak_band=bool(0.8 * band[0] <= periods[k] <= 1.2 * band[1]),
-            ratio_to_record_dominant=[float(periods[k] / p) for p in dom],
-        )
-        modes_out.append(d)
-
-    # the equivalent-tank answer and what it changes
-    T_eq = _np.array(eq_modal.period_s)
-    sa_eq, _ = sa_at(T_eq)
-    h_eq = resp.spectral_wave_heights(eq_modal, sa_eq, an["combination"], g)
-    ut_eq = resp.utilisation(h_eq.left_m, h_eq.right_m, fb_l, fb_r)[2]
-    comparison = {
-        "mode_method": method,
-        "period_1_s": float(periods[0]),
-        "equivalent_period_1_s": float(T_eq[0]),
-        "formula_error_omega_1_pct": float(modal.formula_error_pct[0]),
-        "sa_1_m_s2": float(sa[0]),
-        "equivalent_sa_1_m_s2": float(sa_eq[0]),
-        "sa_change_pct": float(100.0 * (sa_eq[0] / sa[0] - 1.0)) if sa[0] > 0 else None,
-        "equivalent_wave_height_m": h_eq.max_m,
-        "equivalent_utilisation": ut_eq,
-        "equivalent_verdict": resp.verdict(ut_eq, an["marginal_utilisation"]),
-    }
-    comparison["verdict_changes"] = comparison["equivalent_verdict"] != verdict
-
-    nl = resp.nonlinearity(heights.max_m, section.depth, section.surface_width)
-    reasons = []
-    if verdict == "EXCEEDS":
-        reasons.append("linear wave exceeds the freeboard: Tier 2 gives the overflow volume")
-    if verdict in ("MARGINAL", "EXCEEDS") and (nl["steep"] or nl["shallow_nonlinear"]):
-        reasons.append("nonlinear wave (H/h or Ursell number above its limit) near the freeboard")
-    if verdict in ("MARGINAL", "EXCEEDS") and any(m["in_peak_band"] for m in modes_out[:1]) and record is not None:
-        reasons.append("first mode resonant with the record: build-up over many cycles")
-    if nl["steep"]:
-        warnings.append(f"wave height / depth = {nl['height_over_depth']:.2f} > {resp.STEEPNESS_LIMIT:g}: linear theory is unreliable")
-    if nl["shallow_nonlinear"]:
-        warnings.append(f"Ursell number {nl['ursell']:.0f} > {resp.URSELL_LIMIT:g}: shallow-water nonlinearity is significant")
-
-    out = {
-        "name": cfg.get("name", ""),
-        "tier": 1,
-        "verdict": verdict,
-        "section": section.describe(),
-        "ground_motion": gm_out,
-        "damping": zeta,
-        "combination": an["combination"],
-        "mode_method": method,
-        "modes": modes_out,
-        "wave_height_m": {"left": heights.left_m, "right": heights.right_m, "max": heights.max_m},
-        "freeboard_m": {"left": fb_l, "right": fb_r},
-        "utilisation": {"left": ut_l, "right": ut_r, "max": ut},
-        "margin_m": {"left": fb_l - heights.left_m, "right": fb_r - heights.right_m},
-        "marginal_utilisation": an["marginal_utilisation"],
-        "freeboard_equivalent_sa_m_s2": (
-            float(min(fb_l, fb_r) * g / abs(modal.modes[0].wave_height_factor_right_m)) if modal.modes[0].wave_height_factor_right_m else None
-        ),
-        "resonance": {"peak_band_s": list(band), "record_dominant_periods_s": dom},
-        "method_comparison": comparison,
-        "nonlinearity": nl,
-        "tier2_recommended": bool(reasons),
-        "tier2_reasons": reasons,
-        "warnings": warnings,
-        "references": REFERENCES,
-    }
-    if record is not None:
-        tail = gm["record"].get("tail_s")
-        tail = 3.0 * float(periods[0]) if tail is None else tail
-        th = resp.modal_time_history(modal, record.padded(tail).acc, record.dt, zeta, g)
-        pk = th.peaks()
-        out["time_history"] = {"tail_s": tail, "peak_left_m": pk["left_m"], "peak_right_m": pk["right_m"], "modal_peak_right_m": pk["modal_right_m"]}
-        out["_time_history"] = th  # not serialised (renderers use it for plots)
-    if r.get("length"):
-        out["pond_length_m"] = r["length"]
-    out["wall_time_s"] = _time.perf_counter() - t0
-    out["_section"] = section
-    out["_record"] = record  # the processed record (Tier 2 runs under it; None for a spectrum)
-    out["_modal"] = modal
-    out["_spectrum_fn"] = sa_at
-    return out
+        return site.from_design(build_spectrum(gm["spectrum"], base), zeta)
+    return site.from_record(load_record(gm["record"], base, cfg["reservoir"]["azimuth_deg"]), zeta)
 
 
-def public(result: dict) -> dict:
-    """The JSON-serialisable part of a result (drops keys starting with ``_``)."""
-    return {k: v for k, v in result.items() if not k.startswith("_")}
+def assess(cfg: dict, base: _Path | None = None, config_file=None) -> Tier1Result:
+    """Tier 1 assessment of a validated config (``docs/tier1.md``)."""
+    from .tier1.assessment import assess as tier1_assess
+
+    return tier1_assess(
+        build_section(cfg["reservoir"], base), site_demand(cfg, base),
+        Tier1Settings.from_config(cfg["analysis"], cfg["ground_motion"]["record"]), cfg.get("name", ""),
+        cfg["reservoir"].get("length"), provenance(cfg, config_file),
+    )  # fmt: skip
 
 
-# ---------------------------------------------------------------------- Tier 2 engine runs (issue 4)
-def simulate(scene: dict, base: _Path | None = None, progress=None) -> dict:
-    """Run an SPH scene (validated by :func:`reservoir_slosh.config.load_scene`).
+# ---------------------------------------------------------------------- Tier 2
+def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | None = None, progress=None, on_plan=None,
+              resume: bool = False, config_file=None):  # fmt: skip
+    """Tier 2 of a validated config into the run folder ``out`` (``docs/tier2.md``): the Tier 1
+    result (computed unless given), the plan (printed through ``on_plan(plan)``; on ``resume``
+    the interrupted run's own plan), the SPH run. Returns a :class:`~reservoir_slosh.tier2.results.Tier2Result`."""
+    from .tier2 import run as tier2_run
 
-    Returns a JSON-ready summary (resolved settings, identified frequency and
-    damping, particles, steps, wall time, maximum density variation) plus
-    ``_probes`` (time and elevations near both walls) for the renderers.
-    """
-    from .sph import solver
-    from .sph.identify import first_mode
-    from .sph.scene import build_particles
+    tier2_run.require_record(cfg)
+    tier1 = tier1 if tier1 is not None else assess(cfg, base, config_file)
+    vert = cfg["ground_motion"].get("vertical")
+    vertical = load_record(vert, base, 0.0) if vert else None
+    plan = tier2_run.load_plan(out) if resume else plan_tier2(cfg, tier1)
+    if on_plan is not None:
+        on_plan(plan)
+    return tier2_run.execute(cfg, tier1, plan, out, vertical, progress, resume, provenance(cfg, config_file))
 
-    section = build_section(scene["section"], base)
-    res = scene["resolution"]
-    h = section.depth
-    dx = res["spacing_m"] or h / res["particles_per_depth"]
-    modal = natural_modes(section, "exact", max(3, scene["excitation"]["mode"]))
-    w1 = modal.omega_rad_s[0]
-    T1 = 2 * _math.pi / w1
+
+def plan_tier2(cfg: dict, tier1: Tier1Result):
+    """The Tier 2 plan (:class:`~reservoir_slosh.tier2.plan.Plan`) of a validated config with a record,
+    from its Tier 1 result: what the run will model, and its estimated cost."""
+    from .tier2 import plan as tier2_plan
+    from .tier2.run import require_record
+
+    require_record(cfg)
+    return tier2_plan.make_plan(cfg, tier1, tier1.record.duration)
+
+
+def simulate(scene: dict, base: _Path | None = None, progress=None):
+    """Run an SPH scene (validated by :func:`reservoir_slosh.config.load_scene`); returns a
+    :class:`~reservoir_slosh.tier2.results.SceneResult`."""
+    from .tier2.scene_run import run_scene
+
     ex = scene["excitation"]
-    eta0 = None
-    if ex["type"] == "free_decay":
-        m = modal.modes[ex["mode"] - 1]
-        A = ex["amplitude_m"]
-        eta0 = lambda x: A * _np.interp(x, m.surface_x_m, m.surface_shape)  # noqa: E731
-        excitation = solver.Excitation.none()
-        forcing = 0.0
-        duration = ex["duration_s"] or 8 * 2 * _math.pi / m.omega_rad_s
-    elif ex["type"] == "harmonic":
-        excitation = solver.Excitation.harmonic(ex["amplitude_m"], ex["period_s"], ex["duration_s"])
-        forcing = ex["duration_s"]
-        tail = 6 * T1 if ex["tail_s"] is None else ex["tail_s"]
-        duration = forcing + tail
-    else:
-        rec = load_record(ex["record"], base, scene["section"]["azimuth_deg"])
-        excitation = solver.Excitation.from_record(rec)
-        forcing = rec.duration
-        tail = 6 * T1 if ex["tail_s"] is None else ex["tail_s"]
-        duration = forcing + tail
-    crest = max(section.freeboard_left, section.freeboard_right)
-    P = build_particles(section, dx, crest=max(crest, 2 * dx), eta0=eta0)
-    from .sph.settings import from_block, settings_warnings
-
-    settings = from_block(dict(scene["settings"], scheme=scene["scheme"]))
-    W = section.surface_width
-    xs = _np.array([section.x_left + 0.1 * W, section.x_right - 0.1 * W])
-    # elevation = column height minus the still-water column of the same particle lattice (removes the
-    # bias of the lattice along sloping banks)
-    from .sph import kernels as _K
-
-    still = build_particles(section, dx, crest=max(crest, 2 * dx))
-    col0 = _K.column_height(still.x, still.z, _np.full(still.n, 1000.0), 1000.0 * still.vol, still.is_wall, xs, 2.0 * dx)
-    pre = settings_warnings(settings, h)
-    try:
-        r = solver.run(P, settings, excitation, duration, probe_x=xs, depth=h, progress=progress)
-    except SolverError as e:
-        raise SolverError(str(e) + "".join(f"\nnote: {w}" for w in pre)) from None
-    eta = r.probes - col0[None, :]
-    fm = first_mode(r.time_s, eta[:, 0], eta[:, 1], w1, t_start=forcing)
-    omega, zeta = fm.omega_rad_s, fm.damping_ratio
-    flags = pre + r.flags + ([] if fm.identified else [f"omega_1 not identified: {fm.reason}"])
-    return {
-        "name": scene.get("name", ""),
-        "section": section.describe(),
-        "resolved": {
-            "spacing_m": dx,
-            "particles_per_depth": h / dx,
-            "h_factor": settings.h_factor,
-            "c0_m_s": r.c0,
-            "dt_s": r.dt,
-            "duration_s": duration,
-            "forcing_s": forcing,
-            "scheme": settings.scheme,
-            "kernel": settings.kernel,
-            "alpha": settings.alpha,
-            "alpha_w": settings.alpha_w,
-            "delta": settings.delta,
-            "cfl": settings.cfl,
-        },
-        "omega_exact_rad_s": w1,
-        "omega_identified_rad_s": omega,
-        "damping_ratio_identified": zeta,
-        "omega_error_pct": None if omega is None else 100 * (omega / w1 - 1),
-        "particles": r.particles,
-        "fluid_particles": int((~P.is_wall).sum()),
-        "steps": r.steps,
-        "wall_time_s": r.wall_time_s,
-        "max_density_variation": r.max_density_variation,
-        "mechanical_energy_change_j_per_m": r.energy_end_j_per_m - r.energy_start_j_per_m,
-        "flags": flags,
-        "probe_x_m": xs.tolist(),
-        "_probes": (r.time_s, eta),
-    }
+    rec = load_record(ex["record"], base, scene["section"]["azimuth_deg"]) if ex["type"] == "record" else None
+    return run_scene(build_section(scene["section"], base), scene, rec, progress)

@@ -271,6 +271,15 @@ def _read_yaml(path: str | Path, what: str) -> tuple[Any, Path]:
         raise InputError(where, getattr(e, "problem", str(e)), "valid YAML", source=str(p)) from None
 
 
+def load_any(path: str | Path) -> tuple[str, dict, Path]:
+    """An assessment config (``"assess"``, it has a ``reservoir`` block) or an SPH scene
+    (``"scene"``), validated; returns (kind, the resolved dict, the file's folder)."""
+    data, p = _read_yaml(path, "config")
+    if isinstance(data, dict) and "reservoir" in data:
+        return "assess", *load(p)
+    return "scene", *load_scene(p)
+
+
 def load(path: str | Path) -> tuple[dict, Path]:
     """Read and validate a YAML config; returns the resolved dict and the config's folder."""
     data, p = _read_yaml(path, "config")

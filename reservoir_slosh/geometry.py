@@ -232,6 +232,21 @@ class Section:
         """
         return self.surface_width, self.depth
 
+    def to_dict(self) -> dict:
+        """Everything that defines the section (:meth:`from_dict` rebuilds it exactly)."""
+        return {"kind": self.kind, "bed": self.bed.tolist(), "freeboard_left": self.freeboard_left, "freeboard_right": self.freeboard_right,
+                "bottom_width": self.bottom_width, "theta_left_deg": self.theta_left_deg, "theta_right_deg": self.theta_right_deg}  # fmt: skip
+
+    @classmethod
+    def from_dict(cls, d: dict) -> "Section":
+        """The section written by :meth:`to_dict` (a run folder's ``section.json``)."""
+        nan = math.nan
+        num = lambda k: nan if d.get(k) is None else float(d[k])  # noqa: E731 - JSON writes NaN as null
+        bed = np.asarray(d["bed"], float)
+        if bed.ndim != 2 or bed.shape[1] != 2 or len(bed) < 3 or d.get("kind") not in ("trapezoid", "polygon"):
+            raise InputError("section", "malformed section.json", "a section written by this tool")
+        return cls(d["kind"], bed, num("freeboard_left"), num("freeboard_right"), num("bottom_width"), num("theta_left_deg"), num("theta_right_deg"))
+
     def describe(self) -> dict:
         """Plain-dict summary of the section (SI units, unit-suffixed keys)."""
         d = {

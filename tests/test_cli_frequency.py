@@ -10,7 +10,7 @@ from typer.testing import CliRunner
 from reservoir_slosh import api
 from reservoir_slosh.cli.main import app
 from reservoir_slosh.geometry import Section
-from reservoir_slosh.render.jsonout import to_jsonable
+from reservoir_slosh.jsonio import to_jsonable
 
 runner = CliRunner()
 

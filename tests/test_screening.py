@@ -47,7 +47,7 @@ def test_bad_rows_reported_good_rows_screened(tmp_path):
     assert errs[0]["value"] == "-2" and "> 0" in errs[0]["why"]
     rows = read_csv(tmp_path / "o" / "results.csv")
     assert [r["id"] for r in rows] == [f"P000{k}" for k in range(1, 8)]
-    for col in ("id", "period_s", "sa_m_s2", "wave_height_m", "freeboard_m", "utilisation", "verdict", "tier", "warnings"):
+    for col in ("id", "period_s", "psa_m_s2", "wave_height_m", "freeboard_m", "utilisation", "verdict", "tier", "warnings"):
         assert col in rows[0]
 
 
@@ -56,7 +56,7 @@ def test_batch_equals_single_assessment(tmp_path):
     run(EXAMPLE, tmp_path / "o", plots=False)
     row = read_csv(tmp_path / "o" / "results.csv")[0]
     cfg, base = config.load(ROOT / "configs" / "tameike_jra_level2.yaml")
-    r = api.public(api.assess(cfg, base))
+    r = api.assess(cfg, base).to_json()
     assert float(row["period_s"]) == pytest.approx(r["modes"][0]["period_s"], rel=2e-3)
     assert float(row["wave_height_m"]) == pytest.approx(r["wave_height_m"]["max"], rel=4e-3)
     assert row["verdict"] == r["verdict"]
@@ -159,13 +159,13 @@ def test_record_and_table_spectrum_references(tmp_path):
     run(inv, tmp_path / "o", plots=False)
     rows = {r["id"]: r for r in read_csv(tmp_path / "o" / "results.csv")}
     cfg, base = config.load(ROOT / "configs" / "treatment_basin_kobe.yaml")
-    single = api.public(api.assess(cfg, base))
+    single = api.assess(cfg, base).to_json()
     # the batch interpolates the record's spectrum on a 240-period grid: within 1 %
     assert float(rows["R1"]["wave_height_m"]) == pytest.approx(single["wave_height_m"]["max"], rel=0.01)
     # table: Sa at T1 follows the constant-Sd rule beyond 4 s, converted from 5 % to 0.5 % with eta
     T1 = float(rows["T1"]["period_s"])
     eta = (10 / 5.5) ** 0.5
-    assert float(rows["T1"]["sa_m_s2"]) == pytest.approx(0.25 * 9.81 * (4.0 / T1) ** 2 * eta, rel=1e-6)
+    assert float(rows["T1"]["psa_m_s2"]) == pytest.approx(0.25 * 9.81 * (4.0 / T1) ** 2 * eta, rel=1e-6)
     assert "long-period rule" in rows["T1"]["warnings"]
 
 

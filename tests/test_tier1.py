@@ -16,7 +16,7 @@ from reservoir_slosh.errors import InputErrors
 from reservoir_slosh.geometry import Section
 from reservoir_slosh.motion.readers import read_record
 from reservoir_slosh.motion.spectra import response_spectrum
-from reservoir_slosh.render.jsonout import to_jsonable
+from reservoir_slosh.jsonio import to_jsonable
 from reservoir_slosh.rom import response
 from reservoir_slosh.rom.modes import natural_modes
 
@@ -47,7 +47,7 @@ def test_rectangle_by_hand(tmp_path):
     """Rectangle, mode 1: eta = (4 L / pi^2) Sa(T1) / g, with EC8 Sa at 0.5 % read by hand (docs/tier1.md)."""
     p = write_cfg(tmp_path, rect_cfg())
     cfg, base = config.load(p)
-    r = api.assess(cfg, base)
+    r = api.assess(cfg, base).to_json()
     L, h, g = 20.0, 5.0, 9.81
     k = math.pi / L
     T1 = 2 * math.pi / math.sqrt(g * k * math.tanh(k * h))
@@ -55,7 +55,7 @@ def test_rectangle_by_hand(tmp_path):
     # EC8 type 1 ground C: S 1.15, TC 0.6, TD 2.0; T1 > 4 s -> constant-Sd rule from 4 s
     ag = 0.3 * g
     sa = ag * 1.15 * math.sqrt(10 / 5.5) * 2.5 * 0.6 * 2.0 / 16.0 * (4.0 / T1) ** 2
-    assert r["modes"][0]["sa_m_s2"] == pytest.approx(sa, rel=1e-4)  # Sa ~ T^-2; FE T1 to 1e-5
+    assert r["modes"][0]["psa_m_s2"] == pytest.approx(sa, rel=1e-4)  # PSa ~ T^-2; FE T1 to 1e-5
     assert r["wave_height_m"]["right"] == pytest.approx(4 * L / math.pi**2 * sa / g, rel=5e-4)
     assert r["modes"][0]["long_period_rule"]
     assert any("long-period rule" in w for w in r["warnings"])
@@ -86,7 +86,7 @@ def test_verdicts_and_utilisation():
 def test_example_configs_run():
     for name in ("tameike_jra_level2.yaml", "treatment_basin_kobe.yaml"):
         cfg, base = config.load(ROOT / "configs" / name)
-        r = api.public(api.assess(cfg, base))
+        r = api.assess(cfg, base).to_json()
         assert r["verdict"] in ("PASS", "MARGINAL", "EXCEEDS")
         assert len(r["modes"]) == 3
         json.dumps(to_jsonable(r))
@@ -148,9 +148,10 @@ def test_cli_assess_json_equals_api(tmp_path):
     assert res.exit_code == 0, res.output
     d = json.loads(res.stdout)
     cfg, base = config.load(p)
-    expect = json.loads(json.dumps(to_jsonable(api.public(api.assess(cfg, base)))))
-    d.pop("wall_time_s")
-    expect.pop("wall_time_s")
+    expect = json.loads(json.dumps(to_jsonable(api.assess(cfg, base, p).to_json())))
+    for x in (d, expect):  # the time it took and when it ran differ between the two runs
+        x.pop("wall_time_s")
+        x["provenance"].pop("date_utc")
     assert d == expect
     assert d["verdict"] and d["modes"][0]["period_s"] > 0 and "wave_height_m" in d
     assert "time_history" in d
@@ -185,16 +186,18 @@ def test_cli_spectrum_json_keys():
     assert res.exit_code == 0, res.output
     d = json.loads(res.stdout)
     assert d["pga_m_s2"] == pytest.approx(0.3487 * 9.81, rel=2e-3)
-    assert len(d["period_s"]) == len(d["sa_m_s2"]) == len(d["sd_m"]) == 3
+    assert len(d["period_s"]) == len(d["psa_m_s2"]) == len(d["sa_m_s2"]) == len(d["sd_m"]) == 3
+    w = 2 * np.pi / np.array(d["period_s"])
+    np.testing.assert_allclose(d["psa_m_s2"], w**2 * np.array(d["sd_m"]), rtol=1e-12)  # psa is the pseudo one; sa the true peak
     res = runner.invoke(app, ["spectrum", str(DATA / "elcentro1940_NS_g.dat"), "--json"])
     assert res.exit_code == 2 and "units" in res.output
 
 
 def test_nonlinearity_flags_fire():
     nl = response.nonlinearity(height_m=1.0, depth_m=4.0, surface_width_m=80.0)
-    assert nl["steep"] and nl["shallow_nonlinear"]
+    assert nl.steep and nl.shallow_nonlinear
     nl = response.nonlinearity(height_m=0.05, depth_m=10.0, surface_width_m=20.0)
-    assert not nl["steep"] and not nl["shallow_nonlinear"]
+    assert not nl.steep and not nl.shallow_nonlinear
 
 
 def test_tier1_path_does_not_import_numba():
@@ -226,7 +229,7 @@ def test_assess_surveyed_profile_and_table_spectrum(tmp_path):
         "ground_motion": {"spectrum": {"type": "table", "file": "spec.csv", "units": "g", "damping": 0.05}},
     }
     cfg, base = config.load(write_cfg(tmp_path, c))
-    r = api.public(api.assess(cfg, base))
+    r = api.assess(cfg, base).to_json()
     assert r["section"]["kind"] == "polygon"
     assert r["modes"][0]["symmetry"] == "none"
     hl, hr = r["wave_height_m"]["left"], r["wave_height_m"]["right"]

@@ -63,7 +63,7 @@ def test_spacing_rule_depth_freeboard_and_cap():
 def test_plan_duration_zone_and_stations(tmp_path):
     rec = _harmonic_record(tmp_path / "h.txt", 0.001, 2.0, 3.0)
     cfg, base = config.load(_config(tmp_path, rec, dict(RECT, freeboard=0.3)))
-    tier1, r, v, section, plan = R.prepare(cfg, base)
+    plan = api.plan_tier2(cfg, api.assess(cfg, base))
     T1 = 2 * math.pi / _omega1()
     assert plan.record_duration_s == pytest.approx(3.0, abs=0.003)
     assert plan.duration_s == pytest.approx(3.0 + 2 * T1, rel=1e-3)
@@ -79,10 +79,10 @@ def test_plan_settings_reach_the_solver_and_the_cost_estimate_follows_the_plan(t
     equals the plan's own estimate up to the particle count (W h against the wet area)."""
     rec = _harmonic_record(tmp_path / "h.txt", 0.001, 2.0, 3.0)
     cfg, base = config.load(_config(tmp_path, rec, RECT))
-    plan = R.prepare(cfg, base)[-1]
+    plan = api.plan_tier2(cfg, api.assess(cfg, base))
     assert PL.solver_settings(plan).contact_factor == 0.0
     cfg2, base2 = config.load(_config(tmp_path, rec, RECT, {"contact_factor": 0.55}))
-    assert PL.solver_settings(R.prepare(cfg2, base2)[-1]).contact_factor == 0.55
+    assert PL.solver_settings(api.plan_tier2(cfg2, api.assess(cfg2, base2))).contact_factor == 0.55
     est = PL.cost_estimate_s(0.5, 0.3, 1.0, plan.period_1_s, plan.record_duration_s)
     # the rectangle's wet area is W h, so the two estimates count the same particles
     assert float(est) == pytest.approx(plan.wall_time_estimate_s, rel=0.01)
@@ -184,18 +184,18 @@ def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path):
 
 def test_interrupted_run_resumes_to_the_same_answer(quick_cfg, tmp_path):
     cfg, base = config.load(quick_cfg)
-    full = R.run(cfg, base, tmp_path / "full")
+    full = api.run_tier2(cfg, base, tmp_path / "full")
 
     def stop(t, duration, step, wall):
         if t > 0.5 * duration:
             raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        R.run(cfg, base, tmp_path / "cut", progress=stop)
+        api.run_tier2(cfg, base, tmp_path / "cut", progress=stop)
     assert (tmp_path / "cut" / "checkpoint.npz").is_file() and (tmp_path / "cut" / "probes.csv").is_file()
-    resumed = R.run(cfg, base, tmp_path / "cut", resume=True)
-    assert resumed["steps"] == full["steps"]
-    np.testing.assert_allclose(resumed["_rows"], full["_rows"], rtol=0, atol=1e-12)
+    resumed = api.run_tier2(cfg, base, tmp_path / "cut", resume=True)
+    assert resumed.steps == full.steps
+    np.testing.assert_allclose(resumed.rows, full.rows, rtol=0, atol=1e-12)
 
 
 def test_resume_without_checkpoint_is_bad_input(quick_cfg, tmp_path):
@@ -210,11 +210,6 @@ def test_simulate_accepts_an_assessment_config(quick_cfg, tmp_path):
 
 
 # ------------------------------------------------------------------ validations (issue 5)
-def _linear(cfg, base, plan, rec):
-    tier1 = api.assess(cfg, base)
-    return R.linear_history(tier1, rec, plan, G)
-
-
 @pytest.mark.slow
 def test_harmonic_below_resonance_matches_linear_modal_history(tmp_path):
     """Rectangle 1 x 0.5 m, 20 particles per depth, table motion 2 cm at 1.6 T_1 for 4 periods.
@@ -225,8 +220,8 @@ def test_harmonic_below_resonance_matches_linear_modal_history(tmp_path):
     Tf = 1.6 * 2 * math.pi / w1
     rec = _harmonic_record(tmp_path / "h.txt", 0.02, Tf, 4 * Tf)
     cfg, base = config.load(_config(tmp_path, rec, RECT, {"particles_per_depth": 20, "tail_s": 0.0}))
-    s = R.run(cfg, base, tmp_path / "run")
-    rows, lin = s["_rows"], s["_linear"]
+    s = api.run_tier2(cfg, base, tmp_path / "run")
+    rows, lin = s.rows, s.linear
     t = rows[:, 0]
     sph = rows[:, 2]  # run-up on the right wall (vertical: the contact-line elevation)
     lin_r = np.interp(t, lin.time_s, lin.eta_right_m)
@@ -258,8 +253,8 @@ def test_resonant_forcing_grows_at_the_linear_rate_for_the_first_cycles(tmp_path
     T1 = 2 * math.pi / w1
     rec = _harmonic_record(tmp_path / "h.txt", 0.002, T1, 5 * T1)
     cfg, base = config.load(_config(tmp_path, rec, RECT, {"particles_per_depth": 16, "tail_s": 0.0}))
-    s = R.run(cfg, base, tmp_path / "run")
-    rows, lin = s["_rows"], s["_linear"]
+    s = api.run_tier2(cfg, base, tmp_path / "run")
+    rows, lin = s.rows, s.linear
     t = rows[:, 0]
     ratios = []
     for c in range(1, 5):
@@ -285,10 +280,10 @@ def test_overflow_volume_agrees_under_refinement_and_conserves_mass(tmp_path):
     for ppd in (14, 20, 28):
         cfg, base = config.load(_config(tmp_path, rec, dict(RECT, freeboard=0.1, crest_width=0.1),
                                         {"particles_per_depth": ppd, "tail_s": 0.5, "overflow_zone": "both", "max_particles_per_depth": 40}))  # fmt: skip
-        s = R.run(cfg, base, tmp_path / f"run{ppd}")
-        mb = s["mass_balance"]
+        s = api.run_tier2(cfg, base, tmp_path / f"run{ppd}")
+        mb = s.mass_balance
         assert abs(mb["relative_error"]) < 1e-12
-        vols.append(s["overflow_volume_m3_per_m"])
+        vols.append(s.overflow_m3_per_m)
     print("overflow volume per metre at 14/20/28 per depth:", vols)
     assert min(vols) > 0
     assert (max(vols) - min(vols)) / np.mean(vols) < 0.20
@@ -301,12 +296,12 @@ def test_lid_is_walled_and_its_impact_pressure_is_probed(tmp_path):
     w1 = _omega1()
     rec = _harmonic_record(tmp_path / "h.txt", 0.015, 2 * math.pi / w1, 3 * 2 * math.pi / w1)
     cfg, base = config.load(_config(tmp_path, rec, dict(RECT, lid_height=0.05), {"particles_per_depth": 10, "tail_s": 0.2, "settle_s": 0.2}))
-    s = R.run(cfg, base, tmp_path / "run")
+    s = api.run_tier2(cfg, base, tmp_path / "run")
     header = (tmp_path / "run" / "probes.csv").read_text().splitlines()[0].split(",")
     assert header[-1] == "lid_pressure_pa"
-    lid_p = s["_rows"][:, -1]
+    lid_p = s.rows[:, -1]
     assert lid_p[0] == 0.0 and lid_p.max() > 100.0
-    assert max(s["runup_max_m"].values()) <= 0.05 + 0.06  # the lid stops the run-up (within a spacing)
+    assert max(s.runup_max_m.values()) <= 0.05 + 0.06  # the lid stops the run-up (within a spacing)
 
 
 def test_vertical_component_enters_the_body_force(tmp_path):
@@ -329,5 +324,6 @@ def test_vertical_component_enters_the_body_force(tmp_path):
     raw["ground_motion"]["vertical"] = dict(raw["ground_motion"]["record"])
     cfgp.write_text(yaml.safe_dump(raw))
     cfg, base = config.load(cfgp)
-    _, r, vert, _, _ = R.prepare(cfg, base)
-    assert vert is not None and np.allclose(R.excitation(r, vert).av, r.acc)
+    r = api.assess(cfg, base).record
+    vert = api.load_record(cfg["ground_motion"]["vertical"], base)
+    assert np.allclose(R.excitation(r, vert).av, r.acc)

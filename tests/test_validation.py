@@ -66,7 +66,6 @@ def test_tier2_plan_carries_the_settings_warnings(tmp_path):
     import yaml
 
     from reservoir_slosh import config
-    from reservoir_slosh.tier2 import run as R
 
     t = np.arange(0, 2.0, 0.01)
     np.savetxt(tmp_path / "r.txt", np.column_stack([t, 0.1 * np.sin(5 * t)]))
@@ -75,7 +74,7 @@ def test_tier2_plan_carries_the_settings_warnings(tmp_path):
            "tier2": {"cfl": 1.5, "alpha": 0.3}}  # fmt: skip
     (tmp_path / "c.yaml").write_text(yaml.safe_dump(cfg))
     c, base = config.load(tmp_path / "c.yaml")
-    plan = R.prepare(c, base)[-1]
+    plan = api.plan_tier2(c, api.assess(c, base))
     assert any("stability limit" in w for w in plan.warnings) and any("damps the sloshing" in w for w in plan.warnings)
 
 
@@ -86,7 +85,7 @@ def test_tier1_warns_where_linear_theory_stops_being_safe():
     docs/validation.md) SPH stays 5-13 % below linear up to H/h = 0.48. Tier 1 flags H/h > 0.1."""
     from reservoir_slosh.rom.response import nonlinearity
 
-    assert nonlinearity(0.2, 1.0, 20.0)["steep"] and not nonlinearity(0.05, 1.0, 2.0)["steep"]
+    assert nonlinearity(0.2, 1.0, 20.0).steep and not nonlinearity(0.05, 1.0, 2.0).steep
 
 
 # ------------------------------------------------------------------ the suite itself

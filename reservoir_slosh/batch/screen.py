@@ -28,7 +28,7 @@ from .inventory import Inventory
 
 RESULT_COLUMNS = (
     "id", "name", "lat", "lon", "period_s", "period_equivalent_s", "formula_error_pct", "period_3_s",
-    "sa_m_s2", "sa_3_m_s2", "wave_height_m", "freeboard_m", "utilisation", "margin_m", "verdict",
+    "psa_m_s2", "psa_3_m_s2", "wave_height_m", "freeboard_m", "utilisation", "margin_m", "verdict",
     "ursell", "height_over_depth", "spectrum", "tier", "tier2", "warnings",
 )  # fmt: skip
 
@@ -142,7 +142,7 @@ def screen(inv: Inventory, settings: Settings) -> dict:
     ut = utilisation(Hl, Hr, fb, fb)[2]
     verdict = verdicts(ut, settings.marginal)
     nl = nonlinearity(H, h, W)
-    steep, urs = nl["height_over_depth"], nl["ursell"]
+    steep, urs = nl.height_over_depth, nl.ursell
     big_err = np.abs(ferr) > FORMULA_WARNING_PCT
     warn = []
     for k in range(n):
@@ -165,8 +165,8 @@ def screen(inv: Inventory, settings: Settings) -> dict:
         "period_equivalent_s": 2 * np.pi / w_eq,
         "formula_error_pct": ferr,
         "period_3_s": T3,
-        "sa_m_s2": sa1,
-        "sa_3_m_s2": sa3,
+        "psa_m_s2": sa1,
+        "psa_3_m_s2": sa3,
         "wave_height_m": H,
         "freeboard_m": fb,
         "utilisation": ut,

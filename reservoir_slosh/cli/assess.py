@@ -25,7 +25,7 @@ def assess(
     """Sloshing periods, resonance and freeboard check of a reservoir (Tier 1; Tier 2 runs SPH)."""
     from .. import api, config
     from ..errors import InputError
-    from ..render.jsonout import dumps
+    from ..jsonio import dumps
     from ..runfolder import RunFolder
 
     if tier not in ("1", "2", "auto"):
@@ -40,39 +40,38 @@ def assess(
 
         require_record(cfg)  # before Tier 1 runs
     folder = RunFolder(out, "assess", force=force, resume=resume, resumable=_resumable) if out is not None else None
-    result = api.assess(cfg, base)
-    pub = api.public(result)
-    run2 = tier == "2" or (tier == "auto" and pub["tier2_recommended"])
+    result = api.assess(cfg, base, config_file)
+    run2 = tier == "2" or (tier == "auto" and result.tier2_recommended)
     if run2 and tier == "auto":
+        why = "; ".join(result.tier2_reasons)
         if cfg["ground_motion"]["record"] is None:
-            raise InputError("ground_motion.record", "missing", "a record: Tier 1 calls for Tier 2 (" + "; ".join(pub["tier2_reasons"]) + ")")
+            raise InputError("ground_motion.record", "missing", f"a record: Tier 1 calls for Tier 2 ({why})")
         if out is None:
-            raise InputError("--out", "missing", "a run folder: Tier 1 calls for Tier 2 (" + "; ".join(pub["tier2_reasons"]) + ")")
+            raise InputError("--out", "missing", f"a run folder: Tier 1 calls for Tier 2 ({why})")
     if run2:
         from .tier2 import render_summary, run_tier2
 
         if not json_out:
-            _render(pub, None)
+            render_tier1(result, None)
         summary = run_tier2(cfg, base, folder, config_file, json_out, animate, vtk, tier1=result)
-        spub = api.public(summary)
         if json_out:
-            typer.echo(dumps(spub))
+            typer.echo(dumps(summary))
         else:
-            render_summary(spub, out)
-        verdict = spub["verdict"]
+            render_summary(summary, out)
+        verdict = summary.verdict
     else:
         if folder is not None:
-            from ..render.report import write_outputs
+            from ..render.report import write_report
 
             with folder.staging() as stage:
-                write_outputs(result, cfg, stage, config_file)
+                write_report(stage, result, cfg, config_file)
         if json_out:
-            typer.echo(dumps(pub))
+            typer.echo(dumps(result))
         else:
-            _render(pub, out)
+            render_tier1(result, out)
             if tier == "auto":
                 console().print("Tier 2 not needed: Tier 1 raises no flag that calls for it (--tier 2 runs it anyway)")
-        verdict = pub["verdict"]
+        verdict = result.verdict
     if fail_on_exceed and verdict == "EXCEEDS":
         raise typer.Exit(EXIT_EXCEEDS)
 
@@ -82,50 +81,47 @@ def _resumable(stage) -> bool:
     return (stage / "checkpoint.npz").is_file()
 
 
-def _render(r: dict, out) -> None:
+def render_tier1(r, out) -> None:
+    """The Tier 1 result as terminal tables (user text is printed literally, never as markup)."""
     from rich.table import Table
 
     con = console()
-    colour = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(r["verdict"], "white")
-    sec = r["section"]
-    con.print(f"[bold]{r['name'] or 'reservoir'}[/]: {sec['kind']}, surface width {sec['surface_width_m']:.4g} m, depth {sec['depth_m']:.4g} m")
-    gm = r["ground_motion"]
-    con.print("ground motion: " + (gm["spectrum"]["name"] if gm["kind"] == "spectrum" else f"record {gm['record']['source']} (PGA {gm['record']['pga_m_s2']:.3g} m/s2)"))
-    t = Table(title=f"Tier 1 modes ({r['mode_method']}, damping {100 * r['damping']:.2g} %)")
-    for c in ("mode", "period [s]", "symmetry", "Sa [m/s2]", "Sa [g]", "height L/R [m]", "T / T_peak"):
+    colour = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(r.verdict, "white")
+    sec = r.section.describe()
+    con.print(f"{r.name or 'reservoir'}: {sec['kind']}, surface width {sec['surface_width_m']:.4g} m, depth {sec['depth_m']:.4g} m", style="bold")
+    d = r.demand
+    con.print("ground motion: " + (d.name if d.kind == "spectrum" else f"{d.name} (PGA {d.record.pga:.3g} m/s2)"))
+    t = Table(title=f"Tier 1 modes ({r.mode_method}, damping {100 * r.settings.damping:.2g} %)")
+    for c in ("mode", "period [s]", "symmetry", "PSa [m/s2]", "PSa [g]", "height L/R [m]", "T / T_peak"):
         t.add_column(c, justify="right")
-    for m in r["modes"]:
+    g = r.settings.g
+    for m in r.modes:
         t.add_row(
-            str(m["number"]),
-            f"{m['period_s']:.3f}",
-            m["symmetry"],
-            f"{m['sa_m_s2']:.4g}" + ("*" if m["long_period_rule"] else ""),
-            f"{m['sa_g']:.4f}",
-            f"{m['wave_height_left_m']:.3f} / {m['wave_height_right_m']:.3f}",
-            f"{m['ratio_to_peak_band_high']:.2f}",
-        )
+            str(m.mode.number), f"{m.mode.period_s:.3f}", m.mode.symmetry, f"{m.psa_m_s2:.4g}" + ("*" if m.long_period_rule else ""),
+            f"{m.psa_m_s2 / g:.4f}", f"{m.wave_height_left_m:.3f} / {m.wave_height_right_m:.3f}", f"{m.ratio_to_peak_band_high:.2f}",
+        )  # fmt: skip
     con.print(t)
-    pb = r["resonance"]["peak_band_s"]
-    con.print(f"spectrum peak band: {pb[0]:.3g}-{pb[1]:.3g} s (T_peak = upper end); * = long-period rule")
-    w, fb, ut, mg = r["wave_height_m"], r["freeboard_m"], r["utilisation"], r["margin_m"]
+    pb = d.peak_band_s
+    con.print(f"spectrum peak band: {pb[0]:.3g}-{pb[1]:.3g} s (T_peak = upper end); PSa = pseudo-spectral acceleration; * = long-period rule")
+    c, h = r.check, r.heights
     s = Table(title="Freeboard check")
-    for c in ("shoreline", "wave height [m]", "freeboard [m]", "utilisation", "margin [m]"):
-        s.add_column(c, justify="right")
-    for side in ("left", "right"):
-        s.add_row(side, f"{w[side]:.3f}", f"{fb[side]:.3f}", f"{ut[side]:.2f}", f"{mg[side]:+.3f}")
+    for col in ("shoreline", "wave height [m]", "freeboard [m]", "utilisation", "margin [m]"):
+        s.add_column(col, justify="right")
+    s.add_row("left", f"{h.left_m:.3f}", f"{c.freeboard_left_m:.3f}", f"{c.utilisation_left:.2f}", f"{c.freeboard_left_m - h.left_m:+.3f}")
+    s.add_row("right", f"{h.right_m:.3f}", f"{c.freeboard_right_m:.3f}", f"{c.utilisation_right:.2f}", f"{c.freeboard_right_m - h.right_m:+.3f}")
     con.print(s)
-    mc = r["method_comparison"]
+    mc = r.comparison
     con.print(
-        f"equivalent tank: T1 = {mc['equivalent_period_1_s']:.3f} s (exact {mc['period_1_s']:.3f} s, formula error "
-        f"{mc['formula_error_omega_1_pct']:+.2f} % in omega), Sa {mc['sa_change_pct']:+.1f} %, verdict {mc['equivalent_verdict']}"
+        f"equivalent tank: T1 = {mc.equivalent_period_1_s:.3f} s (exact {mc.period_1_s:.3f} s, formula error "
+        f"{mc.formula_error_omega_1_pct:+.2f} % in omega), PSa {mc.psa_change_pct:+.1f} %, verdict {mc.equivalent_verdict}"
     )
-    if "time_history" in r:
-        th = r["time_history"]
-        con.print(f"linear modal time history: peak {th['peak_left_m']:.3f} m (left) / {th['peak_right_m']:.3f} m (right)")
-    con.print(f"[bold {colour}]verdict: {r['verdict']}[/] (utilisation {ut['max']:.2f}; MARGINAL from {r['marginal_utilisation']:g})")
-    if r["tier2_recommended"]:
-        con.print("[yellow]Tier 2 recommended:[/] " + "; ".join(r["tier2_reasons"]))
-    for wmsg in r["warnings"]:
-        con.print(f"[yellow]warning:[/] {wmsg}")
+    if r.time_history is not None:
+        pk = r.time_history.peaks()
+        con.print(f"linear modal time history: peak {pk['left_m']:.3f} m (left) / {pk['right_m']:.3f} m (right)")
+    con.print(f"verdict: {r.verdict} (utilisation {c.utilisation:.2f}; MARGINAL from {c.marginal_utilisation:g})", style=f"bold {colour}")
+    if r.tier2_recommended:
+        con.print("Tier 2 recommended: " + "; ".join(r.tier2_reasons), style="yellow")
+    for wmsg in r.warnings:
+        con.print(f"warning: {wmsg}", style="yellow")
     if out is not None:
         con.print(f"wrote {out}/result.json, report.html and plots")

@@ -21,7 +21,7 @@ def check(config_file: Path = typer.Argument(..., metavar="CONFIG", help="Assess
         api.build_spectrum(gm["spectrum"], base)
     else:
         api.load_record(gm["record"], base, cfg["reservoir"]["azimuth_deg"])
-    console().print(f"[green]ok:[/] {config_file} is valid")
+    console().print(f"ok: {config_file} is valid", style="green")
 
 
 def schema():

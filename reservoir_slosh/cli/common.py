@@ -19,9 +19,12 @@ STATE = {"debug": False}
 
 
 def console(stderr: bool = False):
+    """A rich console that prints every string literally: no markup (``[s]`` in a unit or
+    ``[/]`` in a pond's name stays as typed), no emoji codes, no highlighting. Styling is
+    passed as ``style=``."""
     from rich.console import Console
 
-    return Console(stderr=stderr, highlight=False, soft_wrap=True)
+    return Console(stderr=stderr, highlight=False, soft_wrap=True, markup=False, emoji=False)
 
 
 def handle_errors(fn):
@@ -57,4 +60,4 @@ def _report(e: Exception, word: str) -> None:
     lines = msg.splitlines() or [msg]
     err = console(stderr=True)
     for line in lines:
-        err.print(f"[bold red]{word}:[/] {line}", markup=True, highlight=False)
+        err.print(f"{word}: {line}", style="bold red")

@@ -28,7 +28,7 @@ def frequency(
     from .. import api
     from ..errors import InputError
     from ..geometry import Section
-    from ..render.jsonout import dumps
+    from ..jsonio import dumps
 
     if profile is not None:
         if water_level is None:
@@ -68,7 +68,7 @@ def _render(result) -> None:
     con.print(desc)
     for name, r in results.items():
         if isinstance(r, dict):
-            con.print(f"[yellow]{name}: skipped ({r['skipped']})[/]")
+            con.print(f"{name}: skipped ({r['skipped']})", style="yellow")
             continue
         t = Table(title=f"method: {name}")
         for col in ("mode", "omega [rad/s]", "period [s]", "symmetry", "wave-height factor L/R [m]", "formula error [%]"):
@@ -84,4 +84,4 @@ def _render(result) -> None:
             )
         con.print(t)
         for w in r.warnings:
-            con.print(f"[yellow]warning:[/] {w}")
+            con.print(f"warning: {w}", style="yellow")

@@ -32,7 +32,7 @@ def screen(
     """Screen a whole inventory with Tier 1 and rank it; exit 2 if any row was invalid (see errors.csv)."""
     from ..batch.runner import run
     from ..errors import InputError
-    from ..render.jsonout import dumps
+    from ..jsonio import dumps
 
     if tier2 not in ("auto", "never", "all"):
         raise InputError("--tier2", tier2, "auto, never or all")
@@ -50,7 +50,7 @@ def screen(
                 progress=lambda k, n: prog.update(task, completed=k, total=n), plots=not no_plots, worst_n=worst, force=force,
             )  # fmt: skip
         except KeyboardInterrupt:
-            err.print(f"[yellow]interrupted:[/] finished chunks are kept in {out}/results.sqlite; rerun with --resume")
+            err.print(f"interrupted: finished chunks are kept in {out}/results.sqlite; rerun with --resume", style="yellow")
             raise typer.Exit(130) from None
     if json_out:
         typer.echo(dumps(s.to_dict()))

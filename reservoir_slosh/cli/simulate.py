@@ -23,30 +23,26 @@ def simulate(
     import csv
     import json
 
-    import yaml
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from .. import api, config
-    from ..render.jsonout import dumps
+    from ..jsonio import dumps
+    from ..render.scene import write_scene
     from ..runfolder import RunFolder
 
-    try:
-        raw = yaml.safe_load(scene_file.read_text(encoding="utf-8")) if scene_file.is_file() else None
-    except yaml.YAMLError:
-        raw = None
-    if isinstance(raw, dict) and "reservoir" in raw:
+    kind, cfg, base = config.load_any(scene_file)
+    if kind == "assess":
         from .assess import _resumable
         from .tier2 import render_summary, run_tier2
 
-        cfg, base = config.load(scene_file)
         folder = RunFolder(out, "assess", force=force, resume=resume, resumable=_resumable)
-        summary = api.public(run_tier2(cfg, base, folder, scene_file, json_out, animate, vtk))
+        summary = run_tier2(cfg, base, folder, scene_file, json_out, animate, vtk)
         if json_out:
             typer.echo(dumps(summary))
         else:
             render_summary(summary, out)
         return
-    scene, base = config.load_scene(scene_file)
+    scene = cfg
     folder = RunFolder(out, "simulate", force=force)
     err = console(stderr=True)
     with Progress(
@@ -59,24 +55,17 @@ def simulate(
             prog.update(task, completed=t / duration, t=t, rate=step / max(wall, 1e-9))
 
         result = api.simulate(scene, base, progress=cb)
-    t, eta = result.pop("_probes")
-    pub = json.loads(dumps(result))
     with folder.staging() as stage:
-        (stage / "summary.json").write_text(json.dumps(pub, indent=2))
-        (stage / "scene.resolved.json").write_text(dumps(scene))
-        with (stage / "probes.csv").open("w", newline="") as f:
-            w = csv.writer(f)
-            w.writerow(["time_s", "eta_left_m", "eta_right_m"])
-            for k in range(len(t)):
-                w.writerow([f"{t[k]:.6g}", f"{eta[k, 0]:.6g}", f"{eta[k, 1]:.6g}"])
+        write_scene(result, scene, stage)
     if json_out:
-        typer.echo(json.dumps(pub, indent=2))
+        typer.echo(dumps(result))
         return
     con = console()
-    o = pub["omega_identified_rad_s"]
-    con.print(f"{pub['particles']} particles, {pub['steps']} steps, {pub['wall_time_s']:.1f} s wall; max density variation {100 * pub['max_density_variation']:.2f} %")
+    o = result.first_mode.omega_rad_s
+    con.print(f"{result.particles} particles, {result.steps} steps, {result.wall_time_s:.1f} s wall; max density variation {100 * result.max_density_variation:.2f} %")
     if o is not None:
-        con.print(f"omega_1: identified {o:.4f} rad/s vs exact {pub['omega_exact_rad_s']:.4f} ({pub['omega_error_pct']:+.2f} %), damping {100 * pub['damping_ratio_identified']:.3f} %")
-    for fl in pub["flags"]:
-        con.print(f"[yellow]flag:[/] {fl}")
+        con.print(f"omega_1: identified {o:.4f} rad/s vs exact {result.omega_exact_rad_s:.4f} ({100 * (o / result.omega_exact_rad_s - 1):+.2f} %), "
+                  f"damping {100 * result.first_mode.damping_ratio:.3f} %")  # fmt: skip
+    for fl in result.flags:
+        con.print(f"flag: {fl}", style="yellow")
     con.print(f"wrote {out}/summary.json and probes.csv")

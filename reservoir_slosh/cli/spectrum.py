@@ -26,7 +26,7 @@ def spectrum(
     from ..errors import InputError
     from ..motion.readers import read_record
     from ..motion.spectra import response_spectrum
-    from ..render.jsonout import dumps
+    from ..jsonio import dumps
 
     T = None
     if periods:

@@ -30,17 +30,19 @@ def show_plan(plan, con) -> None:
     t.add_row("wall time (estimate)", f"{plan.wall_time_estimate_s:.0f} s", f"{EXPECTED_PPS / 1e6:.1f} M particle-steps/s")
     con.print(t)
     for w in plan.warnings:
-        con.print(f"[yellow]warning:[/] {w}")
+        con.print(f"warning: {w}", style="yellow")
 
 
-def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool, vtk: bool, tier1: dict | None = None) -> dict:
+def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool, vtk: bool, tier1=None):
     """Run Tier 2 into ``folder`` (a :class:`~reservoir_slosh.runfolder.RunFolder`) with a
-    progress bar; the outputs are staged and published when the run completes. Ctrl-C keeps
-    the checkpoint (``--resume`` continues) and exits 130."""
+    progress bar, then its figures and the assessment report; everything is staged and
+    published when the run completes. Ctrl-C keeps the checkpoint (``--resume`` continues) and
+    exits 130. Returns the :class:`~reservoir_slosh.tier2.results.Tier2Result`."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
+    from .. import api
+    from ..render.report import write_report
     from ..render.tier2 import write_all
-    from ..tier2.run import run
 
     err = console(stderr=True)
     t2 = cfg["tier2"]
@@ -58,38 +60,39 @@ def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool
                 if not quiet:
                     show_plan(plan, err)
 
-            summary = run(cfg, base, stage, progress=cb, resume=folder.resume, on_plan=on_plan, config_file=config_file, tier1=tier1)
-            write_all(summary, stage, animation or t2["animation"], vtk or t2["vtk"])
+            result = api.run_tier2(cfg, base, stage, tier1, cb, on_plan, folder.resume, config_file)
+            write_all(result, stage, animation or t2["animation"], vtk or t2["vtk"])
+            write_report(stage, result.tier1, cfg, config_file, tier2=result)
     except KeyboardInterrupt:
         if (folder.stage / "checkpoint.npz").is_file():
-            err.print(f"interrupted: the checkpoint is kept in {folder.out}; continue with the same command and --resume", markup=False)
+            err.print(f"interrupted: the checkpoint is kept in {folder.out}; continue with the same command and --resume")
         else:
-            err.print(f"interrupted before the first checkpoint: nothing was kept in {folder.out}", markup=False)
+            err.print(f"interrupted before the first checkpoint: nothing was kept in {folder.out}")
         raise typer.Exit(EXIT_INTERRUPTED) from None
-    return summary
+    return result
 
 
-def render_summary(s: dict, out: Path) -> None:
+def render_summary(s, out: Path) -> None:
+    """A Tier 2 result as terminal lines."""
     con = console()
-    colour = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(s["verdict"], "white")
-    ru = s["runup_max_m"]
-    fb = s["freeboard_m"]
-    con.print(f"[bold]{s['name'] or 'reservoir'}[/]: Tier 2 SPH, {s['particles']} particles, {s['steps']} steps, {s['wall_time_s']:.1f} s wall, "
-              f"max density variation {100 * s['max_density_variation']:.2f} %")  # fmt: skip
+    colour = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(s.verdict, "white")
+    ru = s.runup_max_m
+    fb = s.freeboard_m
+    con.print(f"{s.name or 'reservoir'}: Tier 2 SPH, {s.particles} particles, {s.steps} steps, {s.wall_time_s:.1f} s wall "
+              f"({s.timing.total_s:.1f} s in all, estimate {s.timing.estimate_s:.0f} s), max density variation {100 * s.max_density_variation:.2f} %",
+              style="bold")  # fmt: skip
     con.print(f"run-up: left {ru['left']:.3f} m / right {ru['right']:.3f} m against freeboard {fb['left']:.3f} / {fb['right']:.3f} m")
-    if s["exceedance_events"]:
-        for e in s["exceedance_events"]:
-            con.print(f"  crest exceeded ({e['side']}): {e['start_s']:.1f}-{e['end_s']:.1f} s, peak {e['peak_exceedance_m']:.3f} m above the crest")
-    v3 = s["overflow_volume_m3"]
-    con.print(f"overflow: {s['overflow_volume_m3_per_m']:.4g} m3 per m of embankment" + (f", {v3:.4g} m3 in total" if v3 is not None else ""))
-    d = s["tier_discrepancy"]
-    w = d["omega_1_rad_s"]
-    ws = "n/a" if w["sph_identified"] is None else f"{w['sph_identified']:.4f}"
-    con.print(f"omega_1 (rad/s): equivalent tank {w['equivalent_tank']:.4f}, exact linear {w['exact_linear']:.4f}, SPH {ws}")
-    hh = d["wave_height_m"]
-    con.print(f"peak height (m): Tier 1 spectral {hh['tier1_spectral']:.3f}, Tier 1 linear history {hh['tier1_linear_time_history']:.3f}, SPH {hh['sph_runup']:.3f}")
-    con.print(f"tier discrepancy: {d['statement']}")
-    con.print(f"[bold {colour}]Tier 2 verdict: {s['verdict']}[/] (run-up utilisation {s['utilisation']:.2f})")
-    for wmsg in s["warnings"]:
-        con.print(f"[yellow]warning:[/] {wmsg}")
-    con.print(f"wrote {out}: summary.json, probes.csv, runup.png, snapshots.png, snapshots/")
+    for e in s.exceedance_events:
+        con.print(f"  crest exceeded ({e['side']}): {e['start_s']:.1f}-{e['end_s']:.1f} s, peak {e['peak_exceedance_m']:.3f} m above the crest")
+    v3 = s.overflow_m3
+    con.print(f"overflow: {s.overflow_m3_per_m:.4g} m3 per m of embankment" + (f", {v3:.4g} m3 in total" if v3 is not None else ""))
+    d = s.discrepancy
+    ws = "n/a" if d.omega_sph is None else f"{d.omega_sph:.4f}"
+    con.print(f"omega_1 (rad/s): equivalent tank {d.omega_equivalent_tank:.4f}, exact linear {d.omega_exact_linear:.4f}, SPH {ws}")
+    con.print(f"peak height (m): Tier 1 spectral {d.height_tier1_spectral:.3f}, Tier 1 linear history {d.height_tier1_linear_history:.3f}, "
+              f"SPH {d.height_sph_runup:.3f}")  # fmt: skip
+    con.print(f"tier discrepancy: {d.statement}")
+    con.print(f"Tier 2 verdict: {s.verdict} (run-up utilisation {s.utilisation:.2f})", style=f"bold {colour}")
+    for wmsg in s.warnings:
+        con.print(f"warning: {wmsg}", style="yellow")
+    con.print(f"wrote {out}: report.html, summary.json, result.json (Tier 1), probes.csv, runup.png, snapshots.png, snapshots/")

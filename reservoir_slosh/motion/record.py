@@ -26,6 +26,9 @@ class Record:
     metadata: reader-specific facts (station, event, header PGA [m/s^2], ...).
     source: file name or description.
     history: processing steps applied, in order.
+    scale_factor: product of every amplitude scaling applied (1 for the record as read).
+    highpass_hz: the high-pass corner [Hz] of a band-pass applied to it (``None``: none);
+        content at periods longer than ``1 / highpass_hz`` was filtered out.
     """
 
     dt: float
@@ -34,6 +37,8 @@ class Record:
     metadata: dict = field(default_factory=dict)
     source: str = ""
     history: tuple[str, ...] = ()
+    scale_factor: float = 1.0
+    highpass_hz: float | None = None
 
     def __post_init__(self):
         a = np.asarray(self.acc, dtype=float)
@@ -104,11 +109,12 @@ class Record:
         else:
             sos = butter(order, f_high, btype="lowpass", fs=fs, output="sos")
         pad = min(self.n - 1, int(3 * fs / (f_low or f_high)))
-        return self._new(sosfiltfilt(sos, self.acc, padlen=pad), f"butterworth {f_low}-{f_high} Hz order {order}")
+        hp = self.highpass_hz if f_low is None else max(f_low, self.highpass_hz or 0.0)
+        return self._new(sosfiltfilt(sos, self.acc, padlen=pad), f"butterworth {f_low}-{f_high} Hz order {order}", highpass_hz=hp)
 
     def scaled(self, factor: float) -> "Record":
         """Multiply the acceleration by ``factor``."""
-        return self._new(self.acc * float(factor), f"scaled x{float(factor):.6g}")
+        return self._new(self.acc * float(factor), f"scaled x{float(factor):.6g}", scale_factor=self.scale_factor * float(factor))
 
     def scaled_to_pga(self, pga: float) -> "Record":
         """Scale to a target peak ground acceleration ``pga`` [m/s^2]."""
@@ -116,7 +122,8 @@ class Record:
             raise InputError("scale_to_pga", pga, "> 0 m/s^2")
         if self.pga == 0:
             raise InputError("record", "all-zero acceleration", "a record with motion to scale")
-        return self._new(self.acc * (pga / self.pga), f"scaled to PGA {pga:.6g} m/s2")
+        f = pga / self.pga
+        return self._new(self.acc * f, f"scaled to PGA {pga:.6g} m/s2 (x{f:.4g})", scale_factor=self.scale_factor * f)
 
     def resampled(self, dt: float) -> "Record":
         """Resample to time step ``dt`` [s] (anti-aliased polyphase when decimating, linear otherwise)."""
@@ -175,5 +182,7 @@ class Record:
             "samples": self.n,
             "duration_s": self.duration,
             "pga_m_s2": self.pga,
+            "scale_factor": self.scale_factor,
+            "highpass_hz": self.highpass_hz,
             "history": list(self.history),
         }

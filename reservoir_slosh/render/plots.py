@@ -75,73 +75,79 @@ def plot_record_spectrum(rs, record, path) -> Path:
     return save(fig, path)
 
 
-def plot_assessment_spectrum(result: dict, path) -> Path:
-    """Spectrum with each mode's period marked and the freeboard-equivalent Sa drawn."""
+def plot_assessment_spectrum(result, path) -> Path:
+    """The site's PSa spectrum with each excited mode's period and PSa marked, and beside each
+    mode the freeboard-equivalent PSa of that mode (the PSa at which it alone reaches the crest):
+    a marker above its own bar means that mode alone overtops."""
     plt = _plt()
-    sa_at = result["_spectrum_fn"]
-    T = np.geomspace(0.05, max(300.0, 2 * result["modes"][0]["period_s"]), 400)
-    sa, ext = sa_at(T)
+    d = result.demand
+    T = np.geomspace(0.05, max(300.0, 2 * result.period_1_s), 400)
+    psa, ext = d.psa(T)
     fig, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
-    ax.loglog(T[~ext], sa[~ext], "k-", label="spectrum")
+    ax.loglog(T[~ext], psa[~ext], "k-", label="site PSa")
     if np.any(ext):
-        ax.loglog(T[ext], sa[ext], "k--", label="long-period rule (constant Sd)")
-    for m in result["modes"]:
-        if m["wave_height_right_m"] == 0 and m["wave_height_left_m"] == 0:
-            ax.axvline(m["period_s"], color="0.7", lw=0.8, ls=":")
+        ax.loglog(T[ext], psa[ext], "k--", label="long-period rule (constant Sd)")
+    labelled = False
+    for m in result.modes:
+        Tn = m.mode.period_s
+        if not m.excited:
+            ax.axvline(Tn, color="0.7", lw=0.8, ls=":")
             continue
-        ax.axvline(m["period_s"], color="C0", lw=1)
-        ax.plot(m["period_s"], m["sa_m_s2"], "o", color="C0")
-        ax.annotate(f"T{m['number']} = {m['period_s']:.3g} s", (m["period_s"], m["sa_m_s2"]), textcoords="offset points", xytext=(5, 5), fontsize=8)
-    fe = result.get("freeboard_equivalent_sa_m_s2")
-    if fe:
-        ax.axhline(fe, color="C3", lw=1.2, label=f"freeboard-equivalent Sa (mode 1) = {fe:.3g} m/s2")
+        ax.axvline(Tn, color="C0", lw=1)
+        ax.plot(Tn, m.psa_m_s2, "o", color="C0")
+        ax.annotate(f"T{m.mode.number} = {Tn:.3g} s", (Tn, m.psa_m_s2), textcoords="offset points", xytext=(5, 5), fontsize=8)
+        fe = m.freeboard_equivalent_psa_m_s2
+        if fe:
+            ax.plot([Tn / 1.18, Tn * 1.18], [fe, fe], color="C3", lw=2.0, label=None if labelled else "freeboard-equivalent PSa of each mode")
+            ax.annotate(f"mode {m.mode.number} alone: {m.psa_m_s2 / fe:.2f} x freeboard", (Tn * 1.18, fe), textcoords="offset points",
+                        xytext=(3, -3), fontsize=7, color="C3")  # fmt: skip
+            labelled = True
     ax.set_xlabel("period T [s]")
-    ax.set_ylabel(f"Sa [m/s2], damping {100 * result['damping']:g} %")
+    ax.set_ylabel(f"PSa [m/s2], damping {100 * result.settings.damping:g} %")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(fontsize=8)
-    name = result["ground_motion"].get("spectrum", {}).get("name") or Path(result["ground_motion"].get("record", {}).get("source", "record")).name
-    ax.set_title(name)
+    ax.set_title(f"{d.name}: verdict {result.verdict} (modes combined by {result.settings.combination.upper()})")
     return save(fig, path)
 
 
-def plot_section_wave(result: dict, path) -> Path:
+def plot_section_wave(result, path) -> Path:
     """Cross-section with still water, crest and the predicted linear wave (mode shapes scaled)."""
     plt = _plt()
-    sec = result["_section"]
-    modal = result["_modal"]
+    sec = result.section
     fig, ax = plt.subplots(figsize=(9, 3.8), constrained_layout=True)
     _draw_section(ax, sec, "bed / bank", "--")
-    fb = result["freeboard_m"]
-    ax.plot([sec.bed[0, 0]], [fb["left"]], "v", color="k")
-    ax.plot([sec.bed[-1, 0]], [fb["right"]], "v", color="k", label="crest")
+    c = result.check
+    ax.plot([sec.bed[0, 0]], [c.freeboard_left_m], "v", color="k")
+    ax.plot([sec.bed[-1, 0]], [c.freeboard_right_m], "v", color="k", label="crest")
     # an envelope: SRSS of modal contributions along the surface
     x = np.linspace(sec.x_left, sec.x_right, 300)
     env2 = np.zeros_like(x)
-    for m, md in zip(modal.modes, result["modes"]):
-        if md["wave_height_right_m"] == 0 and md["wave_height_left_m"] == 0:
+    g = result.settings.g
+    for m in result.modes:
+        if not m.excited:
             continue
-        amp = md["sa_g"] * m.participation_m  # Gamma_n Sa / g, with the run's g
-        env2 += (amp * _surface_shape(m, sec, x)) ** 2
-    env = np.sqrt(env2)
-    ax.plot(x, env, color="C3", lw=1.5, label="linear wave envelope (SRSS)")
+        amp = m.psa_m_s2 / g * m.mode.participation_m  # Gamma_n PSa / g
+        env2 += (amp * _surface_shape(m.mode, sec, x)) ** 2
+    ax.plot(x, np.sqrt(env2), color="C3", lw=1.5, label="linear wave envelope (SRSS)")
     ax.set_xlabel("x [m]")
     ax.set_ylabel("z [m]")
-    ax.set_title(f"verdict {result['verdict']}: wave {result['wave_height_m']['max']:.2f} m vs freeboard {min(fb['left'], fb['right']):.2f} m")
+    ax.set_title(f"verdict {result.verdict}: wave {result.heights.max_m:.2f} m vs freeboard {min(c.freeboard_left_m, c.freeboard_right_m):.2f} m")
     ax.legend(fontsize=8, loc="lower center", ncol=4)
     return save(fig, path)
 
 
-def plot_time_history(result: dict, path) -> Path:
+def plot_time_history(result, path) -> Path:
     """Linear shoreline elevation time histories with the freeboard lines."""
     plt = _plt()
-    th = result["_time_history"]
-    fb = result["freeboard_m"]
+    th = result.time_history
+    c = result.check
     fig, ax = plt.subplots(figsize=(9, 3.5), constrained_layout=True)
     ax.plot(th.time_s, th.eta_left_m, lw=0.9, label="left shoreline")
     ax.plot(th.time_s, th.eta_right_m, lw=0.9, label="right shoreline")
-    ax.axhline(fb["left"], color="C3", lw=1, ls="--", label="freeboard")
-    ax.axhline(-fb["left"], color="0.6", lw=0.6, ls=":")
-    ax.set_xlabel("t [s]")
+    ax.axhline(c.freeboard_left_m, color="C3", lw=1, ls="--", label="freeboard")
+    ax.axhline(-c.freeboard_left_m, color="0.6", lw=0.6, ls=":")
+    ax.axvline(result.record.duration, color="0.6", lw=0.8, ls=":")
+    ax.set_xlabel("t [s] (dotted: end of the record)")
     ax.set_ylabel("elevation [m]")
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)

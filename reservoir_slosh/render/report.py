@@ -1,4 +1,6 @@
-"""Run-folder outputs of ``assess --out``: result.json, plots and a self-contained report.html."""
+"""The assessment report: ``result.json``, the Tier 1 figures and one self-contained
+``report.html`` for Tier 1 alone or Tier 1 and Tier 2 (figures embedded, the run's date, tool
+version and config hash, every number the verdict rests on)."""
 
 from __future__ import annotations
 
@@ -6,27 +8,36 @@ import base64
 import html
 from pathlib import Path
 
-from .jsonout import dumps
+from ..jsonio import dumps
 
 
-def write_outputs(result: dict, cfg: dict, folder: Path, config_file: Path) -> Path:
-    """Write result.json, the plots and report.html into ``folder`` (a staging folder of
-    :class:`~reservoir_slosh.runfolder.RunFolder`, published by the caller)."""
-    from .. import api
+def write_tier1(result, cfg: dict, folder: Path) -> dict:
+    """``result.json``, ``config.resolved.json`` and the Tier 1 figures into ``folder``; returns
+    the figures written (name -> path)."""
     from . import plots
 
-    tmp = Path(folder)
-    pub = api.public(result)
-    (tmp / "result.json").write_text(dumps(pub), encoding="utf-8")
-    (tmp / "config.resolved.json").write_text(dumps(cfg), encoding="utf-8")
+    folder = Path(folder)
+    (folder / "result.json").write_text(dumps(result), encoding="utf-8")
+    (folder / "config.resolved.json").write_text(dumps(cfg), encoding="utf-8")
     figs = {
-        "spectrum.png": plots.plot_assessment_spectrum(result, tmp / "spectrum.png"),
-        "section.png": plots.plot_section_wave(result, tmp / "section.png"),
+        "spectrum.png": plots.plot_assessment_spectrum(result, folder / "spectrum.png"),
+        "section.png": plots.plot_section_wave(result, folder / "section.png"),
     }
-    if "_time_history" in result:
-        figs["time_history.png"] = plots.plot_time_history(result, tmp / "time_history.png")
-    (tmp / "report.html").write_text(_html(pub, cfg, figs, config_file), encoding="utf-8")
-    return tmp
+    if result.time_history is not None:
+        figs["time_history.png"] = plots.plot_time_history(result, folder / "time_history.png")
+    return figs
+
+
+def write_report(folder: Path, tier1, cfg: dict, config_file: Path, tier2=None) -> Path:
+    """Everything of an assessment into ``folder`` (a staging folder of
+    :class:`~reservoir_slosh.runfolder.RunFolder`, published by the caller): the Tier 1 outputs
+    and ``report.html``; with ``tier2`` (its figures already in ``folder``) the report adds the
+    Tier 2 run."""
+    folder = Path(folder)
+    figs = write_tier1(tier1, cfg, folder)
+    t2figs = {n: folder / n for n in ("runup.png", "snapshots.png") if (folder / n).is_file()} if tier2 is not None else {}
+    (folder / "report.html").write_text(_html(tier1, cfg, figs, config_file, tier2, t2figs), encoding="utf-8")
+    return folder / "report.html"
 
 
 def _img(path: Path) -> str:
@@ -40,66 +51,142 @@ def _table(rows, head) -> str:
     return f"<table><thead><tr>{h}</tr></thead><tbody>{b}</tbody></table>"
 
 
-def _html(r: dict, cfg: dict, figs: dict, config_file: Path) -> str:
-    from .. import __version__
-
+def _figures(figs: dict) -> str:
     e = html.escape
-    sec = r["section"]
+    return "".join(f"<figure>{_img(p)}<figcaption>{e(n)}</figcaption></figure>" for n, p in figs.items())
+
+
+def _tier1_html(r, figs: dict) -> str:
+    e = html.escape
+    g = r.settings.g
     modes = _table(
         [
             (
-                m["number"],
-                f"{m['period_s']:.3f}",
-                m["symmetry"],
-                f"{m['wave_height_factor_right_m']:.3f}",
-                f"{m['sa_m_s2']:.4g}" + (" (long-period rule)" if m["long_period_rule"] else ""),
-                f"{m['wave_height_left_m']:.3f} / {m['wave_height_right_m']:.3f}",
+                m.mode.number, f"{m.mode.period_s:.3f}", m.mode.symmetry, f"{m.mode.wave_height_factor_right_m:.3f}",
+                f"{m.psa_m_s2:.4g}" + (" (long-period rule)" if m.long_period_rule else ""), f"{m.psa_m_s2 / g:.4f}",
+                f"{m.wave_height_left_m:.3f} / {m.wave_height_right_m:.3f}",
+                "" if m.freeboard_equivalent_psa_m_s2 is None else f"{m.psa_m_s2 / m.freeboard_equivalent_psa_m_s2:.2f}",
+                f"{m.ratio_to_peak_band_low:.2f} / {m.ratio_to_peak_band_high:.2f}",
             )
-            for m in r["modes"]
+            for m in r.modes
         ],
-        ["mode", "period [s]", "symmetry", "wave-height factor F [m]", "Sa [m/s2]", "height left / right [m]"],
-    )
+        ["mode", "period [s]", "symmetry", "wave-height factor F [m]", "PSa [m/s2]", "PSa [g]", "height left / right [m]",
+         "mode alone: PSa / freeboard-equivalent PSa", "T / peak band (low / high)"],
+    )  # fmt: skip
+    c, h = r.check, r.heights
     fbt = _table(
         [
-            (s, f"{r['wave_height_m'][s]:.3f}", f"{r['freeboard_m'][s]:.3f}", f"{r['utilisation'][s]:.2f}", f"{r['margin_m'][s]:+.3f}")
-            for s in ("left", "right")
+            ("left", f"{h.left_m:.3f}", f"{c.freeboard_left_m:.3f}", f"{c.utilisation_left:.2f}", f"{c.freeboard_left_m - h.left_m:+.3f}"),
+            ("right", f"{h.right_m:.3f}", f"{c.freeboard_right_m:.3f}", f"{c.utilisation_right:.2f}", f"{c.freeboard_right_m - h.right_m:+.3f}"),
         ],
         ["shoreline", "wave height [m]", "freeboard [m]", "utilisation", "margin [m]"],
     )
-    mc = r["method_comparison"]
+    mc = r.comparison
     comp = _table(
         [
-            ("first-mode period [s]", f"{mc['period_1_s']:.3f}", f"{mc['equivalent_period_1_s']:.3f}"),
-            ("Sa at T1 [m/s2]", f"{mc['sa_1_m_s2']:.4g}", f"{mc['equivalent_sa_1_m_s2']:.4g}"),
-            ("wave height [m]", f"{r['wave_height_m']['max']:.3f}", f"{mc['equivalent_wave_height_m']:.3f}"),
-            ("verdict", r["verdict"], mc["equivalent_verdict"]),
+            ("first-mode period [s]", f"{mc.period_1_s:.3f}", f"{mc.equivalent_period_1_s:.3f}"),
+            ("PSa at T1 [m/s2]", f"{mc.psa_1_m_s2:.4g}", f"{mc.equivalent_psa_1_m_s2:.4g}"),
+            ("wave height [m]", f"{h.max_m:.3f}", f"{mc.equivalent_wave_height_m:.3f}"),
+            ("verdict", r.verdict, mc.equivalent_verdict),
         ],
-        ["", f"{mc['mode_method']} (used)", "equivalent tank (Ono et al. 2008)"],
+        ["", f"{mc.mode_method} (used)", "equivalent tank (Ono et al. 2008)"],
     )
-    warn = "".join(f"<li>{e(w)}</li>" for w in r["warnings"]) or "<li>none</li>"
-    t2 = ("<p><b>Tier 2 recommended:</b> " + e("; ".join(r["tier2_reasons"])) + "</p>") if r["tier2_recommended"] else ""
-    refs = "".join(f"<li>{e(x)}</li>" for x in r["references"])
-    gm = r["ground_motion"]
-    gm_txt = gm["spectrum"]["name"] if gm["kind"] == "spectrum" else f"record {gm['record']['source']}, PGA {gm['record']['pga_m_s2']:.3g} m/s2"
-    colour = {"PASS": "#2f855a", "MARGINAL": "#b7791f", "EXCEEDS": "#c53030"}.get(r["verdict"], "#333")
-    imgs = "".join(f"<figure>{_img(p)}<figcaption>{e(n)}</figcaption></figure>" for n, p in figs.items())
-    return f"""<!doctype html><html><head><meta charset="utf-8"><title>Sloshing assessment: {e(r['name'])}</title>
+    band = r.demand.peak_band_s
+    res = f"<p>Peak band of the spectrum: {band[0]:.3g}-{band[1]:.3g} s"
+    if r.dominant_periods_s:
+        res += "; dominant periods of the record: " + ", ".join(f"{p:.3g} s" for p in r.dominant_periods_s)
+    res += ".</p>"
+    th = ""
+    if r.time_history is not None:
+        pk = r.time_history.peaks()
+        th = _table(
+            [(f"mode {k + 1}", f"{a:.3f}", f"{b:.3f}") for k, (a, b) in enumerate(zip(pk["modal_left_m"], pk["modal_right_m"]))]
+            + [("sum of modes", f"{pk['left_m']:.3f}", f"{pk['right_m']:.3f}")],
+            ["linear modal time history (peak |eta|)", "left [m]", "right [m]"],
+        )
+        th = f"<h3>Linear modal time history under the record (tail {r.tail_s:.1f} s)</h3>{th}"
+    warn = "".join(f"<li>{e(w)}</li>" for w in r.warnings) or "<li>none</li>"
+    t2 = ("<p><b>Tier 2 recommended:</b> " + e("; ".join(r.tier2_reasons)) + "</p>") if r.tier2_recommended else ""
+    gm = r.demand
+    gm_txt = gm.name if gm.kind == "spectrum" else f"{gm.name}, PGA {gm.record.pga:.3g} m/s2"
+    colour = {"PASS": "#2f855a", "MARGINAL": "#b7791f", "EXCEEDS": "#c53030"}.get(r.verdict, "#333")
+    sec = r.section.describe()
+    return f"""<h2>Tier 1 (linear)</h2>
+<p class="verdict" style="color:{colour}">{e(r.verdict)} &mdash; utilisation {c.utilisation:.2f}</p>{t2}
+<p>Section: {e(sec['kind'])}, surface width {sec['surface_width_m']:.4g} m, depth {sec['depth_m']:.4g} m.
+Ground motion: {e(gm_txt)}. Damping {100 * r.settings.damping:g} % of critical; modes by the <i>{e(r.mode_method)}</i> method, combined by {e(r.settings.combination.upper())}.
+Spectral values are pseudo-spectral accelerations PSa = &omega;<sup>2</sup> Sd.</p>
+<h3>Modes and spectral demand</h3>{modes}
+<h3>Freeboard check</h3>{fbt}
+<h3>Resonance</h3>{res}{th}
+<h3>Exact modes vs the equivalent tank</h3>{comp}
+<h3>Warnings</h3><ul>{warn}</ul>
+<h3>Figures</h3>{_figures(figs)}
+<h3>Method</h3><p>Natural modes of the cross-section from linear potential theory (finite elements, or the
+equivalent rectangular tank of Ono, Ogata &amp; Scawthorn 2008 for comparison). Peak shoreline elevation of mode n:
+|F_n| PSa(T_n)/g with the shoreline wave-height factor F_n = Gamma_n psi_n(x_s); utilisation = wave height / freeboard;
+MARGINAL from {c.marginal_utilisation:g}. Linear theory; see the nonlinearity indicators in result.json.</p>"""
+
+
+def _tier2_html(s, figs: dict) -> str:
+    e = html.escape
+    colour = {"PASS": "#2f855a", "MARGINAL": "#b7791f", "EXCEEDS": "#c53030"}.get(s.verdict, "#333")
+    fb = s.freeboard_m
+    ru = _table(
+        [(side, f"{s.runup_max_m[side]:.3f}", f"{fb[side]:.3f}", f"{s.overflow_m3_per_m_by_side[side]:.4g}") for side in ("left", "right")],
+        ["bank", "max run-up [m]", "freeboard [m]", "overflow [m3/m]"],
+    )
+    ev = _table([(x["side"], f"{x['start_s']:.1f}-{x['end_s']:.1f}", f"{x['peak_exceedance_m']:.3f}") for x in s.exceedance_events],
+                ["crest exceeded", "time [s]", "peak above the crest [m]"]) if s.exceedance_events else "<p>No crest exceedance.</p>"  # fmt: skip
+    d = s.discrepancy
+    ws = "n/a" if d.omega_sph is None else f"{d.omega_sph:.4f}"
+    disc = _table(
+        [
+            ("omega_1 [rad/s]", f"{d.omega_equivalent_tank:.4f}", f"{d.omega_exact_linear:.4f}", ws),
+            ("peak height [m]", f"{d.height_tier1_spectral:.3f} (spectral)", f"{d.height_tier1_linear_history:.3f} (linear history)", f"{d.height_sph_runup:.3f} (run-up)"),
+        ],
+        ["", "equivalent tank / Tier 1 spectral", "exact linear", "SPH"],
+    )  # fmt: skip
+    p = s.plan
+    plan = _table(
+        [
+            ("particle spacing", f"{p.spacing_m:.3g} m", p.spacing_rule),
+            ("particles over depth / freeboard", f"{p.particles_per_depth:.1f} / {p.particles_over_freeboard:.1f}", ""),
+            ("record + tail, settling", f"{p.record_duration_s:.1f} + {p.tail_s:.1f} s, {p.settle_s:.1f} s", ""),
+            ("speed of sound, time step", f"{p.c0_m_s:.3g} m/s, {p.dt_s:.3g} s", ""),
+            ("particles, steps", f"{s.particles}, {s.steps}", ""),
+            ("wall time: estimate / measured", f"{s.timing.estimate_s:.0f} s / {s.timing.total_s:.0f} s", ""),
+        ],
+        ["plan", "value", "rule"],
+    )
+    warn = "".join(f"<li>{e(w)}</li>" for w in s.warnings) or "<li>none</li>"
+    v3 = s.overflow_m3
+    return f"""<h2>Tier 2 (SPH under the record)</h2>
+<p class="verdict" style="color:{colour}">{e(s.verdict)} &mdash; run-up utilisation {s.utilisation:.2f}</p>
+<p>Overflow {s.overflow_m3_per_m:.4g} m3 per metre of embankment{'' if v3 is None else f', {v3:.4g} m3 in total'};
+maximum density variation {100 * s.max_density_variation:.2f} %; mass balance error {s.mass_balance['relative_error']:.1e}.</p>
+{ru}{ev}
+<h3>How far the tiers disagree, and why</h3>{disc}<p>{e(d.statement)}</p>
+<h3>Plan (docs/tier2.md)</h3>{plan}
+<h3>Warnings</h3><ul>{warn}</ul>
+<h3>Figures</h3>{_figures(figs)}"""
+
+
+def _html(r, cfg: dict, figs: dict, config_file: Path, tier2=None, t2figs=None) -> str:
+    e = html.escape
+    pv = r.provenance
+    prov = f"reservoir-slosh {e(pv.tool_version)}, run {e(pv.date_utc)}, config SHA-256 {e(pv.config_sha256 or '')}" if pv else ""
+    refs = "".join(f"<li>{e(x)}</li>" for x in r.references)
+    title = "Tier 1 and Tier 2" if tier2 is not None else "Tier 1"
+    verdict = tier2.verdict if tier2 is not None else r.verdict
+    body = (_tier2_html(tier2, t2figs or {}) if tier2 is not None else "") + _tier1_html(r, figs)
+    return f"""<!doctype html><html><head><meta charset="utf-8"><title>Sloshing assessment: {e(r.name)}</title>
 <style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto;color:#222}}table{{border-collapse:collapse;margin:1em 0}}
 td,th{{border:1px solid #bbb;padding:4px 8px;text-align:right}}th{{background:#eee}}img{{max-width:100%}}
-.verdict{{font-size:1.6em;color:{colour};font-weight:bold}}pre{{background:#f6f6f6;padding:1em;overflow:auto}}</style></head><body>
-<h1>Earthquake sloshing assessment (Tier 1): {e(r['name'] or 'reservoir')}</h1>
-<p class="verdict">{e(r['verdict'])} &mdash; utilisation {r['utilisation']['max']:.2f}</p>{t2}
-<p>Section: {e(sec['kind'])}, surface width {sec['surface_width_m']:.4g} m, depth {sec['depth_m']:.4g} m.
-Ground motion: {e(gm_txt)}. Damping {100 * r['damping']:g} % of critical; modes by the <i>{e(r['mode_method'])}</i> method, combined by {e(r['combination'].upper())}.</p>
-<h2>Modes and spectral accelerations</h2>{modes}
-<h2>Freeboard check</h2>{fbt}
-<h2>Exact modes vs the equivalent tank</h2>{comp}
-<h2>Warnings</h2><ul>{warn}</ul>
-<h2>Figures</h2>{imgs}
-<h2>Method</h2><p>Natural modes of the cross-section from linear potential theory (finite elements, or the
-equivalent rectangular tank of Ono, Ogata &amp; Scawthorn 2008 for comparison). Peak shoreline elevation of mode n:
-|F_n| Sa(T_n)/g with the shoreline wave-height factor F_n = Gamma_n psi_n(x_s); utilisation = wave height / freeboard;
-MARGINAL from {r['marginal_utilisation']:g}. Linear theory; see the nonlinearity indicators in result.json.</p>
+.verdict{{font-size:1.6em;font-weight:bold}}pre{{background:#f6f6f6;padding:1em;overflow:auto}}</style></head><body>
+<h1>Earthquake sloshing assessment ({title}): {e(r.name or 'reservoir')}</h1>
+<p><b>Verdict: {e(verdict)}</b> ({'Tier 2 where it ran' if tier2 is not None else 'Tier 1'}). <small>{prov}</small></p>
+{body}
 <h2>Inputs</h2><p>Config: {e(str(config_file))}</p><pre>{e(dumps(cfg))}</pre>
 <h2>References</h2><ul>{refs}</ul>
-<p><small>reservoir-slosh {e(__version__)}</small></p></body></html>"""
+<p><small>{prov}</small></p></body></html>"""

@@ -14,29 +14,29 @@ def _snapshots(out: Path) -> list[Path]:
     return sorted((Path(out) / "snapshots").glob("*.npz"))
 
 
-def plot_runup(summary: dict, path: Path) -> None:
+def plot_runup(result, path: Path) -> None:
     """Run-up on both banks with the freeboard line and Tier 1's linear time history."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows, lin = summary["_rows"], summary["_linear"]
-    fb = summary["freeboard_m"]
+    rows, lin = result.rows, result.linear
+    fb = result.freeboard_m
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
     for ax, side, lin_eta in ((axes[0], "left", lin.eta_left_m), (axes[1], "right", lin.eta_right_m)):
         ax.plot(rows[:, PR.col("time_s")], rows[:, PR.col(f"runup_{side}_m")], color="C0", lw=1.2, label="SPH run-up (vertical)")
         ax.plot(lin.time_s, lin_eta, color="C1", lw=1.0, ls="--", label="Tier 1 linear modal history")
         ax.axhline(fb[side], color="C3", lw=1.2, label=f"freeboard {fb[side]:.2f} m")
-        ax.axvline(summary["plan"]["record_duration_s"], color="0.6", lw=0.8, ls=":")
-        for e in summary["exceedance_events"]:
+        ax.axvline(result.plan.record_duration_s, color="0.6", lw=0.8, ls=":")
+        for e in result.exceedance_events:
             if e["side"] == side:
                 ax.axvspan(e["start_s"], e["end_s"], color="C3", alpha=0.15)
         ax.set_ylabel(f"{side} bank [m]")
         ax.grid(alpha=0.3)
     axes[0].legend(loc="upper right", fontsize=8)
     axes[1].set_xlabel("time [s] (dotted: end of record)")
-    fig.suptitle(f"{summary.get('name') or 'reservoir'}: Tier 2 verdict {summary['verdict']}")
+    fig.suptitle(f"{result.name or 'reservoir'}: Tier 2 verdict {result.verdict}")
     save(fig, path)
 
 
@@ -50,7 +50,7 @@ def _draw_state(ax, d, section, title):
     return sc
 
 
-def plot_peak_snapshots(summary: dict, out: Path, path: Path) -> None:
+def plot_peak_snapshots(result, out: Path, path: Path) -> None:
     """The section at the snapshots nearest the peak run-up on each bank."""
     import matplotlib
 
@@ -61,7 +61,7 @@ def plot_peak_snapshots(summary: dict, out: Path, path: Path) -> None:
     if not snaps:
         return
     times = np.array([float(np.load(s)["t"]) for s in snaps])
-    rows = summary["_rows"]
+    rows = result.rows
     fig, axes = plt.subplots(2, 1, figsize=(10, 5.5), sharex=True)
     sc = None
     for ax, side in ((axes[0], "left"), (axes[1], "right")):
@@ -70,7 +70,7 @@ def plot_peak_snapshots(summary: dict, out: Path, path: Path) -> None:
         tk = rows[k, PR.col("time_s")]
         j = int(np.argmin(np.abs(times - tk)))
         d = np.load(snaps[j])
-        sc = _draw_state(ax, d, summary["_section"], f"{side} peak run-up {rows[k, col]:.2f} m at t = {tk:.1f} s (snapshot t = {times[j]:.1f} s)")
+        sc = _draw_state(ax, d, result.section, f"{side} peak run-up {rows[k, col]:.2f} m at t = {tk:.1f} s (snapshot t = {times[j]:.1f} s)")
         ax.set_ylabel("z [m]")
     axes[1].set_xlabel("x [m]")
     if sc is not None:
@@ -126,12 +126,13 @@ def write_vtk(out: Path) -> int:
     return len(snaps)
 
 
-def write_all(summary: dict, out: Path, animation: bool = False, vtk: bool = False) -> list[str]:
+def write_all(result, out: Path, animation: bool = False, vtk: bool = False) -> list[str]:
+    """The Tier 2 figures (and on request the animation and VTK files) of ``result`` into ``out``."""
     out = Path(out)
     written = ["summary.json", "probes.csv"]
-    plot_runup(summary, out / "runup.png")
+    plot_runup(result, out / "runup.png")
     written.append("runup.png")
-    plot_peak_snapshots(summary, out, out / "snapshots.png")
+    plot_peak_snapshots(result, out, out / "snapshots.png")
     written.append("snapshots.png")
     if animation:
         write_animation(out, out / "animation.gif")

@@ -111,18 +111,43 @@ def modal_time_history(modes: ModalResult, acc: np.ndarray, dt: float, damping: 
     return ModalTimeHistory(t, L.sum(axis=0), R.sum(axis=0), L, R)
 
 
-def nonlinearity(height_m: float, depth_m: float, surface_width_m: float) -> dict:
-    """Nonlinearity indicators (see module docstring) and whether each is exceeded."""
-    steep = height_m / depth_m
-    ursell = height_m * (2.0 * surface_width_m) ** 2 / depth_m**3
-    return {
-        "height_over_depth": steep,
-        "height_over_depth_limit": STEEPNESS_LIMIT,
-        "ursell": ursell,
-        "ursell_limit": URSELL_LIMIT,
-        "steep": steep > STEEPNESS_LIMIT,
-        "shallow_nonlinear": ursell > URSELL_LIMIT,
-    }
+@dataclass(frozen=True)
+class Nonlinearity:
+    """Nonlinearity indicators (see module docstring): ``H / h`` and the Ursell number
+    ``H (2 W)^2 / h^3``; scalars or arrays (a screen evaluates many ponds at once)."""
+
+    height_over_depth: float | np.ndarray
+    ursell: float | np.ndarray
+
+    @property
+    def steep(self):
+        """``H / h`` above :data:`STEEPNESS_LIMIT`."""
+        return self.height_over_depth > STEEPNESS_LIMIT
+
+    @property
+    def shallow_nonlinear(self):
+        """Ursell number above :data:`URSELL_LIMIT`."""
+        return self.ursell > URSELL_LIMIT
+
+    @property
+    def any(self):
+        return self.steep | self.shallow_nonlinear
+
+    def to_json(self) -> dict:
+        return {
+            "height_over_depth": float(self.height_over_depth),
+            "height_over_depth_limit": STEEPNESS_LIMIT,
+            "ursell": float(self.ursell),
+            "ursell_limit": URSELL_LIMIT,
+            "steep": bool(self.steep),
+            "shallow_nonlinear": bool(self.shallow_nonlinear),
+        }
+
+
+def nonlinearity(height_m, depth_m, surface_width_m) -> Nonlinearity:
+    """Nonlinearity indicators of a linear wave height ``H`` [m] in a section of depth ``h`` [m]
+    and surface width ``W`` [m] (see module docstring); works on arrays."""
+    return Nonlinearity(height_m / depth_m, height_m * (2.0 * surface_width_m) ** 2 / depth_m**3)
 
 
 def verdicts(utilisation, marginal: float = 0.8) -> np.ndarray:

@@ -22,52 +22,92 @@ The plain statement names what governs, in this order of evidence:
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 
 AGREE = 0.15  # |SPH / linear - 1| below this: the tiers agree
+HIGHER_MODES = 0.3  # a mode >= 2 above this fraction of mode 1's linear peak is named
 
 
-def tier_discrepancy(tier1: dict, linear, sph: dict, plan) -> dict:
-    """The discrepancy block of a Tier 2 summary."""
-    modal = tier1["_modal"]
-    w_exact = float(modal.omega_rad_s[0])
-    w_eq = float(w_exact / (1.0 + modal.formula_error_pct[0] / 100.0)) if modal.formula_error_pct is not None else None
-    mc = tier1.get("method_comparison", {})
-    if mc.get("equivalent_period_1_s"):
-        w_eq = float(2 * np.pi / mc["equivalent_period_1_s"])
-    w_sph = sph.get("omega_identified_rad_s")
+@dataclass(frozen=True)
+class Discrepancy:
+    """How far the tiers disagree and why (see module docstring); frequencies [rad/s], heights [m]."""
+
+    omega_equivalent_tank: float | None
+    omega_exact_linear: float
+    omega_sph: float | None
+    height_tier1_spectral: float
+    height_tier1_linear_history: float
+    height_sph_runup: float
+    governs: str  # tier1 | tier2
+    reasons: tuple[str, ...]
+    statement: str
+
+    @property
+    def height_ratio_sph_to_linear(self) -> float | None:
+        h = self.height_tier1_linear_history
+        return self.height_sph_runup / h if h > 0 else None
+
+    def short(self) -> str:
+        """One line for a table (``screen``'s ``tier_discrepancy`` column)."""
+        r = self.height_ratio_sph_to_linear
+        return f"{self.governs} governs; SPH/linear {r:.2f}" if r is not None else f"{self.governs} governs"
+
+    def to_json(self) -> dict:
+        we, wx, ws = self.omega_equivalent_tank, self.omega_exact_linear, self.omega_sph
+        hl = self.height_tier1_linear_history
+        return {
+            "omega_1_rad_s": {"equivalent_tank": we, "exact_linear": wx, "sph_identified": ws},
+            "omega_ratio_sph_to_exact": (ws / wx) if ws else None,
+            "omega_ratio_equivalent_to_exact": (we / wx) if we else None,
+            "wave_height_m": {"tier1_spectral": self.height_tier1_spectral, "tier1_linear_time_history": hl, "sph_runup": self.height_sph_runup},
+            "height_ratio_sph_to_linear": self.height_ratio_sph_to_linear,
+            "height_ratio_spectral_to_linear": self.height_tier1_spectral / hl if hl > 0 else None,
+            "governs": self.governs,
+            "reasons": list(self.reasons),
+            "statement": self.statement,
+        }
+
+
+def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float, n_events: int, omega_sph: float | None,
+                     damping_sph: float | None) -> Discrepancy:  # fmt: skip
+    """The discrepancy between a Tier 1 result (:class:`~reservoir_slosh.tier1.results.Tier1Result`),
+    its linear modal history under the Tier 2 record (``linear``) and the SPH outcome: the peak
+    run-up [m], the overflowed volume [m^3/m], the number of crest exceedance events and the
+    identified first mode."""
+    w_exact = float(tier1.modal.omega_rad_s[0])
+    w_eq = float(2 * np.pi / tier1.comparison.equivalent_period_1_s)
     pk = linear.peaks()
     h_lin = float(max(linear.eta_left_m.max(), linear.eta_right_m.max()))  # rise above still water, like the run-up
-    h_spec = float(tier1["wave_height_m"]["max"])
-    h_sph = max(sph["runup_max_m"].values())
+    h_spec = float(tier1.heights.max_m)
+    h_sph = float(runup_max_m)
     ratio = h_sph / h_lin if h_lin > 0 else None
     reasons = []
-    nl = tier1["nonlinearity"]
-    overflow = sph["overflow_volume_m3_per_m"] > 0 or bool(sph["exceedance_events"])
+    nl = tier1.nonlinearity
+    overflow = overflow_m3_per_m > 0 or n_events > 0
     if overflow:
         reasons.append(
-            f"overtopping truncation: water reached the crest ({len(sph['exceedance_events'])} event(s), "
-            f"{sph['overflow_volume_m3_per_m']:.3g} m3/m left the basin); above the crest the linear height has no meaning"
+            f"overtopping truncation: water reached the crest ({n_events} event(s), "
+            f"{overflow_m3_per_m:.3g} m3/m left the basin); above the crest the linear height has no meaning"
         )
-    if ratio is not None and ratio > 1 + AGREE and (nl["steep"] or nl["shallow_nonlinear"]):
+    if ratio is not None and ratio > 1 + AGREE and bool(nl.any):
         reasons.append(
-            f"nonlinearity: H/h = {nl['height_over_depth']:.2f}, Ursell = {nl['ursell']:.0f}; steep crests run {100 * (ratio - 1):.0f} % "
+            f"nonlinearity: H/h = {nl.height_over_depth:.2f}, Ursell = {nl.ursell:.0f}; steep crests run {100 * (ratio - 1):.0f} % "
             "higher up the slope than linear theory"
         )
     elif ratio is not None and ratio > 1 + AGREE:
         reasons.append(f"SPH run-up {100 * (ratio - 1):.0f} % above linear although Tier 1's nonlinearity flags are not raised (run-up on the slope)")
-    mode1 = tier1["modes"][0] if tier1.get("modes") else {}
-    if mode1.get("in_peak_band"):
+    if tier1.modes and tier1.modes[0].in_peak_band:
         reasons.append("resonance build-up: the first sloshing period lies in the record's peak band")
     modal_peaks = np.asarray(pk["modal_left_m"]) + np.asarray(pk["modal_right_m"])
-    if modal_peaks.size > 1 and modal_peaks[0] > 0 and modal_peaks[1:].max() > 0.3 * modal_peaks[0]:
+    if modal_peaks.size > 1 and modal_peaks[0] > 0 and modal_peaks[1:].max() > HIGHER_MODES * modal_peaks[0]:
         reasons.append(f"higher modes: mode {int(np.argmax(modal_peaks[1:])) + 2} reaches {100 * modal_peaks[1:].max() / modal_peaks[0]:.0f} % of mode 1")
     if ratio is not None and ratio < 1 - AGREE and not overflow:
-        z = sph.get("damping_ratio_identified")
         reasons.append(
             f"SPH run-up {100 * (1 - ratio):.0f} % below linear: the peak is built by short-period waves, which the linear model sums "
             "without nonlinear dispersion or breaking and which SPH damps at this particle spacing"
-            + (f" (first-mode damping identified {100 * z:.2f} % of critical)" if z else "")
+            + (f" (first-mode damping identified {100 * damping_sph:.2f} % of critical)" if damping_sph else "")
             + "; the linear value is the conservative one, a finer tier2.particles_per_depth tells how much is physical"
         )
     amplified = overflow or (ratio is not None and ratio > 1 + AGREE)
@@ -80,14 +120,4 @@ def tier_discrepancy(tier1: dict, linear, sph: dict, plan) -> dict:
     else:
         governs = "tier2"
         statement = "Tier 2 governs: " + ("; ".join(reasons) if reasons else "the tiers differ by more than 15 %")
-    return {
-        "omega_1_rad_s": {"equivalent_tank": w_eq, "exact_linear": w_exact, "sph_identified": w_sph},
-        "omega_ratio_sph_to_exact": (w_sph / w_exact) if w_sph else None,
-        "omega_ratio_equivalent_to_exact": (w_eq / w_exact) if w_eq else None,
-        "wave_height_m": {"tier1_spectral": h_spec, "tier1_linear_time_history": h_lin, "sph_runup": h_sph},
-        "height_ratio_sph_to_linear": ratio,
-        "height_ratio_spectral_to_linear": h_spec / h_lin if h_lin > 0 else None,
-        "governs": governs,
-        "reasons": reasons,
-        "statement": statement,
-    }
+    return Discrepancy(w_eq, w_exact, omega_sph, h_spec, h_lin, h_sph, governs, tuple(reasons), statement)

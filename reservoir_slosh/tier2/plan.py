@@ -32,6 +32,7 @@ from dataclasses import asdict, dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..sph.scene import crest_bed
 from ..sph.settings import from_block, settings_warnings
 
 EXPECTED_PPS = 2.0e6  # particle-steps/s of a Tier 2 run on the 2-core machine (benchmarks/tier2_tameike.py: 2.35 M measured; the machine varies)
@@ -145,8 +146,10 @@ def sound_speed(depth: float, freeboard: float, g: float = 9.81) -> float:
     return np.maximum(10.0 * 2.0 * np.sqrt(g * np.maximum(freeboard, 0.0)), np.sqrt(g * np.asarray(depth, float) / HYDROSTATIC_COMPRESSION))
 
 
-def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan:
-    """Resolve the Tier 2 run from the validated config, the section and the Tier 1 result."""
+def make_plan(cfg: dict, tier1, record_duration_s: float) -> Plan:
+    """Resolve the Tier 2 run from the validated config and its Tier 1 result
+    (:class:`~reservoir_slosh.tier1.results.Tier1Result`: the section, the modes, the heights)."""
+    section = tier1.section
     t2 = cfg["tier2"]
     res = cfg["reservoir"]
     g = cfg["analysis"]["g"]
@@ -155,7 +158,7 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
     dx, rule, warnings = spacing(h, min(fb), t2)
     if dx > h / MIN_PARTICLES_PER_DEPTH * (1 + 1e-12):
         raise InputError("tier2.spacing_m", dx, f"<= {h / MIN_PARTICLES_PER_DEPTH:g} m (at least {MIN_PARTICLES_PER_DEPTH} particles over the depth {h:g} m)")
-    w1 = tier1["_modal"].omega_rad_s[0]
+    w1 = tier1.modal.omega_rad_s[0]
     T1 = 2 * math.pi / w1
     tail = TAIL_PERIODS * T1 if t2["tail_s"] is None else float(t2["tail_s"])
     duration = record_duration_s + tail
@@ -165,13 +168,11 @@ def make_plan(cfg: dict, section, tier1: dict, record_duration_s: float) -> Plan
     if min(fb) < 2 * dx:
         warnings.append(f"freeboard {min(fb):.3g} m is under 2 particle spacings ({2 * dx:.3g} m): the SPH crest is raised to {2 * dx:.3g} m; "
                         "refine tier2.particles_per_depth for overflow volumes")  # fmt: skip
-    heights = (tier1["wave_height_m"]["left"], tier1["wave_height_m"]["right"])
+    heights = (tier1.heights.left_m, tier1.heights.right_m)
     oz = t2["overflow_zone"]
     zone = tuple(oz == "both" or (oz == "auto" and hh >= 0.5 * f) for hh, f in zip(heights, fb))
     cw = float(res.get("crest_width") or 3.0)
     platform = tuple(cw if z else 0.0 for z in zone)
-    from ..sph.scene import crest_bed
-
     bed = crest_bed(section, crest, platform)
     sinks = (float(bed[0, 0]), float(bed[-1, 0]))
     W = section.surface_width

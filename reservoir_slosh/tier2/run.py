@@ -1,19 +1,18 @@
 """Tier 2 run: the SPH model of the section under the record, into a run folder.
 
-``run(cfg, base, out)`` resolves the plan (``plan.py``), builds the particles with the
-overflow zone, integrates block by block recording the probes (``probes.py``), saves
-snapshots every ``plan.snapshot_interval_s`` and a checkpoint every
-``plan.checkpoint_interval_s`` of wall time, and finally writes ``summary.json`` with
-the verdict and the tier discrepancy (``discrepancy.py``). ``Ctrl-C`` writes a
-checkpoint and the partial probes and re-raises; ``run(..., resume=True)`` continues from it.
-``out`` is the staging folder of a :class:`~reservoir_slosh.runfolder.RunFolder`.
+:func:`execute` takes a Tier 1 result and a plan (``plan.py``), builds the particles with the
+overflow zone, settles them, integrates block by block recording the probes (``probes.py``),
+saves snapshots every ``plan.snapshot_interval_s`` and a checkpoint every
+``plan.checkpoint_interval_s`` of wall time, and returns the :class:`~.results.Tier2Result`
+(written as ``summary.json``). ``Ctrl-C`` writes a checkpoint and the partial probes and
+re-raises; ``execute(..., resume=True)`` continues from it to the same answer. ``out`` is the
+staging folder of a :class:`~reservoir_slosh.runfolder.RunFolder`.
 
 Run folder::
 
-    config.resolved.yaml  plan.json  reference.json (the settled still-water zero of the probes)
-    probes.csv  summary.json  checkpoint.npz
+    config.resolved.yaml  plan.json  section.json  reference.json (the settled still-water zero of the probes)
+    probes.csv  summary.json  checkpoint.npz  checkpoint_probes.npy
     snapshots/NNNNN.npz   (t, x, z, u, w, rho, m, p, is_wall)
-    runup.png  snapshots.png  [animation.gif]  [vtk/*.vtk]
 """
 
 from __future__ import annotations
@@ -27,28 +26,23 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..geometry import Section
+from ..jsonio import dumps
+from ..provenance import Provenance
+from ..rom.response import modal_time_history
+from ..rom.response import verdict as verdict_of
+from ..runfolder import atomic_writer, write_text_atomic
+from ..sph.identify import first_mode
 from . import probes as PR
-from .plan import Plan, make_plan, solver_settings
+from .discrepancy import tier_discrepancy
+from .plan import Plan, solver_settings
+from .results import Tier2Result, Timing
 
 
 def require_record(cfg: dict) -> None:
     """Tier 2 needs a time history: a spectrum-only config is bad input."""
     if cfg["ground_motion"]["record"] is None:
         raise InputError("ground_motion.record", "missing (a design spectrum only)", "a ground-motion record for Tier 2 (a spectrum has no time history)")
-
-
-def prepare(cfg: dict, base: Path, tier1: dict | None = None):
-    """Tier 1 result (computed unless given), records, section and plan of a validated assessment config."""
-    from .. import api
-
-    gm = cfg["ground_motion"]
-    require_record(cfg)
-    tier1 = tier1 if tier1 is not None else api.assess(cfg, base)
-    section = tier1["_section"]
-    rec = tier1["_record"]
-    vert = api.load_record(gm["vertical"], base, 0.0) if gm.get("vertical") else None
-    plan = make_plan(cfg, section, tier1, rec.duration)
-    return tier1, rec, vert, section, plan
 
 
 def excitation(rec, vert):
@@ -66,56 +60,49 @@ def excitation(rec, vert):
 
 def build(section, plan: Plan, exc, settle: bool = True):
     """Particles (packed), simulation (settled: ``plan.settle_s``) and probe geometry of a plan;
-    the probes' zero is the settled still water."""
+    the probes' zero is the settled still water. Returns (sim, geom, build seconds, settle seconds)."""
     from ..sph.scene import build_particles
     from ..sph.solver import Simulation
 
+    t0 = time.perf_counter()
+    st = solver_settings(plan)
     platform = tuple(plan.crest_width_m if z else 0.0 for z in plan.overflow_zone)
-    P = build_particles(section, plan.spacing_m, crest=plan.crest_m, platform=platform, lid=plan.lid_height_m,
-                        packed=True, h_factor=plan.settings["h_factor"])  # fmt: skip
-    sim = Simulation(P, solver_settings(plan), exc, depth=section.depth, sinks=plan.sinks_x_m, margin=4 * 2.2 * plan.settings["h_factor"] * plan.spacing_m)
+    P = build_particles(section, plan.spacing_m, crest=plan.crest_m, platform=platform, lid=plan.lid_height_m, packed=True, h_factor=st.h_factor)
+    sim = Simulation(P, st, exc, depth=section.depth, sinks=plan.sinks_x_m, margin=4 * 2.2 * st.h_factor * plan.spacing_m)
+    t1 = time.perf_counter()
     sim.settle_steps = sim.settle(plan.settle_s, 2.0 * plan.omega_1_rad_s) if settle and plan.settle_s > 0 else 0
     geom = PR.ProbeGeometry.from_plan(section, plan, sim.P)
-    return sim, geom
+    return sim, geom, t1 - t0, time.perf_counter() - t1
 
 
 def _write_json(path: Path, obj) -> None:
-    from ..render.jsonout import dumps
-
-    tmp = path.with_suffix(path.suffix + ".tmp")
-    tmp.write_text(dumps(obj))
-    tmp.replace(path)
+    write_text_atomic(path, dumps(obj))
 
 
-def run(cfg: dict, base: Path, out: Path, progress=None, resume: bool = False, on_plan=None, config_file: Path | None = None,
-        tier1: dict | None = None) -> dict:  # fmt: skip
-    """Run Tier 2 into ``out``; returns the summary (with ``_`` keys for the renderers).
-    ``tier1``: the Tier 1 result of the same config, if already computed."""
+def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=None, resume: bool = False,
+            provenance: Provenance | None = None) -> Tier2Result:  # fmt: skip
+    """Run the Tier 2 ``plan`` of ``cfg`` (validated) under ``tier1``'s processed record (and an
+    optional ``vertical`` record) into ``out``; see the module docstring."""
     import yaml
 
+    t_start = time.perf_counter()
     out = Path(out)
-    tier1, rec, vert, section, plan = prepare(cfg, base, tier1)
-    if resume:
-        if not (out / "checkpoint.npz").is_file():
-            raise InputError("--resume", str(out), "a run folder with checkpoint.npz")
-        plan = Plan.from_dict(json.loads((out / "plan.json").read_text()))
-    if on_plan:
-        on_plan(plan)
+    section, rec = tier1.section, tier1.record
     (out / "snapshots").mkdir(parents=True, exist_ok=True)
     if not resume:
-        (out / "config.resolved.yaml").write_text(yaml.safe_dump(cfg, sort_keys=False))
+        write_text_atomic(out / "config.resolved.yaml", yaml.safe_dump(cfg, sort_keys=False, allow_unicode=True))
         _write_json(out / "plan.json", plan.to_dict())
-    exc = excitation(rec, vert)
-    sim, geom = build(section, plan, exc, settle=not resume)
+        _write_json(out / "section.json", section.to_dict())
+    exc = excitation(rec, vertical)
+    sim, geom, t_build, t_settle = build(section, plan, exc, settle=not resume)
     if resume:
         ref = json.loads((out / "reference.json").read_text())
         geom.still_runup, geom.still_column = tuple(ref["still_runup_m"]), np.asarray(ref["still_column_m"])
     else:
         _write_json(out / "reference.json", {"still_runup_m": list(geom.still_runup), "still_column_m": list(map(float, geom.still_column)),
-                                             "settle_steps": sim.settle_steps, "config_dir": str(Path(base).resolve())})  # fmt: skip
+                                             "settle_steps": sim.settle_steps})  # fmt: skip
     lid = plan.lid_height_m is not None
     rows: list = []
-    n_snap = 0
     if resume:
         sim.restore(out / "checkpoint.npz")
         rows = np.load(out / "checkpoint_probes.npy").tolist()
@@ -125,7 +112,8 @@ def run(cfg: dict, base: Path, out: Path, progress=None, resume: bool = False, o
         _snapshot(sim, out, 0)
         n_snap = 1
         _checkpoint(sim, rows, out)  # from here on a Ctrl-C leaves a run that --resume continues
-    last_ckpt = time.perf_counter()
+    t_loop = time.perf_counter()
+    last_ckpt = t_loop
 
     def on_block(sim):
         nonlocal n_snap, last_ckpt
@@ -147,9 +135,19 @@ def run(cfg: dict, base: Path, out: Path, progress=None, resume: bool = False, o
         raise
     _checkpoint(sim, rows, out)
     _write_probes(out, rows, plan, lid)
-    summary = summarise(cfg, tier1, rec, section, plan, sim, np.asarray(rows, float))
-    _write_json(out / "summary.json", {k: v for k, v in summary.items() if not k.startswith("_")})
-    return summary
+    t_end = time.perf_counter()
+    timing = Timing(plan.wall_time_estimate_s, t_build, t_settle, t_end - t_loop, t_end - t_start)
+    result = summarise(cfg, tier1, plan, sim, np.asarray(rows, float), timing, provenance)
+    _write_json(out / "summary.json", result)
+    return result
+
+
+def load_plan(out: Path) -> Plan:
+    """The plan of an interrupted run (to resume it exactly as it started)."""
+    out = Path(out)
+    if not (out / "checkpoint.npz").is_file() or not (out / "plan.json").is_file():
+        raise InputError("--resume", str(out), "a run folder with checkpoint.npz and plan.json")
+    return Plan.from_dict(json.loads((out / "plan.json").read_text(encoding="utf-8")))
 
 
 def _measure(sim, geom) -> dict:
@@ -174,29 +172,23 @@ def _checkpoint(sim, rows, out: Path) -> None:
 def _write_probes(out: Path, rows, plan: Plan, lid: bool, name: str = "probes.csv") -> Path:
     """Write probe rows as CSV (atomically) and return the path."""
     path = out / name
-    tmp = path.with_suffix(".csv.tmp")
-    with tmp.open("w", newline="") as f:
+    with atomic_writer(path) as f:
         w = csv.writer(f)
         w.writerow(PR.header(plan.stations_x_m, lid))
         for r in rows:
             w.writerow([f"{v:.6g}" for v in r])
-    tmp.replace(path)
     return path
 
 
-def linear_history(tier1: dict, rec, plan: Plan, g: float):
-    """Tier 1 linear modal time history over the same duration as the SPH run."""
-    from ..rom.response import modal_time_history
+def linear_history(tier1, plan: Plan):
+    """Tier 1's linear modal time history under the same record and over the same duration as the SPH run."""
+    rec = tier1.record
+    return modal_time_history(tier1.modal, rec.padded(plan.tail_s).acc, rec.dt, tier1.settings.damping, tier1.settings.g)
 
-    return modal_time_history(tier1["_modal"], rec.padded(plan.tail_s).acc, rec.dt, tier1["damping"], g)
 
-
-def summarise(cfg, tier1, rec, section, plan: Plan, sim, rows: np.ndarray) -> dict:
-    """summary.json of a finished run."""
-    from ..rom.response import verdict as verdict_of
-    from ..sph.identify import first_mode
-    from .discrepancy import tier_discrepancy
-
+def summarise(cfg, tier1, plan: Plan, sim, rows: np.ndarray, timing: Timing, provenance: Provenance | None = None) -> Tier2Result:
+    """The result of a finished run from its probe rows and final state."""
+    section = tier1.section
     t = rows[:, PR.col("time_s")]
     ru = {s: rows[:, PR.col(f"runup_{s}_m")] for s in ("left", "right")}
     exc = {s: rows[:, PR.col(f"exceedance_{s}_m")] for s in ("left", "right")}
@@ -208,80 +200,46 @@ def summarise(cfg, tier1, rec, section, plan: Plan, sim, rows: np.ndarray) -> di
     runup_max = {s: float(np.nanmax(ru[s])) for s in ru}
     vol = sim.overflow_volume
     vol_m = float(vol.sum())
-    length = plan.pond_length_m
     mass_now = float(np.sum(sim.P.m[~sim.P.is_wall]))
     mass_out = float(sim.overflow_mass.sum())
     util = max(runup_max[s] / fb[s] if fb[s] > 0 else math.inf for s in fb)
     verdict = "EXCEEDS" if (vol_m > 0 or events) else verdict_of(util, cfg["analysis"]["marginal_utilisation"])
-    # identified first mode: antisymmetric part of the shore stations over the free-decay tail
-    fm = first_mode(t, eta[:, 0], eta[:, 2], plan.omega_1_rad_s, t_start=plan.record_duration_s)
-    omega, zeta = fm.omega_rad_s, fm.damping_ratio
-    g = cfg["analysis"]["g"]
-    lin = linear_history(tier1, rec, plan, g)
+    fm = first_mode(t, eta[:, 0], eta[:, 2], plan.omega_1_rad_s, t_start=plan.record_duration_s)  # the shore stations, free-decay tail
+    lin = linear_history(tier1, plan)
     warnings = list(plan.warnings) + sim.flags()
     for side, zone, k in (("left", plan.overflow_zone[0], 0), ("right", plan.overflow_zone[1], 1)):
         if vol[k] > 0 and not zone:
             warnings.append(f"water overtopped the {side} crest, where Tier 1 did not expect it (no crest platform was built there): "
                             f"the volume is counted at the crest line; rerun with tier2.overflow_zone: both")  # fmt: skip
-    if omega is None:
+    if not fm.identified:
         warnings.append(f"omega_1 could not be identified from the free-decay tail ({fm.reason}): raise tier2.tail_s")
-    summary = {
-        "name": cfg.get("name", ""),
-        "tier": 2,
-        "status": "complete",
-        "verdict": verdict,
-        "section": section.describe(),
-        "runup_max_m": runup_max,
-        "freeboard_m": fb,
-        "utilisation": util,
-        "exceedance_events": events,
-        "overflow_volume_m3_per_m": vol_m,
-        "overflow_volume_m3_per_m_by_side": {"left": float(vol[0]), "right": float(vol[1])},
-        "overflow_volume_m3": vol_m * length if length else None,
-        "pond_length_m": length,
-        "mass_balance": {
-            "initial_kg_per_m": sim.mass0,
-            "in_basin_kg_per_m": mass_now,
-            "overflowed_kg_per_m": mass_out,
-            "relative_error": (mass_now + mass_out - sim.mass0) / sim.mass0,
-        },
-        "omega_identified_rad_s": omega,
-        "damping_ratio_identified": zeta,
-        "particles": int(sim.P.n),
-        "fluid_particles": int(sim.P.n_fluid),
-        "steps": int(sim.step),
-        "settle_steps": int(getattr(sim, "settle_steps", 0)),
-        "wall_time_s": float(sim.wall_time_s),
-        "max_density_variation": float(sim.max_var),
-        "plan": plan.to_dict(),
-        "tier1": {"verdict": tier1["verdict"], "wave_height_m": tier1["wave_height_m"], "utilisation": tier1["utilisation"]["max"]},
-        "warnings": warnings,
-    }
-    summary["tier_discrepancy"] = tier_discrepancy(tier1, lin, summary, plan)
-    summary["_rows"] = rows
-    summary["_linear"] = lin
-    summary["_section"] = section
-    summary["_plan"] = plan
-    return summary
+    disc = tier_discrepancy(tier1, lin, max(runup_max.values()), vol_m, len(events), fm.omega_rad_s, fm.damping_ratio)
+    return Tier2Result(
+        name=cfg.get("name", ""), tier1=tier1, plan=plan, section=section, rows=rows, linear=lin, verdict=verdict, runup_max_m=runup_max,
+        utilisation=util, exceedance_events=tuple(events), overflow_m3_per_m_by_side={"left": float(vol[0]), "right": float(vol[1])},
+        mass_balance={"initial_kg_per_m": sim.mass0, "in_basin_kg_per_m": mass_now, "overflowed_kg_per_m": mass_out,
+                      "relative_error": (mass_now + mass_out - sim.mass0) / sim.mass0},
+        first_mode=fm, particles=int(sim.P.n), fluid_particles=int(sim.P.n_fluid), steps=int(sim.step),
+        settle_steps=int(getattr(sim, "settle_steps", 0)), wall_time_s=float(sim.wall_time_s), max_density_variation=float(sim.max_var),
+        discrepancy=disc, warnings=tuple(warnings), timing=timing, provenance=provenance,
+    )  # fmt: skip
 
 
 def reprobe(out: Path) -> Path:
     """Recompute the probes from the saved snapshots with the same code (``reservoir-slosh probe``);
     writes ``probes_from_snapshots.csv`` and returns its path."""
-    import yaml
-
-    from .. import api, config
-
-    out = Path(out)
-    for f in ("plan.json", "reference.json", "config.resolved.yaml"):
-        if not (out / f).is_file():
-            raise InputError("RUN_DIR", str(out), f"a Tier 2 run folder (missing {f})")
-    plan = Plan.from_dict(json.loads((out / "plan.json").read_text()))
-    cfg = config.validate(yaml.safe_load((out / "config.resolved.yaml").read_text()))
-    ref = json.loads((out / "reference.json").read_text())
-    section = api.build_section(cfg["reservoir"], Path(ref.get("config_dir", out)))
     from ..sph.scene import build_particles
 
+    out = Path(out)
+    for f in ("plan.json", "reference.json", "section.json"):
+        if not (out / f).is_file():
+            raise InputError("RUN_DIR", str(out), f"a Tier 2 run folder (missing {f})")
+    try:
+        plan = Plan.from_dict(json.loads((out / "plan.json").read_text(encoding="utf-8")))
+        section = Section.from_dict(json.loads((out / "section.json").read_text(encoding="utf-8")))
+        ref = json.loads((out / "reference.json").read_text(encoding="utf-8"))
+    except (ValueError, KeyError, TypeError) as e:
+        raise InputError("RUN_DIR", str(out), f"a Tier 2 run folder written by this tool ({type(e).__name__} reading it)") from None
     geom = PR.ProbeGeometry.from_plan(section, plan, build_particles(section, plan.spacing_m, crest=plan.crest_m))
     geom.still_runup, geom.still_column = tuple(ref["still_runup_m"]), np.asarray(ref["still_column_m"])
     lid = plan.lid_height_m is not None

@@ -1,4 +1,5 @@
-"""JSON rendering of result objects (numpy-aware, NaN as null)."""
+"""JSON of result objects: numpy-aware, NaN and infinity as null, objects by their ``to_json()``
+(or ``to_dict()``). A leaf module: the run-folder writers of every layer use it."""
 
 from __future__ import annotations
 
@@ -23,6 +24,8 @@ def _clean(o):
         return bool(o)
     if isinstance(o, float) and not math.isfinite(o):
         return None
+    if hasattr(o, "to_json"):
+        return _clean(o.to_json())
     if hasattr(o, "to_dict"):
         return _clean(o.to_dict())
     return o

@@ -1,0 +1,1 @@
+"""Tier 1: the linear assessment of one reservoir (``docs/tier1.md``)."""

@@ -1,0 +1,79 @@
+"""An SPH scene (``reservoir-slosh simulate SCENE``): a section shaken by free decay from a mode
+shape, harmonic table motion or a record, with the first mode identified against the exact one
+(``docs/sph.md``)."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ..errors import SolverError
+from ..rom.modes import natural_modes
+from ..sph.identify import first_mode
+from ..sph.settings import from_block, settings_warnings
+from .results import SceneResult
+
+#: free decay after the forcing, in first-mode periods (``excitation.tail_s``)
+TAIL_PERIODS = 6.0
+#: free decay from a mode shape: periods of that mode (``excitation.duration_s``)
+FREE_DECAY_PERIODS = 8.0
+#: the two wall stations, this fraction of the surface width in from each shore
+STATION_INSET = 0.1
+
+
+def excitation_of(scene: dict, modal, record=None):
+    """(initial surface eta0(x) or None, the solver excitation, forcing duration [s], run duration [s])."""
+    from ..sph import solver
+
+    ex = scene["excitation"]
+    T1 = 2 * math.pi / modal.omega_rad_s[0]
+    tail = TAIL_PERIODS * T1 if ex["tail_s"] is None else ex["tail_s"]
+    if ex["type"] == "free_decay":
+        m = modal.modes[ex["mode"] - 1]
+        A = ex["amplitude_m"]
+        return (lambda x: A * np.interp(x, m.surface_x_m, m.surface_shape)), solver.Excitation.none(), 0.0, (
+            ex["duration_s"] or FREE_DECAY_PERIODS * 2 * math.pi / m.omega_rad_s)
+    if ex["type"] == "harmonic":
+        return None, solver.Excitation.harmonic(ex["amplitude_m"], ex["period_s"], ex["duration_s"]), ex["duration_s"], ex["duration_s"] + tail
+    return None, solver.Excitation.from_record(record), record.duration, record.duration + tail
+
+
+def run_scene(section, scene: dict, record=None, progress=None) -> SceneResult:
+    """Run a validated scene on ``section`` (``record``: the processed record of a ``record`` excitation)."""
+    from ..sph import kernels as K
+    from ..sph import solver
+    from ..sph.scene import build_particles
+
+    h = section.depth
+    res = scene["resolution"]
+    dx = res["spacing_m"] or h / res["particles_per_depth"]
+    modal = natural_modes(section, "exact", max(3, scene["excitation"]["mode"]))
+    w1 = modal.omega_rad_s[0]
+    eta0, excitation, forcing, duration = excitation_of(scene, modal, record)
+    crest = max(max(section.freeboard_left, section.freeboard_right), 2 * dx)
+    P = build_particles(section, dx, crest=crest, eta0=eta0)
+    settings = from_block(dict(scene["settings"], scheme=scene["scheme"]))
+    W = section.surface_width
+    xs = np.array([section.x_left + STATION_INSET * W, section.x_right - STATION_INSET * W])
+    # elevation = column height minus the still-water column of the same particle lattice (removes the
+    # bias of the lattice along sloping banks)
+    still = build_particles(section, dx, crest=crest)
+    col0 = K.column_height(still.x, still.z, np.full(still.n, 1000.0), 1000.0 * still.vol, still.is_wall, xs, 2.0 * dx)
+    pre = settings_warnings(settings, h)
+    try:
+        r = solver.run(P, settings, excitation, duration, probe_x=xs, depth=h, progress=progress)
+    except SolverError as e:
+        raise SolverError(str(e) + "".join(f"\nnote: {w}" for w in pre)) from None
+    eta = r.probes - col0[None, :]
+    fm = first_mode(r.time_s, eta[:, 0], eta[:, 1], w1, t_start=forcing)
+    flags = pre + r.flags + ([] if fm.identified else [f"omega_1 not identified: {fm.reason}"])
+    resolved = {
+        "spacing_m": dx, "particles_per_depth": h / dx, "h_factor": settings.h_factor, "c0_m_s": r.c0, "dt_s": r.dt, "duration_s": duration,
+        "forcing_s": forcing, "scheme": settings.scheme, "kernel": settings.kernel, "alpha": settings.alpha, "alpha_w": settings.alpha_w,
+        "delta": settings.delta, "cfl": settings.cfl,
+    }  # fmt: skip
+    return SceneResult(
+        scene.get("name", ""), section, resolved, w1, fm, r.particles, int((~P.is_wall).sum()), r.steps, r.wall_time_s, r.max_density_variation,
+        r.energy_end_j_per_m - r.energy_start_j_per_m, tuple(flags), (float(xs[0]), float(xs[1])), r.time_s, eta,
+    )  # fmt: skip
