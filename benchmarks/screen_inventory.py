@@ -44,7 +44,11 @@ def main() -> None:
         inv = Path(d) / "inventory.csv"
         synthetic_inventory(inv, a.rows)
         t0 = time.perf_counter()
-        s = run(inv, Path(d) / "out", plots=a.plots)
+        s = run(inv, Path(d) / "out")
+        if a.plots:
+            from reservoir_slosh.render.screening import plot_screening
+
+            plot_screening(s, Path(d) / "out")
         wall = time.perf_counter() - t0
     out = {"rows": s.screened, "wall_time_s": wall, "rows_per_s": s.screened / wall, "verdicts": s.verdicts, "plots": a.plots}
     print(json.dumps(out) if a.json else f"{s.screened} ponds screened end to end in {wall:.2f} s ({s.screened / wall:,.0f} ponds/s); {s.verdicts}")

@@ -25,6 +25,10 @@ from .errors import InputError
 from .units import parse_slope
 
 
+#: plausibility bounds of every length of a section [m]: from a laboratory tank to the widest reservoir
+LENGTH_RANGE_M = (1e-3, 1e5)
+
+
 @dataclass(frozen=True, eq=False)
 class Section:
     """A reservoir cross-section with still water at z = 0.
@@ -76,10 +80,15 @@ class Section:
         """
         L = _finite("bottom_width", bottom_width)
         h = _finite("depth", depth)
+        lo, hi = LENGTH_RANGE_M
         if L < 0:
             raise InputError("bottom_width", L, ">= 0 m")
         if h <= 0:
             raise InputError("depth", h, "> 0 m")
+        if not lo <= h <= hi:
+            raise InputError("depth", h, f"in [{lo:g}, {hi:g}] m (a physical reservoir section)")
+        if not (L == 0 or lo <= L <= hi):
+            raise InputError("bottom_width", L, f"0 or in [{lo:g}, {hi:g}] m (a physical reservoir section)")
         tl = parse_slope(slope, "slope")
         tr = parse_slope(slope if slope_right is None else slope_right, "slope_right")
         if L == 0 and (tl == 0 or tr == 0):
@@ -87,9 +96,11 @@ class Section:
         fl = math.nan if freeboard is None else _finite("freeboard", freeboard)
         fr = fl if freeboard_right is None else _finite("freeboard_right", freeboard_right)
         for name, f in (("freeboard", fl), ("freeboard_right", fr)):
-            if not math.isnan(f) and f < 0:
-                raise InputError(name, f, ">= 0 m")
+            if not math.isnan(f) and not 0 <= f <= hi:
+                raise InputError(name, f, f"in [0, {hi:g}] m")
         ttl, ttr = math.tan(math.radians(tl)), math.tan(math.radians(tr))
+        if L + h * (ttl + ttr) > hi:
+            raise InputError("surface_width", L + h * (ttl + ttr), f"<= {hi:g} m (a physical reservoir section)")
         # bed: left crest, left toe, right toe, right crest (crest at max(freeboard, 0))
         ztl = 0.0 if math.isnan(fl) else fl
         ztr = 0.0 if math.isnan(fr) else fr

@@ -53,7 +53,7 @@ def test_bad_rows_reported_good_rows_screened(tmp_path):
 
 def test_batch_equals_single_assessment(tmp_path):
     """Pond P0001 is the example tameike: the table-based batch result equals `assess` (exact) within 0.2 %."""
-    run(EXAMPLE, tmp_path / "o", plots=False)
+    run(EXAMPLE, tmp_path / "o")
     row = read_csv(tmp_path / "o" / "results.csv")[0]
     cfg, base = config.load(ROOT / "configs" / "tameike_jra_level2.yaml")
     r = api.assess(cfg, base).to_json()
@@ -66,17 +66,17 @@ def test_japanese_columns_with_bom(tmp_path):
     src = (ROOT / "configs" / "inventory_japanese.csv").read_text(encoding="utf-8")
     f = tmp_path / "jp.csv"
     f.write_text(src, encoding="utf-8-sig")  # Excel-style BOM
-    inv, errors = read_inventory(f)
-    assert errors == [] and inv.id == ["J001", "J002"] and inv.name[0] == "上池"
+    inv, errors, warnings = read_inventory(f)
+    assert errors == [] and warnings == [] and inv.id == ["J001", "J002"] and inv.name[0] == "上池"
     assert inv.bottom_width[0] == pytest.approx(60.0)
 
 
 def test_rerun_identical_and_resume_skips(tmp_path):
     inv = synthetic(tmp_path / "inv.csv", 500)
-    a = run(inv, tmp_path / "a", chunk_size=100, plots=False)
-    b = run(inv, tmp_path / "b", chunk_size=37, plots=False)
+    a = run(inv, tmp_path / "a", chunk_size=100)
+    b = run(inv, tmp_path / "b", chunk_size=37)
     assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
-    c = run(inv, tmp_path / "a", resume=True, plots=False)
+    c = run(inv, tmp_path / "a", resume=True)
     assert c.skipped_resume == 500 and a.screened == c.screened == 500
     assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
 
@@ -103,11 +103,11 @@ def test_killed_run_resumes_without_loss_or_duplication(tmp_path):
     p.wait()
     partial = sqlite3.connect(db).execute("SELECT COUNT(*) FROM results").fetchone()[0]
     assert 100 <= partial < 400, partial  # killed midway, finished chunks kept
-    s = run(inv, out, resume=True, chunk_size=50, plots=False)
+    s = run(inv, out, resume=True, chunk_size=50)
     assert s.skipped_resume == partial and s.screened == 400
     n, distinct = sqlite3.connect(db).execute("SELECT COUNT(*), COUNT(DISTINCT id) FROM results").fetchone()
     assert n == distinct == 400
-    ref = run(inv, tmp_path / "clean", plots=False)
+    ref = run(inv, tmp_path / "clean")
     assert ref.screened == 400
     assert (out / "results.csv").read_bytes() == (tmp_path / "clean" / "results.csv").read_bytes()
 
@@ -116,10 +116,10 @@ def test_killed_run_resumes_without_loss_or_duplication(tmp_path):
 def test_dask_local_cluster_equals_local(tmp_path):
     distributed = pytest.importorskip("distributed")
     inv = synthetic(tmp_path / "inv.csv", 600)
-    local = run(inv, tmp_path / "local", chunk_size=100, plots=False)
+    local = run(inv, tmp_path / "local", chunk_size=100)
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         # the address string takes the same path as `--scheduler tcp://host:8786`
-        dist = run(inv, tmp_path / "dask", chunk_size=100, plots=False, scheduler=cluster.scheduler_address)
+        dist = run(inv, tmp_path / "dask", chunk_size=100, scheduler=cluster.scheduler_address)
     assert local.screened == dist.screened == 600
     a = read_csv(tmp_path / "local" / "results.csv")
     b = read_csv(tmp_path / "dask" / "results.csv")
@@ -128,13 +128,16 @@ def test_dask_local_cluster_equals_local(tmp_path):
 
 def test_escalation_budget_and_plots(tmp_path):
     s = run(EXAMPLE, tmp_path / "o", tier2_max=2)
+    from reservoir_slosh.render.screening import plot_screening
+
+    plot_screening(s, tmp_path / "o")
     q = read_csv(tmp_path / "o" / "tier2_queue.csv")
     assert s.tier2_candidates >= 4 and len(q) == 2
     assert [r["id"] for r in q] == ["P0004", "P0005"]  # highest utilisation first
     assert float(q[0]["utilisation"]) >= float(q[1]["utilisation"])
-    s2 = run(EXAMPLE, tmp_path / "o2", tier2_budget_hours=0.3, plots=False)
+    s2 = run(EXAMPLE, tmp_path / "o2", tier2_budget_hours=0.3)
     assert s2.tier2_budget_hours <= 0.3
-    s3 = run(EXAMPLE, tmp_path / "o3", tier2="never", plots=False)
+    s3 = run(EXAMPLE, tmp_path / "o3", tier2="never")
     assert s3.tier2_queued == 0
     for f in ("utilisation_hist.png", "period_vs_utilisation.png", "map.png"):
         assert (tmp_path / "o" / f).stat().st_size > 1000
@@ -156,7 +159,7 @@ def test_record_and_table_spectrum_references(tmp_path):
         "R1,30,5,1:0.5,0.6,record:kobe.AT2\n"
         "T1,30,5,1:0.5,0.6,table:spec.csv:0.05:g\n"
     )
-    run(inv, tmp_path / "o", plots=False)
+    run(inv, tmp_path / "o")
     rows = {r["id"]: r for r in read_csv(tmp_path / "o" / "results.csv")}
     cfg, base = config.load(ROOT / "configs" / "treatment_basin_kobe.yaml")
     single = api.assess(cfg, base).to_json()

@@ -27,13 +27,16 @@ spectrum           --      site ground motion reference (else the ``--spectrum``
                            (files relative to the inventory)
 =================  ======  ==========================================================
 
-Excel-exported CSV with a UTF-8 BOM is read as is. Every bad row is reported
-(row number, column, value, why) and left out; the good rows are screened.
+Encodings: UTF-8 (an Excel BOM is fine), UTF-16 and CP932/Shift-JIS are detected
+(``textio``; ``--encoding`` names another). Columns the schema does not have are ignored
+with a warning (real inventories carry many). Every bad row is reported (row number, column,
+value, why) and left out; the good rows are screened.
 """
 
 from __future__ import annotations
 
 import csv
+import io
 import math
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,7 +44,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
-from ..geometry import trapezoid_bottom_width
+from ..geometry import LENGTH_RANGE_M, trapezoid_bottom_width, trapezoid_surface_width
 
 COLUMNS = (
     "id", "name", "lat", "lon", "bottom_width", "surface_width", "depth", "water_level", "bottom_level",
@@ -104,61 +107,105 @@ def _canon(name: str) -> str:
     return n.lower().replace(" ", "_")
 
 
-def read_inventory(path: str | Path, default_spectrum: str | None = None) -> tuple[Inventory, list[RowError]]:
-    """Read and validate an inventory CSV; returns the good rows and every row error."""
+def read_inventory(path: str | Path, default_spectrum: str | None = None, encoding: str | None = None) -> tuple[Inventory, list[RowError], list[str]]:
+    """Read and validate an inventory CSV; returns the good rows, every row error and the
+    warnings about the file (columns it does not use). Steps: :func:`read_table` (decoding,
+    header), :func:`_Columns` (the raw column values), the numeric and slope columns, the
+    derived geometry (:func:`_derive`), the spectrum references."""
     p = Path(path)
-    if not p.is_file():
-        raise InputError("inventory", str(p), "an existing CSV file")
-    with p.open(encoding="utf-8-sig", newline="") as f:
-        rd = csv.reader(f)
-        try:
-            header = next(rd)
-        except StopIteration:
-            raise InputError("inventory", "empty file", "a header row and data rows", source=str(p)) from None
-        cols = [_canon(h) for h in header]
-        unknown = [h for h, c in zip(header, cols) if c not in COLUMNS]
-        if unknown:
-            raise InputError("inventory header", ", ".join(unknown), "known columns: " + ", ".join(COLUMNS), source=str(p))
-        if "id" not in cols:
-            raise InputError("inventory header", "no 'id' column", "an id column", source=str(p))
-        rows = list(rd)
-    idx = {c: i for i, c in enumerate(cols)}
-    n = len(rows)
-    width = len(cols)
-    errors: list[RowError] = []
-    bad = np.zeros(n, bool)
+    header, rows = read_table(p, encoding)
+    cols, warnings = _header(header, p)
+    c = _Columns(cols, rows)
+    errors, bad = c.errors, c.bad
+    _unique_ids(c)
+    lat = c.num("lat", check=lambda a: np.abs(a) <= 90, why="latitude in [-90, 90] deg")
+    lon = c.num("lon", check=lambda a: np.abs(a) <= 180, why="longitude in [-180, 180] deg")
+    dims = _dimensions(c)
+    length = c.num("length", check=lambda a: a > 0, why="> 0 m")
+    az = c.num("azimuth_deg", check=lambda a: np.abs(a) <= 360, why="in [-360, 360] deg")
+    thl = _slopes(c.text("slope"), "slope", errors, bad, required=True)
+    thr = _slopes(c.text("slope_right"), "slope_right", errors, bad, required=False)
+    thr = np.where(np.isnan(thr), thl, thr)
+    L, h, fb = _derive(c, dims, thl, thr)
+    spec = _spectra(c, default_spectrum)
+    good = np.flatnonzero(~bad)
+    n = c.n
+    inv = Inventory(
+        p, np.arange(2, n + 2), c.text("id"), c.text("name"), lat, lon, L, h, thl, thr, fb, length, np.nan_to_num(az), spec,
+        [",".join(r) for r in rows],
+    ).take(good)  # fmt: skip
+    errors.sort(key=lambda e: e.row)
+    return inv, errors, warnings
 
-    uniform = all(len(r) == width for r in rows)
-    columns = [list(c) for c in zip(*rows)] if (uniform and rows) else None
 
-    def col(name):
-        i = idx.get(name)
+def read_table(p: Path, encoding: str | None = None) -> tuple[list[str], list[list[str]]]:
+    """The header and the data rows of an inventory CSV (any encoding of :mod:`~reservoir_slosh.textio`)."""
+    from ..textio import read_text
+
+    text = read_text(p, "inventory", encoding)
+    try:
+        rd = list(csv.reader(io.StringIO(text, newline="")))
+    except csv.Error as e:
+        raise InputError("inventory", f"malformed CSV ({e})", "a CSV file with a header row", source=str(p)) from None
+    rd = [r for r in rd if any(x.strip() for x in r)]
+    if not rd:
+        raise InputError("inventory", "an empty file", "a header row and data rows", source=str(p))
+    if len(rd) == 1:
+        raise InputError("inventory", "a header row only", "a header row and at least one data row (one pond per row)", source=str(p))
+    return rd[0], rd[1:]
+
+
+def _header(header: list[str], p: Path) -> tuple[list[str], list[str]]:
+    """Schema names of the header's columns; columns the schema does not have are ignored with a warning."""
+    cols = [_canon(h) for h in header]
+    if "id" not in cols:
+        raise InputError("inventory header", ", ".join(header[:8]), "a header with an 'id' column (docs/screening.md)", source=str(p))
+    dup = sorted({c for c in cols if c in COLUMNS and cols.count(c) > 1})
+    if dup:
+        raise InputError("inventory header", ", ".join(dup), "each column once (these appear twice, possibly under English and Japanese names)", source=str(p))
+    unknown = [h for h, c in zip(header, cols) if c not in COLUMNS]
+    warnings = [f"{p.name}: column(s) not used by the screen, ignored: " + ", ".join(repr(u) for u in unknown)] if unknown else []
+    return cols, warnings
+
+
+class _Columns:
+    """The raw text columns of an inventory and the row errors found while parsing them."""
+
+    def __init__(self, cols: list[str], rows: list[list[str]]):
+        self.idx = {c: i for i, c in enumerate(cols) if c in COLUMNS}
+        self.rows = rows
+        self.n = len(rows)
+        self.width = len(cols)
+        self.errors: list[RowError] = []
+        self.bad = np.zeros(self.n, bool)
+        uniform = all(len(r) == self.width for r in rows)
+        self._columns = [list(c) for c in zip(*rows)] if (uniform and rows) else None
+        for k, r in enumerate(rows):
+            if len(r) != self.width:
+                self.fail(k, "*", f"{len(r)} fields", f"expected {self.width} fields like the header")
+
+    def fail(self, k: int, column: str, value: str, why: str) -> None:
+        self.errors.append(RowError(k + 2, column, value, why))
+        self.bad[k] = True
+
+    def text(self, name: str) -> list[str]:
+        i = self.idx.get(name)
         if i is None:
-            return [""] * n
-        if columns is not None:
-            return list(map(str.strip, columns[i]))
-        return [r[i].strip() if i < len(r) else "" for r in rows]
+            return [""] * self.n
+        if self._columns is not None:
+            return list(map(str.strip, self._columns[i]))
+        return [r[i].strip() if i < len(r) else "" for r in self.rows]
 
-    for k, r in enumerate(rows):
-        if len(r) != width and any(x.strip() for x in r):
-            errors.append(RowError(k + 2, "*", f"{len(r)} fields", f"expected {width} fields like the header"))
-            bad[k] = True
-
-    def num(name, required=False, check=None, why=""):
-        raw = col(name)
-        out = np.full(n, np.nan)
+    def num(self, name: str, required: bool = False, check=None, why: str = "") -> np.ndarray:
+        """A numeric column (NaN where empty); a value that is not a finite number, or fails
+        ``check``, is a row error."""
+        raw = self.text(name)
         try:
-            arr = np.array(raw, dtype=float) if all(raw) else np.array([float(x) if x else np.nan for x in raw])
-            fast = True
+            out = np.array(raw, dtype=float) if all(raw) else np.array([float(x) if x else np.nan for x in raw])
+            for k in np.flatnonzero(~np.isfinite(out) & np.array([bool(x) for x in raw])):
+                self.fail(k, name, raw[k], "a finite number")
         except ValueError:
-            fast = False
-        if fast:
-            out = arr
-            badv = ~np.isfinite(out) & np.array([bool(x) for x in raw])
-            for k in np.flatnonzero(badv):
-                errors.append(RowError(k + 2, name, raw[k], "a finite number"))
-                bad[k] = True
-        else:
+            out = np.full(self.n, np.nan)
             for k, x in enumerate(raw):
                 if not x:
                     continue
@@ -168,82 +215,84 @@ def read_inventory(path: str | Path, default_spectrum: str | None = None) -> tup
                         raise ValueError
                     out[k] = v
                 except ValueError:
-                    errors.append(RowError(k + 2, name, x, "a number"))
-                    bad[k] = True
+                    self.fail(k, name, x, "a number")
         if required:
-            for k in np.flatnonzero(np.isnan(out) & ~bad):
+            for k in np.flatnonzero(np.isnan(out) & ~self.bad):
                 if not raw[k]:
-                    errors.append(RowError(k + 2, name, "", "required"))
-                    bad[k] = True
+                    self.fail(k, name, "", "required")
         if check is not None:
-            m = ~np.isnan(out) & ~check(out)
-            for k in np.flatnonzero(m & ~bad):
-                errors.append(RowError(k + 2, name, raw[k], why))
-                bad[k] = True
+            with np.errstate(invalid="ignore"):
+                m = ~np.isnan(out) & ~check(out)
+            for k in np.flatnonzero(m & ~self.bad):
+                self.fail(k, name, raw[k], why)
         return out
 
-    ids = col("id")
+
+def _unique_ids(c: _Columns) -> None:
     seen: dict[str, int] = {}
-    for k, v in enumerate(ids):
+    for k, v in enumerate(c.text("id")):
         if not v:
-            errors.append(RowError(k + 2, "id", "", "required"))
-            bad[k] = True
+            c.fail(k, "id", "", "required")
         elif v in seen:
-            errors.append(RowError(k + 2, "id", v, f"unique (also on row {seen[v]})"))
-            bad[k] = True
+            c.fail(k, "id", v, f"unique (also on row {seen[v]})")
         else:
             seen[v] = k + 2
-    lat = num("lat", check=lambda a: np.abs(a) <= 90, why="latitude in [-90, 90] deg")
-    lon = num("lon", check=lambda a: np.abs(a) <= 180, why="longitude in [-180, 180] deg")
-    L = num("bottom_width", check=lambda a: a >= 0, why=">= 0 m")
-    W = num("surface_width", check=lambda a: a > 0, why="> 0 m")
-    h = num("depth", check=lambda a: a > 0, why="> 0 m")
-    wl = num("water_level")
-    bl = num("bottom_level")
-    fb = num("freeboard", check=lambda a: a >= 0, why=">= 0 m")
-    cl = num("crest_level")
-    length = num("length", check=lambda a: a > 0, why="> 0 m")
-    az = num("azimuth_deg", check=lambda a: np.abs(a) <= 360, why="in [-360, 360] deg")
-    thl = _slopes(col("slope"), "slope", errors, bad, required=True)
-    sr = col("slope_right")
-    thr = _slopes(sr, "slope_right", errors, bad, required=False)
-    thr = np.where(np.isnan(thr), thl, thr)
-    # depth from levels, freeboard from crest level
-    h = np.where(np.isnan(h), wl - bl, h)
-    fb = np.where(np.isnan(fb), cl - wl, fb)
-    L = np.where(np.isnan(L), trapezoid_bottom_width(W, h, thl, thr), L)
-    for k in range(n):
-        if bad[k]:
-            continue
+
+
+def _dimensions(c: _Columns) -> dict:
+    """The dimension columns as given [m] (NaN where empty)."""
+    return {
+        "L": c.num("bottom_width", check=lambda a: a >= 0, why=">= 0 m"),
+        "W": c.num("surface_width", check=lambda a: a > 0, why="> 0 m"),
+        "h": c.num("depth", check=lambda a: a > 0, why="> 0 m"),
+        "wl": c.num("water_level"),
+        "bl": c.num("bottom_level"),
+        "fb": c.num("freeboard", check=lambda a: a >= 0, why=">= 0 m"),
+        "cl": c.num("crest_level"),
+    }
+
+
+def _derive(c: _Columns, d: dict, thl, thr):
+    """Bed width, depth and freeboard [m] of every row from whichever columns it gives, within the
+    plausibility bounds of :data:`~reservoir_slosh.geometry.LENGTH_RANGE_M`."""
+    lo, hi = LENGTH_RANGE_M
+    rng = f"in [{lo:g}, {hi:g}] m (a physical reservoir section)"
+    W = d["W"]
+    h = np.where(np.isnan(d["h"]), d["wl"] - d["bl"], d["h"])
+    fb = np.where(np.isnan(d["fb"]), d["cl"] - d["wl"], d["fb"])
+    L = np.where(np.isnan(d["L"]), trapezoid_bottom_width(W, h, thl, thr), d["L"])
+    with np.errstate(invalid="ignore"):
+        width = trapezoid_surface_width(L, h, thl, thr)
+        suspect = ~((h >= lo) & (h <= hi) & (L >= 0) & (width <= hi) & (fb >= 0) & (fb <= hi) & ((L > 0) | ((thl > 0) & (thr > 0))))
+    for k in np.flatnonzero(suspect & ~c.bad):  # the rows that fail a check, in the order of the checks
         if not (h[k] > 0):
-            errors.append(RowError(k + 2, "depth", "" if np.isnan(h[k]) else f"{h[k]:g}", "> 0 m (give depth, or water_level and bottom_level)"))
+            c.fail(k, "depth", "" if np.isnan(h[k]) else f"{h[k]:g}", "> 0 m (give depth, or water_level and bottom_level)")
+        elif not (lo <= h[k] <= hi):
+            c.fail(k, "depth", f"{h[k]:g}", rng)
         elif np.isnan(L[k]):
-            errors.append(RowError(k + 2, "bottom_width", "", "required (or surface_width)"))
+            c.fail(k, "bottom_width", "", "required (or surface_width)")
         elif L[k] < 0:
-            errors.append(RowError(k + 2, "surface_width", f"{W[k]:g}", f">= {W[k] - L[k]:g} m (the banks alone at this depth and slope)"))
+            c.fail(k, "surface_width", f"{W[k]:g}", f">= {W[k] - L[k]:g} m (the banks alone at this depth and slope)")
         elif L[k] == 0 and (thl[k] == 0 or thr[k] == 0):
-            errors.append(RowError(k + 2, "bottom_width", "0", "> 0 m when a wall is vertical"))
+            c.fail(k, "bottom_width", "0", "> 0 m when a wall is vertical")
+        elif not width[k] <= hi:
+            c.fail(k, "surface_width" if np.isfinite(W[k]) else "bottom_width", f"{W[k] if np.isfinite(W[k]) else L[k]:g}", f"a section at most {hi:g} m wide")
         elif not (fb[k] >= 0):
-            errors.append(RowError(k + 2, "freeboard", "" if np.isnan(fb[k]) else f"{fb[k]:g}", ">= 0 m (give freeboard, or crest_level and water_level)"))
-        else:
-            continue
-        bad[k] = True
-    spec = col("spectrum")
-    for k in range(n):
+            c.fail(k, "freeboard", "" if np.isnan(fb[k]) else f"{fb[k]:g}", ">= 0 m (give freeboard, or crest_level and water_level)")
+        elif fb[k] > hi:
+            c.fail(k, "freeboard", f"{fb[k]:g}", rng)
+    return L, h, fb
+
+
+def _spectra(c: _Columns, default: str | None) -> list[str]:
+    spec = c.text("spectrum")
+    for k in range(c.n):
         if not spec[k]:
-            if default_spectrum:
-                spec[k] = default_spectrum
-            elif not bad[k]:
-                errors.append(RowError(k + 2, "spectrum", "", "a spectrum reference (or pass --spectrum)"))
-                bad[k] = True
-    good = np.flatnonzero(~bad)
-    names = col("name")
-    raw = [",".join(r) for r in rows]
-    inv = Inventory(
-        p, np.arange(2, n + 2), ids, names, lat, lon, L, h, thl, thr, fb, length, np.nan_to_num(az), spec, raw
-    ).take(good)
-    errors.sort(key=lambda e: e.row)
-    return inv, errors
+            if default:
+                spec[k] = default
+            elif not c.bad[k]:
+                c.fail(k, "spectrum", "", "a spectrum reference (or pass --spectrum)")
+    return spec
 
 
 def _slopes(raw: list[str], name: str, errors, bad, required: bool) -> np.ndarray:

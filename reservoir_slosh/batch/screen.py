@@ -6,24 +6,23 @@ FE solver row by row otherwise. Modes 1-3 are combined by SRSS at each
 shoreline (mode 2 of a symmetric section is not excited), and the larger
 shoreline height is checked against the freeboard.
 Spectra are evaluated as arrays: design spectra directly, a record's spectrum
-once on a 240-period log grid (0.05-500 s) and interpolated log-log (error
-< 0.5 % between grid points for smooth spectra).
+once on a 240-period log grid (0.05-500 s) and interpolated log-log
+(``references``, ``motion.site.from_record_gridded``). A row whose section cannot
+be solved or whose reference cannot be read is reported, and the others are screened.
 """
 
 from __future__ import annotations
 
-import functools
-import math
-from dataclasses import dataclass
-from pathlib import Path
+from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, SolverError
 from ..geometry import Section, trapezoid_surface_width
 from ..rom import equivalent, table
 from ..rom.modes import FORMULA_WARNING_PCT, natural_modes
 from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT, nonlinearity, utilisation, verdicts
+from . import references
 from .inventory import Inventory
 
 RESULT_COLUMNS = (
@@ -44,68 +43,27 @@ class Settings:
         return f"d={self.damping}|m={self.marginal}|g={self.g}"
 
 
-@functools.lru_cache(maxsize=64)
-def resolve_spectrum(ref: str, base: str, damping: float):
-    """Array function ``sa(T) -> (Sa [m/s^2], extrapolated, t_max, band)`` for a reference string."""
-    from ..motion import design
+@dataclass
+class Chunk:
+    """Tier 1 results of a chunk of an inventory: ``columns`` (``RESULT_COLUMNS``, one entry per
+    screened row) for the rows ``index`` (positions in the chunk's inventory); ``failed`` lists
+    ``(position, column, value, why)`` of rows that could not be screened."""
 
-    parts = ref.strip().split(":")
-    kind = parts[0].lower()
-    try:
-        if kind == "jra":
-            s = design.jra(*(parts[1:4] if len(parts) > 1 else []))
-        elif kind in ("ec8", "eurocode8"):
-            agr = float(parts[1])
-            ground = parts[2] if len(parts) > 2 else "B"
-            typ = int(parts[3]) if len(parts) > 3 else 1
-            imp = parts[4] if len(parts) > 4 else "II"
-            s = design.eurocode8(agr, ground, typ, imp)
-        elif kind == "asce7":
-            s = design.asce7(float(parts[1]), float(parts[2]), float(parts[3]))
-        elif kind == "table":
-            d = float(parts[2]) if len(parts) > 2 else 0.05
-            u = parts[3] if len(parts) > 3 else "g"
-            s = design.read_table(Path(base) / parts[1], d, u)
-        elif kind == "record":
-            return _record_spectrum(str(Path(base) / parts[1]), parts[2] if len(parts) > 2 else None, damping)
-        else:
-            raise InputError("spectrum", ref, "jra:..., ec8:..., asce7:..., table:FILE or record:FILE")
-    except (IndexError, ValueError):
-        raise InputError("spectrum", ref, "a complete reference, e.g. jra:2-I:II:A, ec8:0.3:C:1:II, asce7:1.0:0.6:8") from None
-
-    def fn(T):
-        v = s.sa(T, damping)
-        return v.sa_m_s2, v.extrapolated
-
-    return fn, s.t_max, s.plateau_s
+    index: np.ndarray
+    columns: dict
+    failed: list = field(default_factory=list)
 
 
-def _record_spectrum(path: str, units, damping):
-    from ..motion.readers import read_record
-    from ..motion.spectra import response_spectrum
-
-    rec = read_record(path, units=units)
-    grid = np.geomspace(0.05, 500.0, 240)
-    rs = response_spectrum(rec, grid, damping)
-    lT, lS = np.log(grid), np.log(np.maximum(rs.psa_m_s2, 1e-300))
-
-    def fn(T):
-        T = np.asarray(T, float)
-        return np.exp(np.interp(np.log(T), lT, lS)), np.zeros(T.shape, bool)
-
-    return fn, math.inf, rs.peak_band()
-
-
-def screen(inv: Inventory, settings: Settings) -> dict:
-    """Tier 1 for every row of ``inv``; returns a dict of column arrays (``RESULT_COLUMNS``)."""
+def _modes(inv: Inventory, g: float):
+    """omega [rad/s] (3, n) and shoreline wave-height factors [m] of modes 1-3, from the table where it
+    applies and the exact FE solver row by row elsewhere; returns (w, Fl, Fr, notes, failed)."""
     n = len(inv)
-    g = settings.g
     L, h, tl, tr = inv.bottom_width, inv.depth, inv.theta_left, inv.theta_right
-    W = trapezoid_surface_width(L, h, tl, tr)
-    w = np.full((3, n), np.nan)  # omega of modes 1-3 [rad/s]
-    Fl = np.zeros((3, n))  # shoreline wave-height factors [m], left and right
+    w = np.full((3, n), np.nan)
+    Fl = np.zeros((3, n))
     Fr = np.zeros((3, n))
     notes = [[] for _ in range(n)]
+    failed = []
     q = h / (h + L)
     ok = (tl == tr) & (tl <= table.THETA_MAX) & (q >= table.Q_MIN)
     if np.any(ok):
@@ -113,12 +71,27 @@ def screen(inv: Inventory, settings: Settings) -> dict:
             w[m - 1, ok], F = table.lookup(L[ok], h[ok], tl[ok], m, g)
             Fl[m - 1, ok] = Fr[m - 1, ok] = F
     for k in np.flatnonzero(~ok):  # asymmetric or outside the table: exact FE, row by row
-        r = natural_modes(Section.trapezoid(L[k], h[k], tl[k], tr[k]), "exact", 3, g)
+        try:
+            r = natural_modes(Section.trapezoid(L[k], h[k], tl[k], tr[k]), "exact", 3, g)
+        except (InputError, SolverError) as e:  # one row's section never stops the others
+            failed.append((k, "section", f"L={L[k]:g} h={h[k]:g}", getattr(e, "expected", str(e))))
+            continue
         for j, md in enumerate(r.modes):
             w[j, k] = md.omega_rad_s
             Fl[j, k] = md.wave_height_factor_left_m
             Fr[j, k] = md.wave_height_factor_right_m
         notes[k].append("exact FE modes (asymmetric or outside the table)")
+    return w, Fl, Fr, notes, failed
+
+
+def screen(inv: Inventory, settings: Settings) -> Chunk:
+    """Tier 1 for every row of ``inv`` (see module docstring); one task of a screen (picklable
+    arguments; the only I/O is reading the spectrum files of references)."""
+    n = len(inv)
+    g = settings.g
+    L, h, tl, tr = inv.bottom_width, inv.depth, inv.theta_left, inv.theta_right
+    W = trapezoid_surface_width(L, h, tl, tr)
+    w, Fl, Fr, notes, failed = _modes(inv, g)
     T = 2 * np.pi / w
     T1, T3 = T[0], T[2]
     w_eq = equivalent.omega(W, h, 1, g)
@@ -128,11 +101,15 @@ def screen(inv: Inventory, settings: Settings) -> dict:
     refs = np.array(inv.spectrum, dtype=object)
     for ref in sorted(set(inv.spectrum)):
         sel = refs == ref
-        fn, t_max, _ = resolve_spectrum(ref, settings.base, settings.damping)
+        try:
+            dem = references.demand(ref, settings.base, settings.damping)
+        except InputError as e:  # the runner checks references first; a worker that cannot read a file reports it here
+            failed += [(k, "spectrum", ref, e.expected) for k in np.flatnonzero(sel)]
+            continue
         for j in range(3):
             sj = sel & np.isfinite(T[j])
             if np.any(sj):
-                sa[j, sj], e = fn(T[j, sj])
+                sa[j, sj], e = dem.psa(T[j, sj])
                 ext[sj] |= e & (np.abs(Fl[j, sj]) + np.abs(Fr[j, sj]) > 0)
     Hl = np.sqrt(np.sum((Fl * sa / g) ** 2, axis=0))
     Hr = np.sqrt(np.sum((Fr * sa / g) ** 2, axis=0))
@@ -156,7 +133,7 @@ def screen(inv: Inventory, settings: Settings) -> dict:
         if urs[k] > URSELL_LIMIT:
             wk.append(f"Ursell {urs[k]:.0f} > {URSELL_LIMIT:g}")
         warn.append("; ".join(wk))
-    return {
+    cols = {
         "id": list(inv.id),
         "name": list(inv.name),
         "lat": inv.lat,
@@ -179,3 +156,8 @@ def screen(inv: Inventory, settings: Settings) -> dict:
         "tier2": [""] * n,
         "warnings": warn,
     }
+    bad = {k for k, *_ in failed}
+    keep = np.array([k for k in range(n) if k not in bad], dtype=int)
+    if bad:
+        cols = {c: [v[k] for k in keep] if isinstance(v, list) else np.asarray(v)[keep] for c, v in cols.items()}
+    return Chunk(keep, cols, sorted(failed, key=lambda f: f[0]))

@@ -17,8 +17,8 @@ import numpy as np
 from .. import __version__
 from .screen import RESULT_COLUMNS
 
-_TEXT = {"id", "name", "verdict", "spectrum", "tier2", "warnings"}
-_INT = {"tier"}
+TEXT_COLUMNS = {"id", "name", "verdict", "spectrum", "tier2", "warnings"}
+INT_COLUMNS = {"tier"}
 
 
 def row_hashes(raw_rows: list[str], settings_key: str) -> list[str]:
@@ -31,7 +31,7 @@ class Store:
     def __init__(self, path: str | Path):
         self.path = Path(path)
         self.db = sqlite3.connect(self.path)
-        cols = ", ".join(f"{c} {'TEXT' if c in _TEXT else 'INTEGER' if c in _INT else 'REAL'}" for c in RESULT_COLUMNS)
+        cols = ", ".join(f"{c} {'TEXT' if c in TEXT_COLUMNS else 'INTEGER' if c in INT_COLUMNS else 'REAL'}" for c in RESULT_COLUMNS)
         self.db.execute(
             f"CREATE TABLE IF NOT EXISTS results ({cols}, row_index INTEGER, config_hash TEXT, tool_version TEXT, "
             "PRIMARY KEY (id, tier))"
@@ -46,7 +46,7 @@ class Store:
         """Insert or replace one chunk of results in a single transaction."""
         n = len(res["id"])
         cols = list(RESULT_COLUMNS) + ["row_index", "config_hash", "tool_version"]
-        data = [_pylist(res[c]) for c in RESULT_COLUMNS]
+        data = [pylist(res[c]) for c in RESULT_COLUMNS]
         data += [np.asarray(row_index).astype(int).tolist(), list(hashes), [__version__] * n]
         q = f"INSERT OR REPLACE INTO results ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})"
         with self.db:  # one transaction per chunk
@@ -59,7 +59,7 @@ class Store:
         self.db.close()
 
 
-def _pylist(v) -> list:
+def pylist(v) -> list:
     """Column to a list of Python scalars, non-finite floats as None (SQL NULL)."""
     if isinstance(v, np.ndarray):
         if v.dtype.kind == "f":

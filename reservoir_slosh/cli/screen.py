@@ -27,6 +27,7 @@ def screen(
     no_plots: bool = typer.Option(False, "--no-plots", help="Skip the plots."),
     fail_on_exceed: bool = typer.Option(False, "--fail-on-exceed", help="Exit 3 when any pond EXCEEDS."),
     json_out: bool = typer.Option(False, "--json", help="Print the run summary as JSON."),
+    encoding: Optional[str] = typer.Option(None, "--encoding", help="Text encoding of the inventory (default: UTF-8, UTF-16 or Shift-JIS/CP932, detected)."),
     force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous screen (no file the tool did not write is touched)."),
 ):
     """Screen a whole inventory with Tier 1 and rank it; exit 2 if any row was invalid (see errors.csv)."""
@@ -47,11 +48,15 @@ def screen(
             s = run(
                 inventory, out, spectrum, tier2, scheduler, resume, chunk_size, damping,
                 tier2_threshold=tier2_threshold, tier2_max=tier2_max, tier2_budget_hours=tier2_budget_hours,
-                progress=lambda k, n: prog.update(task, completed=k, total=n), plots=not no_plots, worst_n=worst, force=force,
+                progress=lambda k, n: prog.update(task, completed=k, total=n), worst_n=worst, force=force, encoding=encoding,
             )  # fmt: skip
         except KeyboardInterrupt:
             err.print(f"interrupted: finished chunks are kept in {out}/results.sqlite; rerun with --resume", style="yellow")
             raise typer.Exit(130) from None
+    if not no_plots:
+        from ..render.screening import plot_screening
+
+        plot_screening(s, out)
     if json_out:
         typer.echo(dumps(s.to_dict()))
     else:
@@ -79,6 +84,8 @@ def _render(s) -> None:
     con.print(t)
     con.print(
         f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} queued (est. {s.tier2_budget_hours:.1f} h) in tier2_queue.csv; "
-        "the SPH engine is not in this version, so these are not run"
+        "each runs with `assess CONFIG --tier 2` and a site accelerogram"
     )
+    for w in s.inventory_warnings:
+        con.print(f"warning: {w}", style="yellow")
     con.print(f"results: {s.out}/results.csv, results.sqlite, plots")

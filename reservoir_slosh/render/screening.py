@@ -9,16 +9,19 @@ import numpy as np
 COLOURS = {"PASS": "#2f855a", "MARGINAL": "#d69e2e", "EXCEEDS": "#c53030"}
 
 
-def plot_screening(res: dict, out: Path, settings) -> list[Path]:
+def plot_screening(result, out: Path) -> list[Path]:
+    """The plots of a :class:`~reservoir_slosh.batch.runner.ScreenResult` into ``out``."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..batch.screen import resolve_spectrum
     from .plots import save
 
+    res, settings = result.columns, result.settings
     out = Path(out)
+    if not res.get("id"):
+        return []
     ut = np.array([np.nan if v is None else v for v in res["utilisation"]], float)
     T = np.array([np.nan if v is None else v for v in res["period_s"]], float)
     verd = np.array(res["verdict"])
@@ -36,8 +39,7 @@ def plot_screening(res: dict, out: Path, settings) -> list[Path]:
     paths.append(save(fig, out / "utilisation_hist.png"))
 
     fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
-    common = max(set(res["spectrum"]), key=res["spectrum"].count)
-    _, _, band = resolve_spectrum(common, settings.base, settings.damping)
+    common, band = result.common_spectrum, result.common_peak_band_s
     ax.axvspan(band[0], band[1], color="#bee3f8", alpha=0.6, label=f"peak band of {common}")
     for v, c in COLOURS.items():
         s = verd == v
