@@ -12,10 +12,17 @@ from __future__ import annotations
 from pathlib import Path as _Path
 
 from .errors import InputError
-from .geometry import Section
+from .geometry import Section, trapezoid_bottom_width
+from .motion import design, site
+from .motion.readers import read_record
+from .profile_io import section_from_profile_file
 from .provenance import provenance
 from .rom.modes import METHODS, ModalResult, natural_modes
+from .tier1.assessment import assess as tier1_assess
 from .tier1.results import Tier1Result, Tier1Settings
+from .tier2 import plan as tier2_plan
+from .tier2 import run as tier2_run
+from .tier2.scene_run import run_scene
 from .units import G
 
 
@@ -47,8 +54,6 @@ def build_section(res: dict, base: _Path | None = None) -> Section:
     """Section from a validated ``reservoir`` config block."""
     base = base or _Path(".")
     if res.get("profile"):
-        from .profile_io import section_from_profile_file
-
         fb = res.get("freeboard")
         return section_from_profile_file(base / res["profile"], res["water_level"], fb)
     h = res["depth"]
@@ -56,8 +61,6 @@ def build_section(res: dict, base: _Path | None = None) -> Section:
     tr = res["slope"] if res.get("slope_right") is None else res["slope_right"]
     L = res.get("bottom_width")
     if L is None:
-        from .geometry import trapezoid_bottom_width
-
         W = res["surface_width"]
         L = float(trapezoid_bottom_width(W, h, tl, tr))
         if L < -1e-9 * W:
@@ -70,8 +73,6 @@ def build_section(res: dict, base: _Path | None = None) -> Section:
 
 def load_record(rec: dict, base: _Path | None = None, section_azimuth_deg: float = 0.0):
     """Record from a validated ``ground_motion.record`` block: read, project, correct, filter, scale."""
-    from .motion.readers import read_record
-
     base = base or _Path(".")
     kw = dict(format=rec["format"], units=rec["units"], dt=rec["dt"], time_column=rec["time_column"], column=rec["column"])
     r = read_record(base / rec["file"], **kw)
@@ -90,16 +91,12 @@ def load_record(rec: dict, base: _Path | None = None, section_azimuth_deg: float
     if rec.get("scale_to_pga") is not None:
         r = r.scaled_to_pga(rec["scale_to_pga"])
     elif rec.get("scale_to_pga_g") is not None:
-        from .units import G as _G
-
-        r = r.scaled_to_pga(rec["scale_to_pga_g"] * _G)
+        r = r.scaled_to_pga(rec["scale_to_pga_g"] * G)
     return r
 
 
 def build_spectrum(sp: dict, base: _Path | None = None):
     """Design spectrum from a validated ``ground_motion.spectrum`` block."""
-    from .motion import design
-
     base = base or _Path(".")
     t = sp["type"]
     if t == "jra":
@@ -114,8 +111,6 @@ def build_spectrum(sp: dict, base: _Path | None = None):
 def site_demand(cfg: dict, base: _Path | None = None):
     """The Tier 1 site demand (:class:`~reservoir_slosh.motion.site.SpectralDemand`) of a validated
     config: its design spectrum, or its processed record, at the sloshing damping ratio."""
-    from .motion import site
-
     gm = cfg["ground_motion"]
     zeta = cfg["analysis"]["damping"]
     if gm["spectrum"] is not None:
@@ -125,8 +120,6 @@ def site_demand(cfg: dict, base: _Path | None = None):
 
 def assess(cfg: dict, base: _Path | None = None, config_file=None) -> Tier1Result:
     """Tier 1 assessment of a validated config (``docs/tier1.md``)."""
-    from .tier1.assessment import assess as tier1_assess
-
     return tier1_assess(
         build_section(cfg["reservoir"], base), site_demand(cfg, base),
         Tier1Settings.from_config(cfg["analysis"], cfg["ground_motion"]["record"]), cfg.get("name", ""),
@@ -140,8 +133,6 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
     """Tier 2 of a validated config into the run folder ``out`` (``docs/tier2.md``): the Tier 1
     result (computed unless given), the plan (printed through ``on_plan(plan)``; on ``resume``
     the interrupted run's own plan), the SPH run. Returns a :class:`~reservoir_slosh.tier2.results.Tier2Result`."""
-    from .tier2 import run as tier2_run
-
     tier2_run.require_record(cfg)
     tier1 = tier1 if tier1 is not None else assess(cfg, base, config_file)
     vert = cfg["ground_motion"].get("vertical")
@@ -155,18 +146,13 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
 def plan_tier2(cfg: dict, tier1: Tier1Result):
     """The Tier 2 plan (:class:`~reservoir_slosh.tier2.plan.Plan`) of a validated config with a record,
     from its Tier 1 result: what the run will model, and its estimated cost."""
-    from .tier2 import plan as tier2_plan
-    from .tier2.run import require_record
-
-    require_record(cfg)
+    tier2_run.require_record(cfg)
     return tier2_plan.make_plan(cfg, tier1, tier1.record.duration)
 
 
 def simulate(scene: dict, base: _Path | None = None, progress=None):
     """Run an SPH scene (validated by :func:`reservoir_slosh.config.load_scene`); returns a
     :class:`~reservoir_slosh.tier2.results.SceneResult`."""
-    from .tier2.scene_run import run_scene
-
     ex = scene["excitation"]
     rec = load_record(ex["record"], base, scene["section"]["azimuth_deg"]) if ex["type"] == "record" else None
     return run_scene(build_section(scene["section"], base), scene, rec, progress)

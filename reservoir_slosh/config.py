@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any, Callable
 
 from .errors import InputError, InputErrors
+from .units import parse_slope
 
 
 @dataclass(frozen=True)
@@ -235,8 +236,6 @@ def _validate_value(v, f: F, p: str, errors):
             errors.append(InputError(p, v, "one of " + ", ".join(map(str, f.choices))))
         return key
     if f.kind == "slope":
-        from .units import parse_slope
-
         try:
             return parse_slope(v, p)
         except InputError as e:

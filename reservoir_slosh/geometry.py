@@ -299,6 +299,19 @@ def _banks_width(depth, theta_left_deg, theta_right_deg=None):
     return np.asarray(depth, float) * (np.tan(np.radians(theta_left_deg)) + np.tan(np.radians(tr)))
 
 
+def distance_to_polyline(px, pz, poly):
+    """Distance [m] from points ``(px, pz)`` (arrays) to the polyline ``poly`` ``(M, 2)``."""
+    d = np.full(px.shape, np.inf)
+    for a, b in zip(poly[:-1], poly[1:]):
+        ab = b - a
+        L2 = float(ab @ ab)
+        t = np.clip(((px - a[0]) * ab[0] + (pz - a[1]) * ab[1]) / L2, 0.0, 1.0)
+        qx = a[0] + t * ab[0] - px
+        qz = a[1] + t * ab[1] - pz
+        d = np.minimum(d, np.hypot(qx, qz))
+    return d
+
+
 # ---------------------------------------------------------------------- helpers
 def _none_if_nan(v: float):
     return None if math.isnan(v) else v

@@ -67,3 +67,35 @@ def decode(data: bytes, what: str, source: str, encoding: str | None = None, fal
 
 def _strip_bom(text: str) -> str:
     return text[1:] if text.startswith("\ufeff") else text
+
+
+def read_pairs(path, what: str, meaning: str = "two numbers", encoding: str | None = None):
+    """Pairs of numbers from a text file, one pair per line (CSV, semicolons or whitespace):
+    ``#`` starts a comment; a first line that is not numeric is a header. Returns two arrays;
+    at least 3 pairs. Errors name the file and the line. ``meaning`` says what a pair is."""
+    import numpy as np
+
+    p = Path(path)
+    xs, zs = [], []
+    header_seen = False
+    for lineno, raw in enumerate(read_text(p, what, encoding).splitlines(), start=1):
+        line = raw.split("#", 1)[0].strip()
+        if not line:
+            continue
+        parts = [s for s in line.replace(",", " ").replace(";", " ").split() if s]
+        try:
+            vals = [float(s) for s in parts]
+        except ValueError:
+            if not xs and not header_seen:
+                header_seen = True
+                continue
+            raise InputError(f"line {lineno}", raw.strip()[:80], meaning, source=str(p)) from None
+        if len(vals) < 2:
+            raise InputError(f"line {lineno}", raw.strip()[:80], meaning, source=str(p))
+        if not all(np.isfinite(vals[:2])):
+            raise InputError(f"line {lineno}", raw.strip()[:80], f"finite numbers ({meaning})", source=str(p))
+        xs.append(vals[0])
+        zs.append(vals[1])
+    if len(xs) < 3:
+        raise InputError(what, f"{len(xs)} points", f"at least 3 lines of {meaning}", source=str(p))
+    return np.array(xs), np.array(zs)

@@ -90,7 +90,7 @@ def test_scene_walls_have_no_gaps_and_fluid_fills_the_section():
     area = float(P.vol[fluid].sum())
     assert area == pytest.approx(sec.area, rel=0.08)
     # every bed point has wall particles within dx (no gaps, corners included)
-    from reservoir_slosh.sph.scene import _dist_to_polyline
+    from reservoir_slosh.geometry import distance_to_polyline
 
     bed = sec.bed
     s = np.linspace(0, 1, 400)
@@ -101,7 +101,7 @@ def test_scene_walls_have_no_gaps_and_fluid_fills_the_section():
     # no wall particle closer than dx/2 to another
     d = np.hypot(wx[:, None] - wx[None, :], wz[:, None] - wz[None, :]) + np.eye(wx.size)
     assert d.min() >= 0.5 * dx - 1e-12
-    assert _dist_to_polyline(P.x[fluid], P.z[fluid], bed).min() >= 0.5 * dx - 1e-12
+    assert distance_to_polyline(P.x[fluid], P.z[fluid], bed).min() >= 0.5 * dx - 1e-12
 
 
 def _still_tank(cfl=0.25, c0=0.0, duration=0.05):

@@ -126,7 +126,7 @@ def test_a_blow_up_in_the_speed_accuracy_runs_is_reported_not_hidden(monkeypatch
     bank (measured: t = 2.03 s); the run is reported as failed in the table and the gaps, and the
     report still completes. (The SPH runs are replaced by stand-ins here: the wiring is tested.)"""
     from reservoir_slosh.validation import cases as C
-    from reservoir_slosh.validation import report
+    from reservoir_slosh.render import validation as report
 
     def fake_decay(sec, ppd, periods=4, settings=None, **kw):
         if ppd == 24:

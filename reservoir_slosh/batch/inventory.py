@@ -44,6 +44,8 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import InputError
+from ..runfolder import atomic_writer
+from ..textio import read_text
 from ..geometry import LENGTH_RANGE_M, trapezoid_bottom_width, trapezoid_surface_width
 
 COLUMNS = (
@@ -140,8 +142,6 @@ def read_inventory(path: str | Path, default_spectrum: str | None = None, encodi
 
 def read_table(p: Path, encoding: str | None = None) -> tuple[list[str], list[list[str]]]:
     """The header and the data rows of an inventory CSV (any encoding of :mod:`~reservoir_slosh.textio`)."""
-    from ..textio import read_text
-
     text = read_text(p, "inventory", encoding)
     try:
         rd = list(csv.reader(io.StringIO(text, newline="")))
@@ -322,8 +322,6 @@ def _slopes(raw: list[str], name: str, errors, bad, required: bool) -> np.ndarra
 
 
 def write_errors(errors: list[RowError], path: Path) -> None:
-    from ..runfolder import atomic_writer
-
     with atomic_writer(Path(path)) as f:
         w = csv.writer(f)
         w.writerow(["row", "column", "value", "why"])

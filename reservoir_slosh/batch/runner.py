@@ -34,7 +34,7 @@ from ..tier2.plan import cost_estimate_s
 from . import references
 from .inventory import Inventory, RowError, read_inventory, write_errors
 from .screen import RESULT_COLUMNS, Chunk, Settings, screen
-from .store import Store, pylist, row_hashes
+from .store import INT_COLUMNS, TEXT_COLUMNS, Store, pylist, row_hashes
 
 OUTPUTS = ("errors.csv", "results.sqlite", "results.csv", "tier2_queue.csv", "summary.json", "utilisation_hist.png", "period_vs_utilisation.png", "map.png")
 TIER2_QUEUED = "queued: assess with --tier 2 and a site accelerogram (the screen holds a spectrum only)"
@@ -272,8 +272,6 @@ def _escalate(res, mode, threshold, tier2_max, budget_h, inv) -> dict:
 
 def _write_results(res: dict, path: Path) -> None:
     """results.csv, floats to 7 significant digits (formatting is most of the write time)."""
-    from .store import INT_COLUMNS, TEXT_COLUMNS
-
     fmt = "{:.7g}".format
     cols = []
     for c in RESULT_COLUMNS:

@@ -17,8 +17,9 @@ def validate(
 ):
     """Reproduce the paper's four validations (hydrostatic, dam break, rectangular and sloping tanks),
     chart speed against accuracy and map where each method fails."""
+    from ..render.validation import write_validation
     from ..runfolder import RunFolder
-    from ..validation.report import run
+    from ..validation.suite import run
 
     folder = RunFolder(out, "validate", force=force)
     con = console(stderr=True)
@@ -26,8 +27,9 @@ def validate(
     def prog(k, n, name):
         con.print(f"[{k}/{n}] {name}", markup=False)
 
+    res = run(quick=quick, progress=prog)
     with folder.staging() as stage:
-        res = run(stage, quick=quick, progress=prog)
+        write_validation(res, stage)
     c = console()
     h = res["hydrostatic"]
     t2 = res["table2"]["table"]

@@ -38,6 +38,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError
+from ..textio import read_pairs
 from ..units import GAL, G, acceleration_factor
 
 
@@ -232,8 +233,6 @@ def from_table(periods, sa, damping: float = 0.05, units: str = "g", source: str
 
 def read_table(path, damping: float = 0.05, units: str = "g") -> DesignSpectrum:
     """Spectrum table file: two columns period [s], Sa [units]; ``#`` comments, optional header."""
-    from ..profile_io import read_profile
-
-    T, S = read_profile(path)
+    T, S = read_pairs(path, "spectrum table", "period [s], Sa")
     return from_table(T, S, damping, units, source=str(path))
 

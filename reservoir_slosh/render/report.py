@@ -9,13 +9,12 @@ import html
 from pathlib import Path
 
 from ..jsonio import dumps
+from . import plots
 
 
 def write_tier1(result, cfg: dict, folder: Path) -> dict:
     """``result.json``, ``config.resolved.json`` and the Tier 1 figures into ``folder``; returns
     the figures written (name -> path)."""
-    from . import plots
-
     folder = Path(folder)
     (folder / "result.json").write_text(dumps(result), encoding="utf-8")
     (folder / "config.resolved.json").write_text(dumps(cfg), encoding="utf-8")

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .plots import save
+
 COLOURS = {"PASS": "#2f855a", "MARGINAL": "#d69e2e", "EXCEEDS": "#c53030"}
 
 
@@ -15,8 +17,6 @@ def plot_screening(result, out: Path) -> list[Path]:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
-
-    from .plots import save
 
     res, settings = result.columns, result.settings
     out = Path(out)

@@ -24,104 +24,21 @@ of width ``L`` it is ``4 L / pi^2`` for mode 1.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 
 import numpy as np
 
 from ..errors import InputError
 from ..geometry import Section
 from ..units import G
-from . import equivalent
+from . import equivalent, table
+from .types import ModalResult, Mode
+
+__all__ = ["FORMULA_SEVERE_PCT", "FORMULA_WARNING_PCT", "METHODS", "ModalResult", "Mode", "natural_modes"]
 
 METHODS = ("exact", "table", "equivalent")
 #: the equivalent-tank formula is flagged when its omega differs from exact by more than this [%]
 FORMULA_WARNING_PCT = 2.0
 FORMULA_SEVERE_PCT = 5.0  # beyond this the formula is outside its trustworthy region (docs/validation.md map)
-
-
-@dataclass(frozen=True)
-class Mode:
-    """One sloshing mode.
-
-    Attributes
-    ----------
-    number: mode number, 1-based, ascending frequency.
-    omega_rad_s: natural circular frequency [rad/s].
-    symmetry: ``"antisymmetric"``, ``"symmetric"`` or ``"none"`` (asymmetric section).
-    participation_m: ``Gamma_n`` [m], projection of ``x`` on the mode over the free surface.
-    wave_height_factor_left_m, wave_height_factor_right_m: ``F_n`` at each shoreline [m]
-        (signed; peak elevation = ``|F_n| Sa / g``).
-    surface_x_m, surface_shape: free-surface mode shape (``max |shape| = 1``), or ``None``.
-    """
-
-    number: int
-    omega_rad_s: float
-    symmetry: str
-    participation_m: float
-    wave_height_factor_left_m: float
-    wave_height_factor_right_m: float
-    surface_x_m: np.ndarray | None = field(default=None, repr=False)
-    surface_shape: np.ndarray | None = field(default=None, repr=False)
-
-    @property
-    def period_s(self) -> float:
-        """Natural period [s]."""
-        return 2.0 * math.pi / self.omega_rad_s
-
-    def to_dict(self, shapes: bool = False) -> dict:
-        d = {
-            "number": self.number,
-            "omega_rad_s": self.omega_rad_s,
-            "period_s": self.period_s,
-            "symmetry": self.symmetry,
-            "participation_m": self.participation_m,
-            "wave_height_factor_left_m": self.wave_height_factor_left_m,
-            "wave_height_factor_right_m": self.wave_height_factor_right_m,
-        }
-        if shapes and self.surface_x_m is not None:
-            d["surface_x_m"] = self.surface_x_m.tolist()
-            d["surface_shape"] = self.surface_shape.tolist()
-        return d
-
-
-@dataclass(frozen=True)
-class ModalResult:
-    """Modes of one section by one method, with the equivalent-tank comparison.
-
-    ``formula_error_pct[n]`` is ``100 (omega'_n / omega_n - 1)``: how wrong the
-    equivalent-tank formula is for mode ``n`` relative to the exact linear
-    answer (this result for ``exact`` and ``table``; for ``equivalent`` the
-    table where it applies, else the exact solver: ``info["reference"]``).
-    """
-
-    method: str
-    section: Section
-    modes: tuple[Mode, ...]
-    equivalent_omega_rad_s: tuple[float, ...]
-    formula_error_pct: tuple[float, ...]
-    warnings: tuple[str, ...] = ()
-    info: dict = field(default_factory=dict)
-
-    @property
-    def omega_rad_s(self) -> list[float]:
-        return [m.omega_rad_s for m in self.modes]
-
-    @property
-    def period_s(self) -> list[float]:
-        return [m.period_s for m in self.modes]
-
-    def to_dict(self, shapes: bool = False) -> dict:
-        return {
-            "method": self.method,
-            "section": self.section.describe(),
-            "omega_rad_s": self.omega_rad_s,
-            "period_s": self.period_s,
-            "equivalent_omega_rad_s": list(self.equivalent_omega_rad_s),
-            "formula_error_pct": list(self.formula_error_pct),
-            "modes": [m.to_dict(shapes) for m in self.modes],
-            "warnings": list(self.warnings),
-            "info": dict(self.info),
-        }
 
 
 def natural_modes(section: Section, method: str = "exact", n_modes: int = 3, g: float = G, **options) -> ModalResult:
@@ -158,8 +75,6 @@ def natural_modes(section: Section, method: str = "exact", n_modes: int = 3, g: 
             ref = ref.modes
         else:
             try:  # the instant exact reference where it applies
-                from . import table
-
                 ref, _ = table.modes(section, min(n_modes, table.N_MODES), g)
                 info["reference"] = "table"
             except InputError:
@@ -171,8 +86,6 @@ def natural_modes(section: Section, method: str = "exact", n_modes: int = 3, g: 
     if method == "exact":
         modes, info = _exact_modes(section, n_modes, g, **options)
     else:
-        from . import table
-
         modes, info = table.modes(section, n_modes, g)
     err = tuple(100.0 * (we / m.omega_rad_s - 1.0) for we, m in zip(w_eq, modes))
     return ModalResult(method, section, modes, w_eq, err, _formula_warnings(err), info)
@@ -193,7 +106,7 @@ def _formula_warnings(err: tuple[float, ...]) -> tuple[str, ...]:
 
 
 def _exact_modes(section: Section, n_modes: int, g: float, resolution: int | None = None):
-    from .fem import DEFAULT_RESOLUTION, solve_surface_modes
+    from .fem import DEFAULT_RESOLUTION, solve_surface_modes  # scipy.sparse and Triangle: only the exact method loads them
 
     r = DEFAULT_RESOLUTION if resolution is None else int(resolution)
     sm = solve_surface_modes(section, n_modes, r)

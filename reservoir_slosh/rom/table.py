@@ -34,6 +34,7 @@ from ..errors import InputError
 from ..geometry import Section, trapezoid_surface_width
 from ..units import G
 from . import equivalent
+from .types import Mode
 
 THETA_MAX = 80.0
 THETA_STEP = 2.5
@@ -55,7 +56,7 @@ def grid() -> tuple[np.ndarray, np.ndarray]:
 
 def _node_values(args):
     theta, t, resolution = args
-    from .fem import solve_surface_modes
+    from .fem import solve_surface_modes  # only building the table needs the FE solver
 
     n = np.arange(1, N_MODES + 1)
     if theta == 0.0:  # the rectangle, exactly
@@ -146,8 +147,6 @@ def lookup(bottom_width, depth, theta_deg, n: int = 1, g: float = G):
 
 def modes(section: Section, n_modes: int, g: float = G):
     """Modes of a symmetric trapezoid from the table (see module docstring)."""
-    from .modes import Mode
-
     if section.kind != "trapezoid" or not section.is_symmetric:
         raise InputError("method", "table", "used only for symmetric trapezoids (use exact for this section)")
     if n_modes > N_MODES:

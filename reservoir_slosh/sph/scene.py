@@ -19,7 +19,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..geometry import Section
+from ..geometry import Section, distance_to_polyline
+from .interrupt import uninterrupted
 
 
 @dataclass
@@ -56,18 +57,6 @@ class Particles:
                 setattr(self, k, np.ascontiguousarray(v[idx]))
 
 
-def _dist_to_polyline(px, pz, poly):
-    d = np.full(px.shape, np.inf)
-    for a, b in zip(poly[:-1], poly[1:]):
-        ab = b - a
-        L2 = float(ab @ ab)
-        t = np.clip(((px - a[0]) * ab[0] + (pz - a[1]) * ab[1]) / L2, 0.0, 1.0)
-        qx = a[0] + t * ab[0] - px
-        qz = a[1] + t * ab[1] - pz
-        d = np.minimum(d, np.hypot(qx, qz))
-    return d
-
-
 def _fill_gaps(px, pz, wet, bed, dx: float, n_add: int):
     """Add ``n_add`` points in the widest staircase gaps: half-offset lattice points inside the
     wet polygon that lie farthest from both the bed and the existing points."""
@@ -80,7 +69,7 @@ def _fill_gaps(px, pz, wet, bed, dx: float, n_add: int):
     gx, gz = gx.ravel(), gz.ravel()
     ok = _inside(gx, gz, wet)
     gx, gz = gx[ok], gz[ok]
-    room = np.minimum(_min_dist(gx, gz, px, pz), _dist_to_polyline(gx, gz, bed) + 0.5 * dx)
+    room = np.minimum(_min_dist(gx, gz, px, pz), distance_to_polyline(gx, gz, bed) + 0.5 * dx)
     ax, az = [], []
     for _ in range(n_add):  # greedy: the roomiest candidate, then update the room around it
         k = int(np.argmax(room))
@@ -129,7 +118,7 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
     ix, iz = np.meshgrid(np.arange(nx), np.arange(nz))
     px = xl + (ix.ravel() + 0.5) * dx
     pz = -(iz.ravel() + 0.5) * dx
-    keep = _inside(px, pz, wet) & (_dist_to_polyline(px, pz, bed) >= 0.5 * dx - 1e-9 * dx)
+    keep = _inside(px, pz, wet) & (distance_to_polyline(px, pz, bed) >= 0.5 * dx - 1e-9 * dx)
     if fluid_x_max is not None:
         keep &= px < fluid_x_max
     px, pz = px[keep], pz[keep]
@@ -185,7 +174,7 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
     Steps are limited to ``0.02 dx``; the walls and lid stay fixed. (Colagrossi et al.
     2012, "Particle packing algorithm for SPH schemes", CPC 183.)
     """
-    from . import kernels as K
+    from . import kernels as K  # numba: imported only when packing runs
 
     xl, xr = min(px.min(), wx.min()) - layers * dx, max(px.max(), wx.max()) + layers * dx
     nl = int(math.ceil((xr - xl) / dx))
@@ -210,8 +199,6 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
     m = np.full(n, dx * dx)
     u = np.zeros(n)
     ax, az = np.zeros(n), np.zeros(n)
-    from .interrupt import uninterrupted
-
     for _ in range(iterations):
         with uninterrupted():
             nbr = K.neighbours(x, z, x0, z0, cell, nx, nz, 2 * h, *bufs, nbr, nnb)

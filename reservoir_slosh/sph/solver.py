@@ -17,6 +17,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ..errors import InputError, SolverError
+from ..motion.synthetic import harmonic_acceleration
 from . import kernels as K
 from .interrupt import uninterrupted
 from .scene import Particles
@@ -59,8 +60,6 @@ class Excitation:
     @staticmethod
     def harmonic(amplitude_m: float, period_s: float, duration_s: float, dt: float = 1e-3) -> "Excitation":
         """Horizontal displacement ``A sin(2 pi t / T)``: acceleration ``-A w^2 sin(w t)``."""
-        from ..motion.synthetic import harmonic_acceleration
-
         _, ag = harmonic_acceleration(amplitude_m, period_s, duration_s + 0.5 * dt, dt)
         return Excitation(ag, np.zeros_like(ag), dt)
 

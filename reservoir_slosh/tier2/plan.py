@@ -31,6 +31,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
+from ..config import SCHEMA
 from ..errors import InputError
 from ..sph.scene import crest_bed
 from ..sph.settings import from_block, settings_warnings
@@ -121,8 +122,6 @@ def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g:
     times that in all; ``c0`` by :func:`sound_speed`; the default CFL and ``h_factor``;
     ``SETTLE_PERIODS`` T_1 of settling + the record + ``TAIL_PERIODS`` T_1; throughput
     ``EXPECTED_PPS``."""
-    from ..config import SCHEMA
-
     t2 = {k: f.default for k, f in SCHEMA["tier2"].sub.items()}
     h = np.asarray(depth, float)
     f = np.maximum(np.asarray(freeboard, float), 0.0)

@@ -22,6 +22,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..geometry import distance_to_polyline
+from ..sph.scene import crest_bed
+
 NEIGHBOUR_RADIUS = 1.6  # x dx: "attached" water
 MIN_NEIGHBOURS = 2
 BANK_BAND = 1.5  # x dx
@@ -51,8 +54,6 @@ class ProbeGeometry:
     def from_plan(section, plan, still) -> "ProbeGeometry":
         """Probe geometry of a plan; ``still`` is the initial (still-water) particle state,
         whose measure is the zero of every elevation."""
-        from ..sph.scene import crest_bed
-
         bed = crest_bed(section, plan.crest_m)
         k = int(np.argmin(bed[:, 1]))
         g = ProbeGeometry(
@@ -70,8 +71,7 @@ def measure(x, z, rho, m, p, is_wall, geom: ProbeGeometry) -> dict:
     """All probes on one particle state (arrays as in :class:`~reservoir_slosh.sph.scene.Particles`)."""
     from scipy.spatial import cKDTree
 
-    from ..sph import kernels as K
-    from ..sph.scene import _dist_to_polyline
+    from ..sph import kernels as K  # numba: imported only when a run is probed
 
     dx = geom.dx
     f = ~np.asarray(is_wall, bool)
@@ -80,7 +80,7 @@ def measure(x, z, rho, m, p, is_wall, geom: ProbeGeometry) -> dict:
     tree = cKDTree(np.column_stack([fx, fz])) if fx.size else None
     xc = 0.5 * (geom.bank_top_x[0] + geom.bank_top_x[1])
     for side, line, crest, top_x, still in zip(("left", "right"), geom.banks, geom.crest_m, geom.bank_top_x, geom.still_runup):
-        near = _dist_to_polyline(fx, fz, line) <= BANK_BAND * dx
+        near = distance_to_polyline(fx, fz, line) <= BANK_BAND * dx
         near &= (fx <= xc) if side == "left" else (fx >= xc)
         idx = np.flatnonzero(near)
         ru = np.nan

@@ -33,6 +33,7 @@ from ..rom.response import modal_time_history
 from ..rom.response import verdict as verdict_of
 from ..runfolder import atomic_writer, write_text_atomic
 from ..sph.identify import first_mode
+from ..sph.scene import build_particles
 from . import probes as PR
 from .discrepancy import tier_discrepancy
 from .plan import Plan, solver_settings
@@ -47,7 +48,7 @@ def require_record(cfg: dict) -> None:
 
 def excitation(rec, vert):
     """Tank-frame excitation from the horizontal record and an optional vertical one."""
-    from ..sph.solver import Excitation
+    from ..sph.solver import Excitation  # numba
 
     av = None
     if vert is not None:
@@ -61,8 +62,7 @@ def excitation(rec, vert):
 def build(section, plan: Plan, exc, settle: bool = True):
     """Particles (packed), simulation (settled: ``plan.settle_s``) and probe geometry of a plan;
     the probes' zero is the settled still water. Returns (sim, geom, build seconds, settle seconds)."""
-    from ..sph.scene import build_particles
-    from ..sph.solver import Simulation
+    from ..sph.solver import Simulation  # numba
 
     t0 = time.perf_counter()
     st = solver_settings(plan)
@@ -228,8 +228,6 @@ def summarise(cfg, tier1, plan: Plan, sim, rows: np.ndarray, timing: Timing, pro
 def reprobe(out: Path) -> Path:
     """Recompute the probes from the saved snapshots with the same code (``reservoir-slosh probe``);
     writes ``probes_from_snapshots.csv`` and returns its path."""
-    from ..sph.scene import build_particles
-
     out = Path(out)
     for f in ("plan.json", "reference.json", "section.json"):
         if not (out / f).is_file():

@@ -11,6 +11,7 @@ import numpy as np
 from ..errors import SolverError
 from ..rom.modes import natural_modes
 from ..sph.identify import first_mode
+from ..sph.scene import build_particles
 from ..sph.settings import from_block, settings_warnings
 from .results import SceneResult
 
@@ -24,7 +25,7 @@ STATION_INSET = 0.1
 
 def excitation_of(scene: dict, modal, record=None):
     """(initial surface eta0(x) or None, the solver excitation, forcing duration [s], run duration [s])."""
-    from ..sph import solver
+    from ..sph import solver  # numba
 
     ex = scene["excitation"]
     T1 = 2 * math.pi / modal.omega_rad_s[0]
@@ -41,9 +42,8 @@ def excitation_of(scene: dict, modal, record=None):
 
 def run_scene(section, scene: dict, record=None, progress=None) -> SceneResult:
     """Run a validated scene on ``section`` (``record``: the processed record of a ``record`` excitation)."""
-    from ..sph import kernels as K
-    from ..sph import solver
-    from ..sph.scene import build_particles
+    from ..sph import kernels as K  # numba
+    from ..sph import solver  # numba
 
     h = section.depth
     res = scene["resolution"]

@@ -18,6 +18,7 @@ from ..rom.modes import natural_modes
 from ..sph import solver
 from ..sph.identify import fit_damped
 from ..sph.scene import build_particles
+from ..tier2 import probes as PR
 
 G = 9.81
 
@@ -48,7 +49,7 @@ def hydrostatic(case: int, settle_s: float = 1.0) -> dict:
         "case": case, "fluid_particles": int(f.sum()), "paper_particles": n_paper, "spacing_m": dx, "settle_s": settle_s,
         "max_error_pct_of_rho_g_h": float(100 * np.abs(err[deep]).max()), "mean_error_pct": float(100 * np.abs(err[deep]).mean()),
         "max_error_pct_all": float(100 * np.abs(err).max()), "wall_time_s": time.perf_counter() - t0,
-        "_scatter": (-z, p),
+        "scatter_depth_m": (-z).tolist(), "scatter_pressure_pa": p.tolist(),
     }  # fmt: skip
 
 
@@ -123,6 +124,22 @@ def free_decay(section: Section, ppd: int, periods: float = 5, amplitude_frac: f
             "particles": r.particles, "steps": r.steps, "wall_time_s": time.perf_counter() - t0}  # fmt: skip
 
 
+def runup_run(sec, ppd: int, ex, duration: float, settings=None):
+    """SPH run of ``sec`` under ``ex``; returns (time, right-wall run-up) measured by the Tier 2
+    contact-line probe (a column probe next to a wall is truncated by it and under-reads)."""
+    dx = sec.depth / ppd
+    P = build_particles(sec, dx, crest=0.5 * sec.depth)
+    geom = PR.ProbeGeometry.for_section(sec, dx, (0.5 * sec.depth, 0.5 * sec.depth), P)
+    out = []
+
+    def prog(t, d, step, w):
+        out.append((t, PR.measure(P.x, P.z, P.rho, P.m, P.p, P.is_wall, geom)["runup_right_m"]))
+
+    solver.run(P, settings or solver.Settings(), ex, duration, depth=sec.depth, progress=prog)
+    a = np.array(out)
+    return a[:, 0], a[:, 1]
+
+
 def sine_sweep(section: Section, ppd: int, ratios=(0.9, 0.95, 0.98, 1.0, 1.02, 1.05, 1.1), periods: int = 10, amplitude_frac: float = 0.003,
                settings=None) -> dict:  # fmt: skip
     """The paper's identification: harmonic table motion at frequencies ``ratios x omega_exact``,
@@ -132,13 +149,11 @@ def sine_sweep(section: Section, ppd: int, ratios=(0.9, 0.95, 0.98, 1.0, 1.02, 1
     w0 = m1.omega_rad_s
     A = amplitude_frac * section.depth
     t0 = time.perf_counter()
-    from .maps import _runup_run
-
     peaks = []
     for rr in ratios:
         T = 2 * math.pi / (rr * w0)
         ex = solver.Excitation.harmonic(A, T, periods * T, dt=T / 200)
-        _, ru = _runup_run(section, ppd, ex, periods * T, settings)
+        _, ru = runup_run(section, ppd, ex, periods * T, settings)
         peaks.append(float(np.nanmax(np.abs(ru))))
     pk = np.array(peaks)
     k = int(np.clip(np.argmax(pk), 1, len(pk) - 2))

@@ -24,21 +24,21 @@ import numpy as np
 
 from ..errors import SolverError
 from ..geometry import Section, trapezoid_surface_width
+from ..rom import equivalent, table
+from ..rom.modes import natural_modes
+from ..rom.response import modal_time_history
 from ..sph import solver
 from ..sph.scene import build_particles
+from . import cases as C
 
 def equivalent_error_map(thetas=None, l_over_h=None) -> dict:
     """Formula error [%] of omega_1 (equivalent tank vs exact) on a (theta, L/h) grid."""
-    from ..rom import table
-
     thetas = np.linspace(0.0, 80.0, 81) if thetas is None else np.asarray(thetas, float)
     l_over_h = np.logspace(-2, 2, 81) if l_over_h is None else np.asarray(l_over_h, float)
     TH, LH = np.meshgrid(thetas, l_over_h, indexing="ij")
     h = 1.0
     L = LH * h
     t0 = time.perf_counter()
-    from ..rom import equivalent
-
     w_exact, _ = table.lookup(L.ravel(), np.full(L.size, h), TH.ravel(), 1)
     W = trapezoid_surface_width(L.ravel(), h, TH.ravel())
     err = (100.0 * (equivalent.omega(W, h, 1) / w_exact - 1.0)).reshape(TH.shape)
@@ -47,8 +47,6 @@ def equivalent_error_map(thetas=None, l_over_h=None) -> dict:
 
 def _rect_run(settings, duration=1.0, ppd=10):
     sec = Section.trapezoid(1.0, 0.5, 0.0)
-    from ..rom.modes import natural_modes
-
     m1 = natural_modes(sec, "exact", 1).modes[0]
     P = build_particles(sec, 0.5 / ppd, crest=0.3, eta0=lambda x: 0.02 * np.interp(x, m1.surface_x_m, m1.surface_shape))
     return solver.run(P, settings, solver.Excitation.none(), duration, depth=0.5)
@@ -76,29 +74,8 @@ def stability_map(cfls=(0.1, 0.25, 0.4, 0.6, 1.0, 2.0), c0_factors=(2.0, 5.0, 10
     return out
 
 
-def _runup_run(sec, ppd: int, ex, duration: float, settings=None):
-    """SPH run of ``sec`` under ``ex``; returns (time, right-wall run-up) measured by the Tier 2
-    contact-line probe (a column probe next to a wall is truncated by it and under-reads)."""
-    from ..tier2 import probes as PR
-
-    dx = sec.depth / ppd
-    P = build_particles(sec, dx, crest=0.5 * sec.depth)
-    geom = PR.ProbeGeometry.for_section(sec, dx, (0.5 * sec.depth, 0.5 * sec.depth), P)
-    out = []
-
-    def prog(t, d, step, w):
-        out.append((t, PR.measure(P.x, P.z, P.rho, P.m, P.p, P.is_wall, geom)["runup_right_m"]))
-
-    solver.run(P, settings or solver.Settings(), ex, duration, depth=sec.depth, progress=prog)
-    a = np.array(out)
-    return a[:, 0], a[:, 1]
-
-
 def nonlinearity_map(amplitudes_m=(0.001, 0.004, 0.01, 0.02), ppd: int = 12, ratio: float = 0.9, periods: int = 6) -> dict:
     """SPH vs linear peak wall run-up (rectangle 1 x 0.5 m) under table motion at ``ratio x T_1``."""
-    from ..rom.modes import natural_modes
-    from ..rom.response import modal_time_history
-
     sec = Section.trapezoid(1.0, 0.5, 0.0)
     modal = natural_modes(sec, "exact", 3)
     T1 = 2 * math.pi / modal.omega_rad_s[0]
@@ -108,7 +85,7 @@ def nonlinearity_map(amplitudes_m=(0.001, 0.004, 0.01, 0.02), ppd: int = 12, rat
         ex = solver.Excitation.harmonic(A, T, periods * T, dt=T / 200)
         lin = modal_time_history(modal, ex.ag, ex.dt, 0.005)
         t0 = time.perf_counter()
-        _, ru = _runup_run(sec, ppd, ex, periods * T, solver.Settings(alpha=0.01))
+        _, ru = C.runup_run(sec, ppd, ex, periods * T, solver.Settings(alpha=0.01))
         h_lin = float(lin.eta_right_m.max())  # crest: rise above still water, like the run-up
         h_sph = float(np.nanmax(ru))
         rows.append({"amplitude_m": A, "linear_peak_m": h_lin, "sph_peak_m": h_sph, "H_over_h_linear": h_lin / 0.5, "ratio": h_sph / h_lin,
@@ -119,9 +96,6 @@ def nonlinearity_map(amplitudes_m=(0.001, 0.004, 0.01, 0.02), ppd: int = 12, rat
 def speed_accuracy(sph_ppds=(6, 10, 16), section=None) -> dict:
     """Wall time and omega_1 error [%] vs the converged exact solution for every method, on a
     40-degree tank L = 1 m, h = 0.5 m (where the formula errs) unless ``section`` is given."""
-    from ..rom.modes import natural_modes
-    from . import cases as C
-
     sec = section or Section.trapezoid(1.0, 0.5, 40.0)
     ref = natural_modes(sec, "exact", 1, resolution=10).omega_rad_s[0]
     rows = []
@@ -158,9 +132,6 @@ def speed_accuracy(sph_ppds=(6, 10, 16), section=None) -> dict:
 def wave_height_speed_accuracy(ppds=(6, 10, 16), ref_ppd: int = 24, periods: int = 3) -> dict:
     """Peak wall run-up (contact line) of the rectangle 1 x 0.5 m under 2 cm table motion at 1.6 T_1:
     Tier 1 linear history and SPH at ``ppds``, each against the SPH run at ``ref_ppd``."""
-    from ..rom.modes import natural_modes
-    from ..rom.response import modal_time_history
-
     sec = Section.trapezoid(1.0, 0.5, 0.0)
     modal = natural_modes(sec, "exact", 3)
     T = 1.6 * 2 * math.pi / modal.omega_rad_s[0]
@@ -169,7 +140,7 @@ def wave_height_speed_accuracy(ppds=(6, 10, 16), ref_ppd: int = 24, periods: int
     times = {}
     for ppd in tuple(ppds) + (ref_ppd,):
         t0 = time.perf_counter()
-        _, ru = _runup_run(sec, ppd, ex, periods * T)
+        _, ru = C.runup_run(sec, ppd, ex, periods * T)
         times[ppd] = time.perf_counter() - t0
         peaks[ppd] = float(np.nanmax(ru))
     t0 = time.perf_counter()

@@ -1,72 +1,24 @@
-"""``reservoir-slosh validate``: run the validation suite and write the report.
-
-Writes ``OUT/validation.md`` (every table, with the paper's numbers beside ours),
-``OUT/validation.json`` (every number) and ``OUT/figures/validation_*.png``;
-``reservoir-slosh validate --out docs`` regenerates ``docs/validation.md``. ``quick`` uses the coarser
-resolutions stated in the report (a few minutes on 2 cores); the full run states its time.
-"""
+"""The validation report (``reservoir-slosh validate``) of the results of
+:func:`reservoir_slosh.validation.suite.run`: ``OUT/validation.md`` (every table, with the
+paper's numbers beside ours), ``OUT/validation.json`` (every number) and
+``OUT/figures/validation_*.png``."""
 
 from __future__ import annotations
 
 import json
-import time
 from pathlib import Path
 
 import numpy as np
 
-from . import cases as C
-from . import maps as M
+from .plots import save
 
-QUICK = {"table2_ppd": 25, "mm_ppd": 20, "table4_ppd": 10, "table5_ppd": 8, "sa_ppds": (6, 10, 16), "wh_ppds": (6, 10), "wh_ref": 16, "nl_ppd": 10}
-FULL = {"table2_ppd": 40, "mm_ppd": 40, "table4_ppd": 15, "table5_ppd": 12, "sa_ppds": (6, 10, 16, 24), "wh_ppds": (6, 10, 16), "wh_ref": 24, "nl_ppd": 16}
-
-
-def _mm_data() -> dict:
-    from importlib.resources import files
-
-    d = files("reservoir_slosh.validation") / "data"
-    return {n: np.loadtxt(str(d / f"MartinMoyce1952_surge_front_{n}.txt")) for n in ("a1.125in", "a2.25in")}
-
-
-def run(out: Path, quick: bool = True, progress=None) -> dict:
-    """Run every case; returns the results (also written to ``out``)."""
-    cfg = QUICK if quick else FULL
-    out = Path(out)
-    (out / "figures").mkdir(parents=True, exist_ok=True)
-    t_all = time.perf_counter()
-    res: dict = {"mode": "quick" if quick else "full", "resolutions": {k: list(v) if isinstance(v, tuple) else v for k, v in cfg.items()}}
-    steps = [
-        ("hydrostatic", lambda: [C.hydrostatic(1), C.hydrostatic(2)]),
-        ("table2", lambda: C.table2(cfg["table2_ppd"])),
-        ("martin_moyce", lambda: C.martin_moyce(_mm_data(), cfg["mm_ppd"])),
-        ("table4", lambda: C.table4(cfg["table4_ppd"], sweep=True) + C.table4(cfg["table4_ppd"], sweep=False, scheme="paper")),
-        ("table5", lambda: C.table5(cfg["table5_ppd"])),
-        ("speed_accuracy_frequency", lambda: M.speed_accuracy(cfg["sa_ppds"])),
-        ("speed_accuracy_wave_height", lambda: M.wave_height_speed_accuracy(cfg["wh_ppds"], cfg["wh_ref"])),
-        ("equivalent_error_map", M.equivalent_error_map),
-        ("stability_map", M.stability_map),
-        ("nonlinearity_map", lambda: M.nonlinearity_map(ppd=cfg["nl_ppd"])),
-    ]
-    for k, (name, fn) in enumerate(steps):
-        if progress:
-            progress(k, len(steps), name)
-        res[name] = fn()
-    res["wall_time_s"] = time.perf_counter() - t_all
-    _figures(res, out / "figures")
-    pub = _strip(res)
-    (out / "validation.json").write_text(json.dumps(pub, indent=2, default=float))
-    (out / "validation.md").write_text(markdown(pub))
-    if progress:
-        progress(len(steps), len(steps), "done")
-    return res
-
-
-def _strip(o):
-    if isinstance(o, dict):
-        return {k: _strip(v) for k, v in o.items() if not str(k).startswith("_")}
-    if isinstance(o, list):
-        return [_strip(v) for v in o]
-    return o
+def write_validation(res: dict, folder: Path) -> None:
+    """validation.md, validation.json and figures/ of a validation run (:func:`reservoir_slosh.validation.suite.run`) into ``folder``."""
+    folder = Path(folder)
+    (folder / "figures").mkdir(parents=True, exist_ok=True)
+    _figures(res, folder / "figures")
+    (folder / "validation.json").write_text(json.dumps(res, indent=2, default=float), encoding="utf-8")
+    (folder / "validation.md").write_text(markdown(res), encoding="utf-8")
 
 
 def _figures(res: dict, figs: Path) -> None:
@@ -75,12 +27,11 @@ def _figures(res: dict, figs: Path) -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from ..render.plots import save
 
     # hydrostatic scatter (the paper's Fig. 2)
     fig, axes = plt.subplots(1, 2, figsize=(9, 4))
     for ax, h in zip(axes, res["hydrostatic"]):
-        depth, p = h["_scatter"]
+        depth, p = np.asarray(h["scatter_depth_m"]), np.asarray(h["scatter_pressure_pa"])
         ax.plot(depth * 1000, p, ".", ms=2, label="SPH")
         d = np.linspace(0, 0.03, 10)
         ax.plot(d * 1000, 1000 * 9.81 * d, "k-", lw=1, label="rho g z")

@@ -1,0 +1,51 @@
+"""The validation suite of ``reservoir-slosh validate`` (the report is drawn by
+:mod:`reservoir_slosh.render.validation`). ``quick`` uses the coarser resolutions stated in the
+report (a few minutes on 2 cores); the full run states its time."""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from . import cases as C
+from . import maps as M
+
+QUICK = {"table2_ppd": 25, "mm_ppd": 20, "table4_ppd": 10, "table5_ppd": 8, "sa_ppds": (6, 10, 16), "wh_ppds": (6, 10), "wh_ref": 16, "nl_ppd": 10}
+FULL = {"table2_ppd": 40, "mm_ppd": 40, "table4_ppd": 15, "table5_ppd": 12, "sa_ppds": (6, 10, 16, 24), "wh_ppds": (6, 10, 16), "wh_ref": 24, "nl_ppd": 16}
+
+
+def _mm_data() -> dict:
+    from importlib.resources import files
+
+    d = files("reservoir_slosh.validation") / "data"
+    return {n: np.loadtxt(str(d / f"MartinMoyce1952_surge_front_{n}.txt")) for n in ("a1.125in", "a2.25in")}
+
+
+def run(quick: bool = True, progress=None) -> dict:
+    """Run every case; returns the results (JSON-ready)."""
+    cfg = QUICK if quick else FULL
+    t_all = time.perf_counter()
+    res: dict = {"mode": "quick" if quick else "full", "resolutions": {k: list(v) if isinstance(v, tuple) else v for k, v in cfg.items()}}
+    steps = [
+        ("hydrostatic", lambda: [C.hydrostatic(1), C.hydrostatic(2)]),
+        ("table2", lambda: C.table2(cfg["table2_ppd"])),
+        ("martin_moyce", lambda: C.martin_moyce(_mm_data(), cfg["mm_ppd"])),
+        ("table4", lambda: C.table4(cfg["table4_ppd"], sweep=True) + C.table4(cfg["table4_ppd"], sweep=False, scheme="paper")),
+        ("table5", lambda: C.table5(cfg["table5_ppd"])),
+        ("speed_accuracy_frequency", lambda: M.speed_accuracy(cfg["sa_ppds"])),
+        ("speed_accuracy_wave_height", lambda: M.wave_height_speed_accuracy(cfg["wh_ppds"], cfg["wh_ref"])),
+        ("equivalent_error_map", M.equivalent_error_map),
+        ("stability_map", M.stability_map),
+        ("nonlinearity_map", lambda: M.nonlinearity_map(ppd=cfg["nl_ppd"])),
+    ]
+    for k, (name, fn) in enumerate(steps):
+        if progress:
+            progress(k, len(steps), name)
+        res[name] = fn()
+    res["wall_time_s"] = time.perf_counter() - t_all
+    if progress:
+        progress(len(steps), len(steps), "done")
+    return res
+
+
