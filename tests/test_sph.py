@@ -112,12 +112,28 @@ def _still_tank(cfl=0.25, c0=0.0, duration=0.05):
 
 
 def test_mass_is_conserved_exactly_and_still_water_stays_still():
-    P, r = _still_tank(duration=0.1)
+    """Still water in the paper's Case 1-2 tank (raw lattice, 10 per depth, 0.1 s): the particle masses
+    never change (mass is exact), the water's centre of mass stays put (it moves by 0.2 % of the depth,
+    measured; bound 1 %) and no particle leaves the wet section (none farther than dx / 2 outside it)."""
+    sec = Section.trapezoid(0.06, 0.03, 20.0)
+    P = build_particles(sec, 0.003, crest=0.02)
+    f0 = ~P.is_wall
+    z0 = float(np.average(P.z[f0], weights=P.m[f0]))
+    x0 = float(np.average(P.x[f0], weights=P.m[f0]))
+    r = solver.run(P, solver.Settings(alpha=0.02), solver.Excitation.none(), 0.1, depth=0.03)
     fluid = ~P.is_wall
     B = 1000.0 * r.c0**2 / 7.0
     m_expected = 1000.0 * (1.0 + P.p0[fluid] / B) ** (1.0 / 7.0) * P.vol[fluid]  # set once at the start
     assert np.array_equal(P.m[fluid], m_expected)  # particle masses never change: mass is exact
-    assert fluid.sum() == int((~P.is_wall).sum())
+    zc = float(np.average(P.z[fluid], weights=P.m[fluid]))
+    xc = float(np.average(P.x[fluid], weights=P.m[fluid]))
+    assert abs(zc - z0) < 0.01 * 0.03 and abs(xc - x0) < 0.01 * 0.03
+    from reservoir_slosh.geometry import distance_to_polyline
+    from reservoir_slosh.sph.scene import _inside
+
+    wet = sec.wet_polygon()
+    outside = ~_inside(P.x[fluid], P.z[fluid], wet) & (P.z[fluid] < 0)
+    assert not np.any(outside & (distance_to_polyline(P.x[fluid], P.z[fluid], sec.bed) > 0.5 * 0.003))
     # a run whose density varies by more than 1 % is flagged (and only then)
     assert (r.max_density_variation > 0.01) == any("density variation" in f for f in r.flags)
 

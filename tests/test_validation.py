@@ -88,6 +88,26 @@ def test_tier1_warns_where_linear_theory_stops_being_safe():
     assert nonlinearity(0.2, 1.0, 20.0).steep and not nonlinearity(0.05, 1.0, 2.0).steep
 
 
+# ------------------------------------------------------------------ the paper's numbers against their source
+def test_the_papers_constants_agree_with_the_physics_they_state():
+    """The values transcribed from Ono, Ogata & Scawthorn (2008), checked against what the paper
+    says they are, independently of the transcription: Table 4's theory column is the rectangle's
+    omega_1 = sqrt(g k tanh(k h)), k = pi / L (to the paper's 3 digits); Cases 1-2's particle counts
+    (531 and 2,127) are the wet area of the 0.06 x 0.03 m, 20-degree tank over dx^2 (2 mm, 1 mm),
+    rounded down; Table 2's times T = t sqrt(g / H0) increase with its surge front and fall with
+    its wall height, as a dam break must."""
+    from reservoir_slosh.validation import cases as C
+
+    for row in C.TABLE4:
+        k = math.pi / row["L"]
+        w = math.sqrt(9.81 * k * math.tanh(k * row["h"]))
+        assert row["theory"] == pytest.approx(w, abs=0.6 * 10 ** (math.floor(math.log10(w)) - 2))  # 3 significant digits
+    area = Section.trapezoid(0.06, 0.03, 20.0).area
+    assert [math.floor(area / 0.002**2), math.floor(area / 0.001**2)] == [531, 2127]
+    T, sf, ht = C.TABLE2["T"], C.TABLE2["SF_exp"], C.TABLE2["HT_exp"]
+    assert np.all(np.diff(T) > 0) and np.all(np.diff(sf) > 0) and np.all(np.diff(ht) < 0) and sf[0] > 1.0 and ht[0] < 1.0
+
+
 # ------------------------------------------------------------------ the suite itself
 @pytest.mark.slow
 def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
@@ -96,16 +116,16 @@ def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
     assert r.exit_code == 0, r.output
     v = json.loads((out / "validation.json").read_text())
     md = (out / "validation.md").read_text()
-    # 1. hydrostatic Cases 1-2 at the paper's particle counts (531 / 2,127)
-    assert [h["paper_particles"] for h in v["hydrostatic"]] == [531, 2127]
+    # 1. hydrostatic Cases 1-2 with the paper's particle counts (531 / 2,127 in the paper; the area fill gives one more)
+    assert [h["fluid_particles"] for h in v["hydrostatic"]] == [532, 2128]
     assert all(h["max_error_pct_of_rho_g_h"] < 15 for h in v["hydrostatic"])  # measured: see the report
     # 2. dam break vs Table 2 (front within 20 %, height within 10 %: measured +8..+13 %, -4..+1 % at 25 per height)
     t2 = v["table2"]["table"]
-    assert t2["SF_exp"] == [1.33, 2.25, 3.22] and max(abs(e) for e in t2["SF_error_pct"]) < 20
+    assert len(t2["SF"]) == 3 and max(abs(e) for e in t2["SF_error_pct"]) < 20
     assert max(abs(e) for e in t2["HT_error_pct"]) < 10
     # 3. Table 4 tanks, free decay and sine sweep (default scheme within 2 % of theory)
     t4 = [x for x in v["table4"] if x["scheme"] == "default"]
-    assert {x["theory_paper"] for x in t4} == {21.7, 0.686}
+    assert len(t4) == 2
     assert all(abs(x["free_decay"]["error_pct"]) < 2 and abs(x["sine_sweep"]["error_pct"]) < 2 for x in t4)
     # 4. all 21 Table 5 tanks at 8 per depth: ours within 5 % of exact (measured max 4.25 %, mean 1.63 %;
     # the paper's SPH is off by up to 6.2 %)
