@@ -249,3 +249,37 @@ def test_assess_tier_2_needs_a_record_and_a_run_folder(tmp_path):
     # auto: Tier 1 does not call for Tier 2 here (PASS), so no record is needed
     r = CliRunner().invoke(app, ["assess", cfg, "--tier", "auto"])
     assert r.exit_code == 0 and "Tier 2 not needed" in r.output
+
+
+def test_record_usability_warnings(tmp_path):
+    """Issue 14: Tier 1 says when the record cannot carry the answer. The Kobe JMA record (150 s,
+    PGA 0.83 g) under the 30 x 5 m basin (T1 = 8.6 s): scaled to 0.02 g (x0.024) it is outside the
+    0.25-4 scaling range; high-passed at 0.5 Hz its content at T1 is gone; cut to 20 s it holds
+    fewer than 4 first-mode cycles. The record as read raises none of these."""
+    import yaml
+
+    base = yaml.safe_load(_record_cfg(tmp_path).read_text())
+
+    def warnings_of(**rec):
+        c = dict(base)
+        c["ground_motion"] = {"record": dict(base["ground_motion"]["record"], **rec)}
+        cfg, b = config.load(write_cfg(tmp_path, c, "w.yaml"))
+        return api.assess(cfg, b).warnings
+
+    plain = warnings_of()
+    assert not any("scaled by" in w or "high-pass" in w or "cycles of shaking" in w for w in plain)
+    assert any("scaled by x0.024" in w for w in warnings_of(scale_to_pga_g=0.02))
+    assert any("past the record's high-pass corner (0.5 Hz" in w for w in warnings_of(bandpass_hz=[0.5, None]))
+    assert any("fewer than 4 cycles of shaking" in w for w in warnings_of(window_s=[0.0, 20.0]))
+
+
+def test_json_names_the_pseudo_spectral_acceleration(tmp_path):
+    """`psa_*` keys (PSa = omega^2 Sd), never a bare `sa_*` for the pseudo value (issue 14)."""
+    r = api.assess(*config.load(_record_cfg(tmp_path))).to_json()
+    m = r["modes"][0]
+    w = m["omega_rad_s"]
+    assert "psa_m_s2" in m and "sa_m_s2" not in m and "psa_1_m_s2" in r["method_comparison"]
+    assert "PSa" in r["ground_motion"]["spectral_quantity"]
+    rec = read_record(tmp_path / "kobe.AT2")
+    rs = response_spectrum(rec.baseline_corrected(0), [m["period_s"]], 0.005)
+    assert m["psa_m_s2"] == pytest.approx(w * w * rs.sd_m[0], rel=1e-9)

@@ -167,8 +167,13 @@ def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path):
     td = s["tier_discrepancy"]
     assert td["omega_1_rad_s"]["exact_linear"] == pytest.approx(_omega1(), rel=1e-3)
     assert td["statement"]
-    for f in ("probes.csv", "plan.json", "config.resolved.yaml", "runup.png", "snapshots.png", "checkpoint.npz", "reference.json"):
+    for f in ("probes.csv", "plan.json", "config.resolved.yaml", "runup.png", "snapshots.png", "checkpoint.npz", "reference.json",
+              "section.json", "result.json", "report.html", "spectrum.png"):  # fmt: skip
         assert (out / f).is_file(), f
+    html = (out / "report.html").read_text()  # one report for both tiers, with its provenance
+    assert "Tier 2 (SPH under the record)" in html and "Tier 1 (linear)" in html and "config SHA-256" in html
+    assert json.loads((out / "result.json").read_text())["tier"] == 1
+    assert s["timing"]["total_s"] > 0 and s["timing"]["estimate_s"] > 0
     assert len(list((out / "snapshots").glob("*.npz"))) >= 2
     # the probes recomputed from the snapshots with the same code agree with the run's probes at those times
     r = CliRunner().invoke(app, ["probe", str(out)])
