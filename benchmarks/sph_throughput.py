@@ -1,18 +1,18 @@
-"""Benchmark: SPH particle-steps per second on a 2D dam break (~12,000 particles).
+"""Benchmark: SPH particle-steps per second on a 2D dam break, idle and beside busy processes.
 
-    python benchmarks/sph_throughput.py [--json] [--threads N] [--steps 400] [--repeat 3] [--tank]
+    python benchmarks/sph_throughput.py [--json] [--threads 1|2|auto] [--ppd 140] [--steps 400]
+                                        [--repeat 3] [--load N] [--tank]
 
-Prints one object with ``particles`` (fluid + wall), ``steps``, ``threads`` and
-``particle_steps_per_s``. Issue 4's goal: >= 4.3 million particle-steps/s on 2 cores.
-``--tank`` adds the time to solution of the rectangular-tank frequency test (L = 1 m,
-h = 0.5 m, 20 particles per depth, 6 periods of free decay: ``tank_wall_time_s``,
-``tank_omega_error_pct``, ``tank_damping_ratio``), the accuracy the throughput comes with.
-
-The machines are shared: the same build measured 1.4 to 3.0 million particle-steps/s in
-consecutive runs. The same run (``steps`` steps of the dam break from rest) is therefore
-repeated ``repeat`` times from the same initial state; ``particle_steps_per_s`` is the best
-repeat (the least disturbed, as ``timeit`` reports) and ``median_particle_steps_per_s`` the
-median.
+Prints one object with ``particles`` (fluid + wall), ``steps``, the thread setting and
+``particle_steps_per_s`` (best of ``repeat`` runs of ``steps`` steps from the same initial
+state; ``median_particle_steps_per_s`` beside it). ``--load N`` starts N CPU-bound processes
+(``while True: pass``) and measures again with them running: ``loaded_particle_steps_per_s``
+and ``loaded_over_idle``, both measured in this one run (the machine's absolute speed varies
+2-5x from hour to hour, so compare ratios). ``--ppd`` sets the particles over the column height
+(140 gives about 12,800 particles, 30 about 1,600: the size of a Tier 2 pond scene). ``--tank``
+adds the time to solution of the rectangular-tank frequency test (L = 1 m, h = 0.5 m, 20 per
+depth, 6 periods: ``tank_wall_time_s``, ``tank_omega_error_pct``, ``tank_damping_ratio``).
+``/proc/loadavg`` is printed with every result.
 """
 
 from __future__ import annotations
@@ -21,22 +21,41 @@ import argparse
 import copy
 import json
 import statistics
+import subprocess
+import sys
 import time
+
+
+def _loadavg() -> str:
+    try:
+        return open("/proc/loadavg").read().split(" ")[0]
+    except OSError:
+        return "n/a"
+
+
+def _rates(P, settings, steps: int, repeat: int, depth: float) -> list[float]:
+    from reservoir_slosh.sph import solver
+
+    rates = []
+    for _ in range(repeat):
+        sim = solver.Simulation(copy.deepcopy(P), settings, solver.Excitation.none(), depth)
+        sim.advance(10)  # the first block of a variant loads its compiled code: not timed
+        t0 = time.perf_counter()
+        sim.run_steps(sim.step + steps)
+        rates.append(sim.P.n * steps / (time.perf_counter() - t0))
+    return rates
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
     ap.add_argument("--json", action="store_true")
-    ap.add_argument("--threads", type=int, default=0, help="numba threads (0: all cores)")
+    ap.add_argument("--threads", default="auto", help="1 (serial), N, or auto (the thread policy, sph.threads)")
     ap.add_argument("--steps", type=int, default=400, help="steps per timed run")
     ap.add_argument("--repeat", type=int, default=3, help="timed runs")
+    ap.add_argument("--load", type=int, default=0, help="also measure beside N busy processes")
     ap.add_argument("--tank", action="store_true", help="also time the rectangular-tank frequency test at 20 per depth")
-    ap.add_argument("--ppd", type=int, default=140, help="particles over the column height (140 -> ~12,000 fluid particles)")
+    ap.add_argument("--ppd", type=int, default=140, help="particles over the column height (140 -> ~12,800 particles)")
     a = ap.parse_args()
-    import numba
-
-    if a.threads:
-        numba.set_num_threads(a.threads)
     from reservoir_slosh.geometry import Section
     from reservoir_slosh.sph import solver
     from reservoir_slosh.sph.scene import build_particles
@@ -45,18 +64,21 @@ def main() -> None:
     dx = H / a.ppd
     sec = Section.trapezoid(4 * H, H, 0.0)
     P = build_particles(sec, dx, crest=0.5 * H, fluid_x_max=-2 * H + 0.5 * H)
-    warm = build_particles(Section.trapezoid(0.04, 0.01, 0.0), 0.002, crest=0.005)
-    solver.run(warm, solver.Settings(alpha=0.02, block_steps=10), solver.Excitation.none(), 10 * 1e-5, depth=0.01)  # compile
-    settings = solver.Settings(alpha=0.02)
-    rates = []
-    for _ in range(a.repeat):
-        sim = solver.Simulation(copy.deepcopy(P), settings, solver.Excitation.none(), H)
-        t0 = time.perf_counter()
-        sim.advance(a.steps)  # one block: includes the blow-up checks and the re-sort after it
-        rates.append(sim.P.n * a.steps / (time.perf_counter() - t0))
-    out = {"particles": sim.P.n, "fluid_particles": int((~sim.P.is_wall).sum()), "steps": a.steps, "repeats": a.repeat, "threads": numba.get_num_threads(),
-           "neighbour_builds": sim.builds, "wall_time_s": sim.wall_time_s, "particle_steps_per_s": max(rates),
-           "median_particle_steps_per_s": statistics.median(rates), "block_rates": rates}  # fmt: skip
+    settings = solver.Settings(alpha=0.02, threads=a.threads)
+    rates = _rates(P, settings, a.steps, a.repeat, H)
+    out = {"particles": P.n, "fluid_particles": int((~P.is_wall).sum()), "steps": a.steps, "repeats": a.repeat, "threads": a.threads,
+           "particle_steps_per_s": max(rates), "median_particle_steps_per_s": statistics.median(rates), "loadavg": _loadavg()}  # fmt: skip
+    if a.load:
+        busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(a.load)]
+        try:
+            time.sleep(1.0)
+            loaded = _rates(P, settings, a.steps, a.repeat, H)
+            out.update(load=a.load, loaded_particle_steps_per_s=max(loaded), loaded_median_particle_steps_per_s=statistics.median(loaded),
+                       loaded_loadavg=_loadavg())  # fmt: skip
+            out["loaded_over_idle"] = out["loaded_particle_steps_per_s"] / out["particle_steps_per_s"]
+        finally:
+            for b in busy:
+                b.kill()
     if a.tank:
         from reservoir_slosh.validation.cases import free_decay
 
@@ -65,12 +87,15 @@ def main() -> None:
                    tank_omega_error_pct=r["error_pct"], tank_damping_ratio=r["damping_ratio"])  # fmt: skip
     if a.json:
         print(json.dumps(out))
-    else:
-        print(f"{out['particles']} particles x {out['steps']} steps on {out['threads']} threads: "
-              f"{out['particle_steps_per_s'] / 1e6:.2f} million particle-steps/s (best of the repeats; median {out['median_particle_steps_per_s'] / 1e6:.2f})")  # fmt: skip
-        if a.tank:
-            print(f"rectangular tank, 20 per depth, 6 periods: {out['tank_wall_time_s']:.1f} s wall, omega_1 {out['tank_omega_error_pct']:+.2f} %, "
-                  f"damping {100 * out['tank_damping_ratio']:.2f} %")  # fmt: skip
+        return
+    print(f"{out['particles']} particles x {out['steps']} steps, threads {a.threads}: {out['particle_steps_per_s'] / 1e6:.2f} million "
+          f"particle-steps/s (best of {a.repeat}; median {out['median_particle_steps_per_s'] / 1e6:.2f}), load {out['loadavg']}")  # fmt: skip
+    if a.load:
+        print(f"beside {a.load} busy process(es): {out['loaded_particle_steps_per_s'] / 1e6:.2f} million ({out['loaded_over_idle']:.2f} x idle), "
+              f"load {out['loaded_loadavg']}")  # fmt: skip
+    if a.tank:
+        print(f"rectangular tank, 20 per depth, 6 periods: {out['tank_wall_time_s']:.1f} s wall, omega_1 {out['tank_omega_error_pct']:+.2f} %, "
+              f"damping {100 * out['tank_damping_ratio']:.2f} %")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -21,7 +21,7 @@ from .units import parse_slope
 class F:
     """One config field: kind, default (``REQUIRED`` if none), unit, range check, description."""
 
-    kind: str  # number | int | str | slope | choice | list | map | bool
+    kind: str  # number | int | str | slope | choice | list | map | bool | threads
     default: Any = None
     unit: str = ""
     doc: str = ""
@@ -94,6 +94,8 @@ def _sph_numerics(alpha: tuple, cfl: tuple, c0: str) -> dict:
         "c0": F("number", 0.0, "m/s", c0, ge(0)),
         "contact_factor": F("number", 0.0, "", "Wall contact radius / spacing (0: off; 0.55 stops a thin film creeping through a vertical wall "
                             "but lowers overflow over a crest, docs/sph.md).", between(0.0, 1.0)),
+        "threads": F("threads", "auto", "", "Threads of the SPH run: auto (chosen by measurement as it runs, docs/sph.md) or a number; "
+                     "--threads overrides it, RESERVOIR_SLOSH_THREADS applies when it is auto."),
     }
 
 SCHEMA = {
@@ -235,6 +237,12 @@ def _validate_value(v, f: F, p: str, errors):
         if key not in f.choices:
             errors.append(InputError(p, v, "one of " + ", ".join(map(str, f.choices))))
         return key
+    if f.kind == "threads":
+        try:
+            return parse_threads(v, p)
+        except InputError as e:
+            errors.append(e)
+            return None
     if f.kind == "slope":
         try:
             return parse_slope(v, p)
@@ -250,6 +258,21 @@ def _validate_value(v, f: F, p: str, errors):
             errors.append(InputError(p, v, "a text value"))
         return str(v)
     raise AssertionError(f.kind)
+
+
+def parse_threads(value, field: str = "threads"):
+    """``"auto"`` or a positive integer (a config value, a CLI option or the environment)."""
+    if value is None or (isinstance(value, str) and value.strip().lower() in ("", "auto")):
+        return "auto"
+    if isinstance(value, bool):
+        raise InputError(field, value, "auto or a whole number of threads >= 1")
+    try:
+        f = float(str(value).strip())
+    except ValueError:
+        raise InputError(field, value, "auto or a whole number of threads >= 1") from None
+    if not (f >= 1 and f == int(f) and f < 1e6):
+        raise InputError(field, value, "auto or a whole number of threads >= 1")
+    return int(f)
 
 
 def _join(path: str, key: str) -> str:

@@ -33,6 +33,23 @@ def test_kernel_normalisation_and_gradient(kind):
     assert abs(gx.sum()) < 1e-9
 
 
+def _state(x, z, nf, h, u=None, w=None, rho=None, p=None, m=None, cap=64, **params):
+    """Kernel arrays and parameters for hand-made particle sets (fluid ``[0, nf)``, walls after)."""
+    n = x.size
+    cell = 2 * h
+    x0, z0 = x.min() - cell, z.min() - cell
+    nx, nz = int((x.max() - x0) / cell) + 2, int((z.max() - z0) / cell) + 2
+    zeros = np.zeros(n)
+    a = K.Arrays(x, z, zeros.copy() if u is None else u, zeros.copy() if w is None else w, np.full(n, 1000.0) if rho is None else rho,
+                 np.empty(n), zeros.copy() if p is None else p, np.full(n, 0.1) if m is None else m, np.zeros(n), np.zeros(n), np.empty(n),
+                 np.empty(n), np.zeros(n, np.int64), np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.empty(nx * nz, np.int64),
+                 np.empty(n, np.int64), np.empty(nx * nz, np.int64))  # fmt: skip
+    kw = dict(h=h, kind=K.WENDLAND, c0=10.0, rho0=1000.0, B=1000.0 * 100 / 7, gamma=7.0, alpha=0.0, alpha_w=0.0, delta=0.0, p_min=-np.inf,
+              contact_r=0.0, g=0.0, dt=1e-4, skin=0.0, summation=False, x0=x0, z0=z0, cell=cell, nx=nx, nz=nz)  # fmt: skip
+    kw.update(params)
+    return a, K.Params(**kw), np.empty((n, cap), np.int32)
+
+
 def test_cell_list_matches_brute_force():
     """Continuity rates through the cell list equal an O(N^2) evaluation (oracle)."""
     rng = np.random.default_rng(3)
@@ -43,16 +60,12 @@ def test_cell_list_matches_brute_force():
     w = rng.normal(size=n)
     rho = np.full(n, 1000.0)
     m = np.full(n, 1000.0 * 0.03**2)
-    is_wall = np.zeros(n, bool)
     h = 0.05
-    cell = 2 * h
-    x0, z0 = -cell, -cell
-    nx, nz = int((1 + 2 * cell) / cell) + 1, int((0.5 + 2 * cell) / cell) + 1
-    order, start, end, cid = K.build_cells(x, z, x0, z0, cell, nx, nz)
-    nbr, nnb = np.empty((n, 64), np.int32), np.empty(n, np.int64)
-    assert K.neighbour_list(x, z, order, start, end, cid, nx, nz, 2 * h, nbr, nnb) < 64  # the last column is scratch
-    drho = np.zeros(n)
-    K.density_rate(x, z, u, w, rho, m, is_wall, nbr, nnb, h, K.WENDLAND, 10.0, 1000.0, 0.0, 0.0, -9.81, drho)
+    a, prm, nbr = _state(x, z, n, h, u=u, w=w, rho=rho, m=m)
+    nbr = K.neighbours(x, z, n, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz, 2 * h, a.c_order, a.c_start, a.c_end, a.c_cid, a.c_count, nbr, a.nnb)
+    assert a.nnb.max() < nbr.shape[1]  # the last column is scratch
+    K.density_step(a, nbr, n, prm, 1.0, 0.0, -9.81)
+    drho = a.rho_next - rho
     rx = x[:, None] - x[None, :]
     rz = z[:, None] - z[None, :]
     r = np.hypot(rx, rz)
@@ -64,21 +77,29 @@ def test_cell_list_matches_brute_force():
     ref = (m[None, :] * ((u[:, None] - u[None, :]) * gx + (w[:, None] - w[None, :]) * gz)).sum(axis=1)
     np.testing.assert_allclose(drho, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
     # a too-small neighbour capacity is enlarged, with the same lists
-    small = K.neighbours(x, z, x0, z0, cell, nx, nz, 2 * h, np.empty(n, np.int64), np.empty(nx * nz, np.int64),
-                         np.empty(nx * nz, np.int64), np.empty(n, np.int64), np.empty(nx * nz, np.int64),
-                         np.empty((n, 2), np.int32), nnb2 := np.empty(n, np.int64))  # fmt: skip
+    nnb2 = np.empty(n, np.int64)
+    small = K.neighbours(x, z, n, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz, 2 * h, a.c_order, a.c_start, a.c_end, a.c_cid, a.c_count,
+                         np.empty((n, 2), np.int32), nnb2)  # fmt: skip
     assert small.shape[1] > nnb2.max() > 2
-    assert np.array_equal(nnb2, nnb)
+    assert np.array_equal(nnb2, a.nnb)
     for i in range(n):
-        assert set(small[i, : nnb2[i]]) == set(nbr[i, : nnb[i]])
-    # the O(N) counting-sort cell list gives the same cells
-    o2, s2, e2, c2 = np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.empty(nx * nz, np.int64), np.empty(n, np.int64)
-    K.counting_cells(x, z, x0, z0, cell, nx, nz, o2, s2, e2, c2, np.empty(nx * nz, np.int64))
+        assert set(small[i, : nnb2[i]]) == set(nbr[i, : a.nnb[i]])
+    # a wall's list holds only fluid neighbours; a fluid particle's holds both
+    nf = 300
+    nbr3 = K.neighbours(x, z, nf, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz, 2 * h, a.c_order, a.c_start, a.c_end, a.c_cid, a.c_count,
+                        np.empty((n, 64), np.int32), nnb2)  # fmt: skip
+    for i in range(n):
+        full = set(nbr[i, : a.nnb[i]])
+        assert set(nbr3[i, : nnb2[i]]) == (full if i < nf else {j for j in full if j < nf})
+    # the O(N) counting-sort cell list gives the same cells as the sorting one
+    order, start, end, cid = K.build_cells(x, z, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz)
+    o2, s2, e2, c2 = np.empty(n, np.int64), np.empty(prm.nx * prm.nz, np.int64), np.empty(prm.nx * prm.nz, np.int64), np.empty(n, np.int64)
+    K.counting_cells(x, z, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz, o2, s2, e2, c2, np.empty(prm.nx * prm.nz, np.int64))
     assert np.array_equal(c2, cid)
-    for c in range(nx * nz):
-        a = set(order[start[c] : end[c]]) if start[c] >= 0 else set()
-        b = set(o2[s2[c] : e2[c]]) if s2[c] >= 0 else set()
-        assert a == b
+    for c in range(prm.nx * prm.nz):
+        a_ = set(order[start[c] : end[c]]) if start[c] >= 0 else set()
+        b_ = set(o2[s2[c] : e2[c]]) if s2[c] >= 0 else set()
+        assert a_ == b_
 
 
 def test_scene_walls_have_no_gaps_and_fluid_fills_the_section():
@@ -191,17 +212,11 @@ def test_wall_contact_pushes_only_on_penetration():
     for dz, expect_push in ((0.4 * dx, True), (0.6 * dx, False)):
         x = np.concatenate([[0.0], wx])
         z = np.concatenate([[dz], np.zeros(wx.size)])
-        n = x.size
-        is_wall = np.arange(n) > 0
-        nbr = np.tile(np.arange(n, dtype=np.int32), (n, 1))
-        nbr[0, : n - 1] = np.arange(1, n)
-        nnb = np.zeros(n, np.int64)
-        nnb[0] = n - 1
-        zeros = np.zeros(n)
         for rc, on in ((0.55 * dx, True), (0.0, False)):
-            ax, az = np.zeros(n), np.zeros(n)
-            K.accelerations(x, z, zeros, zeros, np.full(n, 1000.0), zeros, np.full(n, 0.1), is_wall, nbr, nnb, 2 * dx, K.WENDLAND,
-                            c0, 0.0, 0.0, rc, 0.0, 0.0, ax, az)  # fmt: skip
+            a, prm, nbr = _state(x, z, 1, 2 * dx, c0=c0, contact_r=rc)
+            empty = np.zeros(0)
+            K.prepare(a, nbr, 1, 0.0, prm, empty, empty, 1.0)  # no gravity, no pressure: only the contact term acts
+            ax, az = a.ax, a.az
             if on and expect_push:
                 kc = 0.12 * c0**2 / rc**2
                 assert az[0] == pytest.approx(kc * dz * (1 - dz**2 / rc**2) ** 2, rel=1e-9)
@@ -367,3 +382,25 @@ def test_no_leak_at_the_toe_of_45_to_50_degree_banks(theta):
 
     r = free_decay(Section.trapezoid(60.0, 10.0, theta), 6, periods=4)
     assert abs(r["error_pct"]) < 2.0
+
+
+def test_one_thread_and_two_agree_bit_for_bit():
+    """The thread policy may change the number of threads at any block (sph.threads), so one
+    thread and two must give the same state to the last bit: a sloshing tank with a crest sink
+    (particles removed mid-run), 30 blocks each way. (This also caught a numba bug that lost the
+    writes of a parallel loop through a tuple's attributes: kernels.py.)"""
+    import copy
+
+    sec = Section.trapezoid(0.6, 0.3, 30.0, freeboard=0.02)
+    P = build_particles(sec, 0.02, crest=0.02, eta0=lambda x: 0.03 * np.sin(np.pi * x / 1.0))
+    ex = solver.Excitation.harmonic(0.02, 0.9, 2.0)
+    out = []
+    for threads in (1, 2):
+        sim = solver.Simulation(copy.deepcopy(P), solver.Settings(alpha=0.02, threads=threads), ex, 0.3, sinks=(-0.55, 0.55))
+        sim.run_steps(30 * sim.settings.block_steps)
+        out.append(sim)
+    a, b = out
+    assert a.threads.parallel is False and (b.threads.parallel or b.threads.threads == 1)
+    assert a.P.n == b.P.n and a.overflow_mass.sum() == b.overflow_mass.sum()
+    for k in ("x", "z", "u", "w", "rho", "p"):
+        assert np.array_equal(getattr(a.P, k), getattr(b.P, k)), k

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import json
 import math
-import shutil
 import sys
 import tempfile
 import time
@@ -49,9 +48,9 @@ def main() -> None:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    from reservoir_slosh import config
+    from reservoir_slosh import api, config
+    from reservoir_slosh.jsonio import to_jsonable
     from reservoir_slosh.render.tier2 import plot_peak_snapshots, plot_runup
-    from reservoir_slosh.tier2 import run as R
 
     figs = ROOT / "docs" / "figures"
     out: dict = {}
@@ -64,8 +63,8 @@ def main() -> None:
         rec = _record(d / "res.txt", 0.005, T1, 10 * T1)
         cfg, base = config.load(_cfg(d, rec, rect, {"particles_per_depth": 16, "tail_s": 0.0}))
         t0 = time.perf_counter()
-        s = R.run(cfg, base, d / "res")
-        rows, lin = s["_rows"], s["_linear"]
+        s = api.run_tier2(cfg, base, d / "res")
+        rows, lin = s.rows, s.linear
         t = rows[:, 0]
         ratios = []
         for c in range(10):
@@ -91,25 +90,25 @@ def main() -> None:
             cfg, base = config.load(_cfg(d, rec, dict(rect, freeboard=0.1, crest_width=0.1),
                                          {"particles_per_depth": ppd, "tail_s": 0.5, "overflow_zone": "both", "max_particles_per_depth": 60}))  # fmt: skip
             t0 = time.perf_counter()
-            s = R.run(cfg, base, d / f"ovf{ppd}")
-            ov.append({"particles_per_depth": ppd, "overflow_m3_per_m": s["overflow_volume_m3_per_m"], "by_side": s["overflow_volume_m3_per_m_by_side"],
-                       "mass_balance_relative_error": s["mass_balance"]["relative_error"], "particles": s["particles"],
-                       "wall_time_s": time.perf_counter() - t0, "events": len(s["exceedance_events"])})  # fmt: skip
+            s = api.run_tier2(cfg, base, d / f"ovf{ppd}")
+            ov.append({"particles_per_depth": ppd, "overflow_m3_per_m": s.overflow_m3_per_m, "by_side": s.overflow_m3_per_m_by_side,
+                       "mass_balance_relative_error": s.mass_balance["relative_error"], "particles": s.particles,
+                       "wall_time_s": time.perf_counter() - t0, "events": len(s.exceedance_events)})  # fmt: skip
             print(ov[-1], flush=True)
         out["overflow"] = ov
     # --- the tameike end to end
-    run_dir = ROOT / "runs" / "tameike_sct1985"
-    cfg, base = config.load(ROOT / "configs" / "tameike_sct1985.yaml")
-    t0 = time.perf_counter()
-    s = R.run(cfg, base, run_dir)
-    wall = time.perf_counter() - t0
-    plot_runup(s, figs / "tier2_tameike_runup.png")
-    plot_peak_snapshots(s, run_dir, figs / "tier2_tameike_snapshots.png")
-    pub = {k: v for k, v in s.items() if not k.startswith("_") and k not in ("plan", "section")}
+    with tempfile.TemporaryDirectory() as tmp:
+        run_dir = Path(tmp) / "tameike_sct1985"
+        cfg, base = config.load(ROOT / "configs" / "tameike_sct1985.yaml")
+        t0 = time.perf_counter()
+        s = api.run_tier2(cfg, base, run_dir)
+        wall = time.perf_counter() - t0
+        plot_runup(s, figs / "tier2_tameike_runup.png")
+        plot_peak_snapshots(s, run_dir, figs / "tier2_tameike_snapshots.png")
+    pub = {k: v for k, v in to_jsonable(s).items() if k not in ("plan", "section")}
     pub["run_wall_time_s"] = wall
     out["tameike_sct1985"] = pub
-    (ROOT / "docs" / "tier2_validation.json").write_text(json.dumps(out, indent=2, default=float))
-    shutil.rmtree(run_dir / "snapshots", ignore_errors=True)
+    (ROOT / "docs" / "tier2_validation.json").write_text(json.dumps(to_jsonable(out), indent=2, default=float))
     print(json.dumps(out["resonance"]), json.dumps(pub["tier_discrepancy"]), sep="\n")
 
 

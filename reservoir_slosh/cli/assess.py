@@ -21,6 +21,7 @@ def assess(
     animate: bool = typer.Option(False, "--animate", help="Tier 2: also write animation.gif."),
     vtk: bool = typer.Option(False, "--vtk", help="Tier 2: also write the snapshots as VTK files."),
     force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous run (no file the tool did not write is touched)."),
+    threads: Optional[str] = typer.Option(None, "--threads", help="Tier 2: threads of the SPH run, auto or a number (overrides tier2.threads; docs/sph.md)."),
 ):
     """Sloshing periods, resonance and freeboard check of a reservoir (Tier 1; Tier 2 runs SPH)."""
     from .. import api, config
@@ -31,6 +32,8 @@ def assess(
     if tier not in ("1", "2", "auto"):
         raise InputError("--tier", tier, "1, 2 or auto")
     cfg, base = config.load(config_file)
+    if threads is not None:
+        cfg["tier2"]["threads"] = config.parse_threads(threads, "--threads")
     if tier == "2" and out is None:
         raise InputError("--out", "missing", "a run folder for Tier 2 (summary, probes, snapshots, plots)")
     if resume and tier == "1":

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Optional
 
 import typer
 
@@ -18,6 +19,7 @@ def simulate(
     animate: bool = typer.Option(False, "--animate", help="Config: also write animation.gif."),
     vtk: bool = typer.Option(False, "--vtk", help="Config: also write the snapshots as VTK files."),
     force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous run (no file the tool did not write is touched)."),
+    threads: Optional[str] = typer.Option(None, "--threads", help="Threads of the SPH run, auto or a number (overrides the config's; docs/sph.md)."),
 ):
     """Run the SPH engine on a scene, or Tier 2 on an assessment config; write the run folder."""
     import csv
@@ -31,6 +33,8 @@ def simulate(
     from ..runfolder import RunFolder
 
     kind, cfg, base = config.load_any(scene_file)
+    if threads is not None:
+        cfg["tier2" if kind == "assess" else "settings"]["threads"] = config.parse_threads(threads, "--threads")
     if kind == "assess":
         from .assess import _resumable
         from .tier2 import render_summary, run_tier2

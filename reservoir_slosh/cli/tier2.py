@@ -27,7 +27,7 @@ def show_plan(plan, con) -> None:
     t.add_row("overflow zone left / right", " / ".join("yes" if z else "no" for z in plan.overflow_zone), "Tier 1 height >= freeboard / 2")
     t.add_row("speed of sound, time step", f"{plan.c0_m_s:.3g} m/s, {plan.dt_s:.3g} s", "max(10 x 2 sqrt(g f), sqrt(g h / 0.008))")
     t.add_row("steps (estimate)", f"{plan.steps_estimate}", "")
-    t.add_row("wall time (estimate)", f"{plan.wall_time_estimate_s:.0f} s", f"{EXPECTED_PPS / 1e6:.1f} M particle-steps/s")
+    t.add_row("wall time (estimate)", f"{plan.wall_time_estimate_s:.0f} s", f"packing, settling and the run at {EXPECTED_PPS / 1e6:.1f} M particle-steps/s")
     con.print(t)
     for w in plan.warnings:
         con.print(f"warning: {w}", style="yellow")

@@ -15,6 +15,7 @@
 from __future__ import annotations
 
 import math
+import time
 from dataclasses import dataclass
 
 import numpy as np
@@ -97,7 +98,7 @@ def _inside(px, pz, poly):
 
 def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float = 1000.0, g: float = 9.81, layers: int = 3,
                     fluid_x_max: float | None = None, platform=(0.0, 0.0), lid: float | None = None,
-                    packed: bool = False, h_factor: float = 2.0) -> Particles:  # fmt: skip
+                    packed: bool = False, h_factor: float = 2.0, threads="auto") -> Particles:  # fmt: skip
     """Fluid and wall particles for ``section`` with spacing ``dx`` [m].
 
     ``crest`` [m above still water] (one value, or ``(left, right)``): the banks are walled up
@@ -140,7 +141,7 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
         # the water's mass is that of the section.
         area = section.area  # of the wet polygon
         px, pz = _fill_gaps(px, pz, wet, bed, dx, int(round(area / (dx * dx))) - px.size)
-        px, pz = pack(px, pz, wx, wz, dx, h_factor, layers)
+        px, pz = pack(px, pz, wx, wz, dx, h_factor, layers, threads=threads)
         vol = np.full(px.size, area / px.size)
     surf = np.zeros(px.size)
     if eta0 is not None:
@@ -164,7 +165,7 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
     return P
 
 
-def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iterations: int = 1000):
+def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iterations: int = 1000, threads="auto"):
     """Relax fluid particles to a uniform arrangement against the walls (particle packing).
 
     The fluid is enclosed by the walls and a temporary lid of ``layers`` rows at
@@ -175,6 +176,7 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
     2012, "Particle packing algorithm for SPH schemes", CPC 183.)
     """
     from . import kernels as K  # numba: imported only when packing runs
+    from .threads import Policy, configured, set_numba_threads
 
     xl, xr = min(px.min(), wx.min()) - layers * dx, max(px.max(), wx.max()) + layers * dx
     nl = int(math.ceil((xr - xl) / dx))
@@ -183,9 +185,7 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
     far = _min_dist(lx, lz, wx, wz) > 0.5 * dx
     x = np.concatenate([px, wx, lx[far]])
     z = np.concatenate([pz, wz, lz[far]])
-    nf = px.size
-    is_wall = np.zeros(x.size, bool)
-    is_wall[nf:] = True
+    nf = px.size  # fluid first, then the walls and the lid (fixed)
     n = x.size
     h = h_factor * dx
     cell = 2.0 * h
@@ -194,15 +194,16 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
     bufs = [np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.empty(nx * nz, np.int64), np.empty(n, np.int64), np.empty(nx * nz, np.int64)]
     nnb = np.empty(n, np.int64)
     nbr = np.empty((n, int(1.5 * math.pi * (2 * h / dx) ** 2) + 16), np.int32)
-    rho = np.ones(n)
-    p = np.full(n, 0.5)
-    m = np.full(n, dx * dx)
-    u = np.zeros(n)
     ax, az = np.zeros(n), np.zeros(n)
+    policy = Policy(configured(threads), n)  # the same thread policy as a run (sph.threads)
     for _ in range(iterations):
+        par = policy.variant()
+        t0 = time.perf_counter()
         with uninterrupted():
-            nbr = K.neighbours(x, z, x0, z0, cell, nx, nz, 2 * h, *bufs, nbr, nnb)
-            K.accelerations(x, z, u, u, rho, p, m, is_wall, nbr, nnb, h, K.WENDLAND, 1.0, 0.0, 0.0, 0.0, 0.0, 0.0, ax, az)
+            set_numba_threads(policy.threads if par else 1)
+            nbr = K.neighbours(x, z, nf, x0, z0, cell, nx, nz, 2 * h, *bufs, nbr, nnb)
+            K.zeroth_moment_gradient(x, z, nf, nbr, nnb, h, dx * dx, ax, az)
+        policy.record(par, time.perf_counter() - t0, 1)
         a = np.hypot(ax[:nf], az[:nf])
         step = np.minimum(0.02 * dx, 0.1 * dx * dx * a) / np.maximum(a, 1e-300)
         x[:nf] += step * ax[:nf]

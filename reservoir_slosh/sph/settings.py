@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 #: settings a config block may set (the ``tier2`` block and scene ``settings``, config.py)
 NUMERICS = ("h_factor", "alpha", "delta", "cfl", "c0", "contact_factor")
+EXECUTION = ("threads",)  # how a run executes; never changes its result
 
 
 @dataclass(frozen=True)
@@ -35,10 +36,11 @@ class Settings:
     p_min_factor: float = 0.0  # clip p below p_min_factor x B (0: no tension; -inf: none)
     skin_factor: float = 0.1  # Verlet-list skin / h (0: rebuild the neighbour lists every step)
     contact_factor: float = 0.0  # wall contact radius / dx (0: off, the default; docs/sph.md says what it costs)
+    threads: object = "auto"  # "auto" or a number of threads (sph.threads)
 
     def to_block(self) -> dict:
         """The config-block view of these settings (``scheme`` and :data:`NUMERICS`)."""
-        return {"scheme": self.scheme, **{k: getattr(self, k) for k in NUMERICS}}
+        return {"scheme": self.scheme, **{k: getattr(self, k) for k in NUMERICS + EXECUTION}}
 
 
 CFL_STABLE_MAX = 1.0  # the stability map's limit (docs/validation.md): a warning above
@@ -83,8 +85,9 @@ def from_block(block: dict, c0: float | None = None) -> Settings:
     ``paper`` scheme takes the paper's own ``h_factor``, ``alpha`` and ``delta``
     (:func:`paper_settings`), whatever the block says."""
     kw = {k: float(block[k]) for k in NUMERICS if block.get(k) is not None}
+    kw.update({k: block[k] for k in EXECUTION if block.get(k) is not None})
     if c0 is not None:
         kw["c0"] = float(c0)
     if block.get("scheme") == "paper":
-        return paper_settings(**{k: kw[k] for k in ("cfl", "c0", "contact_factor") if k in kw})
+        return paper_settings(**{k: kw[k] for k in ("cfl", "c0", "contact_factor", "threads") if k in kw})
     return Settings(**kw)

@@ -22,6 +22,7 @@ from . import kernels as K
 from .interrupt import uninterrupted
 from .scene import Particles
 from .settings import Settings, auto_c0, paper_settings
+from .threads import Policy, configured, set_numba_threads
 
 __all__ = ["Excitation", "RunResult", "Settings", "Simulation", "paper_settings", "run"]
 
@@ -70,7 +71,7 @@ class Excitation:
 
     def __call__(self, t: float) -> tuple[float, float]:
         """(a_g, a_v) at time ``t`` [m/s^2], interpolated exactly as the compiled loop does."""
-        return K.interp(self.ag, self.dt, t), K.interp(self.av, self.dt, t)
+        return K.excitation_at(self.ag, self.dt, t), K.excitation_at(self.av, self.dt, t)
 
 
 def _energies(P: Particles, g: float) -> tuple[float, float]:
@@ -89,7 +90,7 @@ class Simulation:
     """
 
     def __init__(self, P: Particles, settings: Settings, excitation: "Excitation", depth: float = 1.0,
-                 sinks: tuple[float, float] | None = None, margin: float = 0.0):  # fmt: skip
+                 sinks: tuple[float, float] | None = None, margin: float = 0.0, threads=None):  # fmt: skip
         s = self.settings = settings
         self.P = P
         self.excitation = excitation
@@ -109,7 +110,7 @@ class Simulation:
             dt = min(dt, 0.25 * math.sqrt(h / s.g))  # force criterion
         self.dt = dt
         self.skin = s.skin_factor * h
-        self.contact_r = s.contact_factor * dx  # wall contact radius [m] (kernels.accelerations)
+        self.contact_r = s.contact_factor * dx  # wall contact radius [m] (kernels._acceleration_pass)
         self.cell = cell = 2.0 * h + self.skin
         pad = max(cell, margin)
         self.x0 = float(P.x.min() - pad)
@@ -119,6 +120,8 @@ class Simulation:
         self.nx = int((self.x1 - self.x0) / cell) + 1
         self.nz = int((z1 - self.z0) / cell) + 1
         self.p_min = s.p_min_factor * self.B
+        self.params = K.Params(h, self.kind, c0, s.rho0, self.B, s.gamma, s.alpha, s.alpha_w, s.delta, self.p_min, self.contact_r, s.g, dt,
+                               self.skin, s.scheme == "paper", self.x0, self.z0, cell, self.nx, self.nz)  # fmt: skip
         self.t = 0.0
         self.step = 0
         self.builds = 0
@@ -126,13 +129,23 @@ class Simulation:
         self.overflow_mass = np.zeros(2)  # kg/m removed on the left / right
         self.wall_time_s = 0.0
         self.mass0 = float(np.sum(P.m[~P.is_wall]))
+        self.threads = Policy(configured(s.threads if threads is None else threads), P.n)
+        self._fluid_first()
         self._allocate()
-        order, _, _, _ = K.build_cells(P.x, P.z, self.x0, self.z0, cell, self.nx, self.nz)
-        self._reorder(order)
+        self._reorder()
         self._initial_accelerations()
         self.ke_max, self.e_start = _energies(P, s.g)
 
     # ------------------------------------------------------------------ set-up
+    def _fluid_first(self) -> None:
+        """Store the fluid first and the walls after, the walls sorted by cell once (they never move)."""
+        P = self.P
+        walls = np.flatnonzero(P.is_wall)
+        _, _, _, cid = K.build_cells(P.x[walls], P.z[walls], self.x0, self.z0, self.cell, self.nx, self.nz)
+        P.reorder(np.concatenate([np.flatnonzero(~P.is_wall), walls[np.argsort(cid, kind="stable")]]))
+        self.nf = P.n_fluid
+        self.ax, self.az = np.zeros(P.n), np.zeros(P.n)
+
     def _allocate(self) -> None:
         n, nc = self.P.n, self.nx * self.nz
         self.c_order = np.empty(n, np.int64)
@@ -140,47 +153,52 @@ class Simulation:
         self.c_end = np.empty(nc, np.int64)
         self.c_cid = np.empty(n, np.int64)
         self.c_count = np.empty(nc, np.int64)
-        self.nnb = np.empty(n, np.int64)
+        self.nnb = np.zeros(n, np.int64)
+        self.rho_next = np.empty(n)
+        self.xb, self.zb = np.empty(n), np.empty(n)
         r = 2.0 * self.h + self.skin
         cap = int(1.5 * math.pi * (r / self.P.dx) ** 2) + 16  # ~1.5 x the neighbours of a regular lattice
         self.nbr = np.empty((n, cap), np.int32)
-        if not hasattr(self, "ax") or self.ax.size != n:
-            self.ax, self.az, self.drho = np.zeros(n), np.zeros(n), np.zeros(n)
 
-    def _reorder(self, order) -> None:
-        self.P.reorder(order)
-        self.ax, self.az, self.drho = self.ax[order], self.az[order], self.drho[order]
-        self.fluid = ~self.P.is_wall
+    def _reorder(self) -> None:
+        """Sort the fluid by cell (memory locality), keeping the walls after it."""
+        P, nf = self.P, self.nf
+        _, _, _, cid = K.build_cells(P.x[:nf], P.z[:nf], self.x0, self.z0, self.cell, self.nx, self.nz)
+        order = np.concatenate([np.argsort(cid, kind="stable"), np.arange(nf, P.n)])
+        P.reorder(order)
+        self.ax, self.az = self.ax[order], self.az[order]
+        self.fluid = ~P.is_wall
+
+    def arrays(self) -> K.Arrays:
+        P = self.P
+        return K.Arrays(P.x, P.z, P.u, P.w, P.rho, self.rho_next, P.p, P.m, self.ax, self.az, self.xb, self.zb, self.nnb,
+                        self.c_order, self.c_start, self.c_end, self.c_cid, self.c_count)  # fmt: skip
 
     def _initial_accelerations(self) -> None:
-        """Accelerations at the current time (``advance`` expects them on entry)."""
-        P, s = self.P, self.settings
-        self.nbr = K.neighbours(P.x, P.z, self.x0, self.z0, self.cell, self.nx, self.nz, 2.0 * self.h + self.skin,
-                                self.c_order, self.c_start, self.c_end, self.c_cid, self.c_count, self.nbr, self.nnb)  # fmt: skip
-        if s.scheme == "paper":
-            K.summation_density(P.x, P.z, P.m, P.is_wall, self.nbr, self.nnb, self.h, self.kind, P.rho)
-        ag0, av0 = self.excitation(self.t)
-        bx, bz = -ag0, -s.g - av0
-        K.eos(P.rho, s.rho0, self.B, s.gamma, P.p, P.is_wall, self.p_min)
-        K.wall_pressure(P.x, P.z, P.rho, P.p, P.is_wall, self.nbr, self.nnb, self.h, self.kind, bx, bz, s.rho0, self.B, s.gamma)
-        K.accelerations(P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, self.nbr, self.nnb, self.h, self.kind, self.c0,
-                        s.alpha, s.alpha_w, self.contact_r, bx, bz, self.ax, self.az)  # fmt: skip
+        """Pressures and accelerations at the current time (``advance`` expects them on entry)."""
+        ex = self.excitation
+        with uninterrupted():
+            set_numba_threads(self.threads.threads if self.threads.parallel else 1)
+            self.nbr = K.prepare(self.arrays(), self.nbr, self.nf, self.t, self.params, ex.ag, ex.av, ex.dt)
 
     # ------------------------------------------------------------------ stepping
     def advance(self, n_steps: int) -> None:
         """Advance ``n_steps`` steps, then check for blow-up, apply the sinks and re-sort."""
         with uninterrupted():  # a Ctrl-C is raised after the whole block, on a consistent state (sph.interrupt)
-            P = self.P
             t_wall = time.perf_counter()
-            self.t, self.nbr, nb_ = self._advance_compiled(n_steps)
+            parallel = self.threads.variant()
+            set_numba_threads(self.threads.threads if parallel else 1)
+            ex = self.excitation
+            self.t, self.nbr, nb_ = K.advance(self.arrays(), self.nbr, self.nf, self.t, n_steps, self.params, ex.ag, ex.av, ex.dt)
+            t_block = time.perf_counter() - t_wall
             self.builds += nb_
             self.step += n_steps
             removed = self._apply_sinks()
             self._check()
-            order, _, _, _ = K.build_cells(P.x, P.z, self.x0, self.z0, self.cell, self.nx, self.nz)
-            self._reorder(order)
+            self._reorder()
             if removed:
                 self._allocate()
+            self.threads.record(parallel, t_block, n_steps)
             self.wall_time_s += time.perf_counter() - t_wall
 
     def run_steps(self, n_steps: int, on_block=None, block: int | None = None) -> None:
@@ -191,15 +209,6 @@ class Simulation:
             self.advance(min(block, n_steps - self.step))
             if on_block is not None:
                 on_block(self)
-
-    def _advance_compiled(self, n_steps: int):
-        P, s = self.P, self.settings
-        return K.advance(
-            P.x, P.z, P.u, P.w, P.rho, P.p, P.m, P.is_wall, self.ax, self.az, self.drho, self.t, self.dt, n_steps,
-            self.excitation.ag, self.excitation.av, self.excitation.dt, s.g, self.x0, self.z0, self.cell, self.nx, self.nz,
-            self.h, self.kind, self.c0, s.rho0, self.B, s.gamma, s.alpha, s.alpha_w, self.contact_r, s.delta, self.p_min, s.scheme == "paper",
-            self.c_order, self.c_start, self.c_end, self.c_cid, self.c_count, self.nbr, self.nnb, self.skin,
-        )  # fmt: skip
 
     def _apply_sinks(self) -> bool:
         if self.sinks is None:
@@ -212,9 +221,9 @@ class Simulation:
         for k, sel in enumerate((out_l, out_r)):
             self.overflow_mass[k] += float(P.m[sel].sum())
         keep = ~(out_l | out_r)
-        self.P.reorder(np.flatnonzero(keep))
-        self.ax, self.az, self.drho = self.ax[keep], self.az[keep], self.drho[keep]
-        self.nnb = self.nnb[keep]
+        self.P.reorder(np.flatnonzero(keep))  # the fluid stays first
+        self.ax, self.az, self.nnb = self.ax[keep], self.az[keep], self.nnb[keep]
+        self.nf = P.n_fluid
         self.fluid = ~self.P.is_wall
         return True
 
@@ -298,7 +307,7 @@ class Simulation:
 
         P = self.P
         arrays = {k: getattr(P, k) for k in self._STATE if getattr(P, k) is not None}
-        arrays.update(ax=self.ax, az=self.az, drho=self.drho, overflow_mass=self.overflow_mass)
+        arrays.update(ax=self.ax, az=self.az, overflow_mass=self.overflow_mass)
         scalars = np.array([self.t, self.step, self.builds, self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0, P.dx])
         tmp = str(path) + ".tmp.npz"
         np.savez(tmp, scalars=scalars, **arrays)
@@ -312,12 +321,13 @@ class Simulation:
             if k in d:
                 setattr(P, k, np.ascontiguousarray(d[k]))
         P.p0 = None
-        self.ax, self.az, self.drho = d["ax"].copy(), d["az"].copy(), d["drho"].copy()
+        self.ax, self.az = d["ax"].copy(), d["az"].copy()
         self.overflow_mass = d["overflow_mass"].copy()
         sc = d["scalars"]
         self.t, self.step, self.builds = float(sc[0]), int(sc[1]), int(sc[2])
         self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0 = map(float, sc[3:8])
         self.fluid = ~P.is_wall
+        self.nf = P.n_fluid
         self._allocate()
 
 

@@ -36,8 +36,11 @@ from ..errors import InputError
 from ..sph.scene import crest_bed
 from ..sph.settings import from_block, settings_warnings
 
-EXPECTED_PPS = 2.0e6  # particle-steps/s of a Tier 2 run on the 2-core machine (benchmarks/tier2_tameike.py: 2.35 M measured; the machine varies)
-WALL_FACTOR = 1.5  # all particles / fluid particles (walls add about half again, measured on the example configs)
+#: the cost model of a Tier 2 run (:func:`run_cost_s`), from benchmarks/tier2_tameike.py (docs/tier2.md holds the numbers):
+EXPECTED_PPS = 2.5e6  # particle-steps/s of the SPH loop on one thread of the 2-core machine (more with two, idle)
+PACKING_STEPS = 600  # particle packing and neighbour set-up cost about this many steps
+STARTUP_S = 0.5  # loading the compiled engine from numba's cache [s] (the first run on a machine compiles it: ~20 s more)
+WALL_FACTOR = 1.5  # all particles / fluid particles (the walls add about half again on the example configs)
 MIN_PARTICLES_PER_DEPTH = 4  # coarser than this the water column is not resolved at all
 TAIL_PERIODS = 2.0  # default free-decay tail after the record [first-mode periods]
 SETTLE_PERIODS = 0.6  # default damped settling before the record [first-mode periods]
@@ -120,8 +123,8 @@ def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g:
     defaults (``min(h / 8, f / 2)`` but not under ``h / 30``); fluid particles ``W h / dx^2``
     (the surface width times the depth: an upper bound on the wet area) and ``WALL_FACTOR``
     times that in all; ``c0`` by :func:`sound_speed`; the default CFL and ``h_factor``;
-    ``SETTLE_PERIODS`` T_1 of settling + the record + ``TAIL_PERIODS`` T_1; throughput
-    ``EXPECTED_PPS``."""
+    ``SETTLE_PERIODS`` T_1 of settling + the record + ``TAIL_PERIODS`` T_1; the cost model of
+    :func:`run_cost_s`."""
     t2 = {k: f.default for k, f in SCHEMA["tier2"].sub.items()}
     h = np.asarray(depth, float)
     f = np.maximum(np.asarray(freeboard, float), 0.0)
@@ -131,7 +134,13 @@ def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g:
     steps = (np.asarray(record_s, float) + (SETTLE_PERIODS + TAIL_PERIODS) * np.asarray(period_s, float)) / time_step(
         dx, sound_speed(h, f, g), t2["cfl"], t2["h_factor"], g
     )
-    return WALL_FACTOR * np.asarray(surface_width, float) * h / dx**2 * steps / EXPECTED_PPS
+    return run_cost_s(WALL_FACTOR * np.asarray(surface_width, float) * h / dx**2, steps)
+
+
+def run_cost_s(particles, steps):
+    """Estimated wall time [s] of a Tier 2 run of ``particles`` (fluid and walls) over ``steps``
+    steps, settling included: start-up, packing and the SPH loop at ``EXPECTED_PPS`` (arrays work)."""
+    return STARTUP_S + (np.asarray(steps, float) + PACKING_STEPS) * np.asarray(particles, float) / EXPECTED_PPS
 
 
 HYDROSTATIC_COMPRESSION = 0.008  # target hydrostatic density variation g h / c0^2 (the 1 % flag stays clear)
@@ -189,7 +198,7 @@ def make_plan(cfg: dict, tier1, record_duration_s: float) -> Plan:
     dt = float(time_step(dx, c0, st.cfl, st.h_factor, g))
     n_fluid = max(1, round(section.area / dx**2))  # the packed particles fill the wet area (sph.scene.build_particles)
     steps = int(math.ceil((duration + settle) / dt))
-    est = WALL_FACTOR * n_fluid * steps / EXPECTED_PPS
+    est = float(run_cost_s(WALL_FACTOR * n_fluid, steps))
     lid = res.get("lid_height")
     warnings += settings_warnings(st, h)
     return Plan(

@@ -24,10 +24,13 @@ class Timing:
     settle_s: float  # damped settling
     run_s: float  # the SPH time loop with its probes, snapshots and checkpoints
     total_s: float  # all of the above
+    first_step_after_start_s: float | None = None  # from the process's start to the engine's first step (None: unknown)
+    threads: dict | None = None  # what the thread policy did (sph.threads)
 
     def to_json(self) -> dict:
         return {"estimate_s": self.estimate_s, "build_s": self.build_s, "settle_s": self.settle_s, "run_s": self.run_s, "total_s": self.total_s,
-                "measured_over_estimate": self.total_s / self.estimate_s if self.estimate_s > 0 else None}  # fmt: skip
+                "measured_over_estimate": self.total_s / self.estimate_s if self.estimate_s > 0 else None,
+                "first_step_after_start_s": self.first_step_after_start_s, "threads": self.threads}  # fmt: skip
 
 
 @dataclass(frozen=True)

@@ -67,12 +67,26 @@ def build(section, plan: Plan, exc, settle: bool = True):
     t0 = time.perf_counter()
     st = solver_settings(plan)
     platform = tuple(plan.crest_width_m if z else 0.0 for z in plan.overflow_zone)
-    P = build_particles(section, plan.spacing_m, crest=plan.crest_m, platform=platform, lid=plan.lid_height_m, packed=True, h_factor=st.h_factor)
+    P = build_particles(section, plan.spacing_m, crest=plan.crest_m, platform=platform, lid=plan.lid_height_m, packed=True, h_factor=st.h_factor,
+                        threads=st.threads)  # fmt: skip
     sim = Simulation(P, st, exc, depth=section.depth, sinks=plan.sinks_x_m, margin=4 * 2.2 * st.h_factor * plan.spacing_m)
+    sim.ready_after_start_s = since_process_start()
     t1 = time.perf_counter()
     sim.settle_steps = sim.settle(plan.settle_s, 2.0 * plan.omega_1_rad_s) if settle and plan.settle_s > 0 else 0
     geom = PR.ProbeGeometry.from_plan(section, plan, sim.P)
     return sim, geom, t1 - t0, time.perf_counter() - t1
+
+
+def since_process_start() -> float | None:
+    """Seconds since this process started (Linux ``/proc``; ``None`` elsewhere)."""
+    try:
+        import os
+
+        ticks = float(open("/proc/self/stat").read().rsplit(")", 1)[1].split()[19])
+        uptime = float(open("/proc/uptime").read().split()[0])
+        return uptime - ticks / os.sysconf("SC_CLK_TCK")
+    except (OSError, ValueError, IndexError):
+        return None
 
 
 def _write_json(path: Path, obj) -> None:
@@ -136,7 +150,7 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
     _checkpoint(sim, rows, out)
     _write_probes(out, rows, plan, lid)
     t_end = time.perf_counter()
-    timing = Timing(plan.wall_time_estimate_s, t_build, t_settle, t_end - t_loop, t_end - t_start)
+    timing = Timing(plan.wall_time_estimate_s, t_build, t_settle, t_end - t_loop, t_end - t_start, sim.ready_after_start_s, sim.threads.describe())
     result = summarise(cfg, tier1, plan, sim, np.asarray(rows, float), timing, provenance)
     _write_json(out / "summary.json", result)
     return result
