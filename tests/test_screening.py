@@ -141,8 +141,10 @@ def test_escalation_budget_and_plots(tmp_path):
     assert s3.tier2_queued == 0
     for f in ("utilisation_hist.png", "period_vs_utilisation.png", "map.png"):
         assert (tmp_path / "o" / f).stat().st_size > 1000
-    # the cost estimate is proportional to the section width (particles) at a fixed spacing
-    c = tier2_cost_hours(np.array([4.0, 4.0]), np.array([1.0, 1.0]), np.array([50.0, 200.0]), np.array([10.0, 10.0]))
+    # beyond the start-up, the cost estimate is proportional to the section width (particles) at a fixed spacing
+    from reservoir_slosh.tier2.plan import STARTUP_S
+
+    c = tier2_cost_hours(np.array([4.0, 4.0]), np.array([1.0, 1.0]), np.array([50.0, 200.0]), np.array([10.0, 10.0])) - STARTUP_S / 3600
     assert c[1] == pytest.approx(4 * c[0]) and c[0] > 0
 
 
