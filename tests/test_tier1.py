@@ -200,8 +200,10 @@ def test_nonlinearity_flags_fire():
     assert not nl.steep and not nl.shallow_nonlinear
 
 
-def test_tier1_path_does_not_import_numba():
-    """The CLI's Tier 1 path stays free of numba (no compilation on `assess` / `frequency`)."""
+def test_tier1_path_does_not_import_numba_or_scipy_signal():
+    """The CLI's Tier 1 path stays free of numba (no compilation on `assess` / `frequency`) and of
+    scipy.signal (its import cost more than a whole assessment: issue 15), with a design spectrum
+    and with a record."""
     import subprocess
     import sys
 
@@ -209,14 +211,15 @@ def test_tier1_path_does_not_import_numba():
         "import sys\n"
         "from typer.testing import CliRunner\n"
         "from reservoir_slosh.cli.main import app\n"
-        f"r = CliRunner().invoke(app, ['assess', {str(ROOT / 'configs' / 'tameike_jra_level2.yaml')!r}, '--json'])\n"
-        "assert r.exit_code == 0, r.output\n"
+        f"for c in ({str(ROOT / 'configs' / 'tameike_jra_level2.yaml')!r}, {str(ROOT / 'configs' / 'treatment_basin_kobe.yaml')!r}):\n"
+        "    r = CliRunner().invoke(app, ['assess', c, '--json'])\n"
+        "    assert r.exit_code == 0, r.output\n"
         "r = CliRunner().invoke(app, ['frequency', '-L', '10', '-h', '2', '-s', '30', '--json'])\n"
         "assert r.exit_code == 0, r.output\n"
-        "print('numba' in sys.modules)\n"
+        "print('numba' in sys.modules, 'scipy.signal' in sys.modules)\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    assert out.stdout.strip().splitlines()[-1] == "False"
+    assert out.stdout.strip().splitlines()[-1] == "False False"
 
 
 def test_assess_surveyed_profile_and_table_spectrum(tmp_path):

@@ -3,12 +3,16 @@ r"""Elastic response spectra of a damped SDOF oscillator: exact for piecewise-li
 The oscillator ``u'' + 2 zeta omega u' + omega^2 u = -a_g(t)`` with ``a_g``
 linear between samples has an exact one-step solution (Nigam & Jennings 1969,
 "Calculation of response spectra from strong-motion earthquake records",
-BSSA 59(2)): ``[u, v]_{i+1} = A [u, v]_i + B0 a_i + B1 a_{i+1}``. ``A`` is taken in closed
-form and ``B0, B1`` by Gauss-Legendre quadrature of the convolution integral
-(:func:`step_matrices`), which equals the Nigam-Jennings closed form but does
-not lose digits to cancellation when ``omega dt`` is tiny (periods of 100-1000 s
-sampled at 100 Hz). The recursion runs as a second-order IIR filter (scipy
-``lfilter``), one period at a time, all samples in C.
+BSSA 59(2)): ``[u, v]_{i+1} = A [u, v]_i + B0 a_i + B1 a_{i+1}`` (:func:`step_matrices`).
+It is computed in the oscillator's complex modal coordinate ``z = (zeta omega + i omega_d) u + v``,
+which obeys the first-order ``z' = mu z - a_g`` with ``mu = -zeta omega + i omega_d``, so one step
+is ``z_{i+1} = lambda z_i + q0 a_i + q1 a_{i+1}`` with ``lambda = exp(mu dt)`` and ``q0, q1``
+the convolution integrals of the linear input, taken by Gauss-Legendre quadrature (no digits
+lost to cancellation when ``omega dt`` is tiny: periods of 100-1000 s sampled at 100 Hz);
+``u = Im(z) / omega_d``, ``v = Re(z) - zeta omega u``. The first-order recursion is solved in
+blocks with numpy (:func:`linear_recurrence`: cumulative sums within a block, the carry between
+blocks as a short convolution), all samples at once and without scipy.signal, whose import
+costs more than a whole Tier 1 assessment.
 
 The free vibration after the record ends is included analytically: the
 response from the last state is a decaying sinusoid whose first extremum is the
@@ -109,36 +113,77 @@ def step_matrices(omega: float, zeta: float, dt: float) -> tuple[np.ndarray, np.
     return A, B0, B1
 
 
-def sdof_response(acc: np.ndarray, dt: float, omega: float, zeta: float) -> tuple[np.ndarray, np.ndarray]:
-    """Relative displacement ``u`` [m] and velocity ``v`` [m/s] at the samples, from rest.
+def linear_recurrence(lam, f) -> np.ndarray:
+    """``c_0 = 0, c_{n+1} = lam c_n + f_n`` for each row: ``lam`` ``(P,)`` with ``|lam| <= 1``,
+    ``f`` ``(P, N)``; returns ``c`` ``(P, N + 1)`` (1-D in, 1-D out).
 
-    ``acc`` [m/s^2] is the ground acceleration (piecewise linear between samples).
-    """
-    from scipy.signal import lfilter, lfiltic  # lazy: scipy.signal costs ~1 s to import
+    In blocks of ``B`` samples, chosen so that ``|lam|^-B <= e`` for every row: within a block
+    ``c_{mB+k+1} = lam^(k+1) (C_m + sum_{j<=k} lam^-(j+1) f_{mB+j})`` (a cumulative sum, whose
+    terms grow by at most ``e``), and the block starts ``C_m`` follow ``C_{m+1} = lam^B (C_m + S_m)``,
+    a recursion with factor ``|lam^B| <= e^-1`` summed as a convolution truncated where
+    ``|lam^B|^K < 1e-18``. Round-off stays at a few ulps of the response."""
+    one = np.ndim(f) == 1
+    f = np.atleast_2d(np.asarray(f, complex))
+    loglam = np.log(np.atleast_1d(np.asarray(lam, complex)))[:, None]  # (P, 1)
+    P, N = f.shape
+    out = np.zeros((P, N + 1), complex)
+    if N:
+        r = float(np.max(-loglam.real))  # the fastest decay per step
+        B = N if r * N <= 1.0 else max(1, int(1.0 / r))
+        nb = -(-N // B)
+        F = np.zeros((P, nb * B), complex)
+        F[:, :N] = f
+        F = F.reshape(P, nb, B)
+        k1 = np.arange(1, B + 1)
+        S = np.cumsum(F * np.exp(-k1 * loglam)[:, None, :], axis=2)  # (P, nb, B)
+        up = np.exp(k1 * loglam)  # lam^(k+1), (P, B)
+        C = np.zeros((P, nb), complex)
+        if nb > 1:
+            Lam = up[:, -1]  # lam^B
+            g = Lam[:, None] * S[:, :, -1]
+            decay = float(np.min(-np.log(np.maximum(np.abs(Lam), 1e-300))))
+            K = min(nb - 1, int(math.ceil(18 * math.log(10) / max(decay, 1e-300))) + 1)
+            for i in range(1, K + 1):  # C_m = sum_{i=1..K} Lam^(i-1) g_{m-i}
+                C[:, i:] += Lam[:, None] ** (i - 1) * g[:, : nb - i]
+        out[:, 1:] = ((C[:, :, None] + S) * up[:, None, :]).reshape(P, nb * B)[:, :N]
+    return out[0] if one else out
 
-    A, B0, B1 = step_matrices(omega, zeta, dt)
+
+def _modal_inputs(omega, zeta: float, dt: float):
+    """``lambda, q0, q1, omega_d`` of the modal recursion (module docstring) for an array of ``omega``."""
+    omega = np.atleast_1d(np.asarray(omega, float))
+    wd = omega * math.sqrt(1.0 - zeta * zeta)
+    mu = -zeta * omega + 1j * wd  # (P,)
+    s_ = 0.5 * dt * (_GL_X + 1.0)  # quadrature nodes in (0, dt)
+    wq = 0.5 * dt * _GL_W
+    e = np.exp(mu[:, None] * (dt - s_)[None, :])  # e^{mu (dt - s)}
+    q1 = -(e * (wq * s_ / dt)).sum(axis=1)  # -int e^{mu (dt - s)} s/dt ds
+    q0 = -(e * wq).sum(axis=1) - q1  # -int e^{mu (dt - s)} (1 - s/dt) ds
+    return np.exp(mu * dt), q0, q1, wd
+
+
+def sdof_responses(acc: np.ndarray, dt: float, omegas, zeta: float) -> tuple[np.ndarray, np.ndarray]:
+    """Relative displacement ``u`` [m] and velocity ``v`` [m/s], ``(P, n)``, of oscillators at
+    ``omegas`` ``(P,)`` [rad/s] from rest, under the ground acceleration ``acc`` ``(n,)`` [m/s^2]
+    (piecewise linear between samples); ``zeta < 1``. Exact for that excitation (module docstring)."""
     acc = np.asarray(acc, float)
-    # r_n = s_n - B1 a_n obeys r_{n+1} = A r_n + Bt a_n (strictly causal); s_n = r_n + B1 a_n.
-    Bt = A @ B1 + B0
-    den = np.array([1.0, -(A[0, 0] + A[1, 1]), A[0, 0] * A[1, 1] - A[0, 1] * A[1, 0]])
-    num_u = np.array([0.0, Bt[0], A[0, 1] * Bt[1] - A[1, 1] * Bt[0]])
-    num_v = np.array([0.0, Bt[1], A[1, 0] * Bt[0] - A[0, 0] * Bt[1]])
-    zi_u = zi_v = None
-    if acc[0] != 0.0:
-        # from rest, s_0 = 0, so r_0 = -B1 a_0: give the filter the past outputs of that state
-        r0 = -B1 * acc[0]
-        Ai = np.linalg.inv(A)
-        rm1 = Ai @ r0
-        rm2 = Ai @ rm1
-        zi_u = lfiltic(num_u, den, [rm1[0], rm2[0]], [0.0, 0.0])
-        zi_v = lfiltic(num_v, den, [rm1[1], rm2[1]], [0.0, 0.0])
-    if zi_u is None:
-        ru = lfilter(num_u, den, acc)
-        rv = lfilter(num_v, den, acc)
+    lam, q0, q1, wd = _modal_inputs(omegas, zeta, dt)
+    if acc.size < 2:
+        z = np.zeros((lam.size, acc.size), complex)
     else:
-        ru = lfilter(num_u, den, acc, zi=zi_u)[0]
-        rv = lfilter(num_v, den, acc, zi=zi_v)[0]
-    return ru + B1[0] * acc, rv + B1[1] * acc
+        z = linear_recurrence(lam, q0[:, None] * acc[None, :-1] + q1[:, None] * acc[None, 1:])
+    u = z.imag / wd[:, None]
+    return u, z.real - zeta * np.atleast_1d(omegas)[:, None] * u
+
+
+def sdof_response(acc: np.ndarray, dt: float, omega: float, zeta: float) -> tuple[np.ndarray, np.ndarray]:
+    """``u`` [m] and ``v`` [m/s] at the samples of one oscillator (:func:`sdof_responses`)."""
+    u, v = sdof_responses(acc, dt, [omega], zeta)
+    return u[0], v[0]
+
+
+#: periods per batch of :func:`response_spectrum` (bounds the memory: 16 x n complex arrays)
+BATCH = 16
 
 
 def free_vibration_peak(y0: float, dy0: float, omega: float, zeta: float) -> float:
@@ -178,24 +223,28 @@ def response_spectrum(record: Record, periods=None, damping: float = 0.005, free
     sv = np.empty(T.size)
     sa = np.empty(T.size)
     after = np.zeros(T.size, bool)
-    for k, Tk in enumerate(T):
-        w = 2.0 * math.pi / Tk
-        u, v = sdof_response(acc, dt, w, damping)
-        aa = -(w * w * u + 2.0 * damping * w * v)  # absolute acceleration
-        sd[k] = np.abs(u).max()
-        sv[k] = np.abs(v).max()
-        sa[k] = np.abs(aa).max()
-        if free_vibration:
-            u1, v1 = u[-1], v[-1]
-            # derivative of u is v; of v is -w^2 u - 2 zeta w v (no ground motion after the end)
-            dv1 = -(w * w * u1 + 2.0 * damping * w * v1)
-            fu = free_vibration_peak(u1, v1, w, damping)
-            fv = free_vibration_peak(v1, dv1, w, damping)
-            fa = free_vibration_peak(aa[-1], -(w * w * v1 + 2.0 * damping * w * dv1), w, damping)
-            if fu > sd[k]:
-                sd[k] = fu
-                after[k] = True
-            sv[k] = max(sv[k], fv)
-            sa[k] = max(sa[k], fa)
+    for i0 in range(0, T.size, BATCH):
+        Tb = T[i0 : i0 + BATCH]
+        wb = 2.0 * math.pi / Tb
+        U, V = sdof_responses(acc, dt, wb, damping)
+        AA = -(wb[:, None] ** 2 * U + 2.0 * damping * wb[:, None] * V)  # absolute acceleration
+        for j, w in enumerate(wb):
+            k = i0 + j
+            u, v, aa = U[j], V[j], AA[j]
+            sd[k] = np.abs(u).max()
+            sv[k] = np.abs(v).max()
+            sa[k] = np.abs(aa).max()
+            if free_vibration:
+                u1, v1 = u[-1], v[-1]
+                # derivative of u is v; of v is -w^2 u - 2 zeta w v (no ground motion after the end)
+                dv1 = -(w * w * u1 + 2.0 * damping * w * v1)
+                fu = free_vibration_peak(u1, v1, w, damping)
+                fv = free_vibration_peak(v1, dv1, w, damping)
+                fa = free_vibration_peak(aa[-1], -(w * w * v1 + 2.0 * damping * w * dv1), w, damping)
+                if fu > sd[k]:
+                    sd[k] = fu
+                    after[k] = True
+                sv[k] = max(sv[k], fv)
+                sa[k] = max(sa[k], fa)
     w = 2.0 * math.pi / T
     return ResponseSpectrum(T, float(damping), sd, sv, sa, w * sd, w * w * sd, record.pga, after)
