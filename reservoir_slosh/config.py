@@ -175,13 +175,15 @@ SCHEMA = {
 def validate(data: Any, schema: dict | None = None, path: str = "") -> dict:
     """Return ``data`` with defaults filled in; raise :class:`InputErrors` listing every problem."""
     errors: list[InputError] = []
-    out = _validate_map(data, SCHEMA if schema is None else schema, path, errors)
+    out = validate_block(data, SCHEMA if schema is None else schema, path, errors)
     if errors:
         raise InputErrors(errors)
     return out
 
 
-def _validate_map(data, schema, path, errors) -> dict:
+def validate_block(data, schema: dict, path: str, errors: list) -> dict:
+    """One block of the config (``schema`` a mapping of :class:`F`) with defaults filled in; every
+    problem is appended to ``errors`` with its full path."""
     if data is None:
         data = {}
     if not isinstance(data, dict):
@@ -198,7 +200,7 @@ def _validate_map(data, schema, path, errors) -> dict:
                 errors.append(InputError(p, "missing", "given" + (f" ({f.unit})" if f.unit else "")))
                 continue
             if f.kind == "map" and f.default is not None:
-                out[key] = _validate_map(f.default, f.sub, p, errors)
+                out[key] = validate_block(f.default, f.sub, p, errors)
             else:
                 out[key] = f.default
             continue
@@ -209,7 +211,7 @@ def _validate_map(data, schema, path, errors) -> dict:
 def _validate_value(v, f: F, p: str, errors):
     unit = f" {f.unit}" if f.unit and f.kind in ("number", "int") else ""
     if f.kind == "map":
-        return _validate_map(v, f.sub, p, errors)
+        return validate_block(v, f.sub, p, errors)
     if f.kind == "bool":
         if not isinstance(v, bool):
             errors.append(InputError(p, v, "true or false"))
@@ -279,7 +281,8 @@ def _join(path: str, key: str) -> str:
     return f"{path}.{key}" if path else key
 
 
-def _read_yaml(path: str | Path, what: str) -> tuple[Any, Path]:
+def read_yaml(path: str | Path, what: str) -> tuple[Any, Path]:
+    """The YAML document of ``path`` and its path (``what`` names it in errors)."""
     import yaml
 
     p = Path(path)
@@ -296,7 +299,7 @@ def _read_yaml(path: str | Path, what: str) -> tuple[Any, Path]:
 def load_any(path: str | Path) -> tuple[str, dict, Path]:
     """An assessment config (``"assess"``, it has a ``reservoir`` block) or an SPH scene
     (``"scene"``), validated; returns (kind, the resolved dict, the file's folder)."""
-    data, p = _read_yaml(path, "config")
+    data, p = read_yaml(path, "config")
     if isinstance(data, dict) and "reservoir" in data:
         return "assess", *load(p)
     return "scene", *load_scene(p)
@@ -304,13 +307,14 @@ def load_any(path: str | Path) -> tuple[str, dict, Path]:
 
 def load(path: str | Path) -> tuple[dict, Path]:
     """Read and validate a YAML config; returns the resolved dict and the config's folder."""
-    data, p = _read_yaml(path, "config")
+    data, p = read_yaml(path, "config")
     cfg = validate(data)
-    _check_cross_fields(cfg, p.parent)
+    check_cross_fields(cfg, p.parent)
     return cfg, p.parent
 
 
-def _check_cross_fields(cfg: dict, base: Path) -> None:
+def check_cross_fields(cfg: dict, base: Path) -> None:
+    """The checks that involve several fields or the files a config names (relative to ``base``)."""
     errs = []
     r = cfg["reservoir"]
     if r["profile"] is None:
@@ -432,7 +436,7 @@ SCENE = {
 
 def load_scene(path: str | Path) -> tuple[dict, Path]:
     """Read and validate an SPH scene YAML (schema ``SCENE``)."""
-    data, p = _read_yaml(path, "scene")
+    data, p = read_yaml(path, "scene")
     cfg = validate(data, SCENE)
     ex = cfg["excitation"]
     errs = []

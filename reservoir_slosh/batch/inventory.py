@@ -25,6 +25,8 @@ spectrum           --      site ground motion reference (else the ``--spectrum``
                            ``asce7:SDS:SD1:TL`` (e.g. ``asce7:1.0:0.6:8``),
                            ``table:FILE[:DAMPING[:UNITS]]``, ``record:FILE[:UNITS]``
                            (files relative to the inventory)
+record             --      accelerogram file for Tier 2 (relative to the inventory; read
+                           with the ``--record-config`` options), else ``--record``
 =================  ======  ==========================================================
 
 Encodings: UTF-8 (an Excel BOM is fine), UTF-16 and CP932/Shift-JIS are detected
@@ -50,7 +52,7 @@ from ..geometry import LENGTH_RANGE_M, trapezoid_bottom_width, trapezoid_surface
 
 COLUMNS = (
     "id", "name", "lat", "lon", "bottom_width", "surface_width", "depth", "water_level", "bottom_level",
-    "slope", "slope_right", "freeboard", "crest_level", "length", "azimuth_deg", "spectrum",
+    "slope", "slope_right", "freeboard", "crest_level", "length", "azimuth_deg", "spectrum", "record",
 )  # fmt: skip
 
 #: documented Japanese column names (ため池台帳 style) -> schema column
@@ -61,7 +63,7 @@ JAPANESE = {
     "底幅": "bottom_width", "水面幅": "surface_width", "満水面幅": "surface_width",
     "水深": "depth", "満水位": "water_level", "常時満水位": "water_level", "底高": "bottom_level", "池底標高": "bottom_level",
     "法勾配": "slope", "上流法勾配": "slope", "右岸法勾配": "slope_right",
-    "余裕高": "freeboard", "堤頂標高": "crest_level", "堤長": "length", "方位": "azimuth_deg", "スペクトル": "spectrum",
+    "余裕高": "freeboard", "堤頂標高": "crest_level", "堤長": "length", "方位": "azimuth_deg", "スペクトル": "spectrum", "地震動": "record",
 }  # fmt: skip
 
 
@@ -83,6 +85,7 @@ class Inventory:
     length: np.ndarray
     azimuth_deg: np.ndarray
     spectrum: list
+    record: list  # the row's accelerogram file for Tier 2 ("" if none)
     raw: list  # raw row strings joined (for the config hash)
 
     def __len__(self) -> int:
@@ -134,7 +137,7 @@ def read_inventory(path: str | Path, default_spectrum: str | None = None, encodi
     n = c.n
     inv = Inventory(
         p, np.arange(2, n + 2), c.text("id"), c.text("name"), lat, lon, L, h, thl, thr, fb, length, np.nan_to_num(az), spec,
-        [",".join(r) for r in rows],
+        c.text("record"), [",".join(r) for r in rows],
     ).take(good)  # fmt: skip
     errors.sort(key=lambda e: e.row)
     return inv, errors, warnings

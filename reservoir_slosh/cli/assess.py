@@ -42,7 +42,9 @@ def assess(
         from ..tier2.run import require_record
 
         require_record(cfg)  # before Tier 1 runs
-    folder = RunFolder(out, "assess", force=force, resume=resume, resumable=_resumable) if out is not None else None
+    from .tier2 import resumable
+
+    folder = RunFolder(out, "assess", force=force, resume=resume, resumable=resumable) if out is not None else None
     result = api.assess(cfg, base, config_file)
     run2 = tier == "2" or (tier == "auto" and result.tier2_recommended)
     if run2 and tier == "auto":
@@ -77,11 +79,6 @@ def assess(
         verdict = result.verdict
     if fail_on_exceed and verdict == "EXCEEDS":
         raise typer.Exit(EXIT_EXCEEDS)
-
-
-def _resumable(stage) -> bool:
-    """A Tier 2 staging folder with a checkpoint can be continued with --resume."""
-    return (stage / "checkpoint.npz").is_file()
 
 
 def render_tier1(r, out) -> None:

@@ -1,4 +1,4 @@
-"""``reservoir-slosh screen``: batch Tier 1 screening of a pond inventory."""
+"""``reservoir-slosh screen``: screen a pond inventory with Tier 1 and run Tier 2 where it matters."""
 
 from __future__ import annotations
 
@@ -7,52 +7,68 @@ from typing import Optional
 
 import typer
 
-from .common import EXIT_BAD_INPUT, EXIT_EXCEEDS, console, handle_errors
+from .common import EXIT_BAD_INPUT, EXIT_EXCEEDS, EXIT_INTERRUPTED, console, handle_errors
 
 
 @handle_errors
 def screen(
     inventory: Path = typer.Argument(..., metavar="INVENTORY.csv", help="Inventory CSV (docs/screening.md)."),
-    out: Path = typer.Option(..., "--out", help="Output folder (results.sqlite, results.csv, errors.csv, plots)."),
+    out: Path = typer.Option(..., "--out", help="Output folder (results.sqlite, results.csv, errors.csv, plots, tier2/)."),
     spectrum: Optional[str] = typer.Option(None, "--spectrum", help="Default spectrum reference, e.g. jra:2-I:II:A."),
-    tier2: str = typer.Option("auto", "--tier2", help="auto | never | all: which ponds are queued for Tier 2."),
-    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask scheduler address (tcp://host:8786) or scheduler file."),
-    resume: bool = typer.Option(False, "--resume", help="Skip ponds already in the results store with the same inputs."),
-    chunk_size: int = typer.Option(20_000, "--chunk-size", help="Ponds per task / per store transaction."),
+    tier2: str = typer.Option("auto", "--tier2", help="auto | never | all: which ponds get Tier 2 (auto: those Tier 1 escalates)."),
+    record: Optional[Path] = typer.Option(None, "--record", help="Tier 2: the site accelerogram for every pond (else the inventory's record column)."),
+    record_config: Optional[Path] = typer.Option(None, "--record-config", help="Tier 2: YAML of record fields (format, units, window_s, scale_to_pga_g, ...)."),
+    tier2_config: Optional[Path] = typer.Option(None, "--tier2-config", help="Tier 2: YAML of tier2 fields for every pond (e.g. particles_per_depth)."),
+    workers: Optional[int] = typer.Option(None, "--workers", help="Tier 2 processes (default: the cores); with --scheduler local, the LocalCluster's workers."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask: scheduler address (tcp://host:8786), scheduler file, or 'local' (a LocalCluster of --workers)."),
+    resume: bool = typer.Option(False, "--resume", help="Skip ponds (and Tier 2 runs) already in the results store with the same inputs."),
+    chunk_size: int = typer.Option(20_000, "--chunk-size", help="Ponds per Tier 1 task / per store transaction."),
     damping: float = typer.Option(0.005, "--damping", help="Sloshing damping ratio."),
     tier2_threshold: float = typer.Option(0.8, "--tier2-threshold", help="Utilisation from which a pond goes to Tier 2."),
     tier2_max: Optional[int] = typer.Option(None, "--tier2-max", help="At most this many Tier 2 runs."),
     tier2_budget_hours: Optional[float] = typer.Option(None, "--tier2-budget-hours", help="Total estimated Tier 2 hours allowed."),
     worst: int = typer.Option(10, "--worst", help="Rows in the ranked table."),
     no_plots: bool = typer.Option(False, "--no-plots", help="Skip the plots."),
-    fail_on_exceed: bool = typer.Option(False, "--fail-on-exceed", help="Exit 3 when any pond EXCEEDS."),
+    fail_on_exceed: bool = typer.Option(False, "--fail-on-exceed", help="Exit 3 when any pond EXCEEDS (final verdict)."),
     json_out: bool = typer.Option(False, "--json", help="Print the run summary as JSON."),
     encoding: Optional[str] = typer.Option(None, "--encoding", help="Text encoding of the inventory (default: UTF-8, UTF-16 or Shift-JIS/CP932, detected)."),
     force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous screen (no file the tool did not write is touched)."),
 ):
-    """Screen a whole inventory with Tier 1 and rank it; exit 2 if any row was invalid (see errors.csv)."""
-    from ..batch.runner import run
+    """Screen a whole inventory with Tier 1, rank it, and run Tier 2 (SPH under a record) for the
+    ponds Tier 1 escalates; exit 2 if any row or Tier 2 run failed (see errors.csv)."""
+    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+    from .. import config
+    from ..batch.runner import ScreenOptions, run
     from ..errors import InputError
     from ..jsonio import dumps
+    from .tier2 import pond_task
 
     if tier2 not in ("auto", "never", "all"):
         raise InputError("--tier2", tier2, "auto, never or all")
     if chunk_size < 1:
         raise InputError("--chunk-size", chunk_size, ">= 1")
-    from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
-
+    if workers is not None and workers < 1:
+        raise InputError("--workers", workers, ">= 1")
+    t2cfg = _tier2_block(tier2_config) if tier2_config is not None else None
+    opts = ScreenOptions(spectrum=spectrum, tier2=tier2, tier2_threshold=tier2_threshold, tier2_max=tier2_max, tier2_budget_hours=tier2_budget_hours,
+                         record=None if record is None else str(record), record_config=None if record_config is None else str(record_config),
+                         tier2_config=t2cfg, workers=workers, chunk_size=chunk_size, damping=damping, worst_n=worst, encoding=encoding)  # fmt: skip
     err = console(stderr=True)
-    with Progress(TextColumn("screening"), BarColumn(), TextColumn("{task.completed}/{task.total} ponds"), TimeRemainingColumn(), console=err, transient=True, disable=json_out) as prog:
-        task = prog.add_task("screen", total=None)
+    bar = (BarColumn(), TextColumn("{task.completed}/{task.total} ponds"), TimeRemainingColumn())
+    with Progress(TextColumn("{task.description}"), *bar, console=err, transient=True, disable=json_out) as prog:
+        t1 = prog.add_task("Tier 1 screening", total=None)
+        t2 = prog.add_task("Tier 2 (SPH)", total=None, visible=False)
+
+        def tier2_progress(k, n):
+            prog.update(t2, completed=k, total=n, visible=True)
+
         try:
-            s = run(
-                inventory, out, spectrum, tier2, scheduler, resume, chunk_size, damping,
-                tier2_threshold=tier2_threshold, tier2_max=tier2_max, tier2_budget_hours=tier2_budget_hours,
-                progress=lambda k, n: prog.update(task, completed=k, total=n), worst_n=worst, force=force, encoding=encoding,
-            )  # fmt: skip
+            s = run(inventory, out, opts, scheduler=scheduler, resume=resume, force=force, tier2_task=pond_task, tier2_progress=tier2_progress,
+                    progress=lambda k, n: prog.update(t1, completed=k, total=n))  # fmt: skip
         except KeyboardInterrupt:
-            err.print(f"interrupted: finished chunks are kept in {out}/results.sqlite; rerun with --resume", style="yellow")
-            raise typer.Exit(130) from None
+            err.print(f"interrupted: finished work is kept in {out}/results.sqlite; rerun with --resume", style="yellow")
+            raise typer.Exit(EXIT_INTERRUPTED) from None
     if not no_plots:
         from ..render.screening import plot_screening
 
@@ -63,8 +79,25 @@ def screen(
         _render(s)
     if s.failed_rows:
         raise typer.Exit(EXIT_BAD_INPUT)
-    if fail_on_exceed and s.verdicts.get("EXCEEDS"):
+    if fail_on_exceed and s.verdicts_by_tier.get("final", s.verdicts).get("EXCEEDS"):
         raise typer.Exit(EXIT_EXCEEDS)
+
+
+def _tier2_block(path: Path) -> dict:
+    """The fields a ``--tier2-config`` YAML sets (a mapping of tier2 fields, or a config with a tier2 block), validated."""
+    from .. import config
+    from ..errors import InputError, InputErrors
+
+    data, _ = config.read_yaml(path, "--tier2-config")
+    if isinstance(data, dict) and isinstance(data.get("tier2"), dict):
+        data = data["tier2"]
+    if not isinstance(data, dict):
+        raise InputError("--tier2-config", str(path), "a YAML mapping of tier2 fields (docs/config.md)")
+    errs: list = []
+    full = config.validate_block(data, config.SCHEMA["tier2"].sub, "tier2", errs)
+    if errs:
+        raise InputErrors(errs)
+    return {k: full[k] for k in data}
 
 
 def _render(s) -> None:
@@ -72,20 +105,24 @@ def _render(s) -> None:
 
     con = console()
     con.print(
-        f"{s.screened} ponds screened ({s.skipped_resume} already done), {s.failed_rows} rows rejected (errors.csv); "
-        f"PASS {s.verdicts.get('PASS', 0)}, MARGINAL {s.verdicts.get('MARGINAL', 0)}, EXCEEDS {s.verdicts.get('EXCEEDS', 0)}; "
+        f"{s.screened} ponds screened ({s.skipped_resume} already done), {s.failed_rows} rows rejected or failed (errors.csv); "
+        f"Tier 1: PASS {s.verdicts.get('PASS', 0)}, MARGINAL {s.verdicts.get('MARGINAL', 0)}, EXCEEDS {s.verdicts.get('EXCEEDS', 0)}; "
         f"{s.wall_time_s:.2f} s"
     )
-    t = Table(title=f"worst {len(s.worst)} ponds")
+    t = Table(title=f"worst {len(s.worst)} ponds (Tier 1)")
     for c in ("id", "name", "T1 [s]", "wave [m]", "freeboard [m]", "utilisation", "verdict"):
         t.add_column(c, justify="right")
     for w in s.worst:
         t.add_row(str(w["id"]), str(w["name"]), f"{w['period_s']:.2f}", f"{w['wave_height_m']:.3f}", f"{w['freeboard_m']:.2f}", f"{w['utilisation']:.2f}", w["verdict"])
     con.print(t)
-    con.print(
-        f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} queued (est. {s.tier2_budget_hours:.1f} h) in tier2_queue.csv; "
-        "each runs with `assess CONFIG --tier 2` and a site accelerogram"
-    )
+    con.print(f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} in tier2_queue.csv (est. {s.tier2_budget_hours:.2f} h)")
+    if s.tier2_runs or s.tier2_skipped_resume:
+        f = s.verdicts_by_tier.get("final", {})
+        est = f" against an estimate of {s.tier2_estimate_s:.0f} s" if s.tier2_estimate_s else ""
+        con.print(f"  {s.tier2_complete} run, {s.tier2_failed} failed, {s.tier2_skipped_resume} already done; {s.tier2_wall_time_s:.0f} s of Tier 2{est}; "
+                  f"final verdicts: PASS {f.get('PASS', 0)}, MARGINAL {f.get('MARGINAL', 0)}, EXCEEDS {f.get('EXCEEDS', 0)}")  # fmt: skip
+    elif s.tier2_queued:
+        con.print("  not run: give an accelerogram (--record, or a record column) for the queued ponds")
     for w in s.inventory_warnings:
         con.print(f"warning: {w}", style="yellow")
-    con.print(f"results: {s.out}/results.csv, results.sqlite, plots")
+    con.print(f"results: {s.out}/results.csv, results.sqlite, plots" + (", tier2/<id>/" if s.tier2_runs else ""))

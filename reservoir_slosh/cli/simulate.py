@@ -36,10 +36,9 @@ def simulate(
     if threads is not None:
         cfg["tier2" if kind == "assess" else "settings"]["threads"] = config.parse_threads(threads, "--threads")
     if kind == "assess":
-        from .assess import _resumable
-        from .tier2 import render_summary, run_tier2
+        from .tier2 import render_summary, resumable, run_tier2
 
-        folder = RunFolder(out, "assess", force=force, resume=resume, resumable=_resumable)
+        folder = RunFolder(out, "assess", force=force, resume=resume, resumable=resumable)
         summary = run_tier2(cfg, base, folder, scene_file, json_out, animate, vtk)
         if json_out:
             typer.echo(dumps(summary))

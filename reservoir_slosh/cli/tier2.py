@@ -10,6 +10,11 @@ import typer
 from .common import EXIT_INTERRUPTED, console
 
 
+def resumable(stage) -> bool:
+    """A Tier 2 staging folder with a checkpoint can be continued with --resume."""
+    return (stage / "checkpoint.npz").is_file()
+
+
 def show_plan(plan, con) -> None:
     from rich.table import Table
 
@@ -96,3 +101,31 @@ def render_summary(s, out: Path) -> None:
     for wmsg in s.warnings:
         con.print(f"warning: {wmsg}", style="yellow")
     con.print(f"wrote {out}: report.html, summary.json, result.json (Tier 1), probes.csv, runup.png, snapshots.png, snapshots/")
+
+
+def pond_task(job):
+    """One pond of a screen (``batch.tier2``): ``assess --tier 2`` of its config into its run folder
+    (the same code path: the staged run folder, the run, its figures and report), on one thread.
+    Never raises: a failure is the outcome, with its cause. Runs in a worker process."""
+    import time
+
+    from ..batch.tier2 import Outcome
+    from ..errors import ReservoirSloshError
+    from ..runfolder import RunFolder
+
+    t0 = time.perf_counter()
+    try:
+        stage = Path(job.out) / ".partial-assess"
+        folder = RunFolder(job.out, "assess", resume=(stage / "checkpoint.npz").is_file(), resumable=resumable)
+        from .. import api
+        from ..render.report import write_report
+        from ..render.tier2 import write_all
+
+        with folder.staging() as st:
+            r = api.run_tier2(job.cfg, Path(job.base), st, None, None, None, folder.resume)
+            write_all(r, st)
+            write_report(st, r.tier1, job.cfg, Path(job.out) / "config.resolved.yaml", tier2=r)
+        return Outcome(job.id, "complete", r.verdict, r.utilisation, max(r.runup_max_m.values()), r.overflow_m3_per_m, r.overflow_m3,
+                       time.perf_counter() - t0, r.timing.estimate_s, r.discrepancy.short(), r.discrepancy.governs)  # fmt: skip
+    except (ReservoirSloshError, OSError, ValueError, ArithmeticError, MemoryError) as e:
+        return Outcome.failed(job, e, time.perf_counter() - t0)

@@ -63,4 +63,26 @@ def plot_screening(result, out: Path) -> list[Path]:
         ax.set_aspect(1.0 / np.cos(np.radians(np.nanmean(lat))))
         ax.legend(fontsize=8)
         paths.append(save(fig, out / "map.png"))
+    t2 = np.array([np.nan if v is None else v for v in res.get("tier2_verdict", [None] * len(ut))], dtype=object)
+    ran = np.array([v is not None and v == v for v in t2])
+    if ran.any() and result.tier2_utilisation:
+        u2 = np.array([result.tier2_utilisation.get(pid, np.nan) for pid in res["id"]], float)
+        fig, ax = plt.subplots(figsize=(6, 5.5), constrained_layout=True)
+        sel = np.isfinite(u2) & np.isfinite(ut)
+        for v, c in COLOURS.items():
+            s_ = sel & (np.array(res["final_verdict"]) == v)
+            ax.scatter(ut[s_], u2[s_], s=18, color=c, label=f"Tier 2 {v}", zorder=3)
+        lim = [0.0, 1.1 * max(1.2, np.nanmax(ut[sel]), np.nanmax(u2[sel]))]
+        ax.plot(lim, lim, color="0.5", lw=0.8, ls="--", label="the tiers agree")
+        ax.axvline(1.0, color=COLOURS["EXCEEDS"], lw=0.8, ls=":")
+        ax.axhline(1.0, color=COLOURS["EXCEEDS"], lw=0.8, ls=":")
+        for k in np.flatnonzero(sel):
+            ax.annotate(str(res["id"][k]), (ut[k], u2[k]), fontsize=6, xytext=(3, 2), textcoords="offset points")
+        ax.set_xlim(lim)
+        ax.set_ylim(lim)
+        ax.set_xlabel("Tier 1 utilisation (linear wave / freeboard, site spectrum)")
+        ax.set_ylabel("Tier 2 utilisation (SPH run-up / freeboard, record)")
+        ax.set_title("escalated ponds: where the tiers disagree", fontsize=10)
+        ax.legend(fontsize=8)
+        paths.append(save(fig, out / "tier1_vs_tier2.png"))
     return paths

@@ -1,0 +1,220 @@
+"""Tier 2 for the ponds of a screen that need it (``docs/screening.md``, "Tier 2 in a screen").
+
+The escalated ponds (ranked, within ``--tier2-max`` and ``--tier2-budget-hours``) that have a
+ground-motion record (``--record`` for the whole inventory, or the row's ``record`` column)
+each become a :class:`Job`: the pond's assessment config, validated exactly as ``assess``
+validates a YAML file, and its run folder ``DIR/tier2/<id>/``. :func:`execute` runs the jobs
+with a task function the caller supplies (the CLI's: the same code path as ``assess --tier
+2``), in a local process pool or on Dask, one task per pond and one thread per task, and
+commits each :class:`Outcome` to the store as it arrives. A pond that fails is recorded with
+its cause and never stops the others; a killed screen loses only the ponds in flight, and
+``--resume`` skips every pond whose result is stored with the same inputs (an interrupted
+pond continues from its run's checkpoint).
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+import re
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .. import __version__, config
+from ..errors import InputError, InputErrors
+
+#: folder of the per-pond run folders, inside the screen's --out
+FOLDER = "tier2"
+NEEDS_RECORD = "queued: needs an accelerogram for Tier 2 (give --record, or a record column in the inventory)"
+
+
+@dataclass(frozen=True)
+class Job:
+    """One pond's Tier 2 run: its validated config and the folder it runs in."""
+
+    id: str
+    row: int  # the pond's row in the inventory file
+    rank: int
+    cfg: dict
+    base: str  # the folder the config's relative paths start from
+    out: str  # DIR/tier2/<id>
+    config_hash: str
+    estimate_s: float
+
+
+@dataclass(frozen=True)
+class Outcome:
+    """What a pond's Tier 2 run gave (picklable: it travels back from a worker)."""
+
+    id: str
+    status: str  # complete | failed
+    verdict: str | None = None
+    utilisation: float | None = None
+    runup_max_m: float | None = None
+    overflow_m3_per_m: float | None = None
+    overflow_m3: float | None = None
+    wall_time_s: float | None = None  # the whole task: Tier 1, plan, SPH, figures, report
+    estimate_s: float | None = None  # the pond's plan's estimate of its Tier 2 run
+    tier_discrepancy: str | None = None
+    governs: str | None = None
+    error: str | None = None
+
+    @staticmethod
+    def failed(job: Job, error: BaseException, wall_time_s: float | None = None) -> "Outcome":
+        msg = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
+        return Outcome(job.id, "failed", error=f"{type(error).__name__}: {msg}", wall_time_s=wall_time_s)
+
+
+def safe_name(pond_id: str) -> str:
+    """A folder name for a pond id: letters, digits, ``-_.`` kept, anything else as ``_``, and a
+    short hash when that changed the id (two ids never share a folder)."""
+    s = re.sub(r"[^A-Za-z0-9._-]", "_", pond_id).strip(".") or "pond"
+    if s != pond_id:
+        s = f"{s[:60]}-{hashlib.blake2b(pond_id.encode(), digest_size=4).hexdigest()}"
+    return s
+
+
+def record_block(record: str | None, record_config: str | Path | None) -> dict | None:
+    """The inventory-wide ``record`` block: ``record_config`` (a YAML file holding the fields of
+    a config's ``ground_motion.record`` block, its ``file`` relative to it) and/or ``record``
+    (the file, overriding the snippet's). Validated like a config's record block."""
+    if record is None and record_config is None:
+        return None
+    block: dict = {}
+    base = Path(".")
+    if record_config is not None:
+        data, p = config.read_yaml(record_config, "--record-config")
+        if isinstance(data, dict) and "record" in data and isinstance(data["record"], dict):
+            data = data["record"]
+        if not isinstance(data, dict):
+            raise InputError("--record-config", str(record_config), "a YAML mapping of record fields (file, format, units, window_s, ...)")
+        block = dict(data)
+        base = p.parent
+        if block.get("file") is not None:
+            block["file"] = str((base / str(block["file"])).resolve())
+    if record is not None:
+        block["file"] = str(Path(record).resolve())
+    if block.get("file") is None:
+        raise InputError("--record-config", str(record_config), "a 'file' field (or give --record FILE)")
+    errors: list = []
+    out = config.validate_block(block, config.RECORD, "record", errors)
+    if errors:
+        raise InputErrors(errors)
+    if not Path(out["file"]).is_file():
+        raise InputError("--record", out["file"], "an existing record file")
+    return out
+
+
+def pond_config(inv, k: int, record: dict, settings, tier2: dict | None = None) -> dict:
+    """The validated assessment config of pond ``k`` of ``inv`` (the inventory's geometry, the
+    record, the screen's Tier 1 settings and one thread: ``tier2.threads = 1``)."""
+    fb = float(inv.freeboard[k])
+    raw = {
+        "name": str(inv.name[k] or inv.id[k]),
+        "reservoir": {
+            "bottom_width": float(inv.bottom_width[k]), "depth": float(inv.depth[k]), "slope": float(inv.theta_left[k]),
+            "slope_right": float(inv.theta_right[k]), "freeboard": fb, "azimuth_deg": float(inv.azimuth_deg[k]),
+        },
+        "ground_motion": {"record": dict(record)},
+        "analysis": {"damping": settings.damping, "marginal_utilisation": settings.marginal, "g": settings.g},
+        "tier2": {"threads": 1, **(tier2 or {})},
+    }  # fmt: skip
+    L = inv.length[k]
+    if L == L:  # not NaN
+        raw["reservoir"]["length"] = float(L)
+    cfg = config.validate(raw)
+    config.check_cross_fields(cfg, Path(settings.base))
+    return cfg
+
+
+def config_hash(cfg: dict) -> str:
+    return hashlib.blake2b(f"{__version__}|{json.dumps(cfg, sort_keys=True, default=str)}".encode(), digest_size=12).hexdigest()
+
+
+def jobs(inv, queue_rows, records: dict, settings, out: Path, tier2: dict | None, estimate) -> tuple[list[Job], dict]:
+    """The jobs of the queued ponds that have a record; returns (jobs, {id: reason}) where the
+    reason says why a pond cannot run (no record, or a config error with its field)."""
+    pos = {pid: k for k, pid in enumerate(inv.id)}
+    out_jobs, skipped = [], {}
+    for r in queue_rows:
+        k = pos[r["id"]]
+        rec = records.get(r["id"])
+        if rec is None:
+            skipped[r["id"]] = NEEDS_RECORD
+            continue
+        try:
+            cfg = pond_config(inv, k, rec, settings, tier2)
+        except (InputError, InputErrors) as e:
+            skipped[r["id"]] = f"failed: {str(e).splitlines()[0]}"
+            continue
+        out_jobs.append(Job(r["id"], int(inv.row[k]), r["rank"], cfg, settings.base, str(out / FOLDER / safe_name(r["id"])), config_hash(cfg),
+                            float(estimate(k, cfg))))  # fmt: skip
+    return out_jobs, skipped
+
+
+@dataclass
+class Progress:
+    done: int = 0
+    failed: int = 0
+    seconds: list = field(default_factory=list)
+
+
+def execute(job_list: list[Job], task, on_outcome, client=None, workers: int | None = None, progress=None) -> Progress:
+    """Run ``task(job) -> Outcome`` for every job, in rank order: on Dask when ``client`` (a
+    ``distributed.Client``) is given, else in a local process pool of ``workers`` processes
+    (default: the cores). ``on_outcome(job, outcome)`` is called in this process as each result
+    arrives (to commit it); a task that raises or whose worker dies becomes a failed outcome."""
+    prog = Progress()
+
+    def done(job, outcome):
+        prog.done += 1
+        prog.failed += outcome.status != "complete"
+        if outcome.wall_time_s is not None:
+            prog.seconds.append(outcome.wall_time_s)
+        on_outcome(job, outcome)
+        if progress:
+            progress(prog.done, len(job_list))
+
+    if not job_list:
+        return prog
+    if client is not None:
+        _run_dask(job_list, task, done, client)
+    else:
+        _run_pool(job_list, task, done, workers)
+    return prog
+
+
+def _worker_init() -> None:
+    """A pool worker runs one thread per task (several workers share the cores)."""
+    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
+    os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+
+def _run_pool(job_list, task, done, workers) -> None:
+    import multiprocessing as mp
+    from concurrent.futures import ProcessPoolExecutor, as_completed
+
+    n = max(1, workers or os.cpu_count() or 1)
+    with ProcessPoolExecutor(max_workers=min(n, len(job_list)), mp_context=mp.get_context("spawn"), initializer=_worker_init) as ex:
+        futs = {ex.submit(task, j): j for j in job_list}
+        for f in as_completed(futs):
+            j = futs[f]
+            try:
+                outcome = f.result()
+            except Exception as e:  # noqa: BLE001 - a dead worker or an unexpected error fails this pond only
+                outcome = Outcome.failed(j, e)
+            done(j, outcome)
+
+
+def _run_dask(job_list, task, done, client) -> None:
+    from distributed import as_completed  # lazy: only a Dask run needs it
+
+    futs = {client.submit(task, j, pure=False, key=f"tier2-{j.rank}-{j.config_hash}"): j for j in job_list}
+    for f in as_completed(list(futs)):
+        j = futs[f]
+        try:
+            outcome = f.result()
+        except Exception as e:  # noqa: BLE001 - a lost worker or an unexpected error fails this pond only
+            outcome = Outcome.failed(j, e)
+        done(j, outcome)

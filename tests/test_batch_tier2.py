@@ -1,0 +1,163 @@
+"""Tier 2 in a screen (issue 12): the escalated ponds of a shipped inventory get Tier 2 runs that
+equal `assess --tier 2` of the same pond, the same on a Dask LocalCluster, a killed screen resumes
+with no pond lost or duplicated, and a pond whose Tier 2 fails is reported while the others finish.
+
+The inventory (configs/inventory_tier2.csv) has six small ponds (5-9 m wide, 0.8-1.2 m deep)
+screened against JRA Level 1; four are escalated, and Tier 2 runs them under 10 s of the 1995
+Kobe JMA record scaled to 0.5 g (configs/records/kobe_tier2.yaml): about 2-8 s each.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import os
+import shutil
+import signal
+import sqlite3
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from reservoir_slosh.cli.main import app
+
+ROOT = Path(__file__).resolve().parent.parent
+INV = ROOT / "configs" / "inventory_tier2.csv"
+REC = ROOT / "configs" / "records" / "kobe_tier2.yaml"
+runner = CliRunner()
+pytestmark = pytest.mark.slow
+
+#: results.csv columns that depend on the machine's speed, not on the answer
+TIMING = ("tier2_wall_time_s",)
+
+
+def rows(path: Path) -> dict:
+    with open(path, newline="", encoding="utf-8") as f:
+        return {r["id"]: r for r in csv.DictReader(f)}
+
+
+def answers(path: Path) -> dict:
+    return {k: {c: v for c, v in r.items() if c not in TIMING} for k, r in rows(path).items()}
+
+
+def screen(out: Path, *extra) -> dict:
+    r = runner.invoke(app, ["screen", str(INV), "--out", str(out), "--record-config", str(REC), "--json", "--no-plots", *extra])
+    assert r.exit_code == 0, r.output
+    return json.loads(r.stdout)
+
+
+@pytest.fixture(scope="module")
+def local(tmp_path_factory):
+    out = tmp_path_factory.mktemp("screen") / "local"
+    return out, screen(out, "--workers", "2")
+
+
+def test_escalated_ponds_get_tier2_rows_equal_to_assess(local, tmp_path):
+    out, s = local
+    res = rows(out / "results.csv")
+    ran = [k for k, r in res.items() if r["tier2_verdict"]]
+    assert s["tier2_candidates"] >= 2 and len(ran) == s["tier2_complete"] >= 2 and s["tier2_failed"] == 0
+    assert {r["final_verdict"] for r in res.values()} <= {"PASS", "MARGINAL", "EXCEEDS"}
+    for k, r in res.items():  # final = Tier 2 where it ran, else Tier 1
+        assert r["final_verdict"] == (r["tier2_verdict"] or r["verdict"])
+    # one pond, assessed on its own as a user would write it (surface width, slope 1:n, the record block)
+    pid = "S03"
+    inv = {r["id"]: r for r in csv.DictReader(open(INV, encoding="utf-8"))}[pid]
+    rec = yaml.safe_load(REC.read_text())
+    rec["file"] = str(REC.parent / rec["file"])
+    cfg = {"name": inv["name"], "reservoir": {"surface_width": float(inv["surface_width"]), "depth": float(inv["depth"]), "slope": inv["slope"],
+           "freeboard": float(inv["freeboard"]), "length": float(inv["length"])}, "ground_motion": {"record": rec}}  # fmt: skip
+    p = tmp_path / "pond.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "one"), "--json", "--threads", "1"])
+    assert r.exit_code == 0, r.output
+    one = json.loads((tmp_path / "one" / "summary.json").read_text())
+    b = res[pid]
+    assert b["tier2_verdict"] == one["verdict"] == "EXCEEDS"
+    # equal to round-off: a freshly compiled engine and a cached one may differ in the last bits
+    assert float(b["runup_max_m"]) == pytest.approx(max(one["runup_max_m"].values()), rel=1e-6)
+    assert float(b["overflow_m3_per_m"]) == pytest.approx(one["overflow_volume_m3_per_m"], rel=1e-6, abs=1e-12)
+    assert float(b["overflow_m3"]) == pytest.approx(one["overflow_volume_m3"], rel=1e-6, abs=1e-12)
+    assert float(b["overflow_m3_per_m"]) > 0  # this pond overtops
+    # the per-pond run folder and the SQLite rows of tier 2
+    for f in ("summary.json", "probes.csv", "runup.png", "report.html"):
+        assert (out / "tier2" / pid / f).is_file(), f
+    db = sqlite3.connect(out / "results.sqlite")
+    assert db.execute("SELECT COUNT(*) FROM results WHERE tier = 2").fetchone()[0] == len(ran)
+    assert s["verdicts_by_tier"]["final"]["EXCEEDS"] >= 1 and s["tier2_estimate_s"] > 0 and s["tier2_wall_time_s"] > 0
+
+
+def test_dask_local_cluster_gives_the_same_rows(local, tmp_path):
+    pytest.importorskip("distributed")
+    out, _ = local
+    dask = tmp_path / "dask"
+    screen(dask, "--scheduler", "local", "--workers", "2")
+    a, b = answers(out / "results.csv"), answers(dask / "results.csv")
+    assert a.keys() == b.keys()
+    for k in a:
+        for c in a[k]:
+            x, y = a[k][c], b[k][c]
+            try:
+                assert float(x) == pytest.approx(float(y), rel=1e-6), (k, c)
+            except ValueError:
+                assert x == y, (k, c)
+
+
+def test_a_killed_screen_resumes_with_no_pond_lost_or_duplicated(local, tmp_path):
+    out, _ = local
+    killed = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "reservoir_slosh.cli.main", "screen", str(INV), "--out", str(killed), "--record-config", str(REC),
+           "--workers", "1", "--no-plots"]  # fmt: skip
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    db = killed / "results.sqlite"
+    t0 = time.time()
+    n2 = 0
+    while time.time() - t0 < 300 and p.poll() is None:
+        try:
+            n2 = sqlite3.connect(db).execute("SELECT COUNT(*) FROM results WHERE tier = 2").fetchone()[0] if db.exists() else 0
+        except sqlite3.OperationalError:
+            n2 = 0
+        if n2 >= 1:
+            break
+        time.sleep(0.1)
+    os.killpg(p.pid, signal.SIGKILL)  # the screen and its worker
+    p.wait()
+    assert 1 <= n2 < 4, n2  # killed midway through Tier 2
+    s = screen(killed, "--resume", "--workers", "1")
+    assert s["tier2_skipped_resume"] == n2 and s["tier2_runs"] == 4 - n2
+    n, distinct = sqlite3.connect(db).execute("SELECT COUNT(*), COUNT(DISTINCT id || tier) FROM results").fetchone()
+    assert n == distinct == 6 + 4
+    a, b = answers(out / "results.csv"), answers(killed / "results.csv")
+    assert a.keys() == b.keys()
+    for k in a:
+        for c in ("tier2_verdict", "final_verdict", "verdict"):
+            assert a[k][c] == b[k][c]
+        if a[k]["runup_max_m"]:
+            assert float(a[k]["runup_max_m"]) == pytest.approx(float(b[k]["runup_max_m"]), rel=1e-6)
+
+
+def test_a_pond_whose_tier2_fails_is_reported_and_the_others_finish(tmp_path):
+    """S03's record column points to a broken file: its Tier 2 fails (errors.csv, the store, the
+    queue) with the cause; the other escalated ponds run."""
+    d = tmp_path / "inv"
+    d.mkdir()
+    shutil.copy(REC.parent / "RSN1106_KOBE_KJM000.AT2", d)
+    (d / "broken.AT2").write_text("PEER NGA STRONG MOTION DATABASE RECORD\nbroken\nACCELERATION TIME SERIES IN UNITS OF G\nNPTS=  100, DT= .0200 SEC\n0.1 0.2\n")
+    lines = INV.read_text().splitlines()
+    out_lines = [lines[0] + ",record"] + [ln + (",broken.AT2" if ln.startswith("S03") else ",RSN1106_KOBE_KJM000.AT2") for ln in lines[1:]]
+    (d / "inv.csv").write_text("\n".join(out_lines) + "\n")
+    (d / "rec.yaml").write_text("window_s: [2.0, 12.0]\nscale_to_pga_g: 0.5\nfile: RSN1106_KOBE_KJM000.AT2\n")
+    r = runner.invoke(app, ["screen", str(d / "inv.csv"), "--out", str(tmp_path / "o"), "--record-config", str(d / "rec.yaml"), "--json", "--no-plots"])
+    assert r.exit_code == 2, r.output  # a failed row or run: exit 2, the rest done
+    s = json.loads(r.stdout)
+    assert s["tier2_complete"] >= 2
+    errs = list(csv.DictReader(open(tmp_path / "o" / "errors.csv", encoding="utf-8")))
+    assert any(e["column"] == "record" and "NPTS" in e["why"] for e in errs), errs
+    q = {r_["id"]: r_ for r_ in csv.DictReader(open(tmp_path / "o" / "tier2_queue.csv", encoding="utf-8"))}
+    assert q["S03"]["status"].startswith("failed") and q["S06"]["status"] == "complete"
+    assert rows(tmp_path / "o" / "results.csv")["S03"]["final_verdict"] == "EXCEEDS"  # Tier 1's, where Tier 2 could not run
