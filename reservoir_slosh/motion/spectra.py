@@ -134,9 +134,8 @@ def linear_recurrence(lam, f) -> np.ndarray:
         F = np.zeros((P, nb * B), complex)
         F[:, :N] = f
         F = F.reshape(P, nb, B)
-        k1 = np.arange(1, B + 1)
-        S = np.cumsum(F * np.exp(-k1 * loglam)[:, None, :], axis=2)  # (P, nb, B)
-        up = np.exp(k1 * loglam)  # lam^(k+1), (P, B)
+        S = np.cumsum(F * _powers(-loglam, B)[:, None, :], axis=2)  # (P, nb, B)
+        up = _powers(loglam, B)  # lam^(k+1), (P, B)
         C = np.zeros((P, nb), complex)
         if nb > 1:
             Lam = up[:, -1]  # lam^B
@@ -147,6 +146,16 @@ def linear_recurrence(lam, f) -> np.ndarray:
                 C[:, i:] += Lam[:, None] ** (i - 1) * g[:, : nb - i]
         out[:, 1:] = ((C[:, :, None] + S) * up[:, None, :]).reshape(P, nb * B)[:, :N]
     return out[0] if one else out
+
+
+def _powers(loglam: np.ndarray, B: int, split: int = 64) -> np.ndarray:
+    """``exp(k loglam)`` for ``k = 1..B``, each row of ``loglam`` ``(P, 1)``: the products of two
+    short tables of exponentials (``split`` and ``B / split`` long), a complex multiply per entry
+    instead of a complex exponential, to an ulp of the direct exponential."""
+    m = B // split + 1  # m split >= B + 1: the table covers k = 0..B
+    lo = np.exp(np.arange(split) * loglam)  # (P, split): k mod split
+    hi = np.exp(np.arange(m) * split * loglam)  # (P, m): the multiples of split
+    return (hi[:, :, None] * lo[:, None, :]).reshape(loglam.shape[0], m * split)[:, 1 : B + 1]
 
 
 def _modal_inputs(omega, zeta: float, dt: float):
