@@ -115,7 +115,8 @@ def _render(s) -> None:
     for w in s.worst:
         t.add_row(str(w["id"]), str(w["name"]), f"{w['period_s']:.2f}", f"{w['wave_height_m']:.3f}", f"{w['freeboard_m']:.2f}", f"{w['utilisation']:.2f}", w["verdict"])
     con.print(t)
-    con.print(f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} in tier2_queue.csv (est. {s.tier2_budget_hours:.2f} h)")
+    est = f"{s.tier2_budget_hours:.1f} h" if s.tier2_budget_hours >= 1 else f"{3600 * s.tier2_budget_hours:.0f} s"
+    con.print(f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} in tier2_queue.csv (estimated {est})")
     if s.tier2_runs or s.tier2_skipped_resume:
         f = s.verdicts_by_tier.get("final", {})
         est = f" against an estimate of {s.tier2_estimate_s:.0f} s" if s.tier2_estimate_s else ""
