@@ -2,17 +2,20 @@
 
 Entry points: :func:`frequency` (natural modes of a section), :func:`assess` (Tier 1 of a
 config, a :class:`~reservoir_slosh.tier1.results.Tier1Result`), :func:`run_tier2` (Tier 2 of a
-config into a run folder), :func:`simulate` (an SPH scene). Each takes a validated config
+config into a run folder), :func:`simulate` (an SPH scene), :func:`check` (a config or scene
+validated in one pass, the cost guards included). Each takes a validated config
 (``config.py``) or domain objects, returns a typed result with ``to_json()`` and never prints.
 The builders below turn config blocks into domain objects (section, record, spectrum).
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from pathlib import Path as _Path
 
 from .errors import InputError
-from .geometry import Section, trapezoid_bottom_width
+from .geometry import LENGTH_RANGE_M, Section, trapezoid_bottom_width
+from .limits import Limits, enforce
 from .motion import design, site
 from .motion.readers import read_record
 from .profile_io import section_from_profile_file
@@ -62,6 +65,9 @@ def build_section(res: dict, base: _Path | None = None) -> Section:
     L = res.get("bottom_width")
     if L is None:
         W = res["surface_width"]
+        lo, hi = LENGTH_RANGE_M
+        if not lo <= W <= hi:
+            raise InputError("reservoir.surface_width", W, f"in [{lo:g}, {hi:g}] m (a physical reservoir section)")
         L = float(trapezoid_bottom_width(W, h, tl, tr))
         if L < -1e-9 * W:
             raise InputError(
@@ -122,7 +128,7 @@ def assess(cfg: dict, base: _Path | None = None, config_file=None) -> Tier1Resul
     """Tier 1 assessment of a validated config (``docs/tier1.md``)."""
     return tier1_assess(
         build_section(cfg["reservoir"], base), site_demand(cfg, base),
-        Tier1Settings.from_config(cfg["analysis"], cfg["ground_motion"]["record"]), cfg.get("name", ""),
+        Tier1Settings.from_config(cfg["analysis"], cfg["ground_motion"]["record"], cfg.get("limits")), cfg.get("name", ""),
         cfg["reservoir"].get("length"), provenance(cfg, config_file),
     )  # fmt: skip
 
@@ -145,9 +151,12 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
 
 def plan_tier2(cfg: dict, tier1: Tier1Result):
     """The Tier 2 plan (:class:`~reservoir_slosh.tier2.plan.Plan`) of a validated config with a record,
-    from its Tier 1 result: what the run will model, and its estimated cost."""
+    from its Tier 1 result: what the run will model, and its estimated cost (refused with a
+    :class:`~reservoir_slosh.limits.CostError` beyond the config's ``limits``)."""
     tier2_run.require_record(cfg)
-    return tier2_plan.make_plan(cfg, tier1, tier1.record.duration)
+    plan = tier2_plan.make_plan(cfg, tier1, tier1.record.duration)
+    enforce(plan.cost(), Limits.from_block(cfg.get("limits")), "tier2")
+    return plan
 
 
 def simulate(scene: dict, base: _Path | None = None, progress=None):
@@ -156,3 +165,105 @@ def simulate(scene: dict, base: _Path | None = None, progress=None):
     ex = scene["excitation"]
     rec = load_record(ex["record"], base, scene["section"]["azimuth_deg"]) if ex["type"] == "record" else None
     return run_scene(build_section(scene["section"], base), scene, rec, progress)
+
+
+# ---------------------------------------------------------------------- check
+@dataclass(frozen=True)
+class CheckReport:
+    """A valid config or scene (:func:`check`): its kind and the estimated cost of its runs."""
+
+    kind: str  # "assess" or "scene"
+    estimates: tuple  # CostEstimate of the exact FE solve, and of the SPH run where there is one
+
+
+def check(path) -> CheckReport:
+    """Validate a config or scene file as every command that runs it would, in one pass: each
+    field, the fields' combinations and the files they name, the section, the spectrum and the
+    records built from them, and the cost guards of ``limits`` (the exact FE solve; the Tier 2 plan
+    of a config with a record, from its Tier 1 result). Raises :class:`~reservoir_slosh.errors.InputErrors`
+    listing every problem with its full path; returns a :class:`CheckReport` otherwise."""
+    from . import config
+    from .errors import InputErrors
+    from .limits import CostError
+    from .rom.fem import estimate_cost
+
+    data, p = config.read_yaml(path, "config")
+    base = p.parent
+    kind = "assess" if isinstance(data, dict) and "reservoir" in data else "scene"
+    schema = config.SCHEMA if kind == "assess" else config.SCENE
+    cfg, errors = config.collect(data, schema, base)
+    sec_key = "reservoir" if kind == "assess" else "section"
+    section = None
+    if config.clean(errors, sec_key) and isinstance(cfg.get(sec_key), dict):
+        section = _rooted(errors, sec_key, lambda: build_section(cfg[sec_key], base))
+    records = {"ground_motion.record": ("ground_motion", "record"), "ground_motion.vertical": ("ground_motion", "vertical"),
+               "excitation.record": ("excitation", "record")}  # fmt: skip
+    record = None
+    for path_, (blk, key) in records.items():
+        rec = (cfg.get(blk) or {}).get(key) if isinstance(cfg.get(blk), dict) else None
+        if rec is not None and config.clean(errors, path_):
+            az = cfg[sec_key]["azimuth_deg"] if section is not None and key != "vertical" else 0.0
+            r = _rooted(errors, path_, lambda: load_record(rec, base, az))
+            record = r if key != "vertical" else record
+    gm = cfg.get("ground_motion") if kind == "assess" else None
+    if isinstance(gm, dict) and gm.get("spectrum") is not None and config.clean(errors, "ground_motion.spectrum"):
+        _rooted(errors, "ground_motion.spectrum", lambda: build_spectrum(gm["spectrum"], base))
+    estimates = []
+    if section is not None and not errors:
+        lim = Limits.from_block(cfg.get("limits"))
+        n_modes = cfg["analysis"]["modes"] if kind == "assess" else max(3, cfg["excitation"]["mode"])
+        est = estimate_cost(section, n_modes)
+        estimates.append(est)
+        try:
+            enforce(est, lim, "tier1")
+            if kind == "assess" and record is not None:
+                plan = plan_tier2(cfg, assess(cfg, base))
+                estimates.append(plan.cost())
+            elif kind == "scene":
+                estimates.append(_scene_estimate(cfg, section, record, lim))
+        except CostError as e:
+            errors.append(e)
+        except (InputError, InputErrors) as e:
+            errors += _as_list(e)
+    if errors:
+        raise InputErrors(_unique(errors))
+    return CheckReport(kind, tuple(estimates))
+
+
+def _scene_estimate(scene: dict, section: Section, record, limits):
+    from .rom.modes import natural_modes
+    from .sph.settings import from_block
+    from .tier2.scene_run import excitation_duration, scene_cost
+
+    res = scene["resolution"]
+    dx = res["spacing_m"] or section.depth / res["particles_per_depth"]
+    modal = natural_modes(section, "exact", max(3, scene["excitation"]["mode"]), limits=limits)
+    est = scene_cost(section, dx, from_block(dict(scene["settings"], scheme=scene["scheme"])), excitation_duration(scene, modal, record))
+    enforce(est, limits, "tier2")
+    return est
+
+
+def _as_list(e) -> list:
+    from .errors import InputErrors
+
+    return list(e.errors) if isinstance(e, InputErrors) else [e]
+
+
+def _rooted(errors: list, root: str, build):
+    """``build()``, its errors appended to ``errors`` with their fields under ``root`` (None then)."""
+    from .errors import InputErrors, rooted
+
+    try:
+        return build()
+    except (InputError, InputErrors) as e:
+        errors += [rooted(x, root) for x in _as_list(e)]
+        return None
+
+
+def _unique(errors: list) -> list:
+    seen, out = set(), []
+    for e in errors:
+        if (e.field, str(e)) not in seen:
+            seen.add((e.field, str(e)))
+            out.append(e)
+    return out

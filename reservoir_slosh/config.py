@@ -9,6 +9,7 @@ each with its path, e.g. ``reservoir.depth: must be > 0 m, got -3``.
 from __future__ import annotations
 
 import math
+import re
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
@@ -31,6 +32,8 @@ class F:
 
 
 REQUIRED = object()
+#: a number written in a way YAML 1.1 leaves as text (``1e7``, ``+3``)
+_NUMBER = re.compile(r"[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?")
 
 
 def gt(lo):
@@ -39,6 +42,22 @@ def gt(lo):
 
 def ge(lo):
     return lambda v: None if v >= lo else f">= {lo:g}"
+
+
+def within(lo, hi, open_lo=False, open_hi=False):
+    """A range check with either end open or closed."""
+
+    def c(v):
+        ok = (lo < v if open_lo else lo <= v) and (v < hi if open_hi else v <= hi)
+        return None if ok else f"in {'(' if open_lo else '['}{lo:g}, {hi:g}{')' if open_hi else ']'}"
+
+    return c
+
+
+def jra_level(v):
+    from .motion.design import jra_level as norm
+
+    return None if norm(v) is not None else "1, 2-I or 2-II"
 
 
 def between(lo, hi, open_hi=False):
@@ -55,7 +74,7 @@ RECORD = {
     "components_azimuth_deg": F("list", [0.0, 90.0], "deg", "Azimuths of file and file_2 (clockwise from north)."),
     "format": F("choice", "auto", "", "File format.", choices=("auto", "knet", "at2", "columns")),
     "units": F("choice", None, "", "Units of a column file.", choices=("g", "gal", "m/s2")),
-    "dt": F("number", None, "s", "Time step of a column file without a time column.", gt(0)),
+    "dt": F("number", None, "s", "Time step of a column file without a time column.", within(1e-5, 1.0)),
     "column": F("int", None, "", "0-based acceleration column of a column file.", ge(0)),
     "time_column": F("int", None, "", "0-based time column of a column file.", ge(0)),
     "baseline": F("int", 0, "", "Baseline removal: 0 mean, 1 linear, 2 quadratic.", between(0, 2)),
@@ -68,18 +87,18 @@ RECORD = {
 
 SPECTRUM = {
     "type": F("choice", REQUIRED, "", "Spectrum type.", choices=("jra", "eurocode8", "asce7", "table")),
-    "level": F("str", "2-I", "", "JRA: 1, 2-I or 2-II."),
+    "level": F("str", "2-I", "", "JRA: 1, 2-I or 2-II.", jra_level),
     "ground": F("str", None, "", "Ground type: JRA I-III (default II); Eurocode 8 A-E (default B)."),
     "zone": F("choice", "A", "", "JRA zone (c_Z: A 1.0, B 0.85, C 0.7).", choices=("A", "B", "C")),
     "ec8_type": F("int", 1, "", "Eurocode 8 spectrum type 1 or 2.", between(1, 2)),
-    "agR_g": F("number", None, "g", "Eurocode 8 reference PGA on rock.", between(0.0, 2.0)),
+    "agR_g": F("number", None, "g", "Eurocode 8 reference PGA on rock.", within(0.0, 2.0, True, True)),
     "importance": F("choice", "II", "", "Eurocode 8 importance class.", choices=("I", "II", "III", "IV")),
-    "SDS_g": F("number", None, "g", "ASCE 7 S_DS.", gt(0)),
-    "SD1_g": F("number", None, "g", "ASCE 7 S_D1.", gt(0)),
-    "TL_s": F("number", None, "s", "ASCE 7 long-period transition T_L.", gt(0)),
+    "SDS_g": F("number", None, "g", "ASCE 7 S_DS.", within(0.0, 5.0, open_lo=True)),
+    "SD1_g": F("number", None, "g", "ASCE 7 S_D1.", within(0.0, 5.0, open_lo=True)),
+    "TL_s": F("number", None, "s", "ASCE 7 long-period transition T_L.", within(1.0, 100.0, open_lo=True)),
     "file": F("str", None, "", "Spectrum table file (period [s], Sa), relative to the config file."),
     "units": F("choice", "g", "", "Units of the table's Sa.", choices=("g", "gal", "m/s2")),
-    "damping": F("number", 0.05, "", "Damping ratio the table is given at.", between(0.0, 0.5)),
+    "damping": F("number", 0.05, "", "Damping ratio the table is given at.", within(0.0, 0.5, True, True)),
 }
 
 
@@ -97,6 +116,13 @@ def _sph_numerics(alpha: tuple, cfl: tuple, c0: str) -> dict:
         "threads": F("threads", "auto", "", "Threads of the SPH run: auto (chosen by measurement as it runs, docs/sph.md) or a number; "
                      "--threads overrides it, RESERVOIR_SLOSH_THREADS applies when it is auto."),
     }
+
+LIMITS = {
+    "max_memory_gb": F("number", 4.0, "GB", "Refuse a solve (Tier 1 exact FE or an SPH run) whose estimated peak memory is over this.", gt(0)),
+    "max_tier1_time_s": F("number", 600.0, "s", "Refuse an exact FE solve whose estimated time is over this.", gt(0)),
+    "max_tier2_time_h": F("number", 24.0, "h", "Refuse an SPH run whose estimated time (one core) is over this.", gt(0)),
+    "max_disk_gb": F("number", 20.0, "GB", "Refuse an SPH run whose snapshots would take more disk than this.", gt(0)),
+}
 
 SCHEMA = {
     "name": F("str", "", "", "A name for the reservoir (shown in reports)."),
@@ -169,6 +195,7 @@ SCHEMA = {
             "vtk": F("bool", False, "", "Write the snapshots as VTK files (ParaView)."),
         },
     ),
+    "limits": F("map", {}, doc="Cost guards: work estimated beyond these is refused before it starts (reservoir_slosh.limits).", sub=LIMITS),
 }
 
 
@@ -217,6 +244,8 @@ def _validate_value(v, f: F, p: str, errors):
             errors.append(InputError(p, v, "true or false"))
         return v
     if f.kind in ("number", "int"):
+        if isinstance(v, str) and _NUMBER.fullmatch(v.strip()):
+            v = float(v)  # YAML 1.1 reads 1e7 (no dot, no sign on the exponent) as text
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             errors.append(InputError(p, v, "a number" + unit))
             return None
@@ -258,6 +287,10 @@ def _validate_value(v, f: F, p: str, errors):
     if f.kind == "str":
         if not isinstance(v, (str, int, float)) or isinstance(v, bool):
             errors.append(InputError(p, v, "a text value"))
+        elif f.check:
+            msg = f.check(v)
+            if msg:
+                errors.append(InputError(p, v, msg))
         return str(v)
     raise AssertionError(f.kind)
 
@@ -282,18 +315,58 @@ def _join(path: str, key: str) -> str:
 
 
 def read_yaml(path: str | Path, what: str) -> tuple[Any, Path]:
-    """The YAML document of ``path`` and its path (``what`` names it in errors)."""
+    """The YAML document of ``path`` and its path (``what`` names it in errors). The file may be
+    in any encoding :func:`~reservoir_slosh.textio.read_text` accepts; a key given twice in one
+    mapping is an error (YAML would silently keep the last)."""
     import yaml
+
+    from .textio import read_text
 
     p = Path(path)
     if not p.is_file():
-        raise InputError(what, str(p), "an existing YAML file")
+        raise InputError(what, str(p), "an existing YAML file" + (" (this is a folder)" if p.is_dir() else ""))
+    text = read_text(p, what)
     try:
-        return yaml.safe_load(p.read_text(encoding="utf-8")), p
+        return yaml.load(text, Loader=_loader()), p
     except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None)
+        mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
         where = f"line {mark.line + 1}" if mark else what
-        raise InputError(where, getattr(e, "problem", str(e)), "valid YAML", source=str(p)) from None
+        raise InputError(where, getattr(e, "problem", None) or str(e).splitlines()[0], "valid YAML", source=str(p)) from None
+    except RecursionError:
+        raise InputError(what, "nesting too deep", "a YAML config (docs/config.md)", source=str(p)) from None
+
+
+_LOADER = None
+
+
+def _loader():
+    """yaml's safe loader, refusing a key that appears twice in one mapping."""
+    global _LOADER
+    if _LOADER is None:
+        import yaml
+
+        class Loader(yaml.SafeLoader):
+            pass
+
+        def mapping(loader, node, deep=False):
+            seen = set()
+            for key_node, _ in node.value:
+                key = loader.construct_object(key_node, deep=deep)
+                try:
+                    dup = key in seen
+                except TypeError:  # an unhashable key: the constructor reports it
+                    dup = False
+                if dup:
+                    raise yaml.constructor.ConstructorError(None, None, f"the key {key!r} is given twice", key_node.start_mark)
+                try:
+                    seen.add(key)
+                except TypeError:
+                    pass
+            return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+        Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
+        _LOADER = Loader
+    return _LOADER
 
 
 def load_any(path: str | Path) -> tuple[str, dict, Path]:
@@ -306,69 +379,143 @@ def load_any(path: str | Path) -> tuple[str, dict, Path]:
 
 
 def load(path: str | Path) -> tuple[dict, Path]:
-    """Read and validate a YAML config; returns the resolved dict and the config's folder."""
+    """Read and validate a YAML config; returns the resolved dict and the config's folder. Every
+    problem of the fields and of their combinations is reported at once (:class:`InputErrors`)."""
     data, p = read_yaml(path, "config")
-    cfg = validate(data)
-    check_cross_fields(cfg, p.parent)
+    cfg, errs = collect(data, SCHEMA, p.parent)
+    if errs:
+        raise InputErrors(errs)
     return cfg, p.parent
 
 
+def collect(data: Any, schema: dict, base: Path) -> tuple[dict, list[InputError]]:
+    """``data`` validated against ``schema`` (``SCHEMA`` or ``SCENE``) with defaults filled in, and
+    every problem found: each field on its own, then the checks that combine fields or read the
+    files a config names (relative to ``base``) for every block whose own fields are valid."""
+    errors: list[InputError] = []
+    cfg = validate_block(data, schema, "", errors)
+    if isinstance(data, dict):
+        errors += (cross_field_errors if schema is SCHEMA else scene_cross_field_errors)(cfg, base, errors)
+    return cfg, errors
+
+
 def check_cross_fields(cfg: dict, base: Path) -> None:
-    """The checks that involve several fields or the files a config names (relative to ``base``)."""
-    errs = []
-    r = cfg["reservoir"]
-    if r["profile"] is None:
-        if r["depth"] is None:
-            errs.append(InputError("reservoir.depth", "missing", "given (> 0 m) unless reservoir.profile is used"))
-        if (r["bottom_width"] is None) == (r["surface_width"] is None):
-            errs.append(InputError("reservoir.bottom_width", "both or neither of bottom_width/surface_width", "exactly one of them"))
-    else:
-        if r["water_level"] is None:
-            errs.append(InputError("reservoir.water_level", "missing", "given with reservoir.profile"))
-        if not (base / r["profile"]).is_file():
-            errs.append(InputError("reservoir.profile", r["profile"], "an existing file (relative to the config)"))
-    gm = cfg["ground_motion"]
-    if (gm["spectrum"] is None) == (gm["record"] is None):
-        errs.append(InputError("ground_motion", "both or neither of spectrum/record", "exactly one of spectrum or record"))
-    sp = gm["spectrum"]
-    if sp is not None:
-        need = {"eurocode8": ["agR_g"], "asce7": ["SDS_g", "SD1_g", "TL_s"], "table": ["file"], "jra": []}[sp["type"]]
-        for k in need:
-            if sp[k] is None:
-                errs.append(InputError(f"ground_motion.spectrum.{k}", "missing", f"given for type {sp['type']}"))
-        if sp["type"] == "table" and sp["file"] and not (base / sp["file"]).is_file():
-            errs.append(InputError("ground_motion.spectrum.file", sp["file"], "an existing file (relative to the config)"))
-    rec = gm["record"]
-    if rec is not None:
-        for k in ("file", "file_2"):
-            if rec[k] is not None and not (base / rec[k]).is_file():
-                errs.append(InputError(f"ground_motion.record.{k}", rec[k], "an existing file (relative to the config)"))
-        if rec["scale_to_pga"] is not None and rec["scale_to_pga_g"] is not None:
-            errs.append(InputError("ground_motion.record.scale_to_pga", "both scale_to_pga and scale_to_pga_g", "only one of them"))
-        if rec["bandpass_hz"] is not None and len(rec["bandpass_hz"]) != 2:
-            errs.append(InputError("ground_motion.record.bandpass_hz", rec["bandpass_hz"], "[f_low, f_high]"))
-        errs += _window_errors(rec, "ground_motion.record")
-    vert = gm.get("vertical")
-    if vert is not None:
-        if rec is None:
-            errs.append(InputError("ground_motion.vertical", "given without a horizontal record", "ground_motion.record as well"))
-        if not (base / vert["file"]).is_file():
-            errs.append(InputError("ground_motion.vertical.file", vert["file"], "an existing file (relative to the config)"))
-        errs += _window_errors(vert, "ground_motion.vertical")
-    t2 = cfg["tier2"]
-    if t2["min_particles_per_depth"] > t2["max_particles_per_depth"]:
-        errs.append(InputError("tier2.min_particles_per_depth", t2["min_particles_per_depth"], f"<= tier2.max_particles_per_depth ({t2['max_particles_per_depth']:g})"))
-    if t2["stations_x_m"] is not None and not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in t2["stations_x_m"]):
-        errs.append(InputError("tier2.stations_x_m", t2["stations_x_m"], "a list of numbers (m)"))
+    """Raise :class:`InputErrors` for every problem of :func:`cross_field_errors`."""
+    errs = cross_field_errors(cfg, base, [])
     if errs:
         raise InputErrors(errs)
+
+
+def clean(errors: list, path: str) -> bool:
+    """True if none of ``errors`` is at ``path`` or below it."""
+    return not any(e.field == path or e.field.startswith(path + ".") for e in errors)
+
+
+def _complete(cfg: dict, key: str, schema: dict, errors: list, path: str | None = None):
+    """The block ``cfg[key]`` if it validated into a full mapping with no errors of its own, else None."""
+    blk = cfg.get(key)
+    path = path or key
+    if not isinstance(blk, dict) or not clean(errors, path) or set(blk) != set(schema):
+        return None
+    return blk
+
+
+def cross_field_errors(cfg: dict, base: Path, errors: list) -> list[InputError]:
+    """The checks of an assessment config that involve several fields or the files it names
+    (relative to ``base``), for every block with no field errors (``errors``)."""
+    errs: list[InputError] = []
+    r = _complete(cfg, "reservoir", SCHEMA["reservoir"].sub, errors)
+    if r is not None:
+        errs += _section_errors(r, base, "reservoir")
+    gm = cfg.get("ground_motion")
+    if isinstance(gm, dict) and clean(errors, "ground_motion"):
+        if (gm.get("spectrum") is None) == (gm.get("record") is None):
+            errs.append(InputError("ground_motion", "both or neither of spectrum/record", "exactly one of spectrum or record"))
+    gsub = SCHEMA["ground_motion"].sub
+    if isinstance(gm, dict):
+        sp = _complete(gm, "spectrum", gsub["spectrum"].sub, errors, "ground_motion.spectrum")
+        if sp is not None:
+            errs += _spectrum_errors(sp, base, "ground_motion.spectrum")
+        rec = _complete(gm, "record", gsub["record"].sub, errors, "ground_motion.record")
+        if rec is not None:
+            errs += _record_errors(rec, base, "ground_motion.record", "the config")
+        vert = _complete(gm, "vertical", gsub["vertical"].sub, errors, "ground_motion.vertical")
+        if vert is not None:
+            if gm.get("record") is None:
+                errs.append(InputError("ground_motion.vertical", "given without a horizontal record", "ground_motion.record as well"))
+            errs += _record_errors(vert, base, "ground_motion.vertical", "the config")
+    t2 = _complete(cfg, "tier2", SCHEMA["tier2"].sub, errors)
+    if t2 is not None:
+        if t2["min_particles_per_depth"] > t2["max_particles_per_depth"]:
+            errs.append(InputError("tier2.min_particles_per_depth", t2["min_particles_per_depth"],
+                                   f"<= tier2.max_particles_per_depth ({t2['max_particles_per_depth']:g})"))  # fmt: skip
+        if t2["stations_x_m"] is not None and not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in t2["stations_x_m"]):
+            errs.append(InputError("tier2.stations_x_m", t2["stations_x_m"], "a list of numbers (m)"))
+    return errs
+
+
+def _section_errors(r: dict, base: Path, path: str) -> list[InputError]:
+    errs = []
+    if r["profile"] is None:
+        if r["depth"] is None:
+            errs.append(InputError(f"{path}.depth", "missing", f"given (> 0 m) unless {path}.profile is used"))
+        if (r["bottom_width"] is None) == (r["surface_width"] is None):
+            errs.append(InputError(f"{path}.bottom_width", "both or neither of bottom_width/surface_width", "exactly one of them"))
+    else:
+        if r["water_level"] is None:
+            errs.append(InputError(f"{path}.water_level", "missing", f"given with {path}.profile"))
+        if not (base / r["profile"]).is_file():
+            errs.append(InputError(f"{path}.profile", r["profile"], "an existing file (relative to the config)"))
+    return errs
+
+
+#: the ground types of each spectrum that has them
+GROUND_TYPES = {"jra": ("I", "II", "III"), "eurocode8": ("A", "B", "C", "D", "E")}
+
+
+def _spectrum_errors(sp: dict, base: Path, path: str) -> list[InputError]:
+    errs = []
+    t = sp["type"]
+    need = {"eurocode8": ["agR_g"], "asce7": ["SDS_g", "SD1_g", "TL_s"], "table": ["file"], "jra": []}[t]
+    for k in need:
+        if sp[k] is None:
+            errs.append(InputError(f"{path}.{k}", "missing", f"given for type {t}"))
+    if t in GROUND_TYPES and sp["ground"] is not None:
+        g = str(sp["ground"]).upper()
+        g = {"1": "I", "2": "II", "3": "III"}.get(g, g) if t == "jra" else g
+        if g not in GROUND_TYPES[t]:
+            errs.append(InputError(f"{path}.ground", sp["ground"], f"one of {', '.join(GROUND_TYPES[t])} for type {t}"))
+    if t == "table" and sp["file"] and not (base / sp["file"]).is_file():
+        errs.append(InputError(f"{path}.file", sp["file"], "an existing file (relative to the config)"))
+    return errs
+
+
+def _record_errors(rec: dict, base: Path, path: str, relative_to: str) -> list[InputError]:
+    errs = []
+    for k in ("file", "file_2"):
+        if k in rec and rec[k] is not None and not (base / rec[k]).is_file():
+            errs.append(InputError(f"{path}.{k}", rec[k], f"an existing file (relative to {relative_to})"))
+    if rec["scale_to_pga"] is not None and rec["scale_to_pga_g"] is not None:
+        errs.append(InputError(f"{path}.scale_to_pga", "both scale_to_pga and scale_to_pga_g", "only one of them"))
+    bp = rec["bandpass_hz"]
+    if bp is not None and not (len(bp) == 2 and all(v is None or (_is_number(v) and v > 0) for v in bp)):
+        errs.append(InputError(f"{path}.bandpass_hz", bp, "[f_low, f_high] in Hz (either may be null)"))
+    az = rec["components_azimuth_deg"]
+    if az is not None and not (len(az) == 2 and all(_is_number(v) and math.isfinite(v) for v in az)):
+        errs.append(InputError(f"{path}.components_azimuth_deg", az, "two azimuths in degrees"))
+    errs += _window_errors(rec, path)
+    return errs
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
 
 
 def _window_errors(rec: dict, path: str) -> list:
     w = rec.get("window_s")
     if w is None:
         return []
-    ok = len(w) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in w) and 0 <= w[0] < w[1]
+    ok = len(w) == 2 and all(_is_number(v) and math.isfinite(v) for v in w) and 0 <= w[0] < w[1]
     return [] if ok else [InputError(f"{path}.window_s", w, "[t_start, t_end] with 0 <= t_start < t_end (s)")]
 
 
@@ -431,28 +578,38 @@ SCENE = {
             ),
         },
     ),
+    "limits": F("map", {}, doc="Cost guards (same fields as the assessment's limits).", sub=LIMITS),
 }
 
 
 def load_scene(path: str | Path) -> tuple[dict, Path]:
-    """Read and validate an SPH scene YAML (schema ``SCENE``)."""
+    """Read and validate an SPH scene YAML (schema ``SCENE``); every problem at once."""
     data, p = read_yaml(path, "scene")
-    cfg = validate(data, SCENE)
-    ex = cfg["excitation"]
-    errs = []
-    if ex["type"] == "free_decay" and ex["amplitude_m"] is None:
-        errs.append(InputError("excitation.amplitude_m", "missing", "given for free_decay (m)"))
-    if ex["type"] == "harmonic":
-        for k in ("amplitude_m", "period_s", "duration_s"):
-            if ex[k] is None:
-                errs.append(InputError(f"excitation.{k}", "missing", "given for harmonic"))
-    if ex["type"] == "record":
-        if ex["record"] is None:
-            errs.append(InputError("excitation.record", "missing", "a record block for type record"))
-        elif not (p.parent / ex["record"]["file"]).is_file():
-            errs.append(InputError("excitation.record.file", ex["record"]["file"], "an existing file (relative to the scene)"))
-    if cfg["section"]["freeboard"] is None:
-        errs.append(InputError("section.freeboard", "missing", "given (m): the walls reach the crest"))
+    cfg, errs = collect(data, SCENE, p.parent)
     if errs:
         raise InputErrors(errs)
     return cfg, p.parent
+
+
+def scene_cross_field_errors(cfg: dict, base: Path, errors: list) -> list[InputError]:
+    """The checks of a scene that involve several fields or the files it names."""
+    errs: list[InputError] = []
+    sec = _complete(cfg, "section", SCENE["section"].sub, errors)
+    if sec is not None:
+        errs += _section_errors(sec, base, "section")
+        if sec["freeboard"] is None:
+            errs.append(InputError("section.freeboard", "missing", "given (m): the walls reach the crest"))
+    ex = _complete(cfg, "excitation", SCENE["excitation"].sub, errors)
+    if ex is not None:
+        if ex["type"] == "free_decay" and ex["amplitude_m"] is None:
+            errs.append(InputError("excitation.amplitude_m", "missing", "given for free_decay (m)"))
+        if ex["type"] == "harmonic":
+            for k in ("amplitude_m", "period_s", "duration_s"):
+                if ex[k] is None:
+                    errs.append(InputError(f"excitation.{k}", "missing", "given for harmonic"))
+        if ex["type"] == "record":
+            if ex["record"] is None:
+                errs.append(InputError("excitation.record", "missing", "a record block for type record"))
+            else:
+                errs += _record_errors(ex["record"], base, "excitation.record", "the scene")
+    return errs

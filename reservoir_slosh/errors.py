@@ -46,6 +46,19 @@ class SolverError(ReservoirSloshError, RuntimeError):
     """A numerical method failed; the message says why and what to try."""
 
 
+def rooted(e: InputError, root: str) -> InputError:
+    """``e`` with its field under the config path ``root``: ``spectrum.level`` from the spectrum
+    builder becomes ``ground_motion.spectrum.level``. An error that names a file (``source``), or
+    whose field already starts with ``root``, is returned as it is."""
+    if e.source or e.field == root or e.field.startswith(root + "."):
+        return e
+    last = root.rsplit(".", 1)[-1]
+    head, _, tail = e.field.partition(".")
+    field = f"{root}.{tail}" if head == last and tail else root if head == last else f"{root}.{e.field}"
+    out = InputError(field, e.value, e.expected)
+    return out
+
+
 def _fmt(value: object) -> str:
     if isinstance(value, float):
         return f"{value:g}"

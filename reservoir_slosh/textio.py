@@ -15,8 +15,9 @@ from pathlib import Path
 from .errors import InputError
 
 ENCODINGS = ("utf-8", "utf-16", "cp932")
-#: text files beyond this size are refused (a 150,000-row inventory is about 15 MB)
-MAX_TEXT_BYTES = 1 << 30
+#: text files beyond this size are refused (a 150,000-row inventory is about 15 MB, a
+#: 100-second record at 100 Hz about 0.2 MB)
+MAX_TEXT_BYTES = 256 << 20
 
 
 def read_text(path, what: str, encoding: str | None = None, fallback: str | None = None) -> str:

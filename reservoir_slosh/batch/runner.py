@@ -132,11 +132,13 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
     settings = Settings(damping=o.damping, marginal=o.marginal, base=str(Path(inventory).resolve().parent))
     inv, ref_errors = _check_references(inv, settings)
     errors = sorted(errors + ref_errors, key=lambda e: e.row)
-    folder.claim()  # without --resume the previous screen's own files (its store included) are removed
-    folder.record(*OUTPUTS)
-    store = Store(out / "results.sqlite")
+    # connect before anything is written: an unreachable scheduler leaves the folder as it was
     client, owned = dask_client(scheduler, o.workers) if scheduler is not None else (None, False)
+    store = None
     try:
+        folder.claim()  # without --resume the previous screen's own files (its store included) are removed
+        folder.record(*OUTPUTS)
+        store = Store(out / "results.sqlite")
         hashes = row_hashes(inv.raw, settings.key())
         todo = _todo(inv, hashes, store, resume)
         mem, failed = _execute(inv, settings, todo, o.chunk_size, hashes, store, client, progress)
@@ -156,7 +158,8 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
         folder.record(status="complete")
         return result
     finally:
-        store.close()
+        if store is not None:
+            store.close()
         if owned:
             client.close()
 
@@ -179,8 +182,8 @@ def dask_client(scheduler, workers: int | None = None):
         if os.path.isfile(scheduler):
             return Client(scheduler_file=scheduler, timeout="10s"), True
         return Client(scheduler, timeout="10s"), True
-    except (OSError, TimeoutError, ValueError) as e:
-        raise InputError("--scheduler", scheduler, f"a reachable Dask scheduler address or scheduler file ({type(e).__name__}: {e})") from None
+    except Exception as e:  # noqa: BLE001 -- refused, timed out, a malformed address, or garbage from something that is not Dask
+        raise InputError("--scheduler", scheduler, f"a reachable Dask scheduler address or scheduler file ({type(e).__name__}: {str(e)[:200]})") from None
 
 
 def _closing(client, cluster):

@@ -20,6 +20,7 @@ import numpy as np
 from ..errors import InputError, SolverError
 from ..geometry import Section, trapezoid_surface_width
 from ..rom import equivalent, table
+from ..limits import CostError
 from ..rom.modes import FORMULA_WARNING_PCT, natural_modes
 from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT, nonlinearity, utilisation, verdicts
 from . import references
@@ -74,7 +75,8 @@ def _modes(inv: Inventory, g: float):
         try:
             r = natural_modes(Section.trapezoid(L[k], h[k], tl[k], tr[k]), "exact", 3, g)
         except (InputError, SolverError) as e:  # one row's section never stops the others
-            failed.append((k, "section", f"L={L[k]:g} h={h[k]:g}", getattr(e, "expected", str(e))))
+            why = str(e) if isinstance(e, CostError) else getattr(e, "expected", str(e))
+            failed.append((k, "section", f"L={L[k]:g} h={h[k]:g}", why))
             continue
         for j, md in enumerate(r.modes):
             w[j, k] = md.omega_rad_s

@@ -113,7 +113,9 @@ def render_tier1(r, out) -> None:
     mc = r.comparison
     con.print(
         f"equivalent tank: T1 = {mc.equivalent_period_1_s:.3f} s (exact {mc.period_1_s:.3f} s, formula error "
-        f"{mc.formula_error_omega_1_pct:+.2f} % in omega), PSa {mc.psa_change_pct:+.1f} %, verdict {mc.equivalent_verdict}"
+        f"{mc.formula_error_omega_1_pct:+.2f} % in omega), PSa "
+        + ("unchanged (no demand at T1)" if mc.psa_change_pct is None else f"{mc.psa_change_pct:+.1f} %")
+        + f", verdict {mc.equivalent_verdict}"
     )
     if r.time_history is not None:
         pk = r.time_history.peaks()

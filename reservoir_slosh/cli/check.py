@@ -10,18 +10,16 @@ from .common import console, handle_errors
 
 
 @handle_errors
-def check(config_file: Path = typer.Argument(..., metavar="CONFIG", help="Assessment config (YAML).")):
-    """Validate a config (every problem reported at once) without running it."""
-    from .. import api, config
+def check(config_file: Path = typer.Argument(..., metavar="CONFIG", help="Assessment config or SPH scene (YAML).")):
+    """Validate a config or scene in one pass (every problem with its path, the files it names, the
+    cost guards of its limits) without running it."""
+    from .. import api
 
-    cfg, base = config.load(config_file)
-    api.build_section(cfg["reservoir"], base)
-    gm = cfg["ground_motion"]
-    if gm["spectrum"] is not None:
-        api.build_spectrum(gm["spectrum"], base)
-    else:
-        api.load_record(gm["record"], base, cfg["reservoir"]["azimuth_deg"])
-    console().print(f"ok: {config_file} is valid", style="green")
+    report = api.check(config_file)
+    con = console()
+    con.print(f"ok: {config_file} is a valid {'assessment config' if report.kind == 'assess' else 'SPH scene'}", style="green")
+    for est in report.estimates:
+        con.print(f"  {est.describe()}")
 
 
 def schema():

@@ -14,6 +14,7 @@ EXIT_BAD_INPUT = 2
 EXIT_EXCEEDS = 3
 EXIT_FAILED = 4
 EXIT_INTERRUPTED = 130
+EXIT_INTERNAL = 1  # a defect of the tool (never expected; the fuzz test fails on it)
 
 STATE = {"debug": False}
 
@@ -49,15 +50,51 @@ def handle_errors(fn):
         except KeyboardInterrupt:
             console(stderr=True).print("interrupted (Ctrl-C): nothing half-written was kept", markup=False)
             raise typer.Exit(EXIT_INTERRUPTED) from None
+        except OSError as e:  # the file system refused: a full disk, a permission, a path too long
+            where = f"{e.filename}: " if getattr(e, "filename", None) else ""
+            _report(e, "error", f"{where}{e.strerror or e}")
+            raise typer.Exit(EXIT_BAD_INPUT) from None
+        except MemoryError as e:
+            _report(e, "failed", f"out of memory ({e}); the cost guards of 'limits' (docs/config.md) did not foresee this run")
+            raise typer.Exit(EXIT_FAILED) from None
+        except Exception as e:  # noqa: BLE001 -- a defect: one line for the user, the traceback with --debug
+            _report(e, "failed", f"internal error ({type(e).__name__}: {str(e)[:300]}); please report it with the input "
+                    "(--debug shows the traceback)")  # fmt: skip
+            raise typer.Exit(EXIT_INTERNAL) from None
 
     return wrapper
 
 
-def _report(e: Exception, word: str) -> None:
+def _report(e: Exception, word: str, msg: str | None = None) -> None:
+    """Print ``msg`` (default: the exception's message) line by line after ``word``."""
     if STATE["debug"]:
         traceback.print_exception(e, file=sys.stderr)
-    msg = str(e)
+    msg = str(e) if msg is None else msg
     lines = msg.splitlines() or [msg]
     err = console(stderr=True)
     for line in lines:
         err.print(f"{word}: {line}", style="bold red")
+
+
+#: figure formats the renderers write (matplotlib's, by the file's suffix)
+PLOT_FORMATS = ("png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", "tiff", "webp")
+
+
+def plot_path(path, option: str = "--plot"):
+    """A figure file the user named: a known format by its suffix, in a folder that exists and
+    is writable, not a folder itself (InputError otherwise, before any work is done)."""
+    import os
+    from pathlib import Path
+
+    p = Path(path)
+    suffix = p.suffix.lower().lstrip(".")
+    if suffix not in PLOT_FORMATS:
+        raise InputError(option, str(p), "a figure file ending in ." + ", .".join(PLOT_FORMATS))
+    if p.is_dir():
+        raise InputError(option, str(p), "a file name (this is a folder)")
+    parent = p.parent if str(p.parent) else Path(".")
+    if not parent.is_dir():
+        raise InputError(option, str(p), f"a file in an existing folder ({parent} does not exist)")
+    if not os.access(parent, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
+        raise InputError(option, str(p), f"a file the tool may write ({parent} is not writable)")
+    return p

@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 from typing import Optional
 
 import typer
 
-from .common import console, handle_errors
+from .common import console, handle_errors, plot_path
 
 
 @handle_errors
@@ -21,6 +22,8 @@ def frequency(
     method: str = typer.Option("exact", "--method", "-m", help="exact | table | equivalent | all"),
     modes: int = typer.Option(3, "--modes", "-n", help="Number of modes (1-20; table: 1-3)."),
     resolution: Optional[int] = typer.Option(None, "--resolution", help="FE resolution for exact (default 5)."),
+    max_memory_gb: float = typer.Option(4.0, "--max-memory-gb", help="Refuse an exact FE solve estimated to need more memory [GB]."),
+    max_tier1_time_s: float = typer.Option(600.0, "--max-tier1-time-s", help="Refuse an exact FE solve estimated to take longer [s]."),
     json_out: bool = typer.Option(False, "--json", help="Print the result as one JSON object."),
     plot: Optional[Path] = typer.Option(None, "--plot", help="Write a PNG of the section and mode shapes."),
 ):
@@ -29,7 +32,10 @@ def frequency(
     from ..errors import InputError
     from ..geometry import Section
     from ..jsonio import dumps
+    from ..limits import Limits
 
+    if plot is not None:
+        plot = plot_path(plot)
     if profile is not None:
         if water_level is None:
             raise InputError("--water-level", None, "given with --profile")
@@ -42,7 +48,11 @@ def frequency(
         if bottom_width is None:
             raise InputError("--bottom-width", None, "given (or use --profile)")
         section = Section.trapezoid(bottom_width, depth, slope, slope_right)
-    opts = {} if resolution is None else {"resolution": resolution}
+    for name, v in (("--max-memory-gb", max_memory_gb), ("--max-tier1-time-s", max_tier1_time_s)):
+        if not (v > 0 and math.isfinite(v)):
+            raise InputError(name, v, "a positive number")
+    limits = Limits(max_memory_gb=max_memory_gb, max_tier1_time_s=max_tier1_time_s, via="cli")
+    opts = {"limits": limits} if resolution is None else {"resolution": resolution, "limits": limits}
     result = api.frequency(section, method, modes, **opts)
     if plot is not None:
         from ..render.plots import plot_modes

@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import console, handle_errors
+from .common import console, handle_errors, plot_path
 
 
 @handle_errors
@@ -28,6 +28,8 @@ def spectrum(
     from ..motion.spectra import response_spectrum
     from ..jsonio import dumps
 
+    if plot is not None:
+        plot = plot_path(plot)
     T = None
     if periods:
         try:

@@ -37,7 +37,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ..errors import InputError
+from ..errors import InputError, InputErrors
 from ..textio import read_pairs
 from ..units import GAL, G, acceleration_factor
 
@@ -178,19 +178,29 @@ def jra_damping_factor(damping: float) -> float:
     return 1.5 / (40.0 * damping + 1.0) + 0.5
 
 
+def jra_level(level) -> str | None:
+    """The JRA level ``"1"``, ``"2-I"`` or ``"2-II"`` written in any usual way (``2-1``, ``L1``,
+    ``Type 2-II``), or None."""
+    lv = str(level).upper().replace("TYPE", "").replace("LEVEL", "").replace(" ", "")
+    return {"1": "1", "L1": "1", "2-I": "2-I", "2I": "2-I", "2-1": "2-I", "L2-I": "2-I", "2-II": "2-II", "2II": "2-II", "2-2": "2-II",
+            "L2-II": "2-II"}.get(lv)  # fmt: skip
+
+
 def jra(level: str = "2-I", ground: str = "II", zone: str = "A") -> DesignSpectrum:
     """JRA standard acceleration response spectrum; ``level`` ``"1"``, ``"2-I"`` or ``"2-II"``."""
-    lv = str(level).upper().replace("TYPE", "").replace(" ", "")
-    lv = {"1": "1", "L1": "1", "2-I": "2-I", "2I": "2-I", "2-1": "2-I", "2-II": "2-II", "2II": "2-II", "2-2": "2-II"}.get(lv, lv)
+    lv = jra_level(level)
     gr = str(ground).upper()
     gr = {"1": "I", "2": "II", "3": "III"}.get(gr, gr)
-    if (lv, gr) not in JRA:
-        if lv not in ("1", "2-I", "2-II"):
-            raise InputError("spectrum.level", level, "1, 2-I or 2-II")
-        raise InputError("spectrum.ground", ground, "I, II or III")
     zn = str(zone).upper()
+    errs = []
+    if lv is None:
+        errs.append(InputError("spectrum.level", level, "1, 2-I or 2-II"))
+    if gr not in ("I", "II", "III"):
+        errs.append(InputError("spectrum.ground", ground, "I, II or III"))
     if zn not in JRA_ZONE:
-        raise InputError("spectrum.zone", zone, "A, B or C")
+        errs.append(InputError("spectrum.zone", zone, "A, B or C"))
+    if errs:
+        raise errs[0] if len(errs) == 1 else InputErrors(errs)
     c1, p1, lo, T1, plat, T2, num, p3 = JRA[(lv, gr)]
     cz = JRA_ZONE[zn]
 

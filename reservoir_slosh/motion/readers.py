@@ -5,7 +5,8 @@ Formats:
 * ``knet`` -- NIED K-NET / KiK-net ASCII: 17 header lines, then integer counts;
   ``acc [gal] = (count - mean(count)) * A / B`` from ``Scale Factor A(gal)/B``.
   The header's ``Max. Acc. (gal)`` is reproduced (``tests/test_readers.py``).
-* ``at2`` -- PEER NGA AT2: 4 header lines, ``NPTS = n, DT = dt SEC``, values in g.
+* ``at2`` -- PEER NGA AT2: 4 header lines, ``NPTS = n, DT = dt SEC`` (NGA-West2) or
+  ``n dt NPTS, DT`` (the pre-2010 NGA database), values in g.
 * ``columns`` -- plain text/CSV columns: either a time column (``time_column``)
   or a time step (``dt``), the acceleration column(s) and the units (``g``,
   ``gal``, ``m/s2``).
@@ -22,9 +23,12 @@ import numpy as np
 
 from ..errors import InputError
 from ..units import GAL, G, acceleration_factor
+from ..textio import read_text
 from .record import Record
 
 FORMATS = ("auto", "knet", "at2", "columns")
+#: plausible time steps of an accelerogram [s] (100 kHz to 1 Hz sampling)
+DT_RANGE_S = (1e-5, 1.0)
 _KNET_COMPONENT = {"N-S": "NS", "E-W": "EW", "U-D": "UD", "1": "NS", "2": "EW", "3": "UD", "4": "NS", "5": "EW", "6": "UD"}
 
 
@@ -34,6 +38,8 @@ def detect_format(text: str) -> str:
     if "Scale Factor" in head and "Sampling Freq" in head:
         return "knet"
     if re.search(r"NPTS\s*=", head, re.I) and re.search(r"DT\s*=", head, re.I):
+        return "at2"
+    if _AT2_OLD.search(head):
         return "at2"
     return "columns"
 
@@ -54,18 +60,20 @@ def read_record(
     p = Path(path)
     if format not in FORMATS:
         raise InputError("format", format, "one of " + ", ".join(FORMATS))
-    if not p.is_file():
-        raise InputError("record", str(p), "an existing file")
-    try:
-        text = p.read_text(encoding="utf-8-sig", errors="strict")
-    except UnicodeDecodeError:
-        text = p.read_text(encoding="latin-1")
+    text = read_text(p, "record", fallback="latin-1")
     fmt = detect_format(text) if format == "auto" else format
     if fmt == "knet":
-        return _read_knet(text, str(p))
-    if fmt == "at2":
-        return _read_at2(text, str(p))
-    return _read_columns(text, str(p), units, dt, time_column, column)
+        rec = _read_knet(text, str(p))
+    elif fmt == "at2":
+        rec = _read_at2(text, str(p))
+    else:
+        rec = _read_columns(text, str(p), units, dt, time_column, column)
+    lo, hi = DT_RANGE_S
+    if not lo <= rec.dt <= hi:
+        raise InputError("time step", rec.dt, f"in [{lo:g}, {hi:g}] s (an accelerogram's sampling)", source=str(p))
+    if rec.pga == 0:
+        raise InputError("acceleration", f"all {rec.n} samples are 0", "a record with motion (is it the right column or file?)", source=str(p))
+    return rec
 
 
 def _num(s: str, src: str, lineno: int, what: str) -> float:
@@ -94,13 +102,21 @@ def _read_knet(text: str, src: str) -> Record:
 
     fs_txt, ln = field("Sampling Freq(Hz)")
     fs = _num(fs_txt.lower().replace("hz", ""), src, ln, "sampling frequency [Hz]")
+    if not fs > 0:
+        raise InputError(f"line {ln}", fs_txt, "a sampling frequency > 0 Hz", source=src)
     if fs <= 0:
         raise InputError(f"line {ln}", fs_txt, "a sampling frequency > 0 Hz", source=src)
     sf_txt, ln = field("Scale Factor")
     m = re.match(r"\s*([0-9.eE+-]+)\s*\(gal\)\s*/\s*([0-9.eE+-]+)", sf_txt)
     if not m:
         raise InputError(f"line {ln}", sf_txt, "a scale factor 'A(gal)/B'", source=src)
-    factor = float(m.group(1)) / float(m.group(2))
+    try:
+        num, den = float(m.group(1)), float(m.group(2))
+    except ValueError:
+        raise InputError(f"line {ln}", sf_txt, "a scale factor 'A(gal)/B' of two numbers", source=src) from None
+    if den == 0 or not (np.isfinite(num) and np.isfinite(den)):
+        raise InputError(f"line {ln}", sf_txt, "a scale factor 'A(gal)/B' with finite A and B != 0", source=src)
+    factor = num / den
     dur_txt, ln_d = field("Duration Time(s)")
     duration = _num(dur_txt, src, ln_d, "duration [s]")
     counts = []
@@ -127,20 +143,27 @@ def _read_knet(text: str, src: str) -> Record:
     return Record(1.0 / fs, acc_gal * GAL, _KNET_COMPONENT.get(comp_txt, comp_txt or "unknown"), meta, src, ("K-NET counts - mean, x scale factor",))
 
 
+#: the pre-2010 PEER NGA header line: ``  1999   0.0100    NPTS, DT``
+_AT2_OLD = re.compile(r"^\s*([0-9]+)\s+([0-9.eE+-]+)\s+NPTS\s*,\s*DT\b", re.I | re.M)
+
+
 def _read_at2(text: str, src: str) -> Record:
     lines = text.splitlines()
     hline = None
     for k, line in enumerate(lines[:10]):
-        if re.search(r"NPTS\s*=", line, re.I):
+        if re.search(r"NPTS\s*=", line, re.I) or _AT2_OLD.search(line):
             hline = k
             break
     if hline is None:
-        raise InputError("header", "no NPTS line", "an AT2 header with 'NPTS = n, DT = dt SEC'", source=src)
-    m = re.search(r"NPTS\s*=\s*([0-9]+)\s*,?\s*DT\s*=\s*([0-9.eE+-]+)", lines[hline], re.I)
+        raise InputError("header", "no NPTS line", "an AT2 header with 'NPTS = n, DT = dt SEC' (or the pre-2010 'n dt NPTS, DT')", source=src)
+    m = re.search(r"NPTS\s*=\s*([0-9]+)\s*,?\s*DT\s*=\s*([0-9.eE+-]+)", lines[hline], re.I) or _AT2_OLD.search(lines[hline])
     if not m:
         raise InputError(f"line {hline + 1}", lines[hline].strip(), "'NPTS = n, DT = dt SEC'", source=src)
-    npts, dt = int(m.group(1)), float(m.group(2))
-    if dt <= 0:
+    try:
+        npts, dt = int(m.group(1)), float(m.group(2))
+    except ValueError:
+        raise InputError(f"line {hline + 1}", lines[hline].strip(), "'NPTS = n, DT = dt SEC' with numbers", source=src) from None
+    if not dt > 0:
         raise InputError(f"line {hline + 1}", dt, "DT > 0 s", source=src)
     units_line = " ".join(lines[:hline]).upper()
     factor = G

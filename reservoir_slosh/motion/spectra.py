@@ -193,6 +193,13 @@ def sdof_response(acc: np.ndarray, dt: float, omega: float, zeta: float) -> tupl
 
 #: periods per batch of :func:`response_spectrum` (bounds the memory: 16 x n complex arrays)
 BATCH = 16
+#: the longest period [s] and the most periods a spectrum is computed for
+MAX_PERIOD_S = 1e5
+MAX_PERIODS = 10_000
+#: the shortest period, as a fraction of the record's time step: the recursion is exact for a
+#: piecewise-linear record at any period, but its decay factor exp(-zeta omega dt) underflows
+#: far below dt (and PSa there is the peak ground acceleration anyway)
+MIN_PERIOD_PER_DT = 1.0 / 50.0
 
 
 def free_vibration_peak(y0: float, dy0: float, omega: float, zeta: float) -> float:
@@ -224,10 +231,16 @@ def response_spectrum(record: Record, periods=None, damping: float = 0.005, free
     T = np.atleast_1d(np.asarray(DEFAULT_PERIODS if periods is None else periods, dtype=float))
     if T.size == 0 or np.any(~np.isfinite(T)) or np.any(T <= 0):
         raise InputError("periods", T.tolist()[:5], "positive periods [s]")
+    if T.size > MAX_PERIODS:
+        raise InputError("periods", f"{T.size} periods", f"at most {MAX_PERIODS}")
+    dt = record.dt
+    t_min = dt * MIN_PERIOD_PER_DT
+    if np.any(T < t_min) or np.any(T > MAX_PERIOD_S):
+        bad = T[(T < t_min) | (T > MAX_PERIOD_S)][0]
+        raise InputError("periods", float(bad), f"in [{t_min:g}, {MAX_PERIOD_S:g}] s (the shortest is the record's time step / 50)")
     if not (0.0 <= damping < 1.0):
         raise InputError("damping", damping, "in [0, 1) (ratio of critical)")
     acc = record.acc
-    dt = record.dt
     sd = np.empty(T.size)
     sv = np.empty(T.size)
     sa = np.empty(T.size)

@@ -39,6 +39,7 @@ Two exact transformations keep the mesh small for extreme aspect ratios:
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -57,6 +58,8 @@ MAX_ASPECT = 12.0
 MAX_STRETCH = 80.0
 #: cut deep narrow sections at this many surface widths below the surface
 DEEP_CUT_WIDTHS = 3.0
+#: surface columns of the Schur complement solved at a time (bounds the dense interior block)
+SCHUR_BLOCK = 256
 
 
 @dataclass(frozen=True)
@@ -82,30 +85,54 @@ class SurfaceModes:
     n_nodes: int
 
 
-def solve_surface_modes(section: Section, n_modes: int = 3, resolution: int = DEFAULT_RESOLUTION) -> SurfaceModes:
+#: the cost model of :func:`estimate_cost`, fitted to measured meshes, fill and peak memory of trapezoids
+#: from W/h = 0.1 to 20,000 and resolution 5 to 60 (``benchmarks/fe_cost.py`` prints estimate against measurement)
+NODES_PER_AREA = 7.0  # P2 nodes per (element size)^2 of meshed area
+SOLVE_S_PER_OP = 7e-9  # seconds per (surface node x LU non-zero) of the Schur solve, one core
+EIGEN_S_PER_OP = 2e-10  # seconds per (surface nodes)^3 of the dense generalised eigenproblem
+
+
+def _lu_fill_per_node(n_nodes: float) -> float:
+    """Non-zeros of the sparse LU factors per node (grows slowly with the mesh size)."""
+    return max(30.0, 8.0 * math.log2(max(n_nodes, 2.0)) - 64.0)
+
+
+def estimate_cost(section: Section, n_modes: int = 3, resolution: int = DEFAULT_RESOLUTION):
+    """The :class:`~reservoir_slosh.limits.CostEstimate` of :func:`solve_surface_modes` for these
+    arguments, from the meshed area and surface length before anything is allocated."""
+    from ..limits import CostEstimate
+
+    poly, sx, d, size = _meshed_domain(section, int(n_modes), int(resolution))
+    x, z = poly[:, 0], poly[:, 1]
+    area = 0.5 * abs(float(np.dot(x, np.roll(z, -1)) - np.dot(z, np.roll(x, -1))))
+    n_nodes = NODES_PER_AREA * area / size**2 + 2.0 * len(poly)
+    n_surf = 2.0 * (x.max() - x.min()) / size + 1.0
+    nnz = _lu_fill_per_node(n_nodes) * n_nodes
+    # LU factors (3 x the values and indices, SuperLU's work space), the dense interior block of the
+    # Schur solve (4 copies), the dense surface matrices (3 n_s^2), the element assembly
+    memory = 48.0 * nnz + 32.0 * SCHUR_BLOCK * n_nodes + 24.0 * n_surf**2 + 500.0 * n_nodes
+    time = SOLVE_S_PER_OP * n_surf * nnz + EIGEN_S_PER_OP * n_surf**3
+    return CostEstimate("the exact FE solve of the section", f"about {n_nodes:,.0f} nodes, {n_surf:,.0f} on the free surface", memory / 1e9, time)
+
+
+def solve_surface_modes(section: Section, n_modes: int = 3, resolution: int = DEFAULT_RESOLUTION, limits=None) -> SurfaceModes:
     """First ``n_modes`` sloshing modes of ``section`` (see module docstring).
 
     ``resolution`` is the number of elements across the smaller of the meshed
     width and depth (and at least ``8 (n_modes - 1)`` along the surface); the
     default converges omega of the first modes to better than 0.05 %
-    (``tests/test_exact_modes.py::test_convergence_under_refinement``).
+    (``tests/test_exact_modes.py::test_convergence_under_refinement``). The solve is refused
+    (:class:`~reservoir_slosh.limits.CostError`) if its estimated cost is beyond ``limits``
+    (:class:`~reservoir_slosh.limits.Limits`, default: the defaults).
     """
     if not (1 <= int(n_modes) <= 50):
         raise InputError("modes", n_modes, "an integer in [1, 50]")
     if int(resolution) < 2:
         raise InputError("resolution", resolution, "an integer >= 2")
-    poly = section.wet_polygon()
-    W = section.surface_width
-    depth = section.depth
-    poly = _cut_deep(poly, DEEP_CUT_WIDTHS * W) if depth > DEEP_CUT_WIDTHS * W else poly
-    d_mesh = min(depth, DEEP_CUT_WIDTHS * W)
-    sx = min(max(1.0, W / (MAX_ASPECT * d_mesh)), MAX_STRETCH)
-    # mesh in dimensionless stretched coordinates x' = x / (sx d), z' = z / d
-    poly_s = poly / d_mesh
-    poly_s[:, 0] /= sx
-    size = min(W / (sx * d_mesh), 1.0) / int(resolution)
-    # higher modes: mode n has n half waves on the surface; keep >= ~7 P2 elements per half wave
-    size = min(size, W / (sx * d_mesh) / (8.0 * max(n_modes - 1, 1)))
+    from ..limits import Limits, enforce
+
+    enforce(estimate_cost(section, n_modes, resolution), Limits() if limits is None else limits, "tier1")
+    poly_s, sx, d_mesh, size = _meshed_domain(section, n_modes, resolution)
     verts, tris = _triangulate(poly_s, size)
     nodes, elems = _p2_mesh(verts, tris)
     K = _p2_stiffness(nodes, elems, dx=1.0 / sx**2, dz=1.0)
@@ -125,6 +152,24 @@ def solve_surface_modes(section: Section, n_modes: int = 3, resolution: int = DE
 
 
 # ---------------------------------------------------------------------- meshing
+def _meshed_domain(section: Section, n_modes: int, resolution: int) -> tuple[np.ndarray, float, float, float]:
+    """What is meshed: the wet polygon in dimensionless stretched coordinates
+    ``x' = x / (sx d), z' = z / d`` (cut at ``DEEP_CUT_WIDTHS`` widths), the stretch ``sx``, the
+    length scale ``d`` [m] and the target element size (dimensionless)."""
+    poly = section.wet_polygon()
+    W = section.surface_width
+    depth = section.depth
+    poly = _cut_deep(poly, DEEP_CUT_WIDTHS * W) if depth > DEEP_CUT_WIDTHS * W else poly
+    d_mesh = min(depth, DEEP_CUT_WIDTHS * W)
+    sx = min(max(1.0, W / (MAX_ASPECT * d_mesh)), MAX_STRETCH)
+    poly_s = poly / d_mesh
+    poly_s[:, 0] /= sx
+    size = min(W / (sx * d_mesh), 1.0) / int(resolution)
+    # higher modes: mode n has n half waves on the surface; keep >= ~7 P2 elements per half wave
+    size = min(size, W / (sx * d_mesh) / (8.0 * max(n_modes - 1, 1)))
+    return poly_s, sx, d_mesh, size
+
+
 def _cut_deep(poly: np.ndarray, d: float) -> np.ndarray:
     """Clip the wet polygon to z >= -d (Sutherland-Hodgman on one half-plane)."""
     out = []
@@ -247,7 +292,13 @@ def _condensed_eigen(K: sp.csr_matrix, surf: np.ndarray, Ms: np.ndarray, k: int)
     Kss = Ks[:, surf].toarray()
     Ksi = Ks[:, inner].tocsr()
     lu = spla.splu(Kii, permc_spec="MMD_AT_PLUS_A")  # symmetric ordering: ~40 % less fill than COLAMD
-    S = Kss - Ksi @ lu.solve(np.asfortranarray(Kis.toarray()))
+    # S = Kss - Ksi Kii^-1 Kis, a block of surface columns at a time: the dense interior solution
+    # is never held whole (it is n_inner x n_surface)
+    S = Kss
+    Kis = Kis.tocsc()
+    for j in range(0, S.shape[1], SCHUR_BLOCK):
+        cols = slice(j, min(j + SCHUR_BLOCK, S.shape[1]))
+        S[:, cols] -= Ksi @ lu.solve(np.asfortranarray(Kis[:, cols].toarray()))
     S = 0.5 * (S + S.T)
     k = min(k, len(surf))
     lam, vec = scipy.linalg.eigh(S, Ms, subset_by_index=[0, k - 1])

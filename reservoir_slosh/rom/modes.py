@@ -29,6 +29,7 @@ import numpy as np
 
 from ..errors import InputError
 from ..geometry import Section
+from ..limits import CostError
 from ..units import G
 from . import equivalent, table
 from .types import ModalResult, Mode
@@ -44,7 +45,8 @@ FORMULA_SEVERE_PCT = 5.0  # beyond this the formula is outside its trustworthy r
 def natural_modes(section: Section, method: str = "exact", n_modes: int = 3, g: float = G, **options) -> ModalResult:
     """First ``n_modes`` sloshing modes of ``section`` by ``method`` (see module docstring).
 
-    ``options`` go to the method (``resolution`` for ``exact``; for ``equivalent``,
+    ``options`` go to the method (``resolution`` and ``limits``, a :class:`~reservoir_slosh.limits.Limits`,
+    for ``exact``; for ``equivalent``,
     ``reference=`` an exact :class:`ModalResult` to measure the formula against).
     """
     if method not in METHODS:
@@ -78,11 +80,14 @@ def natural_modes(section: Section, method: str = "exact", n_modes: int = 3, g: 
                 ref, _ = table.modes(section, min(n_modes, table.N_MODES), g)
                 info["reference"] = "table"
             except InputError:
-                ref, _ = _exact_modes(section, n_modes, g, **options)
-                info["reference"] = "exact"
+                try:
+                    ref, _ = _exact_modes(section, n_modes, g, **options)
+                    info["reference"] = "exact"
+                except CostError as e:  # the formula stands alone; its error is unknown
+                    ref, info["reference"] = (), f"none ({e})"
         err = tuple(100.0 * (w_eq[m.number - 1] / m.omega_rad_s - 1.0) for m in ref)
         err = err + (float("nan"),) * (n_modes - len(err))
-        return ModalResult(method, section, modes, w_eq, err, _formula_warnings(err), info)
+        return ModalResult(method, section, modes, w_eq, err, _formula_warnings(err) if ref else (), info)
     if method == "exact":
         modes, info = _exact_modes(section, n_modes, g, **options)
     else:
@@ -105,11 +110,11 @@ def _formula_warnings(err: tuple[float, ...]) -> tuple[str, ...]:
     return ()
 
 
-def _exact_modes(section: Section, n_modes: int, g: float, resolution: int | None = None):
+def _exact_modes(section: Section, n_modes: int, g: float, resolution: int | None = None, limits=None):
     from .fem import DEFAULT_RESOLUTION, solve_surface_modes  # scipy.sparse and Triangle: only the exact method loads them
 
     r = DEFAULT_RESOLUTION if resolution is None else int(resolution)
-    sm = solve_surface_modes(section, n_modes, r)
+    sm = solve_surface_modes(section, n_modes, r, limits)
     x = sm.x
     M = sm.weights
     symmetric_section = section.is_symmetric

@@ -64,7 +64,7 @@ def modes(section: Section, settings: Tier1Settings) -> tuple[ModalResult, Modal
         warnings.append("mode_method table applies to symmetric trapezoids only; exact used")
         method = "exact"
     n_modes = settings.modes if method != "table" else min(settings.modes, 3)
-    modal = natural_modes(section, method, n_modes, settings.g)
+    modal = natural_modes(section, method, n_modes, settings.g, **({} if method == "table" else {"limits": settings.limits}))
     warnings += list(modal.warnings)
     equivalent = natural_modes(section, "equivalent", n_modes, settings.g, reference=modal) if method != "equivalent" else modal
     return modal, equivalent, method, warnings

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field
 
 from ..geometry import Section
 from ..motion.site import SpectralDemand
+from ..limits import Limits
 from ..provenance import Provenance
 from ..rom.modes import ModalResult, Mode
 from ..rom.response import ModalTimeHistory, Nonlinearity, ShorelineHeights
@@ -28,12 +29,13 @@ class Tier1Settings:
     marginal_utilisation: float = 0.8
     g: float = 9.81  # [m/s^2]
     tail_s: float | None = None  # free vibration after a record [s] (None: 3 first-mode periods)
+    limits: Limits = Limits()  # cost guard of the exact FE solve
 
     @staticmethod
-    def from_config(analysis: dict, record_block: dict | None = None) -> "Tier1Settings":
+    def from_config(analysis: dict, record_block: dict | None = None, limits: dict | None = None) -> "Tier1Settings":
         return Tier1Settings(
             analysis["modes"], analysis["damping"], analysis["mode_method"], analysis["combination"], analysis["marginal_utilisation"],
-            analysis["g"], None if record_block is None else record_block.get("tail_s"),
+            analysis["g"], None if record_block is None else record_block.get("tail_s"), Limits.from_block(limits),
         )  # fmt: skip
 
 

@@ -74,6 +74,15 @@ class Plan:
     wall_time_estimate_s: float
     pond_length_m: float | None
     warnings: list = field(default_factory=list)
+    memory_estimate_gb: float = 0.0
+    disk_estimate_gb: float = 0.0
+
+    def cost(self):
+        """The run's :class:`~reservoir_slosh.limits.CostEstimate` (what the cost guard compares)."""
+        from ..limits import CostEstimate
+
+        return CostEstimate("the Tier 2 SPH run", f"about {WALL_FACTOR * self.fluid_particles_estimate:,.0f} particles over {self.steps_estimate:,} steps",
+                            self.memory_estimate_gb, self.wall_time_estimate_s, self.disk_estimate_gb)  # fmt: skip
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -137,6 +146,26 @@ def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g:
     return run_cost_s(WALL_FACTOR * np.asarray(surface_width, float) * h / dx**2, steps)
 
 
+#: memory of an SPH run: the engine's arrays, cell lists and neighbour work space per particle (fluid
+#: and walls) and the process it runs in (numba's runtime, the compiled engine), from the peak resident
+#: set of scenes of 7,000 to 416,000 particles (docs/tier2.md)
+SPH_BYTES_PER_PARTICLE = 1000.0
+SPH_BASE_GB = 0.3
+SNAPSHOT_BYTES_PER_PARTICLE = 33.0  # x, z, u, w, rho, p as float32, m as float64, is_wall (before compression)
+
+
+def sph_cost(particles: float, steps: float, snapshots: float = 0.0, work: str = "the SPH run"):
+    """The :class:`~reservoir_slosh.limits.CostEstimate` of an SPH run of ``particles`` (fluid and
+    walls) over ``steps`` steps writing ``snapshots`` snapshots: :func:`run_cost_s` and the memory and
+    disk models above."""
+    from ..limits import CostEstimate
+
+    return CostEstimate(
+        work, f"about {particles:,.0f} particles over {steps:,.0f} steps", SPH_BASE_GB + SPH_BYTES_PER_PARTICLE * particles / 1e9,
+        float(run_cost_s(particles, steps)), SNAPSHOT_BYTES_PER_PARTICLE * particles * snapshots / 1e9,
+    )  # fmt: skip
+
+
 def run_cost_s(particles, steps):
     """Estimated wall time [s] of a Tier 2 run of ``particles`` (fluid and walls) over ``steps``
     steps, settling included: start-up, packing and the SPH loop at ``EXPECTED_PPS`` (arrays work)."""
@@ -198,7 +227,7 @@ def make_plan(cfg: dict, tier1, record_duration_s: float) -> Plan:
     dt = float(time_step(dx, c0, st.cfl, st.h_factor, g))
     n_fluid = max(1, round(section.area / dx**2))  # the packed particles fill the wet area (sph.scene.build_particles)
     steps = int(math.ceil((duration + settle) / dt))
-    est = float(run_cost_s(WALL_FACTOR * n_fluid, steps))
+    cost = sph_cost(WALL_FACTOR * n_fluid, steps, (duration + settle) / snap + 1.0, "the Tier 2 SPH run")
     lid = res.get("lid_height")
     warnings += settings_warnings(st, h)
     return Plan(
@@ -206,8 +235,8 @@ def make_plan(cfg: dict, tier1, record_duration_s: float) -> Plan:
         record_duration_s=record_duration_s, tail_s=tail, settle_s=settle, duration_s=duration, omega_1_rad_s=w1, period_1_s=T1,
         crest_m=crest, crest_width_m=cw, overflow_zone=zone, sinks_x_m=sinks, lid_height_m=lid, stations_x_m=stations,
         snapshot_interval_s=snap, checkpoint_interval_s=t2["checkpoint_interval_s"], settings=settings, c0_m_s=c0, dt_s=dt,
-        fluid_particles_estimate=n_fluid, steps_estimate=steps, wall_time_estimate_s=est, pond_length_m=res.get("length"),
-        warnings=warnings,
+        fluid_particles_estimate=n_fluid, steps_estimate=steps, wall_time_estimate_s=cost.time_s, pond_length_m=res.get("length"),
+        warnings=warnings, memory_estimate_gb=cost.memory_gb, disk_estimate_gb=cost.disk_gb,
     )  # fmt: skip
 
 

@@ -9,10 +9,12 @@ import math
 import numpy as np
 
 from ..errors import SolverError
+from ..limits import Limits, enforce
 from ..rom.modes import natural_modes
 from ..sph.identify import first_mode
 from ..sph.scene import build_particles
-from ..sph.settings import from_block, settings_warnings
+from ..sph.settings import auto_c0, from_block, settings_warnings
+from .plan import WALL_FACTOR, sph_cost, time_step
 from .results import SceneResult
 
 #: free decay after the forcing, in first-mode periods (``excitation.tail_s``)
@@ -23,21 +25,39 @@ FREE_DECAY_PERIODS = 8.0
 STATION_INSET = 0.1
 
 
+def excitation_duration(scene: dict, modal, record=None) -> float:
+    """The run duration of a scene [s]: forcing and free decay (as :func:`excitation_of`), numba-free."""
+    ex = scene["excitation"]
+    T1 = 2 * math.pi / modal.omega_rad_s[0]
+    tail = TAIL_PERIODS * T1 if ex["tail_s"] is None else ex["tail_s"]
+    if ex["type"] == "free_decay":
+        return ex["duration_s"] or FREE_DECAY_PERIODS * 2 * math.pi / modal.modes[ex["mode"] - 1].omega_rad_s
+    if ex["type"] == "harmonic":
+        return ex["duration_s"] + tail
+    return record.duration + tail
+
+
 def excitation_of(scene: dict, modal, record=None):
     """(initial surface eta0(x) or None, the solver excitation, forcing duration [s], run duration [s])."""
     from ..sph import solver  # numba
 
     ex = scene["excitation"]
-    T1 = 2 * math.pi / modal.omega_rad_s[0]
-    tail = TAIL_PERIODS * T1 if ex["tail_s"] is None else ex["tail_s"]
+    duration = excitation_duration(scene, modal, record)
     if ex["type"] == "free_decay":
         m = modal.modes[ex["mode"] - 1]
         A = ex["amplitude_m"]
-        return (lambda x: A * np.interp(x, m.surface_x_m, m.surface_shape)), solver.Excitation.none(), 0.0, (
-            ex["duration_s"] or FREE_DECAY_PERIODS * 2 * math.pi / m.omega_rad_s)
+        return (lambda x: A * np.interp(x, m.surface_x_m, m.surface_shape)), solver.Excitation.none(), 0.0, duration
     if ex["type"] == "harmonic":
-        return None, solver.Excitation.harmonic(ex["amplitude_m"], ex["period_s"], ex["duration_s"]), ex["duration_s"], ex["duration_s"] + tail
-    return None, solver.Excitation.from_record(record), record.duration, record.duration + tail
+        return None, solver.Excitation.harmonic(ex["amplitude_m"], ex["period_s"], ex["duration_s"]), ex["duration_s"], duration
+    return None, solver.Excitation.from_record(record), record.duration, duration
+
+
+def scene_cost(section, dx: float, settings, duration_s: float):
+    """The :class:`~reservoir_slosh.limits.CostEstimate` of a scene: its particles (fluid and walls,
+    ``plan.WALL_FACTOR``) over its steps at the engine's time step (no snapshots)."""
+    c0 = settings.c0 if settings.c0 > 0 else auto_c0(section.depth, 0.0, settings.g)
+    steps = math.ceil(duration_s / float(time_step(dx, c0, settings.cfl, settings.h_factor, settings.g)))
+    return sph_cost(WALL_FACTOR * section.area / dx**2, steps, 0.0, "the SPH scene")
 
 
 def run_scene(section, scene: dict, record=None, progress=None) -> SceneResult:
@@ -48,12 +68,14 @@ def run_scene(section, scene: dict, record=None, progress=None) -> SceneResult:
     h = section.depth
     res = scene["resolution"]
     dx = res["spacing_m"] or h / res["particles_per_depth"]
-    modal = natural_modes(section, "exact", max(3, scene["excitation"]["mode"]))
+    limits = Limits.from_block(scene.get("limits"))
+    modal = natural_modes(section, "exact", max(3, scene["excitation"]["mode"]), limits=limits)
     w1 = modal.omega_rad_s[0]
     eta0, excitation, forcing, duration = excitation_of(scene, modal, record)
+    settings = from_block(dict(scene["settings"], scheme=scene["scheme"]))
+    enforce(scene_cost(section, dx, settings, duration), limits, "tier2")
     crest = max(max(section.freeboard_left, section.freeboard_right), 2 * dx)
     P = build_particles(section, dx, crest=crest, eta0=eta0)
-    settings = from_block(dict(scene["settings"], scheme=scene["scheme"]))
     W = section.surface_width
     xs = np.array([section.x_left + STATION_INSET * W, section.x_right - STATION_INSET * W])
     # elevation = column height minus the still-water column of the same particle lattice (removes the
