@@ -249,13 +249,13 @@ def _validate_value(v, f: F, p: str, errors):
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             errors.append(InputError(p, v, "a number" + unit))
             return None
+        if not math.isfinite(v):
+            errors.append(InputError(p, v, "a finite number" + unit))
+            return None
         if f.kind == "int" and int(v) != v:
             errors.append(InputError(p, v, "an integer"))
             return None
         v = int(v) if f.kind == "int" else float(v)
-        if f.kind == "number" and not math.isfinite(v):
-            errors.append(InputError(p, v, "a finite number" + unit))
-            return None
         if f.check:
             msg = f.check(v)
             if msg:

@@ -291,7 +291,7 @@ def _condensed_eigen(K: sp.csr_matrix, surf: np.ndarray, Ms: np.ndarray, k: int)
     Ks = K[surf]
     Kss = Ks[:, surf].toarray()
     Ksi = Ks[:, inner].tocsr()
-    lu = spla.splu(Kii, permc_spec="MMD_AT_PLUS_A")  # symmetric ordering: ~40 % less fill than COLAMD
+    lu = spla.splu(Kii, permc_spec="MMD_AT_PLUS_A")  # a symmetric ordering: less fill than COLAMD on these meshes
     # S = Kss - Ksi Kii^-1 Kis, a block of surface columns at a time: the dense interior solution
     # is never held whole (it is n_inner x n_surface)
     S = Kss

@@ -1,0 +1,384 @@
+"""Every input, however broken, gets one clear line and exit code 2 (issue 13).
+
+One test per defect the hostile tester of issue 13 reproduced on main: bad spectrum references and
+implausible rows stay row errors in a screen, unbounded work is refused with its estimate,
+binary and non-UTF-8 files are read or refused in one line, rich markup never eats units or
+names, the pre-2010 AT2 header is read, and ``check`` reports every problem in one pass. The
+property-based fuzz test of the whole CLI is ``tests/test_cli_fuzz.py``.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import shutil
+from pathlib import Path
+
+import numpy as np
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from reservoir_slosh import api, config
+from reservoir_slosh.cli.main import app
+from reservoir_slosh.errors import InputError, InputErrors
+from reservoir_slosh.geometry import Section
+from reservoir_slosh.limits import CostError, Limits
+from reservoir_slosh.motion.readers import read_record
+from reservoir_slosh.rom import fem
+
+ROOT = Path(__file__).resolve().parent.parent
+DATA = Path(__file__).resolve().parent / "data"
+CFG = ROOT / "configs" / "tameike_jra_level2.yaml"
+SCT = ROOT / "configs" / "tameike_sct1985.yaml"
+INVENTORY = ROOT / "configs" / "inventory_example.csv"
+JAPANESE = ROOT / "configs" / "inventory_japanese.csv"
+runner = CliRunner()
+
+
+def _one_line_exit_2(r, needle: str | None = None):
+    out = r.output
+    assert r.exit_code == 2, out
+    assert "Traceback" not in out, out
+    if needle is not None:
+        assert needle in out, out
+
+
+def _cfg(tmp_path: Path, name: str = "c.yaml", **changes) -> Path:
+    """The example tameike config with ``changes`` (``block__key=value``) applied."""
+    data = yaml.safe_load(CFG.read_text())
+    for k, v in changes.items():
+        blk, key = k.split("__")
+        data.setdefault(blk, {})[key] = v
+    p = tmp_path / name
+    p.write_text(yaml.safe_dump(data, allow_unicode=True))
+    return p
+
+
+def _rows(path: Path) -> list[dict]:
+    with open(path, newline="", encoding="utf-8") as f:
+        return list(csv.DictReader(f))
+
+
+# ---------------------------------------------------------------------- batch isolation
+BAD_REFERENCES = ["jra:9:II:A", "record:missing.txt", "record:nan.txt:g", "ec8:0.3:Z:1:II", "asce7:-1:0.6:8", "foo:1", "record:zeros.txt:g"]
+
+
+def test_each_bad_spectrum_reference_is_a_row_error_and_the_good_rows_are_screened(tmp_path):
+    """Issue 13: one row with any of these references stopped the whole screen (exit 2, 0 rows)."""
+    (tmp_path / "nan.txt").write_text("0 0.1\n0.01 nan\n0.02 0.0\n")
+    (tmp_path / "zeros.txt").write_text("".join(f"{0.01 * k:.2f} 0.0\n" for k in range(200)))
+    lines = INVENTORY.read_text().splitlines()
+    header, good = lines[0], lines[1].split(",")
+    rows = [header, ",".join(good)]
+    for k, ref in enumerate(BAD_REFERENCES):
+        rows.append(",".join([f"B{k}", f"bad {k}", *good[2:-1], ref]))
+    inv = tmp_path / "inv.csv"
+    inv.write_text("\n".join(rows) + "\n")
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--json", "--no-plots"])
+    assert r.exit_code == 2 and "Traceback" not in r.output, r.output  # some rows invalid
+    d = json.loads(r.stdout)
+    assert d["screened"] == 1 and d["failed_rows"] == len(BAD_REFERENCES)
+    errs = _rows(tmp_path / "o" / "errors.csv")
+    assert [e["value"] for e in errs] == BAD_REFERENCES
+    why = [e["why"] for e in errs]
+    assert "spectrum.level" in why[0] and "existing file" in why[1] and "finite" in why[2]
+    assert "spectrum.ground" in why[3] and "SDS_g" in why[4] and "jra:LEVEL" in why[5] and "record with motion" in why[6]
+    assert [row["id"] for row in _rows(tmp_path / "o" / "results.csv")] == [good[0]]
+
+
+def test_implausible_rows_are_row_errors_not_a_dead_run(tmp_path):
+    """Issue 13: surface_width = 1e7 allocated 728 GiB in rom/fem.py; a 99 km wide, 1 cm deep
+    pond is within the length bounds but its exact FE solve is refused by the cost guard."""
+    lines = INVENTORY.read_text().splitlines()
+    hdr = lines[0].split(",")
+    good = lines[1].split(",")
+    big = list(good)
+    big[0], big[hdr.index("surface_width")] = "BIG", "1e7"
+    wide = list(good)
+    wide[0], wide[hdr.index("surface_width")], wide[hdr.index("depth")], wide[hdr.index("slope")] = "WIDE", "99000", "0.01", "0"
+    inv = tmp_path / "inv.csv"
+    inv.write_text("\n".join([lines[0], ",".join(good), ",".join(big), ",".join(wide)]) + "\n")
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--json", "--no-plots"])
+    assert r.exit_code == 2 and "Traceback" not in r.output, r.output
+    errs = {e["row"]: e for e in _rows(tmp_path / "o" / "errors.csv")}
+    assert errs["3"]["column"] == "surface_width" and "100000 m" in errs["3"]["why"]
+    assert errs["4"]["column"] == "section" and "GB of memory" in errs["4"]["why"] and "limits.max_memory_gb" in errs["4"]["why"]
+    assert json.loads(r.stdout)["screened"] == 1
+
+
+# ---------------------------------------------------------------------- unbounded work
+def test_the_fe_cost_estimate_is_not_below_the_mesh_it_predicts():
+    """The guard compares an estimate made before meshing: the node and surface-node counts it
+    rests on match the mesh built (within 10 %, slightly above), benchmarks/fe_cost.py compares
+    memory and time."""
+    for W, h, th in ((80.0, 4.0, 68.2), (1.0, 10.0, 10.0), (10000.0, 2.0, 68.2)):
+        sec = Section.trapezoid(max(W - 2 * h * np.tan(np.radians(th)), 0.0), h, th, th, 1.0)
+        est = fem.estimate_cost(sec, 3)
+        sm = fem.solve_surface_modes(sec, 3)
+        nodes = float(est.size.split()[1].replace(",", ""))
+        surf = float(est.size.split(",")[-1].split()[0].replace(",", ""))
+        assert 0.95 <= nodes / sm.n_nodes <= 1.15 and 0.95 <= surf / len(sm.x) <= 1.1
+
+
+@pytest.mark.parametrize(
+    "args, needle",
+    [
+        (["-L", "1e6", "--depth", "4"], "bottom_width: must be 0 or in [0.001, 100000] m"),
+        (["-L", "1e-9", "--depth", "4"], "bottom_width: must be 0 or in [0.001, 100000] m"),
+        (["-L", "10", "--depth", "1e-9"], "depth"),
+        (["-L", "99000", "--depth", "0.01"], "raise --max-memory-gb"),
+        (["-L", "80", "--depth", "4", "--resolution", "100"], "raise --max-memory-gb"),
+        (["-L", "20000", "--depth", "2", "--max-tier1-time-s", "1"], "raise --max-tier1-time-s"),
+    ],
+)
+def test_frequency_refuses_absurd_sections_and_work(args, needle):
+    """Issue 13: -L 1e6 --depth 4 used 16 GB then failed, 1e9 segfaulted, 1e-9 m was accepted."""
+    _one_line_exit_2(runner.invoke(app, ["frequency", *args]), needle)
+
+
+def test_the_fe_guard_is_raised_by_its_option():
+    sec = Section.trapezoid(20000.0, 2.0, 0.0, 0.0, 1.0)
+    with pytest.raises(CostError, match="max_tier1_time_s"):
+        fem.solve_surface_modes(sec, 3, limits=Limits(max_tier1_time_s=1.0))
+    assert fem.estimate_cost(sec, 3).time_s > 1.0
+
+
+def test_tier2_with_an_absurd_spacing_is_refused_by_check_and_assess(tmp_path):
+    """Issue 13: spacing_m 0.0001 printed an estimate of 4e11 s and started; check said valid."""
+    data = yaml.safe_load(SCT.read_text())
+    data["ground_motion"]["record"]["file"] = str(ROOT / "configs" / data["ground_motion"]["record"]["file"])
+    data["tier2"]["spacing_m"] = 0.0001
+    p = tmp_path / "fine.yaml"
+    p.write_text(yaml.safe_dump(data))
+    _one_line_exit_2(runner.invoke(app, ["check", str(p)]), "limits.max_memory_gb")
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "run")])
+    _one_line_exit_2(r, "the Tier 2 SPH run would need")
+    assert not (tmp_path / "run").exists()
+    # the same config with the guard raised past the estimate is valid (nothing is run by check)
+    data["tier2"]["spacing_m"] = 0.05
+    data["limits"] = {"max_tier2_time_h": 1e-4}
+    p.write_text(yaml.safe_dump(data))
+    _one_line_exit_2(runner.invoke(app, ["check", str(p)]), "limits.max_tier2_time_h")
+    data["limits"] = {"max_tier2_time_h": 1e3}
+    p.write_text(yaml.safe_dump(data))
+    r = runner.invoke(app, ["check", str(p)])
+    assert r.exit_code == 0 and "the Tier 2 SPH run: about" in r.output, r.output
+
+
+def test_a_scene_with_an_absurd_spacing_is_refused(tmp_path):
+    scene = yaml.safe_load((ROOT / "configs" / "scenes" / "rectangle_free_decay.yaml").read_text())
+    scene["resolution"] = {"spacing_m": 1e-5}
+    p = tmp_path / "s.yaml"
+    p.write_text(yaml.safe_dump(scene))
+    _one_line_exit_2(runner.invoke(app, ["check", str(p)]), "the SPH scene would need")
+    _one_line_exit_2(runner.invoke(app, ["simulate", str(p), "--out", str(tmp_path / "o")]), "the SPH scene would need")
+    assert not (tmp_path / "o").exists()
+
+
+# ---------------------------------------------------------------------- files that are not what they claim
+@pytest.mark.parametrize("command", ["check", "assess", "simulate"])
+def test_binary_config_or_scene_is_one_line(tmp_path, command):
+    p = tmp_path / "c.yaml"
+    p.write_bytes(bytes(range(256)) * 8)
+    args = [command, str(p)] + (["--out", str(tmp_path / "o")] if command != "check" else [])
+    _one_line_exit_2(runner.invoke(app, args), "must be a text file")
+    assert not (tmp_path / "o").exists()
+
+
+def test_config_in_shift_jis_or_utf16_is_read(tmp_path):
+    text = CFG.read_text(encoding="utf-8").replace("name: Example tameike (JRA Level 2 Type I)", "name: 溜池 (JRA Level 2)")
+    for enc in ("cp932", "utf-16"):
+        p = tmp_path / f"c_{enc}.yaml"
+        p.write_bytes(text.encode(enc))
+        cfg, _ = config.load(p)
+        assert cfg["name"] == "溜池 (JRA Level 2)"
+
+
+@pytest.mark.parametrize("encoding", ["cp932", "utf-16", "utf-8-sig"])
+def test_japanese_inventory_in_excel_encodings_screens_as_utf8(tmp_path, encoding):
+    """Issue 13: the shipped Japanese inventory saved as Shift-JIS/CP932 or UTF-16 gave a traceback."""
+    ref = tmp_path / "ref"
+    assert runner.invoke(app, ["screen", str(JAPANESE), "--out", str(ref), "--no-plots"]).exit_code in (0, 2)
+    p = tmp_path / f"inv_{encoding}.csv"
+    p.write_bytes(JAPANESE.read_text(encoding="utf-8-sig").encode(encoding))
+    r = runner.invoke(app, ["screen", str(p), "--out", str(tmp_path / "o"), "--no-plots"])
+    assert "Traceback" not in r.output and r.exit_code in (0, 2), r.output
+    assert _rows(tmp_path / "o" / "results.csv") == _rows(ref / "results.csv")
+
+
+def test_inventory_encoding_named_wrongly_header_only_and_binary(tmp_path):
+    sj = tmp_path / "sj.csv"
+    sj.write_bytes(JAPANESE.read_text(encoding="utf-8-sig").encode("cp932"))
+    _one_line_exit_2(runner.invoke(app, ["screen", str(sj), "--out", str(tmp_path / "a"), "--encoding", "utf-8"]), "--encoding")
+    hdr = tmp_path / "hdr.csv"
+    hdr.write_text(INVENTORY.read_text().splitlines()[0] + "\n")
+    _one_line_exit_2(runner.invoke(app, ["screen", str(hdr), "--out", str(tmp_path / "b")]), "a header row only")
+    binary = tmp_path / "bin.csv"
+    binary.write_bytes(bytes(range(256)))
+    _one_line_exit_2(runner.invoke(app, ["screen", str(binary), "--out", str(tmp_path / "c")]), "must be a text file")
+    assert not any((tmp_path / d).exists() for d in "abc")
+
+
+def test_unreachable_scheduler_is_refused_before_anything_is_written(tmp_path):
+    for addr in ("tcp://127.0.0.1:1", str(tmp_path / "no-such-scheduler.json")):
+        r = runner.invoke(app, ["screen", str(INVENTORY), "--out", str(tmp_path / "o"), "--scheduler", addr,
+                                "--record", str(DATA / "RSN1106_KOBE_KJM000.AT2")])  # fmt: skip
+        _one_line_exit_2(r, "--scheduler: must be a reachable Dask scheduler")
+        assert not (tmp_path / "o").exists()
+
+
+@pytest.mark.parametrize(
+    "plot, needle",
+    [("x.foo", "must be a figure file ending in .png"), ("nowhere/x.png", "does not exist"), ("figs.png", "a file name (this is a folder)")],
+)
+def test_plot_to_an_unsupported_format_or_missing_folder(tmp_path, plot, needle, monkeypatch):
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "figs.png").mkdir()
+    _one_line_exit_2(runner.invoke(app, ["frequency", "-L", "1", "--depth", "0.5", "--plot", plot]), needle)
+    _one_line_exit_2(runner.invoke(app, ["spectrum", str(DATA / "RSN1106_KOBE_KJM000.AT2"), "--plot", plot]), needle)
+
+
+@pytest.mark.parametrize("periods, needle", [("1e-9", "must be in [0.0004, 100000] s"), ("0.1,1e9", "100000"), ("nan", "positive")])
+def test_spectrum_periods_out_of_range(periods, needle):
+    _one_line_exit_2(runner.invoke(app, ["spectrum", str(DATA / "RSN1106_KOBE_KJM000.AT2"), "--periods", periods]), needle)
+
+
+def test_knet_scale_factor_with_denominator_zero_and_zero_sampling(tmp_path):
+    text = (DATA / "AOM0170806140843.NS").read_text()
+    for old, new, needle in (("3920(gal)/6182761", "3920(gal)/0", "B != 0"), ("100Hz", "0Hz", "sampling frequency > 0")):
+        p = tmp_path / "k.NS"
+        p.write_text(text.replace(old, new))
+        with pytest.raises(InputError, match=needle.replace("(", r"\(")):
+            read_record(p)
+        _one_line_exit_2(runner.invoke(app, ["spectrum", str(p)]), needle)
+
+
+def test_all_zero_record_is_refused_in_one_line(tmp_path):
+    rec = tmp_path / "zeros.txt"
+    rec.write_text("".join(f"{0.01 * k:.2f} 0.0\n" for k in range(500)))
+    p = _cfg(tmp_path, ground_motion__record={"file": "zeros.txt", "format": "columns", "units": "g"})
+    data = yaml.safe_load(p.read_text())
+    del data["ground_motion"]["spectrum"]
+    p.write_text(yaml.safe_dump(data))
+    for args in (["check", str(p)], ["assess", str(p), "--out", str(tmp_path / "o")], ["spectrum", str(rec), "--units", "g"]):
+        _one_line_exit_2(runner.invoke(app, args), "must be a record with motion")
+    assert not (tmp_path / "o").exists()
+
+
+def test_pre_2010_peer_at2_header_is_read_exactly():
+    """Issue 13: the pre-2010 PEER NGA header (``  1999   0.0100    NPTS, DT``) was not read. The
+    Kobe record rewritten with that header reads to the identical record."""
+    new = read_record(DATA / "RSN1106_KOBE_KJM000.AT2")
+    lines = (DATA / "RSN1106_KOBE_KJM000.AT2").read_text().splitlines()
+    lines[3] = "  7500   0.0200    NPTS, DT"
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as d:
+        p = Path(d) / "old.AT2"
+        p.write_text("\n".join(lines) + "\n")
+        old = read_record(p)
+    assert old.dt == new.dt and np.array_equal(old.acc, new.acc)
+
+
+# ---------------------------------------------------------------------- rich markup
+def test_help_keeps_its_units():
+    """Issue 13: every [unit] in --help was eaten as rich markup."""
+    r = runner.invoke(app, ["frequency", "--help"], terminal_width=200)
+    assert "[m]" in r.output and "Bottom width L [m]" in r.output
+    r = runner.invoke(app, ["assess", "--help"], terminal_width=200)
+    assert r.exit_code == 0
+
+
+def test_tables_keep_units_and_names_with_markup_characters(tmp_path):
+    name = "Pond [/] [bold] :thumbs_up: [red]x[/red]"
+    p = _cfg(tmp_path, name="c [v2].yaml")
+    data = yaml.safe_load(p.read_text())
+    data["name"] = name
+    p.write_text(yaml.safe_dump(data))
+    r = runner.invoke(app, ["assess", str(p)], env={"COLUMNS": "250"})
+    assert r.exit_code == 0, r.output
+    assert name in r.output and "👍" not in r.output
+    assert "period [s]" in r.output and "PSa [m/s2]" in r.output
+    r = runner.invoke(app, ["frequency", "-L", "1", "--depth", "0.5"], env={"COLUMNS": "250"})
+    assert "period [s]" in r.output and "omega [rad/s]" in r.output
+
+
+def test_screen_table_keeps_markup_in_pond_names(tmp_path):
+    lines = INVENTORY.read_text().splitlines()
+    f = lines[1].split(",")
+    f[1] = "Pond [/] [bold :thumbs_up:"
+    inv = tmp_path / "inv [1].csv"
+    inv.write_text(lines[0] + "\n" + ",".join(f) + "\n")
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o [a]"), "--no-plots"], env={"COLUMNS": "250"})
+    assert r.exit_code == 0, r.output
+    assert "Pond [/] [bold :thumbs_up:" in r.output and "👍" not in r.output and "o [a]" in r.output
+
+
+# ---------------------------------------------------------------------- validation honesty
+def test_check_reports_every_problem_in_one_pass_with_full_paths(tmp_path):
+    """Issue 13: spectrum.level was reported only once the zone was fixed, without its full path."""
+    p = _cfg(tmp_path)
+    data = yaml.safe_load(p.read_text())
+    data["ground_motion"]["spectrum"].update(level="9", zone="Q")
+    data["reservoir"]["depth"] = -1
+    data["analysis"]["modes"] = 0
+    p.write_text(yaml.safe_dump(data))
+    r = runner.invoke(app, ["check", str(p)])
+    _one_line_exit_2(r)
+    for needle in ("ground_motion.spectrum.level: must be 1, 2-I or 2-II, got '9'", "ground_motion.spectrum.zone: must be one of A, B, C",
+                   "reservoir.depth: must be > 0 m", "analysis.modes"):  # fmt: skip
+        assert needle in r.output, r.output
+    with pytest.raises(InputErrors) as e:
+        api.check(p)
+    assert len(e.value.errors) == 4
+
+
+def test_builder_errors_carry_their_full_path(tmp_path):
+    p = _cfg(tmp_path, reservoir__surface_width=5.0)  # narrower than its own banks at 4 m and 1:2.5
+    with pytest.raises(InputErrors) as e:
+        api.check(p)
+    assert [x.field for x in e.value.errors] == ["reservoir.surface_width"]
+    data = yaml.safe_load(CFG.read_text())
+    data["ground_motion"] = {"spectrum": {"type": "eurocode8", "agR_g": 0.3, "ground": "Z"}}
+    p.write_text(yaml.safe_dump(data))
+    with pytest.raises(InputErrors) as e:
+        api.check(p)
+    assert [x.field for x in e.value.errors] == ["ground_motion.spectrum.ground"]
+
+
+def test_duplicate_yaml_keys_are_refused(tmp_path):
+    p = tmp_path / "dup.yaml"
+    p.write_text(CFG.read_text().replace("  depth: 4.0 ", "  depth: 4.0\n  depth: 5.0 ", 1))
+    assert p.read_text().count("depth:") == 2
+    _one_line_exit_2(runner.invoke(app, ["check", str(p)]), "the key 'depth' is given twice")
+
+
+def test_numbers_written_the_yaml_1_1_way_are_numbers(tmp_path):
+    p = tmp_path / "c.yaml"
+    p.write_text(CFG.read_text().replace("surface_width: 80.0", "surface_width: 8e1"))
+    assert config.load(p)[0]["reservoir"]["surface_width"] == 80.0
+
+
+def test_shipped_configs_and_scenes_pass_check():
+    for p in [*sorted((ROOT / "configs").glob("*.yaml")), *sorted((ROOT / "configs" / "scenes").glob("*.yaml"))]:
+        r = runner.invoke(app, ["check", str(p)])
+        assert r.exit_code == 0 and "ok:" in r.output, (p, r.output)
+
+
+def test_docs_config_md_holds_the_schema_as_it_is():
+    """docs/config.md's table is the schema's (regenerate it with `reservoir-slosh schema`)."""
+    doc = (ROOT / "docs" / "config.md").read_text(encoding="utf-8")
+    for line in config.schema_markdown().splitlines():
+        assert line in doc, f"docs/config.md is stale: {line}"
+
+
+def test_unknown_inventory_columns_are_ignored_with_a_warning(tmp_path):
+    """Issue 13: an unknown column rejected the whole file; real inventories carry many."""
+    lines = INVENTORY.read_text().splitlines()
+    inv = tmp_path / "inv.csv"
+    inv.write_text("\n".join([lines[0] + ",owner,[bold]notes"] + [ln + ",JA Hyogo,[/] dredged 2019" for ln in lines[1:3]]) + "\n")
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots"], env={"COLUMNS": "250"})
+    assert r.exit_code == 0, r.output
+    assert "column(s) not used by the screen, ignored: 'owner', '[bold]notes'" in r.output
+    assert len(_rows(tmp_path / "o" / "results.csv")) == 2
