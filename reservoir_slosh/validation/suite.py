@@ -4,6 +4,7 @@ report (a few minutes on 2 cores); the full run states its time."""
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
@@ -44,6 +45,7 @@ def run(quick: bool = True, progress=None) -> dict:
             progress(k, len(steps), name)
         res[name] = fn()
     res["wall_time_s"] = time.perf_counter() - t_all
+    res["load_average"] = list(os.getloadavg()) if hasattr(os, "getloadavg") else None  # 1, 5, 15 min, at the end
     if progress:
         progress(len(steps), len(steps), "done")
     return res
