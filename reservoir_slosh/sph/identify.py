@@ -8,6 +8,9 @@ from dataclasses import dataclass
 import numpy as np
 
 
+ZETA_MIN = 1e-8  # the smallest damping ratio a fit reports (a signal without measurable decay)
+
+
 def fit_damped(t, y, omega_guess: float):
     """Fit ``y = A exp(-zeta w t) cos(w_d t + phi) + c``; returns (omega_n [rad/s], zeta, A).
 
@@ -35,7 +38,11 @@ def fit_damped(t, y, omega_guess: float):
         A_, lz, wd, ph, c = p
         return A_ * np.exp(-math.exp(lz) * wd * t) * np.cos(wd * t + ph) + c - y
 
-    sol = least_squares(resid, [A, math.log(1e-3), w, phi, coef[2]], x_scale="jac")
+    # the damping ratio is kept in [1e-8, 0.99]: unbounded, log(zeta) wandered to +-700 on a
+    # signal without decay and exp() overflowed (a Tier 2 pond of a batch failed on it)
+    inf = np.inf
+    lo, hi = [-inf, math.log(ZETA_MIN), -inf, -inf, -inf], [inf, math.log(0.99), inf, inf, inf]
+    sol = least_squares(resid, [A, math.log(1e-3), w, phi, coef[2]], x_scale="jac", bounds=(lo, hi))
     A_, lz, wd, ph, c = sol.x
     zeta = math.exp(lz)
     wn = wd / math.sqrt(max(1.0 - zeta * zeta, 1e-12))
@@ -74,7 +81,7 @@ def first_mode(t, eta_left, eta_right, omega_guess: float, t_start: float = 0.0)
         return FirstMode(None, None, "the free-surface signal is constant or not finite")
     try:
         w, z, _ = fit_damped(t[sel], sig, omega_guess)
-    except (ValueError, np.linalg.LinAlgError, RuntimeError) as e:
+    except (ValueError, ArithmeticError, np.linalg.LinAlgError, RuntimeError) as e:
         return FirstMode(None, None, f"the damped-cosine fit failed ({e})")
     if not (math.isfinite(w) and math.isfinite(z) and 0.5 < w / omega_guess < 2.0 and 0.0 <= z < 0.5):
         return FirstMode(None, None, f"the fit is not a first-mode oscillation (omega {w:.4g} rad/s against {omega_guess:.4g} expected, damping {z:.3g})")
