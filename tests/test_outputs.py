@@ -150,7 +150,7 @@ def test_ctrl_c_during_tier2_keeps_a_checkpoint_exits_130_and_resumes(tmp_path):
     summary published; `--resume` finishes the run."""
     from reservoir_slosh.motion.synthetic import write_harmonic_record
 
-    rec = write_harmonic_record(tmp_path / "h.txt", 0.004, 1.8, 6.0)
+    rec = write_harmonic_record(tmp_path / "h.txt", 0.004, 1.8, 40.0)  # long enough that the Ctrl-C lands mid-run on a fast machine
     cfg = tmp_path / "c.yaml"
     cfg.write_text(
         "reservoir: {bottom_width: 1.0, depth: 0.5, slope: 0, freeboard: 0.3}\n"
