@@ -1,7 +1,7 @@
 """Benchmark: SPH particle-steps per second on a 2D dam break, idle and beside busy processes.
 
     python benchmarks/sph_throughput.py [--json] [--threads 1|2|auto] [--ppd 140] [--steps 400]
-                                        [--repeat 3] [--load N] [--tank]
+                                        [--repeat 3] [--load N] [--tank] [--wall-gap G]
 
 Prints one object with ``particles`` (fluid + wall), ``steps``, the thread setting and
 ``particle_steps_per_s`` (best of ``repeat`` runs of ``steps`` steps from the same initial
@@ -55,6 +55,7 @@ def main() -> None:
     ap.add_argument("--load", type=int, default=0, help="also measure beside N busy processes")
     ap.add_argument("--tank", action="store_true", help="also time the rectangular-tank frequency test at 20 per depth")
     ap.add_argument("--ppd", type=int, default=140, help="particles over the column height (140 -> ~12,800 particles)")
+    ap.add_argument("--wall-gap", type=float, default=None, help="the no-penetration gap / dx (default: the engine's; 0: off)")
     a = ap.parse_args()
     from reservoir_slosh.geometry import Section
     from reservoir_slosh.sph import solver
@@ -64,10 +65,10 @@ def main() -> None:
     dx = H / a.ppd
     sec = Section.trapezoid(4 * H, H, 0.0)
     P = build_particles(sec, dx, crest=0.5 * H, fluid_x_max=-2 * H + 0.5 * H)
-    settings = solver.Settings(alpha=0.02, threads=a.threads)
+    settings = solver.Settings(alpha=0.02, threads=a.threads, **({} if a.wall_gap is None else {"wall_gap": a.wall_gap}))
     rates = _rates(P, settings, a.steps, a.repeat, H)
     out = {"particles": P.n, "fluid_particles": int((~P.is_wall).sum()), "steps": a.steps, "repeats": a.repeat, "threads": a.threads,
-           "particle_steps_per_s": max(rates), "median_particle_steps_per_s": statistics.median(rates), "loadavg": _loadavg()}  # fmt: skip
+           "wall_gap": settings.wall_gap, "particle_steps_per_s": max(rates), "median_particle_steps_per_s": statistics.median(rates), "loadavg": _loadavg()}  # fmt: skip
     if a.load:
         busy = [subprocess.Popen([sys.executable, "-c", "while True: pass"]) for _ in range(a.load)]
         try:

@@ -102,6 +102,10 @@ SPECTRUM = {
 }
 
 
+#: keys that earlier versions accepted, with what to do instead (refused with that message)
+REMOVED = {"contact_factor": "deleted (no longer a setting: the bed is a watertight wall, see wall_gap in docs/sph.md)"}
+
+
 def _sph_numerics(alpha: tuple, cfl: tuple, c0: str) -> dict:
     """The SPH numerical settings shared by the ``tier2`` block and scene ``settings``
     (``sph.solver.Settings``); the two differ only in their defaults and documentation."""
@@ -111,8 +115,8 @@ def _sph_numerics(alpha: tuple, cfl: tuple, c0: str) -> dict:
         "delta": F("number", 0.1, "", "delta-SPH coefficient.", between(0.0, 1.0)),
         "cfl": F("number", cfl[0], "", cfl[1], between(0.01, 3.0)),
         "c0": F("number", 0.0, "m/s", c0, ge(0)),
-        "contact_factor": F("number", 0.0, "", "Wall contact radius / spacing (0: off; 0.55 stops a thin film creeping through a vertical wall "
-                            "but lowers overflow over a crest, docs/sph.md).", between(0.0, 1.0)),
+        "wall_gap": F("number", 0.25, "", "No-penetration gap to the bed / spacing: a particle that would end a step closer to the bed "
+                      "is put back and its velocity into the bed removed (0: off; docs/sph.md).", between(0.0, 0.5)),
         "threads": F("threads", "auto", "", "Threads of the SPH run: auto (chosen by measurement as it runs, docs/sph.md) or a number; "
                      "--threads overrides it, RESERVOIR_SLOSH_THREADS applies when it is auto."),
     }
@@ -178,6 +182,8 @@ SCHEMA = {
             "spacing_m": F("number", None, "m", "Particle spacing (overrides the rule and particles_per_depth).", gt(0)),
             "min_particles_per_depth": F("number", 8, "", "Spacing rule: at least this many particles over the depth.", between(4, 100)),
             "min_particles_over_freeboard": F("number", 2, "", "Spacing rule: at least this many particles over the smaller freeboard.", between(0, 20)),
+            "min_particles_over_freeboard_overflow": F("number", 6, "", "Spacing rule where an overflow zone is built: at least this many particles "
+                                                       "over the smaller freeboard (the overflow volume is within about 4 % from 5.6, docs/tier2.md).", between(0, 40)),
             "max_particles_per_depth": F("number", 30, "", "Spacing rule: never finer than this (caps the cost when the freeboard is tiny).", between(4, 400)),
             "tail_s": F("number", None, "s", "Free decay after the record (default: 2 first-mode periods, enough to identify omega_1).", ge(0)),
             "settle_s": F("number", None, "s", "Damped settling before the record (default 0.6 first-mode periods).", ge(0)),
@@ -218,7 +224,9 @@ def validate_block(data, schema: dict, path: str, errors: list) -> dict:
         return {}
     out = {}
     for key in data:
-        if key not in schema:
+        if key in REMOVED and key not in schema:
+            errors.append(InputError(_join(path, str(key)), data[key], REMOVED[key]))
+        elif key not in schema:
             errors.append(InputError(_join(path, str(key)), "unknown key", "one of: " + ", ".join(schema)))
     for key, f in schema.items():
         p = _join(path, key)

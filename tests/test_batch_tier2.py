@@ -29,6 +29,7 @@ from reservoir_slosh.cli.main import app
 ROOT = Path(__file__).resolve().parent.parent
 INV = ROOT / "configs" / "inventory_tier2.csv"
 REC = ROOT / "configs" / "records" / "kobe_tier2.yaml"
+T2 = Path(__file__).parent / "data" / "tier2_ci.yaml"  # the CI resolution (see the file)
 runner = CliRunner()
 pytestmark = pytest.mark.slow
 
@@ -46,7 +47,7 @@ def answers(path: Path) -> dict:
 
 
 def screen(out: Path, *extra) -> dict:
-    r = runner.invoke(app, ["screen", str(INV), "--out", str(out), "--record-config", str(REC), "--json", "--no-plots", *extra])
+    r = runner.invoke(app, ["screen", str(INV), "--out", str(out), "--record-config", str(REC), "--tier2-config", str(T2), "--json", "--no-plots", *extra])
     assert r.exit_code == 0, r.output
     return json.loads(r.stdout)
 
@@ -71,7 +72,8 @@ def test_escalated_ponds_get_tier2_rows_equal_to_assess(local, tmp_path):
     rec = yaml.safe_load(REC.read_text())
     rec["file"] = str(REC.parent / rec["file"])
     cfg = {"name": inv["name"], "reservoir": {"surface_width": float(inv["surface_width"]), "depth": float(inv["depth"]), "slope": inv["slope"],
-           "freeboard": float(inv["freeboard"]), "length": float(inv["length"])}, "ground_motion": {"record": rec}}  # fmt: skip
+           "freeboard": float(inv["freeboard"]), "length": float(inv["length"])}, "ground_motion": {"record": rec},
+           "tier2": yaml.safe_load(T2.read_text())}  # fmt: skip
     p = tmp_path / "pond.yaml"
     p.write_text(yaml.safe_dump(cfg))
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "one"), "--json", "--threads", "1"])
@@ -112,7 +114,7 @@ def test_a_killed_screen_resumes_with_no_pond_lost_or_duplicated(local, tmp_path
     out, _ = local
     killed = tmp_path / "killed"
     cmd = [sys.executable, "-m", "reservoir_slosh.cli.main", "screen", str(INV), "--out", str(killed), "--record-config", str(REC),
-           "--workers", "1", "--no-plots"]  # fmt: skip
+           "--tier2-config", str(T2), "--workers", "1", "--no-plots"]  # fmt: skip
     p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     db = killed / "results.sqlite"
     t0 = time.time()
@@ -152,7 +154,7 @@ def test_a_pond_whose_tier2_fails_is_reported_and_the_others_finish(tmp_path):
     out_lines = [lines[0] + ",record"] + [ln + (",broken.AT2" if ln.startswith("S03") else ",RSN1106_KOBE_KJM000.AT2") for ln in lines[1:]]
     (d / "inv.csv").write_text("\n".join(out_lines) + "\n")
     (d / "rec.yaml").write_text("window_s: [2.0, 12.0]\nscale_to_pga_g: 0.5\nfile: RSN1106_KOBE_KJM000.AT2\n")
-    r = runner.invoke(app, ["screen", str(d / "inv.csv"), "--out", str(tmp_path / "o"), "--record-config", str(d / "rec.yaml"), "--json", "--no-plots"])
+    r = runner.invoke(app, ["screen", str(d / "inv.csv"), "--out", str(tmp_path / "o"), "--record-config", str(d / "rec.yaml"), "--tier2-config", str(T2), "--json", "--no-plots"])
     assert r.exit_code == 2, r.output  # a failed row or run: exit 2, the rest done
     s = json.loads(r.stdout)
     assert s["tier2_complete"] >= 2

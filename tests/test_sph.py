@@ -33,8 +33,9 @@ def test_kernel_normalisation_and_gradient(kind):
     assert abs(gx.sum()) < 1e-9
 
 
-def _state(x, z, nf, h, u=None, w=None, rho=None, p=None, m=None, cap=64, **params):
-    """Kernel arrays and parameters for hand-made particle sets (fluid ``[0, nf)``, walls after)."""
+def _state(x, z, nf, h, u=None, w=None, rho=None, p=None, m=None, cap=64, bed=None, **params):
+    """Kernel arrays and parameters for hand-made particle sets (fluid ``[0, nf)``, walls after;
+    ``bed``: a (k, 2) polyline for the no-penetration constraint, with ``wall_gap`` in ``params``)."""
     n = x.size
     cell = 2 * h
     x0, z0 = x.min() - cell, z.min() - cell
@@ -43,9 +44,10 @@ def _state(x, z, nf, h, u=None, w=None, rho=None, p=None, m=None, cap=64, **para
     a = K.Arrays(x, z, zeros.copy() if u is None else u, zeros.copy() if w is None else w, np.full(n, 1000.0) if rho is None else rho,
                  np.empty(n), zeros.copy() if p is None else p, np.full(n, 0.1) if m is None else m, np.zeros(n), np.zeros(n), np.empty(n),
                  np.empty(n), np.zeros(n, np.int64), np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.empty(nx * nz, np.int64),
-                 np.empty(n, np.int64), np.empty(nx * nz, np.int64))  # fmt: skip
+                 np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.zeros(0) if bed is None else bed[:, 0].copy(),
+                 np.zeros(0) if bed is None else bed[:, 1].copy(), np.zeros(n, np.uint8))  # fmt: skip
     kw = dict(h=h, kind=K.WENDLAND, c0=10.0, rho0=1000.0, B=1000.0 * 100 / 7, gamma=7.0, alpha=0.0, alpha_w=0.0, delta=0.0, p_min=-np.inf,
-              contact_r=0.0, g=0.0, dt=1e-4, skin=0.0, summation=False, x0=x0, z0=z0, cell=cell, nx=nx, nz=nz)  # fmt: skip
+              wall_gap=0.0, g=0.0, dt=1e-4, skin=0.0, summation=False, x0=x0, z0=z0, cell=cell, nx=nx, nz=nz)  # fmt: skip
     kw.update(params)
     return a, K.Params(**kw), np.empty((n, cap), np.int32)
 
@@ -201,30 +203,6 @@ def test_hydrostatic_sloping_tank_within_2_percent():
     assert err.mean() < 0.005
 
 
-def test_wall_contact_pushes_only_on_penetration():
-    """The wall contact term (kernels.accelerations): at r = 0.4 dx from a wall particle, with no
-    pressure anywhere, a fluid particle is pushed straight out with k_c r (1 - r^2/r_c^2)^2,
-    k_c = 0.12 c0^2 / r_c^2, r_c = 0.55 dx (``Settings(contact_factor=0.55)``); at 0.6 dx and with
-    the term off (the default) it feels nothing. (A film at p = 0 crept through a wall in the
-    80-per-height dam break without it.)"""
-    dx, c0 = 0.01, 10.0
-    wx = np.arange(-5, 6) * dx
-    for dz, expect_push in ((0.4 * dx, True), (0.6 * dx, False)):
-        x = np.concatenate([[0.0], wx])
-        z = np.concatenate([[dz], np.zeros(wx.size)])
-        for rc, on in ((0.55 * dx, True), (0.0, False)):
-            a, prm, nbr = _state(x, z, 1, 2 * dx, c0=c0, contact_r=rc)
-            empty = np.zeros(0)
-            K.prepare(a, nbr, 1, 0.0, prm, empty, empty, 1.0)  # no gravity, no pressure: only the contact term acts
-            ax, az = a.ax, a.az
-            if on and expect_push:
-                kc = 0.12 * c0**2 / rc**2
-                assert az[0] == pytest.approx(kc * dz * (1 - dz**2 / rc**2) ** 2, rel=1e-9)
-                assert abs(ax[0]) < 1e-9 * az[0]
-            else:
-                assert az[0] == 0.0 and ax[0] == 0.0
-
-
 def test_packed_particles_carry_the_mass_of_the_section():
     """Packed particles fill the wet polygon: their total volume is its area (to round-off) and
     their count is the area / dx^2 to within one particle, on every bank angle."""
@@ -291,8 +269,8 @@ def martin_moyce_run():
 def test_dam_break_front_speed_between_experiment_and_inviscid_limit(martin_moyce_run):
     """The surge front is not slowed numerically: its speed dZ/dT over T = 5-9 lies between the
     experiment's (Martin & Moyce a = 2.25 in: 1.70, slowed by bed friction) and the inviscid
-    shallow-water limit 2 sqrt(g H) (dZ/dT = 2, Ritter 1892). Measured: 1.90 at 40 and 1.94 at 80
-    particles over the height."""
+    shallow-water limit 2 sqrt(g H) (dZ/dT = 2, Ritter 1892). Measured: 1.84 at 40 and 1.91 at 80
+    particles over the height (the watertight bed; 1.90 and 1.94 before it)."""
     fr, data = martin_moyce_run
     late = (fr[:, 0] >= 5.0) & (fr[:, 0] <= 9.0)
     speed = np.polyfit(fr[late, 0], fr[late, 1], 1)[0]
@@ -306,10 +284,10 @@ def test_dam_break_front_speed_between_experiment_and_inviscid_limit(martin_moyc
 @pytest.mark.xfail(
     strict=True,
     reason="issue 4 target not met: over the published range (T <= 9.2) the front runs ahead of Martin & Moyce (1952) "
-    "by +8 to +15 % (a = 2.25 in) and +6 to +18 % (a = 1.125 in) at 40 particles over the height; +10 to +18 % and "
-    "+7 to +20 % at 80 (not closer with resolution; contact_factor 0.55, without which that run stops at T = 8.3 with a "
-    "particle through the wall). The lead is a speed difference (dZ/dT 1.90-1.94 against 1.70), "
-    "the bed friction of the experiment, which a free-slip inviscid model does not have (measured)",
+    "by +7 to +15 % (a = 2.25 in) and +6 to +18 % (a = 1.125 in) at 40 particles over the height; +9 to +18 % and "
+    "+7 to +20 % at 80 (not closer with resolution; both complete with the watertight bed). The lead is a speed "
+    "difference (dZ/dT 1.84-1.91 against 1.70); the experiment's bed friction, absent from this free-slip inviscid "
+    "model, is the hypothesis (issue 16: not yet tested)",
 )
 def test_dam_break_front_vs_martin_moyce(martin_moyce_run):
     """2:1 column: front Z = z/a vs T = t sqrt(2 g / a) within 5 % of Martin & Moyce (1952) over the

@@ -74,15 +74,15 @@ def test_plan_duration_zone_and_stations(tmp_path):
 
 
 def test_plan_settings_reach_the_solver_and_the_cost_estimate_follows_the_plan(tmp_path):
-    """tier2.contact_factor (off by default) reaches the solver settings; the batch cost estimate
+    """tier2.wall_gap (0.25 by default) reaches the solver settings; the batch cost estimate
     (tier2.plan.cost_estimate_s) uses the plan's spacing, c0 and time step, so for this pond it
     equals the plan's own estimate up to the particle count (W h against the wet area)."""
     rec = _harmonic_record(tmp_path / "h.txt", 0.001, 2.0, 3.0)
     cfg, base = config.load(_config(tmp_path, rec, RECT))
     plan = api.plan_tier2(cfg, api.assess(cfg, base))
-    assert PL.solver_settings(plan).contact_factor == 0.0
-    cfg2, base2 = config.load(_config(tmp_path, rec, RECT, {"contact_factor": 0.55}))
-    assert PL.solver_settings(api.plan_tier2(cfg2, api.assess(cfg2, base2))).contact_factor == 0.55
+    assert PL.solver_settings(plan).wall_gap == 0.25
+    cfg2, base2 = config.load(_config(tmp_path, rec, RECT, {"wall_gap": 0.1}))
+    assert PL.solver_settings(api.plan_tier2(cfg2, api.assess(cfg2, base2))).wall_gap == 0.1
     est = PL.cost_estimate_s(0.5, 0.3, 1.0, plan.period_1_s, plan.record_duration_s)
     # the rectangle's wet area is W h, so the two estimates count the same particles
     assert float(est) == pytest.approx(plan.wall_time_estimate_s, rel=0.01)
@@ -102,10 +102,14 @@ def test_bad_tier2_inputs_exit_2_and_write_nothing(tmp_path):
     r = CliRunner().invoke(app, ["assess", str(cfgp), "--tier", "2", "--out", str(out)])
     assert r.exit_code == 2
     assert "ground_motion.record.window_s" in r.output and "tier2.min_particles_per_depth" in r.output
-    bad["tier2"] = {"contact_factor": 1.5}
+    bad["tier2"] = {"wall_gap": 1.5}
     cfgp.write_text(yaml.safe_dump(bad))
     r = CliRunner().invoke(app, ["assess", str(cfgp), "--tier", "2", "--out", str(out)])
-    assert r.exit_code == 2 and "tier2.contact_factor: must be in [0, 1], got 1.5" in r.output
+    assert r.exit_code == 2 and "tier2.wall_gap: must be in [0, 0.5], got 1.5" in r.output
+    bad["tier2"] = {"contact_factor": 0.55}  # a setting of earlier versions: refused with what to do
+    cfgp.write_text(yaml.safe_dump(bad))
+    r = CliRunner().invoke(app, ["assess", str(cfgp), "--tier", "2", "--out", str(out)])
+    assert r.exit_code == 2 and "tier2.contact_factor: must be deleted (no longer a setting" in r.output and "wall_gap" in r.output
     assert not (out / "summary.json").exists()
 
 
@@ -272,12 +276,14 @@ def test_resonant_forcing_grows_at_the_linear_rate_for_the_first_cycles(tmp_path
 
 
 @pytest.mark.slow
-def test_overflow_volume_agrees_under_refinement_and_conserves_mass(tmp_path):
+def test_overflow_volume_converges_under_refinement_and_conserves_mass(tmp_path):
     """Rectangle 1 x 0.5 m with 10 cm freeboard forced at resonance (table motion 15 mm, 4 periods)
     at 14, 20 and 28 particles per depth (2.8, 4 and 5.6 particles over the freeboard). Mass: basin +
-    overflowed = initial, to round-off. Refinement: the three volumes agree within 20 % of their mean
-    (measured 0.0191, 0.0219, 0.0207 m3/m: spread 14 %, no monotone trend yet, so the volume is known
-    to about +-7 % at these resolutions; 10 per depth gives 0.0175; docs/tier2.md)."""
+    overflowed = initial, to round-off. Refinement: with the watertight bed the volume grows
+    monotonically and its increments shrink (measured 0.0153, 0.0181, 0.0188 m3/m: increments
+    0.0028 then 0.0007; 40 and 56 per depth give 0.0197 and 0.0195, docs/tier2.md). Before the bed
+    was watertight, particles climbed to the crest through the wall and the volumes had no trend
+    (0.0191, 0.0219, 0.0207)."""
     w1 = _omega1()
     T1 = 2 * math.pi / w1
     rec = _harmonic_record(tmp_path / "h.txt", 0.015, T1, 4 * T1)
@@ -288,10 +294,11 @@ def test_overflow_volume_agrees_under_refinement_and_conserves_mass(tmp_path):
         s = api.run_tier2(cfg, base, tmp_path / f"run{ppd}")
         mb = s.mass_balance
         assert abs(mb["relative_error"]) < 1e-12
+        assert s.wall["min_bed_distance_m"] > 0  # no particle in the wall
         vols.append(s.overflow_m3_per_m)
     print("overflow volume per metre at 14/20/28 per depth:", vols)
-    assert min(vols) > 0
-    assert (max(vols) - min(vols)) / np.mean(vols) < 0.20
+    assert 0 < vols[0] < vols[1] < vols[2]
+    assert vols[2] - vols[1] < 0.5 * (vols[1] - vols[0])
 
 
 def test_lid_is_walled_and_its_impact_pressure_is_probed(tmp_path):

@@ -127,10 +127,14 @@ def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
     t4 = [x for x in v["table4"] if x["scheme"] == "default"]
     assert len(t4) == 2
     assert all(abs(x["free_decay"]["error_pct"]) < 2 and abs(x["sine_sweep"]["error_pct"]) < 2 for x in t4)
-    # 4. all 21 Table 5 tanks at 8 per depth: ours within 5 % of exact (measured max 4.25 %, mean 1.63 %;
-    # the paper's SPH is off by up to 6.2 %)
+    # 4. all 21 Table 5 tanks at 10 per depth: ours within 2.5 % of exact, mean |error| under 1 %
+    # (measured max 1.47 %, mean 0.68 %; the paper's SPH is off by up to 6.2 %, mean 2.2 %). At 8 per
+    # depth, the quick resolution before the watertight bed, one tank (30 deg, h = 30 m) fits at
+    # -7.4 % (the 2 % wave is 0.16 dx there; mean 1.60 %, docs/sph.md)
     assert len(v["table5"]) == 21 and not any(x["failed"] for x in v["table5"])
-    assert max(abs(x["sph_error_pct"]) for x in v["table5"]) < 5
+    errs = [abs(x["sph_error_pct"]) for x in v["table5"]]
+    assert max(errs) < 2.5 and np.mean(errs) < 1.0
+    assert np.mean(errs) < np.mean([abs(x["paper_sph_error_pct"]) for x in v["table5"]])
     # speed-accuracy, maps, figures
     assert len(v["speed_accuracy_frequency"]["rows"]) >= 7
     for f in ("hydrostatic", "dam_break", "table5", "speed_accuracy_frequency", "speed_accuracy_wave_height", "equivalent_error_map", "nonlinearity"):
@@ -142,9 +146,9 @@ def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
 
 
 def test_a_blow_up_in_the_speed_accuracy_runs_is_reported_not_hidden(monkeypatch):
-    """The full report's 24-per-depth free decay of the 40-degree tank leaked a particle through the
-    bank (measured: t = 2.03 s); the run is reported as failed in the table and the gaps, and the
-    report still completes. (The SPH runs are replaced by stand-ins here: the wiring is tested.)"""
+    """Before the watertight bed, the full report's 24-per-depth free decay of the 40-degree tank
+    leaked a particle through the bank (measured: t = 2.03 s); a run that fails is reported as
+    failed in the table and the gaps, and the report still completes. (The SPH runs are replaced by stand-ins here: the wiring is tested.)"""
     from reservoir_slosh.validation import cases as C
     from reservoir_slosh.render import validation as report
 

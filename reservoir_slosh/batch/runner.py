@@ -90,10 +90,10 @@ class ScreenResult:
         return d
 
 
-def tier2_cost_hours(depth, freeboard, surface_width, period_s, duration_s=60.0) -> np.ndarray:
+def tier2_cost_hours(depth, freeboard, surface_width, period_s, duration_s=60.0, wave_height=None) -> np.ndarray:
     """Estimated wall time [h] of a Tier 2 run per pond, for a record of ``duration_s``:
     the default Tier 2 plan rules and measured throughput (:func:`reservoir_slosh.tier2.plan.cost_estimate_s`)."""
-    return cost_estimate_s(depth, freeboard, surface_width, period_s, duration_s) / 3600.0
+    return cost_estimate_s(depth, freeboard, surface_width, period_s, duration_s, wave_height=wave_height) / 3600.0
 
 
 @dataclass(frozen=True)
@@ -428,7 +428,8 @@ def _escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | 
     fb = np.array([res["freeboard_m"][k] for k in idx], float)
     T1 = np.array([res["period_s"][k] for k in idx], float)
     dur = np.array([(durations or {}).get(res["id"][k], 60.0) for k in idx], float)
-    cost = tier2_cost_hours(depth, fb, W, T1, dur) if idx.size else np.array([])
+    wave = np.array([res["wave_height_m"][k] for k in idx], float)
+    cost = tier2_cost_hours(depth, fb, W, T1, dur, wave) if idx.size else np.array([])
     rows = []
     total = 0.0
     for j, k in enumerate(idx):

@@ -68,7 +68,7 @@ class Params(NamedTuple):
     alpha_w: float  # artificial viscosity, fluid-wall
     delta: float  # delta-SPH coefficient
     p_min: float  # pressure floor [Pa]
-    contact_r: float  # wall contact radius [m] (0: off)
+    wall_gap: float  # no-penetration gap to the bed polyline [m] (0: off; :func:`_bed_distance`)
     g: float  # gravity [m/s^2]
     dt: float  # time step [s]
     skin: float  # Verlet-list skin [m]
@@ -101,6 +101,9 @@ class Arrays(NamedTuple):
     c_end: np.ndarray  # (nx nz,)
     c_cid: np.ndarray
     c_count: np.ndarray  # (nx nz,)
+    bed_x: np.ndarray  # the bed polyline's vertices, left to right, fluid above (the no-penetration wall)
+    bed_z: np.ndarray
+    near: np.ndarray  # 1 where a fluid particle may reach the gap before the next neighbour build (uint8)
 
 
 # ---------------------------------------------------------------------- smoothing kernels
@@ -282,6 +285,7 @@ def _neighbours(a, nbr, nf, prm):
     for i in range(x.size):
         xb[i] = x[i]
         zb[i] = z[i]
+    _near_pass(a, nf, prm)
     return nbr
 
 
@@ -309,6 +313,87 @@ def max_displacement2(x, z, xb, zb, nf):
     return v
 
 
+# ---------------------------------------------------------------------- the bed as an exact wall
+@nb.njit(inline="always", cache=True)
+def _bed_distance(px, pz, bx, bz):
+    """Signed distance [m] from ``(px, pz)`` to the open polyline ``(bx, bz)`` (vertices left to
+    right, the fluid above: positive on the fluid side) and the unit direction in which it grows.
+
+    The nearest point is on a segment (the sign from that segment's normal) or at an interior
+    vertex (the sign from the sum of the two segments' normals, the angle-weighted pseudo-normal
+    of Baerentzen & Aanaes 2005, exact in 2D for convex and concave corners alike). Nearest to an
+    end vertex (beyond a crest, where overflowing water leaves), the point is not constrained:
+    ``(inf, 0, 0)``."""
+    ns = bx.size - 1
+    best = math.inf
+    bs = 0
+    bt = 0.0
+    for s in range(ns):
+        ex = bx[s + 1] - bx[s]
+        ez = bz[s + 1] - bz[s]
+        t = ((px - bx[s]) * ex + (pz - bz[s]) * ez) / (ex * ex + ez * ez)
+        t = min(max(t, 0.0), 1.0)
+        rx = px - (bx[s] + t * ex)
+        rz = pz - (bz[s] + t * ez)
+        d2 = rx * rx + rz * rz
+        if d2 < best:
+            best = d2
+            bs = s
+            bt = t
+    if ns < 1 or (bs == 0 and bt <= 0.0) or (bs == ns - 1 and bt >= 1.0):
+        return math.inf, 0.0, 0.0
+    if 0.0 < bt < 1.0:
+        ex = bx[bs + 1] - bx[bs]
+        ez = bz[bs + 1] - bz[bs]
+        L = math.sqrt(ex * ex + ez * ez)
+        nx_ = -ez / L
+        nz_ = ex / L
+        return (px - bx[bs]) * nx_ + (pz - bz[bs]) * nz_, nx_, nz_
+    v = bs if bt <= 0.0 else bs + 1  # an interior vertex, between segments v - 1 and v
+    e1x = bx[v] - bx[v - 1]
+    e1z = bz[v] - bz[v - 1]
+    e2x = bx[v + 1] - bx[v]
+    e2z = bz[v + 1] - bz[v]
+    l1 = math.sqrt(e1x * e1x + e1z * e1z)
+    l2 = math.sqrt(e2x * e2x + e2z * e2z)
+    pnx = -e1z / l1 - e2z / l2
+    pnz = e1x / l1 + e2x / l2
+    rx = px - bx[v]
+    rz = pz - bz[v]
+    sgn = 1.0 if rx * pnx + rz * pnz >= 0.0 else -1.0
+    d = math.sqrt(best)
+    if d > 0.0:
+        return sgn * d, sgn * rx / d, sgn * rz / d
+    pl = math.sqrt(pnx * pnx + pnz * pnz)
+    return 0.0, pnx / pl, pnz / pl
+
+
+@nb.njit(cache=True)
+def bed_distances(x, z, bx, bz):
+    """:func:`_bed_distance` of every point [m] (inf where the nearest point is an end of the
+    polyline): the solver's check that no particle is on the wrong side of the bed, and tests."""
+    out = np.empty(x.size)
+    for i in range(x.size):
+        out[i] = _bed_distance(x[i], z[i], bx, bz)[0]
+    return out
+
+
+@nb.njit(inline="always", cache=True)
+def _near_pass(a, nf, prm):
+    """Mark the fluid particles closer to the bed than ``wall_gap + skin + h``: between two
+    neighbour builds a particle moves less than ``skin / 2`` plus one step, so only these can
+    reach the gap, and only these are tested by :func:`_kick_drift_pass`."""
+    x = a.x
+    z = a.z
+    near = a.near
+    bx = a.bed_x
+    bz = a.bed_z
+    reach = prm.wall_gap + prm.skin + prm.h
+    on = prm.wall_gap > 0.0 and bx.size > 1
+    for i in nb.prange(nf):
+        near[i] = 1 if on and _bed_distance(x[i], z[i], bx, bz)[0] < reach else 0
+
+
 # ---------------------------------------------------------------------- pair terms
 @nb.njit(inline="always", cache=True, fastmath=True)
 def _continuity_pair(rx, rz, r2, g, j, nf, ui, wi, ri, u, w, rho, m, dcoef, hyd, bx, bz, eta2):
@@ -325,9 +410,8 @@ def _continuity_pair(rx, rz, r2, g, j, nf, ui, wi, ri, u, w, rho, m, dcoef, hyd,
 
 
 @nb.njit(inline="always", cache=True, fastmath=True)
-def _momentum_pair(rx, rz, r2, g, j, nf, ui, wi, ri, pi_r2, u, w, rho, p, m, h, c0, alpha, alpha_w, eta2, kc, inv_rc2):
-    """``m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) dW/dr / r`` for one pair (``g = dW/dr / r``),
-    minus the wall contact term (see :func:`_acceleration_pass`).
+def _momentum_pair(rx, rz, r2, g, j, nf, ui, wi, ri, pi_r2, u, w, rho, p, m, h, c0, alpha, alpha_w, eta2):
+    """``m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) dW/dr / r`` for one pair (``g = dW/dr / r``).
 
     A wall pushes but never pulls: for a fluid-wall pair the pressure term is clipped at 0
     (above the water line the extrapolated wall pressure is negative, and a net attraction
@@ -342,25 +426,49 @@ def _momentum_pair(rx, rz, r2, g, j, nf, ui, wi, ri, pi_r2, u, w, rho, p, m, h, 
     vr = min((ui - fl * u[j]) * rx + (wi - fl * w[j]) * rz, 0.0)
     a = alpha_w + fl * (alpha - alpha_w)
     coef -= a * c0 * h * vr / ((r2 + eta2) * 0.5 * (ri + rj))
-    q = max(1.0 - r2 * inv_rc2, 0.0)
-    return m[j] * coef * g - (1.0 - fl) * kc * q * q
+    return m[j] * coef * g
 
 
 # ---------------------------------------------------------------------- passes (each one parallel loop)
 @nb.njit(inline="always", cache=True)
-def _kick_drift_pass(a, nf, kick_dt, drift_dt):
-    """Fluid: ``v += kick_dt a`` then ``x += drift_dt v``."""
+def _kick_drift_pass(a, nf, kick_dt, drift_dt, gap):
+    """Fluid: ``v += kick_dt a`` then ``x += drift_dt v``; then the no-penetration constraint.
+
+    A particle marked near the bed (:func:`_near_pass`) that ends the drift closer to the bed
+    polyline than ``gap`` [m] (or beyond it) is put back on the fluid side at ``gap`` along the
+    direction of increasing distance, and the velocity component into the bed is removed (the
+    walls are fixed in the tank frame); twice, for a concave corner. Water at rest and a sheet
+    over a crest are farther from the bed than ``gap`` and are not touched. Returns how many
+    times a particle was put back."""
     x = a.x
     z = a.z
     u = a.u
     w = a.w
     ax = a.ax
     az = a.az
+    near = a.near
+    bx = a.bed_x
+    bz = a.bed_z
+    hits = 0
     for i in nb.prange(nf):
         u[i] += kick_dt * ax[i]
         w[i] += kick_dt * az[i]
         x[i] += drift_dt * u[i]
         z[i] += drift_dt * w[i]
+        c = 0
+        if gap > 0.0 and near[i] != 0:
+            for it in range(2):
+                d, nx_, nz_ = _bed_distance(x[i], z[i], bx, bz)
+                if d >= gap:
+                    break
+                x[i] += (gap - d) * nx_
+                z[i] += (gap - d) * nz_
+                vn = min(u[i] * nx_ + w[i] * nz_, 0.0)
+                u[i] -= vn * nx_
+                w[i] -= vn * nz_
+                c += 1
+        hits += c  # a reduction at the loop's top level (an increment nested deeper was lost)
+    return hits
 
 
 @nb.njit(inline="always", cache=True)
@@ -454,17 +562,11 @@ def _wall_pass(a, nbr, nf, prm, rho, bx, bz, kw):
 
 @nb.njit(inline="always", cache=True, fastmath=True, error_model="numpy")
 def _acceleration_pass(a, nbr, nf, prm, rho, bx, bz, kgrad, c1, c2):
-    """Fluid: pressure gradient, artificial viscosity, wall contact and body force.
-
-    Wall contact (optional, ``Settings.contact_factor``; off by default): a fluid particle
-    closer than ``contact_r`` [m] to a wall particle is pushed away with
-    ``k_c r (1 - r^2 / r_c^2)^2``, ``k_c = 0.12 c0^2 / r_c^2`` (``contact_r`` = 0: none), in the
-    manner of Monaghan's 1994 boundary force; ``docs/sph.md`` says what it costs."""
+    """Fluid: pressure gradient, artificial viscosity and body force. (The walls' hold on a
+    particle that no pressure pushes back, a film at ``p = 0``, is the no-penetration constraint
+    of :func:`_kick_drift_pass`.)"""
     h = prm.h
     eta2 = 0.01 * h * h
-    cr = prm.contact_r
-    kc = 0.12 * prm.c0 * prm.c0 / (cr * cr) if cr > 0.0 else 0.0
-    inv_rc2 = 1.0 / (cr * cr) if cr > 0.0 else 0.0
     x = a.x
     z = a.z
     u = a.u
@@ -491,7 +593,7 @@ def _acceleration_pass(a, nbr, nf, prm, rho, bx, bz, kgrad, c1, c2):
             rx = xi - x[j]
             rz = zi - z[j]
             r2 = rx * rx + rz * rz
-            c = _momentum_pair(rx, rz, r2, kgrad(r2, c1, c2), j, nf, ui, wi, ri, pi_r2, u, w, rho, p, m, h, c0, alpha, alpha_w, eta2, kc, inv_rc2)
+            c = _momentum_pair(rx, rz, r2, kgrad(r2, c1, c2), j, nf, ui, wi, ri, pi_r2, u, w, rho, p, m, h, c0, alpha, alpha_w, eta2)
             fx -= c * rx
             fz -= c * rz
         ax[i] = fx + bx
@@ -522,7 +624,8 @@ def excitation_at(tab, dt_tab, t):
 def _advance(a, nbr, nf, t, n_steps, dt, prm, ag_tab, av_tab, dt_tab, kgrad, kw):
     """``n_steps`` kick-drift-kick steps of ``dt`` [s] (see module docstring); on entry ``ax, az``
     hold the accelerations at ``t``. Returns the new time, the (possibly enlarged) neighbour
-    array and the number of neighbour builds. The neighbour lists are rebuilt on entry (the
+    array, the number of neighbour builds and the number of times the no-penetration constraint
+    acted (:func:`_kick_drift_pass`). The neighbour lists are rebuilt on entry (the
     caller re-sorts the particles between blocks) and whenever a particle has moved ``skin / 2``.
 
     One step of ``dt = 0`` is the set-up: it moves nothing and leaves the state's pressures,
@@ -532,12 +635,14 @@ def _advance(a, nbr, nf, t, n_steps, dt, prm, ag_tab, av_tab, dt_tab, kgrad, kw)
     c1, c2 = _grad_constants(prm.h, prm.kind)
     lim2 = 0.25 * prm.skin * prm.skin
     builds = 0
+    hits = 0
+    _near_pass(a, nf, prm)  # the caller re-sorts the particles between blocks
     cur = a.rho
     nxt = a.rho_next
     swapped = False
     for k in range(n_steps):
         # the end-of-step half kick of the previous step and this step's half kick, then the drift
-        _kick_drift_pass(a, nf, 0.5 * dt if k == 0 else dt, dt)
+        hits += _kick_drift_pass(a, nf, 0.5 * dt if k == 0 else dt, dt, prm.wall_gap)
         t_half = t + 0.5 * dt
         t = t + dt
         if k == 0 or prm.skin <= 0.0 or max_displacement2(a.x, a.z, a.xb, a.zb, nf) > lim2:
@@ -559,7 +664,7 @@ def _advance(a, nbr, nf, t, n_steps, dt, prm, ag_tab, av_tab, dt_tab, kgrad, kw)
         rho = a.rho
         for i in range(rho.size):
             rho[i] = cur[i]
-    return t, nbr, builds
+    return t, nbr, builds, hits
 
 
 # The entry points, one per kernel (only the kernel a run uses is compiled). The passes are
@@ -589,7 +694,7 @@ def prepare(a, nbr, nf, t, prm, ag_tab, av_tab, dt_tab):
     """Neighbour lists, pressures and accelerations at ``t`` (one step of ``dt = 0``): what
     :func:`advance` expects on entry. Returns the neighbour array."""
     step = advance_wendland if prm.kind == WENDLAND else advance_cubic
-    return step(a, nbr, nf, t, 1, 0.0, prm, ag_tab, av_tab, dt_tab)[1]
+    return step(a, nbr, nf, t, 1, 0.0, prm, ag_tab, av_tab, dt_tab)[1]  # dt = 0: nothing moves
 
 
 @nb.njit(cache=True, fastmath=True, error_model="numpy")

@@ -37,6 +37,7 @@ class Particles:
     dx: float
     vol: np.ndarray = None  # particle volume [m^2] (per metre of section)
     p0: np.ndarray = None  # initial (hydrostatic) pressure [Pa]
+    bed: np.ndarray = None  # (k, 2) the bed polyline the walls line, left to right (the no-penetration wall; None: none)
 
     def init_density(self, rho0: float, B: float, gamma: float = 7.0) -> None:
         """Densities from the initial pressures for the run's equation of state; masses = rho x volume."""
@@ -161,7 +162,7 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
     vol_all = np.concatenate([vol, np.full(nw, dx * dx)])
     p0 = np.concatenate([ph, np.zeros(nw)])
     n = x.size
-    P = Particles(x, z, np.zeros(n), np.zeros(n), np.full(n, rho0), np.zeros(n), rho0 * vol_all, is_wall, dx, vol_all, p0)
+    P = Particles(x, z, np.zeros(n), np.zeros(n), np.full(n, rho0), np.zeros(n), rho0 * vol_all, is_wall, dx, vol_all, p0, bed)
     return P
 
 

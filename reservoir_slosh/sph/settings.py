@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 
 #: settings a config block may set (the ``tier2`` block and scene ``settings``, config.py)
-NUMERICS = ("h_factor", "alpha", "delta", "cfl", "c0", "contact_factor")
+NUMERICS = ("h_factor", "alpha", "delta", "cfl", "c0", "wall_gap")
 EXECUTION = ("threads",)  # how a run executes; never changes its result
 
 
@@ -35,7 +35,7 @@ class Settings:
     alpha_w: float = 0.0  # artificial viscosity fluid-wall (paper: 3.4)
     p_min_factor: float = 0.0  # clip p below p_min_factor x B (0: no tension; -inf: none)
     skin_factor: float = 0.1  # Verlet-list skin / h (0: rebuild the neighbour lists every step)
-    contact_factor: float = 0.0  # wall contact radius / dx (0: off, the default; docs/sph.md says what it costs)
+    wall_gap: float = 0.25  # no-penetration gap to the bed polyline / dx (0: off; kernels._kick_drift_pass)
     threads: object = "auto"  # "auto" or a number of threads (sph.threads)
 
     def to_block(self) -> dict:
@@ -89,5 +89,5 @@ def from_block(block: dict, c0: float | None = None) -> Settings:
     if c0 is not None:
         kw["c0"] = float(c0)
     if block.get("scheme") == "paper":
-        return paper_settings(**{k: kw[k] for k in ("cfl", "c0", "contact_factor", "threads") if k in kw})
+        return paper_settings(**{k: kw[k] for k in ("cfl", "c0", "wall_gap", "threads") if k in kw})
     return Settings(**kw)

@@ -41,6 +41,7 @@ class RunResult:
     energy_start_j_per_m: float = 0.0  # kinetic + potential energy of the fluid [J/m]
     energy_end_j_per_m: float = 0.0
     neighbour_builds: int = 0
+    wall: dict = field(default_factory=dict)  # the no-penetration wall: Simulation.wall_report()
 
 
 @dataclass(frozen=True)
@@ -110,7 +111,11 @@ class Simulation:
             dt = min(dt, 0.25 * math.sqrt(h / s.g))  # force criterion
         self.dt = dt
         self.skin = s.skin_factor * h
-        self.contact_r = s.contact_factor * dx  # wall contact radius [m] (kernels._acceleration_pass)
+        bed = np.zeros((0, 2)) if P.bed is None else np.asarray(P.bed, float)
+        self.bed_x, self.bed_z = np.ascontiguousarray(bed[:, 0]), np.ascontiguousarray(bed[:, 1])
+        self.wall_gap = s.wall_gap * dx if bed.shape[0] > 1 else 0.0  # [m] (kernels._kick_drift_pass)
+        self.wall_hits = 0  # times the no-penetration constraint put a particle back
+        self.min_bed_distance = math.inf  # the smallest distance of a fluid particle to the bed seen after a block [m]
         self.cell = cell = 2.0 * h + self.skin
         pad = max(cell, margin)
         self.x0 = float(P.x.min() - pad)
@@ -120,7 +125,7 @@ class Simulation:
         self.nx = int((self.x1 - self.x0) / cell) + 1
         self.nz = int((z1 - self.z0) / cell) + 1
         self.p_min = s.p_min_factor * self.B
-        self.params = K.Params(h, self.kind, c0, s.rho0, self.B, s.gamma, s.alpha, s.alpha_w, s.delta, self.p_min, self.contact_r, s.g, dt,
+        self.params = K.Params(h, self.kind, c0, s.rho0, self.B, s.gamma, s.alpha, s.alpha_w, s.delta, self.p_min, self.wall_gap, s.g, dt,
                                self.skin, s.scheme == "paper", self.x0, self.z0, cell, self.nx, self.nz)  # fmt: skip
         self.t = 0.0
         self.step = 0
@@ -159,6 +164,7 @@ class Simulation:
         r = 2.0 * self.h + self.skin
         cap = int(1.5 * math.pi * (r / self.P.dx) ** 2) + 16  # ~1.5 x the neighbours of a regular lattice
         self.nbr = np.empty((n, cap), np.int32)
+        self.near = np.zeros(n, np.uint8)
 
     def _reorder(self) -> None:
         """Sort the fluid by cell (memory locality), keeping the walls after it."""
@@ -172,7 +178,7 @@ class Simulation:
     def arrays(self) -> K.Arrays:
         P = self.P
         return K.Arrays(P.x, P.z, P.u, P.w, P.rho, self.rho_next, P.p, P.m, self.ax, self.az, self.xb, self.zb, self.nnb,
-                        self.c_order, self.c_start, self.c_end, self.c_cid, self.c_count)  # fmt: skip
+                        self.c_order, self.c_start, self.c_end, self.c_cid, self.c_count, self.bed_x, self.bed_z, self.near)  # fmt: skip
 
     def _initial_accelerations(self) -> None:
         """Pressures and accelerations at the current time (``advance`` expects them on entry)."""
@@ -189,9 +195,10 @@ class Simulation:
             parallel = self.threads.variant()
             set_numba_threads(self.threads.threads if parallel else 1)
             ex = self.excitation
-            self.t, self.nbr, nb_ = K.advance(self.arrays(), self.nbr, self.nf, self.t, n_steps, self.params, ex.ag, ex.av, ex.dt)
+            self.t, self.nbr, nb_, hits = K.advance(self.arrays(), self.nbr, self.nf, self.t, n_steps, self.params, ex.ag, ex.av, ex.dt)
             t_block = time.perf_counter() - t_wall
             self.builds += nb_
+            self.wall_hits += hits
             self.step += n_steps
             removed = self._apply_sinks()
             self._check()
@@ -253,9 +260,16 @@ class Simulation:
                 f"SPH blow-up at t = {t:.4g} s: density varies by {100 * var:.1f} % (> {100 * s.max_density_variation:g} %, compression); "
                 f"raise the speed of sound (c0 = {c0:.3g} m/s) or reduce the time step"
             )
+        if self.bed_x.size > 1:
+            d = K.bed_distances(P.x[: self.nf], P.z[: self.nf], self.bed_x, self.bed_z)
+            k = int(np.argmin(d)) if d.size else 0
+            if d.size and d[k] < self.min_bed_distance:
+                self.min_bed_distance = float(d[k])
+            if self.wall_gap > 0.0 and d.size and d[k] < 0.0:  # the constraint makes this impossible: a defect, never a result
+                raise SolverError(f"SPH defect at t = {t:.4g} s: a particle crossed the bed at x = {P.x[k]:.4g} m, z = {P.z[k]:.4g} m "
+                                  f"({-d[k] / P.dx:.2f} dx inside) although the wall constraint is on; please report it")  # fmt: skip
         if P.x.min() < self.x0 or P.x.max() > self.x1 or P.z.min() < self.z0:
-            raise SolverError(f"SPH blow-up at t = {t:.4g} s: particles left the domain (through a wall); reduce the time step or check the wall layers; a thin film on a vertical wall "
-                              "is held by settings.contact_factor = 0.55 (docs/sph.md)")  # fmt: skip
+            raise SolverError(f"SPH blow-up at t = {t:.4g} s: particles left the domain (through a wall); reduce the time step or check the wall layers")  # fmt: skip
         ke, em = _energies(P, s.g)  # mechanical energy (no compression part)
         self.ke_max = max(self.ke_max, ke)
         ag, av = self.excitation(t)
@@ -293,6 +307,13 @@ class Simulation:
         self.ke_max, self.e_start = _energies(self.P, self.settings.g)
         return steps
 
+    def wall_report(self) -> dict:
+        """The no-penetration wall of the run: its gap [m], how many times it put a particle back,
+        and the smallest distance of a fluid particle to the bed after any block [m] (never below
+        zero when the gap is on)."""
+        return {"gap_m": self.wall_gap, "constraint_hits": int(self.wall_hits),
+                "min_bed_distance_m": None if not math.isfinite(self.min_bed_distance) else self.min_bed_distance}
+
     def flags(self) -> list[str]:
         if self.max_var > 0.01:
             return [f"maximum density variation {100 * self.max_var:.2f} % exceeds 1 %: raise the speed of sound for accuracy"]
@@ -308,7 +329,7 @@ class Simulation:
         P = self.P
         arrays = {k: getattr(P, k) for k in self._STATE if getattr(P, k) is not None}
         arrays.update(ax=self.ax, az=self.az, overflow_mass=self.overflow_mass)
-        scalars = np.array([self.t, self.step, self.builds, self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0, P.dx])
+        scalars = np.array([self.t, self.step, self.builds, self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0, P.dx, self.wall_hits])
         tmp = str(path) + ".tmp.npz"
         np.savez(tmp, scalars=scalars, **arrays)
         os.replace(tmp, path)
@@ -326,6 +347,7 @@ class Simulation:
         sc = d["scalars"]
         self.t, self.step, self.builds = float(sc[0]), int(sc[1]), int(sc[2])
         self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0 = map(float, sc[3:8])
+        self.wall_hits = int(sc[9]) if sc.size > 9 else 0
         self.fluid = ~P.is_wall
         self.nf = P.n_fluid
         self._allocate()
@@ -351,4 +373,4 @@ def run(P: Particles, settings: Settings, excitation: "Excitation", duration: fl
     sim.run_steps(int(math.ceil(duration / sim.dt)), record)
     e_end = _energies(sim.P, settings.g)[1]
     pr = np.array(probes) if probes else np.zeros((len(times), probe_x.size))
-    return RunResult(np.array(times), pr, sim.step, sim.wall_time_s, sim.max_var, sim.dt, sim.c0, sim.P.n, sim.flags(), sim.e_start, e_end, sim.builds)
+    return RunResult(np.array(times), pr, sim.step, sim.wall_time_s, sim.max_var, sim.dt, sim.c0, sim.P.n, sim.flags(), sim.e_start, e_end, sim.builds, sim.wall_report())

@@ -5,7 +5,9 @@ No more than the answer needs (``docs/tier2.md``):
 * **spacing**: ``dx = min(h / n_h, f_min / n_f)`` with ``n_h = min_particles_per_depth``
   (8: the sloping-tank frequencies are within 1.5 % of exact at 10 per depth, docs/sph.md)
   and ``n_f = min_particles_over_freeboard`` (2) over the smaller freeboard ``f_min``, so
-  that the crest is resolved; never finer than ``h / max_particles_per_depth`` (30), with a
+  that the crest is resolved, or ``min_particles_over_freeboard_overflow`` (6) when an
+  overflow zone is built (the overflow volume converges with the particles over the
+  freeboard, docs/tier2.md); never finer than ``h / max_particles_per_depth`` (30), with a
   warning when that cap leaves the freeboard under-resolved;
 * **duration**: the (windowed) record plus a free-decay tail of two first-mode periods,
   enough to identify omega_1 from the wall elevations;
@@ -95,14 +97,17 @@ class Plan:
         return Plan(**d)
 
 
-def spacing(depth: float, freeboard_min: float, t2: dict) -> tuple[float, str, list]:
-    """Particle spacing [m] by the documented rule; returns (dx, rule, warnings)."""
+def spacing(depth: float, freeboard_min: float, t2: dict, overflow: bool = False) -> tuple[float, str, list]:
+    """Particle spacing [m] by the documented rule; returns (dx, rule, warnings). ``overflow``: an
+    overflow zone is built, and the freeboard takes ``min_particles_over_freeboard_overflow``."""
     warnings = []
     if t2.get("spacing_m"):
         return float(t2["spacing_m"]), "given (tier2.spacing_m)", warnings
     if t2.get("particles_per_depth"):
         return depth / float(t2["particles_per_depth"]), "given (tier2.particles_per_depth)", warnings
     n_h, n_f, n_max = t2["min_particles_per_depth"], t2["min_particles_over_freeboard"], t2["max_particles_per_depth"]
+    if overflow:
+        n_f = max(n_f, t2["min_particles_over_freeboard_overflow"])
     dx = depth / n_h
     rule = f"h / {n_h:g}"
     if n_f > 0 and freeboard_min > 0 and freeboard_min / n_f < dx:
@@ -126,19 +131,22 @@ def time_step(dx, c0, cfl: float, h_factor: float, g: float = 9.81):
     return np.minimum(cfl * hh / c0, 0.25 * np.sqrt(hh / g))
 
 
-def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g: float = 9.81):
+def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g: float = 9.81, wave_height=None):
     """Estimated wall time [s] of a Tier 2 run with the default plan rules, for screening many
     ponds at once (arrays): the spacing rule of :func:`spacing` with the ``tier2`` block's
     defaults (``min(h / 8, f / 2)`` but not under ``h / 30``); fluid particles ``W h / dx^2``
     (the surface width times the depth: an upper bound on the wet area) and ``WALL_FACTOR``
     times that in all; ``c0`` by :func:`sound_speed`; the default CFL and ``h_factor``;
     ``SETTLE_PERIODS`` T_1 of settling + the record + ``TAIL_PERIODS`` T_1; the cost model of
-    :func:`run_cost_s`."""
+    :func:`run_cost_s`. ``wave_height`` [m] (Tier 1's): where it reaches half the freeboard the
+    plan builds an overflow zone and resolves the freeboard finer (:func:`spacing`)."""
     t2 = {k: f.default for k, f in SCHEMA["tier2"].sub.items()}
     h = np.asarray(depth, float)
     f = np.maximum(np.asarray(freeboard, float), 0.0)
-    n_f = t2["min_particles_over_freeboard"]
-    by_freeboard = np.where(f > 0, f / n_f, np.inf) if n_f > 0 else np.inf
+    n_f = np.full(np.shape(f), float(t2["min_particles_over_freeboard"]))
+    if wave_height is not None:
+        n_f = np.where(np.asarray(wave_height, float) >= 0.5 * f, np.maximum(n_f, t2["min_particles_over_freeboard_overflow"]), n_f)
+    by_freeboard = np.where((f > 0) & (n_f > 0), f / np.maximum(n_f, 1e-300), np.inf)
     dx = np.maximum(np.minimum(h / t2["min_particles_per_depth"], by_freeboard), h / t2["max_particles_per_depth"])
     steps = (np.asarray(record_s, float) + (SETTLE_PERIODS + TAIL_PERIODS) * np.asarray(period_s, float)) / time_step(
         dx, sound_speed(h, f, g), t2["cfl"], t2["h_factor"], g
@@ -192,7 +200,10 @@ def make_plan(cfg: dict, tier1, record_duration_s: float) -> Plan:
     g = cfg["analysis"]["g"]
     h = section.depth
     fb = (section.freeboard_left, section.freeboard_right)
-    dx, rule, warnings = spacing(h, min(fb), t2)
+    heights = (tier1.heights.left_m, tier1.heights.right_m)
+    oz = t2["overflow_zone"]
+    zone = tuple(oz == "both" or (oz == "auto" and hh >= 0.5 * f) for hh, f in zip(heights, fb))
+    dx, rule, warnings = spacing(h, min(fb), t2, overflow=any(zone))
     if dx > h / MIN_PARTICLES_PER_DEPTH * (1 + 1e-12):
         raise InputError("tier2.spacing_m", dx, f"<= {h / MIN_PARTICLES_PER_DEPTH:g} m (at least {MIN_PARTICLES_PER_DEPTH} particles over the depth {h:g} m)")
     w1 = tier1.modal.omega_rad_s[0]
@@ -205,9 +216,6 @@ def make_plan(cfg: dict, tier1, record_duration_s: float) -> Plan:
     if min(fb) < 2 * dx:
         warnings.append(f"freeboard {min(fb):.3g} m is under 2 particle spacings ({2 * dx:.3g} m): the SPH crest is raised to {2 * dx:.3g} m; "
                         "refine tier2.particles_per_depth for overflow volumes")  # fmt: skip
-    heights = (tier1.heights.left_m, tier1.heights.right_m)
-    oz = t2["overflow_zone"]
-    zone = tuple(oz == "both" or (oz == "auto" and hh >= 0.5 * f) for hh, f in zip(heights, fb))
     cw = float(res.get("crest_width") or 3.0)
     platform = tuple(cw if z else 0.0 for z in zone)
     bed = crest_bed(section, crest, platform)

@@ -63,6 +63,7 @@ class Tier2Result:
     timing: Timing
     provenance: Provenance | None = None
     status: str = "complete"
+    wall: dict | None = None  # the no-penetration wall (sph.solver.Simulation.wall_report)
 
     @property
     def freeboard_m(self) -> dict:
@@ -102,6 +103,7 @@ class Tier2Result:
             "settle_steps": self.settle_steps,
             "wall_time_s": self.wall_time_s,
             "max_density_variation": self.max_density_variation,
+            "wall_constraint": self.wall,
             "timing": self.timing.to_json(),
             "plan": self.plan.to_dict(),
             "tier1": {"verdict": t1.verdict, "wave_height_m": {"left": t1.heights.left_m, "right": t1.heights.right_m, "max": t1.heights.max_m},
@@ -135,6 +137,7 @@ class SceneResult:
     probe_x_m: tuple[float, float]
     time_s: np.ndarray = field(repr=False, default=None)
     eta_m: np.ndarray = field(repr=False, default=None)
+    wall: dict | None = None  # the no-penetration wall (sph.solver.Simulation.wall_report)
 
     def to_json(self) -> dict:
         w = self.first_mode.omega_rad_s
@@ -152,6 +155,7 @@ class SceneResult:
             "wall_time_s": self.wall_time_s,
             "max_density_variation": self.max_density_variation,
             "mechanical_energy_change_j_per_m": self.mechanical_energy_change_j_per_m,
+            "wall_constraint": self.wall,
             "flags": list(self.flags),
             "probe_x_m": list(self.probe_x_m),
         }

@@ -235,7 +235,7 @@ def summarise(cfg, tier1, plan: Plan, sim, rows: np.ndarray, timing: Timing, pro
                       "relative_error": (mass_now + mass_out - sim.mass0) / sim.mass0},
         first_mode=fm, particles=int(sim.P.n), fluid_particles=int(sim.P.n_fluid), steps=int(sim.step),
         settle_steps=int(getattr(sim, "settle_steps", 0)), wall_time_s=float(sim.wall_time_s), max_density_variation=float(sim.max_var),
-        discrepancy=disc, warnings=tuple(warnings), timing=timing, provenance=provenance,
+        discrepancy=disc, warnings=tuple(warnings), timing=timing, provenance=provenance, wall=sim.wall_report(),
     )  # fmt: skip
 
 

@@ -97,5 +97,5 @@ def run_scene(section, scene: dict, record=None, progress=None) -> SceneResult:
     }  # fmt: skip
     return SceneResult(
         scene.get("name", ""), section, resolved, w1, fm, r.particles, int((~P.is_wall).sum()), r.steps, r.wall_time_s, r.max_density_variation,
-        r.energy_end_j_per_m - r.energy_start_j_per_m, tuple(flags), (float(xs[0]), float(xs[1])), r.time_s, eta,
+        r.energy_end_j_per_m - r.energy_start_j_per_m, tuple(flags), (float(xs[0]), float(xs[1])), r.time_s, eta, wall=r.wall,
     )  # fmt: skip

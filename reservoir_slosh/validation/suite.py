@@ -12,7 +12,7 @@ import numpy as np
 from . import cases as C
 from . import maps as M
 
-QUICK = {"table2_ppd": 25, "mm_ppd": 20, "table4_ppd": 10, "table5_ppd": 8, "sa_ppds": (6, 10, 16), "wh_ppds": (6, 10), "wh_ref": 16, "nl_ppd": 10}
+QUICK = {"table2_ppd": 25, "mm_ppd": 20, "table4_ppd": 10, "table5_ppd": 10, "sa_ppds": (6, 10, 16), "wh_ppds": (6, 10), "wh_ref": 16, "nl_ppd": 10}
 FULL = {"table2_ppd": 40, "mm_ppd": 40, "table4_ppd": 15, "table5_ppd": 12, "sa_ppds": (6, 10, 16, 24), "wh_ppds": (6, 10, 16), "wh_ref": 24, "nl_ppd": 16}
 
 

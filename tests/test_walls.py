@@ -1,0 +1,200 @@
+"""The bed as a watertight wall (issue 16): the no-penetration constraint of the SPH integrator.
+
+The bed polyline (the same ``Section`` as Tier 1, banks extended to the crests) is an exact wall:
+a fluid particle that would end a step closer to it than ``wall_gap`` x dx is put back and its
+velocity into the bed removed (``sph.kernels._kick_drift_pass``). These tests check the signed
+distance against an independent oracle, the constraint on hand-made particles, that water at
+rest never meets it, and the stress cells that leaked before it (``docs/sph.md``, "Watertight
+walls": the full matrix and its numbers).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from reservoir_slosh.geometry import Section, distance_to_polyline
+from reservoir_slosh.rom.modes import natural_modes
+from reservoir_slosh.sph import kernels as K
+from reservoir_slosh.sph import solver
+from reservoir_slosh.sph.identify import fit_damped
+from reservoir_slosh.sph.scene import build_particles, crest_bed
+
+
+def _inside_polygon(px, pz, poly):
+    """Even-odd point-in-polygon (the oracle's sign, independent of the kernel's pseudo-normals)."""
+    inside = np.zeros(px.shape, bool)
+    for (xa, za), (xb, zb) in zip(poly, np.roll(poly, -1, axis=0)):
+        cond = (za > pz) != (zb > pz)
+        xi = xa + (pz - za) * (xb - xa) / np.where(zb != za, zb - za, 1.0)
+        inside ^= cond & (px < xi)
+    return inside
+
+
+@pytest.mark.parametrize("theta", [0.0, 30.0, 63.4])
+def test_bed_distance_matches_an_independent_oracle(theta):
+    """Signed distance to the bed of a trapezoid with crest platforms, at 20,000 random points: its
+    magnitude equals geometry.distance_to_polyline (a separate implementation), its sign is + exactly
+    where the point is on the water side (an even-odd polygon test of the region above the bed),
+    and it is inf exactly where the nearest bed point is one of the polyline's two ends (beyond the
+    platforms, where overflowing water leaves and nothing is constrained)."""
+    sec = Section.trapezoid(1.0, 0.5, theta)
+    bed = crest_bed(sec, (0.2, 0.3), (0.15, 0.15))
+    rng = np.random.default_rng(16)
+    x = rng.uniform(bed[:, 0].min() - 0.3, bed[:, 0].max() + 0.3, 20_000)
+    z = rng.uniform(-0.8, 0.6, 20_000)
+    d = K.bed_distances(x, z, bed[:, 0].copy(), bed[:, 1].copy())
+    ref = distance_to_polyline(x, z, bed)
+    # nearest an end: the projection on the end segment falls beyond the end, and no other part of
+    # the bed is nearer (points within 1e-9 of the dividing normal are ambiguous in floating point)
+    at_end = np.zeros(x.size, bool)
+    clear = np.ones(x.size, bool)
+    for v, w in ((0, 1), (-1, -2)):
+        e = bed[w] - bed[v]
+        t = ((x - bed[v, 0]) * e[0] + (z - bed[v, 1]) * e[1]) / (e @ e)
+        dv = np.hypot(x - bed[v, 0], z - bed[v, 1])
+        at_end |= (t < 0) & (dv <= ref + 1e-12)
+        clear &= np.abs(t) > 1e-9
+    assert np.array_equal(np.isinf(d)[clear], at_end[clear])
+    f = ~at_end & clear
+    assert np.allclose(np.abs(d[f]), ref[f], rtol=0, atol=1e-12)
+    top = 5.0
+    region = np.vstack([bed, [[bed[-1, 0], top], [bed[0, 0], top]]])  # everything above the bed
+    water_side = _inside_polygon(x, z, region)
+    assert np.array_equal(d[f] > 0, water_side[f] & (ref[f] > 1e-12))
+
+
+def _one_particle(xp, zp, up, wp, bed, gap, dx=0.01):
+    """One fluid particle, no walls, no forces; ``bed`` as the constraint's polyline."""
+    from test_sph import _state
+
+    x, z = np.array([xp]), np.array([zp])
+    a, prm, nbr = _state(x, z, 1, 2 * dx, u=np.array([up]), w=np.array([wp]), bed=bed, wall_gap=gap * dx, dt=1e-3, skin=0.1 * 2 * dx)
+    return a, prm, nbr
+
+
+def test_constraint_puts_a_particle_back_and_removes_only_the_normal_velocity():
+    """A particle heading into a 30-degree bank at 1 m/s (and along it at 0.5 m/s) ends the step at
+    exactly wall_gap x dx from it, its velocity into the bank removed and the velocity along the
+    bank kept; one moving away is left alone; with the gap at 0 it goes through."""
+    dx = 0.01
+    t = math.radians(60.0)  # the bank's direction, 30 degrees from the vertical
+    bed = np.array([[-1.0, -0.5], [0.0, -0.5], [0.5 * math.cos(t) / math.sin(t), 0.0], [1.0, 0.0]])
+    tang = (bed[2] - bed[1]) / np.hypot(*(bed[2] - bed[1]))
+    n = np.array([-tang[1], tang[0]])  # into the water
+    p0 = bed[1] + 0.25 * (bed[2] - bed[1]) + 0.3 * dx * n
+    v0 = -1.0 * n + 0.5 * tang
+    e = np.zeros(0)
+    a, prm, nbr = _one_particle(p0[0], p0[1], v0[0], v0[1], bed, 0.25)
+    hits = K.advance(a, nbr, 1, 0.0, 3, prm, e, e, 1.0)[3]
+    p = np.array([a.x[0], a.z[0]])
+    d = K.bed_distances(a.x, a.z, bed[:, 0].copy(), bed[:, 1].copy())[0]
+    assert hits >= 1
+    assert d == pytest.approx(0.25 * dx, rel=1e-9)
+    v = np.array([a.u[0], a.w[0]])
+    assert v @ n == pytest.approx(0.0, abs=1e-12)
+    assert v @ tang == pytest.approx(0.5, rel=1e-12)
+    assert (p - p0) @ tang > 0  # it went on sliding along the bank
+    # moving away: untouched
+    a, prm, nbr = _one_particle(p0[0], p0[1], n[0], n[1], bed, 0.25)
+    assert K.advance(a, nbr, 1, 0.0, 3, prm, e, e, 1.0)[3] == 0
+    # no constraint: through the bank
+    a, prm, nbr = _one_particle(p0[0], p0[1], v0[0], v0[1], bed, 0.0)
+    K.advance(a, nbr, 1, 0.0, 5, prm, e, e, 1.0)
+    assert K.bed_distances(a.x, a.z, bed[:, 0].copy(), bed[:, 1].copy())[0] < 0
+
+
+def test_constraint_holds_in_a_concave_corner_and_around_a_convex_crest():
+    """At the toe (a concave corner) a particle driven diagonally into both walls ends at the gap
+    from both; at the crest edge (convex from the water side) one driven into the corner is put
+    back at the gap from the vertex."""
+    dx = 0.01
+    bed = np.array([[-1.0, 0.5], [-1.0, 0.0], [1.0, 0.0], [1.0, 0.5], [1.3, 0.5]])  # a box, its right wall with a crest platform
+    e = np.zeros(0)
+    a, prm, nbr = _one_particle(-1.0 + 0.3 * dx, 0.3 * dx, -1.0, -1.0, bed, 0.25)
+    K.advance(a, nbr, 1, 0.0, 2, prm, e, e, 1.0)
+    assert a.x[0] - (-1.0) >= 0.25 * dx * (1 - 1e-9) and a.z[0] >= 0.25 * dx * (1 - 1e-9)
+    a, prm, nbr = _one_particle(1.0 + 0.1 * dx, 0.5 + 0.1 * dx, 0.0, -2.0, bed, 0.25)  # above the platform next to the edge, falling
+    K.advance(a, nbr, 1, 0.0, 2, prm, e, e, 1.0)
+    d = K.bed_distances(a.x, a.z, bed[:, 0].copy(), bed[:, 1].copy())[0]
+    assert d == pytest.approx(0.25 * dx, rel=1e-9)
+
+
+def _run(sec, ppd, ex, duration, eta0=None, settings=None, packed=False):
+    dx = sec.depth / ppd
+    P = build_particles(sec, dx, crest=0.6 * sec.depth, eta0=eta0, packed=packed)
+    sim = solver.Simulation(P, settings or solver.Settings(), ex, sec.depth)
+    return sim, dx
+
+
+@pytest.mark.slow
+def test_water_at_rest_never_meets_the_constraint():
+    """Still water in a 40-degree tank (16 per depth, packed as Tier 2 packs it) for 2 s: the
+    constraint never acts (0 hits), so at rest it changes nothing, bit for bit; the nearest
+    particle (packing sets it) stays outside the gap (measured 0.28 dx against the gap's 0.25 dx)."""
+    sec = Section.trapezoid(1.0, 0.5, 40.0)
+    sim, dx = _run(sec, 16, solver.Excitation.none(), 2.0, packed=True)
+    sim.run_steps(int(2.0 / sim.dt))
+    w = sim.wall_report()
+    assert w["constraint_hits"] == 0
+    assert w["min_bed_distance_m"] > 0.25 * dx
+
+
+def _free_decay(theta, ppd, periods=6):
+    """Free decay from the exact first mode (2 % of the depth) of the L = 1 m, h = 0.5 m tank:
+    (omega / exact - 1, damping ratio, wall report, dx)."""
+    sec = Section.trapezoid(1.0, 0.5, theta)
+    m1 = natural_modes(sec, "exact", 1).modes[0]
+    A = 0.02 * sec.depth
+    sim, dx = _run(sec, ppd, solver.Excitation.none(), 0, eta0=lambda x: A * np.interp(x, m1.surface_x_m, m1.surface_shape))
+    xs = np.linspace(sec.x_left + 0.15 * sec.surface_width, sec.x_right - 0.15 * sec.surface_width, 41)
+    zb = np.interp(xs, sec.bed[:, 0], sec.bed[:, 1])
+    psi = np.interp(xs, m1.surface_x_m, m1.surface_shape)
+    ts, qs = [], []
+
+    def rec(s):
+        h = K.column_height(s.P.x, s.P.z, s.P.rho, s.P.m, s.P.is_wall, xs, 2.0 * dx)
+        ts.append(s.t)
+        qs.append(np.trapezoid((h + zb) * psi, xs))
+
+    sim.run_steps(int(periods * 2 * math.pi / m1.omega_rad_s / sim.dt), rec)
+    wn, zeta, _ = fit_damped(np.array(ts), np.array(qs), m1.omega_rad_s)
+    return wn / m1.omega_rad_s - 1, zeta, sim.wall_report(), dx
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("theta", [0.0, 20.0, 40.0, 60.0])
+def test_stress_free_decay_16_per_depth(theta):
+    """Stress matrix, free decay at 16 per depth (issue 16 targets): omega_1 within 1 % of the exact
+    modes, damping below 0.5 %, no particle ever on the wrong side of the bed (the solver also
+    stops if one is). Measured (6 periods): +0.73 / +0.09 / -0.70 / +0.30 % and damping <= 0.3 %
+    for 0 / 20 / 40 / 60 degrees (docs/sph.md)."""
+    err, zeta, wall, dx = _free_decay(theta, 16)
+    assert abs(err) < 0.01
+    assert zeta < 0.005
+    assert wall["min_bed_distance_m"] >= 0.25 * dx * (1 - 1e-9)
+
+
+@pytest.mark.slow
+def test_stress_the_24_per_depth_run_that_leaked_now_completes():
+    """The 40-degree tank's free decay at 24 per depth stopped at t = 2.03 s without the constraint
+    (a particle through the bank, docs/validation.md before issue 16); now it runs 6 periods with
+    omega_1 within 1 % and damping below 0.5 % (measured -0.22 %, 0.45 %)."""
+    err, zeta, wall, dx = _free_decay(40.0, 24)
+    assert abs(err) < 0.01 and zeta < 0.005
+    assert wall["constraint_hits"] > 0 and wall["min_bed_distance_m"] >= 0.25 * dx * (1 - 1e-9)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("theta", [0.0, 20.0, 40.0, 60.0])
+def test_stress_resonant_forcing_completes_watertight(theta):
+    """Resonant harmonic table motion (2 mm at the exact omega_1, 4 periods) at 8 and 16 per depth:
+    every run completes and no particle crosses the bed."""
+    sec = Section.trapezoid(1.0, 0.5, theta)
+    T1 = 2 * math.pi / natural_modes(sec, "exact", 1).omega_rad_s[0]
+    for ppd in (8, 16):
+        sim, dx = _run(sec, ppd, solver.Excitation.harmonic(0.002, T1, 4 * T1), 0)
+        sim.run_steps(int(4 * T1 / sim.dt))
+        assert sim.wall_report()["min_bed_distance_m"] >= 0.25 * dx * (1 - 1e-9)
