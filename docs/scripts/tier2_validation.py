@@ -5,8 +5,8 @@
 Writes docs/tier2_validation.json and docs/figures/tier2_*.png:
 * resonance: rectangle 1 x 0.5 m, 16 particles per depth, forced at omega_1 (table motion 5 mm)
   for 10 periods: SPH vs the linear modal history, cycle by cycle;
-* overflow: rectangle with 10 cm freeboard forced at resonance (15 mm, 4 periods) at 10, 14, 20
-  and 28 particles per depth;
+* overflow: rectangle with 10 cm freeboard forced at resonance (15 mm, 4 periods) at 10, 14, 20,
+  28, 40 and 56 particles per depth, and the convergence of the volume (successive ratios 1.4);
 * the example tameike under the Mexico City SCT 1985 EW record (configs/tameike_sct1985.yaml).
 """
 
@@ -40,6 +40,24 @@ def _cfg(d, rec, reservoir, tier2):
                                  "ground_motion": {"record": {"file": str(rec), "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}},
                                  "analysis": {"modes": 3, "damping": 0.005}, "tier2": tier2}))  # fmt: skip
     return p
+
+
+def _convergence(ppd, vol) -> dict:
+    """The overflow volume against resolution: each volume's difference from the finest two's mean
+    (the reference), and Richardson's observed order and extrapolation from each consecutive
+    triple (spacing ratio r; order p = ln(d1 / d2) / ln r where d1, d2 are the successive changes,
+    defined only when they have the same sign and shrink)."""
+    ref = 0.5 * (vol[-1] + vol[-2])
+    triples = []
+    for k in range(len(vol) - 2):
+        r = ppd[k + 1] / ppd[k]
+        d1, d2 = vol[k + 1] - vol[k], vol[k + 2] - vol[k + 1]
+        p = math.log(d1 / d2) / math.log(r) if d1 * d2 > 0 and abs(d2) < abs(d1) else None
+        ext = vol[k + 2] + d2 / (r**p - 1) if p else None
+        triples.append({"particles_per_depth": ppd[k : k + 3], "observed_order": p, "richardson_m3_per_m": ext})
+    return {"reference_m3_per_m": ref, "reference": f"mean of {ppd[-2]} and {ppd[-1]} per depth",
+            "error_vs_reference_pct": [100 * (v / ref - 1) for v in vol], "finest_change_pct": 100 * (vol[-1] / vol[-2] - 1),
+            "triples": triples}  # fmt: skip
 
 
 def main() -> None:
@@ -86,16 +104,18 @@ def main() -> None:
         # --- overflow convergence
         rec = _record(d / "ovf.txt", 0.015, T1, 4 * T1)
         ov = []
-        for ppd in (10, 14, 20, 28):
+        for ppd in (10, 14, 20, 28, 40, 56):
             cfg, base = config.load(_cfg(d, rec, dict(rect, freeboard=0.1, crest_width=0.1),
-                                         {"particles_per_depth": ppd, "tail_s": 0.5, "overflow_zone": "both", "max_particles_per_depth": 60}))  # fmt: skip
+                                         {"particles_per_depth": ppd, "tail_s": 0.5, "overflow_zone": "both", "max_particles_per_depth": 100}))  # fmt: skip
             t0 = time.perf_counter()
             s = api.run_tier2(cfg, base, d / f"ovf{ppd}")
-            ov.append({"particles_per_depth": ppd, "overflow_m3_per_m": s.overflow_m3_per_m, "by_side": s.overflow_m3_per_m_by_side,
+            ov.append({"particles_per_depth": ppd, "particles_over_freeboard": ppd * 0.1 / 0.5, "overflow_m3_per_m": s.overflow_m3_per_m,
+                       "by_side": s.overflow_m3_per_m_by_side, "wall_constraint": s.wall,
                        "mass_balance_relative_error": s.mass_balance["relative_error"], "particles": s.particles,
                        "wall_time_s": time.perf_counter() - t0, "events": len(s.exceedance_events)})  # fmt: skip
             print(ov[-1], flush=True)
         out["overflow"] = ov
+        out["overflow_convergence"] = _convergence([o["particles_per_depth"] for o in ov], [o["overflow_m3_per_m"] for o in ov])
     # --- the tameike end to end
     with tempfile.TemporaryDirectory() as tmp:
         run_dir = Path(tmp) / "tameike_sct1985"
