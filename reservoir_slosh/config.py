@@ -557,6 +557,8 @@ SCENE = {
         sub={
             "particles_per_depth": F("int", 20, "", "Particles over the still-water depth.", between(4, 400)),
             "spacing_m": F("number", None, "m", "Particle spacing (overrides particles_per_depth).", gt(0)),
+            "pack": F("bool", False, "", "Relax the particles against the walls before the run, as Tier 2 does (removes the still-water drift "
+                      "of the lattice on the sloping banks of large sections; docs/sph.md)."),
         },
     ),
     "scheme": F("choice", "default", "", "SPH scheme: default, or paper (Ono et al. 2008; ignores h_factor, alpha, delta).", choices=("default", "paper")),

@@ -198,3 +198,30 @@ def test_stress_resonant_forcing_completes_watertight(theta):
         sim, dx = _run(sec, ppd, solver.Excitation.harmonic(0.002, T1, 4 * T1), 0)
         sim.run_steps(int(4 * T1 / sim.dt))
         assert sim.wall_report()["min_bed_distance_m"] >= 0.25 * dx * (1 - 1e-9)
+
+
+@pytest.mark.slow
+def test_field_basin_drift_is_flagged_on_the_lattice_and_gone_when_packed(tmp_path):
+    """Issue 16's field-sized basin (20 m bed, 10 m deep, 30-degree banks, 16 per depth, 2 cm first
+    mode): started from the particle lattice the bank probes drift 0.34-0.39 m on average (17-19x
+    the wave) and the fit explains 14 % of the signal: omega_1 is not identified and a flag says
+    why (it came back as a silent null, or a number 5 % off). With ``resolution.pack: true`` (as
+    Tier 2 packs) the mean elevation stays within 0.75 of the wave (measured 0.012 / 0.008 m) and
+    omega_1 is within 1 % of exact (measured +0.49 %, damping 0.29 %)."""
+    from reservoir_slosh import api, config
+
+    out = {}
+    for pack in (False, True):
+        p = tmp_path / f"basin_{pack}.yaml"
+        p.write_text("section: {bottom_width: 20.0, depth: 10.0, slope: 30, freeboard: 2.0}\n"
+                     f"resolution: {{particles_per_depth: 16, pack: {str(pack).lower()}}}\n"
+                     "excitation: {type: free_decay, amplitude_m: 0.02, mode: 1}\n")  # fmt: skip
+        scene, base = config.load_scene(p)
+        out[pack] = api.simulate(scene, base)
+    raw, packed = out[False], out[True]
+    assert raw.first_mode.omega_rad_s is None
+    assert any("not identified" in f and "drift" in f and "pack: true" in f for f in raw.flags)
+    assert raw.to_json()["omega_identified_rad_s"] is None and raw.to_json()["flags"]
+    assert np.all(np.abs(packed.eta_m.mean(axis=0)) < 0.75 * 0.02)
+    assert abs(packed.first_mode.omega_rad_s / packed.omega_exact_rad_s - 1) < 0.01
+    assert packed.first_mode.damping_ratio < 0.005

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
@@ -11,8 +12,21 @@ import numpy as np
 ZETA_MIN = 1e-8  # the smallest damping ratio a fit reports (a signal without measurable decay)
 
 
+class DampedFit(NamedTuple):
+    omega_rad_s: float  # undamped natural frequency
+    damping_ratio: float
+    amplitude: float
+    explained: float  # the fraction of the signal's variance the fit explains (1 - var(residual) / var(y))
+
+
 def fit_damped(t, y, omega_guess: float):
-    """Fit ``y = A exp(-zeta w t) cos(w_d t + phi) + c``; returns (omega_n [rad/s], zeta, A).
+    """:func:`fit_damped_cosine` as (omega_n [rad/s], zeta, A)."""
+    f = fit_damped_cosine(t, y, omega_guess)
+    return f.omega_rad_s, f.damping_ratio, f.amplitude
+
+
+def fit_damped_cosine(t, y, omega_guess: float) -> DampedFit:
+    """Fit ``y = A exp(-zeta w t) cos(w_d t + phi) + c``.
 
     ``omega_guess`` starts the fit (e.g. the exact linear frequency); a coarse scan
     of +/- 20 % around it picks the start so the fit cannot lock onto a harmonic.
@@ -46,7 +60,8 @@ def fit_damped(t, y, omega_guess: float):
     A_, lz, wd, ph, c = sol.x
     zeta = math.exp(lz)
     wn = wd / math.sqrt(max(1.0 - zeta * zeta, 1e-12))
-    return float(wn), float(zeta), float(abs(A_))
+    explained = 1.0 - float(np.var(sol.fun)) / float(np.var(y)) if np.var(y) > 0 else 0.0
+    return DampedFit(float(wn), float(zeta), float(abs(A_)), explained)
 
 
 @dataclass(frozen=True)
@@ -63,6 +78,7 @@ class FirstMode:
 
 
 MIN_SAMPLES = 20  # fewer samples than this after t_start: no fit
+MIN_EXPLAINED = 0.5  # a fit that explains less of the signal's variance is not an identification
 
 
 def first_mode(t, eta_left, eta_right, omega_guess: float, t_start: float = 0.0) -> FirstMode:
@@ -80,9 +96,12 @@ def first_mode(t, eta_left, eta_right, omega_guess: float, t_start: float = 0.0)
     if not np.all(np.isfinite(sig)) or np.ptp(sig) == 0.0:
         return FirstMode(None, None, "the free-surface signal is constant or not finite")
     try:
-        w, z, _ = fit_damped(t[sel], sig, omega_guess)
+        w, z, _, explained = fit_damped_cosine(t[sel], sig, omega_guess)
     except (ValueError, ArithmeticError, np.linalg.LinAlgError, RuntimeError) as e:
         return FirstMode(None, None, f"the damped-cosine fit failed ({e})")
     if not (math.isfinite(w) and math.isfinite(z) and 0.5 < w / omega_guess < 2.0 and 0.0 <= z < 0.5):
         return FirstMode(None, None, f"the fit is not a first-mode oscillation (omega {w:.4g} rad/s against {omega_guess:.4g} expected, damping {z:.3g})")
+    if explained < MIN_EXPLAINED:
+        return FirstMode(None, None, f"the damped cosine explains only {100 * max(explained, 0.0):.0f} % of the signal (under {100 * MIN_EXPLAINED:.0f} %): "
+                                     f"a drift of the still water or other motion dominates it (omega {w:.4g} rad/s would be {100 * (w / omega_guess - 1):+.1f} %)")
     return FirstMode(w, z)

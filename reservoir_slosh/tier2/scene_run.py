@@ -75,12 +75,13 @@ def run_scene(section, scene: dict, record=None, progress=None) -> SceneResult:
     settings = from_block(dict(scene["settings"], scheme=scene["scheme"]))
     enforce(scene_cost(section, dx, settings, duration), limits, "tier2")
     crest = max(max(section.freeboard_left, section.freeboard_right), 2 * dx)
-    P = build_particles(section, dx, crest=crest, eta0=eta0)
+    pack = bool(res.get("pack"))
+    P = build_particles(section, dx, crest=crest, eta0=eta0, packed=pack)
     W = section.surface_width
     xs = np.array([section.x_left + STATION_INSET * W, section.x_right - STATION_INSET * W])
-    # elevation = column height minus the still-water column of the same particle lattice (removes the
-    # bias of the lattice along sloping banks)
-    still = build_particles(section, dx, crest=crest)
+    # elevation = column height minus the still-water column of the same particle arrangement (removes
+    # the bias of the lattice along sloping banks)
+    still = build_particles(section, dx, crest=crest, packed=pack)
     col0 = K.column_height(still.x, still.z, np.full(still.n, 1000.0), 1000.0 * still.vol, still.is_wall, xs, 2.0 * dx)
     pre = settings_warnings(settings, h)
     try:
@@ -89,10 +90,11 @@ def run_scene(section, scene: dict, record=None, progress=None) -> SceneResult:
         raise SolverError(str(e) + "".join(f"\nnote: {w}" for w in pre)) from None
     eta = r.probes - col0[None, :]
     fm = first_mode(r.time_s, eta[:, 0], eta[:, 1], w1, t_start=forcing)
-    flags = pre + r.flags + ([] if fm.identified else [f"omega_1 not identified: {fm.reason}"])
+    hint = "" if fm.identified or pack else "; on sloping banks, resolution.pack: true removes the lattice's still-water drift"
+    flags = pre + r.flags + ([] if fm.identified else [f"omega_1 not identified: {fm.reason}{hint}"])
     resolved = {
         "spacing_m": dx, "particles_per_depth": h / dx, "h_factor": settings.h_factor, "c0_m_s": r.c0, "dt_s": r.dt, "duration_s": duration,
-        "forcing_s": forcing, "scheme": settings.scheme, "kernel": settings.kernel, "alpha": settings.alpha, "alpha_w": settings.alpha_w,
+        "forcing_s": forcing, "packed": pack, "scheme": settings.scheme, "kernel": settings.kernel, "alpha": settings.alpha, "alpha_w": settings.alpha_w,
         "delta": settings.delta, "cfl": settings.cfl,
     }  # fmt: skip
     return SceneResult(
