@@ -20,11 +20,7 @@ import sys
 import time
 
 
-def _loadavg() -> str:
-    try:
-        return open("/proc/loadavg").read().split(" ")[0]
-    except OSError:
-        return "n/a"
+from _load import loadavg as _loadavg  # noqa: E402 (the benchmarks' folder is on sys.path when run as a script)
 
 
 def _rate(P, threads, steps, depth) -> float:

@@ -27,11 +27,7 @@ HERE = Path(__file__).resolve().parent
 STEP_FUNCTIONS = ("acceleration_eval_0", "nnps.update", "Integrator.stage1", "Integrator.stage2", "Integrator.initialize", "Solver._get_timestep")
 
 
-def _loadavg() -> str:
-    try:
-        return open("/proc/loadavg").read().split(" ")[0]
-    except OSError:
-        return "n/a"
+from _load import loadavg as _loadavg  # noqa: E402 (the benchmarks' folder is on sys.path when run as a script)
 
 
 def pysph_rate(pysph: str, dx: float) -> dict:
