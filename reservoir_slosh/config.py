@@ -115,6 +115,8 @@ def _sph_numerics(alpha: tuple, cfl: tuple, c0: str) -> dict:
         "delta": F("number", 0.1, "", "delta-SPH coefficient.", between(0.0, 1.0)),
         "cfl": F("number", cfl[0], "", cfl[1], between(0.01, 3.0)),
         "c0": F("number", 0.0, "m/s", c0, ge(0)),
+        "viscosity": F("number", 0.0, "m2/s", "Laminar kinematic viscosity, Morris et al. (1997) form (water: 1.0e-6; 0: inviscid, the default).", between(0.0, 1.0)),
+        "no_slip": F("bool", False, "", "With a viscosity: the walls hold the water's velocity along them at zero (no-slip, Adami et al. 2012); otherwise free slip."),
         "wall_gap": F("number", 0.25, "", "No-penetration gap to the bed / spacing: a particle that would end a step closer to the bed "
                       "is put back and its velocity into the bed removed (0: off; docs/sph.md).", between(0.0, 0.5)),
         "threads": F("threads", "auto", "", "Threads of the SPH run: auto (chosen by measurement as it runs, docs/sph.md) or a number; "

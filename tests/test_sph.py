@@ -47,7 +47,7 @@ def _state(x, z, nf, h, u=None, w=None, rho=None, p=None, m=None, cap=64, bed=No
                  np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.zeros(0) if bed is None else bed[:, 0].copy(),
                  np.zeros(0) if bed is None else bed[:, 1].copy(), np.zeros(n, np.uint8))  # fmt: skip
     kw = dict(h=h, kind=K.WENDLAND, c0=10.0, rho0=1000.0, B=1000.0 * 100 / 7, gamma=7.0, alpha=0.0, alpha_w=0.0, delta=0.0, p_min=-np.inf,
-              wall_gap=0.0, g=0.0, dt=1e-4, skin=0.0, summation=False, x0=x0, z0=z0, cell=cell, nx=nx, nz=nz)  # fmt: skip
+              wall_gap=0.0, g=0.0, dt=1e-4, skin=0.0, summation=False, x0=x0, z0=z0, cell=cell, nx=nx, nz=nz, nu=0.0, no_slip=False)  # fmt: skip
     kw.update(params)
     return a, K.Params(**kw), np.empty((n, cap), np.int32)
 
@@ -286,8 +286,9 @@ def test_dam_break_front_speed_between_experiment_and_inviscid_limit(martin_moyc
     reason="issue 4 target not met: over the published range (T <= 9.2) the front runs ahead of Martin & Moyce (1952) "
     "by +7 to +15 % (a = 2.25 in) and +6 to +18 % (a = 1.125 in) at 40 particles over the height; +9 to +18 % and "
     "+7 to +20 % at 80 (not closer with resolution; both complete with the watertight bed). The lead is a speed "
-    "difference (dZ/dT 1.84-1.91 against 1.70); the experiment's bed friction, absent from this free-slip inviscid "
-    "model, is the hypothesis (issue 16: not yet tested)",
+    "difference (dZ/dT 1.84-1.91 against 1.70). Tested (issue 16): water's laminar viscosity with a no-slip bed "
+    "brings the late speed to 1.79 but the front still leads by +6 to +17 %: the lead is built before T = 5 (the "
+    "experiment's gate opening is the next hypothesis, not modelled)",
 )
 def test_dam_break_front_vs_martin_moyce(martin_moyce_run):
     """2:1 column: front Z = z/a vs T = t sqrt(2 g / a) within 5 % of Martin & Moyce (1952) over the

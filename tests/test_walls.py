@@ -225,3 +225,56 @@ def test_field_basin_drift_is_flagged_on_the_lattice_and_gone_when_packed(tmp_pa
     assert np.all(np.abs(packed.eta_m.mean(axis=0)) < 0.75 * 0.02)
     assert abs(packed.first_mode.omega_rad_s / packed.omega_exact_rad_s - 1) < 0.01
     assert packed.first_mode.damping_ratio < 0.005
+
+
+@pytest.mark.slow
+def test_laminar_viscosity_damps_a_standing_wave_at_the_continuum_rate():
+    """Rectangle 1 x 0.5 m, free slip, nu = 0.01 m^2/s, 16 per depth, 6 periods from 1 cm: the
+    viscous decay of a standing wave is 2 nu k^2 in amplitude at any depth with a free-slip bed
+    (Lamb 1932 sec. 348-349: the dissipation of the potential motion), so zeta = 2 nu k^2 / omega
+    = 0.0371. Measured 0.0354 (0.95 of it; the inviscid run's own 0.28 % included); the Morris et
+    al. (1997) form, tried first, gave 0.0185 (half), which is why the engine uses the
+    Monaghan-Cleary-Gingold form (docs/sph.md)."""
+    from reservoir_slosh.validation.cases import free_decay
+
+    sec = Section.trapezoid(1.0, 0.5, 0.0)
+    nu = 0.01
+    r = free_decay(sec, 16, periods=6, amplitude_frac=0.02, settings=solver.Settings(viscosity=nu))
+    zeta_theory = 2 * nu * math.pi**2 / r["omega_exact_rad_s"]
+    assert 0.85 < r["damping_ratio"] / zeta_theory < 1.15
+    assert abs(r["error_pct"]) < 1.0
+
+
+@pytest.mark.slow
+def test_friction_hypothesis_laminar_no_slip_bed_slows_the_dam_break_front_only_a_little():
+    """Issue 16, the friction hypothesis tested: the 2:1 dam break (40 per height) with water's
+    laminar viscosity (1e-6 m^2/s) and no-slip walls against the inviscid free-slip run. The late
+    front speed dZ/dT (T = 5-9) falls from 1.84 to 1.79 (80 per height: 1.91 to 1.79), towards
+    Martin & Moyce's 1.70, but the front still leads the experiment by +6 to +17 %: the lead is
+    built before T = 5, so laminar bed friction is not what the model misses (docs/sph.md)."""
+    from pathlib import Path
+
+    a = 0.05
+    dx = 2 * a / 40
+    L = 16 * a
+    Ts = math.sqrt(2 * 9.81 / a)
+    speeds, lead = {}, {}
+    mm = np.loadtxt(Path(__file__).parent / "data" / "MartinMoyce1952_surge_front_a2.25in.txt")
+    for visc in (False, True):
+        P = build_particles(Section.trapezoid(L, 2 * a, 0.0), dx, crest=0.05, fluid_x_max=-L / 2 + a)
+        fr = []
+
+        def prog(t, d, step, w):
+            f = ~P.is_wall
+            fr.append((t * Ts, (P.x[f].max() + 0.5 * dx + L / 2) / a))
+
+        st = solver.Settings(alpha=0.02, block_steps=10, viscosity=1e-6 if visc else 0.0, no_slip=visc)
+        solver.run(P, st, solver.Excitation.none(), 9.5 / Ts, depth=2 * a, progress=prog)
+        fr = np.array(fr)
+        late = (fr[:, 0] >= 5.0) & (fr[:, 0] <= 9.0)
+        speeds[visc] = np.polyfit(fr[late, 0], fr[late, 1], 1)[0]
+        m = mm[mm[:, 0] <= fr[-1, 0]]
+        lead[visc] = np.interp(m[:, 0], fr[:, 0], fr[:, 1]) / m[:, 1] - 1
+    assert speeds[True] < speeds[False] - 0.03  # friction slows the front (1.79 against 1.84)
+    assert speeds[True] > 1.70  # but not to the experiment's speed
+    assert lead[True].min() > 0.03  # and the front still leads the experiment everywhere

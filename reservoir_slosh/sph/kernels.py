@@ -78,6 +78,8 @@ class Params(NamedTuple):
     cell: float
     nx: int
     nz: int
+    nu: float  # laminar kinematic viscosity [m^2/s] (Morris et al. 1997; 0: inviscid)
+    no_slip: bool  # walls hold the fluid's tangential velocity at zero (Adami et al. 2012); else free slip
 
 
 class Arrays(NamedTuple):
@@ -536,16 +538,25 @@ def _wall_pass(a, nbr, nf, prm, rho, bx, bz, kw):
     """Walls: Adami et al. (2012) eq. 27, the pressure from the fluid neighbours with the body
     force, ``p_w = sum_f (p_f + rho_f b.(x_w - x_f)) W_wf / sum_f W_wf``, and the density of
     that pressure. Not clipped: above the water line the extrapolated (negative) pressure is
-    what holds the contact line (clipping it let the water creep up a vertical wall)."""
+    what holds the contact line (clipping it let the water creep up a vertical wall).
+
+    No-slip walls (``prm.no_slip``, with a viscosity): the wall particle's velocity for the viscous
+    term is ``-sum_f v_f W_wf / sum_f W_wf`` (Adami et al. 2012 eq. 22-23, the wall at rest in the
+    tank frame), so the velocity interpolated at the wall is zero; otherwise it stays 0."""
     n = a.x.size
     h = prm.h
     x = a.x
     z = a.z
     p = a.p
+    u = a.u
+    w = a.w
     nnb = a.nnb
+    ns = prm.no_slip and prm.nu > 0.0
     for i in nb.prange(nf, n):
         sw = 0.0
         sp = 0.0
+        su = 0.0
+        sv = 0.0
         xi = x[i]
         zi = z[i]
         for k in range(nnb[i]):
@@ -555,16 +566,29 @@ def _wall_pass(a, nbr, nf, prm, rho, bx, bz, kw):
             wt = kw(math.sqrt(rx * rx + rz * rz), h)
             sw += wt
             sp += (p[j] + rho[j] * (bx * rx + bz * rz)) * wt
+            su += u[j] * wt
+            sv += w[j] * wt
         pw = sp / sw if sw > 0.0 else 0.0
+        if ns:
+            u[i] = -su / sw if sw > 0.0 else 0.0
+            w[i] = -sv / sw if sw > 0.0 else 0.0
         p[i] = pw
         rho[i] = prm.rho0 * (max(pw / prm.B + 1.0, 1e-6)) ** (1.0 / prm.gamma)
 
 
 @nb.njit(inline="always", cache=True, fastmath=True, error_model="numpy")
 def _acceleration_pass(a, nbr, nf, prm, rho, bx, bz, kgrad, c1, c2):
-    """Fluid: pressure gradient, artificial viscosity and body force. (The walls' hold on a
-    particle that no pressure pushes back, a film at ``p = 0``, is the no-penetration constraint
-    of :func:`_kick_drift_pass`.)"""
+    """Fluid: pressure gradient, artificial viscosity, laminar viscosity and body force. (The
+    walls' hold on a particle that no pressure pushes back, a film at ``p = 0``, is the
+    no-penetration constraint of :func:`_kick_drift_pass`.)
+
+    Laminar viscosity (``prm.nu`` > 0): the Monaghan-Cleary-Gingold form, in 2D
+    ``sum_j m_j 8 nu / rho_ij (v_ij . r_ij) / (r^2 + eta^2) grad_i W_ij`` with ``rho_ij`` the mean
+    density (Monaghan 2005, its continuum limit is ``nu lap v`` for incompressible flow); it
+    dissipates a standing wave's energy at the rate of the continuum, free surface included,
+    where the Morris et al. (1997) form, tried first, gave half of it (Colagrossi et al. 2013
+    explain why; docs/sph.md has both measurements). Wall neighbours take part with their no-slip velocity (:func:`_wall_pass`) when
+    ``prm.no_slip``, and not at all otherwise (free slip)."""
     h = prm.h
     eta2 = 0.01 * h * h
     x = a.x
@@ -579,6 +603,9 @@ def _acceleration_pass(a, nbr, nf, prm, rho, bx, bz, kgrad, c1, c2):
     c0 = prm.c0
     alpha = prm.alpha
     alpha_w = prm.alpha_w
+    nu = prm.nu
+    visc = nu > 0.0
+    wf = 1.0 if prm.no_slip else 0.0
     for i in nb.prange(nf):
         xi = x[i]
         zi = z[i]
@@ -596,6 +623,15 @@ def _acceleration_pass(a, nbr, nf, prm, rho, bx, bz, kgrad, c1, c2):
             c = _momentum_pair(rx, rz, r2, kgrad(r2, c1, c2), j, nf, ui, wi, ri, pi_r2, u, w, rho, p, m, h, c0, alpha, alpha_w, eta2)
             fx -= c * rx
             fz -= c * rz
+        if visc:  # a loop of its own, so that the inviscid pair loop above stays as it vectorises best
+            for k in range(nnb[i]):
+                j = nbr[i, k]
+                rx = xi - x[j]
+                rz = zi - z[j]
+                r2 = rx * rx + rz * rz
+                f = (1.0 if j < nf else wf) * 16.0 * nu * m[j] * ((ui - u[j]) * rx + (wi - w[j]) * rz) * kgrad(r2, c1, c2) / ((ri + rho[j]) * (r2 + eta2))
+                fx += f * rx
+                fz += f * rz
         ax[i] = fx + bx
         az[i] = fz + bz
 

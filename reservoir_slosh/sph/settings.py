@@ -11,7 +11,7 @@ import math
 from dataclasses import dataclass
 
 #: settings a config block may set (the ``tier2`` block and scene ``settings``, config.py)
-NUMERICS = ("h_factor", "alpha", "delta", "cfl", "c0", "wall_gap")
+NUMERICS = ("h_factor", "alpha", "delta", "cfl", "c0", "wall_gap", "viscosity")
 EXECUTION = ("threads",)  # how a run executes; never changes its result
 
 
@@ -36,11 +36,13 @@ class Settings:
     p_min_factor: float = 0.0  # clip p below p_min_factor x B (0: no tension; -inf: none)
     skin_factor: float = 0.1  # Verlet-list skin / h (0: rebuild the neighbour lists every step)
     wall_gap: float = 0.25  # no-penetration gap to the bed polyline / dx (0: off; kernels._kick_drift_pass)
+    viscosity: float = 0.0  # laminar kinematic viscosity [m^2/s] (water 1.0e-6; 0: inviscid; kernels._acceleration_pass)
+    no_slip: bool = False  # with a viscosity: walls hold the tangential velocity at zero (else free slip)
     threads: object = "auto"  # "auto" or a number of threads (sph.threads)
 
     def to_block(self) -> dict:
         """The config-block view of these settings (``scheme`` and :data:`NUMERICS`)."""
-        return {"scheme": self.scheme, **{k: getattr(self, k) for k in NUMERICS + EXECUTION}}
+        return {"scheme": self.scheme, **{k: getattr(self, k) for k in NUMERICS + EXECUTION}, "no_slip": self.no_slip}
 
 
 CFL_STABLE_MAX = 1.0  # the stability map's limit (docs/validation.md): a warning above
@@ -86,8 +88,10 @@ def from_block(block: dict, c0: float | None = None) -> Settings:
     (:func:`paper_settings`), whatever the block says."""
     kw = {k: float(block[k]) for k in NUMERICS if block.get(k) is not None}
     kw.update({k: block[k] for k in EXECUTION if block.get(k) is not None})
+    if block.get("no_slip") is not None:
+        kw["no_slip"] = bool(block["no_slip"])
     if c0 is not None:
         kw["c0"] = float(c0)
     if block.get("scheme") == "paper":
-        return paper_settings(**{k: kw[k] for k in ("cfl", "c0", "wall_gap", "threads") if k in kw})
+        return paper_settings(**{k: kw[k] for k in ("cfl", "c0", "wall_gap", "viscosity", "no_slip", "threads") if k in kw})
     return Settings(**kw)

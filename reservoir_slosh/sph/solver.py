@@ -126,7 +126,7 @@ class Simulation:
         self.nz = int((z1 - self.z0) / cell) + 1
         self.p_min = s.p_min_factor * self.B
         self.params = K.Params(h, self.kind, c0, s.rho0, self.B, s.gamma, s.alpha, s.alpha_w, s.delta, self.p_min, self.wall_gap, s.g, dt,
-                               self.skin, s.scheme == "paper", self.x0, self.z0, cell, self.nx, self.nz)  # fmt: skip
+                               self.skin, s.scheme == "paper", self.x0, self.z0, cell, self.nx, self.nz, float(s.viscosity), bool(s.no_slip))  # fmt: skip
         self.t = 0.0
         self.step = 0
         self.builds = 0
