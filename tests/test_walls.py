@@ -19,7 +19,6 @@ from reservoir_slosh.geometry import Section, distance_to_polyline
 from reservoir_slosh.rom.modes import natural_modes
 from reservoir_slosh.sph import kernels as K
 from reservoir_slosh.sph import solver
-from reservoir_slosh.sph.identify import fit_damped
 from reservoir_slosh.sph.scene import build_particles, crest_bed
 
 
@@ -143,25 +142,12 @@ def test_water_at_rest_never_meets_the_constraint():
 
 
 def _free_decay(theta, ppd, periods=6):
-    """Free decay from the exact first mode (2 % of the depth) of the L = 1 m, h = 0.5 m tank:
-    (omega / exact - 1, damping ratio, wall report, dx)."""
-    sec = Section.trapezoid(1.0, 0.5, theta)
-    m1 = natural_modes(sec, "exact", 1).modes[0]
-    A = 0.02 * sec.depth
-    sim, dx = _run(sec, ppd, solver.Excitation.none(), 0, eta0=lambda x: A * np.interp(x, m1.surface_x_m, m1.surface_shape))
-    xs = np.linspace(sec.x_left + 0.15 * sec.surface_width, sec.x_right - 0.15 * sec.surface_width, 41)
-    zb = np.interp(xs, sec.bed[:, 0], sec.bed[:, 1])
-    psi = np.interp(xs, m1.surface_x_m, m1.surface_shape)
-    ts, qs = [], []
+    """validation.cases.free_decay of the L = 1 m, h = 0.5 m tank from the exact first mode at 2 % of
+    the depth: (omega / exact - 1, damping ratio, wall report, dx)."""
+    from reservoir_slosh.validation.cases import free_decay
 
-    def rec(s):
-        h = K.column_height(s.P.x, s.P.z, s.P.rho, s.P.m, s.P.is_wall, xs, 2.0 * dx)
-        ts.append(s.t)
-        qs.append(np.trapezoid((h + zb) * psi, xs))
-
-    sim.run_steps(int(periods * 2 * math.pi / m1.omega_rad_s / sim.dt), rec)
-    wn, zeta, _ = fit_damped(np.array(ts), np.array(qs), m1.omega_rad_s)
-    return wn / m1.omega_rad_s - 1, zeta, sim.wall_report(), dx
+    r = free_decay(Section.trapezoid(1.0, 0.5, theta), ppd, periods=periods, amplitude_frac=0.02)
+    return r["error_pct"] / 100, r["damping_ratio"], r["wall"], r["spacing_m"]
 
 
 @pytest.mark.slow

@@ -121,7 +121,7 @@ def free_decay(section: Section, ppd: int, periods: float = 5, amplitude_frac: f
     q = np.trapezoid((r.probes + zb[None, :]) * psi[None, :], xs, axis=1)
     wn, zeta, _ = fit_damped(r.time_s, q, m1.omega_rad_s)
     return {"omega_rad_s": wn, "damping_ratio": zeta, "omega_exact_rad_s": m1.omega_rad_s, "error_pct": 100 * (wn / m1.omega_rad_s - 1),
-            "particles": r.particles, "steps": r.steps, "wall_time_s": time.perf_counter() - t0}  # fmt: skip
+            "particles": r.particles, "steps": r.steps, "wall_time_s": time.perf_counter() - t0, "wall": r.wall, "spacing_m": dx}  # fmt: skip
 
 
 def runup_run(sec, ppd: int, ex, duration: float, settings=None):
