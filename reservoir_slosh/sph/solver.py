@@ -60,9 +60,9 @@ class Excitation:
         return Excitation(np.zeros(0), np.zeros(0), 1.0)
 
     @staticmethod
-    def harmonic(amplitude_m: float, period_s: float, duration_s: float, dt: float = 1e-3) -> "Excitation":
-        """Horizontal displacement ``A sin(2 pi t / T)``: acceleration ``-A w^2 sin(w t)``."""
-        _, ag = harmonic_acceleration(amplitude_m, period_s, duration_s + 0.5 * dt, dt)
+    def harmonic(amplitude_m: float, period_s: float, duration_s: float, dt: float = 1e-3, phase_rad: float = 0.0) -> "Excitation":
+        """Horizontal displacement ``A sin(2 pi t / T + phase)``: acceleration ``-A w^2 sin(w t + phase)``."""
+        _, ag = harmonic_acceleration(amplitude_m, period_s, duration_s + 0.5 * dt, dt, phase_rad)
         return Excitation(ag, np.zeros_like(ag), dt)
 
     @staticmethod
@@ -87,7 +87,10 @@ class Simulation:
 
     ``sinks = (x_left, x_right)``: fluid particles that pass beyond these abscissae
     (outside the crests: the overflow zone) are removed between blocks and their mass and
-    volume are counted as overflow on that side. Walls are fixed in the tank frame.
+    volume are counted as overflow on that side. Without ``sinks``, a run with a bed puts them
+    at the bed polyline's two ends (the wall tops): water that goes over a wall has left the
+    basin (it would otherwise fall behind the wall, on the wrong side of the bed), and a flag
+    says how much. Walls are fixed in the tank frame.
     """
 
     def __init__(self, P: Particles, settings: Settings, excitation: "Excitation", depth: float = 1.0,
@@ -113,6 +116,9 @@ class Simulation:
         self.skin = s.skin_factor * h
         bed = np.zeros((0, 2)) if P.bed is None else np.asarray(P.bed, float)
         self.bed_x, self.bed_z = np.ascontiguousarray(bed[:, 0]), np.ascontiguousarray(bed[:, 1])
+        self.wall_top_sinks = sinks is None and bed.shape[0] > 1  # sinks at the wall tops, not an overflow zone the caller built
+        if self.wall_top_sinks:
+            self.sinks = (float(bed[0, 0]), float(bed[-1, 0]))
         self.wall_gap = s.wall_gap * dx if bed.shape[0] > 1 else 0.0  # [m] (kernels._kick_drift_pass)
         self.wall_hits = 0  # times the no-penetration constraint put a particle back
         self.min_bed_distance = math.inf  # the smallest distance of a fluid particle to the bed seen after a block [m]
@@ -140,6 +146,7 @@ class Simulation:
         self._reorder()
         self._initial_accelerations()
         self.ke_max, self.e_start = _energies(P, s.g)
+        self.e_free = None  # mechanical energy when the forcing ended [J/m] (_check)
 
     # ------------------------------------------------------------------ set-up
     def _fluid_first(self) -> None:
@@ -272,11 +279,17 @@ class Simulation:
             raise SolverError(f"SPH blow-up at t = {t:.4g} s: particles left the domain (through a wall); reduce the time step or check the wall layers")  # fmt: skip
         ke, em = _energies(P, s.g)  # mechanical energy (no compression part)
         self.ke_max = max(self.ke_max, ke)
-        ag, av = self.excitation(t)
-        # a rise of the centre of mass by 2 % of the depth without forcing is not physics (sinks remove
-        # energy, so this bound stays conservative with overflow)
-        if ag == 0.0 and av == 0.0 and (em - self.e_start) > 0.02 * float(np.sum(P.m[fluid])) * s.g * self.depth + self.ke_max:
-            raise SolverError(f"SPH blow-up at t = {t:.4g} s: mechanical energy grew by {em - self.e_start:.3g} J/m with no forcing; reduce the time step")
+        # once the forcing is over (or with none), a rise of the mechanical energy by more than 2 % of
+        # m g depth above its value then is not physics (sinks remove energy, so the bound stays
+        # conservative with overflow); the reference is the energy when the excitation table ended,
+        # not at the start, since the forcing has put energy in
+        ex = self.excitation
+        n_tab = max(ex.ag.size, ex.av.size)
+        if n_tab == 0 or t > (n_tab - 1) * ex.dt:
+            if self.e_free is None:
+                self.e_free = self.e_start if n_tab == 0 else em
+            if (em - self.e_free) > 0.02 * float(np.sum(P.m[fluid])) * s.g * self.depth + self.ke_max:
+                raise SolverError(f"SPH blow-up at t = {t:.4g} s: mechanical energy grew by {em - self.e_free:.3g} J/m with no forcing; reduce the time step")
 
     @property
     def overflow_volume(self) -> np.ndarray:
@@ -305,6 +318,7 @@ class Simulation:
         self.t, self.step, self.wall_time_s = 0.0, 0, 0.0
         self._initial_accelerations()
         self.ke_max, self.e_start = _energies(self.P, self.settings.g)
+        self.e_free = None
         return steps
 
     def wall_report(self) -> dict:
@@ -315,9 +329,14 @@ class Simulation:
                 "min_bed_distance_m": None if not math.isfinite(self.min_bed_distance) else self.min_bed_distance}
 
     def flags(self) -> list[str]:
+        out = []
         if self.max_var > 0.01:
-            return [f"maximum density variation {100 * self.max_var:.2f} % exceeds 1 %: raise the speed of sound for accuracy"]
-        return []
+            out.append(f"maximum density variation {100 * self.max_var:.2f} % exceeds 1 %: raise the speed of sound for accuracy")
+        lost = float(self.overflow_mass.sum())
+        if self.wall_top_sinks and lost > 0.0:
+            out.append(f"{lost:.4g} kg/m of water ({100 * lost / self.mass0:.2g} % of it) went over a wall top and left the run: "
+                       "the walls end lower than the water reached (raise the crest for a closed tank)")  # fmt: skip
+        return out
 
     # ------------------------------------------------------------------ checkpoints
     _STATE = ("x", "z", "u", "w", "rho", "p", "m", "is_wall", "vol")
@@ -348,6 +367,7 @@ class Simulation:
         self.t, self.step, self.builds = float(sc[0]), int(sc[1]), int(sc[2])
         self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0 = map(float, sc[3:8])
         self.wall_hits = int(sc[9]) if sc.size > 9 else 0
+        self.e_free = None  # taken again at the next check once the forcing is over
         self.fluid = ~P.is_wall
         self.nf = P.n_fluid
         self._allocate()
