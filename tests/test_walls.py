@@ -264,3 +264,24 @@ def test_friction_hypothesis_laminar_no_slip_bed_slows_the_dam_break_front_only_
     assert speeds[True] < speeds[False] - 0.03  # friction slows the front (1.79 against 1.84)
     assert speeds[True] > 1.70  # but not to the experiment's speed
     assert lead[True].min() > 0.03  # and the front still leads the experiment everywhere
+
+
+def test_water_over_a_wall_top_leaves_the_run_with_a_flag():
+    """A splash that passes over the top of a wall (the bed polyline's end, where the no-penetration
+    constraint stops) used to fall behind the wall, on the wrong side of the bed, and stop the run
+    with an 'SPH defect' error (found by the Bouscasse et al. 2013 comparison at 10 per depth, a
+    bore's jet over a 0.17 m wall). Now water beyond a wall top has left the basin: it is removed,
+    counted, and a flag says how much. A tank with walls 5 mm above the water, shaken at its first
+    mode, spills over both."""
+    sec = Section.trapezoid(0.5, 0.1, 0.0)
+    dx = 0.1 / 10
+    w1 = natural_modes(sec, "exact", 1).modes[0].omega_rad_s
+    T = 2 * math.pi / w1
+    P = build_particles(sec, dx, crest=0.005)
+    m0 = float(P.m[~P.is_wall].sum())
+    r = solver.run(P, solver.Settings(), solver.Excitation.harmonic(0.01, T, 4 * T, dt=T / 200), 4 * T, depth=0.1)
+    lost = [f for f in r.flags if "went over a wall top" in f]
+    assert len(lost) == 1
+    m1 = float(P.m[~P.is_wall].sum())
+    assert 0.0 < m0 - m1 < 0.5 * m0
+    assert r.wall["min_bed_distance_m"] >= 0.25 * dx * (1 - 1e-9)
