@@ -101,14 +101,38 @@ def modal_time_history(modes: ModalResult, acc: np.ndarray, dt: float, damping: 
     t = np.arange(n_t) * dt
     L = np.zeros((len(modes.modes), n_t))
     R = np.zeros_like(L)
-    for k, m in enumerate(modes.modes):
-        if m.wave_height_factor_left_m == 0 and m.wave_height_factor_right_m == 0:
-            continue
-        u, _ = sdof_response(acc, dt, m.omega_rad_s, damping)
-        q = (m.omega_rad_s**2 / g) * u
+    for k, (m, q) in enumerate(zip(modes.modes, _modal_coordinates(modes, acc, dt, damping, g))):
         L[k] = m.wave_height_factor_left_m * q
         R[k] = m.wave_height_factor_right_m * q
     return ModalTimeHistory(t, L.sum(axis=0), R.sum(axis=0), L, R)
+
+
+def _modal_coordinates(modes: ModalResult, acc: np.ndarray, dt: float, damping: float, g: float) -> list[np.ndarray]:
+    """Per mode, ``(omega_n^2 / g) u_n(t)``: the elevation per unit wave-height factor (zeros for a
+    mode the horizontal motion does not excite)."""
+    out = []
+    for m in modes.modes:
+        if m.wave_height_factor_left_m == 0 and m.wave_height_factor_right_m == 0:
+            out.append(np.zeros(len(acc)))
+            continue
+        u, _ = sdof_response(acc, dt, m.omega_rad_s, damping)
+        out.append((m.omega_rad_s**2 / g) * u)
+    return out
+
+
+def modal_elevation(modes: ModalResult, acc: np.ndarray, dt: float, x_m, damping: float = 0.005, g: float = G) -> np.ndarray:
+    """Linear free-surface elevation [m], ``(n_t, len(x_m))``, at abscissae ``x_m`` of the free
+    surface under ground acceleration ``acc`` [m/s^2] (the modal sum of :func:`modal_time_history`
+    with each mode's shape in place of its shoreline value; the modes need their shapes)."""
+    x_m = np.atleast_1d(np.asarray(x_m, float))
+    eta = np.zeros((len(acc), x_m.size))
+    for m, q in zip(modes.modes, _modal_coordinates(modes, acc, dt, damping, g)):
+        if m.surface_x_m is None:
+            raise InputError("modes", m.number, "modes with their surface shapes (natural_modes(..., 'exact'))")
+        at = np.interp(x_m, m.surface_x_m, m.surface_shape)
+        # F_left is the elevation at the left shoreline per unit q; the shape scales it along the surface
+        eta += np.outer(q, m.wave_height_factor_left_m * at / m.surface_shape[0]) if m.surface_shape[0] != 0 else 0.0
+    return eta
 
 
 @dataclass(frozen=True)
