@@ -135,3 +135,35 @@ def test_convergence_under_refinement(L, h, theta):
     assert errs[1][0] <= errs[0][0] * (1 + 1e-6) + 1e-12
     assert errs[2][0] <= errs[1][0] * (1 + 1e-6) + 1e-12
     assert np.all(errs[1] < 5e-4), errs[1]  # default resolution
+
+
+def test_modal_elevation_matches_the_closed_form_surge_response_of_a_rectangle():
+    """rom.response.modal_elevation (the probe comparisons of validation.experiments) against the
+    closed form for a rectangular tank under surge x = A cos(w t) from rest (Faltinsen et al. 2000's
+    set-up, L = 1.73 m, h = 0.6 m, A = 32 mm, T = 1.3 s), 0.05 m from the wall: each antisymmetric
+    mode n is an undamped oscillator b_n'' + w_n^2 b_n = -a(t) k_n tanh(k_n h) c_n with
+    c_n = -4 L / (n pi)^2 the cosine coefficients of x - L/2 (the quasi-static limit is the tilted
+    surface -a (x - L/2) / g), elevation sum b_n cos(k_n x). The 7 FE modes (4 antisymmetric) against
+    the same 4 odd terms: within 0.1 mm of a 158 mm peak (measured 0.03 mm; the terms beyond n = 7
+    add 1.5 mm at this probe, validation.experiments takes 14 modes); at the shoreline the modal
+    elevation is modal_time_history's."""
+    from reservoir_slosh.rom.response import modal_elevation, modal_time_history
+
+    L, h, A, T, xw = 1.73, 0.6, 0.032, 1.3, 0.05
+    s = 2 * math.pi / T
+    dt = T / 400
+    t = np.arange(0.0, 10.0, dt)
+    acc = -A * s * s * np.cos(s * t)
+    exact = np.zeros_like(t)
+    for n in (1, 3, 5, 7):
+        k = n * math.pi / L
+        wn2 = G * k * math.tanh(k * h)
+        F0 = A * s * s * k * math.tanh(k * h) * (-4 * L / (n * math.pi) ** 2)
+        exact += F0 / (wn2 - s * s) * (np.cos(s * t) - np.cos(math.sqrt(wn2) * t)) * math.cos(k * xw)
+    sec = Section.trapezoid(L, h, 0.0)
+    modes = natural_modes(sec, "exact", 7)
+    eta = modal_elevation(modes, acc, dt, [sec.x_left + xw, sec.x_left, sec.x_right], damping=0.0)
+    assert np.abs(exact).max() == pytest.approx(0.158, abs=0.002)
+    assert np.abs(eta[:, 0] - exact).max() < 1e-4
+    th = modal_time_history(modes, acc, dt, damping=0.0)
+    assert np.allclose(eta[:, 1], th.eta_left_m, rtol=0, atol=1e-12) and np.allclose(eta[:, 2], th.eta_right_m, rtol=0, atol=1e-12)
