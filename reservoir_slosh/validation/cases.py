@@ -53,31 +53,58 @@ def hydrostatic(case: int, settle_s: float = 1.0) -> dict:
     }  # fmt: skip
 
 
-def dam_break(H0: float = 0.025, width_ratio: float = 1.0, ppd: int = 25, T_end: float = 2.2, tank_factor: float = 5.0) -> dict:
+def wall_pressure(x, z, p, vol, points, h: float) -> np.ndarray:
+    """Pressure [Pa] at ``points`` ((k, 2), on a wall face): the Shepard average of the fluid
+    particles' pressures within the kernel support 2 h (Wendland C2 weights); 0 where no fluid
+    is in reach (a dry sensor)."""
+    out = np.zeros(len(points))
+    for k, (xs, zs) in enumerate(points):
+        q = np.hypot(x - xs, z - zs) / h
+        near = q < 2.0
+        if near.any():
+            qq = q[near]
+            w = (1.0 - 0.5 * qq) ** 4 * (2.0 * qq + 1.0) * vol[near]
+            out[k] = float(np.sum(w * p[near]) / np.sum(w))
+    return out
+
+
+def dam_break(H0: float = 0.025, width_ratio: float = 1.0, ppd: int = 25, T_end: float = 2.2, tank_factor: float = 5.0,
+              crest_factor: float = 0.5, sensors_z: tuple = (), settings=None) -> dict:  # fmt: skip
     """A column H0 high and ``width_ratio * H0`` wide against the left wall of a tank ``tank_factor
-    H0`` long; returns the surge front SF = x_front / H0 (from the left wall) and the water height
-    at the left wall HT = h / H0 against T = t sqrt(g / H0)."""
+    H0`` long (walls ``crest_factor H0`` above the column); returns the surge front SF = x_front /
+    H0 (from the left wall), the water height at the left wall HT = h / H0 and, for each height
+    in ``sensors_z`` [m above the bed], the pressure on the right wall P = p / (rho g H0), against
+    T = t sqrt(g / H0)."""
     a = width_ratio * H0
     L = tank_factor * H0
     dx = H0 / ppd
     sec = Section.trapezoid(L, H0, 0.0)
     x_wall = sec.x_left
+    z_bed = float(sec.bed[:, 1].min())
+    st = settings or solver.Settings(alpha=0.02, block_steps=10)
     t0 = time.perf_counter()
-    P = build_particles(sec, dx, crest=0.5 * H0, fluid_x_max=x_wall + a)
+    P = build_particles(sec, dx, crest=crest_factor * H0, fluid_x_max=x_wall + a)
     Ts = math.sqrt(G / H0)
-    rec = []
+    pts = [(sec.x_right, z_bed + zs) for zs in sensors_z]
+    rec, pr = [], []
 
     def prog(t, d, step, w):
         f = ~P.is_wall
         x, z = P.x[f], P.z[f]
         near = x < x_wall + 2 * dx
-        ht = (z[near].max() + 0.5 * dx - sec.bed[:, 1].min()) if near.any() else 0.0
+        ht = (z[near].max() + 0.5 * dx - z_bed) if near.any() else 0.0
         rec.append((t * Ts, (x.max() + 0.5 * dx - x_wall) / H0, ht / H0))
+        if pts:
+            pr.append(wall_pressure(x, z, P.p[f], P.m[f] / P.rho[f], pts, st.h_factor * dx) / (st.rho0 * G * H0))
 
-    solver.run(P, solver.Settings(alpha=0.02, block_steps=10), solver.Excitation.none(), T_end / Ts, depth=H0, progress=prog)
+    solver.run(P, st, solver.Excitation.none(), T_end / Ts, depth=H0, progress=prog)
     r = np.array(rec)
-    return {"H0_m": H0, "width_m": a, "particles_per_height": ppd, "T": r[:, 0].tolist(), "SF": r[:, 1].tolist(), "HT": r[:, 2].tolist(),
-            "wall_time_s": time.perf_counter() - t0}  # fmt: skip
+    out = {"H0_m": H0, "width_m": a, "particles_per_height": ppd, "T": r[:, 0].tolist(), "SF": r[:, 1].tolist(), "HT": r[:, 2].tolist(),
+           "wall_time_s": time.perf_counter() - t0}  # fmt: skip
+    if pts:
+        out["sensors_z_m"] = list(sensors_z)
+        out["P"] = np.array(pr).T.tolist()
+    return out
 
 
 def table2(ppd: int = 25) -> dict:

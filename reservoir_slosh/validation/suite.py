@@ -7,20 +7,22 @@ from __future__ import annotations
 import os
 import time
 
-import numpy as np
-
 from . import cases as C
+from . import experiments as E
 from . import maps as M
 
-QUICK = {"table2_ppd": 25, "mm_ppd": 20, "table4_ppd": 10, "table5_ppd": 10, "sa_ppds": (6, 10, 16), "wh_ppds": (6, 10), "wh_ref": 16, "nl_ppd": 10}
-FULL = {"table2_ppd": 40, "mm_ppd": 40, "table4_ppd": 15, "table5_ppd": 12, "sa_ppds": (6, 10, 16, 24), "wh_ppds": (6, 10, 16), "wh_ref": 24, "nl_ppd": 16}
+QUICK = {"table2_ppd": 25, "mm_ppd": 20, "table4_ppd": 10, "table5_ppd": 10, "sa_ppds": (6, 10, 16), "wh_ppds": (6, 10), "wh_ref": 16, "nl_ppd": 10,
+         "lobovsky_ppd": 20, "faltinsen_ppd": 20, "bouscasse_ppd": 6}  # fmt: skip
+FULL = {"table2_ppd": 40, "mm_ppd": 40, "table4_ppd": 15, "table5_ppd": 12, "sa_ppds": (6, 10, 16, 24), "wh_ppds": (6, 10, 16), "wh_ref": 24, "nl_ppd": 16,
+        "lobovsky_ppd": 40, "faltinsen_ppd": 40, "bouscasse_ppd": 10}  # fmt: skip
+
+#: the surge-front series of the 2:1 column: Martin & Moyce (1952), two column sizes; Koshizuka & Oka (1996)
+FRONT_SERIES = {"a1.125in": "MartinMoyce1952_surge_front_a1.125in", "a2.25in": "MartinMoyce1952_surge_front_a2.25in",
+                "koshizuka_oka_1996": "KoshizukaOka1996_surge_front"}  # fmt: skip
 
 
 def _mm_data() -> dict:
-    from importlib.resources import files
-
-    d = files("reservoir_slosh.validation") / "data"
-    return {n: np.loadtxt(str(d / f"MartinMoyce1952_surge_front_{n}.txt")) for n in ("a1.125in", "a2.25in")}
+    return {n: E.experimental_data(f) for n, f in FRONT_SERIES.items()}
 
 
 def run(quick: bool = True, progress=None) -> dict:
@@ -39,6 +41,9 @@ def run(quick: bool = True, progress=None) -> dict:
         ("equivalent_error_map", M.equivalent_error_map),
         ("stability_map", M.stability_map),
         ("nonlinearity_map", lambda: M.nonlinearity_map(ppd=cfg["nl_ppd"])),
+        ("lobovsky", lambda: E.lobovsky(cfg["lobovsky_ppd"])),
+        ("faltinsen", lambda: E.faltinsen(cfg["faltinsen_ppd"])),
+        ("bouscasse", lambda: E.bouscasse(cfg["bouscasse_ppd"])),
     ]
     for k, (name, fn) in enumerate(steps):
         if progress:
