@@ -287,8 +287,10 @@ def test_dam_break_front_speed_between_experiment_and_inviscid_limit(martin_moyc
     "by +7 to +15 % (a = 2.25 in) and +6 to +18 % (a = 1.125 in) at 40 particles over the height; +9 to +18 % and "
     "+7 to +20 % at 80 (not closer with resolution; both complete with the watertight bed). The lead is a speed "
     "difference (dZ/dT 1.84-1.91 against 1.70). Tested (issue 16): water's laminar viscosity with a no-slip bed "
-    "brings the late speed to 1.79 but the front still leads by +6 to +17 %: the lead is built before T = 5 (the "
-    "experiment's gate opening is the next hypothesis, not modelled)",
+    "brings the late speed to 1.79 but the front still leads by +6 to +17 %: the lead is built before T = 5. Koshizuka & "
+    "Oka (1996) show the same lead (-3 to +20 % at 40 per height), while the same engine's front reaches the far wall of "
+    "Lobovsky et al. (2014), a modern experiment, within 1.3 % of the measured time (test_validation.py): the older "
+    "experiments' gate opening is the remaining hypothesis, not modelled",
 )
 def test_dam_break_front_vs_martin_moyce(martin_moyce_run):
     """2:1 column: front Z = z/a vs T = t sqrt(2 g / a) within 5 % of Martin & Moyce (1952) over the

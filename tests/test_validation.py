@@ -109,13 +109,18 @@ def test_the_papers_constants_agree_with_the_physics_they_state():
 
 
 # ------------------------------------------------------------------ the suite itself
-@pytest.mark.slow
-def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
-    out = tmp_path / "val"
+@pytest.fixture(scope="module")
+def quick_validation(tmp_path_factory):
+    """`reservoir-slosh validate --quick` once for the tests below: (folder, results, report text)."""
+    out = tmp_path_factory.mktemp("val") / "val"
     r = CliRunner().invoke(app, ["validate", "--quick", "--out", str(out)])
     assert r.exit_code == 0, r.output
-    v = json.loads((out / "validation.json").read_text())
-    md = (out / "validation.md").read_text()
+    return out, json.loads((out / "validation.json").read_text()), (out / "validation.md").read_text()
+
+
+@pytest.mark.slow
+def test_validate_quick_reproduces_the_four_paper_validations(quick_validation):
+    out, v, md = quick_validation
     # 1. hydrostatic Cases 1-2 with the paper's particle counts (531 / 2,127 in the paper; the area fill gives one more)
     assert [h["fluid_particles"] for h in v["hydrostatic"]] == [532, 2128]
     assert all(h["max_error_pct_of_rho_g_h"] < 15 for h in v["hydrostatic"])  # measured: see the report
@@ -143,6 +148,55 @@ def test_validate_quick_reproduces_the_four_paper_validations(tmp_path):
     stab = v["stability_map"]
     assert any(not x["stable"] for x in stab["cfl"]) and all(x["stable"] for x in stab["cfl"] if x["value"] <= 1.0)
     assert math.isfinite(v["wall_time_s"])
+
+
+@pytest.mark.slow
+def test_dam_break_impact_on_the_far_wall_matches_lobovsky(quick_validation):
+    """Lobovsky et al. (2014) dam break (H = 300 mm, column 600 mm, tank 1610 mm), 20 particles per
+    height: the front reaches the downstream wall's bottom sensor (3 mm) when the experiment's does,
+    within 0.1 in T = t sqrt(g / H) (4 %; measured +0.02 at 20 and -0.03 at 40 per height): the
+    front that leads Martin & Moyce (1952) and Koshizuka & Oka (1996) by 6-20 % arrives on time in
+    this modern experiment (docs/sph.md, "Violent flow"). Data: Lobovsky et al. Figs., digitised in
+    pypr/pysph (BSD-3), reservoir_slosh/validation/data."""
+    _, v, md = quick_validation
+    s1 = v["lobovsky"]["sensors"]["sensor1"]
+    assert s1["exp"]["impact_T"] == pytest.approx(2.42, abs=0.01)  # the data file is the one described
+    assert abs(s1["impact_T_error"]) < 0.1
+    # every sensor is wet after the impact: a pressure rise, not a dry probe
+    assert all(r["sph"]["quasi_static_P"] > 0.2 for r in v["lobovsky"]["sensors"].values())
+    assert "Lobovsky" in md and (quick_validation[0] / "figures" / "validation_experiments.png").is_file()
+
+
+@pytest.mark.slow
+def test_surge_forced_tank_follows_faltinsen_over_seven_periods(quick_validation):
+    """Faltinsen et al. (2000) Fig. 7 (tank 1.73 m, h = 0.6 m, surge A = 32 mm, T = 1.3 s from rest;
+    the forced and free responses beat), elevation 0.05 m from the wall at 20 particles per depth:
+    at least 10 zero crossings over the 7.6 periods compared, their mean phase error within 15 deg
+    and its mean |.| within 25 deg (measured -8 and 15 deg; linear theory under the same motion: -9
+    and 15 deg), the crests and troughs within 25 % of the largest measured elevation on average
+    (measured 15 %; linear theory 19 %), rms under 20 % (measured 17 %)."""
+    _, v, _ = quick_validation
+    f = v["faltinsen"]
+    s = f["summary"]
+    assert s["crossings"] >= 10 and s["extrema"] >= 10
+    assert abs(s["mean_phase_deg"]) < 15 and s["mean_abs_phase_deg"] < 25
+    assert s["mean_abs_error_pct_of_max"] < 25 and f["rms_error_pct_of_max"] < 20
+    assert f["wall"]["min_bed_distance_m"] > 0
+
+
+@pytest.mark.slow
+def test_shallow_water_bores_arrive_with_bouscasse(quick_validation):
+    """Bouscasse et al. (2013) Series 5 (h / L = 0.03, sway A = 70 mm at 1.231 w_1: a bore runs to and
+    fro), 6 particles per depth: over the measured window t/T = 8.5-11 the three bores reach the
+    probe 0.05 m from the wall within 20 deg of the experiment (measured -0, +4, +14 deg) and their
+    crests are within 30 % of the largest measured elevation (measured -11 and -27 %: too low at 6
+    per depth, docs/sph.md gives the finer runs)."""
+    _, v, _ = quick_validation
+    b = v["bouscasse"]
+    arrivals = [x for x in b["extrema"] if x["kind"] == "up-crossing"]
+    crests = [x for x in b["extrema"] if x["kind"] == "crest"]
+    assert len(arrivals) == 3 and all(abs(x["phase_error_deg"]) < 20 for x in arrivals)
+    assert len(crests) >= 2 and all(abs(x["error_m"]) < 0.3 * b["max_exp_m"] for x in crests)
 
 
 def test_a_blow_up_in_the_speed_accuracy_runs_is_reported_not_hidden(monkeypatch):

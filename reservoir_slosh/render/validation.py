@@ -63,12 +63,14 @@ def _figures(res: dict, figs: Path) -> None:
     axes[0].legend(fontsize=8)
     axes[1].plot(mm["T"], mm["Z"], label=f"SPH, {mm['particles_per_height']} per height")
     for name, s in mm["series"].items():
-        axes[1].plot(s["T"], s["Z_exp"], "o", ms=4, label=f"Martin & Moyce 1952, a = {name[1:]}")
+        axes[1].plot(s["T"], s["Z_exp"], "o", ms=4, label=_front_label(name))
     axes[1].set_xlabel("T = t sqrt(2 g / a)")
     axes[1].set_ylabel("Z = front / a")
     axes[1].set_title("2:1 column", fontsize=9)
     axes[1].legend(fontsize=8)
     save(fig, figs / "validation_dam_break.png")
+    if "lobovsky" in res:
+        _experiment_figure(res, figs)
     # Table 5
     t5 = res["table5"]
     fig, ax = plt.subplots(figsize=(8, 4))
@@ -124,6 +126,111 @@ def _figures(res: dict, figs: Path) -> None:
     save(fig, figs / "validation_nonlinearity.png")
 
 
+def _front_errors(mm: dict) -> dict:
+    """Front errors [%] of the 2:1 column grouped by experiment."""
+    by: dict = {}
+    for name, s in mm["series"].items():
+        by.setdefault(_front_label(name).split(",")[0], []).extend(s["error_pct"])
+    return by
+
+
+def _lobovsky_arrival(r: dict) -> str:
+    if "lobovsky" not in r:
+        return ""
+    s1 = r["lobovsky"]["sensors"]["sensor1"]
+    return (f"; the same engine's front reaches the far wall of Lobovsky et al. (2014) at T = {s1['sph']['impact_T']:.2f} against "
+            f"{s1['exp']['impact_T']:.2f} measured ({100 * s1['impact_T_error'] / s1['exp']['impact_T']:+.1f} %)")
+
+
+def _front_label(name: str) -> str:
+    return "Koshizuka & Oka 1996" if name.startswith("koshizuka") else f"Martin & Moyce 1952, a = {name[1:]}"
+
+
+def _experiment_figure(res: dict, figs: Path) -> None:
+    """Lobovsky et al. (2014) wall pressures, Faltinsen et al. (2000) and Bouscasse et al. (2013) elevations."""
+    import matplotlib.pyplot as plt
+
+    from ..validation.experiments import experimental_data
+
+    lob, fal, bou = res["lobovsky"], res["faltinsen"], res["bouscasse"]
+    fig, axes = plt.subplots(3, 2, figsize=(11, 9))
+    for ax, name in zip(axes[:, 0], lob["P"]):
+        e = experimental_data(f"Lobovsky2014_H300_{name}")
+        ax.plot(lob["T"], lob["P"][name], lw=0.8, label=f"SPH, {lob['particles_per_height']} per height")
+        ax.plot(e[:, 0], e[:, 1], "k.", ms=3, label="Lobovsky et al. 2014")
+        ax.set_ylim(-0.2, 2.5)
+        ax.set_ylabel("p / (rho g H)")
+        ax.set_title(f"dam break, downstream wall, {name} ({1000 * lob['sensors'][name]['z_m']:g} mm)", fontsize=9)
+        ax.legend(fontsize=7)
+    axes[-1, 0].set_xlabel("T = t sqrt(g / H)")
+    e = experimental_data("Faltinsen2000_fig7_h0.6_T1.3")
+    ax = axes[0, 1]
+    ax.plot(fal["t_s"], fal["eta_m"], lw=1, label=f"SPH, {fal['particles_per_depth']} per depth")
+    if "linear_t_s" in fal:
+        ax.plot(fal["linear_t_s"], fal["linear_eta_m"], "g--", lw=0.8, label="linear theory")
+    ax.plot(e[:, 0], e[:, 1], "k.", ms=3, label="Faltinsen et al. 2000, Fig. 7")
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("elevation 0.05 m from the wall [m]")
+    ax.set_title("surge-forced tank, h = 0.6 m, A = 32 mm, T = 1.3 s", fontsize=9)
+    ax.legend(fontsize=7)
+    e = experimental_data("Bouscasse2013_series5_fig19")
+    for ax, lo in ((axes[1, 1], 0.0), (axes[2, 1], 8.5)):
+        ax.plot(bou["t_over_T"], bou["eta_m"], lw=1, label=f"SPH, {bou['particles_per_depth']} per depth")
+        ax.plot(e[:, 0], e[:, 1], "k.", ms=3, label="Bouscasse et al. 2013, Series 5")
+        ax.set_xlim(lo, 11.0)
+        ax.set_ylim(-0.03, 0.08)
+        ax.set_ylabel("elevation 0.05 m from the wall [m]")
+        ax.legend(fontsize=7, loc="upper left")
+    axes[1, 1].set_title("shallow-water sloshing with bores, h / L = 0.03", fontsize=9)
+    axes[2, 1].set_xlabel("t / T")
+    fig.tight_layout()
+    save(fig, figs / "validation_experiments.png")
+
+
+def _experiments_markdown(r: dict) -> list[str]:
+    lob, fal, bou = r["lobovsky"], r["faltinsen"], r["bouscasse"]
+    L = ["## Violent and nonlinear flow against experiments", "",
+         f"Dam break of Lobovsky et al. (2014) (H = 300 mm, column 600 mm, tank 1610 mm; 2D, {lob['particles_per_height']} particles "
+         f"per height), pressure on the downstream wall, P = p / (rho g H) against T = t sqrt(g / H). Impact: P first above 0.15; "
+         "quasi-static: mean P over T = 3.5-5.5; second peak: the largest P over T = 5.5-6.6.", "",
+         "| sensor | height [mm] | impact T exp. | ours | quasi-static P exp. | ours | second peak T exp. | ours |", "|---|---|---|---|---|---|---|---|"]  # fmt: skip
+    for name, row in lob["sensors"].items():
+        a, b = row["exp"], row["sph"]
+        L.append(f"| {name} | {1000 * row['z_m']:g} | {a['impact_T']:.2f} | {b['impact_T']:.2f} ({row['impact_T_error']:+.2f}) | {a['quasi_static_P']:.2f} | "
+                 f"{b['quasi_static_P']:.2f} ({row['quasi_static_error_pct']:+.0f} %) | {a['second_peak_T']:.2f} | {b['second_peak_T']:.2f} ({row['second_peak_T_error']:+.2f}) |")  # fmt: skip
+    fs = fal["summary"]
+    L += ["", f"Surge-forced rectangular tank of Faltinsen et al. (2000), Fig. 7 (L = 1.73 m, h = 0.6 m, x = A cos(2 pi t / T), A = 32 mm, "
+          f"T = 1.3 s, from rest; {fal['particles_per_depth']} particles per depth), elevation 0.05 m from the wall over 7.6 forcing periods: "
+          f"{fs['extrema']} crests and troughs within {fs['mean_abs_error_pct_of_max']:.0f} % (mean) and {fs['max_abs_error_pct_of_max']:.0f} % (largest) "
+          f"of the largest measured elevation ({1000 * fal['max_abs_exp_m']:.0f} mm); {fs['crossings']} zero crossings with a phase error of "
+          f"{fs['mean_phase_deg']:+.0f} deg on average ({fs['mean_abs_phase_deg']:.0f} deg mean |.|, {fs['max_abs_phase_deg']:.0f} deg largest); rms "
+          f"{1000 * fal['rms_error_m']:.1f} mm ({fal['rms_error_pct_of_max']:.0f} %).", "",
+          "| t exp. [s] | kind | elevation exp. [mm] | ours [mm] | linear theory [mm] | phase error, ours (linear) [deg] |", "|---|---|---|---|---|---|"]  # fmt: skip
+    lin = {(x["kind"], round(x["t_exp"], 6)): x for x in fal.get("linear_extrema", [])}
+    for x in fal["extrema"]:
+        y = lin.get((x["kind"], round(x["t_exp"], 6)), {})
+        ex, ours = (f"{1000 * x['eta_exp_m']:.0f}", f"{1000 * x['eta_sph_m']:.0f}") if "error_m" in x else ("-", "-")
+        li = f"{1000 * y['eta_sph_m']:.0f}" if "error_m" in y else "-"
+        ph = f"{x['phase_error_deg']:+.0f}" + (f" ({y['phase_error_deg']:+.0f})" if "phase_error_deg" in y else "") if "phase_error_deg" in x else "-"
+        L.append(f"| {x['t_exp']:.2f} | {x['kind']} | {ex} | {ours} | {li} | {ph} |")
+    if "linear_summary" in fal:
+        ls = fal["linear_summary"]
+        L += ["", f"Linear theory under the same motion (Tier 1's modes, undamped): extrema within {ls['mean_abs_error_pct_of_max']:.0f} % (mean), "
+              f"phase {ls['mean_phase_deg']:+.0f} deg on average ({ls['mean_abs_phase_deg']:.0f} deg mean |.|)."]  # fmt: skip
+    bs = bou["summary"]
+    L += ["", f"Shallow-water sloshing with bores of Bouscasse et al. (2013), Series 5 (L = 1 m, h = 30 mm, x = A sin(w t), A = 70 mm, "
+          f"w = 1.231 w_1, T = {bou['period_s']:.3f} s; {bou['particles_per_depth']} particles per depth; "
+          f"{'the tank starts at speed A w' if bou['impulsive_start'] else 'from rest'}), elevation 0.05 m from the wall over t/T = 8.5-11:", "",
+          "| t/T exp. | kind | elevation exp. [mm] | ours [mm] | phase error [deg] |", "|---|---|---|---|---|"]  # fmt: skip
+    for x in bou["extrema"]:
+        ex, ours = (f"{1000 * x['eta_exp_m']:.0f}", f"{1000 * x['eta_sph_m']:.0f}") if "error_m" in x else ("-", "-")
+        ph = f"{x['phase_error_deg']:+.0f}" if "phase_error_deg" in x else "-"
+        L.append(f"| {x['t_exp']:.2f} | {x['kind']} | {ex} | {ours} | {ph} |")
+    L += ["", f"Bore crests within {bs.get('mean_abs_error_pct_of_max', float('nan')):.0f} % (mean) of the largest measured elevation; "
+          f"rms {1000 * bou['rms_error_m']:.1f} mm over the window.", "", "![experiments](figures/validation_experiments.png)", ""]  # fmt: skip
+    return L
+
+
 def markdown(r: dict) -> str:
     load = r.get("load_average")
     load = f" (load average {load[0]:.2f} / {load[1]:.2f} / {load[2]:.2f} at the end)" if load else ""
@@ -145,9 +252,9 @@ def markdown(r: dict) -> str:
     for k in range(3):
         L.append(f"| {t['T'][k]} | {t['SF'][k]:.2f} | {t['SF_exp'][k]} | {t['SF_error_pct'][k]:+.1f} | {t['HT'][k]:.2f} | {t['HT_exp'][k]} | {t['HT_error_pct'][k]:+.1f} |")
     mm = r["martin_moyce"]
-    errs = np.concatenate([np.array(s["error_pct"]) for s in mm["series"].values()])
-    L += ["", f"2:1 column vs Martin & Moyce (1952), {mm['particles_per_height']} particles per height: front error {errs.min():+.1f} to "
-          f"{errs.max():+.1f} % for T <= 3 (target 5 %).", "", "![dam break](figures/validation_dam_break.png)", ""]  # fmt: skip
+    by = _front_errors(mm)
+    L += ["", f"2:1 column, {mm['particles_per_height']} particles per height, front error for T <= 3 (target 5 %): "
+          + "; ".join(f"{k} {min(v):+.1f} to {max(v):+.1f} %" for k, v in by.items()) + ".", "", "![dam break](figures/validation_dam_break.png)", ""]  # fmt: skip
     L += ["## Rectangular tanks (paper Table 4)", "", "| tank | scheme | theory (paper) | paper SPH (sweep) | ours, free decay | ours, sine sweep | damping (free decay) |",
           "|---|---|---|---|---|---|---|"]  # fmt: skip
     for row in r["table4"]:
@@ -192,6 +299,8 @@ def markdown(r: dict) -> str:
     for x in r["nonlinearity_map"]["rows"]:
         L.append(f"| {x['amplitude_m']:g} | {x['H_over_h_linear']:.3f} | {x['ratio']:.3f} |")
     L += ["", "![nonlinearity](figures/validation_nonlinearity.png)", ""]
+    if "lobovsky" in r:
+        L += _experiments_markdown(r)
     L += _gaps(r)
     return "\n".join(L) + "\n"
 
@@ -206,9 +315,9 @@ def _gaps(r: dict) -> list[str]:
     sf = r["table2"]["table"]["SF_error_pct"]
     if max(abs(e) for e in sf) > 7:
         out.append(f"* Dam-break front (Table 2): {min(sf):+.1f} to {max(sf):+.1f} % ahead of the experiment; the paper reports about 7 %. "
-                   "The front of a free-slip WCSPH surge runs ahead of experiments that have bed friction and a gate; Martin & Moyce: "
-                   f"{min(min(s['error_pct']) for s in r['martin_moyce']['series'].values()):+.1f} to "
-                   f"{max(max(s['error_pct']) for s in r['martin_moyce']['series'].values()):+.1f} % (issue 4 asks 5 %).")  # fmt: skip
+                   "The front of a free-slip WCSPH surge runs ahead of experiments that have bed friction and a gate; "
+                   + "; ".join(f"{k}: {min(v):+.1f} to {max(v):+.1f} %" for k, v in _front_errors(r["martin_moyce"]).items())
+                   + " (issue 4 asks 5 %)" + _lobovsky_arrival(r) + ".")  # fmt: skip
     for x in r["table4"]:
         paper_err = 100 * (x["paper_sph"] / x["theory_paper"] - 1)
         ours = x["free_decay"]["error_pct"]
