@@ -1,0 +1,45 @@
+"""The free-decay stress matrix of docs/sph.md ("Watertight walls"): L = 1 m, h = 0.5 m tanks, the
+exact first mode at 2 % of the depth, 6 periods; omega_1 error against the exact linear modes,
+the identified damping, the constraint's hits and the nearest particle to the bed. One row per
+resolution (the CI runs the 16-per-depth row, tests/test_walls.py).
+
+    python docs/scripts/stress_matrix.py --ppd 48 [--thetas 0 20 40 60]
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
+
+from reservoir_slosh.errors import SolverError  # noqa: E402
+from reservoir_slosh.geometry import Section  # noqa: E402
+from reservoir_slosh.validation.cases import free_decay  # noqa: E402
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--ppd", type=int, required=True)
+    ap.add_argument("--thetas", type=float, nargs="*", default=[0.0, 20.0, 40.0, 60.0])
+    a = ap.parse_args()
+    cells = []
+    for th in a.thetas:
+        try:
+            r = free_decay(Section.trapezoid(1.0, 0.5, th), a.ppd, periods=6, amplitude_frac=0.02)
+        except SolverError as e:
+            cells.append(f"{th:g} deg: failed ({e})")
+            print(cells[-1], flush=True)
+            continue
+        w = r["wall"]
+        cells.append(f"{r['error_pct']:+.2f} %, {100 * r['damping_ratio']:.2f} %")
+        print(f"{th:g} deg: {cells[-1]} ({r['particles']} particles, {w['constraint_hits']} hits, nearest {w['min_bed_distance_m'] / r['spacing_m']:.2f} dx, "
+              f"{r['wall_time_s']:.0f} s)", flush=True)  # fmt: skip
+    load = os.getloadavg()
+    print(f"| {a.ppd} | " + " | ".join(cells) + f" |   (load {load[0]:.2f} {load[1]:.2f} {load[2]:.2f})")
+
+
+if __name__ == "__main__":
+    main()
