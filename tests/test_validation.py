@@ -188,9 +188,9 @@ def test_surge_forced_tank_follows_faltinsen_over_seven_periods(quick_validation
 def test_shallow_water_bores_arrive_with_bouscasse(quick_validation):
     """Bouscasse et al. (2013) Series 5 (h / L = 0.03, sway A = 70 mm at 1.231 w_1: a bore runs to and
     fro), 6 particles per depth: over the measured window t/T = 8.5-11 the three bores reach the
-    probe 0.05 m from the wall within 20 deg of the experiment (measured -0, +4, +14 deg) and their
-    crests are within 30 % of the largest measured elevation (measured -11 and -27 %: too low at 6
-    per depth, docs/sph.md gives the finer runs)."""
+    probe 0.05 m from the wall within 20 deg of the experiment (measured +0, +3, +11 deg) and their
+    crests are within 30 % of the largest measured elevation (measured 18-20 % low at 6 per depth;
+    1-13 % at 10, docs/sph.md)."""
     _, v, _ = quick_validation
     b = v["bouscasse"]
     arrivals = [x for x in b["extrema"] if x["kind"] == "up-crossing"]
