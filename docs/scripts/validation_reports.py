@@ -1,6 +1,6 @@
 """Regenerate the two validation reports of the docs with the current code.
 
-    python docs/scripts/validation_reports.py            # quick and full, ~10 min on 2 cores
+    python docs/scripts/validation_reports.py            # quick and full: 6 + 15 min on 2 cores at load 2 (this session)
     python docs/scripts/validation_reports.py --quick    # docs/validation.md only
 
 The same suite and renderer as ``reservoir-slosh validate [--quick]`` (which writes a run folder of
