@@ -163,6 +163,20 @@ def test_stress_free_decay_16_per_depth(theta):
     assert wall["min_bed_distance_m"] >= 0.25 * dx * (1 - 1e-9)
 
 
+@pytest.mark.parametrize("amplitude_frac", [0.05, 0.2])
+def test_8_per_depth_20_deg_bank_damping_is_small_for_a_wave_of_a_particle_or_more(amplitude_frac):
+    """At 8 per depth (Tier 2's least) the 20-degree tank's 2 % wave (0.16 dx) decays at 7.8 % with
+    the constraint (1.5 % without): the contact line of a wave a sixth of a particle high is all
+    constraint. Waves of 0.4 and 1.6 dx, what Tier 2 resolves (at least 2 particles over the
+    freeboard), decay at well under 1 % (measured 0.37 % and 0.46 %; without the constraint 1.02 %
+    and 0.42 %), omega_1 within 1.5 % (measured -0.82 %, -1.23 %)."""
+    from reservoir_slosh.validation.cases import free_decay
+
+    r = free_decay(Section.trapezoid(1.0, 0.5, 20.0), 8, periods=6, amplitude_frac=amplitude_frac)
+    assert r["damping_ratio"] < 0.01
+    assert abs(r["error_pct"]) < 1.5
+
+
 @pytest.mark.slow
 def test_stress_the_24_per_depth_run_that_leaked_now_completes():
     """The 40-degree tank's free decay at 24 per depth stopped at t = 2.03 s without the constraint
