@@ -281,6 +281,29 @@ def test_dam_break_front_speed_between_experiment_and_inviscid_limit(martin_moyc
     assert speed_exp < speed < 2.0
 
 
+def test_a_release_delay_explains_most_of_the_dam_break_lead(martin_moyce_run):
+    """The gate hypothesis, tested as far as a fixed model allows: if the 1952 release was a delay
+    (a gate lifted by hand), the computed front shifted later by one constant dT matches the data.
+    The best single shift over the published range is dT = 0.29 (a = 2.25 in) and 0.34 (1.125 in),
+    15 and 13 ms in the experiments' time, and leaves the a = 2.25 in series within 6 % (measured +-5.5 % at dT = 0.285, against +7 to
+    +15 % unshifted) and the a = 1.125 in series within 10 % (9.2 % at 0.34, against +6 to +18 %):
+    a delay accounts for most of the lead; what is left is the late speed (1.84 against 1.70),
+    which friction moves (test_walls.py). Consistent with the gate, not a model of it."""
+    fr, data = martin_moyce_run
+    for name, limit in (("a2.25in", 6.0), ("a1.125in", 10.0)):
+        mm = data[name]
+        mm = mm[mm[:, 0] <= fr[-1, 0]]
+
+        def worst(shift):
+            return float(np.abs(np.interp(mm[:, 0] - shift, fr[:, 0], fr[:, 1], left=fr[0, 1]) / mm[:, 1] - 1).max() * 100)
+
+        shifts = np.linspace(0.0, 1.0, 201)
+        errs = np.array([worst(s) for s in shifts])
+        best = shifts[np.argmin(errs)]
+        assert 0.15 <= best <= 0.4
+        assert errs.min() < limit < worst(0.0)
+
+
 @pytest.mark.xfail(
     strict=True,
     reason="issue 4 target not met: over the published range (T <= 9.2) the front runs ahead of Martin & Moyce (1952) "
@@ -289,8 +312,9 @@ def test_dam_break_front_speed_between_experiment_and_inviscid_limit(martin_moyc
     "difference (dZ/dT 1.84-1.91 against 1.70). Tested (issue 16): water's laminar viscosity with a no-slip bed "
     "brings the late speed to 1.79 but the front still leads by +6 to +17 %: the lead is built before T = 5. Koshizuka & "
     "Oka (1996) show the same lead (-3 to +20 % at 40 per height), while the same engine's front reaches the far wall of "
-    "Lobovsky et al. (2014), a modern experiment, within 1.3 % of the measured time (test_validation.py): the older "
-    "experiments' gate opening is the remaining hypothesis, not modelled",
+    "Lobovsky et al. (2014), a modern experiment, within 1.3 % of the measured time (test_validation.py), and a release delay of 13-15 ms alone brings "
+    "the 2.25 in series within 5.5 % (test_a_release_delay_explains_most_of_the_dam_break_lead): the older experiments' "
+    "gate is the likely cause; it is not modelled",
 )
 def test_dam_break_front_vs_martin_moyce(martin_moyce_run):
     """2:1 column: front Z = z/a vs T = t sqrt(2 g / a) within 5 % of Martin & Moyce (1952) over the
