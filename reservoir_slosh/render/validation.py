@@ -187,6 +187,14 @@ def _experiment_figure(res: dict, figs: Path) -> None:
     save(fig, figs / "validation_experiments.png")
 
 
+def _extremum_cells(x: dict) -> tuple[str, str, str]:
+    """Measured and computed elevation [mm] of a crest or trough, or the phase error [deg] of a
+    zero crossing (validation.experiments.compare_extrema rows); "-" where a row has none."""
+    if "error_m" in x:
+        return f"{1000 * x['eta_exp_m']:.0f}", f"{1000 * x['eta_sph_m']:.0f}", "-"
+    return "-", "-", f"{x['phase_error_deg']:+.0f}" if "phase_error_deg" in x else "-"
+
+
 def _experiments_markdown(r: dict) -> list[str]:
     lob, fal, bou = r["lobovsky"], r["faltinsen"], r["bouscasse"]
     L = ["## Violent and nonlinear flow against experiments", "",
@@ -209,9 +217,9 @@ def _experiments_markdown(r: dict) -> list[str]:
     lin = {(x["kind"], round(x["t_exp"], 6)): x for x in fal.get("linear_extrema", [])}
     for x in fal["extrema"]:
         y = lin.get((x["kind"], round(x["t_exp"], 6)), {})
-        ex, ours = (f"{1000 * x['eta_exp_m']:.0f}", f"{1000 * x['eta_sph_m']:.0f}") if "error_m" in x else ("-", "-")
-        li = f"{1000 * y['eta_sph_m']:.0f}" if "error_m" in y else "-"
-        ph = f"{x['phase_error_deg']:+.0f}" + (f" ({y['phase_error_deg']:+.0f})" if "phase_error_deg" in y else "") if "phase_error_deg" in x else "-"
+        ex, ours, ph = _extremum_cells(x)
+        li = _extremum_cells(y)[1] if y else "-"
+        ph += f" ({y['phase_error_deg']:+.0f})" if "phase_error_deg" in y else ""
         L.append(f"| {x['t_exp']:.2f} | {x['kind']} | {ex} | {ours} | {li} | {ph} |")
     if "linear_summary" in fal:
         ls = fal["linear_summary"]
@@ -223,8 +231,7 @@ def _experiments_markdown(r: dict) -> list[str]:
           f"{'the tank starts at speed A w' if bou['impulsive_start'] else 'from rest'}), elevation 0.05 m from the wall over t/T = 8.5-11:", "",
           "| t/T exp. | kind | elevation exp. [mm] | ours [mm] | phase error [deg] |", "|---|---|---|---|---|"]  # fmt: skip
     for x in bou["extrema"]:
-        ex, ours = (f"{1000 * x['eta_exp_m']:.0f}", f"{1000 * x['eta_sph_m']:.0f}") if "error_m" in x else ("-", "-")
-        ph = f"{x['phase_error_deg']:+.0f}" if "phase_error_deg" in x else "-"
+        ex, ours, ph = _extremum_cells(x)
         L.append(f"| {x['t_exp']:.2f} | {x['kind']} | {ex} | {ours} | {ph} |")
     L += ["", f"Bore crests within {bs.get('mean_abs_error_pct_of_max', float('nan')):.0f} % (mean) of the largest measured elevation; "
           f"rms {1000 * bou['rms_error_m']:.1f} mm over the window.", "", "![experiments](figures/validation_experiments.png)", ""]  # fmt: skip

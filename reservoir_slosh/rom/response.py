@@ -129,9 +129,10 @@ def modal_elevation(modes: ModalResult, acc: np.ndarray, dt: float, x_m, damping
     for m, q in zip(modes.modes, _modal_coordinates(modes, acc, dt, damping, g)):
         if m.surface_x_m is None:
             raise InputError("modes", m.number, "modes with their surface shapes (natural_modes(..., 'exact'))")
-        at = np.interp(x_m, m.surface_x_m, m.surface_shape)
-        # F_left is the elevation at the left shoreline per unit q; the shape scales it along the surface
-        eta += np.outer(q, m.wave_height_factor_left_m * at / m.surface_shape[0]) if m.surface_shape[0] != 0 else 0.0
+        # F at a shoreline is the elevation there per unit q; the shape carries it along the surface
+        left = m.surface_shape[0] != 0
+        scale = m.wave_height_factor_left_m / m.surface_shape[0] if left else m.wave_height_factor_right_m / m.surface_shape[-1]
+        eta += np.outer(q, scale * np.interp(x_m, m.surface_x_m, m.surface_shape))
     return eta
 
 
