@@ -1,9 +1,11 @@
 """The free-decay stress matrix of docs/sph.md ("Watertight walls"): L = 1 m, h = 0.5 m tanks, the
 exact first mode at 2 % of the depth, 6 periods; omega_1 error against the exact linear modes,
 the identified damping, the constraint's hits and the nearest particle to the bed. One row per
-resolution (the CI runs the 16-per-depth row, tests/test_walls.py).
+resolution (the CI runs the 16-per-depth row, tests/test_walls.py). ``--forced``: resonant
+table motion instead (2 mm at the exact omega_1, 4 periods, as tests/test_walls.py at 8 and 16):
+whether the run completes and the nearest particle to the bed.
 
-    python docs/scripts/stress_matrix.py --ppd 48 [--thetas 0 20 40 60]
+    python docs/scripts/stress_matrix.py --ppd 48 [--thetas 0 20 40 60] [--forced]
 """
 
 from __future__ import annotations
@@ -15,18 +17,43 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
 
+import math  # noqa: E402
+import time  # noqa: E402
+
 from reservoir_slosh.errors import SolverError  # noqa: E402
 from reservoir_slosh.geometry import Section  # noqa: E402
+from reservoir_slosh.rom.modes import natural_modes  # noqa: E402
+from reservoir_slosh.sph import solver  # noqa: E402
+from reservoir_slosh.sph.scene import build_particles  # noqa: E402
 from reservoir_slosh.validation.cases import free_decay  # noqa: E402
+
+
+def forced(sec: Section, ppd: int) -> str:
+    """Resonant table motion, 2 mm at the exact omega_1 for 4 periods: one table cell."""
+    T1 = 2 * math.pi / natural_modes(sec, "exact", 1).omega_rad_s[0]
+    dx = sec.depth / ppd
+    P = build_particles(sec, dx, crest=0.6 * sec.depth)
+    t0 = time.perf_counter()
+    r = solver.run(P, solver.Settings(), solver.Excitation.harmonic(0.002, T1, 4 * T1), 4 * T1, depth=sec.depth)
+    w = r.wall
+    return f"completes, nearest {w['min_bed_distance_m'] / dx:.2f} dx, {w['constraint_hits']} hits ({r.particles} particles, {time.perf_counter() - t0:.0f} s)"
 
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--ppd", type=int, required=True)
     ap.add_argument("--thetas", type=float, nargs="*", default=[0.0, 20.0, 40.0, 60.0])
+    ap.add_argument("--forced", action="store_true", help="resonant table motion instead of free decay")
     a = ap.parse_args()
     cells = []
     for th in a.thetas:
+        if a.forced:
+            try:
+                cells.append(forced(Section.trapezoid(1.0, 0.5, th), a.ppd))
+            except SolverError as e:
+                cells.append(f"failed ({e})")
+            print(f"{th:g} deg: {cells[-1]}", flush=True)
+            continue
         try:
             r = free_decay(Section.trapezoid(1.0, 0.5, th), a.ppd, periods=6, amplitude_frac=0.02)
         except SolverError as e:
