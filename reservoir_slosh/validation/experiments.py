@@ -46,12 +46,7 @@ SECOND_PEAK = (5.5, 6.6)  # T window of the second pressure peak (the overturnin
 
 def _first_crossing(T, P, level: float) -> float:
     """The first T at which P rises through ``level`` (linear interpolation); nan if never."""
-    T, P = np.asarray(T), np.asarray(P)
-    k = np.flatnonzero((P[1:] >= level) & (P[:-1] < level))
-    if not k.size:
-        return math.nan
-    i = k[0]
-    return float(T[i] + (level - P[i]) * (T[i + 1] - T[i]) / (P[i + 1] - P[i]))
+    return next((tc for tc, d in _crossings(T, np.asarray(P) - level) if d > 0), math.nan)
 
 
 def _window(T, P, lo: float, hi: float) -> np.ndarray:
@@ -174,6 +169,12 @@ def compare_extrema(t_exp, eta_exp, t_sph, eta_sph, period: float, threshold: fl
     return sorted(rows, key=lambda r: r["t_exp"])
 
 
+def _rms_difference(t_exp, eta_exp, t, eta, n: int) -> float:
+    """rms of (computed - measured) [m] on ``n`` points over the measured record."""
+    grid = np.linspace(t_exp[0], t_exp[-1], n)
+    return float(np.sqrt(np.mean((np.interp(grid, t, eta) - np.interp(grid, t_exp, eta_exp)) ** 2)))
+
+
 def _summary(rows: list[dict], scale: float) -> dict:
     """Mean and largest |height error| of the extrema (in % of ``scale``, the largest measured
     |eta|) and the mean, mean |.| and largest |.| phase error of the zero crossings [deg]."""
@@ -195,8 +196,9 @@ FALTINSEN = {"L_m": 1.73, "h_m": 0.6, "tank_height_m": 1.15, "A_m": 0.032, "T_s"
 def faltinsen(ppd: int = 30, settings=None) -> dict:
     """Faltinsen et al. (2000) Fig. 7: the tank surges as ``A cos(2 pi t / T)`` from rest (T below
     the first natural period, 1.67 s: the forced and the free response beat); the elevation 0.05
-    m from the left wall against the measurement, per forcing period (crest, trough, phase of the
-    crest) and as an rms over the record."""
+    m from the left wall against the measurement: each measured crest and trough (height) and zero
+    crossing (phase) beside ours and beside linear theory under the same motion, and an rms over
+    the record."""
     c = FALTINSEN
     T = c["T_s"]
     ex = solver.Excitation.harmonic(c["A_m"], T, c["duration_s"], dt=T / 400, phase_rad=0.5 * math.pi)
@@ -209,10 +211,7 @@ def faltinsen(ppd: int = 30, settings=None) -> dict:
     t_lin = np.arange(ex.ag.size) * ex.dt
     eta_lin = modal_elevation(natural_modes(sec, "exact", LINEAR_MODES), ex.ag, ex.dt, [sec.x_left + c["probe_m"]], damping=0.0)[:, 0]
     lin_rows = compare_extrema(exp[:, 0], exp[:, 1], t_lin, eta_lin, T, 0.25 * scale)
-    grid = np.linspace(exp[0, 0], exp[-1, 0], 2000)
-    e_exp = np.interp(grid, exp[:, 0], exp[:, 1])
-    e_sph = np.interp(grid, r["t_s"], r["eta_m"])
-    rms = float(np.sqrt(np.mean((e_sph - e_exp) ** 2)))
+    rms = _rms_difference(exp[:, 0], exp[:, 1], r["t_s"], r["eta_m"], 2000)
     return {**{k: v for k, v in r.items() if k not in ("t_s", "eta_m")}, "t_s": r["t_s"].tolist(), "eta_m": r["eta_m"].tolist(),
             "extrema": rows, "summary": _summary(rows, scale), "rms_error_m": rms, "rms_error_pct_of_max": 100 * rms / scale,
             "linear_t_s": t_lin[:: 4].tolist(), "linear_eta_m": eta_lin[:: 4].tolist(), "linear_extrema": lin_rows, "linear_summary": _summary(lin_rows, scale),
@@ -226,8 +225,8 @@ BOUSCASSE = {"L_m": 1.0, "h_m": 0.03, "tank_height_m": 0.5, "A_m": 0.07, "omega_
 def bouscasse(ppd: int = 10, impulsive_start: bool = True, c0: float = 13.0, max_density_variation: float = 0.15, settings=None) -> dict:
     """Bouscasse et al. (2013) Series 5: the 1 m tank with 0.03 m of water swayed as ``A sin(w t)``,
     A = 0.07 m, w = 1.231 x the linear first-mode frequency; a bore runs to and fro. The
-    elevation 0.05 m from the left wall over the measured window t/T = 8.5-11 against the data,
-    per period (bore height, trough, phase of the bore's crest). ``impulsive_start``: the tank
+    elevation 0.05 m from the left wall over the measured window t/T = 8.5-11 against the data:
+    each bore's crest (height) and arrival (its up-crossing, phase), and an rms over the window. ``impulsive_start``: the tank
     starts at its velocity A w with the water at rest (PySPH's set-up of this case); else the
     water starts moving with the tank. ``c0`` [m/s]: 10 x the bore's flow speed (about 1.3 m/s).
     The bore's impact on the wall compresses the water by about v / c0 (10 %) for an instant: the
@@ -247,9 +246,6 @@ def bouscasse(ppd: int = 10, impulsive_start: bool = True, c0: float = 13.0, max
     tau = np.asarray(r["t_s"]) / T
     scale = float(exp[:, 1].max())
     rows = [row for row in compare_extrema(exp[:, 0], exp[:, 1], tau, r["eta_m"], 1.0, 0.7 * scale) if row["kind"] in ("crest", "up-crossing")]
-    grid = np.linspace(exp[0, 0], exp[-1, 0], 1000)
-    e_exp = np.interp(grid, exp[:, 0], exp[:, 1])
-    e_sph = np.interp(grid, tau, r["eta_m"])
     return {**{k: v for k, v in r.items() if k not in ("t_s", "eta_m")}, "t_over_T": tau.tolist(), "eta_m": r["eta_m"].tolist(),
             "period_s": T, "omega_rad_s": w, "impulsive_start": impulsive_start, "extrema": rows, "summary": _summary(rows, scale),
-            "rms_error_m": float(np.sqrt(np.mean((e_sph - e_exp) ** 2))), "max_exp_m": scale, "particles_per_depth": ppd}  # fmt: skip
+            "rms_error_m": _rms_difference(exp[:, 0], exp[:, 1], tau, r["eta_m"], 1000), "max_exp_m": scale, "particles_per_depth": ppd}  # fmt: skip
