@@ -144,17 +144,7 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
         px, pz = _fill_gaps(px, pz, wet, bed, dx, int(round(area / (dx * dx))) - px.size)
         px, pz = pack(px, pz, wx, wz, dx, h_factor, layers, threads=threads)
         vol = np.full(px.size, area / px.size)
-    surf = np.zeros(px.size)
-    if eta0 is not None:
-        e = np.asarray(eta0(px), float)
-        # local depth below still water (bed elevation under the column)
-        zbed = _bed_below(px, bed)
-        d = -zbed
-        fac = 1.0 + e / np.maximum(d, dx)
-        pz = zbed + (pz - zbed) * fac
-        vol = vol * fac
-        surf = e
-    ph = rho0 * g * (surf - pz)
+    ph = rho0 * g * (-pz)
     nw = wx.size
     x = np.concatenate([px, wx])
     z = np.concatenate([pz, wz])
@@ -163,7 +153,25 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
     p0 = np.concatenate([ph, np.zeros(nw)])
     n = x.size
     P = Particles(x, z, np.zeros(n), np.zeros(n), np.full(n, rho0), np.zeros(n), rho0 * vol_all, is_wall, dx, vol_all, p0, bed)
-    return P
+    return P if eta0 is None else impose_surface(P, eta0, rho0, g)
+
+
+def impose_surface(P: Particles, eta0, rho0: float = 1000.0, g: float = 9.81) -> Particles:
+    """A copy of the still-water particles ``P`` (:func:`build_particles`) with the initial free
+    surface ``eta0(x)`` [m]: each fluid column is stretched over its local depth, the volumes
+    with it, and the pressures made hydrostatic below the new surface. The still arrangement
+    stays the reference of a scene's elevation probes, so it is built (and packed) once."""
+    f = ~P.is_wall
+    px, pz, vol = P.x[f], P.z[f], P.vol[f]
+    e = np.asarray(eta0(px), float)
+    zbed = _bed_below(px, P.bed)  # bed elevation under the column: the local depth below still water is -zbed
+    fac = 1.0 + e / np.maximum(-zbed, P.dx)
+    z, vol_all, p0 = P.z.copy(), P.vol.copy(), P.p0.copy()
+    z[f] = zbed + (pz - zbed) * fac
+    vol_all[f] = vol * fac
+    p0[f] = rho0 * g * (e - z[f])
+    n = P.n
+    return Particles(P.x.copy(), z, np.zeros(n), np.zeros(n), np.full(n, rho0), np.zeros(n), rho0 * vol_all, P.is_wall.copy(), P.dx, vol_all, p0, P.bed)
 
 
 def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iterations: int = 1000, threads="auto"):

@@ -12,7 +12,7 @@ from ..errors import SolverError
 from ..limits import Limits, enforce
 from ..rom.modes import natural_modes
 from ..sph.identify import first_mode
-from ..sph.scene import build_particles
+from ..sph.scene import build_particles, impose_surface
 from ..sph.settings import auto_c0, from_block, settings_warnings
 from .plan import WALL_FACTOR, sph_cost, time_step
 from .results import SceneResult
@@ -76,12 +76,12 @@ def run_scene(section, scene: dict, record=None, progress=None) -> SceneResult:
     enforce(scene_cost(section, dx, settings, duration), limits, "tier2")
     crest = max(max(section.freeboard_left, section.freeboard_right), 2 * dx)
     pack = bool(res.get("pack"))
-    P = build_particles(section, dx, crest=crest, eta0=eta0, packed=pack)
+    # elevation = column height minus the still-water column of the same particle arrangement (removes
+    # the bias of the lattice along sloping banks): built, and packed, once
+    still = build_particles(section, dx, crest=crest, packed=pack)
+    P = still if eta0 is None else impose_surface(still, eta0)
     W = section.surface_width
     xs = np.array([section.x_left + STATION_INSET * W, section.x_right - STATION_INSET * W])
-    # elevation = column height minus the still-water column of the same particle arrangement (removes
-    # the bias of the lattice along sloping banks)
-    still = build_particles(section, dx, crest=crest, packed=pack)
     col0 = K.column_height(still.x, still.z, np.full(still.n, 1000.0), 1000.0 * still.vol, still.is_wall, xs, 2.0 * dx)
     pre = settings_warnings(settings, h)
     try:
