@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import InputError
+from .polyline import first_crossing, first_spike
 from .units import parse_slope
 
 
@@ -336,50 +337,16 @@ def _cross_zero(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return np.array([a[0] + t * (b[0] - a[0]), 0.0])
 
 
-def _segments_cross(p: np.ndarray, q: np.ndarray, adjacent_ok: np.ndarray) -> tuple[int, int] | None:
-    """First pair (i, j) of segments ``p[i]-q[i]`` and ``p[j]-q[j]`` that intersect."""
-    n = len(p)
-    d = q - p
-    scale = max(1.0, float(np.abs(np.vstack([p, q])).max()))
-    eps = 1e-12 * scale * scale
-    for i in range(n - 1):
-        j = np.arange(i + 1, n)
-        j = j[~adjacent_ok[i, j]]
-        if j.size == 0:
-            continue
-        r = d[i]
-        s = d[j]
-        qp = p[j] - p[i]
-        rxs = r[0] * s[:, 1] - r[1] * s[:, 0]
-        qpxr = qp[:, 0] * r[1] - qp[:, 1] * r[0]
-        qpxs = qp[:, 0] * s[:, 1] - qp[:, 1] * s[:, 0]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = qpxs / rxs
-            u = qpxr / rxs
-        hit = (np.abs(rxs) > eps) & (t >= 0) & (t <= 1) & (u >= 0) & (u <= 1)
-        # collinear overlapping
-        col = (np.abs(rxs) <= eps) & (np.abs(qpxr) <= eps)
-        if np.any(col):
-            rr = float(r @ r) or 1.0
-            t0 = (qp[col] @ r) / rr
-            t1 = t0 + (s[col] @ r) / rr
-            lo, hi = np.minimum(t0, t1), np.maximum(t0, t1)
-            ov = (hi >= 0) & (lo <= 1)
-            hit[np.flatnonzero(col)[ov]] = True
-        if np.any(hit):
-            return i, int(j[np.argmax(hit)])
-    return None
-
-
 def _check_simple_polyline(pts: np.ndarray) -> None:
-    n = len(pts) - 1
     seg_len = np.hypot(*np.diff(pts, axis=0).T)
     zero = np.flatnonzero(seg_len == 0)
     if zero.size:
         raise InputError(f"profile[{zero[0] + 1}]", tuple(pts[zero[0] + 1]), "a point distinct from the previous one")
-    idx = np.arange(n)
-    adjacent = np.abs(idx[:, None] - idx[None, :]) <= 1
-    hit = _segments_cross(pts[:-1], pts[1:], adjacent)
+    k = first_spike(pts)
+    if k is not None:
+        raise InputError(f"profile[{k}]", tuple(map(float, pts[k])), "a bed that does not turn back on itself (the segments before and after "
+                         "this point are 180 degrees apart: a spike of zero width)")  # fmt: skip
+    hit = first_crossing(pts, closed=False)
     if hit:
         raise InputError(
             "profile", f"segments {hit[0]}-{hit[0] + 1} and {hit[1]}-{hit[1] + 1} intersect", "a non-self-intersecting bed profile"
@@ -387,14 +354,7 @@ def _check_simple_polyline(pts: np.ndarray) -> None:
 
 
 def _check_simple_polygon(poly: np.ndarray) -> None:
-    p = poly
-    q = np.roll(poly, -1, axis=0)
-    n = len(p)
-    idx = np.arange(n)
-    diff = np.abs(idx[:, None] - idx[None, :])
-    adjacent = (diff <= 1) | (diff == n - 1)
-    hit = _segments_cross(p, q, adjacent)
-    if hit:
+    if first_crossing(poly, closed=True):
         raise InputError(
             "profile", "the bed crosses the free surface between the shorelines", "one basin below the water level"
         )

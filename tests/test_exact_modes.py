@@ -167,3 +167,23 @@ def test_modal_elevation_matches_the_closed_form_surge_response_of_a_rectangle()
     assert np.abs(eta[:, 0] - exact).max() < 1e-4
     th = modal_time_history(modes, acc, dt, damping=0.0)
     assert np.allclose(eta[:, 1], th.eta_left_m, rtol=0, atol=1e-12) and np.allclose(eta[:, 2], th.eta_right_m, rtol=0, atol=1e-12)
+
+
+def test_a_dense_survey_meshed_through_a_few_points_gives_the_modes_of_the_full_mesh(monkeypatch):
+    """A bowl surveyed every 2.5 cm with 2 cm of survey noise (4,000 points): the mesh goes through
+    the vertices Ramer-Douglas-Peucker keeps at 0.005 element sizes instead of all of them.
+    Reference: the same solve through every point (BED_TOLERANCE_ELEMENTS = 0; 20-40x the nodes).
+    Measured: omega_1-3 within 0.0001 / 0.0012 / 0.0051 % (the FE's own convergence is 0.05 %);
+    tolerance 0.01 %, twice the largest."""
+    from reservoir_slosh.rom import fem
+
+    x = np.linspace(-50, 50, 4000)
+    z = 4 * (x / 45) ** 2 - 4 + 0.02 * np.sin(3.1 * x)
+    s = Section.from_profile(x, z, water_level=0.0)
+    fast = solve_surface_modes(s, 3)
+    assert fast.bed_points_meshed < fast.bed_points / 10
+    assert 0 < fast.bed_deviation_m < 0.01  # the dropped points lie within 1 cm of the meshed bed (depth 4 m)
+    monkeypatch.setattr(fem, "BED_TOLERANCE_ELEMENTS", 0.0)
+    full = solve_surface_modes(s, 3)
+    assert full.bed_points_meshed == full.bed_points and full.n_nodes > 10 * fast.n_nodes
+    np.testing.assert_allclose(np.sqrt(fast.lam), np.sqrt(full.lam), rtol=1e-4)

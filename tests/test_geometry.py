@@ -102,3 +102,72 @@ def test_profile_reader(tmp_path):
     with pytest.raises(InputError) as e:
         read_profile(bad)
     assert "line 3" in str(e.value) and str(bad) in str(e.value)
+
+
+# ------------------------------------------------------------------ polylines of surveyed profiles (issue 21)
+def _brute_force_crossing(pts, closed):
+    """The O(n^2) oracle: every non-adjacent pair of segments, the textbook orientation test."""
+    p = np.asarray(pts, float)
+    q = np.roll(p, -1, axis=0) if closed else p[1:]
+    p = p if closed else p[:-1]
+    n = len(p)
+
+    def orient(a, b, c):
+        v = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
+        return 0 if abs(v) < 1e-12 else (1 if v > 0 else -1)
+
+    def on_seg(a, b, c):
+        return min(a[0], b[0]) - 1e-12 <= c[0] <= max(a[0], b[0]) + 1e-12 and min(a[1], b[1]) - 1e-12 <= c[1] <= max(a[1], b[1]) + 1e-12
+
+    for i in range(n):
+        for j in range(i + 2, n):
+            if closed and j - i == n - 1:
+                continue
+            a, b, c, d = p[i], q[i], p[j], q[j]
+            o1, o2, o3, o4 = orient(a, b, c), orient(a, b, d), orient(c, d, a), orient(c, d, b)
+            if (o1 != o2 and o3 != o4) or (o1 == 0 and on_seg(a, b, c)) or (o2 == 0 and on_seg(a, b, d)) \
+                    or (o3 == 0 and on_seg(c, d, a)) or (o4 == 0 and on_seg(c, d, b)):  # fmt: skip
+                return i, j
+    return None
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_crossing_check_agrees_with_the_brute_force_oracle(seed):
+    """Random walks (some self-crossing, some not), open and closed, on a coarse integer grid so
+    that touching and collinear cases occur: the sorted-sweep check finds the same first pair."""
+    from reservoir_slosh.polyline import first_crossing
+
+    rng = np.random.default_rng(seed)
+    n = int(rng.integers(4, 30))
+    steps = rng.integers(-3, 4, size=(n, 2)).astype(float)
+    steps[:, 0] = np.abs(steps[:, 0]) + (seed % 3 == 0) * rng.integers(0, 2, n)  # some nearly x-monotone walks
+    pts = np.cumsum(steps, axis=0)
+    keep = np.concatenate([[True], np.any(np.diff(pts, axis=0) != 0, axis=1)])  # no zero-length segments
+    pts = pts[keep]
+    for closed in (False, True):
+        assert first_crossing(pts, closed) == _brute_force_crossing(pts, closed), (seed, closed)
+
+
+def test_a_spike_is_refused_with_its_point():
+    """A profile that goes down to a point and straight back up the same line (a 180-degree turn)
+    has no outward normal there: refused, naming the point."""
+    x = [0, 5, 6, 5, 10, 15]
+    z = [2, -1, -2, -1, -1.5, 2]
+    with pytest.raises(InputError, match=r"profile\[2\].*turn back"):
+        Section.from_profile(x, z, water_level=0.0)
+
+
+def test_a_20000_point_survey_is_checked_without_an_n_squared_array():
+    """A bowl surveyed at 20,000 points (5 mm apart, with survey noise): accepted; a copy with one
+    pair of far-apart points swapped (long chords across the bowl) is refused."""
+    from reservoir_slosh.polyline import first_crossing
+
+    x = np.linspace(-50, 50, 20_000)
+    z = 4 * (x / 45) ** 2 - 4 + 0.02 * np.sin(3.1 * x)
+    s = Section.from_profile(x, z, water_level=0.0)
+    assert s.depth == pytest.approx(4.0, abs=0.03)
+    bad = np.column_stack([x, z])
+    bad[[8_000, 12_000]] = bad[[12_000, 8_000]]
+    assert first_crossing(bad) is not None
+    with pytest.raises(InputError, match="intersect"):
+        Section.from_profile(bad[:, 0], bad[:, 1], water_level=0.0)

@@ -81,6 +81,14 @@ def assess(
         raise typer.Exit(EXIT_EXCEEDS)
 
 
+def meshed_bed_note(info: dict) -> str | None:
+    """One line saying how a surveyed bed was meshed, when the mesh does not go through every point."""
+    if not info.get("bed_points_meshed"):
+        return None
+    return (f"surveyed bed: the FE mesh goes through {info['bed_points_meshed']:,} of its {info['bed_points']:,} wet points, within "
+            f"{1000 * info['bed_tolerance_m']:.3g} mm of every point (docs/theory.md, 'Surveyed beds')")
+
+
 def render_tier1(r, out) -> None:
     """The Tier 1 result as terminal tables (user text is printed literally, never as markup)."""
     from rich.table import Table
@@ -101,6 +109,9 @@ def render_tier1(r, out) -> None:
             f"{m.psa_m_s2 / g:.4f}", f"{m.wave_height_left_m:.3f} / {m.wave_height_right_m:.3f}", f"{m.ratio_to_peak_band_high:.2f}",
         )  # fmt: skip
     con.print(t)
+    note = meshed_bed_note(r.modal.info)
+    if note:
+        con.print(note)
     pb = d.peak_band_s
     con.print(f"spectrum peak band: {pb[0]:.3g}-{pb[1]:.3g} s (T_peak = upper end); PSa = pseudo-spectral acceleration; * = long-period rule")
     c, h = r.check, r.heights

@@ -49,6 +49,7 @@ import scipy.sparse.linalg as spla
 
 from ..errors import InputError, SolverError
 from ..geometry import Section
+from ..polyline import max_deviation, simplify
 
 #: default mesh resolution: elements across the smaller of (stretched) width and depth
 DEFAULT_RESOLUTION = 5
@@ -60,6 +61,9 @@ MAX_STRETCH = 80.0
 DEEP_CUT_WIDTHS = 3.0
 #: surface columns of the Schur complement solved at a time (bounds the dense interior block)
 SCHUR_BLOCK = 256
+#: the meshed bed follows the section's bed within this many element sizes (a surveyed profile's
+#: points closer together than that are not all mesh vertices: docs/theory.md, "Surveyed beds")
+BED_TOLERANCE_ELEMENTS = 0.005
 
 
 @dataclass(frozen=True)
@@ -75,6 +79,8 @@ class SurfaceModes:
         shoreline value is ``>= 0``.
     weights: ``(m, m)`` surface mass matrix [m] (``int_S u v dx`` in the FE basis).
     n_elements, n_nodes: mesh size.
+    bed_points, bed_points_meshed: vertices of the wet polygon, and those the mesh goes through.
+    bed_deviation_m: the largest distance [m] of a dropped vertex from the meshed boundary.
     """
 
     lam: np.ndarray
@@ -83,6 +89,9 @@ class SurfaceModes:
     weights: np.ndarray
     n_elements: int
     n_nodes: int
+    bed_points: int = 0
+    bed_points_meshed: int = 0
+    bed_deviation_m: float = 0.0
 
 
 #: the cost model of :func:`estimate_cost`, fitted to measured meshes, fill and peak memory of trapezoids
@@ -102,7 +111,7 @@ def estimate_cost(section: Section, n_modes: int = 3, resolution: int = DEFAULT_
     arguments, from the meshed area and surface length before anything is allocated."""
     from ..limits import CostEstimate
 
-    poly, sx, d, size = _meshed_domain(section, int(n_modes), int(resolution))
+    poly, sx, d, size = _meshed_domain(section, int(n_modes), int(resolution))[:4]
     x, z = poly[:, 0], poly[:, 1]
     area = 0.5 * abs(float(np.dot(x, np.roll(z, -1)) - np.dot(z, np.roll(x, -1))))
     n_nodes = NODES_PER_AREA * area / size**2 + 2.0 * len(poly)
@@ -132,7 +141,7 @@ def solve_surface_modes(section: Section, n_modes: int = 3, resolution: int = DE
     from ..limits import Limits, enforce
 
     enforce(estimate_cost(section, n_modes, resolution), Limits() if limits is None else limits, "tier1")
-    poly_s, sx, d_mesh, size = _meshed_domain(section, n_modes, resolution)
+    poly_s, sx, d_mesh, size, n_bed, dev = _meshed_domain(section, n_modes, resolution)
     verts, tris = _triangulate(poly_s, size)
     nodes, elems = _p2_mesh(verts, tris)
     K = _p2_stiffness(nodes, elems, dx=1.0 / sx**2, dz=1.0)
@@ -148,14 +157,18 @@ def solve_surface_modes(section: Section, n_modes: int = 3, resolution: int = DE
         s /= np.abs(s).max()
         if s[-1] < 0 or (s[-1] == 0 and s[0] < 0):
             s *= -1
-    return SurfaceModes(lam, x_phys, shape, Ms * sx * d_mesh, len(tris), len(nodes))
+    return SurfaceModes(lam, x_phys, shape, Ms * sx * d_mesh, len(tris), len(nodes), n_bed, len(poly_s), dev)
 
 
 # ---------------------------------------------------------------------- meshing
-def _meshed_domain(section: Section, n_modes: int, resolution: int) -> tuple[np.ndarray, float, float, float]:
+def _meshed_domain(section: Section, n_modes: int, resolution: int) -> tuple[np.ndarray, float, float, float, int, float]:
     """What is meshed: the wet polygon in dimensionless stretched coordinates
     ``x' = x / (sx d), z' = z / d`` (cut at ``DEEP_CUT_WIDTHS`` widths), the stretch ``sx``, the
-    length scale ``d`` [m] and the target element size (dimensionless)."""
+    length scale ``d`` [m], the target element size (dimensionless), the polygon's vertex count
+    before simplification and the largest distance [m] of a dropped vertex from the meshed
+    boundary. The bed is simplified (Ramer-Douglas-Peucker) to ``BED_TOLERANCE_ELEMENTS`` element
+    sizes: a vertex of a surveyed profile that close to the chord of its neighbours changes no mode
+    the mesh resolves, and meshing through every survey point makes elements of the survey spacing."""
     poly = section.wet_polygon()
     W = section.surface_width
     depth = section.depth
@@ -167,7 +180,13 @@ def _meshed_domain(section: Section, n_modes: int, resolution: int) -> tuple[np.
     size = min(W / (sx * d_mesh), 1.0) / int(resolution)
     # higher modes: mode n has n half waves on the surface; keep >= ~7 P2 elements per half wave
     size = min(size, W / (sx * d_mesh) / (8.0 * max(n_modes - 1, 1)))
-    return poly_s, sx, d_mesh, size
+    n_bed = len(poly_s)
+    keep = simplify(poly_s, BED_TOLERANCE_ELEMENTS * size)  # an open chain: the closing edge is the free surface
+    dev = 0.0
+    if keep.size < n_bed:
+        dev = max_deviation(poly, keep)
+        poly_s = poly_s[keep]
+    return poly_s, sx, d_mesh, size, n_bed, dev
 
 
 def _cut_deep(poly: np.ndarray, d: float) -> np.ndarray:

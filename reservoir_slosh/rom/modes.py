@@ -142,4 +142,6 @@ def _exact_modes(section: Section, n_modes: int, g: float, resolution: int | Non
             )
         )
     info = {"resolution": r, "elements": sm.n_elements, "nodes": sm.n_nodes}
+    if sm.bed_points_meshed < sm.bed_points:
+        info.update(bed_points=sm.bed_points, bed_points_meshed=sm.bed_points_meshed, bed_tolerance_m=sm.bed_deviation_m)
     return tuple(modes), info
