@@ -16,7 +16,7 @@ PKG = Path(__file__).resolve().parent.parent / "reservoir_slosh"
 #: component (within a component, modules form an acyclic graph). Components of equal rank
 #: are siblings and never import each other (rom / sph; batch / render).
 RANKS = {
-    "__init__": 0, "errors": 0, "jsonio": 0, "data": 0, "units": 1, "provenance": 1, "runfolder": 1, "textio": 1, "limits": 1,
+    "__init__": 0, "errors": 0, "jsonio": 0, "data": 0, "units": 1, "provenance": 1, "runfolder": 1, "textio": 1, "limits": 1, "polyline": 1,
     "geometry": 2, "motion": 2, "config": 3, "profile_io": 3,
     "rom": 4, "sph": 4,
     "tier1": 5,

@@ -74,7 +74,7 @@ def test_japanese_columns_with_bom(tmp_path):
 def test_rerun_identical_and_resume_skips(tmp_path):
     inv = synthetic(tmp_path / "inv.csv", 500)
     a = run(inv, tmp_path / "a", chunk_size=100)
-    b = run(inv, tmp_path / "b", chunk_size=37)
+    run(inv, tmp_path / "b", chunk_size=37)
     assert (tmp_path / "a" / "results.csv").read_bytes() == (tmp_path / "b" / "results.csv").read_bytes()
     c = run(inv, tmp_path / "a", resume=True)
     assert c.skipped_resume == 500 and a.screened == c.screened == 500

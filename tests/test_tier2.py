@@ -13,7 +13,6 @@ from typer.testing import CliRunner
 
 from reservoir_slosh import api, config
 from reservoir_slosh.cli.main import app
-from reservoir_slosh.rom.modes import natural_modes
 from reservoir_slosh.geometry import Section
 from reservoir_slosh.motion.synthetic import write_harmonic_record
 from reservoir_slosh.tier2 import plan as PL

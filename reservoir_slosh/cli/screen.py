@@ -38,7 +38,6 @@ def screen(
     ponds Tier 1 escalates; exit 2 if any row or Tier 2 run failed (see errors.csv)."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-    from .. import config
     from ..batch.runner import ScreenOptions, run
     from ..errors import InputError
     from ..jsonio import dumps

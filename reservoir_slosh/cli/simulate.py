@@ -22,8 +22,6 @@ def simulate(
     threads: Optional[str] = typer.Option(None, "--threads", help="Threads of the SPH run, auto or a number (overrides the config's; docs/sph.md)."),
 ):
     """Run the SPH engine on a scene, or Tier 2 on an assessment config; write the run folder."""
-    import csv
-    import json
 
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 

@@ -34,7 +34,7 @@ def validate(
     h = res["hydrostatic"]
     t2 = res["table2"]["table"]
     c.print(f"hydrostatic max error: Case 1 {h[0]['max_error_pct_of_rho_g_h']:.2f} %, Case 2 {h[1]['max_error_pct_of_rho_g_h']:.2f} % of rho g h")
-    c.print(f"dam break SF error at T = 0.71/1.39/2.10: " + ", ".join(f"{e:+.1f} %" for e in t2["SF_error_pct"]))
+    c.print("dam break SF error at T = 0.71/1.39/2.10: " + ", ".join(f"{e:+.1f} %" for e in t2["SF_error_pct"]))
     t5 = [abs(x["sph_error_pct"]) for x in res["table5"] if not x.get("failed")]
     nf = sum(1 for x in res["table5"] if x.get("failed"))
     c.print(f"Table 5 ({len(t5)} of 21 tanks ran{f', {nf} blew up' if nf else ''}): mean |omega_1 error| {sum(t5) / len(t5):.2f} %, max {max(t5):.2f} %")

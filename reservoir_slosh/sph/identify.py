@@ -35,7 +35,6 @@ def fit_damped_cosine(t, y, omega_guess: float) -> DampedFit:
 
     t = np.asarray(t, float) - t[0]
     y = np.asarray(y, float)
-    c0 = float(np.mean(y))
     best = None
     for f in np.linspace(0.8, 1.2, 41):
         w = omega_guess * f

@@ -1,0 +1,154 @@
+"""The checks that combine fields, or read the files a config names, for every block whose own
+fields are valid (assessment configs and SPH scenes)."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from ..errors import InputError, InputErrors
+from .schema import SCENE, SCHEMA
+
+
+def check_cross_fields(cfg: dict, base: Path) -> None:
+    """Raise :class:`InputErrors` for every problem of :func:`cross_field_errors`."""
+    errs = cross_field_errors(cfg, base, [])
+    if errs:
+        raise InputErrors(errs)
+
+
+def clean(errors: list, path: str) -> bool:
+    """True if none of ``errors`` is at ``path`` or below it."""
+    return not any(e.field == path or e.field.startswith(path + ".") for e in errors)
+
+
+def _complete(cfg: dict, key: str, schema: dict, errors: list, path: str | None = None):
+    """The block ``cfg[key]`` if it validated into a full mapping with no errors of its own, else None."""
+    blk = cfg.get(key)
+    path = path or key
+    if not isinstance(blk, dict) or not clean(errors, path) or set(blk) != set(schema):
+        return None
+    return blk
+
+
+def cross_field_errors(cfg: dict, base: Path, errors: list) -> list[InputError]:
+    """The checks of an assessment config that involve several fields or the files it names
+    (relative to ``base``), for every block with no field errors (``errors``)."""
+    errs: list[InputError] = []
+    r = _complete(cfg, "reservoir", SCHEMA["reservoir"].sub, errors)
+    if r is not None:
+        errs += _section_errors(r, base, "reservoir")
+    gm = cfg.get("ground_motion")
+    if isinstance(gm, dict) and clean(errors, "ground_motion"):
+        if (gm.get("spectrum") is None) == (gm.get("record") is None):
+            errs.append(InputError("ground_motion", "both or neither of spectrum/record", "exactly one of spectrum or record"))
+    gsub = SCHEMA["ground_motion"].sub
+    if isinstance(gm, dict):
+        sp = _complete(gm, "spectrum", gsub["spectrum"].sub, errors, "ground_motion.spectrum")
+        if sp is not None:
+            errs += _spectrum_errors(sp, base, "ground_motion.spectrum")
+        rec = _complete(gm, "record", gsub["record"].sub, errors, "ground_motion.record")
+        if rec is not None:
+            errs += _record_errors(rec, base, "ground_motion.record", "the config")
+        vert = _complete(gm, "vertical", gsub["vertical"].sub, errors, "ground_motion.vertical")
+        if vert is not None:
+            if gm.get("record") is None:
+                errs.append(InputError("ground_motion.vertical", "given without a horizontal record", "ground_motion.record as well"))
+            errs += _record_errors(vert, base, "ground_motion.vertical", "the config")
+    t2 = _complete(cfg, "tier2", SCHEMA["tier2"].sub, errors)
+    if t2 is not None:
+        if t2["min_particles_per_depth"] > t2["max_particles_per_depth"]:
+            errs.append(InputError("tier2.min_particles_per_depth", t2["min_particles_per_depth"],
+                                   f"<= tier2.max_particles_per_depth ({t2['max_particles_per_depth']:g})"))  # fmt: skip
+        if t2["stations_x_m"] is not None and not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in t2["stations_x_m"]):
+            errs.append(InputError("tier2.stations_x_m", t2["stations_x_m"], "a list of numbers (m)"))
+    return errs
+
+
+def _section_errors(r: dict, base: Path, path: str) -> list[InputError]:
+    errs = []
+    if r["profile"] is None:
+        if r["depth"] is None:
+            errs.append(InputError(f"{path}.depth", "missing", f"given (> 0 m) unless {path}.profile is used"))
+        if (r["bottom_width"] is None) == (r["surface_width"] is None):
+            errs.append(InputError(f"{path}.bottom_width", "both or neither of bottom_width/surface_width", "exactly one of them"))
+    else:
+        if r["water_level"] is None:
+            errs.append(InputError(f"{path}.water_level", "missing", f"given with {path}.profile"))
+        if not (base / r["profile"]).is_file():
+            errs.append(InputError(f"{path}.profile", r["profile"], "an existing file (relative to the config)"))
+    return errs
+
+
+#: the ground types of each spectrum that has them
+GROUND_TYPES = {"jra": ("I", "II", "III"), "eurocode8": ("A", "B", "C", "D", "E")}
+
+
+def _spectrum_errors(sp: dict, base: Path, path: str) -> list[InputError]:
+    errs = []
+    t = sp["type"]
+    need = {"eurocode8": ["agR_g"], "asce7": ["SDS_g", "SD1_g", "TL_s"], "table": ["file"], "jra": []}[t]
+    for k in need:
+        if sp[k] is None:
+            errs.append(InputError(f"{path}.{k}", "missing", f"given for type {t}"))
+    if t in GROUND_TYPES and sp["ground"] is not None:
+        g = str(sp["ground"]).upper()
+        g = {"1": "I", "2": "II", "3": "III"}.get(g, g) if t == "jra" else g
+        if g not in GROUND_TYPES[t]:
+            errs.append(InputError(f"{path}.ground", sp["ground"], f"one of {', '.join(GROUND_TYPES[t])} for type {t}"))
+    if t == "table" and sp["file"] and not (base / sp["file"]).is_file():
+        errs.append(InputError(f"{path}.file", sp["file"], "an existing file (relative to the config)"))
+    return errs
+
+
+def _record_errors(rec: dict, base: Path, path: str, relative_to: str) -> list[InputError]:
+    errs = []
+    for k in ("file", "file_2"):
+        if k in rec and rec[k] is not None and not (base / rec[k]).is_file():
+            errs.append(InputError(f"{path}.{k}", rec[k], f"an existing file (relative to {relative_to})"))
+    if rec["scale_to_pga"] is not None and rec["scale_to_pga_g"] is not None:
+        errs.append(InputError(f"{path}.scale_to_pga", "both scale_to_pga and scale_to_pga_g", "only one of them"))
+    bp = rec["bandpass_hz"]
+    if bp is not None and not (len(bp) == 2 and all(v is None or (_is_number(v) and v > 0) for v in bp)):
+        errs.append(InputError(f"{path}.bandpass_hz", bp, "[f_low, f_high] in Hz (either may be null)"))
+    az = rec["components_azimuth_deg"]
+    if az is not None and not (len(az) == 2 and all(_is_number(v) and math.isfinite(v) for v in az)):
+        errs.append(InputError(f"{path}.components_azimuth_deg", az, "two azimuths in degrees"))
+    errs += _window_errors(rec, path)
+    return errs
+
+
+def _is_number(v) -> bool:
+    return isinstance(v, (int, float)) and not isinstance(v, bool)
+
+
+def _window_errors(rec: dict, path: str) -> list:
+    w = rec.get("window_s")
+    if w is None:
+        return []
+    ok = len(w) == 2 and all(_is_number(v) and math.isfinite(v) for v in w) and 0 <= w[0] < w[1]
+    return [] if ok else [InputError(f"{path}.window_s", w, "[t_start, t_end] with 0 <= t_start < t_end (s)")]
+
+
+def scene_cross_field_errors(cfg: dict, base: Path, errors: list) -> list[InputError]:
+    """The checks of a scene that involve several fields or the files it names."""
+    errs: list[InputError] = []
+    sec = _complete(cfg, "section", SCENE["section"].sub, errors)
+    if sec is not None:
+        errs += _section_errors(sec, base, "section")
+        if sec["freeboard"] is None:
+            errs.append(InputError("section.freeboard", "missing", "given (m): the walls reach the crest"))
+    ex = _complete(cfg, "excitation", SCENE["excitation"].sub, errors)
+    if ex is not None:
+        if ex["type"] == "free_decay" and ex["amplitude_m"] is None:
+            errs.append(InputError("excitation.amplitude_m", "missing", "given for free_decay (m)"))
+        if ex["type"] == "harmonic":
+            for k in ("amplitude_m", "period_s", "duration_s"):
+                if ex[k] is None:
+                    errs.append(InputError(f"excitation.{k}", "missing", "given for harmonic"))
+        if ex["type"] == "record":
+            if ex["record"] is None:
+                errs.append(InputError("excitation.record", "missing", "a record block for type record"))
+            else:
+                errs += _record_errors(ex["record"], base, "excitation.record", "the scene")
+    return errs
