@@ -13,6 +13,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from pathlib import Path as _Path
 
+from . import config
 from .errors import InputError
 from .geometry import LENGTH_RANGE_M, Section, trapezoid_bottom_width
 from .limits import Limits, enforce
@@ -129,7 +130,7 @@ def assess(cfg: dict, base: _Path | None = None, config_file=None) -> Tier1Resul
     return tier1_assess(
         build_section(cfg["reservoir"], base), site_demand(cfg, base),
         Tier1Settings.from_config(cfg["analysis"], cfg["ground_motion"]["record"], cfg.get("limits")), cfg.get("name", ""),
-        cfg["reservoir"].get("length"), provenance(cfg, config_file),
+        cfg["reservoir"].get("length"), provenance(cfg, config_file, config.key_of(cfg, base).digest),
     )  # fmt: skip
 
 
@@ -137,16 +138,34 @@ def assess(cfg: dict, base: _Path | None = None, config_file=None) -> Tier1Resul
 def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | None = None, progress=None, on_plan=None,
               resume: bool = False, config_file=None):  # fmt: skip
     """Tier 2 of a validated config into the run folder ``out`` (``docs/tier2.md``): the Tier 1
-    result (computed unless given), the plan (printed through ``on_plan(plan)``; on ``resume``
-    the interrupted run's own plan), the SPH run. Returns a :class:`~reservoir_slosh.tier2.results.Tier2Result`."""
+    result (computed unless given), the plan (printed through ``on_plan(plan)``), the SPH run.
+    On ``resume`` the interrupted run in ``out`` continues only if it started with the same inputs
+    (:func:`check_resume`) and the plan made now (the cost guards apply to every run) equals its
+    own. Returns a :class:`~reservoir_slosh.tier2.results.Tier2Result`."""
     tier2_run.require_record(cfg)
+    key = config.key_of(cfg, base)
+    if resume:
+        tier2_run.check_resume(out, key)
     tier1 = tier1 if tier1 is not None else assess(cfg, base, config_file)
     vert = cfg["ground_motion"].get("vertical")
     vertical = load_record(vert, base, 0.0) if vert else None
-    plan = tier2_run.load_plan(out) if resume else plan_tier2(cfg, tier1)
+    plan = plan_tier2(cfg, tier1)
+    if resume:
+        tier2_run.check_same_plan(out, plan)
     if on_plan is not None:
         on_plan(plan)
-    return tier2_run.execute(cfg, tier1, plan, out, vertical, progress, resume, provenance(cfg, config_file))
+    return tier2_run.execute(cfg, tier1, plan, out, vertical, progress, resume, provenance(cfg, config_file, key.digest), key)
+
+
+def input_key(cfg: dict, base: _Path | None) -> config.InputKey:
+    """The input key of a validated assessment config (:mod:`reservoir_slosh.config.keys`)."""
+    return config.key_of(cfg, base)
+
+
+def check_resume(cfg: dict, base: _Path | None, out: _Path) -> None:
+    """Refuse (exit 2, saying what changed) to continue the interrupted Tier 2 run in ``out``
+    unless it started with the inputs of ``cfg`` (the config and its files' contents)."""
+    tier2_run.check_resume(out, config.key_of(cfg, base))
 
 
 def plan_tier2(cfg: dict, tier1: Tier1Result):
@@ -182,7 +201,6 @@ def check(path) -> CheckReport:
     records built from them, and the cost guards of ``limits`` (the exact FE solve; the Tier 2 plan
     of a config with a record, from its Tier 1 result). Raises :class:`~reservoir_slosh.errors.InputErrors`
     listing every problem with its full path; returns a :class:`CheckReport` otherwise."""
-    from . import config
     from .errors import InputErrors
     from .limits import CostError
     from .rom.fem import estimate_cost

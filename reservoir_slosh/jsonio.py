@@ -1,5 +1,7 @@
-"""JSON of result objects: numpy-aware, NaN and infinity as null, objects by their ``to_json()``
-(or ``to_dict()``). A leaf module: the run-folder writers of every layer use it."""
+"""JSON of result objects: numpy-aware, objects by their ``to_json()`` (or ``to_dict()``). JSON has
+no infinity: an infinite value (the utilisation of a pond with no freeboard) is written as the
+string ``"inf"`` (``"-inf"``), what it is, and NaN (no value) as ``null``. A leaf module: the
+run-folder writers of every layer use it."""
 
 from __future__ import annotations
 
@@ -23,7 +25,7 @@ def _clean(o):
     if isinstance(o, (np.bool_,)):
         return bool(o)
     if isinstance(o, float) and not math.isfinite(o):
-        return None
+        return None if math.isnan(o) else ("inf" if o > 0 else "-inf")
     if hasattr(o, "to_json"):
         return _clean(o.to_json())
     if hasattr(o, "to_dict"):

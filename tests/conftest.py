@@ -21,3 +21,16 @@ from hypothesis import settings as _hyp_settings
 
 _hyp_settings.register_profile("no-db", database=None)
 _hyp_settings.load_profile("no-db")
+
+
+def pytest_report_header(config):
+    """The seed of the fuzz tests' random batch (tests/test_cli_fuzz.py), to repeat a failure."""
+    import importlib.util
+
+    if importlib.util.find_spec("hypothesis") is None:
+        return None
+    seed = os.environ.get("RESERVOIR_SLOSH_FUZZ_SEED")
+    if not seed:
+        seed = str(int.from_bytes(os.urandom(4), "little"))
+        os.environ["RESERVOIR_SLOSH_FUZZ_SEED"] = seed
+    return f"fuzz seed: {seed} (RESERVOIR_SLOSH_FUZZ_SEED={seed} repeats the random batch of tests/test_cli_fuzz.py)"

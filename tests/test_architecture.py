@@ -14,7 +14,7 @@ PKG = Path(__file__).resolve().parent.parent / "reservoir_slosh"
 
 #: rank of each top-level component; a module may import only from lower ranks or its own
 #: component (within a component, modules form an acyclic graph). Components of equal rank
-#: are siblings and never import each other (rom / sph; batch / render).
+#: are siblings and never import each other (rom / sph).
 RANKS = {
     "__init__": 0, "errors": 0, "jsonio": 0, "data": 0, "units": 1, "provenance": 1, "runfolder": 1, "textio": 1, "limits": 1, "polyline": 1,
     "geometry": 2, "motion": 2, "config": 3, "profile_io": 3,
@@ -23,8 +23,10 @@ RANKS = {
     "tier2": 6,
     "validation": 7,
     "api": 8,
-    "batch": 9, "render": 9,
-    "cli": 10,
+    "render": 9,
+    "workflow": 10,
+    "batch": 11,
+    "cli": 12,
 }  # fmt: skip
 
 

@@ -163,3 +163,46 @@ def test_a_pond_whose_tier2_fails_is_reported_and_the_others_finish(tmp_path):
     q = {r_["id"]: r_ for r_ in csv.DictReader(open(tmp_path / "o" / "tier2_queue.csv", encoding="utf-8"))}
     assert q["S03"]["status"].startswith("failed") and q["S06"]["status"] == "complete"
     assert rows(tmp_path / "o" / "results.csv")["S03"]["final_verdict"] == "EXCEEDS"  # Tier 1's, where Tier 2 could not run
+
+
+def test_a_killed_screen_whose_record_changed_reruns_every_pond_with_the_new_record(tmp_path):
+    """Issue 21: killed midway through Tier 2, then the record's content edited (same file name):
+    `--resume` reruns every escalated pond (none is taken from the store or from the interrupted
+    pond's checkpoint), each run folder's input key holds the new record's hash, and the store
+    keeps the rows of the killed run as history."""
+    import hashlib
+
+    d = tmp_path / "in"
+    d.mkdir()
+    shutil.copy(REC.parent / "RSN1106_KOBE_KJM000.AT2", d / "kobe.AT2")
+    rec = d / "rec.yaml"
+    rec.write_text(REC.read_text().replace("RSN1106_KOBE_KJM000.AT2", "kobe.AT2"))
+    killed = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "reservoir_slosh.cli.main", "screen", str(INV), "--out", str(killed), "--record-config", str(rec),
+           "--tier2-config", str(T2), "--workers", "1", "--no-plots"]  # fmt: skip
+    p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    db = killed / "results.sqlite"
+    t0, n2 = time.time(), 0
+    while time.time() - t0 < 300 and p.poll() is None and n2 < 1:
+        try:
+            n2 = sqlite3.connect(db).execute("SELECT COUNT(*) FROM results WHERE tier = 2").fetchone()[0] if db.exists() else 0
+        except sqlite3.OperationalError:
+            n2 = 0
+        time.sleep(0.1)
+    os.killpg(p.pid, signal.SIGKILL)
+    p.wait()
+    assert 1 <= n2 < 4, n2
+    text = (d / "kobe.AT2").read_text().splitlines()
+    text[5] = text[5].replace("E-0", "E-1", 1)  # one sample of the accelerogram a tenth of what it was
+    (d / "kobe.AT2").write_text("\n".join(text) + "\n")
+    new_sha = hashlib.sha256((d / "kobe.AT2").read_bytes()).hexdigest()
+    r = runner.invoke(app, ["screen", str(INV), "--out", str(killed), "--record-config", str(rec), "--tier2-config", str(T2), "--json",
+                            "--no-plots", "--resume", "--workers", "1"])  # fmt: skip
+    assert r.exit_code == 0, r.output
+    s = json.loads(r.stdout)
+    assert s["tier2_skipped_resume"] == 0 and s["tier2_runs"] == 4
+    for pid in ("S01", "S02", "S03", "S06"):
+        key = json.loads((killed / "tier2" / pid / "inputs.json").read_text())
+        assert key["files"]["ground_motion.record.file"]["sha256"] == new_sha, pid
+        assert not (killed / "tier2" / pid / ".partial-assess").exists()
+    assert sqlite3.connect(db).execute("SELECT COUNT(*) FROM history WHERE tier = 2").fetchone()[0] == n2

@@ -11,8 +11,10 @@ truncated or replaced by garbage, the whole re-encoded in another encoding -- go
 * nothing outside ``--out`` is touched: the input files keep their bytes and the working
   folder holds nothing new but ``--out``.
 
-Each example runs in its own temporary folder. The example counts keep the whole file under a
-minute on the 2-core CI machine; ``HYPOTHESIS_PROFILE=fuzz-long`` runs many more.
+Each example runs in its own temporary folder. Every property runs twice: on a fixed set of
+examples (``derandomize``, the same in every run) and on a random batch whose seed is printed in
+the test header (``RESERVOIR_SLOSH_FUZZ_SEED=N`` repeats it). The example counts keep the whole
+file near a minute on the 2-core CI machine; ``HYPOTHESIS_PROFILE=fuzz-long`` runs many more.
 """
 
 from __future__ import annotations
@@ -22,7 +24,7 @@ import tempfile
 from pathlib import Path
 
 import yaml
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, given, seed, settings
 from hypothesis import strategies as st
 from typer.testing import CliRunner
 
@@ -36,9 +38,21 @@ ALLOWED_EXIT = {0, 2, 3}
 LONG = os.environ.get("HYPOTHESIS_PROFILE") == "fuzz-long"
 
 
-def _examples(n: int) -> settings:
-    return settings(max_examples=n * (20 if LONG else 1), deadline=None, derandomize=not LONG,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])  # fmt: skip
+#: the seed of the random batch (printed by conftest.py's report header)
+SEED = int(os.environ.get("RESERVOIR_SLOSH_FUZZ_SEED") or int.from_bytes(os.urandom(4), "little"))
+
+
+def _fuzz(n: int, *strategies):
+    """Two tests of one property: ``n`` fixed examples, and ``n // 2`` (at least 3) drawn with
+    :data:`SEED`; returns (fixed, random)."""
+
+    def make(f):
+        common = dict(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
+        fixed = settings(max_examples=n * (20 if LONG else 1), derandomize=True, **common)(given(*strategies)(f))
+        rnd = seed(SEED)(settings(max_examples=max(3, n // 2) * (20 if LONG else 1), derandomize=False, **common)(given(*strategies)(f)))
+        return fixed, rnd
+
+    return make
 
 
 # values a field may be replaced with: extremes, wrong types, markup, text of other scripts
@@ -183,9 +197,7 @@ def _run(files: dict[str, bytes], args: list[str]):
         return r
 
 
-@_examples(30)
-@given(as_bytes(mutated_mapping(SEED_CONFIGS)))
-def test_fuzzed_configs_check_and_assess(data):
+def _configs_check_and_assess(data):
     files = {"c.yaml": data, "rec.txt": SEED_RECORD.encode()}
     r = _run(files, ["check", "c.yaml"])
     _run(files, ["assess", "c.yaml", "--out", "OUT", "--json"])
@@ -193,34 +205,83 @@ def test_fuzzed_configs_check_and_assess(data):
         assert _run(files, ["assess", "c.yaml", "--tier", "2", "--out", "OUT"]).exit_code == 2
 
 
-@_examples(20)
-@given(as_bytes(mutated_mapping(SEED_SCENES)))
-def test_fuzzed_scenes(data):
+test_fuzzed_configs_check_and_assess, test_fuzzed_configs_check_and_assess_random = _fuzz(30, as_bytes(mutated_mapping(SEED_CONFIGS)))(
+    _configs_check_and_assess
+)
+
+
+def _scenes(data):
     files = {"s.yaml": data}
     r = _run(files, ["check", "s.yaml"])
     if r.exit_code != 0:  # a valid scene would run the SPH engine: its validation is what is fuzzed here
         assert _run(files, ["simulate", "s.yaml", "--out", "OUT"]).exit_code == 2
 
 
-@_examples(25)
-@given(as_bytes(mutated_csv()))
-def test_fuzzed_inventories(data):
+test_fuzzed_scenes, test_fuzzed_scenes_random = _fuzz(20, as_bytes(mutated_mapping(SEED_SCENES)))(_scenes)
+
+
+def _inventories(data):
     _run({"inv.csv": data}, ["screen", "inv.csv", "--out", "OUT", "--no-plots", "--tier2", "never"])
 
 
-@_examples(30)
-@given(as_bytes(mutated_record()), st.sampled_from([["--units", "g", "--dt", "0.02"], ["--units", "gal"], ["--format", "at2"], ["--format", "knet"], []]))
-def test_fuzzed_records(data, options):
+test_fuzzed_inventories, test_fuzzed_inventories_random = _fuzz(25, as_bytes(mutated_csv()))(_inventories)
+
+
+def _records(data, options):
     _run({"rec.txt": data}, ["spectrum", "rec.txt", "--periods", "0.1,1,10", *options])
 
 
-@_examples(40)
-@given(
-    st.lists(st.sampled_from(["-L", "--depth", "--slope", "--slope-right", "--modes", "--resolution", "--method", "--max-memory-gb"]), max_size=6),
-    st.lists(st.sampled_from(["0", "-1", "1e-9", "1e9", "nan", "inf", "1:2.5", "90", "all", "exact", "3", "abc", "[/]", "1e308"]), max_size=6),
-)
-def test_fuzzed_frequency_options(names, values):
+test_fuzzed_records, test_fuzzed_records_random = _fuzz(
+    30, as_bytes(mutated_record()), st.sampled_from([["--units", "g", "--dt", "0.02"], ["--units", "gal"], ["--format", "at2"], ["--format", "knet"], []])
+)(_records)
+
+
+def _frequency_options(names, values):
     args = ["frequency", "-L", "2", "--depth", "1"]
     for n, v in zip(names, values):
         args += [n, v]
     _run({}, args)
+
+
+test_fuzzed_frequency_options, test_fuzzed_frequency_options_random = _fuzz(
+    40,
+    st.lists(st.sampled_from(["-L", "--depth", "--slope", "--slope-right", "--modes", "--resolution", "--method", "--max-memory-gb"]), max_size=6),
+    st.lists(st.sampled_from(["0", "-1", "1e-9", "1e9", "nan", "inf", "1:2.5", "90", "all", "exact", "3", "abc", "[/]", "1e308"]), max_size=6),
+)(_frequency_options)
+
+
+# ---------------------------------------------------------------------- inventories built from values across and beyond the ranges (issue 21)
+#: per column: values inside the valid range, at its bounds, and beyond them (freeboard 0 among them)
+COLUMN_VALUES = {
+    "surface_width": ["5", "80", "1e-3", "1e5", "2e5", "0", "-3", ""],
+    "bottom_width": ["0", "40", "1e-3", "1e5", "-1", ""],
+    "depth": ["4", "1e-3", "1e5", "1.5e5", "0", "-2", "0.5", "1e-4"],
+    "slope": ["0", "1:2.5", "89.9", "90", "1:0", "1:1e4", "45", "-5"],
+    "slope_right": ["", "1:3", "0", "89", "1:-1"],
+    "freeboard": ["0", "0", "0.0", "1", "1e-9", "1e5", "2e5", "-0.1", ""],
+    "length": ["", "50", "0", "-1", "1e5"],
+    "azimuth_deg": ["", "0", "360", "361", "-360"],
+}
+
+
+@st.composite
+def bounded_inventory(draw):
+    cols = ["id", "spectrum", *COLUMN_VALUES]
+    rows = [",".join(cols)]
+    for k in range(draw(st.integers(1, 8))):
+        vals = [f"P{k}", draw(st.sampled_from(["jra:2-I:II:A", "ec8:0.3:C:1:II", "asce7:1.0:0.6:8", "jra:1:III:C"]))]
+        vals += [draw(st.sampled_from(v)) for v in COLUMN_VALUES.values()]
+        rows.append(",".join(vals))
+    return ("\n".join(rows) + "\n").encode()
+
+
+def _bounded_inventories(data):
+    """Exit 0 or 2 (a bad row is reported, the others screened), 3 with --fail-on-exceed; a
+    resumed screen of the same inventory takes the same path through the store."""
+    _run({"inv.csv": data}, ["screen", "inv.csv", "--out", "OUT", "--tier2", "never"])
+    _run({"inv.csv": data}, ["screen", "inv.csv", "--out", "OUT", "--no-plots", "--json", "--fail-on-exceed"])
+
+
+test_inventories_across_and_beyond_the_ranges, test_inventories_across_and_beyond_the_ranges_random = _fuzz(20, bounded_inventory())(
+    _bounded_inventories
+)

@@ -147,7 +147,9 @@ def test_screen_without_resume_starts_a_fresh_store(tmp_path):
 @pytest.mark.slow
 def test_ctrl_c_during_tier2_keeps_a_checkpoint_exits_130_and_resumes(tmp_path):
     """Ctrl-C (SIGINT) in the middle of `assess --tier 2`: one line, exit 130, no traceback, no
-    summary published; `--resume` finishes the run."""
+    summary published; `--resume` after an edit of the config or of the record's content is
+    refused in one line naming the change (exit 2, the checkpoint kept: issue 21); with the inputs
+    as they were, `--resume` finishes the run."""
     from reservoir_slosh.motion.synthetic import write_harmonic_record
 
     rec = write_harmonic_record(tmp_path / "h.txt", 0.004, 1.8, 40.0)  # long enough that the Ctrl-C lands mid-run on a fast machine
@@ -170,6 +172,19 @@ def test_ctrl_c_during_tier2_keeps_a_checkpoint_exits_130_and_resumes(tmp_path):
     assert p.returncode == 130, err
     assert "Traceback" not in err and "--resume" in err
     assert not (out / "summary.json").exists()
+    # issue 21: a resume after an edit is refused with what changed, and the checkpoint is kept
+    text = cfg.read_text()
+    cfg.write_text(text.replace("freeboard: 0.3", "freeboard: 0.2"))
+    r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, env=env, timeout=600)
+    assert r.returncode == 2 and "reservoir.freeboard 0.3 -> 0.2" in r.stderr and "Traceback" not in r.stderr, r.stderr
+    assert "run without --resume" in r.stderr and len(r.stderr.strip().splitlines()) == 1
+    assert (out / ".partial-assess" / "checkpoint.npz").is_file()
+    cfg.write_text(text)
+    original = rec.read_bytes()
+    rec.write_bytes(original.replace(b"e-", b"E-", 1))  # the same file name, one character of its content changed
+    r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, env=env, timeout=600)
+    assert r.returncode == 2 and "the content of ground_motion.record.file" in r.stderr, r.stderr
+    rec.write_bytes(original)
     r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, env=env, timeout=600)
     assert r.returncode == 0, r.stderr
     assert (out / "summary.json").is_file() and not (out / ".partial-assess").exists()

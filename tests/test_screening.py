@@ -182,3 +182,77 @@ def test_screen_bad_options_exit_2(tmp_path, args, needle):
     r = runner.invoke(app, ["screen", str(EXAMPLE), "--out", str(tmp_path / "o"), *args])
     assert r.exit_code == 2 and needle in r.output and "Traceback" not in r.output
     assert not (tmp_path / "o").exists()
+
+
+# ------------------------------------------------------------------ no stale answer on --resume (issue 21)
+def stand_in_tier2(job):
+    """A Tier 2 task that runs no SPH: every pond PASSes at utilisation 0.5 (the merge logic is tested, not the engine)."""
+    from reservoir_slosh.batch.tier2 import Outcome
+
+    return Outcome(job.id, "complete", "PASS", 0.5, 0.1, 0.0, 0.0, 0.01, 1.0, "stand-in", "neither")
+
+
+def _inventory_with_a_table(d: Path) -> tuple[Path, Path]:
+    """The shipped 6-pond Tier 2 inventory, S04 screened against a spectrum table, and a copy of
+    the Kobe record block (file copied next to it) for Tier 2."""
+    import shutil
+
+    d.mkdir()
+    (d / "spec.csv").write_text("period_s,sa_g\n0.1,0.5\n1.0,0.8\n3.0,0.4\n10.0,0.1\n")
+    lines = (ROOT / "configs" / "inventory_tier2.csv").read_text().splitlines()
+    lines = [ln.replace("jra:1:II:A", "table:spec.csv:0.05:g") if ln.startswith("S04") else ln for ln in lines]
+    (d / "inv.csv").write_text("\n".join(lines) + "\n")
+    shutil.copy(ROOT / "configs" / "records" / "RSN1106_KOBE_KJM000.AT2", d / "kobe.AT2")
+    (d / "rec.yaml").write_text("file: kobe.AT2\nwindow_s: [2.0, 12.0]\nscale_to_pga_g: 0.5\n")
+    return d / "inv.csv", d / "rec.yaml"
+
+
+def test_an_edited_pond_is_recomputed_and_never_answered_from_its_old_tier2_row(tmp_path):
+    """Reproduces the review's defect: a pond's freeboard cut after its Tier 2 PASS, then
+    `screen --resume --tier2 never`: its final verdict is Tier 1's EXCEEDS, not the stored Tier 2
+    PASS; the old rows are in the store's history. Then the record file's content changes: every
+    stored Tier 2 row is retired; and the spectrum table's content changes: the pond screened
+    against it is recomputed (the others are skipped)."""
+    inv, rec = _inventory_with_a_table(tmp_path / "in")
+    out = tmp_path / "o"
+    s = run(inv, out, record_config=str(rec), tier2_task=stand_in_tier2, workers=1)
+    first = {r["id"]: r for r in read_csv(out / "results.csv")}
+    ran = sorted(k for k, r in first.items() if r["tier2_verdict"])
+    assert "S03" in ran and first["S03"]["final_verdict"] == "PASS" and s.tier2_complete == len(ran) >= 3
+    # 1. the freeboard of S03 cut from 0.12 to 0.02 m
+    inv.write_text(inv.read_text().replace("S03,Small C,5,0.8,1:1.5,0.12", "S03,Small C,5,0.8,1:1.5,0.02"))
+    s = run(inv, out, record_config=str(rec), tier2="never", resume=True)
+    now = {r["id"]: r for r in read_csv(out / "results.csv")}
+    assert s.skipped_resume == 5  # only S03's Tier 1 was recomputed
+    assert now["S03"]["verdict"] == "EXCEEDS" and now["S03"]["tier2_verdict"] == "" and now["S03"]["final_verdict"] == "EXCEEDS"
+    assert float(now["S03"]["utilisation"]) == pytest.approx(6 * float(first["S03"]["utilisation"]), rel=1e-6)
+    assert all(now[k]["final_verdict"] == "PASS" for k in ran if k != "S03")  # the unchanged ponds keep their Tier 2 answer
+    db = sqlite3.connect(out / "results.sqlite")
+    hist = db.execute("SELECT id, tier, tier2_verdict FROM history ORDER BY tier").fetchall()
+    assert hist == [("S03", 1, None), ("S03", 2, "PASS")]
+    # 2. the record file's content: same name, one sample changed -- no stored Tier 2 row is its answer any more
+    data = (tmp_path / "in" / "kobe.AT2").read_text().splitlines()
+    data[10] = data[10].replace("-", " ", 1) if "-" in data[10] else "0" + data[10]
+    (tmp_path / "in" / "kobe.AT2").write_text("\n".join(data) + "\n")
+    s = run(inv, out, record_config=str(rec), tier2="never", resume=True)
+    now = {r["id"]: r for r in read_csv(out / "results.csv")}
+    assert s.skipped_resume == 6 and all(r["tier2_verdict"] == "" and r["final_verdict"] == r["verdict"] for r in now.values())
+    assert db.execute("SELECT COUNT(*) FROM results WHERE tier = 2").fetchone()[0] == 0
+    assert db.execute("SELECT COUNT(*) FROM history WHERE tier = 2").fetchone()[0] == len(ran)
+    # 3. the spectrum table's content: S04 is recomputed with the new spectrum, the other five are skipped
+    (tmp_path / "in" / "spec.csv").write_text("period_s,sa_g\n0.1,1.0\n1.0,1.6\n3.0,0.8\n10.0,0.2\n")
+    s = run(inv, out, tier2="never", resume=True)
+    again = {r["id"]: r for r in read_csv(out / "results.csv")}
+    assert s.skipped_resume == 5
+    assert float(again["S04"]["wave_height_m"]) == pytest.approx(2 * float(now["S04"]["wave_height_m"]), rel=1e-6)
+
+
+def test_a_changed_spectrum_default_is_a_changed_pond(tmp_path):
+    """The raw row text is the same, but --spectrum (used by rows without one) changed: recomputed."""
+    p = tmp_path / "inv.csv"
+    p.write_text("id,surface_width,depth,slope,freeboard\nA,80,4,1:2.5,1.0\n")
+    run(p, tmp_path / "o", spectrum="jra:1:II:A", tier2="never")
+    a = read_csv(tmp_path / "o" / "results.csv")[0]
+    s = run(p, tmp_path / "o", spectrum="jra:2-I:II:A", tier2="never", resume=True)
+    b = read_csv(tmp_path / "o" / "results.csv")[0]
+    assert s.skipped_resume == 0 and b["spectrum"] == "jra:2-I:II:A" and b["wave_height_m"] != a["wave_height_m"]

@@ -12,6 +12,7 @@ import yaml
 from typer.testing import CliRunner
 
 from reservoir_slosh import api, config
+from reservoir_slosh.errors import InputError
 from reservoir_slosh.cli.main import app
 from reservoir_slosh.geometry import Section
 from reservoir_slosh.motion.synthetic import write_harmonic_record
@@ -201,9 +202,18 @@ def test_interrupted_run_resumes_to_the_same_answer(quick_cfg, tmp_path):
     with pytest.raises(KeyboardInterrupt):
         api.run_tier2(cfg, base, tmp_path / "cut", progress=stop)
     assert (tmp_path / "cut" / "checkpoint.npz").is_file() and (tmp_path / "cut" / "probes.csv").is_file()
-    resumed = api.run_tier2(cfg, base, tmp_path / "cut", resume=True)
+    # issue 21: the cost guards apply on a resume, and an input that changes the answer refuses it
+    from reservoir_slosh.limits import CostError
+
+    with pytest.raises(CostError, match="max_tier2_time_h"):
+        api.run_tier2(dict(cfg, limits=dict(cfg["limits"], max_tier2_time_h=1e-9)), base, tmp_path / "cut", resume=True)
+    with pytest.raises(InputError, match=r"analysis\.damping 0\.005 -> 0\.01"):
+        api.run_tier2(dict(cfg, analysis=dict(cfg["analysis"], damping=0.01)), base, tmp_path / "cut", resume=True)
+    # what only says how the run executes may change (threads, checkpoint interval): same answer, bit for bit
+    cfg2 = dict(cfg, tier2=dict(cfg["tier2"], threads=1, checkpoint_interval_s=500))
+    resumed = api.run_tier2(cfg2, base, tmp_path / "cut", resume=True)
     assert resumed.steps == full.steps
-    np.testing.assert_allclose(resumed.rows, full.rows, rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(resumed.rows, full.rows)
 
 
 def test_resume_without_checkpoint_is_bad_input(quick_cfg, tmp_path):

@@ -86,7 +86,6 @@ class Inventory:
     azimuth_deg: np.ndarray
     spectrum: list
     record: list  # the row's accelerogram file for Tier 2 ("" if none)
-    raw: list  # raw row strings joined (for the config hash)
 
     def __len__(self) -> int:
         return len(self.id)
@@ -137,7 +136,7 @@ def read_inventory(path: str | Path, default_spectrum: str | None = None, encodi
     n = c.n
     inv = Inventory(
         p, np.arange(2, n + 2), c.text("id"), c.text("name"), lat, lon, L, h, thl, thr, fb, length, np.nan_to_num(az), spec,
-        c.text("record"), [",".join(r) for r in rows],
+        c.text("record"),
     ).take(good)  # fmt: skip
     errors.sort(key=lambda e: e.row)
     return inv, errors, warnings

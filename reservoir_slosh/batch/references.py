@@ -18,6 +18,7 @@ from pathlib import Path
 
 from ..errors import InputError
 from ..motion import design, site
+from ..provenance import file_sha256
 
 KINDS = ("jra", "ec8", "eurocode8", "asce7", "table", "record")
 FORMS = "jra:LEVEL:GROUND:ZONE, ec8:AGR_G:GROUND:TYPE:IMPORTANCE, asce7:SDS:SD1:TL, table:FILE[:DAMPING[:UNITS]] or record:FILE[:UNITS]"
@@ -32,9 +33,34 @@ def _number(parts, k, name, ref):
         raise InputError("spectrum", ref, f"a number for {name}, got {parts[k]!r}") from None
 
 
-@functools.lru_cache(maxsize=256)
+def file_of(ref: str, base: str) -> Path | None:
+    """The file a ``table:`` or ``record:`` reference reads (``None`` for a design spectrum)."""
+    parts = [p.strip() for p in ref.strip().split(":")]
+    if parts[0].lower() in ("table", "record") and len(parts) > 1 and parts[1]:
+        return Path(base) / parts[1]
+    return None
+
+
+def content_digest(ref: str, base: str) -> str:
+    """SHA-256 of the file a reference reads ("" for a design spectrum or a file that cannot be
+    read: the reference then fails when it is resolved, with the reason)."""
+    f = file_of(ref, base)
+    if f is None:
+        return ""
+    try:
+        return file_sha256(f)
+    except InputError:
+        return ""
+
+
 def demand(ref: str, base: str, damping: float) -> site.SpectralDemand:
-    """The site demand of a reference (see module docstring); cached per (reference, folder, damping)."""
+    """The site demand of a reference (see module docstring); cached per reference, folder,
+    damping and the content of the file it reads (an edited spectrum table is read again)."""
+    return _demand(ref, base, damping, content_digest(ref, base))
+
+
+@functools.lru_cache(maxsize=256)
+def _demand(ref: str, base: str, damping: float, digest: str) -> site.SpectralDemand:
     parts = [p.strip() for p in ref.strip().split(":")]
     kind = parts[0].lower()
     if kind not in KINDS:

@@ -28,6 +28,7 @@ import numpy as np
 
 from .. import config
 from ..errors import InputError, InputErrors
+from ..jsonio import dumps
 from ..geometry import trapezoid_surface_width
 from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT
 from ..runfolder import RunFolder, atomic_writer, write_text_atomic
@@ -36,7 +37,8 @@ from . import references
 from . import tier2 as T2
 from .inventory import Inventory, RowError, read_inventory, write_errors
 from .screen import RESULT_COLUMNS, Chunk, Settings, screen
-from .store import INT_COLUMNS, TEXT_COLUMNS, Store, pylist, row_hashes
+from .keys import tier1_keys
+from .store import INT_COLUMNS, TEXT_COLUMNS, Store, pylist
 
 OUTPUTS = ("errors.csv", "results.sqlite", "results.csv", "tier2_queue.csv", "summary.json", "utilisation_hist.png", "period_vs_utilisation.png",
            "map.png", "tier1_vs_tier2.png", T2.FOLDER)  # fmt: skip
@@ -121,8 +123,8 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
     """Screen an inventory into ``out`` (see module docstring). ``options`` (or keyword overrides
     of its fields) say what to do; ``scheduler`` may be an address, a scheduler file, a
     ``distributed.Client``, or ``"local"`` (a ``LocalCluster`` of ``options.workers``).
-    ``tier2_task(job) -> Outcome`` runs one pond's Tier 2 (the CLI passes the code path of
-    ``assess --tier 2``); without it, or without a record, escalated ponds are queued only."""
+    ``tier2_task(job) -> Outcome`` runs one pond's Tier 2 (default :func:`~.tier2.pond_task`, the
+    workflow of ``assess --tier 2``); without a record, escalated ponds are queued only."""
     o = replace(options or ScreenOptions(), **overrides)
     t0 = time.perf_counter()
     out = Path(out)
@@ -139,7 +141,7 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
         folder.claim()  # without --resume the previous screen's own files (its store included) are removed
         folder.record(*OUTPUTS)
         store = Store(out / "results.sqlite")
-        hashes = row_hashes(inv.raw, settings.key())
+        hashes = tier1_keys(inv, settings)
         todo = _todo(inv, hashes, store, resume)
         mem, failed = _execute(inv, settings, todo, o.chunk_size, hashes, store, client, progress)
         errors = sorted(errors + failed, key=lambda e: e.row)
@@ -147,6 +149,7 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
         res = _collect(mem) if skipped == 0 else _from_store(store, inv)
         records, durations, record_errors = _records(inv, site_record, settings)
         queue = _escalate(res, o.tier2, o.tier2_threshold, o.tier2_max, o.tier2_budget_hours, inv, durations)
+        _retire_stale_tier2(inv, records, settings, o, store)
         t2 = _tier2(inv, queue, records, record_errors, settings, o, out, store, client, resume, tier2_task, tier2_progress)
         errors = sorted(errors + t2.errors, key=lambda e: e.row)
         write_errors(errors, out / "errors.csv")
@@ -154,7 +157,7 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
         _write_results(res, out / "results.csv")
         _write_queue(queue, out / "tier2_queue.csv")
         result = _summary(res, queue, inv, errors, skipped, o.worst_n, out, time.perf_counter() - t0, settings, inv_warnings, t2, u2)
-        write_text_atomic(out / "summary.json", json.dumps(result.to_dict(), indent=2, default=float))
+        write_text_atomic(out / "summary.json", dumps(result.to_dict()))
         folder.record(status="complete")
         return result
     finally:
@@ -327,8 +330,9 @@ def _tier2(inv, queue, records, record_errors, settings, o, out, store, client, 
         if pid in rows:
             rows[pid]["status"] = f"failed: {why}"
             stage.errors.append(RowError(int(inv.row[pos[pid]]), "record", inv.record[pos[pid]] or (o.record or ""), why))
-    if o.tier2 == "never" or task is None:
+    if o.tier2 == "never":
         return stage
+    task = task or T2.pond_task
     runnable = [r for r in queue["rows"] if r["id"] not in record_errors]
 
     def estimate(k, cfg):
@@ -371,9 +375,20 @@ def _tier2(inv, queue, records, record_errors, settings, o, out, store, client, 
     return stage
 
 
+def _retire_stale_tier2(inv: Inventory, records: dict, settings: Settings, o: ScreenOptions, store: Store) -> None:
+    """Move every stored Tier 2 row whose key is not its pond's current Tier 2 key (the pond, its
+    record or the record's content changed, or it has no record now) to the store's history: it is
+    never an answer again, whether or not the pond is run again in this screen."""
+    stored = store.tier2_rows()
+    ids = [pid for pid in stored if pid in set(inv.id)]
+    now = T2.current_keys(inv, ids, records, settings, o.tier2_config)
+    store.retire([pid for pid in ids if now.get(pid) != stored[pid]["config_hash"]], 2)
+
+
 def _merge_tier2(res: dict, store: Store) -> dict:
-    """Add the stored Tier 2 results and the final verdict (Tier 2 where it ran, else Tier 1) to the
-    result columns; returns ``{pond id: Tier 2 utilisation}`` of the ponds it ran."""
+    """Add the stored Tier 2 results (current ones only: :func:`_retire_stale_tier2` has moved the
+    others to the history) and the final verdict (Tier 2 where it ran, else Tier 1) to the result
+    columns; returns ``{pond id: Tier 2 utilisation}`` of the ponds it ran."""
     t2 = store.tier2_rows()
     for c in CSV_TIER2:
         res[c] = [t2.get(pid, {}).get(c) if t2.get(pid, {}).get("status") == "complete" else None for pid in res["id"]]

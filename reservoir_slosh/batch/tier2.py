@@ -15,14 +15,14 @@ pond continues from its run's checkpoint).
 from __future__ import annotations
 
 import hashlib
-import json
 import os
 import re
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .. import __version__, config
+from .. import config
 from ..errors import InputError, InputErrors
+from .keys import tier2_key
 
 #: folder of the per-pond run folders, inside the screen's --out
 FOLDER = "tier2"
@@ -39,7 +39,7 @@ class Job:
     cfg: dict
     base: str  # the folder the config's relative paths start from
     out: str  # DIR/tier2/<id>
-    config_hash: str
+    config_hash: str  # the pond's Tier 2 key (batch.keys)
     estimate_s: float
 
 
@@ -64,6 +64,25 @@ class Outcome:
     def failed(job: Job, error: BaseException, wall_time_s: float | None = None) -> "Outcome":
         msg = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
         return Outcome(job.id, "failed", error=f"{type(error).__name__}: {msg}", wall_time_s=wall_time_s)
+
+
+def pond_task(job: Job) -> Outcome:
+    """One pond of a screen: ``assess --tier 2`` of its config into its run folder, the same
+    workflow (``workflow.pond``: an interrupted run of the same inputs continues, a stale one is
+    replaced), on one thread. Never raises: a failure is the outcome, with its cause. Runs in a
+    worker process (a local pool or Dask), which imports neither typer nor rich."""
+    import time
+
+    from .. import workflow
+    from ..errors import ReservoirSloshError
+
+    t0 = time.perf_counter()
+    try:
+        r = workflow.pond(job.cfg, Path(job.base), job.out, Path(job.out) / "config.resolved.yaml")
+        return Outcome(job.id, "complete", r.verdict, r.utilisation, max(r.runup_max_m.values()), r.overflow_m3_per_m, r.overflow_m3,
+                       time.perf_counter() - t0, r.timing.estimate_s, r.discrepancy.short(), r.discrepancy.governs)  # fmt: skip
+    except (ReservoirSloshError, OSError, ValueError, ArithmeticError, MemoryError) as e:
+        return Outcome.failed(job, e, time.perf_counter() - t0)
 
 
 def safe_name(pond_id: str) -> str:
@@ -128,8 +147,20 @@ def pond_config(inv, k: int, record: dict, settings, tier2: dict | None = None) 
     return cfg
 
 
-def config_hash(cfg: dict) -> str:
-    return hashlib.blake2b(f"{__version__}|{json.dumps(cfg, sort_keys=True, default=str)}".encode(), digest_size=12).hexdigest()
+def current_keys(inv, ids, records: dict, settings, tier2: dict | None) -> dict[str, str]:
+    """``{pond id: Tier 2 key}`` (``batch.keys``) of the ponds ``ids`` as they are now (the row,
+    its record block and the record's content, the screen's settings); a pond with no record, or
+    whose config cannot be built, has no key: no stored Tier 2 row is its answer."""
+    pos = {pid: k for k, pid in enumerate(inv.id)}
+    out = {}
+    for pid in ids:
+        if pid not in pos or records.get(pid) is None:
+            continue
+        try:
+            out[pid] = tier2_key(pond_config(inv, pos[pid], records[pid], settings, tier2), settings.base)
+        except (InputError, InputErrors):
+            continue
+    return out
 
 
 def jobs(inv, queue_rows, records: dict, settings, out: Path, tier2: dict | None, estimate) -> tuple[list[Job], dict]:
@@ -145,10 +176,11 @@ def jobs(inv, queue_rows, records: dict, settings, out: Path, tier2: dict | None
             continue
         try:
             cfg = pond_config(inv, k, rec, settings, tier2)
+            key = tier2_key(cfg, settings.base)
         except (InputError, InputErrors) as e:
             skipped[r["id"]] = f"failed: {str(e).splitlines()[0]}"
             continue
-        out_jobs.append(Job(r["id"], int(inv.row[k]), r["rank"], cfg, settings.base, str(out / FOLDER / safe_name(r["id"])), config_hash(cfg),
+        out_jobs.append(Job(r["id"], int(inv.row[k]), r["rank"], cfg, settings.base, str(out / FOLDER / safe_name(r["id"])), key,
                             float(estimate(k, cfg))))  # fmt: skip
     return out_jobs, skipped
 

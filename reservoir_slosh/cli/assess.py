@@ -27,7 +27,6 @@ def assess(
     from .. import api, config
     from ..errors import InputError
     from ..jsonio import dumps
-    from ..runfolder import RunFolder
 
     if tier not in ("1", "2", "auto"):
         raise InputError("--tier", tier, "1, 2 or auto")
@@ -42,9 +41,11 @@ def assess(
         from ..tier2.run import require_record
 
         require_record(cfg)  # before Tier 1 runs
-    from .tier2 import resumable
+    from ..workflow import open_folder
 
-    folder = RunFolder(out, "assess", force=force, resume=resume, resumable=resumable) if out is not None else None
+    folder = open_folder(out, force=force, resume=resume) if out is not None else None
+    if resume:
+        api.check_resume(cfg, base, folder.stage)  # refused (saying what changed) before anything is computed or printed
     result = api.assess(cfg, base, config_file)
     run2 = tier == "2" or (tier == "auto" and result.tier2_recommended)
     if run2 and tier == "auto":

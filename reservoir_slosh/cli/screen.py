@@ -41,7 +41,6 @@ def screen(
     from ..batch.runner import ScreenOptions, run
     from ..errors import InputError
     from ..jsonio import dumps
-    from .tier2 import pond_task
 
     if tier2 not in ("auto", "never", "all"):
         raise InputError("--tier2", tier2, "auto, never or all")
@@ -63,7 +62,7 @@ def screen(
             prog.update(t2, completed=k, total=n, visible=True)
 
         try:
-            s = run(inventory, out, opts, scheduler=scheduler, resume=resume, force=force, tier2_task=pond_task, tier2_progress=tier2_progress,
+            s = run(inventory, out, opts, scheduler=scheduler, resume=resume, force=force, tier2_progress=tier2_progress,
                     progress=lambda k, n: prog.update(t1, completed=k, total=n))  # fmt: skip
         except KeyboardInterrupt:
             err.print(f"interrupted: finished work is kept in {out}/results.sqlite; rerun with --resume", style="yellow")

@@ -34,9 +34,12 @@ def simulate(
     if threads is not None:
         cfg["tier2" if kind == "assess" else "settings"]["threads"] = config.parse_threads(threads, "--threads")
     if kind == "assess":
-        from .tier2 import render_summary, resumable, run_tier2
+        from ..workflow import open_folder
+        from .tier2 import render_summary, run_tier2
 
-        folder = RunFolder(out, "assess", force=force, resume=resume, resumable=resumable)
+        folder = open_folder(out, force=force, resume=resume)
+        if resume:
+            api.check_resume(cfg, base, folder.stage)
         summary = run_tier2(cfg, base, folder, scene_file, json_out, animate, vtk)
         if json_out:
             typer.echo(dumps(summary))

@@ -10,11 +10,6 @@ import typer
 from .common import EXIT_INTERRUPTED, console
 
 
-def resumable(stage) -> bool:
-    """A Tier 2 staging folder with a checkpoint can be continued with --resume."""
-    return (stage / "checkpoint.npz").is_file()
-
-
 def show_plan(plan, con) -> None:
     from rich.table import Table
 
@@ -39,20 +34,16 @@ def show_plan(plan, con) -> None:
 
 
 def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool, vtk: bool, tier1=None):
-    """Run Tier 2 into ``folder`` (a :class:`~reservoir_slosh.runfolder.RunFolder`) with a
-    progress bar, then its figures and the assessment report; everything is staged and
-    published when the run completes. Ctrl-C keeps the checkpoint (``--resume`` continues) and
-    exits 130. Returns the :class:`~reservoir_slosh.tier2.results.Tier2Result`."""
+    """Tier 2 into ``folder`` (``workflow.tier2``) with the plan shown and a progress bar. Ctrl-C
+    keeps the checkpoint (``--resume`` continues) and exits 130. Returns the
+    :class:`~reservoir_slosh.tier2.results.Tier2Result`."""
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
-    from .. import api
-    from ..render.report import write_report
-    from ..render.tier2 import write_all
+    from .. import workflow
 
     err = console(stderr=True)
-    t2 = cfg["tier2"]
     try:
-        with folder.staging() as stage, Progress(
+        with Progress(
             TextColumn("SPH t = {task.fields[t]:.1f} / {task.fields[T]:.1f} s"), BarColumn(), TextColumn("{task.fields[rate]:.0f} steps/s"),
             TimeRemainingColumn(), console=err, transient=True, disable=quiet,
         ) as prog:  # fmt: skip
@@ -65,16 +56,13 @@ def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool
                 if not quiet:
                     show_plan(plan, err)
 
-            result = api.run_tier2(cfg, base, stage, tier1, cb, on_plan, folder.resume, config_file)
-            write_all(result, stage, animation or t2["animation"], vtk or t2["vtk"])
-            write_report(stage, result.tier1, cfg, config_file, tier2=result)
+            return workflow.tier2(cfg, base, folder, tier1=tier1, progress=cb, on_plan=on_plan, animation=animation, vtk=vtk, config_file=config_file)
     except KeyboardInterrupt:
         if (folder.stage / "checkpoint.npz").is_file():
             err.print(f"interrupted: the checkpoint is kept in {folder.out}; continue with the same command and --resume")
         else:
             err.print(f"interrupted before the first checkpoint: nothing was kept in {folder.out}")
         raise typer.Exit(EXIT_INTERRUPTED) from None
-    return result
 
 
 def render_summary(s, out: Path) -> None:
@@ -101,31 +89,3 @@ def render_summary(s, out: Path) -> None:
     for wmsg in s.warnings:
         con.print(f"warning: {wmsg}", style="yellow")
     con.print(f"wrote {out}: report.html, summary.json, result.json (Tier 1), probes.csv, runup.png, snapshots.png, snapshots/")
-
-
-def pond_task(job):
-    """One pond of a screen (``batch.tier2``): ``assess --tier 2`` of its config into its run folder
-    (the same code path: the staged run folder, the run, its figures and report), on one thread.
-    Never raises: a failure is the outcome, with its cause. Runs in a worker process."""
-    import time
-
-    from ..batch.tier2 import Outcome
-    from ..errors import ReservoirSloshError
-    from ..runfolder import RunFolder
-
-    t0 = time.perf_counter()
-    try:
-        stage = Path(job.out) / ".partial-assess"
-        folder = RunFolder(job.out, "assess", resume=(stage / "checkpoint.npz").is_file(), resumable=resumable)
-        from .. import api
-        from ..render.report import write_report
-        from ..render.tier2 import write_all
-
-        with folder.staging() as st:
-            r = api.run_tier2(job.cfg, Path(job.base), st, None, None, None, folder.resume)
-            write_all(r, st)
-            write_report(st, r.tier1, job.cfg, Path(job.out) / "config.resolved.yaml", tier2=r)
-        return Outcome(job.id, "complete", r.verdict, r.utilisation, max(r.runup_max_m.values()), r.overflow_m3_per_m, r.overflow_m3,
-                       time.perf_counter() - t0, r.timing.estimate_s, r.discrepancy.short(), r.discrepancy.governs)  # fmt: skip
-    except (ReservoirSloshError, OSError, ValueError, ArithmeticError, MemoryError) as e:
-        return Outcome.failed(job, e, time.perf_counter() - t0)

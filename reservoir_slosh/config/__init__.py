@@ -13,12 +13,13 @@ key of a run: every input, files' contents included), :mod:`.markdown` (``docs/c
 
 from .checks import check_cross_fields, clean, cross_field_errors, scene_cross_field_errors
 from .fields import REMOVED, REQUIRED, F, parse_threads, validate_block
+from .keys import KEY_FILE, InputKey, key_of, read_key
 from .loading import collect, load, load_any, load_scene, read_yaml, validate
 from .markdown import schema_markdown
 from .schema import LIMITS, RECORD, SCENE, SCHEMA, SPECTRUM
 
 __all__ = [
-    "F", "LIMITS", "RECORD", "REMOVED", "REQUIRED", "SCENE", "SCHEMA", "SPECTRUM", "check_cross_fields", "clean", "collect",
-    "cross_field_errors", "load", "load_any", "load_scene", "parse_threads", "read_yaml", "scene_cross_field_errors", "schema_markdown",
+    "F", "KEY_FILE", "InputKey", "LIMITS", "RECORD", "REMOVED", "REQUIRED", "SCENE", "SCHEMA", "SPECTRUM", "check_cross_fields", "clean", "collect",
+    "cross_field_errors", "key_of", "load", "load_any", "load_scene", "parse_threads", "read_key", "read_yaml", "scene_cross_field_errors", "schema_markdown",
     "validate", "validate_block",
 ]  # fmt: skip

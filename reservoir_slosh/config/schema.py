@@ -8,8 +8,8 @@ from .fields import REQUIRED, F, between, ge, gt, jra_level, within
 
 
 RECORD = {
-    "file": F("str", REQUIRED, "", "Record file (K-NET/KiK-net, PEER AT2 or columns), relative to the config file."),
-    "file_2": F("str", None, "", "Second horizontal component (for projection onto the section axis)."),
+    "file": F("str", REQUIRED, "", "Record file (K-NET/KiK-net, PEER AT2 or columns), relative to the config file.", file=True),
+    "file_2": F("str", None, "", "Second horizontal component (for projection onto the section axis).", file=True),
     "components_azimuth_deg": F("list", [0.0, 90.0], "deg", "Azimuths of file and file_2 (clockwise from north)."),
     "format": F("choice", "auto", "", "File format.", choices=("auto", "knet", "at2", "columns")),
     "units": F("choice", None, "", "Units of a column file.", choices=("g", "gal", "m/s2")),
@@ -36,7 +36,7 @@ SPECTRUM = {
     "SDS_g": F("number", None, "g", "ASCE 7 S_DS.", within(0.0, 5.0, open_lo=True)),
     "SD1_g": F("number", None, "g", "ASCE 7 S_D1.", within(0.0, 5.0, open_lo=True)),
     "TL_s": F("number", None, "s", "ASCE 7 long-period transition T_L.", within(1.0, 100.0, open_lo=True)),
-    "file": F("str", None, "", "Spectrum table file (period [s], Sa), relative to the config file."),
+    "file": F("str", None, "", "Spectrum table file (period [s], Sa), relative to the config file.", file=True),
     "units": F("choice", "g", "", "Units of the table's Sa.", choices=("g", "gal", "m/s2")),
     "damping": F("number", 0.05, "", "Damping ratio the table is given at.", within(0.0, 0.5, True, True)),
 }
@@ -58,7 +58,7 @@ def _sph_numerics(alpha: tuple, cfl: tuple, c0: str) -> dict:
         "wall_gap": F("number", 0.25, "", "No-penetration gap to the bed / spacing: a particle that would end a step closer to the bed "
                       "is put back and its velocity into the bed removed (0: off; docs/sph.md).", between(0.0, 0.5)),
         "threads": F("threads", "auto", "", "Threads of the SPH run: auto (chosen by measurement as it runs, docs/sph.md) or a number; "
-                     "--threads overrides it, RESERVOIR_SLOSH_THREADS applies when it is auto."),
+                     "--threads overrides it, RESERVOIR_SLOSH_THREADS applies when it is auto.", keyed=False),
     }
 
 
@@ -84,7 +84,7 @@ SCHEMA = {
             "slope_right": F("slope", None, "deg or 1:n", "Right wall, if different."),
             "freeboard": F("number", REQUIRED, "m", "Crest height above still water.", ge(0)),
             "freeboard_right": F("number", None, "m", "Right crest, if different.", ge(0)),
-            "profile": F("str", None, "", "Surveyed bed profile CSV (x, z), instead of a trapezoid."),
+            "profile": F("str", None, "", "Surveyed bed profile CSV (x, z), instead of a trapezoid.", file=True),
             "water_level": F("number", None, "m", "Water level in the profile's datum (with profile)."),
             "length": F("number", None, "m", "Pond length along the embankment (for volumes).", gt(0)),
             "azimuth_deg": F("number", 0.0, "deg", "Azimuth of the section axis (clockwise from north).", between(-360, 360)),
@@ -131,7 +131,7 @@ SCHEMA = {
             "settle_s": F("number", None, "s", "Damped settling before the record (default 0.6 first-mode periods).", ge(0)),
             "stations_x_m": F("list", None, "m", "Extra free-surface stations (x from the section centre line)."),
             "snapshot_interval_s": F("number", None, "s", "Snapshot interval (default: T_1 / 8, at least 0.02 s)).", gt(0)),
-            "checkpoint_interval_s": F("number", 30.0, "s", "Wall-clock time between checkpoints (for --resume).", gt(0)),
+            "checkpoint_interval_s": F("number", 30.0, "s", "Wall-clock time between checkpoints (for --resume).", gt(0), keyed=False),
             "scheme": F("choice", "default", "", "SPH scheme (docs/sph.md).", choices=("default", "paper")),
             **_sph_numerics(
                 alpha=(0.01, "Artificial viscosity (a little keeps splashing run-up stable)."),
@@ -139,11 +139,11 @@ SCHEMA = {
                 c0="Speed of sound (0: automatic, max(20 sqrt(g f), sqrt(g h / 0.008)), tier2.plan.sound_speed).",
             ),
             "overflow_zone": F("choice", "auto", "", "Crest platform + sink: auto (where Tier 1 reaches half the freeboard), both, none.", choices=("auto", "both", "none")),
-            "animation": F("bool", False, "", "Write animation.gif from the snapshots."),
-            "vtk": F("bool", False, "", "Write the snapshots as VTK files (ParaView)."),
+            "animation": F("bool", False, "", "Write animation.gif from the snapshots.", keyed=False),
+            "vtk": F("bool", False, "", "Write the snapshots as VTK files (ParaView).", keyed=False),
         },
     ),
-    "limits": F("map", {}, doc="Cost guards: work estimated beyond these is refused before it starts (reservoir_slosh.limits).", sub=LIMITS),
+    "limits": F("map", {}, doc="Cost guards: work estimated beyond these is refused before it starts (reservoir_slosh.limits).", sub=LIMITS, keyed=False),
 }
 
 
@@ -189,5 +189,5 @@ SCENE = {
             ),
         },
     ),
-    "limits": F("map", {}, doc="Cost guards (same fields as the assessment's limits).", sub=LIMITS),
+    "limits": F("map", {}, doc="Cost guards (same fields as the assessment's limits).", sub=LIMITS, keyed=False),
 }

@@ -64,7 +64,7 @@ def _tier1_html(r, figs: dict) -> str:
                 m.mode.number, f"{m.mode.period_s:.3f}", m.mode.symmetry, f"{m.mode.wave_height_factor_right_m:.3f}",
                 f"{m.psa_m_s2:.4g}" + (" (long-period rule)" if m.long_period_rule else ""), f"{m.psa_m_s2 / g:.4f}",
                 f"{m.wave_height_left_m:.3f} / {m.wave_height_right_m:.3f}",
-                "" if m.freeboard_equivalent_psa_m_s2 is None else f"{m.psa_m_s2 / m.freeboard_equivalent_psa_m_s2:.2f}",
+                "" if m.freeboard_equivalent_psa_m_s2 is None else _ratio(m.psa_m_s2, m.freeboard_equivalent_psa_m_s2),
                 f"{m.ratio_to_peak_band_low:.2f} / {m.ratio_to_peak_band_high:.2f}",
             )
             for m in r.modes
@@ -189,3 +189,8 @@ td,th{{border:1px solid #bbb;padding:4px 8px;text-align:right}}th{{background:#e
 <h2>Inputs</h2><p>Config: {e(str(config_file))}</p><pre>{e(dumps(cfg))}</pre>
 <h2>References</h2><ul>{refs}</ul>
 <p><small>{prov}</small></p></body></html>"""
+
+
+def _ratio(a: float, b: float) -> str:
+    """``a / b`` to two decimals; ``inf`` where ``b`` is zero (no freeboard: any wave reaches the crest)."""
+    return f"{a / b:.2f}" if b else ("inf" if a else "0.00")

@@ -26,13 +26,18 @@ def plot_screening(result, out: Path) -> list[Path]:
     T = np.array([np.nan if v is None else v for v in res["period_s"]], float)
     verd = np.array(res["verdict"])
     paths = []
-    fig, ax = plt.subplots(figsize=(7, 4), constrained_layout=True)
     finite = np.isfinite(ut) & (ut > 0)
-    bins = np.geomspace(max(np.nanmin(ut[finite]), 1e-3), max(np.nanmax(ut[finite]), 1.5), 50) if finite.any() else 10
-    ax.hist(ut[finite], bins=bins, color="0.5")
+    no_freeboard = np.isposinf(ut)  # freeboard 0: any wave reaches the crest
+    top = 1.5 * max(np.nanmax(ut[finite]) if finite.any() else 1.0, 1.5)  # where the infinite utilisations are drawn
+    fig, ax = plt.subplots(figsize=(7, 4), constrained_layout=True)
+    lo = max(np.nanmin(ut[finite]), 1e-3) if finite.any() else 1e-2
+    ax.hist(np.minimum(ut[finite | no_freeboard], top), bins=np.geomspace(min(lo, 0.5), top * 1.01, 50), color="0.5")
     ax.set_xscale("log")
+    ax.yaxis.get_major_locator().set_params(integer=True)  # counts of ponds
     ax.axvline(settings.marginal, color=COLOURS["MARGINAL"], label=f"MARGINAL ({settings.marginal:g})")
     ax.axvline(1.0, color=COLOURS["EXCEEDS"], label="EXCEEDS (1)")
+    if no_freeboard.any():
+        ax.axvline(top, color="k", ls=":", label=f"no freeboard (utilisation inf): {int(no_freeboard.sum())}")
     ax.set_xlabel("utilisation = wave height / freeboard")
     ax.set_ylabel("ponds")
     ax.legend()
@@ -42,10 +47,16 @@ def plot_screening(result, out: Path) -> list[Path]:
     common, band = result.common_spectrum, result.common_peak_band_s
     ax.axvspan(band[0], band[1], color="#bee3f8", alpha=0.6, label=f"peak band of {common}")
     for v, c in COLOURS.items():
-        s = verd == v
+        s = (verd == v) & finite
         ax.scatter(T[s], ut[s], s=6, color=c, label=v, alpha=0.7)
+        s = (verd == v) & no_freeboard
+        if s.any():
+            ax.scatter(T[s], np.full(int(s.sum()), top), s=18, marker="^", color=c, label=f"{v}, no freeboard (drawn at the top)")
+    ax.axhline(settings.marginal, color=COLOURS["MARGINAL"], lw=0.8, ls="--")
+    ax.axhline(1.0, color=COLOURS["EXCEEDS"], lw=0.8, ls="--")
     ax.set_xscale("log")
     ax.set_yscale("log")
+    ax.set_ylim(min(lo, 0.5) / 1.2, top * 1.3)
     ax.set_xlabel("first-mode period [s]")
     ax.set_ylabel("utilisation")
     ax.legend(fontsize=8)

@@ -8,9 +8,15 @@ saves snapshots every ``plan.snapshot_interval_s`` and a checkpoint every
 re-raises; ``execute(..., resume=True)`` continues from it to the same answer. ``out`` is the
 staging folder of a :class:`~reservoir_slosh.runfolder.RunFolder`.
 
+A run continues from its checkpoint only with the inputs it started with: ``inputs.json`` keeps
+the run's input key (:mod:`reservoir_slosh.config.keys`: the config, the content of every file it
+reads, the tool version) and :func:`check_resume` refuses a resume whose key differs, saying what
+changed; the plan is made again from the config (the cost guards apply) and must equal the
+interrupted run's.
+
 Run folder::
 
-    config.resolved.yaml  plan.json  section.json  reference.json (the settled still-water zero of the probes)
+    inputs.json  config.resolved.yaml  plan.json  section.json  reference.json (the settled still-water zero of the probes)
     probes.csv  summary.json  checkpoint.npz  checkpoint_probes.npy
     snapshots/NNNNN.npz   (t, x, z, u, w, rho, m, p, is_wall)
 """
@@ -25,6 +31,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..config.keys import KEY_FILE, InputKey, read_key
 from ..errors import InputError
 from ..geometry import Section
 from ..jsonio import dumps
@@ -94,9 +101,11 @@ def _write_json(path: Path, obj) -> None:
 
 
 def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=None, resume: bool = False,
-            provenance: Provenance | None = None) -> Tier2Result:  # fmt: skip
+            provenance: Provenance | None = None, key: InputKey | None = None) -> Tier2Result:  # fmt: skip
     """Run the Tier 2 ``plan`` of ``cfg`` (validated) under ``tier1``'s processed record (and an
-    optional ``vertical`` record) into ``out``; see the module docstring."""
+    optional ``vertical`` record) into ``out``; ``key`` (the run's input key) is written first, so
+    that a checkpoint is never continued under other inputs (:func:`check_resume`). See the module
+    docstring."""
     import yaml
 
     t_start = time.perf_counter()
@@ -104,6 +113,8 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
     section, rec = tier1.section, tier1.record
     (out / "snapshots").mkdir(parents=True, exist_ok=True)
     if not resume:
+        if key is not None:
+            _write_json(out / KEY_FILE, key.to_json())
         write_text_atomic(out / "config.resolved.yaml", yaml.safe_dump(cfg, sort_keys=False, allow_unicode=True))
         _write_json(out / "plan.json", plan.to_dict())
         _write_json(out / "section.json", section.to_dict())
@@ -154,6 +165,44 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
     result = summarise(cfg, tier1, plan, sim, np.asarray(rows, float), timing, provenance)
     _write_json(out / "summary.json", result)
     return result
+
+
+def check_resume(out: Path, key: InputKey) -> None:
+    """Refuse (:class:`InputError`, exit 2) to continue the interrupted run in ``out`` unless it
+    started with the inputs of ``key``; the message lists what changed."""
+    before = read_key(out)
+    if before is None:
+        raise InputError("--resume", str(out), f"a checkpoint that records its inputs ({KEY_FILE} is missing or damaged: written by an older "
+                                               "version?); run without --resume to start again")  # fmt: skip
+    changed = key.changes(before)
+    if changed:
+        shown = "; ".join(changed[:8]) + (f"; and {len(changed) - 8} more" if len(changed) > 8 else "")
+        raise InputError("--resume", str(out), f"a checkpoint of the same inputs (changed since the interrupted run started: {shown}); "
+                                               "run without --resume to start again")  # fmt: skip
+
+
+def can_resume(stage: Path, key: InputKey) -> bool:
+    """True if ``stage`` holds a checkpoint of a run started with the inputs of ``key``."""
+    before = read_key(stage)
+    return (Path(stage) / "checkpoint.npz").is_file() and before is not None and not key.changes(before)
+
+
+#: plan fields that say how a run executes, not what it computes: they may change on a resume
+_EXECUTION = ("checkpoint_interval_s", "warnings", "wall_time_estimate_s")
+
+
+def check_same_plan(out: Path, plan: Plan) -> None:
+    """Refuse a resume whose plan, made again from the same inputs, differs from the interrupted
+    run's (``plan.json``) in anything but how it executes (threads, checkpoint interval)."""
+    old, new = load_plan(out).to_dict(), plan.to_dict()
+    for d in (old, new):
+        for k in _EXECUTION:
+            d.pop(k, None)
+        d["settings"] = {k: v for k, v in d["settings"].items() if k != "threads"}
+    diff = sorted(k for k in set(old) | set(new) if old.get(k) != new.get(k))
+    if diff:
+        raise InputError("--resume", str(out), f"a checkpoint of the same plan (the plan made now differs in {', '.join(diff)}); "
+                                               "run without --resume to start again")  # fmt: skip
 
 
 def load_plan(out: Path) -> Plan:

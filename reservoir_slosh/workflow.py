@@ -1,0 +1,55 @@
+"""Tier 2 into a run folder: the one workflow behind ``assess --tier 2``, ``simulate CONFIG``,
+every pond of a screen and every Dask task (``docs/architecture.md``).
+
+:func:`tier2` stages the folder (:class:`~reservoir_slosh.runfolder.RunFolder`), runs the
+plan and the SPH run (:func:`reservoir_slosh.api.run_tier2`), writes the figures and the report
+into the staging folder and publishes it; a Ctrl-C keeps the checkpoint for a resume. A resume
+is checked against the interrupted run's input key *before* the staging folder is opened, so a
+refused resume leaves the checkpoint as it was. :func:`pond` is a screen's pond: it continues an
+interrupted run of the same inputs and starts afresh otherwise. Nothing here prints or reads the
+environment; the callers (the CLI, batch) do the talking.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from . import api
+from .render.report import write_report
+from .render.tier2 import write_all
+from .runfolder import STAGE_PREFIX, RunFolder
+from .tier2 import run as tier2_run
+from .tier2.results import Tier2Result
+
+KIND = "assess"  # a Tier 2 run folder is an assessment's folder: result.json (Tier 1), summary.json (Tier 2), report.html
+
+
+def resumable(stage: Path) -> bool:
+    """A staging folder with a checkpoint can be continued (``--resume``)."""
+    return (Path(stage) / "checkpoint.npz").is_file()
+
+
+def open_folder(out, *, force: bool = False, resume: bool = False) -> RunFolder:
+    """The run folder ``out`` of a Tier 2 assessment (checked: see :class:`RunFolder`)."""
+    return RunFolder(out, KIND, force=force, resume=resume, resumable=resumable)
+
+
+def tier2(cfg: dict, base, folder: RunFolder, *, tier1=None, progress=None, on_plan=None, animation: bool = False, vtk: bool = False,
+          config_file=None) -> Tier2Result:  # fmt: skip
+    """Tier 2 of the validated ``cfg`` into ``folder``: the run, its figures (``animation`` and
+    ``vtk`` as well as the config's), ``report.html``; published when it completes."""
+    if folder.resume:
+        api.check_resume(cfg, base, folder.stage)  # before staging: a refused resume keeps the checkpoint
+    t2 = cfg["tier2"]
+    with folder.staging() as stage:
+        result = api.run_tier2(cfg, base, stage, tier1, progress, on_plan, folder.resume, config_file)
+        write_all(result, stage, animation or t2["animation"], vtk or t2["vtk"])
+        write_report(stage, result.tier1, cfg, config_file, tier2=result)
+    return result
+
+
+def pond(cfg: dict, base, out, config_file=None, progress=None) -> Tier2Result:
+    """A screen's pond into its own run folder ``out`` (the screen owns it): an interrupted run
+    there continues if it started with the same inputs, and is replaced otherwise."""
+    resume = tier2_run.can_resume(Path(out) / f"{STAGE_PREFIX}{KIND}", api.input_key(cfg, base))
+    return tier2(cfg, base, open_folder(out, resume=resume), progress=progress, config_file=config_file)
