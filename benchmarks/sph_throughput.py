@@ -1,7 +1,7 @@
 """Benchmark: SPH particle-steps per second on a 2D dam break, idle and beside busy processes.
 
     python benchmarks/sph_throughput.py [--json] [--threads 1|2|auto] [--ppd 140] [--steps 400]
-                                        [--repeat 3] [--load N] [--tank] [--wall-gap G]
+                                        [--repeat 3] [--load N] [--tank] [--wall-gap G] [--bowl N]
 
 Prints one object with ``particles`` (fluid + wall), ``steps``, the thread setting and
 ``particle_steps_per_s`` (best of ``repeat`` runs of ``steps`` steps from the same initial
@@ -9,7 +9,9 @@ state; ``median_particle_steps_per_s`` beside it). ``--load N`` starts N CPU-bou
 (``while True: pass``) and measures again with them running: ``loaded_particle_steps_per_s``
 and ``loaded_over_idle``, both measured in this one run (the machine's absolute speed varies
 2-5x from hour to hour, so compare ratios). ``--ppd`` sets the particles over the column height
-(140 gives about 12,800 particles, 30 about 1,600: the size of a Tier 2 pond scene). ``--tank``
+(140 gives about 12,800 particles, 30 about 1,600: the size of a Tier 2 pond scene). ``--bowl N``
+runs a sloshing bowl 100 m x 4 m given as a surveyed profile of N points instead (``--ppd`` over
+its depth): the cost of the watertight wall with many bed segments. ``--tank``
 adds the time to solution of the rectangular-tank frequency test (L = 1 m, h = 0.5 m, 20 per
 depth, 6 periods: ``tank_wall_time_s``, ``tank_omega_error_pct``, ``tank_damping_ratio``).
 ``/proc/loadavg`` is printed with every result.
@@ -52,15 +54,28 @@ def main() -> None:
     ap.add_argument("--tank", action="store_true", help="also time the rectangular-tank frequency test at 20 per depth")
     ap.add_argument("--ppd", type=int, default=140, help="particles over the column height (140 -> ~12,800 particles)")
     ap.add_argument("--wall-gap", type=float, default=None, help="the no-penetration gap / dx (default: the engine's; 0: off)")
+    ap.add_argument("--bowl", type=int, default=0, help="instead of the dam break, a sloshing bowl given by this many profile points (--ppd over its depth)")
     a = ap.parse_args()
     from reservoir_slosh.geometry import Section
     from reservoir_slosh.sph import solver
     from reservoir_slosh.sph.scene import build_particles
 
-    H = 0.1  # column height [m]; column width H/2 (2:1), tank 4 H wide
-    dx = H / a.ppd
-    sec = Section.trapezoid(4 * H, H, 0.0)
-    P = build_particles(sec, dx, crest=0.5 * H, fluid_x_max=-2 * H + 0.5 * H)
+    if a.bowl:
+        # a pond-like scene: a bowl 100 m wide and 4 m deep given as a profile of --bowl points (5 cm of survey
+        # noise), its surface tilted by 0.2 m so that it sloshes; the wall constraint's cost grows with the
+        # bed segments a particle near the bed is tested against
+        import numpy as np
+
+        xs = np.linspace(-50, 50, a.bowl)
+        sec = Section.from_profile(xs, 4 * (xs / 45) ** 2 - 4 + 0.05 * np.sin(0.7 * xs), 0.0, 1.0)
+        H = sec.depth
+        dx = H / a.ppd
+        P = build_particles(sec, dx, crest=1.0, eta0=lambda x: 0.2 * x / 50)
+    else:
+        H = 0.1  # column height [m]; column width H/2 (2:1), tank 4 H wide
+        dx = H / a.ppd
+        sec = Section.trapezoid(4 * H, H, 0.0)
+        P = build_particles(sec, dx, crest=0.5 * H, fluid_x_max=-2 * H + 0.5 * H)
     settings = solver.Settings(alpha=0.02, threads=a.threads, **({} if a.wall_gap is None else {"wall_gap": a.wall_gap}))
     rates = _rates(P, settings, a.steps, a.repeat, H)
     out = {"particles": P.n, "fluid_particles": int((~P.is_wall).sum()), "steps": a.steps, "repeats": a.repeat, "threads": a.threads,

@@ -59,3 +59,23 @@ def file_sha256(path) -> str:
     except OSError as e:
         raise InputError("file", str(path), f"a readable file ({e.strerror})") from None
     return _DIGESTS[stamp]
+
+
+_TOOL_ID: list = []
+
+
+def tool_id() -> str:
+    """The tool as an input of every stored answer: its version and a digest of its source
+    (``0.2.0+1a2b3c4d5e6f``): an answer computed by other code is never reused, even under the
+    same version number (a developer's edit, an unreleased build)."""
+    if not _TOOL_ID:
+        from pathlib import Path
+
+        h = hashlib.sha256()
+        root = Path(__file__).resolve().parent
+        for p in sorted(q for q in root.rglob("*") if q.is_file() and "__pycache__" not in q.parts and q.suffix in (".py", ".npz", ".json", ".csv")):
+            h.update(str(p.relative_to(root)).encode())  # the code and the data it ships (the mode table)
+            h.update(p.read_bytes())
+        _TOOL_ID.append(f"{__version__}+{h.hexdigest()[:12]}")
+    return _TOOL_ID[0]
+

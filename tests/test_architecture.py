@@ -126,3 +126,20 @@ def test_physics_never_imports_rendering_or_adapters():
             names = [a.name for a in node.names] if isinstance(node, ast.Import) else [node.module or ""] if isinstance(node, ast.ImportFrom) and not node.level else []
             bad += [f"{m} imports {n}" for n in names if n.split(".")[0] in banned]
     assert not bad, "\n".join(bad)
+
+
+def test_the_engine_struct_and_pair_terms_are_built_and_called_by_keyword():
+    """Swapping two floats of kernels.Params (38 fields) or of a pair term's 18-20 scalars would
+    compile and run silently wrong; every call site in the package and the tests names its
+    arguments instead (keyword calls compile to the same code, numba inlines them)."""
+    names = {"Params", "Arrays", "_continuity_pair", "_momentum_pair"}
+    bad = []
+    for p in [*PKG.rglob("*.py"), *(PKG.parent / "tests").glob("*.py")]:
+        tree = ast.parse(p.read_text(encoding="utf-8"))
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Call):
+                f = node.func
+                name = f.attr if isinstance(f, ast.Attribute) else f.id if isinstance(f, ast.Name) else None
+                if name in names and node.args:
+                    bad.append(f"{p.name}:{node.lineno} {name}(...) with {len(node.args)} positional argument(s)")
+    assert not bad, "\n".join(bad)

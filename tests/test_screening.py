@@ -141,11 +141,12 @@ def test_escalation_budget_and_plots(tmp_path):
     assert s3.tier2_queued == 0
     for f in ("utilisation_hist.png", "period_vs_utilisation.png", "map.png"):
         assert (tmp_path / "o" / f).stat().st_size > 1000
-    # beyond the start-up, the cost estimate is proportional to the section width (particles) at a fixed spacing
+    # beyond the start-up, the cost estimate is proportional to the section width (particles) at a fixed spacing, but for
+    # the watertight wall's term (the bed's length W + 2 (h + f) at a few segments: 0.1 % here, tier2.plan.wall_constraint_particles)
     from reservoir_slosh.tier2.plan import STARTUP_S
 
     c = tier2_cost_hours(np.array([4.0, 4.0]), np.array([1.0, 1.0]), np.array([50.0, 200.0]), np.array([10.0, 10.0])) - STARTUP_S / 3600
-    assert c[1] == pytest.approx(4 * c[0]) and c[0] > 0
+    assert c[1] == pytest.approx(4 * c[0], rel=2e-3) and c[1] != 4 * c[0] and c[0] > 0
 
 
 def test_record_and_table_spectrum_references(tmp_path):

@@ -33,21 +33,33 @@ def test_kernel_normalisation_and_gradient(kind):
     assert abs(gx.sum()) < 1e-9
 
 
-def _state(x, z, nf, h, u=None, w=None, rho=None, p=None, m=None, cap=64, bed=None, **params):
+def _state(x, z, nf, h, u=None, w=None, rho=None, p=None, m=None, cap=64, bed=None, lid=None, **params):
     """Kernel arrays and parameters for hand-made particle sets (fluid ``[0, nf)``, walls after;
-    ``bed``: a (k, 2) polyline for the no-penetration constraint, with ``wall_gap`` in ``params``)."""
+    ``bed``: a (k, 2) polyline for the no-penetration constraint, with ``wall_gap`` in ``params``;
+    ``lid``: ``(z, x0, x1)`` of a lid). Built by keyword, as the solver builds them."""
     n = x.size
     cell = 2 * h
     x0, z0 = x.min() - cell, z.min() - cell
     nx, nz = int((x.max() - x0) / cell) + 2, int((z.max() - z0) / cell) + 2
     zeros = np.zeros(n)
-    a = K.Arrays(x, z, zeros.copy() if u is None else u, zeros.copy() if w is None else w, np.full(n, 1000.0) if rho is None else rho,
-                 np.empty(n), zeros.copy() if p is None else p, np.full(n, 0.1) if m is None else m, np.zeros(n), np.zeros(n), np.empty(n),
-                 np.empty(n), np.zeros(n, np.int64), np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.empty(nx * nz, np.int64),
-                 np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.zeros(0) if bed is None else bed[:, 0].copy(),
-                 np.zeros(0) if bed is None else bed[:, 1].copy(), np.zeros(n, np.uint8))  # fmt: skip
+    bx = np.zeros(0) if bed is None else bed[:, 0].copy()
+    bz = np.zeros(0) if bed is None else bed[:, 1].copy()
+    reach = params.get("wall_gap", 0.0) + params.get("skin", 0.0) + h
+    lo = np.min(np.concatenate([bed, np.column_stack([x, z])]), axis=0) - 2 * reach if bed is not None else (x0, z0)
+    hi = np.max(np.concatenate([bed, np.column_stack([x, z])]), axis=0) + 2 * reach if bed is not None else (x0 + cell, z0 + cell)
+    (seg_start, seg_list, col_start, col_list), g = K.bed_index(bx, bz, reach, lo[0], lo[1], hi[0], hi[1])
+    a = K.Arrays(
+        x=x, z=z, u=zeros.copy() if u is None else u, w=zeros.copy() if w is None else w, rho=np.full(n, 1000.0) if rho is None else rho,
+        rho_next=np.empty(n), p=zeros.copy() if p is None else p, m=np.full(n, 0.1) if m is None else m, ax=np.zeros(n), az=np.zeros(n),
+        xb=np.empty(n), zb=np.empty(n), nnb=np.zeros(n, np.int64), c_order=np.empty(n, np.int64), c_start=np.empty(nx * nz, np.int64),
+        c_end=np.empty(nx * nz, np.int64), c_cid=np.empty(n, np.int64), c_count=np.empty(nx * nz, np.int64), bed_x=bx, bed_z=bz,
+        seg_start=seg_start, seg_list=seg_list, col_start=col_start, col_list=col_list, near=np.zeros(n, np.uint8),
+    )  # fmt: skip
     kw = dict(h=h, kind=K.WENDLAND, c0=10.0, rho0=1000.0, B=1000.0 * 100 / 7, gamma=7.0, alpha=0.0, alpha_w=0.0, delta=0.0, p_min=-np.inf,
-              wall_gap=0.0, g=0.0, dt=1e-4, skin=0.0, summation=False, x0=x0, z0=z0, cell=cell, nx=nx, nz=nz, nu=0.0, no_slip=False)  # fmt: skip
+              wall_gap=0.0, g=0.0, dt=1e-4, skin=0.0, summation=False, x0=x0, z0=z0, cell=cell, nx=nx, nz=nz, nu=0.0, no_slip=False,
+              max_neighbours=10_000, sg_x0=g[0], sg_z0=g[1], sg_cell=g[2], sg_nx=g[3], sg_nz=g[4],
+              lid_z=K.FAR if lid is None else lid[0], lid_x0=0.0 if lid is None else lid[1], lid_x1=0.0 if lid is None else lid[2],
+              sink_x0=-K.FAR, sink_x1=K.FAR)  # fmt: skip
     kw.update(params)
     return a, K.Params(**kw), np.empty((n, cap), np.int32)
 
@@ -64,8 +76,8 @@ def test_cell_list_matches_brute_force():
     m = np.full(n, 1000.0 * 0.03**2)
     h = 0.05
     a, prm, nbr = _state(x, z, n, h, u=u, w=w, rho=rho, m=m)
-    nbr = K.neighbours(x, z, n, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz, 2 * h, a.c_order, a.c_start, a.c_end, a.c_cid, a.c_count, nbr, a.nnb)
-    assert a.nnb.max() < nbr.shape[1]  # the last column is scratch
+    nbr, ok = K.neighbours(x, z, n, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz, 2 * h, a.c_order, a.c_start, a.c_end, a.c_cid, a.c_count, nbr, a.nnb, 10_000)
+    assert ok and a.nnb.max() < nbr.shape[1]  # the last column is scratch
     K.density_step(a, nbr, n, prm, 1.0, 0.0, -9.81)
     drho = a.rho_next - rho
     rx = x[:, None] - x[None, :]
@@ -80,16 +92,20 @@ def test_cell_list_matches_brute_force():
     np.testing.assert_allclose(drho, ref, rtol=1e-9, atol=1e-9 * np.abs(ref).max())
     # a too-small neighbour capacity is enlarged, with the same lists
     nnb2 = np.empty(n, np.int64)
-    small = K.neighbours(x, z, n, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz, 2 * h, a.c_order, a.c_start, a.c_end, a.c_cid, a.c_count,
-                         np.empty((n, 2), np.int32), nnb2)  # fmt: skip
-    assert small.shape[1] > nnb2.max() > 2
+    small, ok = K.neighbours(x, z, n, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz, 2 * h, a.c_order, a.c_start, a.c_end, a.c_cid, a.c_count,
+                             np.empty((n, 2), np.int32), nnb2, 10_000)  # fmt: skip
+    assert ok and small.shape[1] > nnb2.max() > 2
     assert np.array_equal(nnb2, a.nnb)
     for i in range(n):
         assert set(small[i, : nnb2[i]]) == set(nbr[i, : a.nnb[i]])
     # a wall's list holds only fluid neighbours; a fluid particle's holds both
     nf = 300
-    nbr3 = K.neighbours(x, z, nf, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz, 2 * h, a.c_order, a.c_start, a.c_end, a.c_cid, a.c_count,
-                        np.empty((n, 64), np.int32), nnb2)  # fmt: skip
+    nbr3, _ = K.neighbours(x, z, nf, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz, 2 * h, a.c_order, a.c_start, a.c_end, a.c_cid, a.c_count,
+                           np.empty((n, 64), np.int32), nnb2, 10_000)  # fmt: skip
+    # the table never grows past its cap: a clump beyond it is reported, not allocated
+    _, ok = K.neighbours(x, z, n, prm.x0, prm.z0, prm.cell, prm.nx, prm.nz, 2 * h, a.c_order, a.c_start, a.c_end, a.c_cid, a.c_count,
+                         np.empty((n, 2), np.int32), np.empty(n, np.int64), int(nnb2.max()))  # fmt: skip
+    assert not ok
     for i in range(n):
         full = set(nbr[i, : a.nnb[i]])
         assert set(nbr3[i, : nnb2[i]]) == (full if i < nf else {j for j in full if j < nf})
@@ -389,11 +405,13 @@ def test_no_leak_at_the_toe_of_45_to_50_degree_banks(theta):
     assert abs(r["error_pct"]) < 2.0
 
 
+@pytest.mark.skipif(__import__("numba").config.NUMBA_NUM_THREADS < 2, reason="needs 2 cores: on one, 'two threads' would be one")
 def test_one_thread_and_two_agree_bit_for_bit():
     """The thread policy may change the number of threads at any block (sph.threads), so one
     thread and two must give the same state to the last bit: a sloshing tank with a crest sink
-    (particles removed mid-run), 30 blocks each way. (This also caught a numba bug that lost the
-    writes of a parallel loop through a tuple's attributes: kernels.py.)"""
+    (particles removed mid-run), 30 blocks each way, the second run forced onto 2 threads. (This
+    also caught a numba bug that lost the writes of a parallel loop through a tuple's attributes:
+    kernels.py.)"""
     import copy
 
     sec = Section.trapezoid(0.6, 0.3, 30.0, freeboard=0.02)
@@ -405,7 +423,7 @@ def test_one_thread_and_two_agree_bit_for_bit():
         sim.run_steps(30 * sim.settings.block_steps)
         out.append(sim)
     a, b = out
-    assert a.threads.parallel is False and (b.threads.parallel or b.threads.threads == 1)
+    assert a.threads.parallel is False and b.threads.parallel and b.threads.threads == 2 and b.overflow_mass.sum() > 0
     assert a.P.n == b.P.n and a.overflow_mass.sum() == b.overflow_mass.sum()
     for k in ("x", "z", "u", "w", "rho", "p"):
         assert np.array_equal(getattr(a.P, k), getattr(b.P, k)), k

@@ -133,20 +133,20 @@ def test_probes_read_zero_on_the_still_state_and_rise_with_the_water():
     geom = PR.ProbeGeometry.from_plan(sec, plan, P)
     rho = np.full(P.n, 1000.0)
     m0 = PR.measure(P.x, P.z, rho, rho * P.vol, np.zeros(P.n), P.is_wall, geom)
-    assert m0["runup_left_m"] == 0 and m0["eta_m"][0] == pytest.approx(0.0, abs=1e-12)
-    assert m0["exceedance_left_m"] < 0
+    assert m0.runup_left_m == 0 and m0.eta_m[0] == pytest.approx(0.0, abs=1e-12)
+    assert m0.exceedance_left_m < 0
     # the same tank filled 3 dx higher (the deeper section's lattice, lifted so the beds coincide):
     # the run-up and the centre column read +3 dx, to the lattice's half-spacing quantisation
     Q = build_particles(Section.trapezoid(1.0, 0.5 + 3 * dx, 30.0, freeboard=0.2), dx, crest=(0.2, 0.2))
     rq = np.full(Q.n, 1000.0)
     m1 = PR.measure(Q.x, Q.z + 3 * dx, rq, rq * Q.vol, np.zeros(Q.n), Q.is_wall, geom)
-    assert m1["runup_left_m"] == pytest.approx(3 * dx, abs=0.5 * dx)
-    assert m1["runup_right_m"] == pytest.approx(3 * dx, abs=0.5 * dx)
-    assert m1["eta_m"][0] == pytest.approx(3 * dx, rel=0.02)
+    assert m1.runup_left_m == pytest.approx(3 * dx, abs=0.5 * dx)
+    assert m1.runup_right_m == pytest.approx(3 * dx, abs=0.5 * dx)
+    assert m1.eta_m[0] == pytest.approx(3 * dx, rel=0.02)
     # a lone droplet above the bank does not count as run-up
     x2, z2 = np.append(P.x, sec.x_left - 0.05), np.append(P.z, 0.15)
     m2 = PR.measure(x2, z2, np.append(rho, 1000.0), np.append(rho * P.vol, 1000.0 * dx * dx), np.zeros(P.n + 1), np.append(P.is_wall, False), geom)
-    assert m2["runup_left_m"] == pytest.approx(0.0, abs=1e-12)
+    assert m2.runup_left_m == pytest.approx(0.0, abs=1e-12)
 
 
 # ------------------------------------------------------------------ the run folder, resume, probe recomputation
@@ -167,7 +167,9 @@ def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path):
               "particles", "steps", "wall_time_s", "max_density_variation", "tier_discrepancy"):  # fmt: skip
         assert k in s
     assert set(s["runup_max_m"]) == {"left", "right"}
-    assert abs(s["mass_balance"]["relative_error"]) < 1e-12  # particle masses: exact to round-off
+    acc = s["mass_balance"]["particles"]  # an independent count: every particle of the start in the basin or removed, once
+    assert acc["lost"] == acc["duplicated"] == acc["unknown"] == 0 and acc["in_basin"] + acc["removed"] == acc["initial"] > 0
+    assert abs(acc["basin_mass_error_kg_per_m"]) < 1e-9 * s["mass_balance"]["initial_kg_per_m"]
     td = s["tier_discrepancy"]
     assert td["omega_1_rad_s"]["exact_linear"] == pytest.approx(_omega1(), rel=1e-3)
     assert td["statement"]
@@ -290,9 +292,9 @@ def test_overflow_volume_converges_under_refinement_and_conserves_mass(tmp_path)
     at 14, 20 and 28 particles per depth (2.8, 4 and 5.6 particles over the freeboard). Mass: basin +
     overflowed = initial, to round-off. Refinement: with the watertight bed the volume grows
     monotonically and its increments shrink (measured 0.0153, 0.0181, 0.0188 m3/m: increments
-    0.0028 then 0.0007; 40 and 56 per depth give 0.0197 and 0.0195, docs/tier2.md). Before the bed
-    was watertight, particles climbed to the crest through the wall and the volumes had no trend
-    (0.0191, 0.0219, 0.0207)."""
+    0.0028 then 0.0007; 40 and 56 per depth give 0.0197 and 0.0195, docs/tier2.md). Mass is
+    checked by counting particles (Simulation.particle_account): the run's own sums would balance
+    whatever it lost."""
     w1 = _omega1()
     T1 = 2 * math.pi / w1
     rec = _harmonic_record(tmp_path / "h.txt", 0.015, T1, 4 * T1)
@@ -301,8 +303,11 @@ def test_overflow_volume_converges_under_refinement_and_conserves_mass(tmp_path)
         cfg, base = config.load(_config(tmp_path, rec, dict(RECT, freeboard=0.1, crest_width=0.1),
                                         {"particles_per_depth": ppd, "tail_s": 0.5, "overflow_zone": "both", "max_particles_per_depth": 40}))  # fmt: skip
         s = api.run_tier2(cfg, base, tmp_path / f"run{ppd}")
-        mb = s.mass_balance
-        assert abs(mb["relative_error"]) < 1e-12
+        acc = s.mass_balance["particles"]  # an independent count: each particle in the basin or removed by a sink, exactly once
+        assert acc["lost"] == acc["duplicated"] == acc["unknown"] == 0 and acc["removed"] > 0
+        # the overflow the run counted is the mass of the particles it removed, each with its own mass
+        assert abs(acc["overflow_mass_error_kg_per_m"]) < 1e-9 * s.mass_balance["initial_kg_per_m"]
+        assert abs(acc["basin_mass_error_kg_per_m"]) < 1e-9 * s.mass_balance["initial_kg_per_m"]
         assert s.wall["min_bed_distance_m"] > 0  # no particle in the wall
         vols.append(s.overflow_m3_per_m)
     print("overflow volume per metre at 14/20/28 per depth:", vols)

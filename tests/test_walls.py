@@ -32,19 +32,42 @@ def _inside_polygon(px, pz, poly):
     return inside
 
 
+def _indexed_distances(x, z, bed, reach):
+    """The solver's distance: through the segment index (kernels.bed_index) over the points' box."""
+    from test_sph import _state
+
+    dx = reach / 2.45  # reach = wall_gap + skin + h with the engine's defaults: 0.25 dx + 0.1 h + 2 dx
+    lo = min(x.min(), bed[:, 0].min()) - reach, min(z.min(), bed[:, 1].min()) - reach
+    a, prm, _ = _state(np.array([lo[0], x.max() + reach]), np.array([lo[1], z.max() + reach]), 2, 2 * dx, bed=bed, wall_gap=0.25 * dx,
+                       skin=0.2 * dx)  # fmt: skip
+    return K.bed_distances(x, z, a, prm), K.bed_distances_indexed(x, z, a, prm), reach
+
+
 @pytest.mark.parametrize("theta", [0.0, 30.0, 63.4])
 def test_bed_distance_matches_an_independent_oracle(theta):
     """Signed distance to the bed of a trapezoid with crest platforms, at 20,000 random points: its
     magnitude equals geometry.distance_to_polyline (a separate implementation), its sign is + exactly
     where the point is on the water side (an even-odd polygon test of the region above the bed),
-    and it is inf exactly where the nearest bed point is one of the polyline's two ends (beyond the
-    platforms, where overflowing water leaves and nothing is constrained)."""
+    and it is FAR exactly where the nearest bed point is one of the polyline's two ends (beyond the
+    platforms, where overflowing water leaves and nothing is constrained). Through the segment index
+    (kernels.bed_index, what the solver uses) the numbers are the same bit for bit within its reach;
+    beyond it the passes see FAR and the solver's check -FAR exactly where the point is below the bed."""
     sec = Section.trapezoid(1.0, 0.5, theta)
     bed = crest_bed(sec, (0.2, 0.3), (0.15, 0.15))
     rng = np.random.default_rng(16)
     x = rng.uniform(bed[:, 0].min() - 0.3, bed[:, 0].max() + 0.3, 20_000)
     z = rng.uniform(-0.8, 0.6, 20_000)
-    d = K.bed_distances(x, z, bed[:, 0].copy(), bed[:, 1].copy())
+    d = K.bed_distances_all(x, z, bed[:, 0].copy(), bed[:, 1].copy())
+    di, hot, reach = _indexed_distances(x, z, bed, 0.05)
+    within = np.abs(d) <= reach  # the passes' distance: exact within the reach (2,108 points here), FAR beyond it
+    assert within.sum() > 1000 and np.array_equal(hot[within], d[within]) and np.all(hot[~within] == K.FAR)
+    top = 5.0
+    region = np.vstack([bed, [[bed[-1, 0], top], [bed[0, 0], top]]])  # everything above the bed
+    water_side = _inside_polygon(x, z, region)
+    below = ~water_side & (x > bed[0, 0]) & (x < bed[-1, 0])
+    assert np.array_equal(di[within], d[within])  # the solver's check: the same within the reach...
+    assert np.array_equal(di[~within] == -K.FAR, below[~within]) and np.all(np.abs(di[~within]) == K.FAR)  # ...and the side beyond it
+    d = np.where(d >= K.FAR, np.inf, d)
     ref = distance_to_polyline(x, z, bed)
     # nearest an end: the projection on the end segment falls beyond the end, and no other part of
     # the bed is nearer (points within 1e-9 of the dividing normal are ambiguous in floating point)
@@ -59,10 +82,27 @@ def test_bed_distance_matches_an_independent_oracle(theta):
     assert np.array_equal(np.isinf(d)[clear], at_end[clear])
     f = ~at_end & clear
     assert np.allclose(np.abs(d[f]), ref[f], rtol=0, atol=1e-12)
-    top = 5.0
-    region = np.vstack([bed, [[bed[-1, 0], top], [bed[0, 0], top]]])  # everything above the bed
-    water_side = _inside_polygon(x, z, region)
     assert np.array_equal(d[f] > 0, water_side[f] & (ref[f] > 1e-12))
+
+
+def test_the_segment_index_is_exact_on_a_surveyed_bed_of_many_segments():
+    """A noisy surveyed bowl of 400 points (the bed of a real pond) and 50,000 points around it, at
+    three reaches (from a tenth of the survey spacing to ten spacings): through the index, the
+    distance within the reach equals the every-segment distance bit for bit, and is FAR beyond; the
+    solver's check says -FAR beyond it exactly where an even-odd polygon test says below the bed."""
+    rng = np.random.default_rng(21)
+    xs = np.linspace(-5.0, 5.0, 400)
+    bed = np.column_stack([xs, 0.4 * (xs / 4.5) ** 2 - 0.4 + 0.01 * rng.standard_normal(xs.size)])
+    x = rng.uniform(-5.5, 5.5, 50_000)
+    z = rng.uniform(-0.6, 0.3, 50_000)
+    d = K.bed_distances_all(x, z, bed[:, 0].copy(), bed[:, 1].copy())
+    region = np.vstack([bed, [[bed[-1, 0], 5.0], [bed[0, 0], 5.0]]])
+    below = ~_inside_polygon(x, z, region) & (x > bed[0, 0]) & (x < bed[-1, 0])
+    for reach in (0.0025, 0.05, 0.25):
+        di, hot, _ = _indexed_distances(x, z, bed, reach)
+        within = np.abs(d) <= reach
+        assert within.any() and np.array_equal(hot[within], d[within]) and np.all(hot[~within] == K.FAR), reach
+        assert np.array_equal(di[within], d[within]) and np.array_equal(di[~within] == -K.FAR, below[~within]), reach
 
 
 def _one_particle(xp, zp, up, wp, bed, gap, dx=0.01):
@@ -89,7 +129,7 @@ def test_constraint_puts_a_particle_back_and_removes_only_the_normal_velocity():
     a, prm, nbr = _one_particle(p0[0], p0[1], v0[0], v0[1], bed, 0.25)
     hits = K.advance(a, nbr, 1, 0.0, 3, prm, e, e, 1.0)[3]
     p = np.array([a.x[0], a.z[0]])
-    d = K.bed_distances(a.x, a.z, bed[:, 0].copy(), bed[:, 1].copy())[0]
+    d = K.bed_distances(a.x, a.z, a, prm)[0]
     assert hits >= 1
     assert d == pytest.approx(0.25 * dx, rel=1e-9)
     v = np.array([a.u[0], a.w[0]])
@@ -102,7 +142,7 @@ def test_constraint_puts_a_particle_back_and_removes_only_the_normal_velocity():
     # no constraint: through the bank
     a, prm, nbr = _one_particle(p0[0], p0[1], v0[0], v0[1], bed, 0.0)
     K.advance(a, nbr, 1, 0.0, 5, prm, e, e, 1.0)
-    assert K.bed_distances(a.x, a.z, bed[:, 0].copy(), bed[:, 1].copy())[0] < 0
+    assert K.bed_distances(a.x, a.z, a, prm)[0] < 0
 
 
 def test_constraint_holds_in_a_concave_corner_and_around_a_convex_crest():
@@ -117,7 +157,7 @@ def test_constraint_holds_in_a_concave_corner_and_around_a_convex_crest():
     assert a.x[0] - (-1.0) >= 0.25 * dx * (1 - 1e-9) and a.z[0] >= 0.25 * dx * (1 - 1e-9)
     a, prm, nbr = _one_particle(1.0 + 0.1 * dx, 0.5 + 0.1 * dx, 0.0, -2.0, bed, 0.25)  # above the platform next to the edge, falling
     K.advance(a, nbr, 1, 0.0, 2, prm, e, e, 1.0)
-    d = K.bed_distances(a.x, a.z, bed[:, 0].copy(), bed[:, 1].copy())[0]
+    d = K.bed_distances(a.x, a.z, a, prm)[0]
     assert d == pytest.approx(0.25 * dx, rel=1e-9)
 
 
@@ -299,3 +339,47 @@ def test_water_over_a_wall_top_leaves_the_run_with_a_flag():
     m1 = float(P.m[~P.is_wall].sum())
     assert 0.0 < m0 - m1 < 0.5 * m0
     assert r.wall["min_bed_distance_m"] >= 0.25 * dx * (1 - 1e-9)
+
+
+def test_the_lid_is_part_of_the_watertight_wall():
+    """A particle rising into a lid at 1 m/s ends the step wall_gap below it with no upward
+    velocity, its horizontal velocity kept; beyond the lid's extent it is not held."""
+    dx = 0.01
+    e = np.zeros(0)
+    bed = np.array([[-1.0, 0.5], [-1.0, 0.0], [1.0, 0.0], [1.0, 0.5]])
+    for x0, held in ((0.0, True), (0.9, False)):
+        a, prm, nbr = _one_particle(x0, 0.3 - 0.3 * dx, 0.4, 1.0, bed, 0.25)
+        prm = prm._replace(lid_z=0.3, lid_x0=-0.5, lid_x1=0.5)
+        hits = K.advance(a, nbr, 1, 0.0, 6, prm, e, e, 1.0)[3]
+        if held:
+            assert hits >= 1 and a.z[0] == pytest.approx(0.3 - 0.25 * dx, rel=1e-12) and a.w[0] <= 0.0 and a.u[0] == pytest.approx(0.4)
+        else:
+            assert hits == 0 and a.z[0] > 0.3
+
+
+def test_the_viscous_time_step_limit():
+    """With a laminar viscosity the step is at most 0.125 h^2 / nu (Morris et al. 1997): for
+    nu = 1 m2/s (the largest the config accepts) at h = 0.02 m that is 5e-5 s, a fifth of the
+    acoustic limit; the plan's step (and so its cost estimate) follows it."""
+    from reservoir_slosh.tier2.plan import time_step
+
+    sec = Section.trapezoid(0.5, 0.2, 0.0)
+    P = build_particles(sec, 0.01, crest=0.05)
+    fast = solver.Simulation(P, solver.Settings(c0=20.0), solver.Excitation.none(), 0.2)
+    viscous = solver.Simulation(build_particles(sec, 0.01, crest=0.05), solver.Settings(c0=20.0, viscosity=1.0), solver.Excitation.none(), 0.2)
+    assert fast.dt == pytest.approx(0.25 * 0.02 / 20.0)
+    assert viscous.dt == pytest.approx(0.125 * 0.02**2 / 1.0) and viscous.dt < fast.dt
+    assert time_step(0.01, 20.0, 0.25, 2.0, 9.81, 1.0) == pytest.approx(viscous.dt)
+
+
+def test_clumped_particles_stop_the_run_instead_of_growing_the_neighbour_table():
+    """Fluid packed 5 times denser than its spacing says (25 times the neighbours of a lattice): the
+    table would grow without bound; the run stops at set-up with a blow-up naming the neighbours."""
+    from reservoir_slosh.errors import SolverError
+
+    sec = Section.trapezoid(0.5, 0.2, 0.0)
+    P = build_particles(sec, 0.01, crest=0.05)
+    f = ~P.is_wall
+    P.x[f] = 0.2 * P.x[f]  # the fluid squeezed into a fifth of its width
+    with pytest.raises(SolverError, match="neighbours"):
+        solver.Simulation(P, solver.Settings(), solver.Excitation.none(), 0.2)

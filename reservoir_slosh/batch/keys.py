@@ -3,7 +3,7 @@
 * A pond's **Tier 1** key is the hash of the row as validated (the values the screen computes
   with, not the text of the file: a renamed column or a changed ``--spectrum`` default changes
   the values), the content of the file its spectrum reference reads (``table:`` or ``record:``),
-  the screen's settings and the tool version (:func:`tier1_keys`).
+  the screen's settings and the tool (version and code, ``provenance.tool_id``) (:func:`tier1_keys`).
 * A pond's **Tier 2** key is the input key of its assessment config, the same key ``assess``
   keeps for a resume (:func:`reservoir_slosh.config.keys.key_of`: the config with the record
   block, and the record file's content).
@@ -19,8 +19,8 @@ import json
 
 import numpy as np
 
-from .. import __version__
 from ..config.keys import key_of
+from ..provenance import tool_id
 from . import references
 from .inventory import Inventory
 
@@ -31,7 +31,7 @@ TIER1_INPUTS = ("id", "name", "lat", "lon", "bottom_width", "depth", "theta_left
 def tier1_keys(inv: Inventory, settings) -> list[str]:
     """One key per pond of ``inv`` (see module docstring)."""
     digests = {ref: references.content_digest(ref, settings.base) for ref in set(inv.spectrum)}
-    salt = f"{settings.key()}|{__version__}|".encode()
+    salt = f"{settings.key()}|{tool_id()}|".encode()
     cols = [getattr(inv, c) for c in TIER1_INPUTS]
     out = []
     for k in range(len(inv)):

@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .. import __version__
+from ..provenance import tool_id
 from .screen import RESULT_COLUMNS
 
 #: the Tier 2 part of a pond's row (tier = 2)
@@ -68,7 +68,7 @@ class Store:
         n = len(res["id"])
         cols = list(RESULT_COLUMNS) + ["row_index", "config_hash", "tool_version"]
         data = [pylist(res[c]) for c in RESULT_COLUMNS]
-        data += [np.asarray(row_index).astype(int).tolist(), list(hashes), [__version__] * n]
+        data += [np.asarray(row_index).astype(int).tolist(), list(hashes), [tool_id()] * n]
         q = f"INSERT OR REPLACE INTO results ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})"
         with self.db:  # one transaction per chunk
             self._to_history(zip(res["id"], hashes), 1)
@@ -81,7 +81,7 @@ class Store:
         """One pond's Tier 2 row (``values``: ``TIER2_COLUMNS``), in its own transaction."""
         cols = ["id", "name", "tier", "verdict", "tier2", "warnings", *TIER2_COLUMNS, "row_index", "config_hash", "tool_version"]
         data = [pond_id, name, 2, values.get("tier2_verdict"), status, error, *[values.get(c) for c in TIER2_COLUMNS], int(row_index),
-                config_hash, __version__]  # fmt: skip
+                config_hash, tool_id()]  # fmt: skip
         with self.db:
             self._to_history([(pond_id, config_hash)], 2)
             self.db.execute(f"INSERT OR REPLACE INTO results ({', '.join(cols)}) VALUES ({', '.join('?' * len(cols))})", data)

@@ -13,6 +13,7 @@ from .common import EXIT_INTERRUPTED, console
 def show_plan(plan, con) -> None:
     from rich.table import Table
 
+    from ..sph.scene import BED_TOLERANCE
     from ..tier2.plan import EXPECTED_PPS
 
     t = Table(title="Tier 2 plan (resolved; every value can be set in the config's tier2 block)")
@@ -21,6 +22,9 @@ def show_plan(plan, con) -> None:
     t.add_column("rule")
     t.add_row("particle spacing", f"{plan.spacing_m:.3g} m", plan.spacing_rule)
     t.add_row("particles over depth / freeboard", f"{plan.particles_per_depth:.1f} / {plan.particles_over_freeboard:.1f}", "")
+    if plan.bed_points_modelled < plan.bed_points:
+        t.add_row("surveyed bed modelled", f"{plan.bed_points_modelled:,} of {plan.bed_points:,} points", f"within {1000 * plan.bed_tolerance_m:.3g} mm "
+                  f"({BED_TOLERANCE:g} spacings)")  # fmt: skip
     t.add_row("fluid particles", f"{plan.fluid_particles_estimate}", "")
     t.add_row("record + tail", f"{plan.record_duration_s:.1f} + {plan.tail_s:.1f} s", "tail: 2 T_1")
     t.add_row("settling before the record", f"{plan.settle_s:.1f} s", "0.6 T_1, damped")

@@ -5,7 +5,8 @@ A key holds the validated config without the fields that never change an answer 
 marks them ``keyed=False``: threads, checkpoint interval, extra outputs, the cost guards), the
 SHA-256 of the content of every file the config names (fields marked ``file=True``: the record
 and its second component, a vertical record, a spectrum table, a surveyed profile), the tool
-version, and any inputs the caller adds (``extra``: a screen's settings, say). Its
+(its version and a digest of its source: :func:`~reservoir_slosh.provenance.tool_id`), and any
+inputs the caller adds (``extra``: a screen's settings, say). Its
 :attr:`~InputKey.digest` is the SHA-256 of all of that; :meth:`~InputKey.changes` says in words
 what differs between two keys (``reservoir.freeboard 1.0 -> 0.2``, ``the content of
 ground_motion.record.file``), which is how a refused resume explains itself.
@@ -18,8 +19,7 @@ import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
-from .. import __version__
-from ..provenance import file_sha256
+from ..provenance import file_sha256, tool_id
 from .fields import F
 from .schema import SCENE, SCHEMA
 
@@ -35,7 +35,7 @@ class InputKey:
     kind: str
     config: dict
     files: dict
-    tool_version: str = __version__
+    tool_version: str = field(default_factory=tool_id)  # the version and a digest of the source (provenance.tool_id)
     extra: dict = field(default_factory=dict)
 
     @property
@@ -56,7 +56,7 @@ class InputKey:
         if before.kind != self.kind:
             out.append(f"the kind of run ({before.kind} -> {self.kind})")
         if before.tool_version != self.tool_version:
-            out.append(f"the tool version ({before.tool_version} -> {self.tool_version})")
+            out.append(f"the tool (version and code {before.tool_version} -> {self.tool_version})")
         for name, a, b in (("", before.config, self.config), ("extra.", before.extra, self.extra)):
             fa, fb = _flatten(a), _flatten(b)
             for p in sorted(set(fa) | set(fb)):
@@ -103,7 +103,7 @@ def key_of(cfg: dict, base: str | Path | None, kind: str = "assess", extra: dict
     schema = SCHEMA if kind == "assess" else SCENE
     files: dict = {}
     kept = _keyed(cfg, schema, "", Path(base or "."), files)
-    return InputKey(kind, kept, files, __version__, dict(extra or {}))
+    return InputKey(kind, kept, files, tool_id(), dict(extra or {}))
 
 
 def _keyed(block: dict, schema: dict, path: str, base: Path, files: dict) -> dict:

@@ -55,8 +55,13 @@ WENDLAND = 0
 CUBIC = 1
 
 
+#: "no constraint here" / "farther than any distance that matters" [m]: a finite marker, since the
+#: entry points are compiled with fastmath, under which LLVM may assume that no value is infinite
+FAR = 1.0e30
+
+
 class Params(NamedTuple):
-    """Every scalar of a run, in one struct (``sph.solver.Simulation`` builds it)."""
+    """Every scalar of a run, in one struct (``sph.solver.Simulation`` builds it, by keyword)."""
 
     h: float  # smoothing length [m]
     kind: int  # WENDLAND or CUBIC
@@ -68,7 +73,7 @@ class Params(NamedTuple):
     alpha_w: float  # artificial viscosity, fluid-wall
     delta: float  # delta-SPH coefficient
     p_min: float  # pressure floor [Pa]
-    wall_gap: float  # no-penetration gap to the bed polyline [m] (0: off; :func:`_bed_distance`)
+    wall_gap: float  # no-penetration gap to the bed polyline and the lid [m] (0: off; :func:`_bed_distance`)
     g: float  # gravity [m/s^2]
     dt: float  # time step [s]
     skin: float  # Verlet-list skin [m]
@@ -78,8 +83,19 @@ class Params(NamedTuple):
     cell: float
     nx: int
     nz: int
-    nu: float  # laminar kinematic viscosity [m^2/s] (Morris et al. 1997; 0: inviscid)
+    nu: float  # laminar kinematic viscosity [m^2/s] (Monaghan-Cleary-Gingold form; 0: inviscid)
     no_slip: bool  # walls hold the fluid's tangential velocity at zero (Adami et al. 2012); else free slip
+    max_neighbours: int  # the neighbour table may grow to this many columns; more is a blow-up (status NEIGHBOURS)
+    sg_x0: float  # the bed's segment index (:func:`bed_index`): grid origin, cell size [m], cells per row and column
+    sg_z0: float
+    sg_cell: float
+    sg_nx: int
+    sg_nz: int
+    lid_z: float  # the lid's underside [m] (FAR: no lid): fluid between lid_x0 and lid_x1 is kept wall_gap below it
+    lid_x0: float
+    lid_x1: float
+    sink_x0: float  # fluid left of sink_x0 or right of sink_x1 has left the basin [m] (removed after the block): never constrained
+    sink_x1: float
 
 
 class Arrays(NamedTuple):
@@ -105,7 +121,17 @@ class Arrays(NamedTuple):
     c_count: np.ndarray  # (nx nz,)
     bed_x: np.ndarray  # the bed polyline's vertices, left to right, fluid above (the no-penetration wall)
     bed_z: np.ndarray
+    seg_start: np.ndarray  # the segment index: (sg_nx sg_nz + 1,) offsets into seg_list for each cell
+    seg_list: np.ndarray  # the segments near each cell
+    col_start: np.ndarray  # (sg_nx + 1,) offsets into col_list for each column of the index's grid
+    col_list: np.ndarray  # the segments whose x-range overlaps each column (the side of a far point, :func:`bed_distances`)
     near: np.ndarray  # 1 where a fluid particle may reach the gap before the next neighbour build (uint8)
+
+
+#: status of :func:`advance`: 0 done; NEIGHBOURS: a particle had more neighbours than ``max_neighbours``
+#: (particles clumped: a blow-up), the block stopped there
+OK = 0
+NEIGHBOURS = 1
 
 
 # ---------------------------------------------------------------------- smoothing kernels
@@ -267,7 +293,8 @@ def _neighbour_pass(x, z, nf, order, start, end, cid, nx, nz, radius, nbr, nnb):
 
 @nb.njit(inline="always", cache=True)
 def _neighbours(a, nbr, nf, prm):
-    """Cell list and neighbour lists for the current positions; returns ``nbr`` (enlarged if needed)."""
+    """Cell list and neighbour lists for the current positions; returns ``(nbr, ok)``: the table,
+    enlarged if needed up to ``prm.max_neighbours`` columns, and False where more were needed."""
     radius = 2.0 * prm.h + prm.skin
     x = a.x
     z = a.z
@@ -282,26 +309,30 @@ def _neighbours(a, nbr, nf, prm):
     _neighbour_pass(x, z, nf, order, start, end, cid, prm.nx, prm.nz, radius, nbr, nnb)
     most = nnb.max() if x.size > 0 else 0
     if most >= nbr.shape[1]:  # the last column is the branch-free writer's scratch slot
+        if most + 16 > prm.max_neighbours:
+            return nbr, False  # particles clumped far beyond any sound arrangement: never a memory blow-up
         nbr = np.empty((x.size, most + 16), np.int32)
         _neighbour_pass(x, z, nf, order, start, end, cid, prm.nx, prm.nz, radius, nbr, nnb)
     for i in range(x.size):
         xb[i] = x[i]
         zb[i] = z[i]
     _near_pass(a, nf, prm)
-    return nbr
+    return nbr, True
 
 
 @nb.njit(parallel=True, cache=True)
-def neighbours(x, z, nf, x0, z0, cell, nx, nz, radius, order, start, end, cid, count, nbr, nnb):
+def neighbours(x, z, nf, x0, z0, cell, nx, nz, radius, order, start, end, cid, count, nbr, nnb, max_neighbours):
     """Cell list and neighbour lists within ``radius`` for the fluid count ``nf`` (packing, tests);
-    returns ``nbr`` (enlarged if needed)."""
+    returns ``(nbr, ok)`` (enlarged if needed, up to ``max_neighbours`` columns; ``ok`` False beyond)."""
     counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count)
     _neighbour_pass(x, z, nf, order, start, end, cid, nx, nz, radius, nbr, nnb)
     most = nnb.max() if x.size > 0 else 0
     if most >= nbr.shape[1]:
+        if most + 16 > max_neighbours:
+            return nbr, False
         nbr = np.empty((x.size, most + 16), np.int32)
         _neighbour_pass(x, z, nf, order, start, end, cid, nx, nz, radius, nbr, nnb)
-    return nbr
+    return nbr, True
 
 
 @nb.njit(cache=True, fastmath=True)
@@ -317,33 +348,24 @@ def max_displacement2(x, z, xb, zb, nf):
 
 # ---------------------------------------------------------------------- the bed as an exact wall
 @nb.njit(inline="always", cache=True)
-def _bed_distance(px, pz, bx, bz):
-    """Signed distance [m] from ``(px, pz)`` to the open polyline ``(bx, bz)`` (vertices left to
-    right, the fluid above: positive on the fluid side) and the unit direction in which it grows.
+def _nearest_on_segment(px, pz, bx, bz, s):
+    """Squared distance from ``(px, pz)`` to segment ``s`` of the polyline and the parameter ``t`` in [0, 1] of the nearest point."""
+    ex = bx[s + 1] - bx[s]
+    ez = bz[s + 1] - bz[s]
+    t = ((px - bx[s]) * ex + (pz - bz[s]) * ez) / (ex * ex + ez * ez)
+    t = min(max(t, 0.0), 1.0)
+    rx = px - (bx[s] + t * ex)
+    rz = pz - (bz[s] + t * ez)
+    return rx * rx + rz * rz, t
 
-    The nearest point is on a segment (the sign from that segment's normal) or at an interior
-    vertex (the sign from the sum of the two segments' normals, the angle-weighted pseudo-normal
-    of Baerentzen & Aanaes 2005, exact in 2D for convex and concave corners alike). Nearest to an
-    end vertex (beyond a crest, where overflowing water leaves), the point is not constrained:
-    ``(inf, 0, 0)``."""
+
+@nb.njit(inline="always", cache=True)
+def _signed(px, pz, bx, bz, bs, bt, best):
+    """The signed distance and its direction from the nearest point (segment ``bs``, parameter
+    ``bt``, squared distance ``best``); see :func:`_bed_distance`."""
     ns = bx.size - 1
-    best = math.inf
-    bs = 0
-    bt = 0.0
-    for s in range(ns):
-        ex = bx[s + 1] - bx[s]
-        ez = bz[s + 1] - bz[s]
-        t = ((px - bx[s]) * ex + (pz - bz[s]) * ez) / (ex * ex + ez * ez)
-        t = min(max(t, 0.0), 1.0)
-        rx = px - (bx[s] + t * ex)
-        rz = pz - (bz[s] + t * ez)
-        d2 = rx * rx + rz * rz
-        if d2 < best:
-            best = d2
-            bs = s
-            bt = t
-    if ns < 1 or (bs == 0 and bt <= 0.0) or (bs == ns - 1 and bt >= 1.0):
-        return math.inf, 0.0, 0.0
+    if (bs == 0 and bt <= 0.0) or (bs == ns - 1 and bt >= 1.0):
+        return FAR, 0.0, 0.0
     if 0.0 < bt < 1.0:
         ex = bx[bs + 1] - bx[bs]
         ez = bz[bs + 1] - bz[bs]
@@ -366,40 +388,221 @@ def _bed_distance(px, pz, bx, bz):
     d = math.sqrt(best)
     if d > 0.0:
         return sgn * d, sgn * rx / d, sgn * rz / d
-    pl = math.sqrt(pnx * pnx + pnz * pnz)
+    pl = math.sqrt(pnx * pnx + pnz * pnz)  # never 0: a profile that turns back on itself is refused (geometry)
     return 0.0, pnx / pl, pnz / pl
 
 
+@nb.njit(inline="always", cache=True)
+def _bed_distance_all(px, pz, bx, bz):
+    """:func:`_bed_distance` by testing every segment (the segment index's oracle and set-up)."""
+    ns = bx.size - 1
+    if ns < 1:
+        return FAR, 0.0, 0.0
+    best = FAR
+    bs = 0
+    bt = 0.0
+    for s in range(ns):
+        d2, t = _nearest_on_segment(px, pz, bx, bz, s)
+        if d2 < best:
+            best = d2
+            bs = s
+            bt = t
+    return _signed(px, pz, bx, bz, bs, bt, best)
+
+
+@nb.njit(inline="always", cache=True)
+def _bed_distance(px, pz, a, prm):
+    """Signed distance [m] from ``(px, pz)`` to the open polyline ``(a.bed_x, a.bed_z)`` (vertices
+    left to right, the fluid above: positive on the fluid side) and the unit direction in which it
+    grows.
+
+    The nearest point is on a segment (the sign from that segment's normal) or at an interior
+    vertex (the sign from the sum of the two segments' normals, the angle-weighted pseudo-normal
+    of Baerentzen & Aanaes 2005, exact in 2D for convex and concave corners alike). Nearest to an
+    end vertex (beyond a crest, where overflowing water leaves), the point is not constrained:
+    ``(FAR, 0, 0)``.
+
+    Only the segments the index (:func:`bed_index`) lists for the point's cell are tested: every
+    segment within the index's reach of the cell. Where none of them is within that reach, the
+    point is farther from the bed than it, on a side the passes need not know: ``(FAR, 0, 0)`` (not
+    near, not in the gap; the solver's check, :func:`bed_distances`, tests every segment for such a
+    point's exact side). Outside the index's grid every segment is tested."""
+    bx = a.bed_x
+    bz = a.bed_z
+    ns = bx.size - 1
+    if ns < 1:
+        return FAR, 0.0, 0.0
+    ix = int(math.floor((px - prm.sg_x0) / prm.sg_cell))
+    iz = int(math.floor((pz - prm.sg_z0) / prm.sg_cell))
+    if ix < 0 or iz < 0 or ix >= prm.sg_nx or iz >= prm.sg_nz:
+        return _bed_distance_all(px, pz, bx, bz)
+    c = iz * prm.sg_nx + ix
+    best = FAR
+    bs = -1
+    bt = 0.0
+    for k in range(a.seg_start[c], a.seg_start[c + 1]):
+        s = a.seg_list[k]
+        d2, t = _nearest_on_segment(px, pz, bx, bz, s)
+        if d2 < best:
+            best = d2
+            bs = s
+            bt = t
+    if bs < 0 or best > prm.sg_cell * prm.sg_cell * 2.0:  # nothing within the reach (the cell's diagonal, :func:`bed_index`)
+        return FAR, 0.0, 0.0
+    return _signed(px, pz, bx, bz, bs, bt, best)
+
+
 @nb.njit(cache=True)
-def bed_distances(x, z, bx, bz):
-    """:func:`_bed_distance` of every point [m] (inf where the nearest point is an end of the
-    polyline): the solver's check that no particle is on the wrong side of the bed, and tests."""
+def _fill_index(bx, bz, x0, z0, cell, nx, nz, start, seg, count_only):
+    """Count (``count_only``) or list, cell by cell, the segments within ``1.5 x the cell diagonal``
+    of the cell's centre (so within one diagonal of every point of it). Each segment visits only
+    the cells of its bounding box widened by that distance: the work is the bed's length in cells."""
+    ns = bx.size - 1
+    lim = 1.5 * math.sqrt(2.0) * cell
+    lim2 = lim * lim
+    fill = start[:-1].copy()
+    for s in range(ns):
+        ia = max(int(math.floor((min(bx[s], bx[s + 1]) - lim - x0) / cell)), 0)
+        ib = min(int(math.floor((max(bx[s], bx[s + 1]) + lim - x0) / cell)), nx - 1)
+        ja = max(int(math.floor((min(bz[s], bz[s + 1]) - lim - z0) / cell)), 0)
+        jb = min(int(math.floor((max(bz[s], bz[s + 1]) + lim - z0) / cell)), nz - 1)
+        for jz in range(ja, jb + 1):
+            for jx in range(ia, ib + 1):
+                d2, _t = _nearest_on_segment(x0 + (jx + 0.5) * cell, z0 + (jz + 0.5) * cell, bx, bz, s)
+                if d2 <= lim2:
+                    c = jz * nx + jx
+                    if count_only:
+                        start[c + 1] += 1
+                    else:
+                        seg[fill[c]] = s
+                        fill[c] += 1
+
+
+@nb.njit(cache=True)
+def _fill_columns(bx, x0, cell, nx, start, seg, count_only):
+    """Count or list, column by column, the segments whose x-range overlaps the column."""
+    for s in range(bx.size - 1):
+        ia = max(int(math.floor((min(bx[s], bx[s + 1]) - x0) / cell)), 0)
+        ib = min(int(math.floor((max(bx[s], bx[s + 1]) - x0) / cell)), nx - 1)
+        for jx in range(ia, ib + 1):
+            if count_only:
+                start[jx + 1] += 1
+            else:
+                seg[start[jx]] = s
+                start[jx] += 1
+
+
+def bed_index(bx, bz, reach: float, x0: float, z0: float, x1: float, z1: float):
+    """The segment index of the bed polyline ``(bx, bz)`` over the box ``[x0, x1] x [z0, z1]`` [m]:
+    a grid of cells of diagonal ``reach`` (so that a bed passing through a cell is within ``reach``
+    of all of it), each listing the segments within one diagonal of any of its points (in segment
+    order), and each column of the grid listing the segments its x-range overlaps.
+    :func:`_bed_distance` then tests a few segments per query instead of all of them, and
+    :func:`bed_distances` finds the side of a far point from the segments of its column: the cost
+    of the watertight wall does not grow with the length of a surveyed profile. Returns
+    ``((seg_start, seg_list, col_start, col_list), (sg_x0, sg_z0, sg_cell, sg_nx, sg_nz))``."""
+    bx = np.ascontiguousarray(bx, float)
+    bz = np.ascontiguousarray(bz, float)
+    cell = max(reach / math.sqrt(2.0), 1e-12)
+    nx = max(1, int(math.ceil((x1 - x0) / cell)))
+    nz = max(1, int(math.ceil((z1 - z0) / cell)))
+    start = np.zeros(nx * nz + 1, np.int64)
+    seg = np.zeros(0, np.int64)
+    if bx.size > 1:
+        _fill_index(bx, bz, x0, z0, cell, nx, nz, start, seg, True)
+        start[1:] = np.cumsum(start[1:])
+        seg = np.empty(int(start[-1]), np.int64)
+        _fill_index(bx, bz, x0, z0, cell, nx, nz, start, seg, False)
+    cstart = np.zeros(nx + 1, np.int64)
+    col = np.zeros(0, np.int64)
+    if bx.size > 1:
+        _fill_columns(bx, x0, cell, nx, cstart, col, True)
+        cstart[1:] = np.cumsum(cstart[1:])
+        col = np.empty(int(cstart[-1]), np.int64)
+        fill = cstart.copy()
+        _fill_columns(bx, x0, cell, nx, fill, col, False)
+    return (start, seg, cstart, col), (float(x0), float(z0), float(cell), nx, nz)
+
+
+@nb.njit(cache=True)
+def bed_distances(x, z, a, prm):
+    """The signed distance of every point to the bed [m]: the solver's check, once per block, that
+    no particle is on the wrong side of it. Exact where the bed is within the index's reach (through
+    :func:`_bed_distance`: ``FAR`` where the nearest point is an end of the polyline); beyond it
+    ``-FAR`` for a point below the bed (:func:`_below_bed`, from the segments of its column) and
+    ``FAR`` otherwise; outside the index's grid, exact by every segment."""
+    out = np.empty(x.size)
+    bx = a.bed_x
+    bz = a.bed_z
+    for i in range(x.size):
+        d = _bed_distance(x[i], z[i], a, prm)[0]
+        if d >= 0.5 * FAR:
+            ix = int(math.floor((x[i] - prm.sg_x0) / prm.sg_cell))
+            if ix < 0 or ix >= prm.sg_nx or z[i] < prm.sg_z0 or z[i] >= prm.sg_z0 + prm.sg_nz * prm.sg_cell:
+                d = _bed_distance_all(x[i], z[i], bx, bz)[0]
+            elif _below_bed(x[i], z[i], bx, bz, a.col_list, a.col_start[ix], a.col_start[ix + 1]):
+                d = -FAR  # farther than the index's reach inside the bed: a defect whatever the distance
+        out[i] = d
+    return out
+
+
+@nb.njit(inline="always", cache=True)
+def _below_bed(px, pz, bx, bz, col, k0, k1):
+    """Is ``(px, pz)`` below the bed? An odd number of the bed's segments in its column cross the
+    vertical line above it (each segment's x-range half-open, so a vertex counts once)."""
+    crossings = 0
+    for k in range(k0, k1):
+        s = col[k]
+        xa = bx[s]
+        xb = bx[s + 1]
+        if min(xa, xb) <= px < max(xa, xb):
+            zs = bz[s] + (px - xa) * (bz[s + 1] - bz[s]) / (xb - xa)
+            if zs > pz:
+                crossings += 1
+    return crossings % 2 == 1
+
+
+@nb.njit(cache=True)
+def bed_distances_indexed(x, z, a, prm):
+    """:func:`_bed_distance` of every point [m], as the passes see it (``FAR`` beyond the index's reach; tests)."""
     out = np.empty(x.size)
     for i in range(x.size):
-        out[i] = _bed_distance(x[i], z[i], bx, bz)[0]
+        out[i] = _bed_distance(x[i], z[i], a, prm)[0]
+    return out
+
+
+@nb.njit(cache=True)
+def bed_distances_all(x, z, bx, bz):
+    """:func:`_bed_distance_all` of every point [m] (every segment tested: the index's oracle)."""
+    out = np.empty(x.size)
+    for i in range(x.size):
+        out[i] = _bed_distance_all(x[i], z[i], bx, bz)[0]
     return out
 
 
 @nb.njit(inline="always", cache=True)
 def _near_pass(a, nf, prm):
-    """Mark the fluid particles closer to the bed than ``wall_gap + skin + h``: between two
-    neighbour builds a particle moves less than ``skin / 2`` plus one step, so only these can
-    reach the gap, and only these are tested by :func:`_kick_drift_pass`."""
+    """Mark the fluid particles closer to the bed than ``wall_gap + skin + h`` (or to the lid):
+    between two neighbour builds a particle moves less than ``skin / 2`` plus one step, so only
+    these can reach the gap, and only these are tested by :func:`_kick_drift_pass`. Water beyond
+    the sinks has left the basin and is never marked (it was pushed back through the wall before)."""
     x = a.x
     z = a.z
     near = a.near
-    bx = a.bed_x
-    bz = a.bed_z
     reach = prm.wall_gap + prm.skin + prm.h
-    on = prm.wall_gap > 0.0 and bx.size > 1
+    on = prm.wall_gap > 0.0 and a.bed_x.size > 1
+    lid = prm.wall_gap > 0.0 and prm.lid_z < FAR
     for i in nb.prange(nf):
-        near[i] = 1 if on and _bed_distance(x[i], z[i], bx, bz)[0] < reach else 0
+        inside = prm.sink_x0 <= x[i] <= prm.sink_x1  # beyond a sink the water has left: it falls freely (and is removed)
+        close = on and inside and _bed_distance(x[i], z[i], a, prm)[0] < reach
+        close = close or (lid and z[i] > prm.lid_z - reach and prm.lid_x0 <= x[i] <= prm.lid_x1)
+        near[i] = 1 if close else 0
 
 
 # ---------------------------------------------------------------------- pair terms
 @nb.njit(inline="always", cache=True, fastmath=True)
 def _continuity_pair(rx, rz, r2, g, j, nf, ui, wi, ri, u, w, rho, m, dcoef, hyd, bx, bz, eta2):
-    """Pair term of the continuity equation with delta-SPH diffusion (``g = dW/dr / r``):
+    """(Called by keyword: its arguments' names are its contract, tests/test_sph.py checks.) Pair term of the continuity equation with delta-SPH diffusion (``g = dW/dr / r``):
     ``m_j v_ij . grad W_ij - 2 delta h c0 (m_j / rho_j) psi_ij r^2 g / (r^2 + eta^2)`` with the
     dynamic density difference ``psi_ij = rho_j - rho_i + rho0 b.(x_i - x_j) / c0^2`` (the
     hydrostatic part removed, Fourtakas et al. 2019). A wall neighbour enters with its zero
@@ -413,7 +616,7 @@ def _continuity_pair(rx, rz, r2, g, j, nf, ui, wi, ri, u, w, rho, m, dcoef, hyd,
 
 @nb.njit(inline="always", cache=True, fastmath=True)
 def _momentum_pair(rx, rz, r2, g, j, nf, ui, wi, ri, pi_r2, u, w, rho, p, m, h, c0, alpha, alpha_w, eta2):
-    """``m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) dW/dr / r`` for one pair (``g = dW/dr / r``).
+    """(Called by keyword.) ``m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) dW/dr / r`` for one pair (``g = dW/dr / r``).
 
     A wall pushes but never pulls: for a fluid-wall pair the pressure term is clipped at 0
     (above the water line the extrapolated wall pressure is negative, and a net attraction
@@ -433,15 +636,17 @@ def _momentum_pair(rx, rz, r2, g, j, nf, ui, wi, ri, pi_r2, u, w, rho, p, m, h, 
 
 # ---------------------------------------------------------------------- passes (each one parallel loop)
 @nb.njit(inline="always", cache=True)
-def _kick_drift_pass(a, nf, kick_dt, drift_dt, gap):
+def _kick_drift_pass(a, nf, prm, kick_dt, drift_dt, gap):
     """Fluid: ``v += kick_dt a`` then ``x += drift_dt v``; then the no-penetration constraint.
 
     A particle marked near the bed (:func:`_near_pass`) that ends the drift closer to the bed
     polyline than ``gap`` [m] (or beyond it) is put back on the fluid side at ``gap`` along the
     direction of increasing distance, and the velocity component into the bed is removed (the
     walls are fixed in the tank frame); twice, for a concave corner. Water at rest and a sheet
-    over a crest are farther from the bed than ``gap`` and are not touched. Returns how many
-    times a particle was put back."""
+    over a crest are farther from the bed than ``gap`` and are not touched. Under a lid
+    (``prm.lid_z``) a particle that rises closer than ``gap`` to it is put back below it and its
+    upward velocity removed: the lid is part of the watertight wall. Returns how many times a
+    particle was put back."""
     x = a.x
     z = a.z
     u = a.u
@@ -449,8 +654,8 @@ def _kick_drift_pass(a, nf, kick_dt, drift_dt, gap):
     ax = a.ax
     az = a.az
     near = a.near
-    bx = a.bed_x
-    bz = a.bed_z
+    lid_top = prm.lid_z - gap
+    for_lid = prm.lid_z < FAR
     hits = 0
     for i in nb.prange(nf):
         u[i] += kick_dt * ax[i]
@@ -458,9 +663,9 @@ def _kick_drift_pass(a, nf, kick_dt, drift_dt, gap):
         x[i] += drift_dt * u[i]
         z[i] += drift_dt * w[i]
         c = 0
-        if gap > 0.0 and near[i] != 0:
+        if gap > 0.0 and near[i] != 0 and prm.sink_x0 <= x[i] <= prm.sink_x1:
             for it in range(2):
-                d, nx_, nz_ = _bed_distance(x[i], z[i], bx, bz)
+                d, nx_, nz_ = _bed_distance(x[i], z[i], a, prm)
                 if d >= gap:
                     break
                 x[i] += (gap - d) * nx_
@@ -468,6 +673,10 @@ def _kick_drift_pass(a, nf, kick_dt, drift_dt, gap):
                 vn = min(u[i] * nx_ + w[i] * nz_, 0.0)
                 u[i] -= vn * nx_
                 w[i] -= vn * nz_
+                c += 1
+            if for_lid and z[i] > lid_top and prm.lid_x0 <= x[i] <= prm.lid_x1:  # the lid: a horizontal wall above
+                z[i] = lid_top
+                w[i] = min(w[i], 0.0)
                 c += 1
         hits += c  # a reduction at the loop's top level (an increment nested deeper was lost)
     return hits
@@ -521,7 +730,8 @@ def _density_pass(a, nbr, nf, prm, rho_in, rho_out, dt, bx, bz, kgrad, kw, c1, c
                 rx = xi - x[j]
                 rz = zi - z[j]
                 r2 = rx * rx + rz * rz
-                dr += _continuity_pair(rx, rz, r2, kgrad(r2, c1, c2), j, nf, ui, wi, ri, u, w, rho_in, m, dcoef, hyd, bx, bz, eta2)
+                dr += _continuity_pair(rx=rx, rz=rz, r2=r2, g=kgrad(r2, c1, c2), j=j, nf=nf, ui=ui, wi=wi, ri=ri, u=u, w=w, rho=rho_in, m=m,
+                                       dcoef=dcoef, hyd=hyd, bx=bx, bz=bz, eta2=eta2)  # fmt: skip
             ri_new = ri + dt * dr
         rho_out[i] = ri_new
         r = ri_new / prm.rho0
@@ -620,7 +830,8 @@ def _acceleration_pass(a, nbr, nf, prm, rho, bx, bz, kgrad, c1, c2):
             rx = xi - x[j]
             rz = zi - z[j]
             r2 = rx * rx + rz * rz
-            c = _momentum_pair(rx, rz, r2, kgrad(r2, c1, c2), j, nf, ui, wi, ri, pi_r2, u, w, rho, p, m, h, c0, alpha, alpha_w, eta2)
+            c = _momentum_pair(rx=rx, rz=rz, r2=r2, g=kgrad(r2, c1, c2), j=j, nf=nf, ui=ui, wi=wi, ri=ri, pi_r2=pi_r2, u=u, w=w, rho=rho, p=p, m=m,
+                               h=h, c0=c0, alpha=alpha, alpha_w=alpha_w, eta2=eta2)  # fmt: skip
             fx -= c * rx
             fz -= c * rz
         if visc:  # a loop of its own, so that the inviscid pair loop above stays as it vectorises best
@@ -660,8 +871,9 @@ def excitation_at(tab, dt_tab, t):
 def _advance(a, nbr, nf, t, n_steps, dt, prm, ag_tab, av_tab, dt_tab, kgrad, kw):
     """``n_steps`` kick-drift-kick steps of ``dt`` [s] (see module docstring); on entry ``ax, az``
     hold the accelerations at ``t``. Returns the new time, the (possibly enlarged) neighbour
-    array, the number of neighbour builds and the number of times the no-penetration constraint
-    acted (:func:`_kick_drift_pass`). The neighbour lists are rebuilt on entry (the
+    array, the number of neighbour builds, the number of times the no-penetration constraint
+    acted (:func:`_kick_drift_pass`) and the status (``OK``, or ``NEIGHBOURS``: the neighbour table
+    would have grown past ``prm.max_neighbours``, and the block stopped). The neighbour lists are rebuilt on entry (the
     caller re-sorts the particles between blocks) and whenever a particle has moved ``skin / 2``.
 
     One step of ``dt = 0`` is the set-up: it moves nothing and leaves the state's pressures,
@@ -672,18 +884,22 @@ def _advance(a, nbr, nf, t, n_steps, dt, prm, ag_tab, av_tab, dt_tab, kgrad, kw)
     lim2 = 0.25 * prm.skin * prm.skin
     builds = 0
     hits = 0
+    status = OK
     _near_pass(a, nf, prm)  # the caller re-sorts the particles between blocks
     cur = a.rho
     nxt = a.rho_next
     swapped = False
     for k in range(n_steps):
         # the end-of-step half kick of the previous step and this step's half kick, then the drift
-        hits += _kick_drift_pass(a, nf, 0.5 * dt if k == 0 else dt, dt, prm.wall_gap)
+        hits += _kick_drift_pass(a, nf, prm, 0.5 * dt if k == 0 else dt, dt, prm.wall_gap)
         t_half = t + 0.5 * dt
         t = t + dt
         if k == 0 or prm.skin <= 0.0 or max_displacement2(a.x, a.z, a.xb, a.zb, nf) > lim2:
-            nbr = _neighbours(a, nbr, nf, prm)
+            nbr, ok = _neighbours(a, nbr, nf, prm)
             builds += 1
+            if not ok:
+                status = NEIGHBOURS
+                break
         bx = -interp(ag_tab, dt_tab, t_half)
         bz = -prm.g - interp(av_tab, dt_tab, t_half)
         out = cur if prm.summation else nxt  # summation reads no density: in place
@@ -700,7 +916,7 @@ def _advance(a, nbr, nf, t, n_steps, dt, prm, ag_tab, av_tab, dt_tab, kgrad, kw)
         rho = a.rho
         for i in range(rho.size):
             rho[i] = cur[i]
-    return t, nbr, builds, hits
+    return t, nbr, builds, hits, status
 
 
 # The entry points, one per kernel (only the kernel a run uses is compiled). The passes are
@@ -728,9 +944,10 @@ def advance(a, nbr, nf, t, n_steps, prm, ag_tab, av_tab, dt_tab):
 
 def prepare(a, nbr, nf, t, prm, ag_tab, av_tab, dt_tab):
     """Neighbour lists, pressures and accelerations at ``t`` (one step of ``dt = 0``): what
-    :func:`advance` expects on entry. Returns the neighbour array."""
+    :func:`advance` expects on entry. Returns the neighbour array and the status."""
     step = advance_wendland if prm.kind == WENDLAND else advance_cubic
-    return step(a, nbr, nf, t, 1, 0.0, prm, ag_tab, av_tab, dt_tab)[1]  # dt = 0: nothing moves
+    r = step(a, nbr, nf, t, 1, 0.0, prm, ag_tab, av_tab, dt_tab)  # dt = 0: nothing moves
+    return r[1], r[4]
 
 
 @nb.njit(cache=True, fastmath=True, error_model="numpy")

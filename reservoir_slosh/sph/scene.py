@@ -20,8 +20,19 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..errors import SolverError
 from ..geometry import Section, distance_to_polyline
+from ..polyline import max_deviation, simplify
 from .interrupt import uninterrupted
+
+#: the neighbour table may hold this many times the neighbours of a regular lattice (more: the
+#: particles have clumped, which a sound run never does; refused rather than grown without bound)
+NEIGHBOUR_CAP = 4.0
+
+
+def max_neighbours(radius: float, dx: float) -> int:
+    """The most neighbours within ``radius`` [m] a particle of spacing ``dx`` [m] may have (:data:`NEIGHBOUR_CAP`)."""
+    return int(NEIGHBOUR_CAP * math.pi * (radius / dx) ** 2) + 32
 
 
 @dataclass
@@ -38,6 +49,12 @@ class Particles:
     vol: np.ndarray = None  # particle volume [m^2] (per metre of section)
     p0: np.ndarray = None  # initial (hydrostatic) pressure [Pa]
     bed: np.ndarray = None  # (k, 2) the bed polyline the walls line, left to right (the no-penetration wall; None: none)
+    lid: tuple | None = None  # (z of its underside, x from, x to) [m] of a lid over the basin (part of the no-penetration wall)
+    id: np.ndarray = None  # each particle's number at creation (kept through reordering: mass is checked by counting them)
+
+    def __post_init__(self):
+        if self.id is None:
+            self.id = np.arange(self.x.size, dtype=np.int64)
 
     def init_density(self, rho0: float, B: float, gamma: float = 7.0) -> None:
         """Densities from the initial pressures for the run's equation of state; masses = rho x volume."""
@@ -53,7 +70,7 @@ class Particles:
         return int(self.x.size)
 
     def reorder(self, idx) -> None:
-        for k in ("x", "z", "u", "w", "rho", "p", "m", "is_wall", "vol", "p0"):
+        for k in ("x", "z", "u", "w", "rho", "p", "m", "is_wall", "vol", "p0", "id"):
             v = getattr(self, k)
             if v is not None:
                 setattr(self, k, np.ascontiguousarray(v[idx]))
@@ -112,7 +129,7 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
     """
     cl, cr = (crest, crest) if np.isscalar(crest) else crest
     wet = section.wet_polygon()
-    bed = crest_bed(section, (cl, cr), platform)
+    bed = crest_bed(section, (cl, cr), platform, BED_TOLERANCE * dx)
     xl, xr = wet[:, 0].min(), wet[:, 0].max()
     zb = wet[:, 1].min()
     nx = int(math.ceil((xr - xl) / dx))
@@ -125,12 +142,14 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
         keep &= px < fluid_x_max
     px, pz = px[keep], pz[keep]
     extra = []
+    lid_wall = None
     if lid is not None:
         xa, xb = _bank_x_at(bed, lid)
         nl = int(math.ceil((xb - xa) / dx)) + 2 * layers
         xs = xa - layers * dx + (np.arange(nl) + 0.5) * dx
         for k in range(layers):
             extra.append(np.column_stack([xs, np.full(nl, lid + (k + 0.5) * dx)]))
+        lid_wall = (float(lid), float(xs[0] - 0.5 * dx), float(xs[-1] + 0.5 * dx))
     wx, wz = _wall_points(bed, dx, layers, extra)
     vol = np.full(px.size, dx * dx)
     if packed and fluid_x_max is None:
@@ -152,7 +171,7 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
     vol_all = np.concatenate([vol, np.full(nw, dx * dx)])
     p0 = np.concatenate([ph, np.zeros(nw)])
     n = x.size
-    P = Particles(x, z, np.zeros(n), np.zeros(n), np.full(n, rho0), np.zeros(n), rho0 * vol_all, is_wall, dx, vol_all, p0, bed)
+    P = Particles(x, z, np.zeros(n), np.zeros(n), np.full(n, rho0), np.zeros(n), rho0 * vol_all, is_wall, dx, vol_all, p0, bed, lid_wall)
     return P if eta0 is None else impose_surface(P, eta0, rho0, g)
 
 
@@ -171,7 +190,8 @@ def impose_surface(P: Particles, eta0, rho0: float = 1000.0, g: float = 9.81) ->
     vol_all[f] = vol * fac
     p0[f] = rho0 * g * (e - z[f])
     n = P.n
-    return Particles(P.x.copy(), z, np.zeros(n), np.zeros(n), np.full(n, rho0), np.zeros(n), rho0 * vol_all, P.is_wall.copy(), P.dx, vol_all, p0, P.bed)
+    return Particles(P.x.copy(), z, np.zeros(n), np.zeros(n), np.full(n, rho0), np.zeros(n), rho0 * vol_all, P.is_wall.copy(), P.dx, vol_all, p0, P.bed,
+                     P.lid, P.id.copy())  # fmt: skip
 
 
 def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iterations: int = 1000, threads="auto"):
@@ -203,6 +223,7 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
     bufs = [np.empty(n, np.int64), np.empty(nx * nz, np.int64), np.empty(nx * nz, np.int64), np.empty(n, np.int64), np.empty(nx * nz, np.int64)]
     nnb = np.empty(n, np.int64)
     nbr = np.empty((n, int(1.5 * math.pi * (2 * h / dx) ** 2) + 16), np.int32)
+    cap = max_neighbours(2 * h, dx)
     ax, az = np.zeros(n), np.zeros(n)
     policy = Policy(configured(threads), n)  # the same thread policy as a run (sph.threads)
     for _ in range(iterations):
@@ -210,8 +231,11 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
         t0 = time.perf_counter()
         with uninterrupted():
             set_numba_threads(policy.threads if par else 1)
-            nbr = K.neighbours(x, z, nf, x0, z0, cell, nx, nz, 2 * h, *bufs, nbr, nnb)
-            K.zeroth_moment_gradient(x, z, nf, nbr, nnb, h, dx * dx, ax, az)
+            nbr, ok = K.neighbours(x, z, nf, x0, z0, cell, nx, nz, 2 * h, *bufs, nbr, nnb, cap)
+            if ok:
+                K.zeroth_moment_gradient(x, z, nf, nbr, nnb, h, dx * dx, ax, az)
+        if not ok:
+            raise SolverError(f"particle packing failed: a particle has more than {cap} neighbours (the particles clumped); please report it")
         policy.record(par, time.perf_counter() - t0, 1)
         a = np.hypot(ax[:nf], az[:nf])
         step = np.minimum(0.02 * dx, 0.1 * dx * dx * a) / np.maximum(a, 1e-300)
@@ -227,10 +251,15 @@ def _min_dist(px, pz, qx, qz):
     return d
 
 
-def crest_bed(section: Section, crest, platform=(0.0, 0.0)) -> np.ndarray:
+def crest_bed(section: Section, crest, platform=(0.0, 0.0), tolerance: float = 0.0) -> np.ndarray:
     """The bed polyline with the banks extended up to ``crest = (left, right)`` [m] and a
-    horizontal crest platform of width ``platform = (left, right)`` [m] outside each bank top."""
+    horizontal crest platform of width ``platform = (left, right)`` [m] outside each bank top.
+    ``tolerance`` [m]: the section's bed simplified first (Ramer-Douglas-Peucker: no dropped point
+    farther than this from the bed kept; the SPH models a surveyed profile within
+    :data:`BED_TOLERANCE` particle spacings, :func:`modelled_bed`)."""
     bed = section.bed.copy()
+    if tolerance > 0:
+        bed = bed[simplify(bed, tolerance)]
     for (end, nb), c in zip(((0, 1), (-1, -2)), crest):
         a, b = bed[nb], bed[end]
         if b[1] < c:
@@ -242,6 +271,19 @@ def crest_bed(section: Section, crest, platform=(0.0, 0.0)) -> np.ndarray:
     if platform[1] > 0:
         pts.append(np.array([[bed[-1, 0] + platform[1], bed[-1, 1]]]))
     return np.vstack(pts)
+
+
+#: an SPH run follows a surveyed bed within this many particle spacings: finer detail is below
+#: what the particles resolve (their wall layers are a spacing apart), and every bed segment
+#: costs the watertight wall (kernels.bed_index) and the wall particles
+BED_TOLERANCE = 0.02
+
+
+def modelled_bed(section: Section, dx: float) -> tuple[int, int, float]:
+    """How an SPH run of spacing ``dx`` [m] models the section's bed: (points of the bed, points
+    kept, the largest distance [m] of a dropped point from the kept bed)."""
+    kept = simplify(section.bed, BED_TOLERANCE * dx)
+    return len(section.bed), len(kept), max_deviation(section.bed, kept)
 
 
 def _bank_x_at(bed, zl):

@@ -76,6 +76,25 @@ def paper_settings(**over) -> "Settings":
     return Settings(**base)
 
 
+#: the viscous limit of the time step, ``dt <= VISCOUS_DT h^2 / nu`` (Morris et al. 1997, eq. 23)
+VISCOUS_DT = 0.125
+
+
+def time_step(h, c0, cfl: float, g: float = 9.81, viscosity: float = 0.0, dt: float = 0.0):
+    """The engine's time step [s] for smoothing length ``h`` [m] (arrays work): the acoustic CFL
+    limit ``cfl h / c0`` (or a given ``dt``), at most the body-force limit ``0.25 sqrt(h / g)``
+    and, with a laminar ``viscosity`` [m^2/s], the viscous limit ``0.125 h^2 / nu``."""
+    import numpy as np
+
+    h = np.asarray(h, float)
+    dt = np.full(h.shape, dt) if dt > 0 else cfl * h / c0
+    if g > 0:
+        dt = np.minimum(dt, 0.25 * np.sqrt(h / g))
+    if viscosity > 0:
+        dt = np.minimum(dt, VISCOUS_DT * h * h / viscosity)
+    return float(dt) if dt.ndim == 0 else dt
+
+
 def auto_c0(depth: float, extra_speed: float = 0.0, g: float = 9.81) -> float:
     """Speed of sound: 10 x the larger of sqrt(2 g depth) and any expected flow speed [m/s]."""
     return 10.0 * max(math.sqrt(2.0 * g * depth), extra_speed)

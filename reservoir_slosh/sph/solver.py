@@ -20,8 +20,9 @@ from ..errors import InputError, SolverError
 from ..motion.synthetic import harmonic_acceleration
 from . import kernels as K
 from .interrupt import uninterrupted
-from .scene import Particles
-from .settings import Settings, auto_c0, paper_settings
+from .scene import NEIGHBOUR_CAP as K_NEIGHBOUR_CAP
+from .scene import Particles, max_neighbours
+from .settings import Settings, auto_c0, paper_settings, time_step
 from .threads import Policy, configured, set_numba_threads
 
 __all__ = ["Excitation", "RunResult", "Settings", "Simulation", "paper_settings", "run"]
@@ -87,10 +88,12 @@ class Simulation:
 
     ``sinks = (x_left, x_right)``: fluid particles that pass beyond these abscissae
     (outside the crests: the overflow zone) are removed between blocks and their mass and
-    volume are counted as overflow on that side. Without ``sinks``, a run with a bed puts them
-    at the bed polyline's two ends (the wall tops): water that goes over a wall has left the
-    basin (it would otherwise fall behind the wall, on the wrong side of the bed), and a flag
-    says how much. Walls are fixed in the tank frame.
+    volume are counted as overflow on that side; within the block they fall freely (the wall
+    constraint leaves them alone). Without ``sinks``, a run with a bed puts them at the bed
+    polyline's two ends (the wall tops): water that goes over a wall has left the basin (it
+    would otherwise fall behind the wall, on the wrong side of the bed), and a flag says how
+    much; sinks given beyond the bed's ends are brought in to them, for the same reason. Walls
+    are fixed in the tank frame.
     """
 
     def __init__(self, P: Particles, settings: Settings, excitation: "Excitation", depth: float = 1.0,
@@ -109,9 +112,7 @@ class Simulation:
         self.B = s.rho0 * c0 * c0 / s.gamma
         if P.p0 is not None:
             P.init_density(s.rho0, self.B, s.gamma)
-        dt = s.dt if s.dt > 0 else s.cfl * h / c0
-        if s.g > 0:
-            dt = min(dt, 0.25 * math.sqrt(h / s.g))  # force criterion
+        dt = time_step(h, c0, s.cfl, s.g, s.viscosity, s.dt)
         self.dt = dt
         self.skin = s.skin_factor * h
         bed = np.zeros((0, 2)) if P.bed is None else np.asarray(P.bed, float)
@@ -119,6 +120,8 @@ class Simulation:
         self.wall_top_sinks = sinks is None and bed.shape[0] > 1  # sinks at the wall tops, not an overflow zone the caller built
         if self.wall_top_sinks:
             self.sinks = (float(bed[0, 0]), float(bed[-1, 0]))
+        elif sinks is not None and bed.shape[0] > 1:  # beyond the bed's ends there is no wall: the water there has left the basin
+            self.sinks = (max(float(sinks[0]), float(bed[0, 0])), min(float(sinks[1]), float(bed[-1, 0])))
         self.wall_gap = s.wall_gap * dx if bed.shape[0] > 1 else 0.0  # [m] (kernels._kick_drift_pass)
         self.wall_hits = 0  # times the no-penetration constraint put a particle back
         self.min_bed_distance = math.inf  # the smallest distance of a fluid particle to the bed seen after a block [m]
@@ -131,15 +134,28 @@ class Simulation:
         self.nx = int((self.x1 - self.x0) / cell) + 1
         self.nz = int((z1 - self.z0) / cell) + 1
         self.p_min = s.p_min_factor * self.B
-        self.params = K.Params(h, self.kind, c0, s.rho0, self.B, s.gamma, s.alpha, s.alpha_w, s.delta, self.p_min, self.wall_gap, s.g, dt,
-                               self.skin, s.scheme == "paper", self.x0, self.z0, cell, self.nx, self.nz, float(s.viscosity), bool(s.no_slip))  # fmt: skip
+        # the bed's segment index over the domain (kernels.bed_index), its reach that of the near test (kernels._near_pass)
+        (self.seg_start, self.seg_list, self.col_start, self.col_list), grid = K.bed_index(self.bed_x, self.bed_z, self.wall_gap + self.skin + h, self.x0, self.z0,
+                                                                           self.x1, z1)  # fmt: skip
+        lid = P.lid if (P.lid is not None and self.wall_gap > 0.0) else (K.FAR, 0.0, 0.0)
+        self.max_neighbours = max_neighbours(2.0 * h + self.skin, dx)
+        self.params = K.Params(
+            h=h, kind=self.kind, c0=c0, rho0=s.rho0, B=self.B, gamma=s.gamma, alpha=s.alpha, alpha_w=s.alpha_w, delta=s.delta, p_min=self.p_min,
+            wall_gap=self.wall_gap, g=s.g, dt=dt, skin=self.skin, summation=s.scheme == "paper", x0=self.x0, z0=self.z0, cell=cell, nx=self.nx,
+            nz=self.nz, nu=float(s.viscosity), no_slip=bool(s.no_slip), max_neighbours=self.max_neighbours, sg_x0=grid[0], sg_z0=grid[1],
+            sg_cell=grid[2], sg_nx=grid[3], sg_nz=grid[4], lid_z=float(lid[0]), lid_x0=float(lid[1]), lid_x1=float(lid[2]),
+            sink_x0=-K.FAR if self.sinks is None else self.sinks[0], sink_x1=K.FAR if self.sinks is None else self.sinks[1],
+        )  # fmt: skip
         self.t = 0.0
         self.step = 0
         self.builds = 0
         self.max_var = 0.0
         self.overflow_mass = np.zeros(2)  # kg/m removed on the left / right
+        self.removed_ids = np.zeros(0, np.int64)  # the particles the sinks removed (Particles.id)
         self.wall_time_s = 0.0
         self.mass0 = float(np.sum(P.m[~P.is_wall]))
+        self.fluid_ids0 = np.sort(P.id[~P.is_wall])  # for the independent count of particle_account()
+        self.mass_of = dict(zip(P.id[~P.is_wall].tolist(), P.m[~P.is_wall].tolist()))  # each fluid particle's mass at the start [kg/m]
         self.threads = Policy(configured(s.threads if threads is None else threads), P.n)
         self._fluid_first()
         self._allocate()
@@ -184,15 +200,19 @@ class Simulation:
 
     def arrays(self) -> K.Arrays:
         P = self.P
-        return K.Arrays(P.x, P.z, P.u, P.w, P.rho, self.rho_next, P.p, P.m, self.ax, self.az, self.xb, self.zb, self.nnb,
-                        self.c_order, self.c_start, self.c_end, self.c_cid, self.c_count, self.bed_x, self.bed_z, self.near)  # fmt: skip
+        return K.Arrays(
+            x=P.x, z=P.z, u=P.u, w=P.w, rho=P.rho, rho_next=self.rho_next, p=P.p, m=P.m, ax=self.ax, az=self.az, xb=self.xb, zb=self.zb, nnb=self.nnb,
+            c_order=self.c_order, c_start=self.c_start, c_end=self.c_end, c_cid=self.c_cid, c_count=self.c_count, bed_x=self.bed_x, bed_z=self.bed_z,
+            seg_start=self.seg_start, seg_list=self.seg_list, col_start=self.col_start, col_list=self.col_list, near=self.near,
+        )  # fmt: skip
 
     def _initial_accelerations(self) -> None:
         """Pressures and accelerations at the current time (``advance`` expects them on entry)."""
         ex = self.excitation
         with uninterrupted():
             set_numba_threads(self.threads.threads if self.threads.parallel else 1)
-            self.nbr = K.prepare(self.arrays(), self.nbr, self.nf, self.t, self.params, ex.ag, ex.av, ex.dt)
+            self.nbr, status = K.prepare(self.arrays(), self.nbr, self.nf, self.t, self.params, ex.ag, ex.av, ex.dt)
+        self._status(status)
 
     # ------------------------------------------------------------------ stepping
     def advance(self, n_steps: int) -> None:
@@ -202,7 +222,8 @@ class Simulation:
             parallel = self.threads.variant()
             set_numba_threads(self.threads.threads if parallel else 1)
             ex = self.excitation
-            self.t, self.nbr, nb_, hits = K.advance(self.arrays(), self.nbr, self.nf, self.t, n_steps, self.params, ex.ag, ex.av, ex.dt)
+            self.t, self.nbr, nb_, hits, status = K.advance(self.arrays(), self.nbr, self.nf, self.t, n_steps, self.params, ex.ag, ex.av, ex.dt)
+            self._status(status)
             t_block = time.perf_counter() - t_wall
             self.builds += nb_
             self.wall_hits += hits
@@ -214,6 +235,12 @@ class Simulation:
                 self._allocate()
             self.threads.record(parallel, t_block, n_steps)
             self.wall_time_s += time.perf_counter() - t_wall
+
+    def _status(self, status: int) -> None:
+        if status == K.NEIGHBOURS:
+            raise SolverError(f"SPH blow-up at t = {self.t:.4g} s: a particle has more than {self.max_neighbours} neighbours (about "
+                              f"{K_NEIGHBOUR_CAP:g} times a regular arrangement's: the particles clumped); reduce the time step (cfl) or raise the speed "
+                              "of sound")  # fmt: skip
 
     def run_steps(self, n_steps: int, on_block=None, block: int | None = None) -> None:
         """The time loop: advance until ``self.step == n_steps`` in blocks of ``block`` steps
@@ -234,6 +261,7 @@ class Simulation:
             return False
         for k, sel in enumerate((out_l, out_r)):
             self.overflow_mass[k] += float(P.m[sel].sum())
+        self.removed_ids = np.concatenate([self.removed_ids, P.id[out_l | out_r]])
         keep = ~(out_l | out_r)
         self.P.reorder(np.flatnonzero(keep))  # the fluid stays first
         self.ax, self.az, self.nnb = self.ax[keep], self.az[keep], self.nnb[keep]
@@ -268,13 +296,19 @@ class Simulation:
                 f"raise the speed of sound (c0 = {c0:.3g} m/s) or reduce the time step"
             )
         if self.bed_x.size > 1:
-            d = K.bed_distances(P.x[: self.nf], P.z[: self.nf], self.bed_x, self.bed_z)
+            d = K.bed_distances(P.x[: self.nf], P.z[: self.nf], self.arrays(), self.params)
             k = int(np.argmin(d)) if d.size else 0
             if d.size and d[k] < self.min_bed_distance:
                 self.min_bed_distance = float(d[k])
             if self.wall_gap > 0.0 and d.size and d[k] < 0.0:  # the constraint makes this impossible: a defect, never a result
+                depth = f"{-d[k] / P.dx:.2f} dx" if d[k] > -0.5 * K.FAR else "far"
                 raise SolverError(f"SPH defect at t = {t:.4g} s: a particle crossed the bed at x = {P.x[k]:.4g} m, z = {P.z[k]:.4g} m "
-                                  f"({-d[k] / P.dx:.2f} dx inside) although the wall constraint is on; please report it")  # fmt: skip
+                                  f"({depth} inside) although the wall constraint is on; please report it")  # fmt: skip
+        lid = self.params.lid_z
+        if self.wall_gap > 0.0 and lid < K.FAR:
+            under = (P.x[: self.nf] >= self.params.lid_x0) & (P.x[: self.nf] <= self.params.lid_x1)
+            if np.any(P.z[: self.nf][under] > lid):
+                raise SolverError(f"SPH defect at t = {t:.4g} s: a particle went through the lid although the wall constraint is on; please report it")
         if P.x.min() < self.x0 or P.x.max() > self.x1 or P.z.min() < self.z0:
             raise SolverError(f"SPH blow-up at t = {t:.4g} s: particles left the domain (through a wall); reduce the time step or check the wall layers")  # fmt: skip
         ke, em = _energies(P, s.g)  # mechanical energy (no compression part)
@@ -321,6 +355,25 @@ class Simulation:
         self.e_free = None
         return steps
 
+    def particle_account(self) -> dict:
+        """Mass conservation by an independent count (not the run's own bookkeeping): every fluid
+        particle of the start is either in the basin or among those the sinks removed, exactly once;
+        the mass of each group from each particle's own mass at the start, against what the run
+        holds (the fluid's mass now) and counted (the overflow). ``lost`` and ``duplicated`` are
+        particle counts; the ``*_error_kg_per_m`` are differences [kg/m]."""
+        basin = self.P.id[~self.P.is_wall]
+        seen = np.concatenate([basin, self.removed_ids])
+        ids, counts = np.unique(seen, return_counts=True)
+        m_basin = float(sum(self.mass_of.get(int(i), 0.0) for i in basin))
+        m_removed = float(sum(self.mass_of.get(int(i), 0.0) for i in self.removed_ids))
+        return {
+            "initial": int(self.fluid_ids0.size), "in_basin": int(basin.size), "removed": int(self.removed_ids.size),
+            "lost": int(np.setdiff1d(self.fluid_ids0, ids).size), "duplicated": int((counts > 1).sum()),
+            "unknown": int(np.setdiff1d(ids, self.fluid_ids0).size),
+            "basin_mass_error_kg_per_m": float(np.sum(self.P.m[~self.P.is_wall])) - m_basin,
+            "overflow_mass_error_kg_per_m": float(self.overflow_mass.sum()) - m_removed,
+        }  # fmt: skip
+
     def wall_report(self) -> dict:
         """The no-penetration wall of the run: its gap [m], how many times it put a particle back,
         and the smallest distance of a fluid particle to the bed after any block [m] (never below
@@ -339,7 +392,7 @@ class Simulation:
         return out
 
     # ------------------------------------------------------------------ checkpoints
-    _STATE = ("x", "z", "u", "w", "rho", "p", "m", "is_wall", "vol")
+    _STATE = ("x", "z", "u", "w", "rho", "p", "m", "is_wall", "vol", "id")
 
     def save(self, path) -> None:
         """Write the full state to ``path`` (.npz), atomically."""
@@ -347,7 +400,8 @@ class Simulation:
 
         P = self.P
         arrays = {k: getattr(P, k) for k in self._STATE if getattr(P, k) is not None}
-        arrays.update(ax=self.ax, az=self.az, overflow_mass=self.overflow_mass)
+        arrays.update(ax=self.ax, az=self.az, overflow_mass=self.overflow_mass, removed_ids=self.removed_ids, fluid_ids0=self.fluid_ids0,
+                      fluid_mass0=np.array([self.mass_of[int(i)] for i in self.fluid_ids0]))  # fmt: skip
         scalars = np.array([self.t, self.step, self.builds, self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0, P.dx, self.wall_hits])
         tmp = str(path) + ".tmp.npz"
         np.savez(tmp, scalars=scalars, **arrays)
@@ -363,6 +417,10 @@ class Simulation:
         P.p0 = None
         self.ax, self.az = d["ax"].copy(), d["az"].copy()
         self.overflow_mass = d["overflow_mass"].copy()
+        self.removed_ids = d["removed_ids"].copy() if "removed_ids" in d else np.zeros(0, np.int64)
+        if "fluid_ids0" in d:
+            self.fluid_ids0 = d["fluid_ids0"].copy()
+            self.mass_of = dict(zip(self.fluid_ids0.tolist(), d["fluid_mass0"].tolist()))
         sc = d["scalars"]
         self.t, self.step, self.builds = float(sc[0]), int(sc[1]), int(sc[2])
         self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0 = map(float, sc[3:8])

@@ -35,8 +35,9 @@ import numpy as np
 
 from ..config import SCHEMA
 from ..errors import InputError
-from ..sph.scene import crest_bed
+from ..sph.scene import BED_TOLERANCE, crest_bed, modelled_bed
 from ..sph.settings import from_block, settings_warnings
+from ..sph.settings import time_step as sph_time_step
 
 #: the cost model of a Tier 2 run (:func:`run_cost_s`), from benchmarks/tier2_tameike.py (docs/tier2.md holds the numbers):
 EXPECTED_PPS = 2.5e6  # particle-steps/s of the SPH loop on one thread of the 2-core machine (more with two, idle)
@@ -78,6 +79,9 @@ class Plan:
     warnings: list = field(default_factory=list)
     memory_estimate_gb: float = 0.0
     disk_estimate_gb: float = 0.0
+    bed_points: int = 0  # points of the section's bed (a surveyed profile's)
+    bed_points_modelled: int = 0  # the points the SPH bed keeps (sph.scene.modelled_bed)
+    bed_tolerance_m: float = 0.0  # the largest distance of a dropped point from the modelled bed [m]
 
     def cost(self):
         """The run's :class:`~reservoir_slosh.limits.CostEstimate` (what the cost guard compares)."""
@@ -124,11 +128,10 @@ def spacing(depth: float, freeboard_min: float, t2: dict, overflow: bool = False
     return dx, rule, warnings
 
 
-def time_step(dx, c0, cfl: float, h_factor: float, g: float = 9.81):
-    """The engine's time step [s]: ``cfl h / c0`` with ``h = h_factor dx``, and at most
-    ``0.25 sqrt(h / g)`` (``sph.solver.Simulation``); works on arrays."""
-    hh = h_factor * np.asarray(dx, float)
-    return np.minimum(cfl * hh / c0, 0.25 * np.sqrt(hh / g))
+def time_step(dx, c0, cfl: float, h_factor: float, g: float = 9.81, viscosity: float = 0.0):
+    """The engine's time step [s] for spacing ``dx`` (:func:`reservoir_slosh.sph.settings.time_step`
+    with ``h = h_factor dx``: the acoustic, body-force and viscous limits); works on arrays."""
+    return sph_time_step(h_factor * np.asarray(dx, float), c0, cfl, g, viscosity)
 
 
 def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g: float = 9.81, wave_height=None):
@@ -138,7 +141,7 @@ def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g:
     (the surface width times the depth: an upper bound on the wet area) and ``WALL_FACTOR``
     times that in all; ``c0`` by :func:`sound_speed`; the default CFL and ``h_factor``;
     ``SETTLE_PERIODS`` T_1 of settling + the record + ``TAIL_PERIODS`` T_1; the cost model of
-    :func:`run_cost_s`. ``wave_height`` [m] (Tier 1's): where it reaches half the freeboard the
+    :func:`run_cost_s` with the watertight wall's (:func:`wall_constraint_particles`). ``wave_height`` [m] (Tier 1's): where it reaches half the freeboard the
     plan builds an overflow zone and resolves the freeboard finer (:func:`spacing`)."""
     t2 = {k: f.default for k, f in SCHEMA["tier2"].sub.items()}
     h = np.asarray(depth, float)
@@ -151,7 +154,9 @@ def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g:
     steps = (np.asarray(record_s, float) + (SETTLE_PERIODS + TAIL_PERIODS) * np.asarray(period_s, float)) / time_step(
         dx, sound_speed(h, f, g), t2["cfl"], t2["h_factor"], g
     )
-    return run_cost_s(WALL_FACTOR * np.asarray(surface_width, float) * h / dx**2, steps)
+    W = np.asarray(surface_width, float)
+    bed = W + 2.0 * (h + f)  # the bed to the crests, at most (banks steeper than 1:1 are shorter)
+    return run_cost_s(WALL_FACTOR * W * h / dx**2 + wall_constraint_particles(bed, 3, dx, t2["h_factor"], t2["wall_gap"]), steps)
 
 
 #: memory of an SPH run: the engine's arrays, cell lists and neighbour work space per particle (fluid
@@ -172,6 +177,24 @@ def sph_cost(particles: float, steps: float, snapshots: float = 0.0, work: str =
         work, f"about {particles:,.0f} particles over {steps:,.0f} steps", SPH_BASE_GB + SPH_BYTES_PER_PARTICLE * particles / 1e9,
         float(run_cost_s(particles, steps)), SNAPSHOT_BYTES_PER_PARTICLE * particles * snapshots / 1e9,
     )  # fmt: skip
+
+
+#: the watertight wall's cost (kernels._bed_distance through kernels.bed_index): each step, every fluid
+#: particle within its reach of the bed tests the segments its cell lists, each test this fraction of
+#: a particle-step (5.4 ns against 313 ns, benchmarks/sph_throughput.py --bowl with the bed unsimplified)
+WALL_SEGMENT_COST = 0.017
+
+
+def wall_constraint_particles(bed_length_m, segments, dx, h_factor: float = 2.0, wall_gap: float = 0.25):
+    """The watertight wall's cost as extra particles of the cost model (arrays work): the fluid
+    within its reach ``(wall_gap + 1.1 h_factor) dx`` of a bed of ``bed_length_m`` [m] in
+    ``segments`` segments, times the segments a query tests (``1 + 3 reach / segment length``:
+    the segments within 1.5 cell diagonals), times :data:`WALL_SEGMENT_COST`."""
+    dx = np.asarray(dx, float)
+    reach = (wall_gap + 1.1 * h_factor) * dx
+    seg_len = np.asarray(bed_length_m, float) / np.maximum(np.asarray(segments, float), 1.0)
+    near = np.asarray(bed_length_m, float) / dx * reach / dx
+    return WALL_SEGMENT_COST * near * (1.0 + 3.0 * reach / seg_len)
 
 
 def run_cost_s(particles, steps):
@@ -220,6 +243,9 @@ def make_plan(cfg: dict, tier1, record_duration_s: float) -> Plan:
     platform = tuple(cw if z else 0.0 for z in zone)
     bed = crest_bed(section, crest, platform)
     sinks = (float(bed[0, 0]), float(bed[-1, 0]))
+    n_bed, n_kept, bed_dev = modelled_bed(section, dx)
+    modelled = crest_bed(section, crest, platform, BED_TOLERANCE * dx)
+    bed_length = float(np.hypot(*np.diff(modelled, axis=0).T).sum())
     W = section.surface_width
     xc = 0.5 * (section.x_left + section.x_right)
     stations = [section.x_left + 0.1 * W, xc, section.x_right - 0.1 * W]
@@ -232,10 +258,11 @@ def make_plan(cfg: dict, tier1, record_duration_s: float) -> Plan:
     c0 = t2["c0"] or float(sound_speed(h, max(fb), g))
     st = from_block(t2, c0)
     settings = st.to_block()
-    dt = float(time_step(dx, c0, st.cfl, st.h_factor, g))
+    dt = float(time_step(dx, c0, st.cfl, st.h_factor, g, st.viscosity))
     n_fluid = max(1, round(section.area / dx**2))  # the packed particles fill the wet area (sph.scene.build_particles)
     steps = int(math.ceil((duration + settle) / dt))
-    cost = sph_cost(WALL_FACTOR * n_fluid, steps, (duration + settle) / snap + 1.0, "the Tier 2 SPH run")
+    wall = float(wall_constraint_particles(bed_length, len(modelled) - 1, dx, st.h_factor, st.wall_gap))
+    cost = sph_cost(WALL_FACTOR * n_fluid + wall, steps, (duration + settle) / snap + 1.0, "the Tier 2 SPH run")
     lid = res.get("lid_height")
     warnings += settings_warnings(st, h)
     return Plan(
@@ -244,7 +271,8 @@ def make_plan(cfg: dict, tier1, record_duration_s: float) -> Plan:
         crest_m=crest, crest_width_m=cw, overflow_zone=zone, sinks_x_m=sinks, lid_height_m=lid, stations_x_m=stations,
         snapshot_interval_s=snap, checkpoint_interval_s=t2["checkpoint_interval_s"], settings=settings, c0_m_s=c0, dt_s=dt,
         fluid_particles_estimate=n_fluid, steps_estimate=steps, wall_time_estimate_s=cost.time_s, pond_length_m=res.get("length"),
-        warnings=warnings, memory_estimate_gb=cost.memory_gb, disk_estimate_gb=cost.disk_gb,
+        warnings=warnings, memory_estimate_gb=cost.memory_gb, disk_estimate_gb=cost.disk_gb, bed_points=n_bed, bed_points_modelled=n_kept,
+        bed_tolerance_m=bed_dev,
     )  # fmt: skip
 
 

@@ -23,7 +23,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..geometry import distance_to_polyline
-from ..sph.scene import crest_bed
+from ..sph.scene import BED_TOLERANCE, crest_bed
 
 NEIGHBOUR_RADIUS = 1.6  # x dx: "attached" water
 MIN_NEIGHBOURS = 2
@@ -54,7 +54,7 @@ class ProbeGeometry:
     def from_plan(section, plan, still) -> "ProbeGeometry":
         """Probe geometry of a plan; ``still`` is the initial (still-water) particle state,
         whose measure is the zero of every elevation."""
-        bed = crest_bed(section, plan.crest_m)
+        bed = crest_bed(section, plan.crest_m, tolerance=BED_TOLERANCE * plan.spacing_m)  # the bed the run models (sph.scene)
         k = int(np.argmin(bed[:, 1]))
         g = ProbeGeometry(
             plan.spacing_m, (bed[: k + 1][::-1].copy(), bed[k:].copy()), (float(bed[0, 0]), float(bed[-1, 0])),
@@ -62,12 +62,31 @@ class ProbeGeometry:
         )  # fmt: skip
         rho = np.full(still.n, 1000.0)
         m0 = measure(still.x, still.z, rho, rho * still.vol, np.zeros(still.n), still.is_wall, g)
-        g.still_runup = (m0["runup_left_m"], m0["runup_right_m"])
-        g.still_column = m0["_column"]
+        g.still_runup = (m0.runup_left_m, m0.runup_right_m)
+        g.still_column = m0.column_m
         return g
 
 
-def measure(x, z, rho, m, p, is_wall, geom: ProbeGeometry) -> dict:
+@dataclass(frozen=True)
+class Measurement:
+    """The probes on one particle state (elevations [m] above still water, as the module docstring)."""
+
+    runup_left_m: float
+    runup_right_m: float
+    exceedance_left_m: float
+    exceedance_right_m: float
+    fluid_mass_kg_per_m: float
+    column_m: np.ndarray  # (stations,) water-column heights [m], the zero of eta_m on the still state
+    eta_m: tuple  # free-surface elevation at each station [m]
+    lid_pressure_pa: float | None = None  # with a lid: the largest pressure on its first layer [Pa]
+
+    def row(self, t: float) -> list:
+        """One probes.csv row at time ``t`` [s]: the fixed columns, the stations, the lid pressure if any."""
+        r = [t, self.runup_left_m, self.runup_right_m, self.exceedance_left_m, self.exceedance_right_m, self.fluid_mass_kg_per_m, *self.eta_m]
+        return r + ([self.lid_pressure_pa] if self.lid_pressure_pa is not None else [])
+
+
+def measure(x, z, rho, m, p, is_wall, geom: ProbeGeometry) -> Measurement:
     """All probes on one particle state (arrays as in :class:`~reservoir_slosh.sph.scene.Particles`)."""
     from scipy.spatial import cKDTree
 
@@ -97,13 +116,13 @@ def measure(x, z, rho, m, p, is_wall, geom: ProbeGeometry) -> dict:
         exc = max((ru - crest) if np.isfinite(ru) else -np.inf, on_crest)
         out[f"exceedance_{side}_m"] = float(exc) if np.isfinite(exc) else float(-crest)
     col = K.column_height(x, z, rho, m, np.asarray(is_wall, bool), geom.stations_x, COLUMN_HW * dx)
-    out["_column"] = col
     base = geom.still_column if geom.still_column is not None else np.zeros_like(col)
-    out["eta_m"] = (col - base).tolist()
+    lid_p = None
     if geom.lid_height is not None:
         lid = np.asarray(is_wall, bool) & (np.abs(z - (geom.lid_height + 0.5 * dx)) < 0.25 * dx)
-        out["lid_pressure_pa"] = float(p[lid].max()) if lid.any() else 0.0
-    return out
+        lid_p = float(p[lid].max()) if lid.any() else 0.0
+    return Measurement(out["runup_left_m"], out["runup_right_m"], out["exceedance_left_m"], out["exceedance_right_m"], out["fluid_mass_kg_per_m"],
+                       col, tuple((col - base).tolist()), lid_p)  # fmt: skip
 
 
 COLUMNS = ("time_s", "runup_left_m", "runup_right_m", "exceedance_left_m", "exceedance_right_m", "fluid_mass_kg_per_m")
@@ -113,14 +132,6 @@ ETA_FIRST = len(COLUMNS)  # the station elevations follow the fixed columns
 def col(name: str) -> int:
     """Index of a fixed column of a probes row (``COLUMNS``)."""
     return COLUMNS.index(name)
-
-
-def row(t: float, meas: dict, lid: bool) -> list:
-    """One probes.csv row: the fixed columns, the stations, the lid pressure if any."""
-    r = [t] + [meas[c] for c in COLUMNS[1:]] + list(meas["eta_m"])
-    if lid:
-        r.append(meas["lid_pressure_pa"])
-    return r
 
 
 def header(stations_x, lid: bool) -> list:

@@ -133,7 +133,7 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
         rows = np.load(out / "checkpoint_probes.npy").tolist()
         n_snap = len(list((out / "snapshots").glob("*.npz")))
     else:
-        rows.append(PR.row(0.0, _measure(sim, geom), lid))
+        rows.append(_measure(sim, geom).row(0.0))
         _snapshot(sim, out, 0)
         n_snap = 1
         _checkpoint(sim, rows, out)  # from here on a Ctrl-C leaves a run that --resume continues
@@ -142,7 +142,7 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
 
     def on_block(sim):
         nonlocal n_snap, last_ckpt
-        rows.append(PR.row(sim.t, _measure(sim, geom), lid))
+        rows.append(_measure(sim, geom).row(sim.t))
         if sim.t >= n_snap * plan.snapshot_interval_s - 0.5 * sim.dt:
             _snapshot(sim, out, n_snap)
             n_snap += 1
@@ -213,7 +213,7 @@ def load_plan(out: Path) -> Plan:
     return Plan.from_dict(json.loads((out / "plan.json").read_text(encoding="utf-8")))
 
 
-def _measure(sim, geom) -> dict:
+def _measure(sim, geom) -> PR.Measurement:
     P = sim.P
     return PR.measure(P.x, P.z, P.rho, P.m, P.p, P.is_wall, geom)
 
@@ -281,7 +281,7 @@ def summarise(cfg, tier1, plan: Plan, sim, rows: np.ndarray, timing: Timing, pro
         name=cfg.get("name", ""), tier1=tier1, plan=plan, section=section, rows=rows, linear=lin, verdict=verdict, runup_max_m=runup_max,
         utilisation=util, exceedance_events=tuple(events), overflow_m3_per_m_by_side={"left": float(vol[0]), "right": float(vol[1])},
         mass_balance={"initial_kg_per_m": sim.mass0, "in_basin_kg_per_m": mass_now, "overflowed_kg_per_m": mass_out,
-                      "relative_error": (mass_now + mass_out - sim.mass0) / sim.mass0},
+                      "relative_error": (mass_now + mass_out - sim.mass0) / sim.mass0, "particles": sim.particle_account()},
         first_mode=fm, particles=int(sim.P.n), fluid_particles=int(sim.P.n_fluid), steps=int(sim.step),
         settle_steps=int(getattr(sim, "settle_steps", 0)), wall_time_s=float(sim.wall_time_s), max_density_variation=float(sim.max_var),
         discrepancy=disc, warnings=tuple(warnings), timing=timing, provenance=provenance, wall=sim.wall_report(),
@@ -311,5 +311,5 @@ def reprobe(out: Path) -> Path:
     for sp in snaps:
         d = np.load(sp)
         m = PR.measure(d["x"].astype(float), d["z"].astype(float), d["rho"].astype(float), d["m"], d["p"].astype(float), d["is_wall"], geom)
-        rows.append(PR.row(float(d["t"]), m, lid))
+        rows.append(m.row(float(d["t"])))
     return _write_probes(out, rows, plan, lid, "probes_from_snapshots.csv")

@@ -160,7 +160,7 @@ def runup_run(sec, ppd: int, ex, duration: float, settings=None):
     out = []
 
     def prog(t, d, step, w):
-        out.append((t, PR.measure(P.x, P.z, P.rho, P.m, P.p, P.is_wall, geom)["runup_right_m"]))
+        out.append((t, PR.measure(P.x, P.z, P.rho, P.m, P.p, P.is_wall, geom).runup_right_m))
 
     solver.run(P, settings or solver.Settings(), ex, duration, depth=sec.depth, progress=prog)
     a = np.array(out)
