@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 from reservoir_slosh.errors import SolverError
-from reservoir_slosh.geometry import Section
+from reservoir_slosh.geometry import Section, distance_to_polyline
 from reservoir_slosh.sph import kernels as K
 from reservoir_slosh.sph import solver
 from reservoir_slosh.sph.scene import build_particles
@@ -427,3 +427,36 @@ def test_one_thread_and_two_agree_bit_for_bit():
     assert a.P.n == b.P.n and a.overflow_mass.sum() == b.overflow_mass.sum()
     for k in ("x", "z", "u", "w", "rho", "p"):
         assert np.array_equal(getattr(a.P, k), getattr(b.P, k)), k
+
+
+@pytest.mark.parametrize("theta, ppd", [(20.0, 15), (68.2, 16), (45.0, 24)])
+def test_filling_the_staircase_gaps_makes_the_choices_of_the_rescanning_greedy(theta, ppd):
+    """scene._fill_gaps (a lazy max-heap, O(n log n)) adds the same points, in the same order, as the
+    greedy that rescans every candidate after each addition (the O(n x added) oracle below)."""
+    from reservoir_slosh.sph.scene import _fill_gaps, _inside, _min_dist, crest_bed
+
+    sec = Section.trapezoid(2.0, 0.5, theta)
+    dx = 0.5 / ppd
+    wet, bed = sec.wet_polygon(), crest_bed(sec, (0.2, 0.2))
+    nx, nz = int(np.ceil((wet[:, 0].max() - wet[:, 0].min()) / dx)), int(np.ceil(0.5 / dx))
+    ix, iz = np.meshgrid(np.arange(nx), np.arange(nz))
+    px, pz = wet[:, 0].min() + (ix.ravel() + 0.5) * dx, -(iz.ravel() + 0.5) * dx
+    keep = _inside(px, pz, wet) & (distance_to_polyline(px, pz, bed) >= 0.5 * dx * (1 - 1e-9))
+    px, pz = px[keep], pz[keep]
+    n_add = int(round(sec.area / dx**2)) - px.size
+    sub = 0.25 * dx
+    gx, gz = np.meshgrid(np.arange(wet[:, 0].min() + 0.5 * sub, wet[:, 0].max(), sub), np.arange(wet[:, 1].min() + 0.5 * sub, 0.0, sub))
+    gx, gz = gx.ravel(), gz.ravel()
+    ok = _inside(gx, gz, wet)
+    gx, gz = gx[ok], gz[ok]
+    room = np.minimum(_min_dist(gx, gz, px, pz), distance_to_polyline(gx, gz, bed) + 0.5 * dx)
+    ref = []
+    for _ in range(n_add):
+        k = int(np.argmax(room))
+        if room[k] <= 0.25 * dx:
+            break
+        ref.append((gx[k], gz[k]))
+        room = np.minimum(room, np.hypot(gx - gx[k], gz - gz[k]))
+    ax, az = _fill_gaps(px, pz, wet, bed, dx, n_add)
+    assert n_add > 5 and len(ref) > 5
+    assert np.array_equal(np.column_stack([ax[px.size :], az[px.size :]]), np.array(ref))

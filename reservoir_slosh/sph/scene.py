@@ -78,7 +78,15 @@ class Particles:
 
 def _fill_gaps(px, pz, wet, bed, dx: float, n_add: int):
     """Add ``n_add`` points in the widest staircase gaps: half-offset lattice points inside the
-    wet polygon that lie farthest from both the bed and the existing points."""
+    wet polygon that lie farthest from both the bed and the existing points.
+
+    The greedy choice (the roomiest candidate, then the room of the others updated by it) is made
+    with a lazy max-heap: a candidate's room only shrinks as points are added, so the top of the
+    heap is taken once its room, brought up to date against the points added near it (a grid of
+    cells ``dx`` wide), is still the largest. The same choices as rescanning every candidate after
+    every addition, in ``O((n + n_add) log n)`` instead of ``O(n n_add)``."""
+    import heapq
+
     if n_add <= 0:
         return px, pz
     xl, xr = wet[:, 0].min(), wet[:, 0].max()
@@ -89,14 +97,30 @@ def _fill_gaps(px, pz, wet, bed, dx: float, n_add: int):
     ok = _inside(gx, gz, wet)
     gx, gz = gx[ok], gz[ok]
     room = np.minimum(_min_dist(gx, gz, px, pz), distance_to_polyline(gx, gz, bed) + 0.5 * dx)
+    roomy = np.flatnonzero(room > 0.25 * dx)  # the others can never be chosen
+    heap = list(zip((-room[roomy]).tolist(), roomy.tolist()))  # ties: the lower index first, as argmax takes it
+    heapq.heapify(heap)
+    added: dict = {}  # cell -> indices of the added candidates in it
     ax, az = [], []
-    for _ in range(n_add):  # greedy: the roomiest candidate, then update the room around it
-        k = int(np.argmax(room))
-        if room[k] <= 0.25 * dx:
+    while heap and len(ax) < n_add:
+        r, k = heapq.heappop(heap)
+        r = -r
+        if r <= 0.25 * dx:
+            break
+        cx, cz = int(math.floor(gx[k] / dx)), int(math.floor(gz[k] / dx))
+        reach = int(math.ceil(r / dx))
+        for i in range(cx - reach, cx + reach + 1):
+            for j in range(cz - reach, cz + reach + 1):
+                for q in added.get((i, j), ()):
+                    r = min(r, math.hypot(gx[k] - gx[q], gz[k] - gz[q]))
+        if heap and (r < -heap[0][0] or (r == -heap[0][0] and heap[0][1] < k)):
+            heapq.heappush(heap, (-r, k))  # no longer the roomiest: back into the heap with its room now
+            continue
+        if r <= 0.25 * dx:
             break
         ax.append(gx[k])
         az.append(gz[k])
-        room = np.minimum(room, np.hypot(gx - gx[k], gz - gz[k]))
+        added.setdefault((cx, cz), []).append(k)
     return np.concatenate([px, ax]), np.concatenate([pz, az])
 
 
