@@ -143,3 +143,43 @@ def test_the_engine_struct_and_pair_terms_are_built_and_called_by_keyword():
                 if name in names and node.args:
                     bad.append(f"{p.name}:{node.lineno} {name}(...) with {len(node.args)} positional argument(s)")
     assert not bad, "\n".join(bad)
+
+
+def _external_imports(p: Path) -> set[str]:
+    tree = ast.parse(p.read_text(encoding="utf-8"))
+    out = set()
+    for node in ast.walk(tree):
+        if isinstance(node, ast.Import):
+            out |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and not node.level and node.module:
+            out.add(node.module.split(".")[0])
+    return out
+
+
+def test_nothing_below_the_cli_imports_typer_or_rich_or_reads_the_environment():
+    """docs/architecture.md: the CLI is the only layer that talks to a terminal or reads the
+    environment (a Dask worker, which imports batch and below, never loads typer or rich; the
+    engine takes its thread count from its caller). Function-level imports count too."""
+    bad = []
+    for m, p in _modules().items():
+        if _component(m) == "cli":
+            continue
+        bad += [f"{m} imports {n}" for n in _external_imports(p) & {"typer", "rich"}]
+        text = p.read_text(encoding="utf-8")
+        bad += [f"{m} reads the environment ({w})" for w in ("os.environ", "getenv") if w in text]
+    assert not bad, "\n".join(bad)
+
+
+def test_a_tier2_worker_loads_neither_typer_nor_rich():
+    """What a screen's worker process imports to run a pond (the pool's initializer, the task and
+    every module the task's workflow loads): no typer, no rich."""
+    import subprocess
+    import sys
+
+    code = ("import sys; import reservoir_slosh.cli.workers, reservoir_slosh.batch.tier2 as t; "
+            "import reservoir_slosh.workflow, reservoir_slosh.api, reservoir_slosh.render.report, reservoir_slosh.render.tier2, "
+            "reservoir_slosh.tier2.run, reservoir_slosh.sph.solver; "
+            "print(sorted(m for m in ('typer', 'rich') if m in sys.modules))")  # fmt: skip
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=PKG.parent)
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.strip() == "[]", r.stdout

@@ -116,15 +116,17 @@ class ScreenOptions:
     marginal: float = 0.8
     worst_n: int = 10
     encoding: str | None = None
+    chunk_delay_s: float = 0.0  # a pause after each local Tier 1 chunk [s]: a testing aid (the kill tests stop a screen between chunks)
 
 
 def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = None, *, scheduler=None, resume: bool = False,
-        force: bool = False, progress=None, tier2_task=None, tier2_progress=None, **overrides) -> ScreenResult:  # fmt: skip
+        force: bool = False, progress=None, tier2_task=None, tier2_progress=None, worker_init=None, **overrides) -> ScreenResult:  # fmt: skip
     """Screen an inventory into ``out`` (see module docstring). ``options`` (or keyword overrides
     of its fields) say what to do; ``scheduler`` may be an address, a scheduler file, a
     ``distributed.Client``, or ``"local"`` (a ``LocalCluster`` of ``options.workers``).
     ``tier2_task(job) -> Outcome`` runs one pond's Tier 2 (default :func:`~.tier2.pond_task`, the
-    workflow of ``assess --tier 2``); without a record, escalated ponds are queued only."""
+    workflow of ``assess --tier 2``); without a record, escalated ponds are queued only.
+    ``worker_init`` runs first in each local worker process (the CLI's sets one thread)."""
     o = replace(options or ScreenOptions(), **overrides)
     t0 = time.perf_counter()
     out = Path(out)
@@ -143,14 +145,14 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
         store = Store(out / "results.sqlite")
         hashes = tier1_keys(inv, settings)
         todo = _todo(inv, hashes, store, resume)
-        mem, failed = _execute(inv, settings, todo, o.chunk_size, hashes, store, client, progress)
+        mem, failed = _execute(inv, settings, todo, o.chunk_size, hashes, store, client, progress, o.chunk_delay_s)
         errors = sorted(errors + failed, key=lambda e: e.row)
         skipped = len(inv) - len(todo)
         res = _collect(mem) if skipped == 0 else _from_store(store, inv)
         records, durations, record_errors = _records(inv, site_record, settings)
         queue = _escalate(res, o.tier2, o.tier2_threshold, o.tier2_max, o.tier2_budget_hours, inv, durations)
         _retire_stale_tier2(inv, records, settings, o, store)
-        t2 = _tier2(inv, queue, records, record_errors, settings, o, out, store, client, resume, tier2_task, tier2_progress)
+        t2 = _tier2(inv, queue, records, record_errors, settings, o, out, store, client, resume, tier2_task, tier2_progress, worker_init)
         errors = sorted(errors + t2.errors, key=lambda e: e.row)
         write_errors(errors, out / "errors.csv")
         u2 = _merge_tier2(res, store)
@@ -221,11 +223,11 @@ def _todo(inv: Inventory, hashes: list[str], store: Store, resume: bool) -> np.n
     return np.array([k for k in range(len(inv)) if done.get(inv.id[k]) != hashes[k]], dtype=int)
 
 
-def _execute(inv, settings, todo, chunk_size, hashes, store, client, progress) -> tuple[list, list[RowError]]:
+def _execute(inv, settings, todo, chunk_size, hashes, store, client, progress, chunk_delay_s: float = 0.0) -> tuple[list, list[RowError]]:
     """Screen ``todo`` in chunks, locally or on Dask, committing each chunk to the store as it
     finishes; returns the chunks' results ``[(positions, columns)]`` and the rows that failed."""
     chunks = [todo[i : i + chunk_size] for i in range(0, len(todo), chunk_size)]
-    delay = float(os.environ.get("RESERVOIR_SLOSH_TEST_CHUNK_DELAY", "0") or 0)  # testing aid (kill tests)
+    delay = chunk_delay_s
     mem: list = []
     failed: list[RowError] = []
     finished = 0
@@ -320,7 +322,7 @@ class Tier2Stage:
     errors: list = field(default_factory=list)
 
 
-def _tier2(inv, queue, records, record_errors, settings, o, out, store, client, resume, task, progress) -> Tier2Stage:
+def _tier2(inv, queue, records, record_errors, settings, o, out, store, client, resume, task, progress, worker_init=None) -> Tier2Stage:
     """Run the queued ponds' Tier 2 (see ``batch.tier2``), committing each result to the store;
     updates the queue rows' status."""
     stage = Tier2Stage()
@@ -368,7 +370,7 @@ def _tier2(inv, queue, records, record_errors, settings, o, out, store, client, 
         else:
             stage.failed += 1
 
-    T2.execute(todo, task, commit, client, o.workers, progress)
+    T2.execute(todo, task, commit, client, o.workers, progress, worker_init)
     for pid, prev in store.tier2_rows().items():  # the failures of this run and of the runs it resumes
         if prev["status"] == "failed" and pid in pos:
             stage.errors.append(RowError(int(inv.row[pos[pid]]), "tier2", pid, prev["error"] or "failed"))

@@ -192,11 +192,12 @@ class Progress:
     seconds: list = field(default_factory=list)
 
 
-def execute(job_list: list[Job], task, on_outcome, client=None, workers: int | None = None, progress=None) -> Progress:
+def execute(job_list: list[Job], task, on_outcome, client=None, workers: int | None = None, progress=None, worker_init=None) -> Progress:
     """Run ``task(job) -> Outcome`` for every job, in rank order: on Dask when ``client`` (a
     ``distributed.Client``) is given, else in a local process pool of ``workers`` processes
     (default: the cores). ``on_outcome(job, outcome)`` is called in this process as each result
-    arrives (to commit it); a task that raises or whose worker dies becomes a failed outcome."""
+    arrives (to commit it); a task that raises or whose worker dies becomes a failed outcome.
+    ``worker_init`` is the local pool's initializer (picklable; the CLI's sets one thread)."""
     prog = Progress()
 
     def done(job, outcome):
@@ -213,22 +214,17 @@ def execute(job_list: list[Job], task, on_outcome, client=None, workers: int | N
     if client is not None:
         _run_dask(job_list, task, done, client)
     else:
-        _run_pool(job_list, task, done, workers)
+        _run_pool(job_list, task, done, workers, worker_init)
     return prog
 
 
-def _worker_init() -> None:
-    """A pool worker runs one thread per task (several workers share the cores)."""
-    os.environ.setdefault("NUMBA_NUM_THREADS", "1")
-    os.environ.setdefault("OMP_NUM_THREADS", "1")
-
-
-def _run_pool(job_list, task, done, workers) -> None:
+def _run_pool(job_list, task, done, workers, worker_init=None) -> None:
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
 
     n = max(1, workers or os.cpu_count() or 1)
-    with ProcessPoolExecutor(max_workers=min(n, len(job_list)), mp_context=mp.get_context("spawn"), initializer=_worker_init) as ex:
+    with ProcessPoolExecutor(max_workers=min(n, len(job_list)), mp_context=mp.get_context("spawn"),
+                             initializer=worker_init) as ex:
         futs = {ex.submit(task, j): j for j in job_list}
         for f in as_completed(futs):
             j = futs[f]

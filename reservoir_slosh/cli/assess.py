@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import EXIT_EXCEEDS, console, handle_errors
+from .common import EXIT_EXCEEDS, console, handle_errors, threads_setting
 
 
 @handle_errors
@@ -31,8 +31,7 @@ def assess(
     if tier not in ("1", "2", "auto"):
         raise InputError("--tier", tier, "1, 2 or auto")
     cfg, base = config.load(config_file)
-    if threads is not None:
-        cfg["tier2"]["threads"] = config.parse_threads(threads, "--threads")
+    cfg["tier2"]["threads"] = threads_setting(threads, cfg["tier2"]["threads"])
     if tier == "2" and out is None:
         raise InputError("--out", "missing", "a run folder for Tier 2 (summary, probes, snapshots, plots)")
     if resume and tier == "1":

@@ -17,6 +17,22 @@ EXIT_INTERRUPTED = 130
 EXIT_INTERNAL = 1  # a defect of the tool (never expected; the fuzz test fails on it)
 
 STATE = {"debug": False}
+#: the thread setting of an SPH run where neither --threads nor the config says otherwise (docs/sph.md, "Threads")
+THREADS_ENV = "RESERVOIR_SLOSH_THREADS"
+
+
+def threads_setting(option, configured):
+    """The thread setting of a run: ``--threads`` if given, else ``RESERVOIR_SLOSH_THREADS`` where
+    the config says ``auto``, else the config's (the engine never reads the environment)."""
+    import os
+
+    from ..config import parse_threads
+
+    if option is not None:
+        return parse_threads(option, "--threads")
+    if configured == "auto" and os.environ.get(THREADS_ENV):
+        return parse_threads(os.environ[THREADS_ENV], THREADS_ENV)
+    return configured
 
 
 def console(stderr: bool = False):

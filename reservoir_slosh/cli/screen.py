@@ -49,9 +49,15 @@ def screen(
     if workers is not None and workers < 1:
         raise InputError("--workers", workers, ">= 1")
     t2cfg = _tier2_block(tier2_config) if tier2_config is not None else None
+    import os
+
+    from .workers import one_thread
+
+    delay = float(os.environ.get("RESERVOIR_SLOSH_TEST_CHUNK_DELAY", "0") or 0)  # a testing aid (the kill tests)
     opts = ScreenOptions(spectrum=spectrum, tier2=tier2, tier2_threshold=tier2_threshold, tier2_max=tier2_max, tier2_budget_hours=tier2_budget_hours,
                          record=None if record is None else str(record), record_config=None if record_config is None else str(record_config),
-                         tier2_config=t2cfg, workers=workers, chunk_size=chunk_size, damping=damping, worst_n=worst, encoding=encoding)  # fmt: skip
+                         tier2_config=t2cfg, workers=workers, chunk_size=chunk_size, damping=damping, worst_n=worst, encoding=encoding,
+                         chunk_delay_s=delay)  # fmt: skip
     err = console(stderr=True)
     bar = (BarColumn(), TextColumn("{task.completed}/{task.total} ponds"), TimeRemainingColumn())
     with Progress(TextColumn("{task.description}"), *bar, console=err, transient=True, disable=json_out) as prog:
@@ -62,7 +68,7 @@ def screen(
             prog.update(t2, completed=k, total=n, visible=True)
 
         try:
-            s = run(inventory, out, opts, scheduler=scheduler, resume=resume, force=force, tier2_progress=tier2_progress,
+            s = run(inventory, out, opts, scheduler=scheduler, resume=resume, force=force, tier2_progress=tier2_progress, worker_init=one_thread,
                     progress=lambda k, n: prog.update(t1, completed=k, total=n))  # fmt: skip
         except KeyboardInterrupt:
             err.print(f"interrupted: finished work is kept in {out}/results.sqlite; rerun with --resume", style="yellow")

@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import console, handle_errors
+from .common import console, handle_errors, threads_setting
 
 
 @handle_errors
@@ -31,8 +31,8 @@ def simulate(
     from ..runfolder import RunFolder
 
     kind, cfg, base = config.load_any(scene_file)
-    if threads is not None:
-        cfg["tier2" if kind == "assess" else "settings"]["threads"] = config.parse_threads(threads, "--threads")
+    block = cfg["tier2" if kind == "assess" else "settings"]
+    block["threads"] = threads_setting(threads, block["threads"])
     if kind == "assess":
         from ..workflow import open_folder
         from .tier2 import render_summary, run_tier2

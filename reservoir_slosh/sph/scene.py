@@ -229,7 +229,7 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
     2012, "Particle packing algorithm for SPH schemes", CPC 183.)
     """
     from . import kernels as K  # numba: imported only when packing runs
-    from .threads import Policy, configured, set_numba_threads
+    from .threads import Policy, set_numba_threads
 
     xl, xr = min(px.min(), wx.min()) - layers * dx, max(px.max(), wx.max()) + layers * dx
     nl = int(math.ceil((xr - xl) / dx))
@@ -249,7 +249,7 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
     nbr = np.empty((n, int(1.5 * math.pi * (2 * h / dx) ** 2) + 16), np.int32)
     cap = max_neighbours(2 * h, dx)
     ax, az = np.zeros(n), np.zeros(n)
-    policy = Policy(configured(threads), n)  # the same thread policy as a run (sph.threads)
+    policy = Policy(threads, n)  # the same thread policy as a run (sph.threads)
     for _ in range(iterations):
         par = policy.variant()
         t0 = time.perf_counter()

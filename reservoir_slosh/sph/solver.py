@@ -23,7 +23,7 @@ from .interrupt import uninterrupted
 from .scene import NEIGHBOUR_CAP as K_NEIGHBOUR_CAP
 from .scene import Particles, max_neighbours
 from .settings import Settings, auto_c0, paper_settings, time_step
-from .threads import Policy, configured, set_numba_threads
+from .threads import Policy, set_numba_threads
 
 __all__ = ["Excitation", "RunResult", "Settings", "Simulation", "paper_settings", "run"]
 
@@ -156,7 +156,7 @@ class Simulation:
         self.mass0 = float(np.sum(P.m[~P.is_wall]))
         self.fluid_ids0 = np.sort(P.id[~P.is_wall])  # for the independent count of particle_account()
         self.mass_of = dict(zip(P.id[~P.is_wall].tolist(), P.m[~P.is_wall].tolist()))  # each fluid particle's mass at the start [kg/m]
-        self.threads = Policy(configured(s.threads if threads is None else threads), P.n)
+        self.threads = Policy(s.threads if threads is None else threads, P.n)
         self._fluid_first()
         self._allocate()
         self._reorder()

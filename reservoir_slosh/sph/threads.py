@@ -11,33 +11,24 @@ for the cores (every parallel pass waits for its slowest thread) or when the sce
   block runs on the other setting, and the run keeps whichever took less time per step (by
   more than :data:`HYSTERESIS`). A run thus follows the machine's load as it changes.
 
-The setting comes from ``tier2.threads`` or a scene's ``settings.threads`` (``--threads``
-overrides both); ``RESERVOIR_SLOSH_THREADS`` applies when neither says otherwise. A batch of
-Tier 2 runs (``screen``, Dask) runs each pond on one thread.
+The setting comes from the run's settings (``tier2.threads`` or a scene's ``settings.threads``),
+which the caller resolves (the CLI: ``--threads``, then ``RESERVOIR_SLOSH_THREADS`` where the
+config says ``auto``); the engine never reads the environment. A batch of Tier 2 runs
+(``screen``, Dask) runs each pond on one thread.
 """
 
 from __future__ import annotations
 
-import os
 import time
 
 from ..config import parse_threads
 
-ENV = "RESERVOIR_SLOSH_THREADS"
 #: below this many particles a run starts serial (the crossover measured on 2 cores, docs/sph.md)
 SERIAL_BELOW = 4000
 #: wall seconds between trials of the other variant
 TRIAL_EVERY_S = 3.0
 #: the other variant must be this much faster per step to take over
 HYSTERESIS = 0.10
-
-
-def configured(value) -> int | str:
-    """The setting of a run: ``value`` (config or CLI) unless it is ``auto``, then the environment."""
-    v = parse_threads(value)
-    if v == "auto" and os.environ.get(ENV):
-        return parse_threads(os.environ[ENV], ENV)
-    return v
 
 
 def cores() -> int:
@@ -50,6 +41,7 @@ class Policy:
     """Chooses the variant of each block of a run (see module docstring)."""
 
     def __init__(self, setting, n_particles: int):
+        setting = parse_threads(setting)
         self.setting = setting
         avail = cores()
         if setting == "auto":
