@@ -51,17 +51,6 @@ def test_bad_rows_reported_good_rows_screened(tmp_path):
         assert col in rows[0]
 
 
-def test_batch_equals_single_assessment(tmp_path):
-    """Pond P0001 is the example tameike: the table-based batch result equals `assess` (exact) within 0.2 %."""
-    run(EXAMPLE, tmp_path / "o")
-    row = read_csv(tmp_path / "o" / "results.csv")[0]
-    cfg, base = config.load(ROOT / "configs" / "tameike_jra_level2.yaml")
-    r = api.assess(cfg, base).to_json()
-    assert float(row["period_s"]) == pytest.approx(r["modes"][0]["period_s"], rel=2e-3)
-    assert float(row["wave_height_m"]) == pytest.approx(r["wave_height_m"]["max"], rel=4e-3)
-    assert row["verdict"] == r["verdict"]
-
-
 def test_japanese_columns_with_bom(tmp_path):
     src = (ROOT / "configs" / "inventory_japanese.csv").read_text(encoding="utf-8")
     f = tmp_path / "jp.csv"
@@ -257,3 +246,47 @@ def test_a_changed_spectrum_default_is_a_changed_pond(tmp_path):
     s = run(p, tmp_path / "o", spectrum="jra:2-I:II:A", tier2="never", resume=True)
     b = read_csv(tmp_path / "o" / "results.csv")[0]
     assert s.skipped_resume == 0 and b["spectrum"] == "jra:2-I:II:A" and b["wave_height_m"] != a["wave_height_m"]
+
+
+# ------------------------------------------------------------------ Tier 1 is written once (issue 21)
+def _spectrum_block(ref: str) -> dict:
+    """A config's spectrum block for an inventory's reference (as a user would write it)."""
+    p = ref.split(":")
+    if p[0] == "jra":
+        return {"type": "jra", "level": p[1], "ground": p[2], "zone": p[3]}
+    if p[0] == "ec8":
+        return {"type": "eurocode8", "agR_g": float(p[1]), "ground": p[2], "ec8_type": int(p[3]), "importance": p[4]}
+    return {"type": "asce7", "SDS_g": float(p[1]), "SD1_g": float(p[2]), "TL_s": float(p[3])}
+
+
+@pytest.mark.parametrize("name", ["inventory_example.csv", "inventory_japanese.csv"])
+def test_every_row_of_a_shipped_inventory_equals_assess_of_that_pond(name, tmp_path):
+    """Each screened row against `assess` of the pond as its own config (surface width, slope 1:n,
+    the spectrum block): the screen reads its modes from the table (exact FE within 0.1 %) and
+    otherwise runs the functions of assess on arrays. Measured over the 9 rows: periods within
+    1.2e-6, wave heights and utilisations within 2.3e-5 (relative); tolerances 2e-6 and 5e-5. The
+    verdict is the same, and so is every warning of assess (the screen reports them all)."""
+    import yaml
+
+    inv = ROOT / "configs" / name
+    run(inv, tmp_path / "o", tier2="never")
+    raw = {r.get("id") or r["ため池番号"]: r for r in csv.DictReader(open(inv, encoding="utf-8-sig"))}
+    rows = read_csv(tmp_path / "o" / "results.csv")
+    assert len(rows) >= 2
+    for r in rows:
+        src = raw[r["id"]]
+        get = lambda *keys: next(src[k] for k in keys if k in src)  # noqa: E731 -- English or Japanese column names
+        res = {"surface_width": float(get("surface_width", "水面幅", "満水面幅")), "depth": float(get("depth", "水深")),
+               "slope": get("slope", "法勾配"), "freeboard": float(get("freeboard", "余裕高"))}  # fmt: skip
+        cfg_path = tmp_path / f"{r['id']}.yaml"
+        cfg_path.write_text(yaml.safe_dump({"name": r["name"], "reservoir": res, "ground_motion": {"spectrum": _spectrum_block(r["spectrum"])}},
+                                           allow_unicode=True))  # fmt: skip
+        cfg, base = config.load(cfg_path)
+        a = api.assess(cfg, base)
+        assert float(r["period_s"]) == pytest.approx(a.modal.period_s[0], rel=2e-6), r["id"]
+        assert float(r["wave_height_m"]) == pytest.approx(a.heights.max_m, rel=5e-5), r["id"]
+        assert float(r["utilisation"]) == pytest.approx(a.check.utilisation, rel=5e-5), r["id"]
+        assert r["verdict"] == a.verdict, r["id"]
+        for w in a.warnings:
+            if not w.startswith("equivalent-tank formula"):  # its error is the table's against exact FE's: the same to 0.1 %
+                assert w in r["warnings"], (r["id"], w)

@@ -4,7 +4,8 @@ Natural modes come from the shipped table (:mod:`reservoir_slosh.rom.table`,
 exact to < 0.1 %) for symmetric trapezoids within its range, and from the exact
 FE solver row by row otherwise. Modes 1-3 are combined by SRSS at each
 shoreline (mode 2 of a symmetric section is not excited), and the larger
-shoreline height is checked against the freeboard.
+shoreline height is checked against the freeboard, with the functions and the
+warnings of ``assess`` (``tier1``, ``rom.response``) applied to arrays.
 Spectra are evaluated as arrays: design spectra directly, a record's spectrum
 once on a 240-period log grid (0.05-500 s) and interpolated log-log
 (``references``, ``motion.site.from_record_gridded``). A row whose section cannot
@@ -21,8 +22,9 @@ from ..errors import InputError, SolverError
 from ..geometry import Section, trapezoid_surface_width
 from ..rom import equivalent, table
 from ..limits import CostError
-from ..rom.modes import FORMULA_WARNING_PCT, natural_modes
-from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT, nonlinearity, utilisation, verdicts
+from ..rom.modes import formula_warnings, natural_modes
+from ..rom.response import Nonlinearity, combine, modal_heights, nonlinearity, utilisation, verdicts
+from ..tier1 import checks
 from . import references
 from .inventory import Inventory
 
@@ -99,7 +101,8 @@ def screen(inv: Inventory, settings: Settings) -> Chunk:
     w_eq = equivalent.omega(W, h, 1, g)
     ferr = 100.0 * (w_eq / w[0] - 1.0)
     sa = np.zeros((3, n))
-    ext = np.zeros(n, bool)
+    ext = np.zeros((3, n), bool)  # PSa of mode j from the long-period rule (an excited mode)
+    t_max = np.full(n, np.nan)  # the last period of each row's spectrum [s]
     refs = np.array(inv.spectrum, dtype=object)
     for ref in sorted(set(inv.spectrum)):
         sel = refs == ref
@@ -108,13 +111,15 @@ def screen(inv: Inventory, settings: Settings) -> Chunk:
         except InputError as e:  # the runner checks references first; a worker that cannot read a file reports it here
             failed += [(k, "spectrum", ref, e.expected) for k in np.flatnonzero(sel)]
             continue
+        t_max[sel] = dem.t_max_s
         for j in range(3):
             sj = sel & np.isfinite(T[j])
             if np.any(sj):
                 sa[j, sj], e = dem.psa(T[j, sj])
-                ext[sj] |= e & (np.abs(Fl[j, sj]) + np.abs(Fr[j, sj]) > 0)
-    Hl = np.sqrt(np.sum((Fl * sa / g) ** 2, axis=0))
-    Hr = np.sqrt(np.sum((Fr * sa / g) ** 2, axis=0))
+                ext[j, sj] = e & (np.abs(Fl[j, sj]) + np.abs(Fr[j, sj]) > 0)
+    # Tier 1's own functions, on arrays (tier1.assessment: the modal heights, their SRSS, the check, the warnings)
+    Hl = combine(modal_heights(Fl, sa, g), "srss")
+    Hr = combine(modal_heights(Fr, sa, g), "srss")
     H = np.maximum(Hl, Hr)
     sa1, sa3 = sa[0], sa[2]
     fb = inv.freeboard
@@ -122,18 +127,11 @@ def screen(inv: Inventory, settings: Settings) -> Chunk:
     verdict = verdicts(ut, settings.marginal)
     nl = nonlinearity(H, h, W)
     steep, urs = nl.height_over_depth, nl.ursell
-    big_err = np.abs(ferr) > FORMULA_WARNING_PCT
     warn = []
     for k in range(n):
-        wk = notes[k]
-        if big_err[k]:
-            wk.append(f"equivalent-tank formula off by {ferr[k]:+.1f} %")
-        if ext[k]:
-            wk.append("long-period rule (constant Sd) used")
-        if steep[k] > STEEPNESS_LIMIT:
-            wk.append(f"H/h {steep[k]:.2f} > {STEEPNESS_LIMIT:g}")
-        if urs[k] > URSELL_LIMIT:
-            wk.append(f"Ursell {urs[k]:.0f} > {URSELL_LIMIT:g}")
+        wk = notes[k] + list(formula_warnings((float(ferr[k]),)))
+        wk += checks.long_period_warnings([j + 1 for j in range(3) if ext[j, k]], float(t_max[k]))
+        wk += checks.nonlinearity_warnings(Nonlinearity(float(steep[k]), float(urs[k])))
         warn.append("; ".join(wk))
     cols = {
         "id": list(inv.id),

@@ -34,7 +34,7 @@ from ..units import G
 from . import equivalent, table
 from .types import ModalResult, Mode
 
-__all__ = ["FORMULA_SEVERE_PCT", "FORMULA_WARNING_PCT", "METHODS", "ModalResult", "Mode", "natural_modes"]
+__all__ = ["FORMULA_SEVERE_PCT", "FORMULA_WARNING_PCT", "METHODS", "ModalResult", "Mode", "formula_warnings", "natural_modes"]
 
 METHODS = ("exact", "table", "equivalent")
 #: the equivalent-tank formula is flagged when its omega differs from exact by more than this [%]
@@ -87,16 +87,17 @@ def natural_modes(section: Section, method: str = "exact", n_modes: int = 3, g: 
                     ref, info["reference"] = (), f"none ({e})"
         err = tuple(100.0 * (w_eq[m.number - 1] / m.omega_rad_s - 1.0) for m in ref)
         err = err + (float("nan"),) * (n_modes - len(err))
-        return ModalResult(method, section, modes, w_eq, err, _formula_warnings(err) if ref else (), info)
+        return ModalResult(method, section, modes, w_eq, err, formula_warnings(err) if ref else (), info)
     if method == "exact":
         modes, info = _exact_modes(section, n_modes, g, **options)
     else:
         modes, info = table.modes(section, n_modes, g)
     err = tuple(100.0 * (we / m.omega_rad_s - 1.0) for we, m in zip(w_eq, modes))
-    return ModalResult(method, section, modes, w_eq, err, _formula_warnings(err), info)
+    return ModalResult(method, section, modes, w_eq, err, formula_warnings(err), info)
 
 
-def _formula_warnings(err: tuple[float, ...]) -> tuple[str, ...]:
+def formula_warnings(err: tuple[float, ...]) -> tuple[str, ...]:
+    """The warning for the equivalent-tank formula's error ``err[0]`` in omega_1 [%] (none within its trusted range)."""
     if abs(err[0]) > FORMULA_SEVERE_PCT:
         return (
             f"equivalent-tank formula (Ono et al. 2008) is off by {err[0]:+.1f} % in omega_1 for this section "

@@ -23,7 +23,6 @@ Nonlinearity indicators (Tier 1 is linear; these say when it stops being safe):
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -38,14 +37,17 @@ URSELL_LIMIT = 26.0
 STEEPNESS_LIMIT = 0.1
 
 
-def combine(values: np.ndarray, method: str = "srss") -> float:
-    """Combine modal peaks (``(n,)`` magnitudes) by SRSS or ABS."""
+def combine(values, method: str = "srss"):
+    """Combine modal peaks by SRSS or ABS: ``(n_modes,)`` magnitudes give a float, ``(n_modes,
+    n_ponds)`` an array (a screen combines many ponds at once, with the same rule)."""
     v = np.abs(np.asarray(values, float))
     if method == "srss":
-        return float(math.sqrt(float(np.sum(v * v))))
-    if method == "abs":
-        return float(np.sum(v))
-    raise InputError("analysis.combination", method, " or ".join(COMBINATIONS))
+        out = np.sqrt(np.sum(v * v, axis=0))
+    elif method == "abs":
+        out = np.sum(v, axis=0)
+    else:
+        raise InputError("analysis.combination", method, " or ".join(COMBINATIONS))
+    return float(out) if np.ndim(out) == 0 else out
 
 
 @dataclass(frozen=True)
@@ -62,13 +64,15 @@ class ShorelineHeights:
         return max(self.left_m, self.right_m)
 
 
+def modal_heights(F_m, sa_m_s2, g: float = G):
+    """Peak modal elevations ``|F_n| Sa(T_n) / g`` [m] at a shoreline (arrays: modes first)."""
+    return np.abs(np.asarray(F_m, float)) * np.asarray(sa_m_s2, float) / g
+
+
 def spectral_wave_heights(modes: ModalResult, sa_m_s2, combination: str = "srss", g: float = G) -> ShorelineHeights:
     """Peak shoreline heights from spectral accelerations ``sa_m_s2[n]`` at each mode's period."""
-    sa = np.asarray(sa_m_s2, float)
-    Fl = np.array([m.wave_height_factor_left_m for m in modes.modes])
-    Fr = np.array([m.wave_height_factor_right_m for m in modes.modes])
-    hl = np.abs(Fl) * sa / g
-    hr = np.abs(Fr) * sa / g
+    hl = modal_heights([m.wave_height_factor_left_m for m in modes.modes], sa_m_s2, g)
+    hr = modal_heights([m.wave_height_factor_right_m for m in modes.modes], sa_m_s2, g)
     return ShorelineHeights(combine(hl, combination), combine(hr, combination), tuple(hl), tuple(hr))
 
 

@@ -41,12 +41,17 @@ def dominant_periods(record, n: int = 3, t_min: float = 0.05, t_max: float = 200
 
 
 def long_period_rule(responses, demand) -> list[str]:
-    """A warning naming the modes whose PSa comes from the long-period rule."""
-    ext = [k + 1 for k, m in enumerate(responses) if m.long_period_rule]
-    if not ext:
+    """A warning naming the excited modes whose PSa comes from the long-period rule (a mode that
+    horizontal shaking does not excite, mode 2 of a symmetric section, adds nothing to the answer)."""
+    return long_period_warnings([k + 1 for k, m in enumerate(responses) if m.long_period_rule and m.excited], demand.t_max_s)
+
+
+def long_period_warnings(modes: list[int], t_max_s: float) -> list[str]:
+    """The long-period warning for the mode numbers ``modes`` (none: no warning)."""
+    if not modes:
         return []
-    return [f"long-period rule used (constant spectral displacement beyond the spectrum's last period {demand.t_max_s:g} s) for mode(s) "
-            + ", ".join(map(str, ext))]  # fmt: skip
+    return [f"long-period rule used (constant spectral displacement beyond the spectrum's last period {t_max_s:g} s) for mode(s) "
+            + ", ".join(map(str, modes))]  # fmt: skip
 
 
 def nonlinearity_warnings(nl: Nonlinearity) -> list[str]:

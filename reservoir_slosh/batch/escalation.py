@@ -1,0 +1,66 @@
+"""Escalation ("model no more than a scene needs", ``docs/screening.md``): which ponds go to Tier 2.
+
+A pond is a Tier 2 candidate when its Tier 1 utilisation is at least ``tier2_threshold``
+(default 0.8), or at least 0.5 with a nonlinearity flag (H/h > 0.1 or Ursell > 26).
+Candidates are ranked by utilisation (highest risk first) and cut by ``--tier2-max`` and
+``--tier2-budget-hours`` using a cost estimate per run (:func:`tier2_cost_hours`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..geometry import trapezoid_surface_width
+from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT
+from ..tier2.plan import cost_estimate_s
+
+#: the queue's status of a pond waiting for its Tier 2 run
+TIER2_QUEUED = "queued"
+
+
+#: a pond with a nonlinearity flag is a Tier 2 candidate from this utilisation on
+NONLINEAR_CANDIDATE_UTILISATION = 0.5
+
+
+def tier2_cost_hours(depth, freeboard, surface_width, period_s, duration_s=60.0, wave_height=None) -> np.ndarray:
+    """Estimated wall time [h] of a Tier 2 run per pond, for a record of ``duration_s``:
+    the default Tier 2 plan rules and measured throughput (:func:`reservoir_slosh.tier2.plan.cost_estimate_s`)."""
+    return cost_estimate_s(depth, freeboard, surface_width, period_s, duration_s, wave_height=wave_height) / 3600.0
+
+
+def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | None = None) -> dict:
+    """The Tier 2 candidates, ranked by utilisation and cut by the count and the budget (each
+    pond's cost estimated for its record's duration, 60 s where it has none)."""
+    n = len(res["id"])
+    ut = np.array([np.inf if v is None else v for v in res["utilisation"]], float)
+    urs = np.array([0.0 if v is None else v for v in res["ursell"]], float)
+    hod = np.array([0.0 if v is None else v for v in res["height_over_depth"]], float)
+    if mode == "never":
+        cand = np.zeros(n, bool)
+    elif mode == "all":
+        cand = np.ones(n, bool)
+    else:
+        nonlinear = (urs > URSELL_LIMIT) | (hod > STEEPNESS_LIMIT)
+        cand = (ut >= threshold) | ((ut >= NONLINEAR_CANDIDATE_UTILISATION) & nonlinear)
+    idx = np.flatnonzero(cand)
+    idx = idx[np.argsort(-ut[idx], kind="stable")]
+    pos = {pid: k for k, pid in enumerate(inv.id)}
+    at = np.array([pos[res["id"][k]] for k in idx], dtype=int)  # inventory rows of the candidates
+    depth = inv.depth[at]
+    W = trapezoid_surface_width(inv.bottom_width[at], depth, inv.theta_left[at], inv.theta_right[at])
+    fb = np.array([res["freeboard_m"][k] for k in idx], float)
+    T1 = np.array([res["period_s"][k] for k in idx], float)
+    dur = np.array([(durations or {}).get(res["id"][k], 60.0) for k in idx], float)
+    wave = np.array([res["wave_height_m"][k] for k in idx], float)
+    cost = tier2_cost_hours(depth, fb, W, T1, dur, wave) if idx.size else np.array([])
+    rows = []
+    total = 0.0
+    for j, k in enumerate(idx):
+        if tier2_max is not None and len(rows) >= tier2_max:
+            break
+        if budget_h is not None and total + cost[j] > budget_h:
+            continue
+        total += cost[j]
+        rows.append({"rank": len(rows) + 1, "id": res["id"][k], "utilisation": ut[k], "verdict": res["verdict"][k], "est_cost_h": float(cost[j]), "status": TIER2_QUEUED})
+        res["tier2"][k] = TIER2_QUEUED
+    return {"candidates": int(idx.size), "rows": rows}

@@ -1,0 +1,26 @@
+"""What a screen does: the ``screen`` command's options (``docs/screening.md``)."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+
+@dataclass(frozen=True)
+class ScreenOptions:
+    """What a screen does (the ``screen`` command's options; ``docs/screening.md``)."""
+
+    spectrum: str | None = None  # default spectrum reference for rows without one
+    tier2: str = "auto"  # auto | all | never: which ponds are escalated
+    tier2_threshold: float = 0.8
+    tier2_max: int | None = None
+    tier2_budget_hours: float | None = None
+    record: str | None = None  # the inventory-wide accelerogram for Tier 2
+    record_config: str | None = None  # a YAML file of record fields (format, units, window_s, ...)
+    tier2_config: dict | None = None  # overrides of the ponds' tier2 block (e.g. particles_per_depth)
+    workers: int | None = None  # Tier 2 processes (local pool), or the LocalCluster's workers with scheduler "local"
+    chunk_size: int = 20_000
+    damping: float = 0.005
+    marginal: float = 0.8
+    worst_n: int = 10
+    encoding: str | None = None
+    chunk_delay_s: float = 0.0  # a pause after each local Tier 1 chunk [s]: a testing aid (the kill tests stop a screen between chunks)
