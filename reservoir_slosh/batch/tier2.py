@@ -225,24 +225,21 @@ def _run_pool(job_list, task, done, workers, worker_init=None) -> None:
     n = max(1, workers or os.cpu_count() or 1)
     with ProcessPoolExecutor(max_workers=min(n, len(job_list)), mp_context=mp.get_context("spawn"),
                              initializer=worker_init) as ex:
-        futs = {ex.submit(task, j): j for j in job_list}
-        for f in as_completed(futs):
-            j = futs[f]
-            try:
-                outcome = f.result()
-            except Exception as e:  # noqa: BLE001 - a dead worker or an unexpected error fails this pond only
-                outcome = Outcome.failed(j, e)
-            done(j, outcome)
+        _gather({ex.submit(task, j): j for j in job_list}, as_completed, done)
 
 
 def _run_dask(job_list, task, done, client) -> None:
     from distributed import as_completed  # lazy: only a Dask run needs it
 
-    futs = {client.submit(task, j, pure=False, key=f"tier2-{j.rank}-{j.config_hash}"): j for j in job_list}
+    _gather({client.submit(task, j, pure=False, key=f"tier2-{j.rank}-{j.config_hash}"): j for j in job_list}, as_completed, done)
+
+
+def _gather(futs: dict, as_completed, done) -> None:
+    """``done(job, outcome)`` for each future as it completes (a local pool's or Dask's)."""
     for f in as_completed(list(futs)):
         j = futs[f]
         try:
             outcome = f.result()
-        except Exception as e:  # noqa: BLE001 - a lost worker or an unexpected error fails this pond only
+        except Exception as e:  # noqa: BLE001 - a dead or lost worker, or an unexpected error, fails this pond only
             outcome = Outcome.failed(j, e)
         done(j, outcome)

@@ -16,7 +16,10 @@ def validate(
     force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous report (no file the tool did not write is touched)."),
 ):
     """Reproduce the paper's four validations (hydrostatic, dam break, rectangular and sloping tanks),
-    chart speed against accuracy and map where each method fails."""
+    compare violent and nonlinear flow with experiments (dam-break fronts and wall pressures of
+    Martin & Moyce, Koshizuka & Oka and Lobovsky et al.; the surge-forced tank of Faltinsen et al.;
+    the shallow-water bores of Bouscasse et al.), chart speed against accuracy and map where each
+    method fails."""
     from ..render.validation import write_validation
     from ..runfolder import RunFolder
     from ..validation.suite import run

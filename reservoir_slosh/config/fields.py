@@ -136,15 +136,9 @@ def _validate_value(v, f: F, p: str, errors):
         if key not in f.choices:
             errors.append(InputError(p, v, "one of " + ", ".join(map(str, f.choices))))
         return key
-    if f.kind == "threads":
+    if f.kind in ("threads", "slope"):
         try:
-            return parse_threads(v, p)
-        except InputError as e:
-            errors.append(e)
-            return None
-    if f.kind == "slope":
-        try:
-            return parse_slope(v, p)
+            return (parse_threads if f.kind == "threads" else parse_slope)(v, p)
         except InputError as e:
             errors.append(e)
             return None

@@ -53,7 +53,7 @@ def _sph_numerics(alpha: tuple, cfl: tuple, c0: str) -> dict:
         "delta": F("number", 0.1, "", "delta-SPH coefficient.", between(0.0, 1.0)),
         "cfl": F("number", cfl[0], "", cfl[1], between(0.01, 3.0)),
         "c0": F("number", 0.0, "m/s", c0, ge(0)),
-        "viscosity": F("number", 0.0, "m2/s", "Laminar kinematic viscosity, Morris et al. (1997) form (water: 1.0e-6; 0: inviscid, the default).", between(0.0, 1.0)),
+        "viscosity": F("number", 0.0, "m2/s", "Laminar kinematic viscosity, Monaghan-Cleary-Gingold form (water: 1.0e-6; 0: inviscid, the default; docs/sph.md).", between(0.0, 1.0)),
         "no_slip": F("bool", False, "", "With a viscosity: the walls hold the water's velocity along them at zero (no-slip, Adami et al. 2012); otherwise free slip."),
         "wall_gap": F("number", 0.25, "", "No-penetration gap to the bed / spacing: a particle that would end a step closer to the bed "
                       "is put back and its velocity into the bed removed (0: off; docs/sph.md).", between(0.0, 0.5)),
@@ -125,7 +125,7 @@ SCHEMA = {
             "min_particles_per_depth": F("number", 8, "", "Spacing rule: at least this many particles over the depth.", between(4, 100)),
             "min_particles_over_freeboard": F("number", 2, "", "Spacing rule: at least this many particles over the smaller freeboard.", between(0, 20)),
             "min_particles_over_freeboard_overflow": F("number", 6, "", "Spacing rule where an overflow zone is built: at least this many particles "
-                                                       "over the smaller freeboard (the overflow volume is within about 4 % from 5.6, docs/tier2.md).", between(0, 40)),
+                                                       "over the smaller freeboard (the overflow volume's convergence: docs/tier2.md).", between(0, 40)),
             "max_particles_per_depth": F("number", 30, "", "Spacing rule: never finer than this (caps the cost when the freeboard is tiny).", between(4, 400)),
             "tail_s": F("number", None, "s", "Free decay after the record (default: 2 first-mode periods, enough to identify omega_1).", ge(0)),
             "settle_s": F("number", None, "s", "Damped settling before the record (default 0.6 first-mode periods).", ge(0)),

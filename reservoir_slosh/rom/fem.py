@@ -29,9 +29,8 @@ Two exact transformations keep the mesh small for extreme aspect ratios:
   The transformation is exact, but isotropic triangles in ``x'`` pollute the
   eigenvalue by ``O(s^2 (k dx)^4)`` (the interpolation error of a shallow-water
   mode has a z-gradient that the tensor does not scale down), so the stretch is
-  kept moderate: aspect 12 and ``s <= 80`` keep the error of modes 1-3 below
-  0.02 % up to ``W / h = 1000`` at the default resolution (measured against
-  resolution 40; ``tests/test_exact_modes.py``);
+  kept moderate: aspect 12 and ``s <= 80`` (``tests/test_exact_modes.py`` holds the
+  error of modes 1-3 at the default resolution against resolution 40 up to ``W / h = 1000``);
 * deep, narrow sections are cut at depth ``3 W`` below the surface: every
   sloshing mode decays at least like ``exp(-pi |z| / W)``, so the cut changes
   ``omega`` by less than ``exp(-6 pi) ~ 1e-8`` relative.

@@ -795,9 +795,9 @@ def _acceleration_pass(a, nbr, nf, prm, rho, bx, bz, kgrad, c1, c2):
     Laminar viscosity (``prm.nu`` > 0): the Monaghan-Cleary-Gingold form, in 2D
     ``sum_j m_j 8 nu / rho_ij (v_ij . r_ij) / (r^2 + eta^2) grad_i W_ij`` with ``rho_ij`` the mean
     density (Monaghan 2005, its continuum limit is ``nu lap v`` for incompressible flow); it
-    dissipates a standing wave's energy at the rate of the continuum, free surface included,
-    where the Morris et al. (1997) form, tried first, gave half of it (Colagrossi et al. 2013
-    explain why; docs/sph.md has both measurements). Wall neighbours take part with their no-slip velocity (:func:`_wall_pass`) when
+    dissipates a standing wave's energy at the rate of the continuum, free surface included
+    (Colagrossi et al. 2013 explain why the Morris et al. 1997 form does not; docs/sph.md has the
+    measurements). Wall neighbours take part with their no-slip velocity (:func:`_wall_pass`) when
     ``prm.no_slip``, and not at all otherwise (free slip)."""
     h = prm.h
     eta2 = 0.01 * h * h

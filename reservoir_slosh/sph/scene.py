@@ -177,12 +177,11 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
     wx, wz = _wall_points(bed, dx, layers, extra)
     vol = np.full(px.size, dx * dx)
     if packed and fluid_x_max is None:
-        # The lattice leaves staircase gaps along sloping banks (3.2 % of the area at 15 particles
-        # per depth on 20-degree banks), and packing spreads the particles over the whole wet
-        # area: with volumes of dx^2 the SPH sums then see too few particles, and the pressure
-        # gradient of still water came out 2 % too steep (measured). Particles are added in the
-        # widest gaps to make up the area, and the volumes are the wet area / particle count, so
-        # the water's mass is that of the section.
+        # The lattice leaves staircase gaps along sloping banks, and packing spreads the particles
+        # over the whole wet area: with volumes of dx^2 the SPH sums would see too few particles and
+        # the pressure gradient of still water would be too steep (docs/sph.md, "Packing"). Particles
+        # are added in the widest gaps to make up the area, and the volumes are the wet area /
+        # particle count, so the water's mass is that of the section.
         area = section.area  # of the wet polygon
         px, pz = _fill_gaps(px, pz, wet, bed, dx, int(round(area / (dx * dx))) - px.size)
         px, pz = pack(px, pz, wx, wz, dx, h_factor, layers, threads=threads)
@@ -354,8 +353,7 @@ def _wall_points(bed, dx, layers, extra=()):
             pts.append(a + np.outer(s, t) + off * nrm)
     # close the wedge outside each corner that is convex from the fluid side: for each layer, points
     # on the arc of radius (k + 1/2) dx between the two segments' normals, about dx apart (a lattice
-    # block aligned to one segment left a one-particle hole at the toe of 45-50 degree banks, through
-    # which particles leaked)
+    # block aligned to one segment leaves a one-particle hole at the toe of steep banks)
     for k in range(1, len(segs)):
         n1, n2 = normals[k - 1], normals[k]
         a, c = segs[k - 1]

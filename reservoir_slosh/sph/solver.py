@@ -335,8 +335,8 @@ class Simulation:
         multiplying velocities by ``exp(-rate * block * dt)`` every ``block`` steps
         (``rate = 2 omega_1`` damps the first mode critically), then zero the velocities and
         restart the clock at t = 0. The water finds the discrete equilibrium of its particle
-        arrangement (on sloping banks the lattice start is off it by up to 0.3 m of run-up
-        at 8 particles per depth, measured); returns the settling steps."""
+        arrangement (on sloping banks the lattice start is off it: docs/tier2.md); returns the
+        settling steps."""
         exc, self.excitation = self.excitation, Excitation.none()
         fac = math.exp(-rate * block * self.dt)
 

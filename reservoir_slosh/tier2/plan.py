@@ -3,7 +3,7 @@
 No more than the answer needs (``docs/tier2.md``):
 
 * **spacing**: ``dx = min(h / n_h, f_min / n_f)`` with ``n_h = min_particles_per_depth``
-  (8: the sloping-tank frequencies are within 1.5 % of exact at 10 per depth, docs/sph.md)
+  (8: docs/sph.md, the sloping-tank frequencies against resolution)
   and ``n_f = min_particles_over_freeboard`` (2) over the smaller freeboard ``f_min``, so
   that the crest is resolved, or ``min_particles_over_freeboard_overflow`` (6) when an
   overflow zone is built (the overflow volume converges with the particles over the

@@ -2,7 +2,7 @@
 
 * :func:`equivalent_error_map`: the equivalent-tank formula's omega_1 error over (theta, L/h),
   from the shipped exact table (``rom.table``: R = omega_exact / omega'), so the map costs
-  milliseconds and agrees with the exact solver to 0.01 %;
+  milliseconds (``tests/test_validation.py`` checks it against the exact solver);
 * :func:`stability_map`: SPH runs of a rectangle (free decay, 10 per depth, 1 s) over the
   CFL number, the speed of sound (as a multiple of ``sqrt(2 g h)``) and the artificial
   viscosity: stable or the blow-up cause, with the density variation;
