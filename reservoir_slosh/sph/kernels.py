@@ -347,6 +347,9 @@ def max_displacement2(x, z, xb, zb, nf):
 
 
 # ---------------------------------------------------------------------- the bed as an exact wall
+# numba copies an inlined function at every call site and compiles each copy: the passes inline the
+# cheap pieces once each (the near test :func:`_near_bed` in the near pass, :func:`_bed_distance` in the
+# kick-drift pass), and call the every-segment fallback, which only points outside the index's grid need.
 @nb.njit(inline="always", cache=True)
 def _nearest_on_segment(px, pz, bx, bz, s):
     """Squared distance from ``(px, pz)`` to segment ``s`` of the polyline and the parameter ``t`` in [0, 1] of the nearest point."""
@@ -392,7 +395,7 @@ def _signed(px, pz, bx, bz, bs, bt, best):
     return 0.0, pnx / pl, pnz / pl
 
 
-@nb.njit(inline="always", cache=True)
+@nb.njit(cache=True)
 def _bed_distance_all(px, pz, bx, bz):
     """:func:`_bed_distance` by testing every segment (the segment index's oracle and set-up)."""
     ns = bx.size - 1
@@ -450,6 +453,28 @@ def _bed_distance(px, pz, a, prm):
     if bs < 0 or best > prm.sg_cell * prm.sg_cell * 2.0:  # nothing within the reach (the cell's diagonal, :func:`bed_index`)
         return FAR, 0.0, 0.0
     return _signed(px, pz, bx, bz, bs, bt, best)
+
+
+@nb.njit(inline="always", cache=True)
+def _near_bed(px, pz, a, prm, reach):
+    """Is the bed within ``reach`` [m] of ``(px, pz)`` (the index's reach or less), on either side?
+    Through the segment index, with no sign: the near pass's test (a particle within the reach
+    of an end vertex, where nothing is constrained, is marked near too; the constraint then
+    finds it unconstrained)."""
+    bx = a.bed_x
+    bz = a.bed_z
+    if bx.size < 2:
+        return False
+    ix = int(math.floor((px - prm.sg_x0) / prm.sg_cell))
+    iz = int(math.floor((pz - prm.sg_z0) / prm.sg_cell))
+    if ix < 0 or iz < 0 or ix >= prm.sg_nx or iz >= prm.sg_nz:
+        return _bed_distance_all(px, pz, bx, bz)[0] < reach
+    c = iz * prm.sg_nx + ix
+    r2 = reach * reach
+    for k in range(a.seg_start[c], a.seg_start[c + 1]):
+        if _nearest_on_segment(px, pz, bx, bz, a.seg_list[k])[0] <= r2:
+            return True
+    return False
 
 
 @nb.njit(cache=True)
@@ -594,7 +619,7 @@ def _near_pass(a, nf, prm):
     lid = prm.wall_gap > 0.0 and prm.lid_z < FAR
     for i in nb.prange(nf):
         inside = prm.sink_x0 <= x[i] <= prm.sink_x1  # beyond a sink the water has left: it falls freely (and is removed)
-        close = on and inside and _bed_distance(x[i], z[i], a, prm)[0] < reach
+        close = on and inside and _near_bed(x[i], z[i], a, prm, reach)
         close = close or (lid and z[i] > prm.lid_z - reach and prm.lid_x0 <= x[i] <= prm.lid_x1)
         near[i] = 1 if close else 0
 
