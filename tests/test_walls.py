@@ -50,7 +50,7 @@ def test_bed_distance_matches_an_independent_oracle(theta):
     where the point is on the water side (an even-odd polygon test of the region above the bed),
     and it is FAR exactly where the nearest bed point is one of the polyline's two ends (beyond the
     platforms, where overflowing water leaves and nothing is constrained). Through the segment index
-    (kernels.bed_index, what the solver uses) the numbers are the same bit for bit within its reach;
+    (kernels.bed_index, what the solver uses) the numbers are the same within its reach (to 1e-15 m);
     beyond it the passes see FAR and the solver's check -FAR exactly where the point is below the bed."""
     sec = Section.trapezoid(1.0, 0.5, theta)
     bed = crest_bed(sec, (0.2, 0.3), (0.15, 0.15))
@@ -60,12 +60,13 @@ def test_bed_distance_matches_an_independent_oracle(theta):
     d = K.bed_distances_all(x, z, bed[:, 0].copy(), bed[:, 1].copy())
     di, hot, reach = _indexed_distances(x, z, bed, 0.05)
     within = np.abs(d) <= reach  # the passes' distance: exact within the reach (2,108 points here), FAR beyond it
-    assert within.sum() > 1000 and np.array_equal(hot[within], d[within]) and np.all(hot[~within] == K.FAR)
+    # to round-off: the inlined and the called copies of the same arithmetic differ in the last bit (7 of 2,108 points by 7e-18 m)
+    assert within.sum() > 1000 and np.allclose(hot[within], d[within], rtol=0, atol=1e-15) and np.all(hot[~within] == K.FAR)
     top = 5.0
     region = np.vstack([bed, [[bed[-1, 0], top], [bed[0, 0], top]]])  # everything above the bed
     water_side = _inside_polygon(x, z, region)
     below = ~water_side & (x > bed[0, 0]) & (x < bed[-1, 0])
-    assert np.array_equal(di[within], d[within])  # the solver's check: the same within the reach...
+    assert np.allclose(di[within], d[within], rtol=0, atol=1e-15)  # the solver's check: the same within the reach...
     assert np.array_equal(di[~within] == -K.FAR, below[~within]) and np.all(np.abs(di[~within]) == K.FAR)  # ...and the side beyond it
     d = np.where(d >= K.FAR, np.inf, d)
     ref = distance_to_polyline(x, z, bed)
@@ -88,7 +89,7 @@ def test_bed_distance_matches_an_independent_oracle(theta):
 def test_the_segment_index_is_exact_on_a_surveyed_bed_of_many_segments():
     """A noisy surveyed bowl of 400 points (the bed of a real pond) and 50,000 points around it, at
     three reaches (from a tenth of the survey spacing to ten spacings): through the index, the
-    distance within the reach equals the every-segment distance bit for bit, and is FAR beyond; the
+    distance within the reach equals the every-segment distance (to 1e-15 m), and is FAR beyond; the
     solver's check says -FAR beyond it exactly where an even-odd polygon test says below the bed."""
     rng = np.random.default_rng(21)
     xs = np.linspace(-5.0, 5.0, 400)
@@ -101,8 +102,8 @@ def test_the_segment_index_is_exact_on_a_surveyed_bed_of_many_segments():
     for reach in (0.0025, 0.05, 0.25):
         di, hot, _ = _indexed_distances(x, z, bed, reach)
         within = np.abs(d) <= reach
-        assert within.any() and np.array_equal(hot[within], d[within]) and np.all(hot[~within] == K.FAR), reach
-        assert np.array_equal(di[within], d[within]) and np.array_equal(di[~within] == -K.FAR, below[~within]), reach
+        assert within.any() and np.allclose(hot[within], d[within], rtol=0, atol=1e-15) and np.all(hot[~within] == K.FAR), reach
+        assert np.allclose(di[within], d[within], rtol=0, atol=1e-15) and np.array_equal(di[~within] == -K.FAR, below[~within]), reach
 
 
 def _one_particle(xp, zp, up, wp, bed, gap, dx=0.01):
