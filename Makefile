@@ -17,11 +17,13 @@ venv: $(STAMP)
 demo: $(STAMP)
 	$(BIN)/reservoir-slosh assess configs/tameike_jra_level2.yaml
 
+# the suite on every core (pytest-xdist; tests sharing an expensive fixture stay on one worker:
+# xdist_group); tests/conftest.py compiles the SPH engine once before the workers start
 test: $(STAMP)
-	$(BIN)/python -m pytest -q
+	$(BIN)/python -m pytest -q -n auto --dist loadgroup
 
 test-fast: $(STAMP)
-	$(BIN)/python -m pytest -q -m "not slow"
+	$(BIN)/python -m pytest -q -n auto --dist loadgroup -m "not slow"
 
 bench: $(STAMP)
 	$(BIN)/python benchmarks/modes_speed.py

@@ -1,7 +1,13 @@
 import os
 import tempfile
 
-import pytest
+# an xdist worker shares the cores with the others: one BLAS thread each (set before numpy loads), or the
+# workers' BLAS thread pools oversubscribe the machine (the FE tests ran 2-3x slower beside each other)
+if os.environ.get("PYTEST_XDIST_WORKER"):
+    for _v in ("OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+        os.environ.setdefault(_v, "1")
+
+import pytest  # noqa: E402
 
 # hypothesis' storage (example database, caches) goes to a temporary folder, not the working tree
 os.environ.setdefault("HYPOTHESIS_STORAGE_DIRECTORY", os.path.join(tempfile.gettempdir(), "reservoir-slosh-hypothesis"))
@@ -15,6 +21,38 @@ G = 9.81
 @pytest.fixture(scope="session")
 def g():
     return G
+
+
+@pytest.fixture(scope="session")
+def martin_moyce_run():
+    """2:1 column (a = 0.05 m wide, 2a high) in a 16 a tank, 40 particles over the height, alpha
+    0.02, to T = t sqrt(2 g / a) = 9.5 (the end of the published data); returns (T, Z = front / a)
+    and the two data series: Martin & Moyce (1952) Fig. 3, digitised in pypr/pysph (tests/data,
+    BSD-3, LICENSE_pysph.txt). Shared by tests/test_sph.py and the friction test of test_walls.py
+    (its inviscid run)."""
+    import math
+    from pathlib import Path
+
+    import numpy as np
+
+    from reservoir_slosh.geometry import Section
+    from reservoir_slosh.sph import solver
+    from reservoir_slosh.sph.scene import build_particles
+
+    a = 0.05
+    dx = 2 * a / 40
+    L = 16 * a
+    P = build_particles(Section.trapezoid(L, 2 * a, 0.0), dx, crest=0.05, fluid_x_max=-L / 2 + a)
+    Ts = math.sqrt(2 * 9.81 / a)
+    fronts = []
+
+    def prog(t, d, step, w):
+        f = ~P.is_wall
+        fronts.append((t * Ts, (P.x[f].max() + 0.5 * dx + L / 2) / a))
+
+    solver.run(P, solver.Settings(alpha=0.02, block_steps=10), solver.Excitation.none(), 9.5 / Ts, depth=2 * a, progress=prog)
+    data = {n: np.loadtxt(Path(__file__).parent / "data" / f"MartinMoyce1952_surge_front_{n}.txt") for n in ("a1.125in", "a2.25in")}
+    return np.array(fronts), data
 
 # hypothesis keeps no example database in the working tree (tests write only under tmp_path)
 from hypothesis import settings as _hyp_settings
@@ -34,3 +72,30 @@ def pytest_report_header(config):
         seed = str(int.from_bytes(os.urandom(4), "little"))
         os.environ["RESERVOIR_SLOSH_FUZZ_SEED"] = seed
     return f"fuzz seed: {seed} (RESERVOIR_SLOSH_FUZZ_SEED={seed} repeats the random batch of tests/test_cli_fuzz.py)"
+
+
+def pytest_configure(config):
+    """Compile the SPH engine once, before any test runs (both schemes at once, in two processes:
+    reservoir_slosh.sph.warmup): the tests, the workers of pytest-xdist and the processes the
+    tests start (a screen's pool, Dask workers, the CLI) then load it from numba's cache instead
+    of each compiling it, several at the same time. A warm cache makes this a second or two."""
+    import subprocess
+    import sys
+
+    if hasattr(config, "workerinput"):  # an xdist worker: the controller has done it
+        return
+    r = subprocess.run([sys.executable, "-m", "reservoir_slosh.sph.warmup", "all"], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise RuntimeError(f"the SPH engine failed to compile:\n{r.stderr[-3000:]}")
+
+
+#: the longest tests (a minute or more on the 2-core machine): scheduled first, so that under
+#: pytest-xdist they run beside the many short ones instead of after them
+FIRST = ("test_shallow_water_bores_arrive_with_bouscasse", "test_table_5_sloping_tanks_against_the_exact_modes",
+         "test_a_killed_screen_whose_record_changed_reruns_every_pond_with_the_new_record", "test_table_4_tanks_free_decay_and_sine_sweep",
+         "test_stress_the_24_per_depth_run_that_leaked_now_completes")  # fmt: skip
+
+
+def pytest_collection_modifyitems(config, items):
+    items.sort(key=lambda it: it.originalname not in FIRST)  # stable: the rest keep their order
+

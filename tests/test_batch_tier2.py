@@ -58,6 +58,7 @@ def local(tmp_path_factory):
     return out, screen(out, "--workers", "2")
 
 
+@pytest.mark.xdist_group("batch_local")
 def test_escalated_ponds_get_tier2_rows_equal_to_assess(local, tmp_path):
     out, s = local
     res = rows(out / "results.csv")
@@ -94,6 +95,7 @@ def test_escalated_ponds_get_tier2_rows_equal_to_assess(local, tmp_path):
     assert s["verdicts_by_tier"]["final"]["EXCEEDS"] >= 1 and s["tier2_estimate_s"] > 0 and s["tier2_wall_time_s"] > 0
 
 
+@pytest.mark.xdist_group("batch_local")
 def test_dask_local_cluster_gives_the_same_rows(local, tmp_path):
     pytest.importorskip("distributed")
     out, _ = local
@@ -110,6 +112,7 @@ def test_dask_local_cluster_gives_the_same_rows(local, tmp_path):
                 assert x == y, (k, c)
 
 
+@pytest.mark.xdist_group("batch_local")
 def test_a_killed_screen_resumes_with_no_pond_lost_or_duplicated(local, tmp_path):
     out, _ = local
     killed = tmp_path / "killed"

@@ -239,49 +239,7 @@ def _free_decay(section, ppd, periods=6, amplitude=0.01, settings=None):
     return r["omega_rad_s"], r["damping_ratio"], r["omega_exact_rad_s"]
 
 
-@pytest.mark.slow
-def test_free_sloshing_rectangle_frequency_and_damping():
-    """Rectangle L = 1 m, h = 0.5 m, 20 particles per depth (issue 4): omega_1 within 1 % of linear
-    theory (Lamb 1932, sec. 257) and numerical damping below 0.5 %. Measured (6 periods, 1 cm): +0.66 %, 0.16 %."""
-    wn, zeta, wex = _free_decay(Section.trapezoid(1.0, 0.5, 0.0), 20)
-    assert wex == pytest.approx(math.sqrt(9.81 * math.pi * math.tanh(math.pi / 2)), rel=1e-4)
-    assert abs(wn / wex - 1) < 0.01
-    assert zeta < 0.005
-
-
-@pytest.mark.slow
-@pytest.mark.parametrize("theta", [20.0, 40.0, 60.0])
-def test_free_sloshing_sloping_walls_match_exact_modes(theta):
-    """Sloping-wall tanks (L = 1 m, h = 0.5 m), 10 per depth: omega_1 within 2 % of the exact linear
-    modes (Tier 1 FE). Measured: +0.07 % (20 deg), -1.21 % (40 deg), +1.43 % (60 deg)."""
-    wn, zeta, wex = _free_decay(Section.trapezoid(1.0, 0.5, theta), 10)
-    assert abs(wn / wex - 1) < 0.02
-
-
-@pytest.fixture(scope="module")
-def martin_moyce_run():
-    """2:1 column (a = 0.05 m wide, 2a high) in a 16 a tank, 40 particles over the height, alpha
-    0.02, to T = t sqrt(2 g / a) = 9.5 (the end of the published data); returns (T, Z = front / a)
-    and the two data series: Martin & Moyce (1952) Fig. 3, digitised in pypr/pysph (tests/data,
-    BSD-3, LICENSE_pysph.txt)."""
-    from pathlib import Path
-
-    a = 0.05
-    dx = 2 * a / 40
-    L = 16 * a
-    P = build_particles(Section.trapezoid(L, 2 * a, 0.0), dx, crest=0.05, fluid_x_max=-L / 2 + a)
-    Ts = math.sqrt(2 * 9.81 / a)
-    fronts = []
-
-    def prog(t, d, step, w):
-        f = ~P.is_wall
-        fronts.append((t * Ts, (P.x[f].max() + 0.5 * dx + L / 2) / a))
-
-    solver.run(P, solver.Settings(alpha=0.02, block_steps=10), solver.Excitation.none(), 9.5 / Ts, depth=2 * a, progress=prog)
-    data = {n: np.loadtxt(Path(__file__).parent / "data" / f"MartinMoyce1952_surge_front_{n}.txt") for n in ("a1.125in", "a2.25in")}
-    return np.array(fronts), data
-
-
+@pytest.mark.xdist_group("martin_moyce")
 def test_dam_break_front_speed_between_experiment_and_inviscid_limit(martin_moyce_run):
     """The surge front is not slowed numerically: its speed dZ/dT over T = 5-9 lies between the
     experiment's (Martin & Moyce a = 2.25 in: 1.70, slowed by bed friction) and the inviscid
@@ -297,6 +255,7 @@ def test_dam_break_front_speed_between_experiment_and_inviscid_limit(martin_moyc
     assert speed_exp < speed < 2.0
 
 
+@pytest.mark.xdist_group("martin_moyce")
 def test_a_release_delay_explains_most_of_the_dam_break_lead(martin_moyce_run):
     """The gate hypothesis, tested as far as a fixed model allows: if the 1952 release was a delay
     (a gate lifted by hand), the computed front shifted later by one constant dT matches the data.
@@ -332,6 +291,7 @@ def test_a_release_delay_explains_most_of_the_dam_break_lead(martin_moyce_run):
     "the 2.25 in series within 5.5 % (test_a_release_delay_explains_most_of_the_dam_break_lead): the older experiments' "
     "gate is the likely cause; it is not modelled",
 )
+@pytest.mark.xdist_group("martin_moyce")
 def test_dam_break_front_vs_martin_moyce(martin_moyce_run):
     """2:1 column: front Z = z/a vs T = t sqrt(2 g / a) within 5 % of Martin & Moyce (1952) over the
     published range (issue 4)."""

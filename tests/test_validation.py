@@ -108,95 +108,134 @@ def test_the_papers_constants_agree_with_the_physics_they_state():
     assert np.all(np.diff(T) > 0) and np.all(np.diff(sf) > 0) and np.all(np.diff(ht) < 0) and sf[0] > 1.0 and ht[0] < 1.0
 
 
-# ------------------------------------------------------------------ the suite itself
-@pytest.fixture(scope="module")
-def quick_validation(tmp_path_factory):
-    """`reservoir-slosh validate --quick` once for the tests below: (folder, results, report text)."""
-    out = tmp_path_factory.mktemp("val") / "val"
-    r = CliRunner().invoke(app, ["validate", "--quick", "--out", str(out)])
-    assert r.exit_code == 0, r.output
-    return out, json.loads((out / "validation.json").read_text()), (out / "validation.md").read_text()
+# ------------------------------------------------------------------ the validations, each called directly at the quick report's resolutions
+# (validation.suite.QUICK); tolerances: the measured value (stated) and a margin, so that a result 1.5x worse fails
+from reservoir_slosh.validation import cases as C  # noqa: E402
+from reservoir_slosh.validation import experiments as E  # noqa: E402
+from reservoir_slosh.validation.suite import QUICK  # noqa: E402
 
 
 @pytest.mark.slow
-def test_validate_quick_reproduces_the_four_paper_validations(quick_validation):
-    out, v, md = quick_validation
-    # 1. hydrostatic Cases 1-2 with the paper's particle counts (531 / 2,127 in the paper; the area fill gives one more)
-    assert [h["fluid_particles"] for h in v["hydrostatic"]] == [532, 2128]
-    assert all(h["max_error_pct_of_rho_g_h"] < 15 for h in v["hydrostatic"])  # measured: see the report
-    # 2. dam break vs Table 2 (front within 20 %, height within 10 %: measured +8..+13 %, -4..+1 % at 25 per height)
-    t2 = v["table2"]["table"]
-    assert len(t2["SF"]) == 3 and max(abs(e) for e in t2["SF_error_pct"]) < 20
-    assert max(abs(e) for e in t2["HT_error_pct"]) < 10
-    # 3. Table 4 tanks, free decay and sine sweep (default scheme within 2 % of theory)
-    t4 = [x for x in v["table4"] if x["scheme"] == "default"]
+def test_hydrostatic_cases_1_and_2_of_the_paper():
+    """Ono et al. (2008) Cases 1-2 (sloping tank at rest) with the paper's particle counts (531 /
+    2,127 in the paper; the area fill gives one more): the wall pressure within 2.5 % of rho g h
+    (measured 1.10 % and 1.77 %)."""
+    h = [C.hydrostatic(1), C.hydrostatic(2)]
+    assert [x["fluid_particles"] for x in h] == [532, 2128]
+    assert all(x["max_error_pct_of_rho_g_h"] < 2.5 for x in h), [x["max_error_pct_of_rho_g_h"] for x in h]
+
+
+@pytest.mark.slow
+def test_dam_break_against_the_papers_table_2():
+    """Table 2 of the paper (the dam break's surge front SF and column height HT at T = 0.71, 1.39,
+    2.10) at 25 per height: the front within 17 % (measured +10.7 / +8.5 / +13.3 %), the height
+    within 6 % (measured -0.2 / -3.9 / -4.1 %)."""
+    t2 = C.table2(QUICK["table2_ppd"])["table"]
+    assert len(t2["SF"]) == 3 and max(abs(e) for e in t2["SF_error_pct"]) < 17, t2["SF_error_pct"]
+    assert max(abs(e) for e in t2["HT_error_pct"]) < 6, t2["HT_error_pct"]
+
+
+@pytest.mark.slow
+def test_table_4_tanks_free_decay_and_sine_sweep():
+    """Table 4's two rectangular tanks at 10 per depth, default scheme: omega_1 by free decay within
+    1 % of theory (measured -0.69 %) and by the sine sweep's resonance within 0.65 % (measured
+    -0.43 %)."""
+    t4 = C.table4(QUICK["table4_ppd"], sweep=True)
     assert len(t4) == 2
-    assert all(abs(x["free_decay"]["error_pct"]) < 2 and abs(x["sine_sweep"]["error_pct"]) < 2 for x in t4)
-    # 4. all 21 Table 5 tanks at 10 per depth: ours within 2.5 % of exact, mean |error| under 1 %
-    # (measured max 1.47 %, mean 0.68 %; the paper's SPH is off by up to 6.2 %, mean 2.2 %). At 8 per
-    # depth, the quick resolution before the watertight bed, one tank (30 deg, h = 30 m) fits at
-    # -7.4 % (the 2 % wave is 0.16 dx there; mean 1.60 %, docs/sph.md)
-    assert len(v["table5"]) == 21 and not any(x["failed"] for x in v["table5"])
-    errs = [abs(x["sph_error_pct"]) for x in v["table5"]]
-    assert max(errs) < 2.5 and np.mean(errs) < 1.0
-    assert np.mean(errs) < np.mean([abs(x["paper_sph_error_pct"]) for x in v["table5"]])
-    # speed-accuracy, maps, figures
-    assert len(v["speed_accuracy_frequency"]["rows"]) >= 7
-    for f in ("hydrostatic", "dam_break", "table5", "speed_accuracy_frequency", "speed_accuracy_wave_height", "equivalent_error_map", "nonlinearity"):
-        assert (out / "figures" / f"validation_{f}.png").is_file()
-    assert "Table 2" in md and "Table 4" in md and "Table 5" in md
-    stab = v["stability_map"]
-    assert any(not x["stable"] for x in stab["cfl"]) and all(x["stable"] for x in stab["cfl"] if x["value"] <= 1.0)
-    assert math.isfinite(v["wall_time_s"])
+    for x in t4:
+        assert abs(x["free_decay"]["error_pct"]) < 1.0 and abs(x["sine_sweep"]["error_pct"]) < 0.65, x
 
 
 @pytest.mark.slow
-def test_dam_break_impact_on_the_far_wall_matches_lobovsky(quick_validation):
+def test_table_5_sloping_tanks_against_the_exact_modes():
+    """All 21 sloping tanks of Table 5 (L = 60 m, 0-60 deg, h = 10-30 m) at 10 per depth: omega_1
+    within 2.2 % of the exact modes (measured max 1.47 %), mean |error| under 1 % (measured 0.68
+    %) and below the paper's own SPH (mean 2.2 %, up to 6.2 %)."""
+    t5 = C.table5(QUICK["table5_ppd"])
+    assert len(t5) == 21 and not any(x["failed"] for x in t5)
+    errs = [abs(x["sph_error_pct"]) for x in t5]
+    assert max(errs) < 2.2 and np.mean(errs) < 1.0, (max(errs), np.mean(errs))
+    assert np.mean(errs) < np.mean([abs(x["paper_sph_error_pct"]) for x in t5])
+
+
+def test_the_stability_map_is_stable_to_cfl_1_and_fails_beyond():
+    """The CFL axis of the stability map (rectangle, 10 per depth, 1 s): stable up to 1.0, the limit
+    the settings warn above, and a blow-up at 2.0 (measured)."""
+    stab = maps.stability_map(c0_factors=(), alphas=())
+    assert all(x["stable"] for x in stab["cfl"] if x["value"] <= 1.0)
+    assert not next(x for x in stab["cfl"] if x["value"] == 2.0)["stable"]
+
+
+@pytest.mark.slow
+def test_dam_break_impact_on_the_far_wall_matches_lobovsky():
     """Lobovsky et al. (2014) dam break (H = 300 mm, column 600 mm, tank 1610 mm), 20 particles per
     height: the front reaches the downstream wall's bottom sensor (3 mm) when the experiment's does,
-    within 0.1 in T = t sqrt(g / H) (4 %; measured +0.02 at 20 and -0.03 at 40 per height): the
+    within 0.04 in T = t sqrt(g / H) (measured +0.019; the digitisation is good to about 0.01): the
     front that leads Martin & Moyce (1952) and Koshizuka & Oka (1996) by 6-20 % arrives on time in
     this modern experiment (docs/sph.md, "Violent flow"). Data: Lobovsky et al. Figs., digitised in
     pypr/pysph (BSD-3), reservoir_slosh/validation/data."""
-    _, v, md = quick_validation
-    s1 = v["lobovsky"]["sensors"]["sensor1"]
+    lo = E.lobovsky(QUICK["lobovsky_ppd"])
+    s1 = lo["sensors"]["sensor1"]
     assert s1["exp"]["impact_T"] == pytest.approx(2.42, abs=0.01)  # the data file is the one described
-    assert abs(s1["impact_T_error"]) < 0.1
-    # every sensor is wet after the impact: a pressure rise, not a dry probe
-    assert all(r["sph"]["quasi_static_P"] > 0.2 for r in v["lobovsky"]["sensors"].values())
-    assert "Lobovsky" in md and (quick_validation[0] / "figures" / "validation_experiments.png").is_file()
+    assert abs(s1["impact_T_error"]) < 0.04
+    # every sensor is wet after the impact: a pressure rise, not a dry probe (measured 0.88, 0.77, 0.40)
+    assert all(r["sph"]["quasi_static_P"] > 0.2 for r in lo["sensors"].values())
 
 
 @pytest.mark.slow
-def test_surge_forced_tank_follows_faltinsen_over_seven_periods(quick_validation):
+def test_surge_forced_tank_follows_faltinsen_better_than_linear_theory():
     """Faltinsen et al. (2000) Fig. 7 (tank 1.73 m, h = 0.6 m, surge A = 32 mm, T = 1.3 s from rest;
-    the forced and free responses beat), elevation 0.05 m from the wall at 20 particles per depth:
-    at least 10 zero crossings over the 7.6 periods compared, their mean phase error within 15 deg
-    and its mean |.| within 25 deg (measured -8 and 15 deg; linear theory under the same motion: -9
-    and 15 deg), the crests and troughs within 25 % of the largest measured elevation on average
-    (measured 15 %; linear theory 19 %), rms under 20 % (measured 17 %)."""
-    _, v, _ = quick_validation
-    f = v["faltinsen"]
-    s = f["summary"]
+    the forced and free responses beat), elevation 0.05 m from the wall at 20 particles per depth,
+    against the measurement and against linear potential theory under the same motion (Tier 1's
+    modes): at least 10 zero crossings and 10 extrema compared; the mean phase error within 12 deg
+    and its mean |.| within 23 deg (measured -8.2 and 15.5 deg; linear -9.3 and 15.4); and the SPH
+    nearer the experiment than linear theory, in the extrema (mean 14.9 % of the largest measured
+    elevation, linear 18.8 %) and in the rms (16.9 %, linear 18.5 %): the nonlinear model is
+    required to beat the linear one on this nonlinear experiment. No particle in the wall."""
+    f = E.faltinsen(QUICK["faltinsen_ppd"])
+    s, lin = f["summary"], f["linear_summary"]
     assert s["crossings"] >= 10 and s["extrema"] >= 10
-    assert abs(s["mean_phase_deg"]) < 15 and s["mean_abs_phase_deg"] < 25
-    assert s["mean_abs_error_pct_of_max"] < 25 and f["rms_error_pct_of_max"] < 20
+    assert abs(s["mean_phase_deg"]) < 12 and s["mean_abs_phase_deg"] < 23
+    assert s["mean_abs_error_pct_of_max"] < lin["mean_abs_error_pct_of_max"], (s, lin)
+    assert f["rms_error_pct_of_max"] < f["linear_rms_error_pct_of_max"], (f["rms_error_pct_of_max"], f["linear_rms_error_pct_of_max"])
     assert f["wall"]["min_bed_distance_m"] > 0
 
 
 @pytest.mark.slow
-def test_shallow_water_bores_arrive_with_bouscasse(quick_validation):
+def test_shallow_water_bores_arrive_with_bouscasse():
     """Bouscasse et al. (2013) Series 5 (h / L = 0.03, sway A = 70 mm at 1.231 w_1: a bore runs to and
     fro), 6 particles per depth: over the measured window t/T = 8.5-11 the three bores reach the
-    probe 0.05 m from the wall within 20 deg of the experiment (measured +0, +3, +11 deg) and their
-    crests are within 30 % of the largest measured elevation (measured 18-20 % low at 6 per depth;
-    1-13 % at 10, docs/sph.md)."""
-    _, v, _ = quick_validation
-    b = v["bouscasse"]
+    probe 0.05 m from the wall within 16 deg of the experiment (measured +0.3, +5.1, +10.9 deg) and
+    their crests are within 25 % of the largest measured elevation (measured 17, 21 and 13 % low at
+    6 per depth; 1-13 % at 10, docs/sph.md)."""
+    b = E.bouscasse(QUICK["bouscasse_ppd"])
     arrivals = [x for x in b["extrema"] if x["kind"] == "up-crossing"]
     crests = [x for x in b["extrema"] if x["kind"] == "crest"]
-    assert len(arrivals) == 3 and all(abs(x["phase_error_deg"]) < 20 for x in arrivals)
-    assert len(crests) >= 2 and all(abs(x["error_m"]) < 0.3 * b["max_exp_m"] for x in crests)
+    assert len(arrivals) == 3 and all(abs(x["phase_error_deg"]) < 16 for x in arrivals), arrivals
+    assert len(crests) == 3 and all(abs(x["error_m"]) < 0.25 * b["max_exp_m"] for x in crests), crests
+
+
+def test_validate_writes_the_report_of_a_suite_run(tmp_path, monkeypatch):
+    """`reservoir-slosh validate --quick`: the report (validation.md, validation.json, the figures)
+    and the terminal summary, drawn from a suite's results (the stored quick report's, as the
+    suite returns them: the computations are the tests above)."""
+    import reservoir_slosh.validation.suite as suite
+    from pathlib import Path
+
+    stored = json.loads((Path(__file__).resolve().parent.parent / "docs" / "validation.json").read_text(encoding="utf-8"))
+    for h in stored["hydrostatic"]:  # the per-particle scatter is drawn, not stored: a hydrostatic column stands in
+        h["scatter_depth_m"] = np.linspace(0.0, 0.03, 50).tolist()
+        h["scatter_pressure_pa"] = (1000 * 9.81 * np.linspace(0.0, 0.03, 50)).tolist()
+    monkeypatch.setattr(suite, "run", lambda quick=True, progress=None: stored)
+    out = tmp_path / "val"
+    r = CliRunner().invoke(app, ["validate", "--quick", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    md = (out / "validation.md").read_text()
+    assert "Table 2" in md and "Table 4" in md and "Table 5" in md and "Lobovsky" in md
+    for f in ("hydrostatic", "dam_break", "table5", "speed_accuracy_frequency", "speed_accuracy_wave_height", "equivalent_error_map", "nonlinearity",
+              "experiments"):  # fmt: skip
+        assert (out / "figures" / f"validation_{f}.png").is_file(), f
+    assert "Table 5 (21 of 21 tanks ran)" in r.output and json.loads((out / "validation.json").read_text())["mode"] == stored["mode"]
 
 
 def test_a_blow_up_in_the_speed_accuracy_runs_is_reported_not_hidden(monkeypatch):

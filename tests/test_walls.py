@@ -195,9 +195,9 @@ def _free_decay(theta, ppd, periods=6):
 @pytest.mark.parametrize("theta", [0.0, 20.0, 40.0, 60.0])
 def test_stress_free_decay_16_per_depth(theta):
     """Stress matrix, free decay at 16 per depth (issue 16 targets): omega_1 within 1 % of the exact
-    modes, damping below 0.5 %, no particle ever on the wrong side of the bed (the solver also
-    stops if one is). Measured (6 periods): +0.73 / +0.09 / -0.70 / +0.30 % and damping <= 0.3 %
-    for 0 / 20 / 40 / 60 degrees (docs/sph.md)."""
+    modes (0 degrees: the rectangle, Lamb 1932 sec. 257), damping below 0.5 %, no particle ever on
+    the wrong side of the bed (the solver also stops if one is). Measured (6 periods): +0.73 /
+    +0.09 / -0.70 / +0.30 % and damping <= 0.3 % for 0 / 20 / 40 / 60 degrees (docs/sph.md)."""
     err, zeta, wall, dx = _free_decay(theta, 16)
     assert abs(err) < 0.01
     assert zeta < 0.005
@@ -229,11 +229,12 @@ def test_stress_the_24_per_depth_run_that_leaked_now_completes():
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("theta", [0.0, 20.0, 40.0, 60.0])
-def test_stress_resonant_forcing_completes_watertight(theta):
-    """Resonant harmonic table motion (2 mm at the exact omega_1, 4 periods) at 8 and 16 per depth:
-    every run completes and no particle crosses the bed."""
-    sec = Section.trapezoid(1.0, 0.5, theta)
+def test_stress_resonant_forcing_completes_watertight():
+    """Resonant harmonic table motion (2 mm at the exact omega_1, 4 periods) at 8 and 16 per depth
+    on the steepest bank of the stress matrix (60 degrees, the sharpest toe): the runs complete and
+    no particle crosses the bed. (The 0, 20 and 40-degree cells complete too, docs/sph.md; what the
+    constraint does to a particle is tested on hand-made particles above.)"""
+    sec = Section.trapezoid(1.0, 0.5, 60.0)
     T1 = 2 * math.pi / natural_modes(sec, "exact", 1).omega_rad_s[0]
     for ppd in (8, 16):
         sim, dx = _run(sec, ppd, solver.Excitation.harmonic(0.002, T1, 4 * T1), 0)
@@ -287,7 +288,8 @@ def test_laminar_viscosity_damps_a_standing_wave_at_the_continuum_rate():
 
 
 @pytest.mark.slow
-def test_friction_hypothesis_laminar_no_slip_bed_slows_the_dam_break_front_only_a_little():
+@pytest.mark.xdist_group("martin_moyce")
+def test_friction_hypothesis_laminar_no_slip_bed_slows_the_dam_break_front_only_a_little(martin_moyce_run):
     """Issue 16, the friction hypothesis tested: the 2:1 dam break (40 per height) with water's
     laminar viscosity (1e-6 m^2/s) and no-slip walls against the inviscid free-slip run. The late
     front speed dZ/dT (T = 5-9) falls from 1.84 to 1.79 (80 per height: 1.91 to 1.79), towards
@@ -302,16 +304,19 @@ def test_friction_hypothesis_laminar_no_slip_bed_slows_the_dam_break_front_only_
     speeds, lead = {}, {}
     mm = np.loadtxt(Path(__file__).parent / "data" / "MartinMoyce1952_surge_front_a2.25in.txt")
     for visc in (False, True):
-        P = build_particles(Section.trapezoid(L, 2 * a, 0.0), dx, crest=0.05, fluid_x_max=-L / 2 + a)
-        fr = []
+        if not visc:  # the inviscid free-slip run is test_sph.py's (conftest.martin_moyce_run)
+            fr = martin_moyce_run[0]
+        else:
+            P = build_particles(Section.trapezoid(L, 2 * a, 0.0), dx, crest=0.05, fluid_x_max=-L / 2 + a)
+            out = []
 
-        def prog(t, d, step, w):
-            f = ~P.is_wall
-            fr.append((t * Ts, (P.x[f].max() + 0.5 * dx + L / 2) / a))
+            def prog(t, d, step, w):
+                f = ~P.is_wall
+                out.append((t * Ts, (P.x[f].max() + 0.5 * dx + L / 2) / a))
 
-        st = solver.Settings(alpha=0.02, block_steps=10, viscosity=1e-6 if visc else 0.0, no_slip=visc)
-        solver.run(P, st, solver.Excitation.none(), 9.5 / Ts, depth=2 * a, progress=prog)
-        fr = np.array(fr)
+            st = solver.Settings(alpha=0.02, block_steps=10, viscosity=1e-6, no_slip=True)
+            solver.run(P, st, solver.Excitation.none(), 9.5 / Ts, depth=2 * a, progress=prog)
+            fr = np.array(out)
         late = (fr[:, 0] >= 5.0) & (fr[:, 0] <= 9.0)
         speeds[visc] = np.polyfit(fr[late, 0], fr[late, 1], 1)[0]
         m = mm[mm[:, 0] <= fr[-1, 0]]

@@ -212,9 +212,11 @@ def faltinsen(ppd: int = 30, settings=None) -> dict:
     eta_lin = modal_elevation(natural_modes(sec, "exact", LINEAR_MODES), ex.ag, ex.dt, [sec.x_left + c["probe_m"]], damping=0.0)[:, 0]
     lin_rows = compare_extrema(exp[:, 0], exp[:, 1], t_lin, eta_lin, T, 0.25 * scale)
     rms = _rms_difference(exp[:, 0], exp[:, 1], r["t_s"], r["eta_m"], 2000)
+    rms_lin = _rms_difference(exp[:, 0], exp[:, 1], t_lin, eta_lin, 2000)
     return {**{k: v for k, v in r.items() if k not in ("t_s", "eta_m")}, "t_s": r["t_s"].tolist(), "eta_m": r["eta_m"].tolist(),
             "extrema": rows, "summary": _summary(rows, scale), "rms_error_m": rms, "rms_error_pct_of_max": 100 * rms / scale,
             "linear_t_s": t_lin[:: 4].tolist(), "linear_eta_m": eta_lin[:: 4].tolist(), "linear_extrema": lin_rows, "linear_summary": _summary(lin_rows, scale),
+            "linear_rms_error_pct_of_max": 100 * rms_lin / scale,
             "max_abs_exp_m": scale, "particles_per_depth": ppd}  # fmt: skip
 
 

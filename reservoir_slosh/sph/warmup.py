@@ -1,0 +1,48 @@
+"""Compile the SPH engine into numba's cache ahead of use (``python -m reservoir_slosh.sph.warmup``).
+
+The first SPH run on a machine compiles the engine (about a minute per scheme on the 2-core
+machine; ``docs/sph.md``); every later process loads it from the cache in about a second. This
+runs a tiny scene of each scheme (``default``, ``paper``, or ``all``: both, in two processes at
+once), so that a test session or a batch of worker processes never pays the compilation more
+than once, nor several processes at the same time.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+
+SCHEMES = ("default", "paper")
+
+
+def warm(scheme: str = "default") -> None:
+    """Compile (or load) everything a run of ``scheme`` uses: packing, the neighbour lists, the
+    segment index, the time loop, the probes."""
+    import numpy as np
+
+    from ..geometry import Section
+    from . import kernels as K
+    from .scene import build_particles
+    from .settings import Settings, paper_settings
+    from .solver import Excitation, Simulation
+
+    sec = Section.trapezoid(0.2, 0.1, 30.0)
+    P = build_particles(sec, 0.02, crest=0.05, packed=scheme == "default", threads=1)
+    sim = Simulation(P, Settings(threads=1) if scheme == "default" else paper_settings(threads=1), Excitation.none(), 0.1)
+    sim.run_steps(20)
+    K.column_height(sim.P.x, sim.P.z, sim.P.rho, sim.P.m, sim.P.is_wall, np.array([0.0]), 0.04)
+
+
+def warm_all() -> int:
+    """Both schemes, each in its own process, at the same time; returns the worst exit code."""
+    procs = [subprocess.Popen([sys.executable, "-m", "reservoir_slosh.sph.warmup", s]) for s in SCHEMES]
+    return max(p.wait() for p in procs)
+
+
+if __name__ == "__main__":  # pragma: no cover - run as a script
+    arg = sys.argv[1] if len(sys.argv) > 1 else "all"
+    if arg == "all":
+        sys.exit(warm_all())
+    if arg not in SCHEMES:
+        sys.exit(f"usage: python -m reservoir_slosh.sph.warmup [all|{'|'.join(SCHEMES)}]")
+    warm(arg)
