@@ -143,7 +143,12 @@ class RunFolder:
     def _mkdirs(self) -> None:
         missing = [p for p in [self.out, *self.out.parents] if not p.exists()]
         for p in reversed(missing):
-            os.mkdir(p)  # the user's umask applies: normal permissions
+            try:
+                os.mkdir(p)  # the user's umask applies: normal permissions
+            except FileExistsError:  # another process made it meanwhile (a screen's workers share DIR/tier2): not ours to remove
+                if not p.is_dir():
+                    raise
+                continue
             self._created.append(p)
 
     def open_stage(self) -> Path:

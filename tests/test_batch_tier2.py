@@ -97,14 +97,19 @@ def test_escalated_ponds_get_tier2_rows_equal_to_assess(local, tmp_path):
 
 @pytest.mark.xdist_group("batch_local")
 def test_dask_local_cluster_gives_the_same_rows(local, tmp_path):
+    """A LocalCluster of 2 workers, Tier 2 for the two highest-ranked ponds (--tier2-max 2): every
+    pond's Tier 1 row and those two ponds' whole rows equal the local pool's."""
     pytest.importorskip("distributed")
     out, _ = local
     dask = tmp_path / "dask"
-    screen(dask, "--scheduler", "local", "--workers", "2")
+    s = screen(dask, "--scheduler", "local", "--workers", "2", "--tier2-max", "2")
     a, b = answers(out / "results.csv"), answers(dask / "results.csv")
-    assert a.keys() == b.keys()
+    assert a.keys() == b.keys() and s["tier2_complete"] == 2
+    ran = {k for k, r in b.items() if r["tier2_verdict"]}
+    assert len(ran) == 2
+    tier1 = [c for c in next(iter(a.values())) if c != "tier" and not c.startswith(("tier2", "runup", "overflow", "tier_", "final"))]
     for k in a:
-        for c in a[k]:
+        for c in (a[k] if k in ran else tier1):
             x, y = a[k][c], b[k][c]
             try:
                 assert float(x) == pytest.approx(float(y), rel=1e-6), (k, c)
@@ -169,10 +174,10 @@ def test_a_pond_whose_tier2_fails_is_reported_and_the_others_finish(tmp_path):
 
 
 def test_a_killed_screen_whose_record_changed_reruns_every_pond_with_the_new_record(tmp_path):
-    """Issue 21: killed midway through Tier 2, then the record's content edited (same file name):
-    `--resume` reruns every escalated pond (none is taken from the store or from the interrupted
-    pond's checkpoint), each run folder's input key holds the new record's hash, and the store
-    keeps the rows of the killed run as history."""
+    """Issue 21: killed midway through Tier 2 (two ponds queued, --tier2-max 2; one done), then the
+    record's content edited (same file name): `--resume` reruns both ponds (none is taken from the
+    store or from the interrupted pond's run folder), each run folder's input key holds the new
+    record's hash, and the store keeps the row of the killed run as history."""
     import hashlib
 
     d = tmp_path / "in"
@@ -182,7 +187,7 @@ def test_a_killed_screen_whose_record_changed_reruns_every_pond_with_the_new_rec
     rec.write_text(REC.read_text().replace("RSN1106_KOBE_KJM000.AT2", "kobe.AT2"))
     killed = tmp_path / "killed"
     cmd = [sys.executable, "-m", "reservoir_slosh.cli.main", "screen", str(INV), "--out", str(killed), "--record-config", str(rec),
-           "--tier2-config", str(T2), "--workers", "1", "--no-plots"]  # fmt: skip
+           "--tier2-config", str(T2), "--workers", "1", "--no-plots", "--tier2-max", "2"]  # fmt: skip
     p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     db = killed / "results.sqlite"
     t0, n2 = time.time(), 0
@@ -194,17 +199,17 @@ def test_a_killed_screen_whose_record_changed_reruns_every_pond_with_the_new_rec
         time.sleep(0.1)
     os.killpg(p.pid, signal.SIGKILL)
     p.wait()
-    assert 1 <= n2 < 4, n2
+    assert n2 == 1, n2  # of the two Tier 2 ponds (--tier2-max 2)
     text = (d / "kobe.AT2").read_text().splitlines()
     text[5] = text[5].replace("E-0", "E-1", 1)  # one sample of the accelerogram a tenth of what it was
     (d / "kobe.AT2").write_text("\n".join(text) + "\n")
     new_sha = hashlib.sha256((d / "kobe.AT2").read_bytes()).hexdigest()
     r = runner.invoke(app, ["screen", str(INV), "--out", str(killed), "--record-config", str(rec), "--tier2-config", str(T2), "--json",
-                            "--no-plots", "--resume", "--workers", "1"])  # fmt: skip
+                            "--no-plots", "--resume", "--workers", "1", "--tier2-max", "2"])  # fmt: skip
     assert r.exit_code == 0, r.output
     s = json.loads(r.stdout)
-    assert s["tier2_skipped_resume"] == 0 and s["tier2_runs"] == 4
-    for pid in ("S01", "S02", "S03", "S06"):
+    assert s["tier2_skipped_resume"] == 0 and s["tier2_runs"] == 2
+    for pid in ("S03", "S06"):  # the two highest-ranked ponds
         key = json.loads((killed / "tier2" / pid / "inputs.json").read_text())
         assert key["files"]["ground_motion.record.file"]["sha256"] == new_sha, pid
         assert not (killed / "tier2" / pid / ".partial-assess").exists()

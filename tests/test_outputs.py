@@ -188,3 +188,35 @@ def test_ctrl_c_during_tier2_keeps_a_checkpoint_exits_130_and_resumes(tmp_path):
     r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, env=env, timeout=600)
     assert r.returncode == 0, r.stderr
     assert (out / "summary.json").is_file() and not (out / ".partial-assess").exists()
+
+
+def test_run_folders_made_at_once_by_several_processes_share_their_parent(tmp_path):
+    """A screen's workers create DIR/tier2/<id>/ at the same moment: the one that finds DIR/tier2
+    made by another goes on (it failed a pond with FileExistsError), and a failed run removes only
+    what it created itself."""
+    import threading
+
+    from reservoir_slosh.runfolder import RunFolder
+
+    parent = tmp_path / "screen" / "tier2"
+    folders = [RunFolder(parent / f"P{k}", "assess") for k in range(8)]
+    barrier = threading.Barrier(len(folders))
+    errors = []
+
+    def make(f):
+        barrier.wait()
+        try:
+            f._mkdirs()
+        except OSError as e:  # noqa: PERF203
+            errors.append(e)
+
+    threads = [threading.Thread(target=make, args=(f,)) for f in folders]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors and all((parent / f"P{k}").is_dir() for k in range(8))
+    assert sum(parent in f._created for f in folders) == 1  # exactly one of them made the shared parent
+    lonely = next(f for f in folders if parent not in f._created)
+    lonely.discard()
+    assert parent.is_dir() and not lonely.out.exists()

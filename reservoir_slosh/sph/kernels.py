@@ -549,19 +549,25 @@ def bed_index(bx, bz, reach: float, x0: float, z0: float, x1: float, z1: float):
     return (start, seg, cstart, col), (float(x0), float(z0), float(cell), nx, nz)
 
 
+def bed_distances_indexed(x, z, a, prm):
+    """:func:`_bed_distance` of every point [m], as the passes see it (``FAR`` beyond the index's reach; tests)."""
+    return bed_distances(x, z, a, prm, False)
+
+
 @nb.njit(cache=True)
-def bed_distances(x, z, a, prm):
+def bed_distances(x, z, a, prm, side_beyond=True):
     """The signed distance of every point to the bed [m]: the solver's check, once per block, that
     no particle is on the wrong side of it. Exact where the bed is within the index's reach (through
     :func:`_bed_distance`: ``FAR`` where the nearest point is an end of the polyline); beyond it
     ``-FAR`` for a point below the bed (:func:`_below_bed`, from the segments of its column) and
-    ``FAR`` otherwise; outside the index's grid, exact by every segment."""
+    ``FAR`` otherwise; outside the index's grid, exact by every segment. (``side_beyond = False``:
+    the passes' view, ``FAR`` beyond the reach.)"""
     out = np.empty(x.size)
     bx = a.bed_x
     bz = a.bed_z
     for i in range(x.size):
         d = _bed_distance(x[i], z[i], a, prm)[0]
-        if d >= 0.5 * FAR:
+        if side_beyond and d >= 0.5 * FAR:
             ix = int(math.floor((x[i] - prm.sg_x0) / prm.sg_cell))
             if ix < 0 or ix >= prm.sg_nx or z[i] < prm.sg_z0 or z[i] >= prm.sg_z0 + prm.sg_nz * prm.sg_cell:
                 d = _bed_distance_all(x[i], z[i], bx, bz)[0]
@@ -585,15 +591,6 @@ def _below_bed(px, pz, bx, bz, col, k0, k1):
             if zs > pz:
                 crossings += 1
     return crossings % 2 == 1
-
-
-@nb.njit(cache=True)
-def bed_distances_indexed(x, z, a, prm):
-    """:func:`_bed_distance` of every point [m], as the passes see it (``FAR`` beyond the index's reach; tests)."""
-    out = np.empty(x.size)
-    for i in range(x.size):
-        out[i] = _bed_distance(x[i], z[i], a, prm)[0]
-    return out
 
 
 @nb.njit(cache=True)

@@ -31,6 +31,13 @@ def warm(scheme: str = "default") -> None:
     sim = Simulation(P, Settings(threads=1) if scheme == "default" else paper_settings(threads=1), Excitation.none(), 0.1)
     sim.run_steps(20)
     K.column_height(sim.P.x, sim.P.z, sim.P.rho, sim.P.m, sim.P.is_wall, np.array([0.0]), 0.04)
+    # the kernels' entry points for checks and tests (each compiled once here, not in every process that calls them)
+    kind = K.WENDLAND if scheme == "default" else K.CUBIC
+    K.kernel_values(np.array([0.01]), 0.04, kind)
+    K.density_step(sim.arrays(), sim.nbr, sim.nf, sim.params, 0.0, 0.0, -9.81)
+    K.bed_distances_all(sim.P.x, sim.P.z, sim.bed_x, sim.bed_z)
+    K.bed_distances_indexed(sim.P.x, sim.P.z, sim.arrays(), sim.params)
+    K.excitation_at(np.zeros(3), 0.1, 0.05)
 
 
 def warm_all() -> int:
