@@ -187,3 +187,59 @@ def test_a_dense_survey_meshed_through_a_few_points_gives_the_modes_of_the_full_
     full = solve_surface_modes(s, 3)
     assert full.bed_points_meshed == full.bed_points and full.n_nodes > 10 * fast.n_nodes
     np.testing.assert_allclose(np.sqrt(fast.lam), np.sqrt(full.lam), rtol=1e-4)
+
+
+# ---------------------------------------------------------------------- the long-wave limit (rom.longwave)
+def test_long_wave_limit_on_a_flat_bed_is_potential_theory_to_its_own_error():
+    """A rectangle 2000 depths wide: omega_n within (k h)^2 / 6 (x 1.2, the quadrature's margin) of
+    omega^2 = g k tanh(k h) (measured: 4.1e-7, 1.6e-6, 3.7e-6 for n = 1-3; the bound 4.1e-7 n^2),
+    and the participation of mode 1 the rectangle's 8 W / (2 pi^2) to 1e-9 (measured 5e-12)."""
+    from reservoir_slosh.rom import longwave
+
+    W, h = 2000.0, 1.0
+    s = Section.trapezoid(W, h, 0.0, 0.0)
+    assert longwave.applies(s)
+    r = natural_modes(s, "exact", 3, G)
+    assert "long-wave" in r.info["model"]
+    for m in r.modes:
+        k = m.number * math.pi / W
+        exact = math.sqrt(G * k * math.tanh(k * h))
+        assert abs(m.omega_rad_s / exact - 1) <= 1.2 * (k * h) ** 2 / 6 + 1e-9
+    assert r.modes[0].participation_m == pytest.approx(8 * W / (2 * math.pi**2), rel=1e-9)
+
+
+@pytest.mark.parametrize("theta", [63.43, 80.0])
+def test_long_wave_limit_agrees_with_the_2d_elements_where_both_run(theta):
+    """A trapezoid 1000 m x 1 m with 1:2 (and 80 deg) banks, just past the switch: the long-wave
+    modes against the 2D finite elements forced on the same section. Measured: omega 4e-7 / 6e-7
+    (mode 1), 1.4e-4 / 1.6e-4 (mode 3, the FE's own discretisation); F 7e-6 / 8e-5 (mode 1),
+    1.9e-4 / 3.2e-4 (mode 3). Tolerances: 2.5x the larger."""
+    from reservoir_slosh.rom import longwave
+
+    s = Section.trapezoid(1000.0, 1.0, theta, theta)
+    lw = natural_modes(s, "exact", 3, G)
+    assert "long-wave" in lw.info["model"]
+    old = longwave.ASPECT
+    try:
+        longwave.ASPECT = 1e12
+        fe = natural_modes(s, "exact", 3, G)
+    finally:
+        longwave.ASPECT = old
+    assert "model" not in fe.info
+    for a, b, tw, tf in zip(lw.modes[::2], fe.modes[::2], (1.6e-6, 4e-4), (2e-4, 8e-4)):
+        assert abs(a.omega_rad_s / b.omega_rad_s - 1) < tw
+        assert abs(a.wave_height_factor_right_m / b.wave_height_factor_right_m - 1) < tf
+
+
+def test_a_pond_thousands_of_depths_wide_is_solved_not_refused():
+    """100 km x 0.5 m was refused by the 2D cost guard (20.6 GB) and 40 m x 1 mm cost 72 s; the
+    long-wave model answers both, with the cost estimate of the 1D problem."""
+    from reservoir_slosh.rom.fem import estimate_cost
+
+    for L, h in ((1e5, 0.5), (40.0, 1e-3)):
+        s = Section.trapezoid(L, h, 0.0, 0.0)
+        est = estimate_cost(s, 3)
+        assert est.memory_gb < 0.01 and est.time_s < 1.0
+        r = natural_modes(s, "exact", 3, G)
+        k = math.pi / L
+        assert r.modes[0].omega_rad_s == pytest.approx(math.sqrt(G * k * math.tanh(k * h)), rel=1e-6)

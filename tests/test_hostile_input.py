@@ -55,7 +55,7 @@ def _cfg(tmp_path: Path, name: str = "c.yaml", **changes) -> Path:
 
 
 def _rows(path: Path) -> list[dict]:
-    with open(path, newline="", encoding="utf-8") as f:
+    with open(path, newline="", encoding="utf-8-sig") as f:  # results.csv of a CP932 inventory starts with Excel's BOM
         return list(csv.DictReader(f))
 
 
@@ -87,8 +87,9 @@ def test_each_bad_spectrum_reference_is_a_row_error_and_the_good_rows_are_screen
 
 
 def test_implausible_rows_are_row_errors_not_a_dead_run(tmp_path):
-    """Issue 13: surface_width = 1e7 allocated 728 GiB in rom/fem.py; a 99 km wide, 1 cm deep
-    pond is within the length bounds but its exact FE solve is refused by the cost guard."""
+    """Issue 13: surface_width = 1e7 allocated 728 GiB in rom/fem.py. A 99 km wide, 1 cm deep
+    pond is within the length bounds: its 2D FE solve was refused by the cost guard; the long-wave
+    model (rom.longwave) now answers it."""
     lines = INVENTORY.read_text().splitlines()
     hdr = lines[0].split(",")
     good = lines[1].split(",")
@@ -101,9 +102,9 @@ def test_implausible_rows_are_row_errors_not_a_dead_run(tmp_path):
     r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--json", "--no-plots"])
     assert r.exit_code == 2 and "Traceback" not in r.output, r.output
     errs = {e["row"]: e for e in _rows(tmp_path / "o" / "errors.csv")}
-    assert errs["3"]["column"] == "surface_width" and "100000 m" in errs["3"]["why"]
-    assert errs["4"]["column"] == "section" and "GB of memory" in errs["4"]["why"] and "limits.max_memory_gb" in errs["4"]["why"]
-    assert json.loads(r.stdout)["screened"] == 1
+    assert errs["3"]["column"] == "surface_width" and "100000 m" in errs["3"]["why"] and errs["3"]["id"] == "BIG"
+    assert "4" not in errs
+    assert json.loads(r.stdout)["screened"] == 2
 
 
 # ---------------------------------------------------------------------- unbounded work
@@ -111,7 +112,7 @@ def test_the_fe_cost_estimate_is_not_below_the_mesh_it_predicts():
     """The guard compares an estimate made before meshing: the node and surface-node counts it
     rests on match the mesh built (within 10 %, slightly above), benchmarks/fe_cost.py compares
     memory and time."""
-    for W, h, th in ((80.0, 4.0, 68.2), (1.0, 10.0, 10.0), (10000.0, 2.0, 68.2)):
+    for W, h, th in ((80.0, 4.0, 68.2), (1.0, 10.0, 10.0), (1900.0, 2.0, 68.2)):
         sec = Section.trapezoid(max(W - 2 * h * np.tan(np.radians(th)), 0.0), h, th, th, 1.0)
         est = fem.estimate_cost(sec, 3)
         sm = fem.solve_surface_modes(sec, 3)
@@ -126,9 +127,8 @@ def test_the_fe_cost_estimate_is_not_below_the_mesh_it_predicts():
         (["-L", "1e6", "--depth", "4"], "bottom_width: must be 0 or in [0.001, 100000] m"),
         (["-L", "1e-9", "--depth", "4"], "bottom_width: must be 0 or in [0.001, 100000] m"),
         (["-L", "10", "--depth", "1e-9"], "depth"),
-        (["-L", "99000", "--depth", "0.01"], "raise --max-memory-gb"),
         (["-L", "80", "--depth", "4", "--resolution", "100"], "raise --max-memory-gb"),
-        (["-L", "20000", "--depth", "2", "--max-tier1-time-s", "1"], "raise --max-tier1-time-s"),
+        (["-L", "1900", "--depth", "2", "--resolution", "20", "--max-tier1-time-s", "1"], "raise --max-tier1-time-s"),
     ],
 )
 def test_frequency_refuses_absurd_sections_and_work(args, needle):
@@ -137,10 +137,10 @@ def test_frequency_refuses_absurd_sections_and_work(args, needle):
 
 
 def test_the_fe_guard_is_raised_by_its_option():
-    sec = Section.trapezoid(20000.0, 2.0, 0.0, 0.0, 1.0)
+    sec = Section.trapezoid(1900.0, 2.0, 0.0, 0.0, 1.0)
     with pytest.raises(CostError, match="max_tier1_time_s"):
-        fem.solve_surface_modes(sec, 3, limits=Limits(max_tier1_time_s=1.0))
-    assert fem.estimate_cost(sec, 3).time_s > 1.0
+        fem.solve_surface_modes(sec, 3, 20, limits=Limits(max_tier1_time_s=1.0))
+    assert fem.estimate_cost(sec, 3, 20).time_s > 1.0
 
 
 def test_tier2_with_an_absurd_spacing_is_refused_by_check_and_assess(tmp_path):
@@ -298,7 +298,7 @@ def test_tables_keep_units_and_names_with_markup_characters(tmp_path):
     r = runner.invoke(app, ["assess", str(p)], env={"COLUMNS": "250"})
     assert r.exit_code == 0, r.output
     assert name in r.output and "👍" not in r.output
-    assert "period [s]" in r.output and "PSa [m/s2]" in r.output
+    assert "T [s]" in r.output and "PSa [m/s2]" in r.output
     r = runner.invoke(app, ["frequency", "-L", "1", "--depth", "0.5"], env={"COLUMNS": "250"})
     assert "period [s]" in r.output and "omega [rad/s]" in r.output
 

@@ -31,6 +31,9 @@ Two exact transformations keep the mesh small for extreme aspect ratios:
   mode has a z-gradient that the tensor does not scale down), so the stretch is
   kept moderate: aspect 12 and ``s <= 80`` (``tests/test_exact_modes.py`` holds the
   error of modes 1-3 at the default resolution against resolution 40 up to ``W / h = 1000``);
+* sections wider than ``longwave.ASPECT`` (1000) depths are solved in the long-wave limit, a
+  1D problem over the depth ``h(x)`` whose error against potential theory is ``(k h)^2 / 6``
+  (:mod:`.longwave`);
 * deep, narrow sections are cut at depth ``3 W`` below the surface: every
   sloshing mode decays at least like ``exp(-pi |z| / W)``, so the cut changes
   ``omega`` by less than ``exp(-6 pi) ~ 1e-8`` relative.
@@ -47,6 +50,7 @@ import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
 from ..errors import InputError, SolverError
+from . import longwave
 from ..geometry import Section
 from ..polyline import max_deviation, simplify
 
@@ -110,6 +114,9 @@ def estimate_cost(section: Section, n_modes: int = 3, resolution: int = DEFAULT_
     arguments, from the meshed area and surface length before anything is allocated."""
     from ..limits import CostEstimate
 
+    if longwave.applies(section):  # the 1D long-wave problem: a few thousand unknowns, banded
+        n = 2 * max(longwave.MIN_ELEMENTS, longwave.ELEMENTS_PER_HALF_WAVE * (int(n_modes) + 1)) + 2 * len(section.wet_polygon())
+        return CostEstimate("the exact long-wave solve of the section", f"about {n:,} nodes on the free surface", 2e-6 * n, 2e-5 * n)
     poly, sx, d, size = _meshed_domain(section, int(n_modes), int(resolution))[:4]
     x, z = poly[:, 0], poly[:, 1]
     area = 0.5 * abs(float(np.dot(x, np.roll(z, -1)) - np.dot(z, np.roll(x, -1))))
@@ -140,6 +147,8 @@ def solve_surface_modes(section: Section, n_modes: int = 3, resolution: int = DE
     from ..limits import Limits, enforce
 
     enforce(estimate_cost(section, n_modes, resolution), Limits() if limits is None else limits, "tier1")
+    if longwave.applies(section):  # wider than longwave.ASPECT depths: the long-wave limit is exact to (k h)^2 / 6
+        return longwave.solve(section, n_modes)
     poly_s, sx, d_mesh, size, n_bed, dev = _meshed_domain(section, n_modes, resolution)
     verts, tris = _triangulate(poly_s, size)
     nodes, elems = _p2_mesh(verts, tris)
