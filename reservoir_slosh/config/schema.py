@@ -70,8 +70,20 @@ LIMITS = {
 }
 
 
+PROJECT = {
+    "project": F("str", "", "", "Project name (the report's cover)."),
+    "pond_id": F("str", "", "", "Pond identifier (an inventory's id)."),
+    "engineer": F("str", "", "", "Engineer who ran the assessment."),
+    "checker": F("str", "", "", "Engineer who checked it."),
+    "revision": F("str", "", "", "Revision of the assessment (A, B, 1, ...)."),
+    "client": F("str", "", "", "Client or owner of the reservoir."),
+    "notes": F("str", "", "", "Free text for the cover."),
+}
+
+
 SCHEMA = {
     "name": F("str", "", "", "A name for the reservoir (shown in reports)."),
+    "project": F("map", {}, doc="The report's cover block (docs/reports.md); not an input of the answer.", sub=PROJECT, keyed=False),
     "reservoir": F(
         "map",
         REQUIRED,

@@ -65,6 +65,19 @@ class DesignSpectrum:
     t_max: float
     plateau_s: tuple[float, float]
     _fn: object = field(repr=False, default=None)
+    damping_rule: str = ""  # the code's damping correction, as a formula a checker can evaluate
+    _correction: object = field(repr=False, default=None)  # damping ratio -> factor on the code's 5 % (or the table's) spectrum
+
+    def damping_correction(self, damping: float) -> float:
+        """The factor the code's damping correction applies at ``damping`` (ratio of critical)."""
+        return float(self._correction(damping)) if self._correction is not None else 1.0
+
+    @property
+    def long_period_rule(self) -> str:
+        """Beyond its last period: the rule this tool applies (constant spectral displacement)."""
+        if math.isinf(self.t_max):
+            return "none needed: the code defines Sa at every period"
+        return f"Sa(T) = Sa({self.t_max:g} s) x ({self.t_max:g} s / T)^2 for T > {self.t_max:g} s (constant spectral displacement)"
 
     def sa(self, periods, damping: float = 0.005) -> SpectrumValue:
         T = np.atleast_1d(np.asarray(periods, dtype=float))
@@ -119,7 +132,8 @@ def eurocode8(agR_g: float, ground: str = "B", type: int = 1, importance: str = 
         )
 
     params = {"agR_g": agR_g, "ground": g_, "type": type, "importance": imp, "S": S, "TB_s": TB, "TC_s": TC, "TD_s": TD}
-    return DesignSpectrum(f"Eurocode 8 Type {type}, ground {g_}", params, 4.0, (TB, TC), fn)
+    return DesignSpectrum(f"Eurocode 8 Type {type}, ground {g_}", params, 4.0, (TB, TC), fn,
+                          "eta = sqrt(10 / (5 + xi)) >= 0.55, xi in % (EN 1998-1 eq. 3.6)", ec8_eta)
 
 
 # ---------------------------------------------------------------------- ASCE 7
@@ -153,7 +167,8 @@ def asce7(SDS_g: float, SD1_g: float, TL_s: float) -> DesignSpectrum:
         return f * sa * G
 
     params = {"SDS_g": SDS_g, "SD1_g": SD1_g, "TL_s": TL_s, "T0_s": T0, "TS_s": TS}
-    return DesignSpectrum("ASCE 7-16", params, math.inf, (T0, TS), fn)
+    return DesignSpectrum("ASCE 7-16", params, math.inf, (T0, TS), fn,
+                          "1.5 at 0.5 % (ASCE 7-16 15.7.6.1), else 1 / B (Table 18.7-1)", asce7_damping_factor)
 
 
 # ---------------------------------------------------------------------- JRA
@@ -211,7 +226,7 @@ def jra(level: str = "2-I", ground: str = "II", zone: str = "A") -> DesignSpectr
 
     params = {"level": lv, "ground": gr, "zone": zn, "cz": cz}
     name = {"1": "JRA Level 1", "2-I": "JRA Level 2 Type I", "2-II": "JRA Level 2 Type II"}[lv] + f", ground {gr}"
-    return DesignSpectrum(name, params, JRA_T_MAX, (T1, T2), fn)
+    return DesignSpectrum(name, params, JRA_T_MAX, (T1, T2), fn, "c_D = 1.5 / (40 h + 1) + 0.5 (JRA)", jra_damping_factor)
 
 
 # ---------------------------------------------------------------------- user table
@@ -238,7 +253,9 @@ def from_table(periods, sa, damping: float = 0.05, units: str = "g", source: str
     i = int(np.argmax(S))
     band = (float(T[max(i - 1, 0)]), float(T[min(i + 1, T.size - 1)]))
     params = {"source": source, "damping_of_table": d0, "points": int(T.size)}
-    return DesignSpectrum(f"user table ({source})", params, float(T[-1]), band, fn)
+    return DesignSpectrum(f"user table ({source})", params, float(T[-1]), band, fn,
+                          f"eta(xi) / eta({100 * d0:g} %), eta = sqrt(10 / (5 + xi)) >= 0.55 (EN 1998-1 eq. 3.6)",
+                          lambda d: ec8_eta(d) / ec8_eta(d0))
 
 
 def read_table(path, damping: float = 0.05, units: str = "g") -> DesignSpectrum:

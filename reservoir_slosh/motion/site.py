@@ -37,7 +37,8 @@ class SpectralDemand:
     record the band around the PSa peak where ``PSa >= peak / sqrt(2)``); ``t_max_s``: the last
     period where the spectrum is defined (beyond it the long-period rule holds; ``inf`` for a
     record); ``record``: the processed record (``None`` for a design spectrum);
-    ``peak_period_s``: the period of the PSa peak of a record (``None`` for a design spectrum).
+    ``peak_period_s``: the period of the PSa peak of a record (``None`` for a design spectrum);
+    ``design``: the design spectrum itself (its damping correction and long-period rule).
     """
 
     name: str
@@ -48,6 +49,7 @@ class SpectralDemand:
     record: Record | None = None
     peak_period_s: float | None = None
     _psa: Callable = field(default=None, repr=False)
+    design: DesignSpectrum | None = field(default=None, repr=False)  # the design spectrum (None for a record)
 
     @property
     def kind(self) -> str:
@@ -66,7 +68,7 @@ def from_design(spectrum: DesignSpectrum, damping: float) -> SpectralDemand:
         v = spectrum.sa(T, damping)
         return v.sa_m_s2, v.extrapolated
 
-    return SpectralDemand(spectrum.name, damping, tuple(spectrum.plateau_s), spectrum.t_max, spectrum.describe(), None, None, psa)
+    return SpectralDemand(spectrum.name, damping, tuple(spectrum.plateau_s), spectrum.t_max, spectrum.describe(), None, None, psa, spectrum)
 
 
 def from_record(record: Record, damping: float) -> SpectralDemand:

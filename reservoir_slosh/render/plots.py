@@ -188,3 +188,41 @@ def plot_suite_spectra(suite, path) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return Path(path)
+
+
+def plot_section_dimensions(section, azimuth_deg: float, path) -> Path:
+    """The section as the config gives it, with its dimensions: surface width, depth, bed width and
+    bank slopes (a trapezoid), the freeboard on each side and where each bank lies (``x > 0``
+    points along the section azimuth); a surveyed profile shows its points."""
+    plt = _plt()
+    sec = section
+    fig, ax = plt.subplots(figsize=(9, 3.8), constrained_layout=True)
+    _draw_section(ax, sec, "bed / bank" if sec.kind == "trapezoid" else f"surveyed bed ({sec.bed.shape[0]} points)")
+    if sec.kind != "trapezoid":
+        ax.plot(sec.bed[:, 0], sec.bed[:, 1], ".", color="#6b4f2a", ms=3)
+    h, xl, xr = sec.depth, sec.x_left, sec.x_right
+    zb = float(sec.bed[:, 1].min())
+    arrow = dict(arrowstyle="<->", color="k", lw=0.8)
+    ax.annotate("", (xl, 0.12 * h), (xr, 0.12 * h), arrowprops=arrow)
+    ax.text(0.5 * (xl + xr), 0.16 * h, f"surface width W = {sec.surface_width:.3g} m", ha="center", va="bottom", fontsize=8)
+    xd = 0.0 if sec.kind == "trapezoid" else float(sec.bed[np.argmin(sec.bed[:, 1]), 0])
+    ax.annotate("", (xd, 0), (xd, zb), arrowprops=arrow)
+    ax.text(xd, 0.5 * zb, f" depth h = {h:.3g} m", ha="left", va="center", fontsize=8)
+    if sec.kind == "trapezoid":
+        L = sec.bottom_width
+        ax.annotate("", (-0.5 * L, zb + 0.1 * h), (0.5 * L, zb + 0.1 * h), arrowprops=arrow)
+        ax.text(0.25 * L, zb + 0.12 * h, f"bed width L = {L:.3g} m", ha="center", va="bottom", fontsize=8)
+        inward = 0.06 * sec.surface_width
+        for th, x, ha in ((sec.theta_left_deg, 0.5 * (xl - 0.5 * L) + inward, "left"), (sec.theta_right_deg, 0.5 * (xr + 0.5 * L) - inward, "right")):
+            ax.text(x, 0.5 * zb, f"bank 1:{np.tan(np.radians(th)):.3g}\n({th:.1f} deg from vertical)", ha=ha, va="center", fontsize=7,
+                    color="#6b4f2a")  # fmt: skip
+    for side, x, fb, ha in (("left", float(sec.bed[0, 0]), sec.freeboard_left, "left"), ("right", float(sec.bed[-1, 0]), sec.freeboard_right, "right")):
+        if np.isfinite(fb):
+            ax.plot([x], [fb], "v", color="k")
+            ax.text(x, fb, f" f = {fb:.3g} m " if ha == "left" else f" f = {fb:.3g} m ", ha=ha, va="bottom", fontsize=8)
+    ax.set_xlabel(f"x [m]  (left bank: x < 0, toward azimuth {(azimuth_deg + 180) % 360:g} deg;  right bank: x > 0, toward {azimuth_deg % 360:g} deg)")
+    ax.set_ylabel("z [m] (still water z = 0)")
+    ax.set_title("Section as assessed (dimensions)")
+    ax.set_ylim(zb - 0.08 * h, 1.25 * max([0.2 * h] + [f for f in (sec.freeboard_left, sec.freeboard_right) if np.isfinite(f)]))
+    ax.margins(x=0.04)
+    return save(fig, path)

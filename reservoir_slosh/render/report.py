@@ -9,7 +9,19 @@ import html
 from pathlib import Path
 
 from ..jsonio import dumps
+from . import checkdoc as cd
 from . import plots
+
+#: figure captions (a file name is no caption)
+CAPTIONS = {
+    "dimensions.png": "The section as assessed, with its dimensions and the banks' sides.",
+    "spectrum.png": "The site's pseudo-spectral acceleration at the sloshing damping, with the modes' periods.",
+    "section.png": "The linear wave envelope (SRSS of the modes) over the section, against the crests.",
+    "time_history.png": "Linear shoreline elevations under the record (the modes summed in time), with the freeboard.",
+    "runup.png": "Tier 2: run-up on each bank against the freeboard, with Tier 1's linear modal history.",
+    "snapshots.png": "Tier 2: the section at the peak run-up on each bank.",
+    "spectra.png": "Every record's spectrum, their combination by the suite's rule.",
+}
 
 
 def write_tier1(result, cfg: dict, folder: Path) -> dict:
@@ -19,6 +31,7 @@ def write_tier1(result, cfg: dict, folder: Path) -> dict:
     (folder / "result.json").write_text(dumps(result), encoding="utf-8")
     (folder / "config.resolved.json").write_text(dumps(cfg), encoding="utf-8")
     figs = {
+        "dimensions.png": plots.plot_section_dimensions(result.section, float(cfg["reservoir"].get("azimuth_deg") or 0.0), folder / "dimensions.png"),
         "spectrum.png": plots.plot_assessment_spectrum(result, folder / "spectrum.png"),
         "section.png": plots.plot_section_wave(result, folder / "section.png"),
     }
@@ -78,25 +91,25 @@ def _table(rows, head) -> str:
 
 def _figures(figs: dict) -> str:
     e = html.escape
-    return "".join(f"<figure>{_img(p)}<figcaption>{e(n)}</figcaption></figure>" for n, p in figs.items())
+    return "".join(f"<figure>{_img(p)}<figcaption>Figure {k}: {e(CAPTIONS.get(n, n))} <small>({e(n)})</small></figcaption></figure>"
+                   for k, (n, p) in enumerate(figs.items(), 1))  # fmt: skip
 
 
 def _tier1_html(r, figs: dict) -> str:
     e = html.escape
     g = r.settings.g
     modes = _table(
-        [
-            (
-                m.mode.number, f"{m.mode.period_s:.3f}", m.mode.symmetry, f"{m.mode.wave_height_factor_right_m:.3f}",
-                f"{m.psa_m_s2:.4g}" + (" (long-period rule)" if m.long_period_rule else ""), f"{m.psa_m_s2 / g:.4f}",
-                f"{m.wave_height_left_m:.3f} / {m.wave_height_right_m:.3f}",
-                "" if m.freeboard_equivalent_psa_m_s2 is None else _ratio(m.psa_m_s2, m.freeboard_equivalent_psa_m_s2),
-                f"{m.ratio_to_peak_band_low:.2f} / {m.ratio_to_peak_band_high:.2f}",
-            )
-            for m in r.modes
-        ],
-        ["mode", "period [s]", "symmetry", "wave-height factor F [m]", "PSa [m/s2]", "PSa [g]", "height left / right [m]",
-         "mode alone: PSa / freeboard-equivalent PSa", "T / peak band (low / high)"],
+        [(m.mode.number, f"{m.mode.period_s:.3f}", m.mode.symmetry, f"{m.mode.participation_m:.4g}", f"{m.mode.wave_height_factor_left_m:.4g}",
+          f"{m.mode.wave_height_factor_right_m:.4g}") for m in r.modes],
+        ["mode n", "period T_n [s]", "symmetry", "participation Gamma_n [m]", "F_n left [m]", "F_n right [m]"],
+    )  # fmt: skip
+    demand = _table(
+        [(m.mode.number, f"{m.psa_m_s2:.4g}" + (" *" if m.long_period_rule else ""), f"{m.psa_m_s2 / g:.4f}",
+          f"{m.wave_height_left_m:.3f}", f"{m.wave_height_right_m:.3f}",
+          "" if m.freeboard_equivalent_psa_m_s2 is None else _ratio(m.psa_m_s2, m.freeboard_equivalent_psa_m_s2),
+          f"{m.ratio_to_peak_band_low:.2f} / {m.ratio_to_peak_band_high:.2f}") for m in r.modes]
+        + [(r.settings.combination.upper(), "", "", f"{r.heights.left_m:.3f}", f"{r.heights.right_m:.3f}", "", "")],
+        ["mode n", "PSa(T_n) [m/s2]", "PSa [g]", "|F_n| PSa / g, left [m]", "right [m]", "PSa / freeboard-equivalent PSa", "T_n / peak band"],
     )  # fmt: skip
     c, h = r.check, r.heights
     fbt = _table(
@@ -147,7 +160,9 @@ def _tier1_html(r, figs: dict) -> str:
 <p>Section: {e(sec['kind'])}, surface width {sec['surface_width_m']:.4g} m, depth {sec['depth_m']:.4g} m.
 Ground motion: {e(gm_txt)}. Damping {100 * r.settings.damping:g} % of critical; modes by the <i>{e(r.mode_method)}</i> method, combined by {e(r.settings.combination.upper())}.
 Spectral values are pseudo-spectral accelerations PSa = &omega;<sup>2</sup> Sd.</p>
-<h3>Modes and spectral demand</h3>{modes}
+<h3>Modes (linear potential theory)</h3>{modes}
+<h3>Spectral demand and heights (a checker can redo: height = |F_n| PSa(T_n) / g, then {e(r.settings.combination.upper())})</h3>{demand}
+<p><small>* PSa from the long-period rule (beyond the spectrum's last period).</small></p>
 <h3>Freeboard check</h3>{fbt}
 <h3>Resonance</h3>{res}{th}
 <h3>Exact modes vs the equivalent tank</h3>{comp}
@@ -203,7 +218,8 @@ def _tier2_html(s, figs: dict) -> str:
             ("particles over depth / freeboard", f"{p.particles_per_depth:.1f} / {p.particles_over_freeboard:.1f}", ""),
             ("record + tail, settling", f"{p.record_duration_s:.1f} + {p.tail_s:.1f} s, {p.settle_s:.1f} s", ""),
             ("speed of sound, time step", f"{p.c0_m_s:.3g} m/s, {p.dt_s:.3g} s", ""),
-            ("particles, steps", f"{s.particles}, {s.steps}", ""),
+            ("particles: fluid / wall / total", f"{s.fluid_particles:,} / {s.particles - s.fluid_particles:,} / {s.particles:,}", ""),
+            ("steps: settling / run", f"{s.settle_steps:,} / {s.steps:,}", ""),
             ("wall time: estimate / measured", f"{s.timing.estimate_s:.0f} s / {s.timing.total_s:.0f} s", ""),
         ],
         ["plan", "value", "rule"],
@@ -211,12 +227,16 @@ def _tier2_html(s, figs: dict) -> str:
     warn = "".join(f"<li>{e(w)}</li>" for w in s.warnings) or "<li>none</li>"
     v3 = s.overflow_m3
     unc = _uncertainty_html(s.uncertainty) if s.uncertainty is not None else ""
+    flags = cd.credibility_flags(s)
+    flag_html = "".join(f"<p class='flag'>Read with care: {e(f)}.</p>" for f in flags)
+    statement = e(d.statement) if not flags else f"With the cautions above: {e(d.statement)}"
     return f"""<h2>Tier 2 (SPH under the record)</h2>
 <p class="verdict" style="color:{colour}">{e(s.verdict)} &mdash; run-up utilisation {s.utilisation:.2f}</p>
 <p>Overflow {s.overflow_m3_per_m:.4g} m3 per metre of embankment{'' if v3 is None else f', {v3:.4g} m3 in total'};
 maximum density variation {100 * s.max_density_variation:.2f} %; mass balance error {s.mass_balance['relative_error']:.1e}.</p>
 {ru}{ev}{unc}
-<h3>How far the tiers disagree, and why</h3>{disc}<p>{e(d.statement)}</p>
+<h3>Credibility of the run</h3>{cd.facts_html(cd.credibility_facts(s))}{flag_html}
+<h3>How far the tiers disagree, and why</h3>{disc}<p>{statement}</p>
 <h3>Plan (docs/tier2.md)</h3>{plan}
 <h3>Warnings</h3><ul>{warn}</ul>
 <h3>Figures</h3>{_figures(figs)}"""
@@ -229,21 +249,45 @@ def _html(r, cfg: dict, figs: dict, config_file: Path, tier2=None, t2figs=None) 
     refs = "".join(f"<li>{e(x)}</li>" for x in r.references)
     title = "Tier 1 and Tier 2" if tier2 is not None else "Tier 1"
     verdict = tier2.verdict if tier2 is not None else r.verdict
+    az = float(cfg["reservoir"].get("azimuth_deg") or 0.0)
+    figs = dict(figs)
+    dims = {"dimensions.png": figs.pop("dimensions.png")} if "dimensions.png" in figs else {}
     body = (_tier2_html(tier2, t2figs or {}) if tier2 is not None else "") + _tier1_html(r, figs)
+    rows = cd.input_rows(cfg, cd.read_given(config_file), tier2 is not None)
+    if tier2 is not None:
+        crit = cd.criteria_facts(r.check, tier2.runup_max_m["left"], tier2.runup_max_m["right"], "Tier 2 run-up")
+    else:
+        crit = cd.criteria_facts(r.check, r.heights.left_m, r.heights.right_m)
+    gm = cd.ground_motion_facts(r.demand, cfg, r.tail_s)
     return _page(f"Sloshing assessment: {r.name}", f"""<h1>Earthquake sloshing assessment ({title}): {e(r.name or 'reservoir')}</h1>
-<p><b>Verdict: {e(verdict)}</b> ({'Tier 2 where it ran' if tier2 is not None else 'Tier 1'}). <small>{prov}</small></p>
+{cd.facts_html(cd.cover_facts(cfg, pv, r.name, verdict))}
+<p class="verdict-line"><b>Verdict: {e(verdict)}</b> ({'Tier 2 where it ran' if tier2 is not None else 'Tier 1'}).</p>
+<h2>Criteria</h2>{cd.facts_html(crit)}
 {body}
-<h2>Inputs</h2><p>Config: {e(str(config_file))}</p><pre>{e(dumps(cfg))}</pre>
+<h2>Inputs</h2><p>Config: {e(str(config_file))}. Every value with its unit, and whether the config gave it or the documented default
+filled it (docs/config.md){'; the Tier 2 values not given are in the plan table' if tier2 is not None else ''}. {e(cd.banks_text(az))}</p>{cd.inputs_html(rows, r.section)}{_figures(dims)}
+<h2>Ground motion as used</h2>{cd.facts_html(gm)}
+<h2>Assumptions and limits</h2>{cd.list_html(cd.assumptions(r.section, az, tier2 is not None, r.pond_length_m))}
 <h2>References</h2><ul>{refs}</ul>
+<h2 class="appendix">Appendix: the resolved config (JSON)</h2><pre>{e(dumps(cfg))}</pre>
 <p><small>{prov}</small></p>""")
 
 
 def _page(title: str, body: str) -> str:
-    """A self-contained HTML page (the reports' one style) around ``body``."""
+    """A self-contained HTML page (the reports' one style, screen and A4 print) around ``body``."""
+    running = title.replace("\\", "").replace('"', "'")
     return f"""<!doctype html><html><head><meta charset="utf-8"><title>{html.escape(title)}</title>
-<style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto;color:#222}}table{{border-collapse:collapse;margin:1em 0}}
-td,th{{border:1px solid #bbb;padding:4px 8px;text-align:right}}th{{background:#eee}}img{{max-width:100%}}
-.verdict{{font-size:1.6em;font-weight:bold}}pre{{background:#f6f6f6;padding:1em;overflow:auto}}</style></head><body>
+<style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222;line-height:1.35}}
+table{{border-collapse:collapse;margin:1em 0;max-width:100%}}
+td,th{{border:1px solid #bbb;padding:4px 8px;text-align:right;overflow-wrap:anywhere}}th{{background:#eee}}
+.l{{text-align:left}}table.facts th{{width:16em}}table.inputs{{width:100%;table-layout:fixed}}table.inputs th:nth-child(1){{width:38%}}table.inputs th:nth-child(3){{width:26%}}table.inputs th:nth-child(4){{width:10%}}img{{max-width:100%}}figure{{margin:1em 0}}figcaption{{font-size:.9em;color:#444}}
+.verdict{{font-size:1.6em;font-weight:bold}}.flag{{background:#fff5e6;border-left:4px solid #b7791f;padding:.4em .8em}}
+pre{{background:#f6f6f6;padding:1em;overflow:auto;white-space:pre-wrap;font-size:.8em}}
+@page{{size:A4;margin:18mm 14mm 18mm 14mm;@top-center{{content:"{running}";font-size:8pt;color:#555}}
+@bottom-center{{content:"page " counter(page) " of " counter(pages);font-size:8pt}}}}
+@media print{{body{{max-width:none;margin:0;padding:0;font-size:9.5pt}}h1,h2,h3{{break-after:avoid}}
+table,figure,.flag{{break-inside:avoid}}td,th{{padding:2px 5px}}img{{max-height:80mm}}details::details-content{{content-visibility:visible;display:block}}
+.appendix{{break-before:page}}pre{{font-size:6pt;columns:3;column-gap:4mm;background:none;padding:0}}}}</style></head><body>
 {body}</body></html>"""
 
 

@@ -150,6 +150,7 @@ class Simulation:
         self.step = 0
         self.builds = 0
         self.max_var = 0.0
+        self.max_var_t = 0.0  # simulated time [s] of the largest density variation
         self.overflow_mass = np.zeros(2)  # kg/m removed on the left / right
         self.removed_ids = np.zeros(0, np.int64)  # the particles the sinks removed (Particles.id)
         self.wall_time_s = 0.0
@@ -289,7 +290,8 @@ class Simulation:
         low = fluid & (P.rho < 0.5 * s.rho0)
         if low.any():
             P.rho[low] = 0.5 * s.rho0
-        self.max_var = max(self.max_var, var)
+        if var > self.max_var:
+            self.max_var, self.max_var_t = var, float(t)
         if var > s.max_density_variation:
             raise SolverError(
                 f"SPH blow-up at t = {t:.4g} s: density varies by {100 * var:.1f} % (> {100 * s.max_density_variation:g} %, compression); "
@@ -402,7 +404,7 @@ class Simulation:
         arrays = {k: getattr(P, k) for k in self._STATE if getattr(P, k) is not None}
         arrays.update(ax=self.ax, az=self.az, overflow_mass=self.overflow_mass, removed_ids=self.removed_ids, fluid_ids0=self.fluid_ids0,
                       fluid_mass0=np.array([self.mass_of[int(i)] for i in self.fluid_ids0]))  # fmt: skip
-        scalars = np.array([self.t, self.step, self.builds, self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0, P.dx, self.wall_hits])
+        scalars = np.array([self.t, self.step, self.builds, self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0, P.dx, self.wall_hits, self.max_var_t])
         tmp = str(path) + ".tmp.npz"
         np.savez(tmp, scalars=scalars, **arrays)
         os.replace(tmp, path)
@@ -425,6 +427,7 @@ class Simulation:
         self.t, self.step, self.builds = float(sc[0]), int(sc[1]), int(sc[2])
         self.max_var, self.wall_time_s, self.ke_max, self.e_start, self.mass0 = map(float, sc[3:8])
         self.wall_hits = int(sc[9]) if sc.size > 9 else 0
+        self.max_var_t = float(sc[10]) if sc.size > 10 else 0.0
         self.e_free = None  # taken again at the next check once the forcing is over
         self.fluid = ~P.is_wall
         self.nf = P.n_fluid

@@ -68,6 +68,7 @@ class Tier2Result:
     peaks: dict | None = None  # per side, the run-up peak of this run (tier2.uncertainty.BankPeak)
     uncertainty: Uncertainty | None = None  # the answer's numerical uncertainty over its resolutions
     folder: str = "."  # the run folder of this result, relative to the answer's (tier2.resolution)
+    max_density_variation_time_s: float | None = None  # when the largest density variation occurred [s of simulated time]
 
     @property
     def freeboard_m(self) -> dict:
@@ -114,6 +115,7 @@ class Tier2Result:
             "settle_steps": self.settle_steps,
             "wall_time_s": self.wall_time_s,
             "max_density_variation": self.max_density_variation,
+            "max_density_variation_time_s": self.max_density_variation_time_s,
             "wall_constraint": self.wall,
             "timing": self.timing.to_json(),
             "plan": self.plan.to_dict(),
