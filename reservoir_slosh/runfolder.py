@@ -182,9 +182,10 @@ class RunFolder:
             self.discard()
             raise
 
-    def publish(self) -> Path:
+    def publish(self, status: str = "complete") -> Path:
         """Move the staged entries into the folder (replacing only the previous run's own
-        entries), write the marker, remove the staging folder."""
+        entries), write the marker (``status``: ``complete``, or ``failed`` for a run that
+        stopped and left its record), remove the staging folder."""
         out, stage = self.out, self.stage
         new = sorted(n for n in os.listdir(stage) if n != MARKER)
         ours = self.ours()
@@ -199,7 +200,7 @@ class RunFolder:
             if dst.is_dir() and not dst.is_symlink():
                 shutil.rmtree(dst)  # ours (checked above); os.replace cannot replace a non-empty folder
             os.replace(src, dst)
-        self._write_marker(out, status="complete", written=new)
+        self._write_marker(out, status=status, written=new)
         shutil.rmtree(stage, ignore_errors=True)
         return out
 

@@ -3,7 +3,9 @@ every pond of a screen and every Dask task (``docs/architecture.md``).
 
 :func:`tier2` stages the folder (:class:`~reservoir_slosh.runfolder.RunFolder`), runs the
 plan and the SPH run (:func:`reservoir_slosh.api.run_tier2`), writes the figures and the report
-into the staging folder and publishes it; a Ctrl-C keeps the checkpoint for a resume. A resume
+into the staging folder and publishes it; a Ctrl-C keeps the checkpoint for a resume; a run that
+fails is published too, marked failed, with its plan, the Tier 1 result, the log and the state at
+failure (:mod:`reservoir_slosh.tier2.failure`). A resume
 is checked against the interrupted run's input key *before* the staging folder is opened, so a
 refused resume leaves the checkpoint as it was. :func:`pond` is a screen's pond: it continues an
 interrupted run of the same inputs and starts afresh otherwise. Nothing here prints or reads the
@@ -15,7 +17,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from . import api
-from .render.report import write_report
+from .render.report import write_report, write_tier1
 from .render.tier2 import write_all
 from .runfolder import STAGE_PREFIX, RunFolder
 from .tier2 import run as tier2_run
@@ -41,8 +43,15 @@ def tier2(cfg: dict, base, folder: RunFolder, *, tier1=None, progress=None, on_p
     if folder.resume:
         api.check_resume(cfg, base, folder.stage)  # before staging: a refused resume keeps the checkpoint
     t2 = cfg["tier2"]
+    tier1 = tier1 if tier1 is not None else api.assess(cfg, base, config_file)
     with folder.staging() as stage:
-        result = api.run_tier2(cfg, base, stage, tier1, progress, on_plan, folder.resume, config_file)
+        try:
+            result = api.run_tier2(cfg, base, stage, tier1, progress, on_plan, folder.resume, config_file)
+        except tier2_run.Tier2Failed as e:  # a failed run's folder is published, marked failed, with what it left
+            write_tier1(tier1, cfg, stage)
+            folder.publish(status="failed")
+            left = ", ".join(sorted(p.name for p in Path(folder.out).iterdir() if not p.name.startswith(".")))
+            raise tier2_run.Tier2Failed(f"{e}\nthe failed run is kept in {folder.out}: {left}", e.failure) from None
         write_all(result, stage, animation or t2["animation"], vtk or t2["vtk"])
         write_report(stage, result.tier1, cfg, config_file, tier2=result)
     return result

@@ -33,7 +33,7 @@ import numpy as np
 
 from ..config.checks import refuse_suite
 from ..config.keys import KEY_FILE, InputKey, read_key
-from ..errors import InputError
+from ..errors import InputError, SolverError
 from ..geometry import Section
 from ..jsonio import dumps
 from ..provenance import Provenance
@@ -42,6 +42,7 @@ from ..rom.response import verdict as verdict_of
 from ..runfolder import atomic_writer, write_text_atomic
 from ..sph.identify import first_mode
 from ..sph.scene import build_particles
+from . import failure
 from . import probes as PR
 from . import uncertainty as UN
 from .discrepancy import tier_discrepancy
@@ -122,7 +123,10 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
         _write_json(out / "plan.json", plan.to_dict())
         _write_json(out / "section.json", section.to_dict())
     exc = excitation(rec, vertical)
-    sim, geom, t_build, t_settle = build(section, plan, exc, settle=not resume)
+    try:
+        sim, geom, t_build, t_settle = build(section, plan, exc, settle=not resume)
+    except SolverError as e:
+        raise _failed(out, plan, str(e), None, None) from None
     if resume:
         geom.from_reference(json.loads((out / "reference.json").read_text()))
     else:
@@ -159,6 +163,9 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
         _checkpoint(sim, rows, out)
         _write_probes(out, rows, plan, lid)
         raise
+    except SolverError as e:
+        _write_probes(out, rows, plan, lid)
+        raise _failed(out, plan, str(e), sim, rows) from None
     _checkpoint(sim, rows, out)
     _write_probes(out, rows, plan, lid)
     t_end = time.perf_counter()
@@ -166,6 +173,27 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
     result = summarise(cfg, tier1, plan, sim, np.asarray(rows, float), timing, provenance)
     _write_json(out / "summary.json", result)
     return result
+
+
+def _failed(out: Path, plan: Plan, message: str, sim, rows) -> "Tier2Failed":
+    """Write what a failed run leaves (``failure.json``, ``log.txt``, the state at failure; the
+    plan and the partial probes are already there) and return the error to raise."""
+    f = failure.describe(message, plan, sim)
+    _write_json(out / "failure.json", f.to_json())
+    if sim is not None:
+        sim.save(out / "state_at_failure.npz")
+    (out / "checkpoint.npz").unlink(missing_ok=True)  # a failed run is not resumed: it would fail again
+    left = sorted(p.name for p in out.iterdir() if p.is_file() and not p.name.startswith("."))
+    write_text_atomic(out / "log.txt", f.log(left + ["the Tier 1 result (result.json and its figures)"]))
+    return Tier2Failed(f"{message}; {f.suggestion}", f)
+
+
+class Tier2Failed(SolverError):
+    """A Tier 2 run that stopped (:mod:`.failure`); ``failure`` says where and what to try next."""
+
+    def __init__(self, message: str, failure_: "failure.Failure"):
+        super().__init__(message)
+        self.failure = failure_
 
 
 def write_summary(out: Path, result: Tier2Result) -> None:
@@ -296,6 +324,7 @@ def summarise(cfg, tier1, plan: Plan, sim, rows: np.ndarray, timing: Timing, pro
                       "relative_error": (mass_now + mass_out - sim.mass0) / sim.mass0, "particles": sim.particle_account()},
         first_mode=fm, particles=int(sim.P.n), fluid_particles=int(sim.P.n_fluid), steps=int(sim.step),
         settle_steps=int(getattr(sim, "settle_steps", 0)), wall_time_s=float(sim.wall_time_s), max_density_variation=float(sim.max_var),
+        max_density_variation_time_s=float(sim.max_var_t),
         discrepancy=disc, warnings=tuple(warnings), timing=timing, provenance=provenance, wall=sim.wall_report(), peaks=peaks, uncertainty=unc,
     )  # fmt: skip
 
