@@ -66,6 +66,26 @@ def decode(data: bytes, what: str, source: str, encoding: str | None = None, fal
                      source=source)  # fmt: skip
 
 
+def detected_encoding(path, encoding: str | None = None) -> str:
+    """The encoding :func:`read_text` decodes ``path`` with (``encoding`` if given): ``utf-8``,
+    ``utf-16`` or ``cp932`` (``utf-8`` for a file it cannot read: the reading says why)."""
+    if encoding is not None:
+        return encoding.lower()
+    try:
+        data = Path(path).read_bytes()[: 4 << 20]
+    except OSError:
+        return "utf-8"
+    if data.startswith((codecs.BOM_UTF16_LE, codecs.BOM_UTF16_BE)):
+        return "utf-16"
+    try:
+        data.decode("utf-8")
+        return "utf-8"
+    except UnicodeDecodeError as e:
+        if e.start > len(data) - 4:  # a character cut by the 4 MiB prefix
+            return "utf-8"
+        return "cp932"
+
+
 def _strip_bom(text: str) -> str:
     return text[1:] if text.startswith("\ufeff") else text
 

@@ -61,6 +61,18 @@ def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | N
         if budget_h is not None and total + cost[j] > budget_h:
             continue
         total += cost[j]
-        rows.append({"rank": len(rows) + 1, "id": res["id"][k], "utilisation": ut[k], "verdict": res["verdict"][k], "est_cost_h": float(cost[j]), "status": TIER2_QUEUED})
+        rows.append({"rank": len(rows) + 1, "id": res["id"][k], "utilisation": ut[k], "verdict": res["verdict"][k], "est_cost_h": float(cost[j]),
+                     "status": TIER2_QUEUED, "reason": reason(mode, threshold, ut[k], urs[k], hod[k])})  # fmt: skip
         res["tier2"][k] = TIER2_QUEUED
     return {"candidates": int(idx.size), "rows": rows}
+
+
+def reason(mode: str, threshold: float, utilisation: float, ursell: float, height_over_depth: float) -> str:
+    """Why a pond is a Tier 2 candidate, in words (``tier2_queue.csv``'s ``reason``)."""
+    if mode == "all":
+        return "--tier2 all"
+    if utilisation >= threshold:
+        return f"Tier 1 utilisation {utilisation:.2f} >= {threshold:g}"
+    flags = ([f"Ursell {ursell:.0f} > {URSELL_LIMIT:g}"] if ursell > URSELL_LIMIT else []) + (
+        [f"H/h {height_over_depth:.2f} > {STEEPNESS_LIMIT:g}"] if height_over_depth > STEEPNESS_LIMIT else [])
+    return f"Tier 1 utilisation {utilisation:.2f} >= {NONLINEAR_CANDIDATE_UTILISATION:g} with " + " and ".join(flags) + " (linear theory in doubt)"

@@ -40,7 +40,7 @@ from __future__ import annotations
 import csv
 import io
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import numpy as np
@@ -102,6 +102,7 @@ class RowError:
     column: str
     value: str
     why: str
+    id: str = ""  # the row's pond id as the file gives it ("" if it gives none)
 
 
 def _canon(name: str) -> str:
@@ -138,7 +139,8 @@ def read_inventory(path: str | Path, default_spectrum: str | None = None, encodi
         p, np.arange(2, n + 2), c.text("id"), c.text("name"), lat, lon, L, h, thl, thr, fb, length, np.nan_to_num(az), spec,
         c.text("record"),
     ).take(good)  # fmt: skip
-    errors.sort(key=lambda e: e.row)
+    ids = c.text("id")
+    errors = sorted((replace(e, id=ids[e.row - 2]) if 0 <= e.row - 2 < n else e for e in errors), key=lambda e: e.row)
     return inv, errors, warnings
 
 
@@ -326,6 +328,6 @@ def _slopes(raw: list[str], name: str, errors, bad, required: bool) -> np.ndarra
 def write_errors(errors: list[RowError], path: Path) -> None:
     with atomic_writer(Path(path)) as f:
         w = csv.writer(f)
-        w.writerow(["row", "column", "value", "why"])
+        w.writerow(["row", "id", "column", "value", "why"])
         for e in errors:
-            w.writerow([e.row, e.column, e.value, e.why])
+            w.writerow([e.row, e.id, e.column, e.value, e.why])

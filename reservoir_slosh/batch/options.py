@@ -23,4 +23,6 @@ class ScreenOptions:
     marginal: float = 0.8
     worst_n: int = 10
     encoding: str | None = None
+    excel: bool | None = None  # results.csv with a UTF-8 BOM for Excel (None: when the inventory is CP932 / Shift-JIS)
+    write_configs: bool = False  # a config.yaml per escalated pond (DIR/configs/ID.yaml), to assess it alone
     chunk_delay_s: float = 0.0  # a pause after each local Tier 1 chunk [s]: a testing aid (the kill tests stop a screen between chunks)

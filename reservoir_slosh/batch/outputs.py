@@ -18,7 +18,7 @@ from .tier2_stage import CSV_TIER2, Tier2Stage
 
 
 OUTPUTS = ("errors.csv", "results.sqlite", "results.csv", "tier2_queue.csv", "summary.json", "utilisation_hist.png", "period_vs_utilisation.png",
-           "map.png", "tier1_vs_tier2.png", T2.FOLDER)  # fmt: skip
+           "map.png", "tier1_vs_tier2.png", T2.FOLDER, "configs", "report.html")  # fmt: skip
 
 
 CSV_COLUMNS = RESULT_COLUMNS + CSV_TIER2 + ("final_verdict",)
@@ -83,8 +83,10 @@ def summary(res, queue, inv, errors, skipped, worst_n, out, wall, settings, inv_
     )  # fmt: skip
 
 
-def write_results(res: dict, path: Path) -> None:
-    """results.csv, floats to 7 significant digits (formatting is most of the write time)."""
+def write_results(res: dict, path: Path, excel: bool = False) -> None:
+    """results.csv, floats to 7 significant digits (formatting is most of the write time); with
+    ``excel`` a UTF-8 byte-order mark first, so Excel (Japanese Windows included) reads the names
+    as UTF-8 instead of the system's code page."""
     fmt = "{:.7g}".format
     cols = []
     for c in CSV_COLUMNS:
@@ -94,6 +96,8 @@ def write_results(res: dict, path: Path) -> None:
         else:
             cols.append([fmt(x) if x is not None else "" for x in v])
     with atomic_writer(path) as f:
+        if excel:
+            f.write("\ufeff")
         w = csv.writer(f)
         w.writerow(CSV_COLUMNS)
         w.writerows(zip(*cols))
@@ -102,6 +106,6 @@ def write_results(res: dict, path: Path) -> None:
 def write_queue(queue: dict, path: Path) -> None:
     with atomic_writer(path) as f:
         w = csv.writer(f)
-        w.writerow(["rank", "id", "utilisation", "verdict", "est_cost_h", "status"])
+        w.writerow(["rank", "id", "utilisation", "verdict", "est_cost_h", "status", "reason"])
         for r in queue["rows"]:
-            w.writerow([r["rank"], r["id"], f"{r['utilisation']:.4g}", r["verdict"], f"{r['est_cost_h']:.3g}", r["status"]])
+            w.writerow([r["rank"], r["id"], f"{r['utilisation']:.4g}", r["verdict"], f"{r['est_cost_h']:.3g}", r["status"], r.get("reason", "")])

@@ -17,12 +17,15 @@ from pathlib import Path
 from ..errors import InputError
 from ..jsonio import dumps
 from ..runfolder import RunFolder, write_text_atomic
+from ..textio import detected_encoding
 from . import references
 from .escalation import escalate, tier2_cost_hours
 from .execution import collect, dask_client, execute, from_store, todo_positions
 from .inventory import Inventory, RowError, read_inventory, write_errors
 from .keys import tier1_keys
 from .options import ScreenOptions
+from .pond_configs import FOLDER as CONFIGS
+from .pond_configs import write_configs
 from .outputs import OUTPUTS, ScreenResult, summary, write_queue, write_results
 from .screen import Settings
 from .store import Store
@@ -47,6 +50,7 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
     site_record = record_block(o.record, o.record_config)
     inv, errors, inv_warnings = read_inventory(inventory, o.spectrum, o.encoding)
     settings = Settings(damping=o.damping, marginal=o.marginal, base=str(Path(inventory).resolve().parent))
+    ids = dict(zip(inv.row.tolist(), inv.id))  # the good rows' pond ids (a bad row's error has its own)
     inv, ref_errors = _check_references(inv, settings)
     errors = sorted(errors + ref_errors, key=lambda e: e.row)
     # connect before anything is written: an unreachable scheduler leaves the folder as it was
@@ -64,12 +68,15 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
         res = collect(mem) if skipped == 0 else from_store(store, inv)
         records, durations, record_errors = record_blocks(inv, site_record, settings)
         queue = escalate(res, o.tier2, o.tier2_threshold, o.tier2_max, o.tier2_budget_hours, inv, durations)
+        if o.write_configs:
+            write_configs(inv, queue["rows"], settings, records, out / CONFIGS)
         retire_stale_tier2(inv, records, settings, o, store)
         t2 = tier2_stage(inv, queue, records, record_errors, settings, o, out, store, client, resume, tier2_task, tier2_progress, worker_init)
         errors = sorted(errors + t2.errors, key=lambda e: e.row)
-        write_errors(errors, out / "errors.csv")
+        write_errors([e if e.id else replace(e, id=ids.get(e.row, "")) for e in errors], out / "errors.csv")
         u2 = merge_tier2(res, store)
-        write_results(res, out / "results.csv")
+        excel = o.excel if o.excel is not None else detected_encoding(inventory, o.encoding) in ("cp932", "shift_jis", "sjis")
+        write_results(res, out / "results.csv", excel)
         write_queue(queue, out / "tier2_queue.csv")
         result = summary(res, queue, inv, errors, skipped, o.worst_n, out, time.perf_counter() - t0, settings, inv_warnings, t2, u2)
         write_text_atomic(out / "summary.json", dumps(result.to_dict()))

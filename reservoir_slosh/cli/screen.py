@@ -33,6 +33,8 @@ def screen(
     json_out: bool = typer.Option(False, "--json", help="Print the run summary as JSON."),
     encoding: Optional[str] = typer.Option(None, "--encoding", help="Text encoding of the inventory (default: UTF-8, UTF-16 or Shift-JIS/CP932, detected)."),
     force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous screen (no file the tool did not write is touched)."),
+    excel: Optional[bool] = typer.Option(None, "--excel/--no-excel", help="results.csv with a UTF-8 byte-order mark for Excel (default: on for a CP932/Shift-JIS inventory)."),
+    write_configs: bool = typer.Option(False, "--write-configs", help="Write DIR/configs/<id>.yaml for every pond queued for Tier 2, to assess it alone."),
 ):
     """Screen a whole inventory with Tier 1, rank it, and run Tier 2 (SPH under a record) for the
     ponds Tier 1 escalates; exit 2 if any row or Tier 2 run failed (see errors.csv)."""
@@ -57,7 +59,7 @@ def screen(
     opts = ScreenOptions(spectrum=spectrum, tier2=tier2, tier2_threshold=tier2_threshold, tier2_max=tier2_max, tier2_budget_hours=tier2_budget_hours,
                          record=None if record is None else str(record), record_config=None if record_config is None else str(record_config),
                          tier2_config=t2cfg, workers=workers, chunk_size=chunk_size, damping=damping, worst_n=worst, encoding=encoding,
-                         chunk_delay_s=delay)  # fmt: skip
+                         chunk_delay_s=delay, excel=excel, write_configs=write_configs)  # fmt: skip
     err = console(stderr=True)
     bar = (BarColumn(), TextColumn("{task.completed}/{task.total} ponds"), TimeRemainingColumn())
     with Progress(TextColumn("{task.description}"), *bar, console=err, transient=True, disable=json_out) as prog:
@@ -113,9 +115,9 @@ def _render(s) -> None:
         f"Tier 1: PASS {s.verdicts.get('PASS', 0)}, MARGINAL {s.verdicts.get('MARGINAL', 0)}, EXCEEDS {s.verdicts.get('EXCEEDS', 0)}; "
         f"{s.wall_time_s:.2f} s"
     )
-    t = Table(title=f"worst {len(s.worst)} ponds (Tier 1)")
+    t = Table(title=f"worst {len(s.worst)} ponds (Tier 1)", collapse_padding=True)
     for c in ("id", "name", "T1 [s]", "wave [m]", "freeboard [m]", "utilisation", "verdict"):
-        t.add_column(c, justify="right")
+        t.add_column(c, justify="right", overflow="fold")
     for w in s.worst:
         t.add_row(str(w["id"]), str(w["name"]), f"{w['period_s']:.2f}", f"{w['wave_height_m']:.3f}", f"{w['freeboard_m']:.2f}", f"{w['utilisation']:.2f}", w["verdict"])
     con.print(t)

@@ -10,6 +10,7 @@ from ..errors import InputError, InputErrors
 from .checks import cross_field_errors, scene_cross_field_errors
 from .fields import validate_block
 from .schema import SCENE, SCHEMA
+from .shorthand import expand
 
 
 def validate(data: Any, schema: dict | None = None, path: str = "") -> dict:
@@ -101,6 +102,11 @@ def collect(data: Any, schema: dict, base: Path) -> tuple[dict, list[InputError]
     every problem found: each field on its own, then the checks that combine fields or read the
     files a config names (relative to ``base``) for every block whose own fields are valid."""
     errors: list[InputError] = []
+    if schema is SCHEMA:
+        try:
+            data = expand(data)  # an inventory's spectrum shorthand (jra:2-I:II:A) as its block
+        except InputError as e:
+            return {}, [e]
     cfg = validate_block(data, schema, "", errors)
     if isinstance(data, dict):
         errors += (cross_field_errors if schema is SCHEMA else scene_cross_field_errors)(cfg, base, errors)
