@@ -145,14 +145,15 @@ def render_tier1(r, out) -> None:
     con.print(f"{r.name or 'reservoir'}: {sec['kind']}, surface width {sec['surface_width_m']:.4g} m, depth {sec['depth_m']:.4g} m", style="bold")
     d = r.demand
     con.print("ground motion: " + (d.name if d.kind == "spectrum" else f"{d.name} (PGA {d.record.pga:.3g} m/s2)"))
-    t = Table(title=f"Tier 1 modes ({r.mode_method}, damping {100 * r.settings.damping:.2g} %)")
-    for c in ("mode", "period [s]", "symmetry", "PSa [m/s2]", "PSa [g]", "height L/R [m]", "T / T_peak"):
-        t.add_column(c, justify="right")
+    t = Table(title=f"Tier 1 modes ({r.mode_method}, damping {100 * r.settings.damping:.2g} %)",
+              caption="L, R: wave height at the left / right shoreline", caption_justify="left", collapse_padding=True)
+    for c in ("mode", "T [s]", "symmetry", "PSa [m/s2]", "PSa [g]", "L [m]", "R [m]", "T/T_peak"):
+        t.add_column(c, justify="right", overflow="fold", min_width=13 if c == "symmetry" else None)
     g = r.settings.g
     for m in r.modes:
         t.add_row(
             str(m.mode.number), f"{m.mode.period_s:.3f}", m.mode.symmetry, f"{m.psa_m_s2:.4g}" + ("*" if m.long_period_rule else ""),
-            f"{m.psa_m_s2 / g:.4f}", f"{m.wave_height_left_m:.3f} / {m.wave_height_right_m:.3f}", f"{m.ratio_to_peak_band_high:.2f}",
+            f"{m.psa_m_s2 / g:.4f}", f"{m.wave_height_left_m:.3f}", f"{m.wave_height_right_m:.3f}", f"{m.ratio_to_peak_band_high:.2f}",
         )  # fmt: skip
     con.print(t)
     note = meshed_bed_note(r.modal.info)

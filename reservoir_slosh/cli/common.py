@@ -38,10 +38,16 @@ def threads_setting(option, configured):
 def console(stderr: bool = False):
     """A rich console that prints every string literally: no markup (``[s]`` in a unit or
     ``[/]`` in a pond's name stays as typed), no emoji codes, no highlighting. Styling is
-    passed as ``style=``."""
+    passed as ``style=``. On a terminal (or with ``COLUMNS`` set) prose is wrapped at words to
+    the width; into a file or a pipe every line is kept whole, for the programs that read it."""
+    import os
+    import sys
+
     from rich.console import Console
 
-    return Console(stderr=stderr, highlight=False, soft_wrap=True, markup=False, emoji=False)
+    stream = sys.stderr if stderr else sys.stdout
+    wrap = "COLUMNS" in os.environ or bool(getattr(stream, "isatty", lambda: False)())
+    return Console(stderr=stderr, highlight=False, soft_wrap=not wrap, markup=False, emoji=False)
 
 
 def handle_errors(fn):

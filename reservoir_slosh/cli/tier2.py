@@ -10,7 +10,8 @@ import typer
 from .common import EXIT_INTERRUPTED, console
 
 
-def show_plan(plan, con) -> None:
+def show_plan(plan, con, t2: dict | None = None) -> None:
+    """The plan as a table; ``t2`` (the config's tier2 block) says which values the config set."""
     from rich.table import Table
 
     from ..sph.scene import BED_TOLERANCE
@@ -26,10 +27,17 @@ def show_plan(plan, con) -> None:
         t.add_row("surveyed bed modelled", f"{plan.bed_points_modelled:,} of {plan.bed_points:,} points", f"within {1000 * plan.bed_tolerance_m:.3g} mm "
                   f"({BED_TOLERANCE:g} spacings)")  # fmt: skip
     t.add_row("fluid particles", f"{plan.fluid_particles_estimate}", "")
-    t.add_row("record + tail", f"{plan.record_duration_s:.1f} + {plan.tail_s:.1f} s", "tail: 2 T_1")
-    t.add_row("settling before the record", f"{plan.settle_s:.1f} s", "0.6 T_1, damped")
-    t.add_row("overflow zone left / right", " / ".join("yes" if z else "no" for z in plan.overflow_zone), "Tier 1 height >= freeboard / 2")
-    t.add_row("speed of sound, time step", f"{plan.c0_m_s:.3g} m/s, {plan.dt_s:.3g} s", "max(10 x 2 sqrt(g f), sqrt(g h / 0.008))")
+    t2 = t2 or {}
+
+    def rule(field: str, default: str, given=lambda v: v is not None) -> str:
+        return "set by the config" if given(t2.get(field)) else default
+
+    t.add_row("record + tail", f"{plan.record_duration_s:.1f} + {plan.tail_s:.1f} s", rule("tail_s", "tail: 2 T_1"))
+    t.add_row("settling before the record", f"{plan.settle_s:.1f} s", rule("settle_s", "0.6 T_1, damped"))
+    t.add_row("overflow zone left / right", " / ".join("yes" if z else "no" for z in plan.overflow_zone),
+              rule("overflow_zone", "Tier 1 height >= freeboard / 2", lambda v: v not in (None, "auto")))  # fmt: skip
+    t.add_row("speed of sound, time step", f"{plan.c0_m_s:.3g} m/s, {plan.dt_s:.3g} s",
+              rule("c0", "max(10 x 2 sqrt(g f), sqrt(g h / 0.008))", lambda v: bool(v)))  # fmt: skip
     t.add_row("steps (estimate)", f"{plan.steps_estimate}", "")
     t.add_row("wall time (estimate)", f"{plan.wall_time_estimate_s:.0f} s", f"packing, settling and the run at {EXPECTED_PPS / 1e6:.1f} M particle-steps/s")
     con.print(t)
@@ -58,7 +66,7 @@ def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool
 
             def on_plan(plan):
                 if not quiet:
-                    show_plan(plan, err)
+                    show_plan(plan, err, cfg["tier2"])
 
             return workflow.tier2(cfg, base, folder, tier1=tier1, progress=cb, on_plan=on_plan, animation=animation, vtk=vtk, config_file=config_file)
     except KeyboardInterrupt:

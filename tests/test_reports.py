@@ -1,0 +1,223 @@
+"""Reports a reviewer can check (issue 25): the design-check parts of report.html, a failed Tier 2
+run's folder, a screen's deliverables for Excel and its per-pond configs, the spectrum shorthand
+in an assessment config, and terminal output at 80 columns."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from reservoir_slosh import api, config
+from reservoir_slosh.cli.main import app
+from reservoir_slosh.render import checkdoc
+
+ROOT = Path(__file__).resolve().parents[1]
+CONFIGS = ROOT / "configs"
+runner = CliRunner()
+
+
+def _sct_config(tmp_path: Path, **extra) -> Path:
+    """The shipped SCT example with its record by absolute path, and ``extra`` blocks."""
+    data = yaml.safe_load((CONFIGS / "tameike_sct1985.yaml").read_text(encoding="utf-8"))
+    data["ground_motion"]["record"]["file"] = str(CONFIGS / data["ground_motion"]["record"]["file"])
+    data.update(extra)
+    p = tmp_path / "sct.yaml"
+    p.write_text(yaml.safe_dump(data, allow_unicode=True), encoding="utf-8")
+    return p
+
+
+# ---------------------------------------------------------------------- report.html as a design-check document
+def test_the_input_table_gives_every_number_with_its_unit_and_source(tmp_path):
+    p = _sct_config(tmp_path)
+    cfg, base = config.load(p)
+    rows = checkdoc.input_rows(cfg, checkdoc.read_given(p), tier2=True)
+    numeric = [r for r in rows if r.numeric]
+    assert len(numeric) >= 10
+    assert all(r.unit.strip() for r in numeric), [r for r in numeric if not r.unit.strip()]
+    by = {r.field: r for r in rows}
+    assert by["reservoir.slope"].value.startswith("1:2.5 (68.20 deg from the vertical)")  # not "68.2" that reads as a bank of 1:68
+    assert by["reservoir.depth"].source == "config" and by["analysis.g"].source == "default"
+    assert by["ground_motion.record.window_s"].value == "[25, 85]" and by["ground_motion.record.window_s"].unit == "s"
+    assert not any(f.startswith("ground_motion.spectrum") for f in by)
+
+
+def test_the_ground_motion_section_states_scaling_window_component_and_processing(tmp_path):
+    p = _sct_config(tmp_path)
+    cfg, base = config.load(p)
+    r = api.assess(cfg, base, p)
+    facts = {f.quantity: f.value for f in checkdoc.ground_motion_facts(r.demand, cfg, r.tail_s)}
+    rec = r.record
+    assert facts["window"].startswith("25-85 s")
+    assert "column 2" in facts["component"] and "azimuth 0 deg" in facts["component"]
+    assert facts["baseline correction"].startswith("linear")
+    assert f"x{rec.scale_factor:.4g}" in facts["scale factor"] and "0.4 g" in facts["scale factor"]
+    before = float(facts["PGA before scaling"].split()[0])
+    assert before * rec.scale_factor == pytest.approx(0.4 * 9.81, rel=1e-3)  # the factor a checker can redo
+    assert "scaled to PGA" in facts["processing, in order"]
+
+
+def test_a_design_spectrum_states_its_damping_correction_and_long_period_rule():
+    cfg, base = config.load(CONFIGS / "tameike_jra_level2.yaml")
+    r = api.assess(cfg, base)
+    facts = {f.quantity: f.value for f in checkdoc.ground_motion_facts(r.demand, cfg)}
+    assert "c_D = 1.5 / (40 h + 1) + 0.5" in facts["damping correction"] and ": 1.75 at 0.5 %" in facts["damping correction"]
+    assert facts["long-period rule"].startswith("Sa(T) = Sa(3 s) x (3 s / T)^2 for T > 3 s")
+
+
+def test_report_html_has_cover_criteria_assumptions_print_style_and_appendix(tmp_path):
+    p = _sct_config(tmp_path, project={"project": "Prefecture check 2026", "pond_id": "T-0042", "engineer": "A. Sato", "checker": "B. Ito"})
+    out = tmp_path / "out"
+    r = runner.invoke(app, ["assess", str(p), "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    html = (out / "report.html").read_text(encoding="utf-8")
+    for needle in ("Prefecture check 2026", "T-0042", "A. Sato", "B. Ito", "<h2>Criteria</h2>", "MARGINAL", "freeboard needed, left bank",
+                   "<h2>Ground motion as used</h2>", "<h2>Assumptions and limits</h2>", "perpendicular axis", "toward azimuth 180 deg",
+                   "@page", "counter(page)", "Appendix: the resolved config", "Figure 1:", "dimensions.png", "participation Gamma_n"):  # fmt: skip
+        assert needle in html, needle
+    assert (out / "dimensions.png").is_file()
+    # the project block is not an input of the answer: the input key ignores it
+    cfg, base = config.load(p)
+    q = tmp_path / "plain"
+    q.mkdir()
+    plain, qbase = config.load(_sct_config(q))
+    assert config.key_of(cfg, base).digest == config.key_of(plain, qbase).digest
+
+
+# ---------------------------------------------------------------------- a failed Tier 2 run leaves its folder
+def test_a_tier2_run_that_blows_up_leaves_its_folder_with_a_suggestion(tmp_path):
+    from reservoir_slosh.motion.synthetic import write_harmonic_record
+    from reservoir_slosh.tier2.plan import sound_speed
+
+    write_harmonic_record(tmp_path / "rec.txt", 0.01, 1.9, 8.0, 0.002)
+    cfg = {"name": "blows up", "reservoir": {"bottom_width": 2.0, "depth": 0.5, "slope": "1:1", "freeboard": 0.25},
+           "ground_motion": {"record": {"file": "rec.txt", "format": "columns", "units": "m/s2", "time_column": 0, "column": 1,
+                                        "scale_to_pga_g": 0.3}},
+           "tier2": {"resolution": "fixed", "c0": 1.2}}  # fmt: skip
+    p = tmp_path / "bad.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    out = tmp_path / "run"
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out)])
+    assert r.exit_code == 4, r.output
+    assert "blow-up" in r.output and "set tier2.c0" in r.output and f"the failed run is kept in {out}" in r.output
+    for f in ("plan.json", "result.json", "log.txt", "failure.json", "inputs.json", "config.resolved.yaml"):
+        assert (out / f).is_file(), f
+    assert json.loads((out / ".reservoir-slosh.json").read_text())["status"] == "failed"
+    assert not (out / "report.html").exists() and not (out / "summary.json").exists() and not (out / "checkpoint.npz").exists()
+    fail = json.loads((out / "failure.json").read_text())
+    assert fail["suggested_tier2_settings"]["c0"] >= sound_speed(0.5, 0.25) - 1e-3  # the plan's own rule, which the stability map holds
+    assert "FAILED" in (out / "log.txt").read_text()
+    assert json.loads((out / "result.json").read_text())["tier"] == 1
+    # the same folder takes the next run (the failed one is the tool's own); at 0.3 g this pond
+    # blows up at the plan's own c0 too (at t = 2.4 s, the suggestion is then 1.5 x it): a milder motion
+    cfg["tier2"]["c0"] = fail["suggested_tier2_settings"]["c0"]
+    cfg["ground_motion"]["record"]["scale_to_pga_g"] = 0.05
+    p.write_text(yaml.safe_dump(cfg))
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    assert not (out / "failure.json").exists() and (out / "summary.json").is_file()
+
+
+# ---------------------------------------------------------------------- a screen's deliverables
+def _excel_text(path: Path) -> str:
+    """results.csv as Excel on Japanese Windows reads it: UTF-8 after a BOM, else the code page (CP932)."""
+    data = path.read_bytes()
+    return data[3:].decode("utf-8") if data.startswith(b"\xef\xbb\xbf") else data.decode("cp932", errors="replace")
+
+
+def test_a_japanese_inventory_reads_back_in_excel_and_each_queued_pond_assesses_alone(tmp_path):
+    inv = CONFIGS / "inventory_japanese.csv"
+    names = {r["ため池番号"]: r["ため池名"] for r in csv.DictReader(io.StringIO(inv.read_text(encoding="utf-8-sig")))}
+    out = tmp_path / "o"
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(out), "--no-plots", "--excel", "--write-configs", "--tier2", "all"])
+    assert r.exit_code in (0, 2), r.output
+    rows = list(csv.DictReader(io.StringIO(_excel_text(out / "results.csv"))))
+    assert {row["id"]: row["name"] for row in rows} == names
+    queue = list(csv.DictReader(open(out / "tier2_queue.csv", encoding="utf-8")))
+    assert queue and all(q["reason"] == "--tier2 all" for q in queue)
+    by_id = {row["id"]: row for row in rows}
+    for q in queue:
+        p = out / "configs" / f"{q['id']}.yaml"
+        a = runner.invoke(app, ["assess", str(p), "--json"])
+        assert a.exit_code == 0, a.output
+        res = json.loads(a.stdout)
+        row = by_id[q["id"]]
+        assert res["modes"][0]["period_s"] == pytest.approx(float(row["period_s"]), rel=1e-6)
+        assert res["wave_height_m"]["max"] == pytest.approx(float(row["wave_height_m"]), rel=1e-6)
+        assert res["verdict"] == row["verdict"] and res["name"] == names[q["id"]]
+    # a CP932 inventory gets the BOM without being asked; a UTF-8 one does not
+    sj = tmp_path / "sj.csv"
+    sj.write_bytes(inv.read_text(encoding="utf-8-sig").encode("cp932"))
+    assert runner.invoke(app, ["screen", str(sj), "--out", str(tmp_path / "sj"), "--no-plots"]).exit_code in (0, 2)
+    assert (tmp_path / "sj" / "results.csv").read_bytes().startswith(b"\xef\xbb\xbf")
+    assert runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "u8"), "--no-plots"]).exit_code in (0, 2)
+    assert not (tmp_path / "u8" / "results.csv").read_bytes().startswith(b"\xef\xbb\xbf")
+
+
+def test_errors_csv_names_the_pond_of_each_bad_row(tmp_path):
+    inv = tmp_path / "inv.csv"
+    inv.write_text("id,surface_width,depth,slope,freeboard,spectrum\nGOOD,80,4,1:2.5,1,jra:2-I:II:A\nBAD-7,80,-4,1:2.5,1,jra:2-I:II:A\n")
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots"])
+    assert r.exit_code == 2
+    errs = list(csv.DictReader(open(tmp_path / "o" / "errors.csv", encoding="utf-8")))
+    assert [(e["row"], e["id"], e["column"]) for e in errs] == [("3", "BAD-7", "depth")]
+
+
+def test_the_inventory_spectrum_shorthand_is_an_assessment_config_spectrum(tmp_path):
+    data = yaml.safe_load((CONFIGS / "tameike_jra_level2.yaml").read_text(encoding="utf-8"))
+    block = api.assess(*config.load(CONFIGS / "tameike_jra_level2.yaml"))
+    sp = data["ground_motion"]["spectrum"]
+    data["ground_motion"]["spectrum"] = f"jra:{sp['level']}:{sp.get('ground', 'II')}:{sp.get('zone', 'A')}"
+    p = tmp_path / "short.yaml"
+    p.write_text(yaml.safe_dump(data, allow_unicode=True), encoding="utf-8")
+    short = api.assess(*config.load(p))
+    assert short.heights.max_m == block.heights.max_m and short.demand.name == block.demand.name
+    data["ground_motion"]["spectrum"] = "jra:2-I:II:Q"
+    p.write_text(yaml.safe_dump(data, allow_unicode=True), encoding="utf-8")
+    r = runner.invoke(app, ["assess", str(p)])
+    assert r.exit_code == 2 and "ground_motion.spectrum.zone" in r.output
+
+
+# ---------------------------------------------------------------------- 80 columns
+_BOX = re.compile(r"[\u2500-\u257f]")
+
+
+def _transcript(args: list[str], columns: int, cwd: Path) -> str:
+    env = dict(os.environ, COLUMNS=str(columns), TERM="xterm")
+    p = subprocess.run([sys.executable, "-m", "reservoir_slosh.cli.main", *args], capture_output=True, text=True, env=env, cwd=cwd, timeout=300)
+    assert p.returncode in (0, 2), p.stderr
+    return p.stdout + p.stderr
+
+
+def _tokens(text: str) -> set[str]:
+    return {t for t in _BOX.sub(" ", text).split() if t}
+
+
+@pytest.mark.parametrize("cmd", ["assess", "screen"])
+def test_80_column_output_breaks_no_word(tmp_path, cmd):
+    """Every line fits 80 columns, and every word of it is a word of the same output on a wide
+    terminal: nothing was cut mid-word ("acc/eleration") or truncated ("antisymme...")."""
+    from rich.cells import cell_len
+
+    if cmd == "assess":
+        args = ["assess", str(CONFIGS / "tameike_jra_level2.yaml")]
+    else:
+        args = ["screen", str(CONFIGS / "inventory_example.csv"), "--no-plots", "--out"]
+    narrow = _transcript(args + ([str(tmp_path / "n")] if cmd == "screen" else []), 80, tmp_path)
+    wide = _transcript(args + ([str(tmp_path / "w")] if cmd == "screen" else []), 400, tmp_path)
+    assert max(cell_len(line) for line in narrow.splitlines()) <= 80
+    assert "…" not in narrow
+    wide_words = _tokens(wide.replace(str(tmp_path / "w"), str(tmp_path / "n")))
+    seconds = re.compile(r"^\d+(\.\d+)?$")  # a timing differs between the two runs
+    broken = [t for t in _tokens(narrow) if t not in wide_words and not seconds.match(t)]
+    assert not broken, broken
