@@ -164,6 +164,21 @@ def test_a_japanese_inventory_reads_back_in_excel_and_each_queued_pond_assesses_
     assert not (tmp_path / "u8" / "results.csv").read_bytes().startswith(b"\xef\xbb\xbf")
 
 
+def test_the_screen_report_counts_ranks_and_says_why_each_pond_was_escalated(tmp_path):
+    out = tmp_path / "o"
+    r = runner.invoke(app, ["screen", str(CONFIGS / "inventory_example.csv"), "--out", str(out)])
+    assert r.exit_code == 2, r.output  # the example holds two bad rows on purpose
+    html = (out / "report.html").read_text(encoding="utf-8")
+    queue = list(csv.DictReader(open(out / "tier2_queue.csv", encoding="utf-8")))
+    assert queue and all(q["reason"].startswith("Tier 1 utilisation") for q in queue)
+    assert "with Ursell" in " ".join(q["reason"] for q in queue)  # the pond at 0.57 is queued for its nonlinearity, and says so
+    for q in queue:
+        assert q["id"] in html and q["reason"].replace(">", "&gt;") in html
+    summary = json.loads((out / "summary.json").read_text())
+    assert len(summary["spectra"]) == 6 and all(ref in html for ref in summary["spectra"])
+    assert "<h2>Verdicts</h2>" in html and "counter(page)" in html and "Figure 2:" in html
+
+
 def test_errors_csv_names_the_pond_of_each_bad_row(tmp_path):
     inv = tmp_path / "inv.csv"
     inv.write_text("id,surface_width,depth,slope,freeboard,spectrum\nGOOD,80,4,1:2.5,1,jra:2-I:II:A\nBAD-7,80,-4,1:2.5,1,jra:2-I:II:A\n")

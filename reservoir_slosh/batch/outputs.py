@@ -54,11 +54,13 @@ class ScreenResult:
     tier2_utilisation: dict = field(default_factory=dict)  # {pond id: Tier 2 run-up utilisation} of the ponds Tier 2 ran
     common_spectrum: str | None = None  # the reference most ponds use
     common_peak_band_s: tuple | None = None  # its peak band [s] (shaded in the plots)
+    spectra: dict = field(default_factory=dict)  # {spectrum reference: ponds screened with it}
     columns: dict = field(default_factory=dict, repr=False)
     settings: Settings = field(default_factory=Settings, repr=False)
+    queue: list = field(default_factory=list, repr=False)  # the Tier 2 queue's rows (tier2_queue.csv), for the report
 
     def to_dict(self) -> dict:
-        d = {k: v for k, v in self.__dict__.items() if k not in ("columns", "settings")}
+        d = {k: v for k, v in self.__dict__.items() if k not in ("columns", "settings", "queue")}
         d["tier2_measured_over_estimate"] = self.tier2_wall_time_s / self.tier2_estimate_s if self.tier2_estimate_s > 0 else None
         return d
 
@@ -76,7 +78,8 @@ def summary(res, queue, inv, errors, skipped, worst_n, out, wall, settings, inv_
         tier2_queued=len(queue["rows"]), tier2_budget_hours=float(sum(r["est_cost_h"] for r in queue["rows"])), wall_time_s=wall,
         out=str(out), worst=worst, inventory_warnings=list(inv_warnings), common_spectrum=common, common_peak_band_s=band, columns=res,
         settings=settings, tier2_runs=t2.runs, tier2_complete=t2.complete, tier2_failed=t2.failed, tier2_skipped_resume=t2.skipped_resume,
-        tier2_wall_time_s=t2.wall_time_s, tier2_estimate_s=t2.estimate_s, tier2_utilisation=u2,
+        tier2_wall_time_s=t2.wall_time_s, tier2_estimate_s=t2.estimate_s, tier2_utilisation=u2, queue=list(queue["rows"]),
+        spectra={ref: res["spectrum"].count(ref) for ref in sorted(set(res["spectrum"]))},
         verdicts_by_tier={"tier1": {v: res["verdict"].count(v) for v in VERDICTS},
                           "tier2": {v: res["tier2_verdict"].count(v) for v in VERDICTS},
                           "final": {v: res["final_verdict"].count(v) for v in VERDICTS}},

@@ -75,10 +75,14 @@ def screen(
         except KeyboardInterrupt:
             err.print(f"interrupted: finished work is kept in {out}/results.sqlite; rerun with --resume", style="yellow")
             raise typer.Exit(EXIT_INTERRUPTED) from None
+    figures = []
     if not no_plots:
         from ..render.screening import plot_screening
 
-        plot_screening(s, out)
+        figures = plot_screening(s, out)
+    from ..render.screen_report import write_screen_report
+
+    write_screen_report(s, out, figures)
     if json_out:
         typer.echo(dumps(s.to_dict()))
     else:
@@ -132,4 +136,6 @@ def _render(s) -> None:
         con.print("  not run: give an accelerogram (--record, or a record column) for the queued ponds")
     for w in s.inventory_warnings:
         con.print(f"warning: {w}", style="yellow")
-    con.print(f"results: {s.out}/results.csv, results.sqlite, plots" + (", tier2/<id>/" if s.tier2_runs else ""))
+    if len(s.spectra) > 1:
+        con.print("spectra: " + ", ".join(f"{ref} ({n} ponds)" for ref, n in s.spectra.items()))
+    con.print(f"results: {s.out}/report.html, results.csv, results.sqlite, plots" + (", tier2/<id>/" if s.tier2_runs else ""))

@@ -89,9 +89,11 @@ def _table(rows, head) -> str:
     return f"<table><thead><tr>{h}</tr></thead><tbody>{b}</tbody></table>"
 
 
-def _figures(figs: dict) -> str:
+def _figures(figs: dict, captions: dict | None = None) -> str:
+    """The figures ``{file name: path}`` embedded, numbered, with their captions (``CAPTIONS`` by default)."""
     e = html.escape
-    return "".join(f"<figure>{_img(p)}<figcaption>Figure {k}: {e(CAPTIONS.get(n, n))} <small>({e(n)})</small></figcaption></figure>"
+    cap = CAPTIONS if captions is None else captions
+    return "".join(f"<figure>{_img(p)}<figcaption>Figure {k}: {e(cap.get(n, n))} <small>({e(n)})</small></figcaption></figure>"
                    for k, (n, p) in enumerate(figs.items(), 1))  # fmt: skip
 
 
@@ -279,7 +281,7 @@ def _page(title: str, body: str) -> str:
     return f"""<!doctype html><html><head><meta charset="utf-8"><title>{html.escape(title)}</title>
 <style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222;line-height:1.35}}
 table{{border-collapse:collapse;margin:1em 0;max-width:100%}}
-td,th{{border:1px solid #bbb;padding:4px 8px;text-align:right;overflow-wrap:anywhere}}th{{background:#eee}}
+td,th{{border:1px solid #bbb;padding:4px 8px;text-align:right;overflow-wrap:break-word}}th{{background:#eee}}
 .l{{text-align:left}}table.facts th{{width:16em}}table.inputs{{width:100%;table-layout:fixed}}table.inputs th:nth-child(1){{width:38%}}table.inputs th:nth-child(3){{width:26%}}table.inputs th:nth-child(4){{width:10%}}img{{max-width:100%}}figure{{margin:1em 0}}figcaption{{font-size:.9em;color:#444}}
 .verdict{{font-size:1.6em;font-weight:bold}}.flag{{background:#fff5e6;border-left:4px solid #b7791f;padding:.4em .8em}}
 pre{{background:#f6f6f6;padding:1em;overflow:auto;white-space:pre-wrap;font-size:.8em}}

@@ -39,7 +39,7 @@ def plot_screening(result, out: Path) -> list[Path]:
     if no_freeboard.any():
         ax.axvline(top, color="k", ls=":", label=f"no freeboard (utilisation inf): {int(no_freeboard.sum())}")
     ax.set_xlabel("utilisation = wave height / freeboard")
-    ax.set_ylabel("ponds")
+    ax.set_ylabel("ponds (count)")
     ax.legend()
     paths.append(save(fig, out / "utilisation_hist.png"))
 
@@ -52,8 +52,13 @@ def plot_screening(result, out: Path) -> list[Path]:
         s = (verd == v) & no_freeboard
         if s.any():
             ax.scatter(T[s], np.full(int(s.sum()), top), s=18, marker="^", color=c, label=f"{v}, no freeboard (drawn at the top)")
-    ax.axhline(settings.marginal, color=COLOURS["MARGINAL"], lw=0.8, ls="--")
-    ax.axhline(1.0, color=COLOURS["EXCEEDS"], lw=0.8, ls="--")
+    ax.axhline(settings.marginal, color=COLOURS["MARGINAL"], lw=0.8, ls="--", label=f"MARGINAL from {settings.marginal:g}")
+    ax.axhline(1.0, color=COLOURS["EXCEEDS"], lw=0.8, ls="--", label="EXCEEDS above 1")
+    pos = {pid: k for k, pid in enumerate(res["id"])}
+    for w in result.worst:  # the ranked ponds by id
+        k = pos.get(w["id"])
+        if k is not None and np.isfinite(T[k]):
+            ax.annotate(str(w["id"]), (T[k], min(ut[k], top)), fontsize=6, xytext=(3, 2), textcoords="offset points")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_ylim(min(lo, 0.5) / 1.2, top * 1.3)
@@ -69,6 +74,10 @@ def plot_screening(result, out: Path) -> list[Path]:
         for v, c in COLOURS.items():
             s = (verd == v) & np.isfinite(lat)
             ax.scatter(lon[s], lat[s], s=6, color=c, label=v)
+        for w in result.worst:
+            k = pos.get(w["id"])
+            if k is not None and np.isfinite(lat[k]):
+                ax.annotate(str(w["id"]), (lon[k], lat[k]), fontsize=6, xytext=(3, 2), textcoords="offset points")
         ax.set_xlabel("longitude [deg]")
         ax.set_ylabel("latitude [deg]")
         ax.set_aspect(1.0 / np.cos(np.radians(np.nanmean(lat))))
