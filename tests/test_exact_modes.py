@@ -191,12 +191,12 @@ def test_a_dense_survey_meshed_through_a_few_points_gives_the_modes_of_the_full_
 
 # ---------------------------------------------------------------------- the long-wave limit (rom.longwave)
 def test_long_wave_limit_on_a_flat_bed_is_potential_theory_to_its_own_error():
-    """A rectangle 2000 depths wide: omega_n within (k h)^2 / 6 (x 1.2, the quadrature's margin) of
-    omega^2 = g k tanh(k h) (measured: 4.1e-7, 1.6e-6, 3.7e-6 for n = 1-3; the bound 4.1e-7 n^2),
+    """A rectangle 3000 depths wide: omega_n within (k h)^2 / 6 (x 1.2, the quadrature's margin) of
+    omega^2 = g k tanh(k h) (measured at 2000 depths: 4.1e-7, 1.6e-6, 3.7e-6 for n = 1-3, the bound 4.1e-7 n^2),
     and the participation of mode 1 the rectangle's 8 W / (2 pi^2) to 1e-9 (measured 5e-12)."""
     from reservoir_slosh.rom import longwave
 
-    W, h = 2000.0, 1.0
+    W, h = 3000.0, 1.0
     s = Section.trapezoid(W, h, 0.0, 0.0)
     assert longwave.applies(s)
     r = natural_modes(s, "exact", 3, G)
@@ -210,13 +210,13 @@ def test_long_wave_limit_on_a_flat_bed_is_potential_theory_to_its_own_error():
 
 @pytest.mark.parametrize("theta", [63.43, 80.0])
 def test_long_wave_limit_agrees_with_the_2d_elements_where_both_run(theta):
-    """A trapezoid 1000 m x 1 m with 1:2 (and 80 deg) banks, just past the switch: the long-wave
-    modes against the 2D finite elements forced on the same section. Measured: omega 4e-7 / 6e-7
-    (mode 1), 1.4e-4 / 1.6e-4 (mode 3, the FE's own discretisation); F 7e-6 / 8e-5 (mode 1),
-    1.9e-4 / 3.2e-4 (mode 3). Tolerances: 2.5x the larger."""
+    """A trapezoid 2000 m x 1 m with 1:2 (and 80 deg) banks, just past the switch: the long-wave
+    modes against the 2D finite elements forced on the same section. Measured: omega 2.7e-7 /
+    2.5e-7 (mode 1), 7.1e-6 / 7.7e-6 (mode 3, the FE's own discretisation); F 2.6e-6 / 2.1e-5
+    (mode 1), 2.6e-6 / 1.7e-4 (mode 3). Tolerances: 2.5x the larger."""
     from reservoir_slosh.rom import longwave
 
-    s = Section.trapezoid(1000.0, 1.0, theta, theta)
+    s = Section.trapezoid(2000.0, 1.0, theta, theta)
     lw = natural_modes(s, "exact", 3, G)
     assert "long-wave" in lw.info["model"]
     old = longwave.ASPECT
@@ -226,7 +226,7 @@ def test_long_wave_limit_agrees_with_the_2d_elements_where_both_run(theta):
     finally:
         longwave.ASPECT = old
     assert "model" not in fe.info
-    for a, b, tw, tf in zip(lw.modes[::2], fe.modes[::2], (1.6e-6, 4e-4), (2e-4, 8e-4)):
+    for a, b, tw, tf in zip(lw.modes[::2], fe.modes[::2], (7e-7, 2e-5), (5.3e-5, 4.2e-4)):
         assert abs(a.omega_rad_s / b.omega_rad_s - 1) < tw
         assert abs(a.wave_height_factor_right_m / b.wave_height_factor_right_m - 1) < tf
 

@@ -208,10 +208,32 @@ _BOX = re.compile(r"[\u2500-\u257f]")
 
 
 def _transcript(args: list[str], columns: int, cwd: Path) -> str:
-    env = dict(os.environ, COLUMNS=str(columns), TERM="xterm")
-    p = subprocess.run([sys.executable, "-m", "reservoir_slosh.cli.main", *args], capture_output=True, text=True, env=env, cwd=cwd, timeout=300)
-    assert p.returncode in (0, 2), p.stderr
-    return p.stdout + p.stderr
+    """What the command shows on a terminal ``columns`` wide (a pseudo-terminal of that size, as
+    tmux gives it), colours removed."""
+    import fcntl
+    import pty
+    import struct
+    import termios
+
+    master, slave = pty.openpty()
+    fcntl.ioctl(slave, termios.TIOCSWINSZ, struct.pack("HHHH", 50, columns, 0, 0))
+    env = {k: v for k, v in os.environ.items() if k not in ("COLUMNS", "LINES")}
+    env.update(TERM="xterm", NO_COLOR="1")
+    p = subprocess.Popen([sys.executable, "-m", "reservoir_slosh.cli.main", *args], stdin=slave, stdout=slave, stderr=slave, env=env, cwd=cwd)
+    os.close(slave)
+    chunks = []
+    while True:
+        try:
+            data = os.read(master, 65536)
+        except OSError:  # the child closed the terminal
+            break
+        if not data:
+            break
+        chunks.append(data)
+    assert p.wait(timeout=300) in (0, 2)
+    os.close(master)
+    text = b"".join(chunks).decode("utf-8", errors="replace").replace("\r\n", "\n")
+    return re.sub(r"\x1b\[[0-9;?]*[A-Za-z]", "", text)
 
 
 def _tokens(text: str) -> set[str]:
@@ -227,12 +249,14 @@ def test_80_column_output_breaks_no_word(tmp_path, cmd):
     if cmd == "assess":
         args = ["assess", str(CONFIGS / "tameike_jra_level2.yaml")]
     else:
-        args = ["screen", str(CONFIGS / "inventory_example.csv"), "--no-plots", "--out"]
-    narrow = _transcript(args + ([str(tmp_path / "n")] if cmd == "screen" else []), 80, tmp_path)
-    wide = _transcript(args + ([str(tmp_path / "w")] if cmd == "screen" else []), 400, tmp_path)
+        (tmp_path / "inv.csv").write_bytes((CONFIGS / "inventory_example.csv").read_bytes())
+        args = ["screen", "inv.csv", "--no-plots", "--out"]
+    narrow = _transcript(args + (["n"] if cmd == "screen" else []), 80, tmp_path)
+    wide = _transcript(args + (["w"] if cmd == "screen" else []), 400, tmp_path)
     assert max(cell_len(line) for line in narrow.splitlines()) <= 80
+    assert max(cell_len(line) for line in wide.splitlines()) > 80  # the wide terminal did not wrap: the comparison means something
     assert "…" not in narrow
-    wide_words = _tokens(wide.replace(str(tmp_path / "w"), str(tmp_path / "n")))
+    wide_words = _tokens(wide.replace("w/", "n/"))
     seconds = re.compile(r"^\d+(\.\d+)?$")  # a timing differs between the two runs
     broken = [t for t in _tokens(narrow) if t not in wide_words and not seconds.match(t)]
     assert not broken, broken

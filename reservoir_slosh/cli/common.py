@@ -38,15 +38,17 @@ def threads_setting(option, configured):
 def console(stderr: bool = False):
     """A rich console that prints every string literally: no markup (``[s]`` in a unit or
     ``[/]`` in a pond's name stays as typed), no emoji codes, no highlighting. Styling is
-    passed as ``style=``. On a terminal (or with ``COLUMNS`` set) prose is wrapped at words to
-    the width; into a file or a pipe every line is kept whole, for the programs that read it."""
-    import os
+    passed as ``style=``. On a terminal prose is wrapped at words to its width; into a file or a
+    pipe every line is kept whole, for the programs that read it."""
     import sys
 
     from rich.console import Console
 
     stream = sys.stderr if stderr else sys.stdout
-    wrap = "COLUMNS" in os.environ or bool(getattr(stream, "isatty", lambda: False)())
+    try:
+        wrap = bool(stream.isatty())
+    except (AttributeError, ValueError):  # a closed or replaced stream
+        wrap = False
     return Console(stderr=stderr, highlight=False, soft_wrap=not wrap, markup=False, emoji=False)
 
 

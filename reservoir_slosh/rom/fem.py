@@ -31,7 +31,7 @@ Two exact transformations keep the mesh small for extreme aspect ratios:
   mode has a z-gradient that the tensor does not scale down), so the stretch is
   kept moderate: aspect 12 and ``s <= 80`` (``tests/test_exact_modes.py`` holds the
   error of modes 1-3 at the default resolution against resolution 40 up to ``W / h = 1000``);
-* sections wider than ``longwave.ASPECT`` (1000) depths are solved in the long-wave limit, a
+* sections wider than ``longwave.ASPECT`` (2000) depths are solved in the long-wave limit, a
   1D problem over the depth ``h(x)`` whose error against potential theory is ``(k h)^2 / 6``
   (:mod:`.longwave`);
 * deep, narrow sections are cut at depth ``3 W`` below the surface: every
@@ -148,7 +148,9 @@ def solve_surface_modes(section: Section, n_modes: int = 3, resolution: int = DE
 
     enforce(estimate_cost(section, n_modes, resolution), Limits() if limits is None else limits, "tier1")
     if longwave.applies(section):  # wider than longwave.ASPECT depths: the long-wave limit is exact to (k h)^2 / 6
-        return longwave.solve(section, n_modes)
+        lam, x, shape, M, ne = longwave.solve(section, n_modes)
+        npts = len(section.wet_polygon())
+        return SurfaceModes(lam, x, shape, M, ne, x.size, npts, npts, 0.0)
     poly_s, sx, d_mesh, size, n_bed, dev = _meshed_domain(section, n_modes, resolution)
     verts, tris = _triangulate(poly_s, size)
     nodes, elems = _p2_mesh(verts, tris)

@@ -1,14 +1,15 @@
 r"""Sloshing modes of very wide, shallow sections in the long-wave limit (``docs/theory.md``).
 
-Where the surface width is more than :data:`ASPECT` times the depth, every mode Tier 1 uses
-has ``k h <= n pi h / W`` below ``0.003 n``, and linear potential theory reduces to the linear
+Where the surface width is more than :data:`ASPECT` times the depth (beyond the shipped table's
+range, which ends near 1000 depths), every mode Tier 1 uses has ``k h <= n pi h / W`` below
+``0.0016 n``, and linear potential theory reduces to the linear
 shallow-water eigenproblem over the bed's depth ``h(x)``:
 
     (g h(x) eta')' + omega^2 eta = 0  on the free surface [x_l, x_r],
 
 with the natural conditions ``h eta' = 0`` at both ends (a shoreline, where ``h = 0``, or a
 vertical wall). Its error against potential theory is ``(k h)^2 / 6`` in omega for a flat bed
-(``omega^2 = g k tanh(k h)``): below ``1.5e-6 n^2`` here, far under the 0.05 % the 2D finite
+(``omega^2 = g k tanh(k h)``): below ``4e-7 n^2`` here, far under the 0.05 % the 2D finite
 elements are converged to. The 2D mesh, on the other hand, needs elements of the depth over a
 width thousands of depths long (a 40 m pond 1 mm deep: 72 s and 231 s estimated; 100 m x 1 cm:
 refused at 20 GB), so the 1D problem replaces it there.
@@ -19,7 +20,7 @@ integrals are exact with three Gauss points. The forcing of a horizontal acceler
 the same weak form as ``int h v' dx`` (the wall's no-flux condition included), which by the
 eigen equation equals ``lambda int x eta dx``: the participation factor is the projection of
 ``x`` on the mode over the surface, exactly as in the 2D model, so :class:`~.fem.SurfaceModes`
-carries both.
+carries both (built by :func:`~.fem.solve_surface_modes`).
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ import numpy as np
 from ..errors import SolverError
 
 #: the long-wave model replaces the 2D finite elements where surface width / depth exceeds this
-ASPECT = 1000.0
+ASPECT = 2000.0
 #: quadratic elements per half-wave of the highest mode (and at least MIN_ELEMENTS in all)
 ELEMENTS_PER_HALF_WAVE = 60
 MIN_ELEMENTS = 400
@@ -52,11 +53,11 @@ def depth_at(section, x: np.ndarray) -> np.ndarray:
 
 
 def solve(section, n_modes: int):
-    """The first ``n_modes`` modes as :class:`~.fem.SurfaceModes` (see module docstring)."""
+    """The first ``n_modes`` modes (see module docstring): ``(lam, x, shape, M, n_elements)`` with
+    ``lam = omega^2 / g`` [1/m], the surface nodes ``x`` [m], the shapes (``max |shape| = 1``, the
+    right shoreline value ``>= 0``) and the sparse surface mass matrix ``M`` [m]."""
     import scipy.sparse as sp
     from scipy.sparse.linalg import eigsh
-
-    from .fem import SurfaceModes
 
     wet = section.wet_polygon()
     xl, xr = float(wet[0, 0]), float(wet[-1, 0])
@@ -101,5 +102,4 @@ def solve(section, n_modes: int):
         v /= np.abs(v).max()
         if v[-1] < 0 or (v[-1] == 0 and v[0] < 0):
             v *= -1
-    npts = len(wet)
-    return SurfaceModes(lam, nodes, shape, M, ne, n, npts, npts, 0.0)
+    return lam, nodes, shape, M, ne

@@ -144,7 +144,7 @@ def _exact_modes(section: Section, n_modes: int, g: float, resolution: int | Non
         )
     info = {"resolution": r, "elements": sm.n_elements, "nodes": sm.n_nodes}
     if sm.n_nodes == sm.x.size:  # every node on the surface: the 1D long-wave model (rom.longwave)
-        info["model"] = "long-wave limit (surface width > 1000 depths; error (k h)^2 / 6 in omega)"
+        info["model"] = "long-wave limit (surface width > 2000 depths; error (k h)^2 / 6 in omega)"
     if sm.bed_points_meshed < sm.bed_points:
         info.update(bed_points=sm.bed_points, bed_points_meshed=sm.bed_points_meshed, bed_tolerance_m=sm.bed_deviation_m)
     return tuple(modes), info
