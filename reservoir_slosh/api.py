@@ -136,25 +136,55 @@ def assess(cfg: dict, base: _Path | None = None, config_file=None) -> Tier1Resul
     )  # fmt: skip
 
 
+def suite_config(cfg: dict, base: _Path | None = None):
+    """``(cfg, scaling)``: a suite's config with its ``ground_motion.scale`` resolved into each
+    record's ``scale_to_pga`` (the factor of :func:`~reservoir_slosh.motion.scaling.scale_to_target`
+    times the processed record's PGA, which scales it by exactly that factor), and the
+    :class:`~reservoir_slosh.motion.scaling.SuiteScaling` (``None`` without a scale block: ``cfg``
+    as given)."""
+    import copy
+
+    from .motion import scaling as SC
+    from .tier1.assessment import modes as tier1_modes
+
+    gm = cfg["ground_motion"]
+    sc = gm.get("scale")
+    if not gm.get("records") or not sc:
+        return cfg, None
+    section = build_section(cfg["reservoir"], base)
+    zeta = sc["damping"] if sc["damping"] is not None else cfg["analysis"]["damping"]
+    T1 = tier1_modes(section, Tier1Settings.from_config(cfg["analysis"], gm["records"][0], cfg.get("limits")))[0].modes[0].period_s
+    periods = tuple(sc["periods_s"]) if sc["periods_s"] else SC.default_range(T1, gm["suite_rule"])
+    recs = [load_record(r, base, cfg["reservoir"]["azimuth_deg"]) for r in gm["records"]]
+    s = SC.scale_to_target(recs, site.from_design(build_spectrum(sc["target"], base), zeta), periods, zeta)
+    out = copy.deepcopy(cfg)
+    for blk, r, f in zip(out["ground_motion"]["records"], recs, s.factors):
+        blk["scale_to_pga"] = f * r.pga
+    out["ground_motion"]["scale"] = None
+    return out, s
+
+
 def assess_suite(cfg: dict, base: _Path | None = None, config_file=None):
-    """Tier 1 over the record suite of a validated config (``ground_motion.records``; docs/tier1.md):
-    a :class:`~reservoir_slosh.tier1.suite.SuiteResult`."""
+    """Tier 1 over the record suite of a validated config (``ground_motion.records``, scaled to its
+    target by ``ground_motion.scale`` if given: :func:`suite_config`; docs/tier1.md): a
+    :class:`~reservoir_slosh.tier1.suite.SuiteResult`."""
     from .tier1 import suite as tier1_suite
     from .tier1.assessment import modes as tier1_modes
 
+    prov = provenance(cfg, config_file, config.key_of(cfg, base).digest)
+    cfg, scaling = suite_config(cfg, base)
     gm = cfg["ground_motion"]
     section = build_section(cfg["reservoir"], base)
     zeta = cfg["analysis"]["damping"]
     results, labels = [], []
     computed = None
-    prov = provenance(cfg, config_file, config.key_of(cfg, base).digest)
     for rec in gm["records"]:
         settings = Tier1Settings.from_config(cfg["analysis"], rec, cfg.get("limits"))
         computed = computed or tier1_modes(section, settings)
         demand = site.from_record(load_record(rec, base, cfg["reservoir"]["azimuth_deg"]), zeta)
         results.append(tier1_assess(section, demand, settings, cfg.get("name", ""), cfg["reservoir"].get("length"), prov, computed))
         labels.append(str(rec["file"]))
-    return tier1_suite.combine(results, labels, gm["suite_rule"], cfg.get("name", ""))
+    return tier1_suite.combine(results, labels, gm["suite_rule"], cfg.get("name", ""), scaling)
 
 
 # ---------------------------------------------------------------------- Tier 2

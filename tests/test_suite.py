@@ -67,8 +67,8 @@ def test_a_rule_refuses_too_few_records(tmp_path):
     assert r.exit_code == 2 and "at least 11 for suite_rule asce7-16" in r.output, r.output
     r = runner.invoke(app, ["assess", str(_cfg(tmp_path, recs[:2], "ec8"))])
     assert r.exit_code == 2 and "at least 3" in r.output
-    r = runner.invoke(app, ["assess", str(_cfg(tmp_path, recs[:3])), "--tier", "2", "--out", str(tmp_path / "t2")])
-    assert r.exit_code == 2 and "Tier 2 over a suite is not available yet" in r.output and not (tmp_path / "t2").exists()
+    r = runner.invoke(app, ["assess", str(_cfg(tmp_path, recs[:3])), "--tier", "2"])  # Tier 2 over a suite needs its folder
+    assert r.exit_code == 2 and "--out" in r.output and not (tmp_path / "t2").exists()
 
 
 def test_seven_real_records_at_tier_1_with_their_plot(tmp_path):
@@ -88,3 +88,42 @@ def test_seven_real_records_at_tier_1_with_their_plot(tmp_path):
     key = config.key_of(*config.load(p))
     assert {f"ground_motion.records[{k}].file" for k in range(7)} <= set(key.files)
     assert math.isfinite(res["dispersion_ln"]["left"])
+
+
+def test_scaling_to_a_target_spectrum_against_a_hand_computation(tmp_path):
+    """Three harmonic records that differ only by their amplitudes a_k: the log least-squares
+    factor of each is C / a_k with C = exp(mean ln(S_target / S_1)) over 24 log-spaced periods of
+    0.2-2 T_1 (here by the test's own spectra), so every scaled record is the same record and the
+    suite's heights are equal; the suite factor F = max(1, max 0.9 S_target / (C S_1)); the mean
+    spectrum ends >= 90 % of the target."""
+    from reservoir_slosh.motion import design, site
+    from reservoir_slosh.motion.spectra import response_spectrum
+
+    amps = [0.01, 0.02, 0.04]
+    recs = _harmonic_suite(tmp_path, amps, 5.0)
+    p = _cfg(tmp_path, recs, "ec8")
+    data = yaml.safe_load(p.read_text())
+    data["ground_motion"]["scale"] = {"target": {"type": "jra", "level": "2-I", "ground": "II"}}
+    p.write_text(yaml.safe_dump(data))
+    s = api.assess_suite(*config.load(p))
+    sc = s.scaling
+    T1 = s.first.period_1_s
+    T = np.geomspace(0.2 * T1, 2.0 * T1, 24)
+    tgt = site.from_design(design.jra("2-I", "II", "A"), 0.005).psa(T)[0]
+    rec1 = api.load_record(dict(config.load(p)[0]["ground_motion"]["records"][0]), tmp_path)
+    S1 = response_spectrum(rec1, T, 0.005).psa_m_s2
+    C = math.exp(np.mean(np.log(tgt / S1)))
+    F = max(1.0, float(np.max(0.9 * tgt / (C * S1))))
+    assert sc.periods_s == pytest.approx((0.2 * T1, 2.0 * T1), rel=1e-12)
+    assert np.allclose(sc.fit, [C * amps[0] / a for a in amps], rtol=1e-9)
+    assert sc.suite_factor == pytest.approx(F, rel=1e-9) and sc.mean_over_target_min >= 0.9 - 1e-12
+    h = [r.heights.right_m for r in s.records]
+    assert np.allclose(h, h[0], rtol=1e-9)
+    assert all(r.record.scale_factor == pytest.approx(f, rel=1e-9) for r, f in zip(s.records, sc.factors))
+    out = tmp_path / "o"
+    assert runner.invoke(app, ["assess", str(p), "--out", str(out)]).exit_code == 0
+    assert "Scaling to the target spectrum" in (out / "report.html").read_text() and json.loads((out / "result.json").read_text())["scaling"]
+    data["ground_motion"]["records"][0]["scale_to_pga_g"] = 0.3  # the scale block sets every factor
+    p.write_text(yaml.safe_dump(data))
+    r = runner.invoke(app, ["assess", str(p)])
+    assert r.exit_code == 2 and "ground_motion.records[0].scale_to_pga_g" in r.output

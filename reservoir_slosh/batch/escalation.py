@@ -22,15 +22,17 @@ TIER2_QUEUED = "queued"
 NONLINEAR_CANDIDATE_UTILISATION = 0.5
 
 
-def tier2_cost_hours(depth, freeboard, surface_width, period_s, duration_s=60.0, wave_height=None) -> np.ndarray:
-    """Estimated wall time [h] of a Tier 2 run per pond, for a record of ``duration_s``:
-    the default Tier 2 plan rules and measured throughput (:func:`reservoir_slosh.tier2.plan.cost_estimate_s`)."""
-    return cost_estimate_s(depth, freeboard, surface_width, period_s, duration_s, wave_height=wave_height) / 3600.0
+def tier2_cost_hours(depth, freeboard, surface_width, period_s, duration_s=60.0, wave_height=None, tier2: dict | None = None) -> np.ndarray:
+    """Estimated wall time [h] of a Tier 2 run per pond, for a record of ``duration_s``: the Tier 2
+    plan rules (the defaults, with the screen's ``--tier2-config`` fields ``tier2`` over them) and
+    measured throughput (:func:`reservoir_slosh.tier2.plan.cost_estimate_s`)."""
+    return cost_estimate_s(depth, freeboard, surface_width, period_s, duration_s, wave_height=wave_height, tier2=tier2) / 3600.0
 
 
-def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | None = None) -> dict:
+def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | None = None, tier2: dict | None = None) -> dict:
     """The Tier 2 candidates, ranked by utilisation and cut by the count and the budget (each
-    pond's cost estimated for its record's duration, 60 s where it has none)."""
+    pond's cost estimated for its record's duration, 60 s where it has none, under the screen's
+    ``--tier2-config`` fields ``tier2``)."""
     n = len(res["id"])
     ut = np.array([np.inf if v is None else v for v in res["utilisation"]], float)
     urs = np.array([0.0 if v is None else v for v in res["ursell"]], float)
@@ -52,7 +54,7 @@ def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | N
     T1 = np.array([res["period_s"][k] for k in idx], float)
     dur = np.array([(durations or {}).get(res["id"][k], 60.0) for k in idx], float)
     wave = np.array([res["wave_height_m"][k] for k in idx], float)
-    cost = tier2_cost_hours(depth, fb, W, T1, dur, wave) if idx.size else np.array([])
+    cost = tier2_cost_hours(depth, fb, W, T1, dur, wave, tier2) if idx.size else np.array([])
     rows = []
     total = 0.0
     for j, k in enumerate(idx):

@@ -62,6 +62,20 @@ class Outcome:
     runup_uncertainty_m: float | None = None  # the answer's numerical uncertainty (tier2.uncertainty)
     verdict_stable: str | None = None  # yes | no
     resolutions: str | None = None  # the particles per depth run, coarse to fine
+    runup_m_by_side: dict | None = None  # {"left", "right"} [m]
+    overflow_m3_per_m_by_side: dict | None = None  # {"left", "right"}
+
+    @staticmethod
+    def from_summary(job_id: str, d: dict, wall_time_s: float | None = None) -> "Outcome":
+        """The outcome a completed run's ``summary.json`` (``d``) records."""
+        u = d.get("uncertainty") or {}
+        levels = u.get("levels") or []
+        return Outcome(job_id, "complete", d["verdict"], d["utilisation"], max(d["runup_max_m"].values()), d["overflow_volume_m3_per_m"],
+                       d.get("overflow_volume_m3"), wall_time_s, (d.get("timing") or {}).get("estimate_s"),
+                       runup_uncertainty_m=d.get("runup_uncertainty_m"), verdict_stable=None if d.get("verdict_stable") is None
+                       else ("yes" if d["verdict_stable"] else "no"),
+                       resolutions=" ".join(f"{v['particles_per_depth']:.3g}" for v in levels) or None,
+                       runup_m_by_side=dict(d["runup_max_m"]), overflow_m3_per_m_by_side=dict(d["overflow_volume_m3_per_m_by_side"]))  # fmt: skip
 
     @staticmethod
     def failed(job: Job, error: BaseException, wall_time_s: float | None = None) -> "Outcome":
@@ -86,7 +100,8 @@ def pond_task(job: Job) -> Outcome:
         return Outcome(job.id, "complete", r.verdict, r.utilisation, max(r.runup_max_m.values()), r.overflow_m3_per_m, r.overflow_m3,
                        time.perf_counter() - t0, r.timing.estimate_s, r.discrepancy.short(), r.discrepancy.governs,
                        runup_uncertainty_m=u.uncertainty_m, verdict_stable="yes" if u.verdict_stable else "no",
-                       resolutions=" ".join(f"{v.particles_per_depth:.3g}" for v in u.levels))  # fmt: skip
+                       resolutions=" ".join(f"{v.particles_per_depth:.3g}" for v in u.levels), runup_m_by_side=dict(r.runup_max_m),
+                       overflow_m3_per_m_by_side=dict(r.overflow_m3_per_m_by_side))  # fmt: skip
     except (ReservoirSloshError, OSError, ValueError, ArithmeticError, MemoryError) as e:
         return Outcome.failed(job, e, time.perf_counter() - t0)
 

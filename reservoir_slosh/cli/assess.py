@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import EXIT_EXCEEDS, console, handle_errors, threads_setting
+from .common import EXIT_EXCEEDS, EXIT_FAILED, EXIT_INTERRUPTED, console, handle_errors, threads_setting
 
 
 @handle_errors
@@ -37,7 +37,7 @@ def assess(
     if resume and tier == "1":
         raise InputError("--resume", "with --tier 1", "used with --tier 2 or auto (Tier 1 has nothing to resume)")
     if cfg["ground_motion"]["records"]:
-        return _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed)
+        return _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed, resume)
     if tier == "2":
         from ..tier2.run import require_record
 
@@ -83,48 +83,110 @@ def assess(
         raise typer.Exit(EXIT_EXCEEDS)
 
 
-def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed) -> None:
-    """``assess`` of a config with a record suite (Tier 1 only, for now)."""
+def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed, resume=False) -> None:
+    """``assess`` of a config with a record suite: Tier 1 over every record; with ``--tier 2`` (or
+    ``auto`` when a record's Tier 1 calls for it) one SPH run per record, in parallel
+    (batch.suite_tier2)."""
     from rich.table import Table
 
     from .. import api
     from ..errors import InputError
     from ..jsonio import dumps
 
-    if tier != "1":
-        raise InputError("--tier", tier, "1 with a record suite (ground_motion.records): Tier 2 over a suite is not available yet")
-    from ..workflow import open_folder
-
-    folder = open_folder(out, force=force) if out is not None else None
     s = api.assess_suite(cfg, base, config_file)
-    if folder is not None:
+    run2 = tier == "2" or (tier == "auto" and any(r.tier2_recommended for r in s.records))
+    if run2 and out is None:
+        raise InputError("--out", "missing", "a run folder for Tier 2 over the suite (one run folder per record inside it)")
+    if resume and not run2:
+        raise InputError("--resume", "with Tier 1 only", "used with --tier 2 (Tier 1 has nothing to resume)")
+    t2 = _suite_tier2(cfg, base, config_file, s, out, force, resume, json_out) if run2 else None
+    if not run2 and out is not None:
         from ..render.report import write_suite_report
+        from ..workflow import open_folder
 
+        folder = open_folder(out, force=force)
         with folder.staging() as stage:
             write_suite_report(stage, s, cfg, config_file)
     if json_out:
-        typer.echo(dumps(s))
+        typer.echo(dumps(s if t2 is None else {"tier1": s.to_json(), "tier2": t2.to_json()}))
     else:
         con = console()
         r0 = s.first
         con.print(f"{s.name or 'reservoir'}: Tier 1 over {len(s.records)} records, T1 = {r0.period_1_s:.3f} s, damping "
                   f"{100 * r0.settings.damping:g} %", style="bold")  # fmt: skip
-        t = Table(title=f"records (rule {s.rule}: {s.source})")
-        for col in ("record", "PGA [m/s2]", "PSa(T1) [m/s2]", "height L/R [m]", "utilisation", "verdict"):
-            t.add_column(col, justify="right")
-        for lab, r in zip(s.labels, s.records):
-            t.add_row(Path(lab).name, f"{r.record.pga:.3g}", f"{r.modes[0].psa_m_s2:.4g}", f"{r.heights.left_m:.3f} / {r.heights.right_m:.3f}",
-                      f"{r.check.utilisation:.2f}", r.verdict)  # fmt: skip
+        t = Table(title=f"records (rule {s.rule}: {s.source})", collapse_padding=True)
+        cols = ("record", "PGA [m/s2]", "PSa(T1) [m/s2]", "height L/R [m]", "utilisation", "verdict") + (
+            ("Tier 2 run-up L/R [m]", "Tier 2") if t2 is not None else ())
+        for col in cols:
+            t.add_column(col, justify="right", overflow="fold")
+        for k, (lab, r) in enumerate(zip(s.labels, s.records)):
+            row = [Path(lab).name, f"{r.record.pga:.3g}", f"{r.modes[0].psa_m_s2:.4g}", f"{r.heights.left_m:.3f} / {r.heights.right_m:.3f}",
+                   f"{r.check.utilisation:.2f}", r.verdict]  # fmt: skip
+            if t2 is not None:
+                o = t2.runs[k].outcome
+                row += [f"{o.runup_m_by_side['left']:.3f} / {o.runup_m_by_side['right']:.3f}" if o.status == "complete" else "failed",
+                        o.verdict or o.status]  # fmt: skip
+            t.add_row(*row)
         con.print(t)
         colour = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(s.verdict, "white")
         con.print(f"suite ({s.statistic} of {len(s.records)}): height {s.height_left_m:.3f} / {s.height_right_m:.3f} m (log dispersion "
                   f"{s.dispersion_left:.2f} / {s.dispersion_right:.2f}) against freeboard {s.check.freeboard_left_m:.3f} / "
                   f"{s.check.freeboard_right_m:.3f} m", markup=False)  # fmt: skip
-        con.print(f"verdict: {s.verdict} (utilisation {s.check.utilisation:.2f})", style=f"bold {colour}")
+        con.print(f"Tier 1 verdict: {s.verdict} (utilisation {s.check.utilisation:.2f})", style=f"bold {colour}")
+        if t2 is not None:
+            c2 = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(t2.verdict, "white")
+            ran = sum(r.ran for r in t2.runs)
+            con.print(f"Tier 2 over the suite ({t2.statistic} of {len(t2.runs)}): run-up {t2.runup_m['left']:.3f} / {t2.runup_m['right']:.3f} m, "
+                      f"overflow {t2.overflow_m3_per_m:.4g} m3 per m; {ran} run now, {len(t2.runs) - ran} already complete; "
+                      f"{t2.wall_time_s:.0f} s against an estimate of {t2.estimate_s:.0f} s of SPH")  # fmt: skip
+            for r in t2.failed:
+                con.print(f"failed: {r.label}: {r.outcome.error}", style="red")
+            con.print(f"Tier 2 verdict: {t2.verdict} (run-up utilisation {t2.utilisation:.2f})", style=f"bold {c2}")
         if out is not None:
-            con.print(f"wrote {out}: report.html, result.json, spectra.png")
-    if fail_on_exceed and s.verdict == "EXCEEDS":
+            con.print(f"wrote {out}: report.html, result.json" + (", summary.json, records/" if t2 is not None else "") + ", spectra.png")
+    verdict = s.verdict if t2 is None else t2.verdict
+    if t2 is not None and t2.failed:
+        raise typer.Exit(EXIT_FAILED)
+    if fail_on_exceed and verdict == "EXCEEDS":
         raise typer.Exit(EXIT_EXCEEDS)
+
+
+def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet):
+    """Tier 2 over the suite ``s`` into ``out`` (batch.suite_tier2): the plan of every record
+    (each under the cost guards, and their sum under ``limits.max_tier2_time_h``), then the runs."""
+    import os
+
+    from .. import api
+    from ..batch import suite_tier2 as ST
+    from ..jsonio import dumps
+    from ..limits import CostEstimate, Limits, enforce
+    from ..render.report import write_suite_report
+    from ..runfolder import RunFolder, write_text_atomic
+    from .workers import one_thread
+
+    cfg, _ = api.suite_config(cfg, base)  # the records scaled to the target, as Tier 1 took them
+    plans = [api.plan_tier2(ST.record_config(cfg, k), r) for k, r in enumerate(s.records)]
+    total = sum(p.wall_time_estimate_s for p in plans)
+    enforce(CostEstimate("Tier 2 over the suite", f"{len(plans)} SPH runs", max(p.memory_estimate_gb for p in plans), total,
+                         sum(p.disk_estimate_gb for p in plans)), Limits.from_block(cfg.get("limits")), "tier2")  # fmt: skip
+    workers = min(len(plans), os.cpu_count() or 1)
+    err = console(stderr=True)
+    if not quiet:
+        err.print(f"Tier 2 over {len(plans)} records: estimated {total:.0f} s of SPH in all ({max(p.wall_time_estimate_s for p in plans):.0f} s "
+                  f"the longest), {workers} at a time")  # fmt: skip
+    folder = RunFolder(out, "assess-suite", force=force, resume=resume)
+    folder.claim()
+    folder.record(ST.FOLDER, "result.json", "summary.json", "report.html", "spectra.png", "config.resolved.json")
+    try:
+        t2 = ST.run(cfg, base, out, s, lambda k, rc: plans[k].wall_time_estimate_s, workers=workers, resume=resume, worker_init=one_thread,
+                    progress=None if quiet else (lambda k, n: err.print(f"  {k} of {n} records done")))  # fmt: skip
+    except KeyboardInterrupt:
+        err.print(f"interrupted: the complete records are kept in {out}/{ST.FOLDER}; continue with the same command and --resume")
+        raise typer.Exit(EXIT_INTERRUPTED) from None
+    write_text_atomic(out / "summary.json", dumps(t2))
+    write_suite_report(out, s, cfg, config_file, tier2=t2)
+    folder.record(status="complete")
+    return t2
 
 
 def meshed_bed_note(info: dict) -> str | None:

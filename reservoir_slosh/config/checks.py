@@ -58,8 +58,25 @@ def cross_field_errors(cfg: dict, base: Path, errors: list) -> list[InputError]:
             for i, rec_i in enumerate(suite):
                 errs += _record_errors(rec_i, base, f"ground_motion.records[{i}]", "the config")
             errs += suite_count_errors(len(suite), gm.get("suite_rule") or "ec8")
+            if gm.get("scale") is not None:
+                for i, rec_i in enumerate(suite):
+                    for k in ("scale_to_pga", "scale_to_pga_g"):
+                        if isinstance(rec_i, dict) and rec_i.get(k) is not None:
+                            errs.append(InputError(f"ground_motion.records[{i}].{k}", rec_i[k], "not given with ground_motion.scale "
+                                                   "(the scale block sets every record's factor)"))  # fmt: skip
             if gm.get("vertical") is not None:
                 errs.append(InputError("ground_motion.vertical", "given with a suite", "a single ground_motion.record (a suite is Tier 1 only)"))
+        if gm.get("scale") is not None and gm.get("records") is None:
+            errs.append(InputError("ground_motion.scale", "given without a suite", "ground_motion.records (scaling to a target is for a suite)"))
+        sc = gm.get("scale")
+        if isinstance(sc, dict) and clean(errors, "ground_motion.scale"):
+            tgt = _complete(sc, "target", gsub["scale"].sub["target"].sub, errors, "ground_motion.scale.target")
+            if tgt is not None:
+                errs += _spectrum_errors(tgt, base, "ground_motion.scale.target")
+            ps = sc.get("periods_s")
+            if ps is not None and not (isinstance(ps, list) and len(ps) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in ps)
+                                       and 0 < ps[0] < ps[1]):  # fmt: skip
+                errs.append(InputError("ground_motion.scale.periods_s", ps, "[T_min, T_max] with 0 < T_min < T_max (s)"))
         vert = _complete(gm, "vertical", gsub["vertical"].sub, errors, "ground_motion.vertical")
         if vert is not None:
             if gm.get("record") is None:

@@ -115,6 +115,13 @@ SCHEMA = {
                                               "combines them by suite_rule (docs/tier1.md, Record suites).", sub=RECORD),
             "suite_rule": F("choice", "ec8", "", "How a suite combines: ec8 / asce7-10 (at least 3 records; the mean with 7 or more, "
                             "else the largest), asce7-16 (at least 11; the mean), mean, max.", choices=("ec8", "asce7-10", "asce7-16", "mean", "max")),
+            "scale": F("map", None, doc="A suite: scale the records to a target spectrum around T_1 (motion.scaling; docs/tier1.md).", sub={
+                "target": F("map", REQUIRED, doc="The target spectrum (the fields of ground_motion.spectrum).", sub=SPECTRUM),
+                "periods_s": F("list", None, "s", "The period range [T_min, T_max] (default 0.2-2 T_1; asce7-10: 0.2-1.5 T_1)."),
+                "damping": F("number", None, "", "Damping of the spectra compared (default: analysis.damping).", within(0.0, 0.5, True, True)),
+                "method": F("choice", "amplitude", "", "amplitude: one factor per record (log least squares), then the suite's mean "
+                            "kept >= 90 % of the target.", choices=("amplitude",)),
+            }),
             "vertical": F("map", None, doc="Tier 2: vertical component (same fields as record; azimuth ignored).", sub=RECORD),
         },
     ),

@@ -9,6 +9,7 @@ import html
 from pathlib import Path
 
 from ..jsonio import dumps
+from ..runfolder import write_text_atomic
 from . import checkdoc as cd
 from . import plots
 
@@ -52,14 +53,15 @@ def write_report(folder: Path, tier1, cfg: dict, config_file: Path, tier2=None) 
     return folder / "report.html"
 
 
-def write_suite_report(folder: Path, suite, cfg: dict, config_file: Path) -> Path:
+def write_suite_report(folder: Path, suite, cfg: dict, config_file: Path, tier2=None) -> Path:
     """A record suite's Tier 1 into ``folder``: ``result.json``, ``config.resolved.json``,
     ``spectra.png`` (every record's spectrum) and ``report.html`` (the per-record table and the
-    suite's verdict by its rule)."""
+    suite's verdict by its rule); with ``tier2`` (batch.suite_tier2.SuiteTier2Result) the
+    records' Tier 2 runs and the suite's Tier 2 answer above it."""
     folder = Path(folder)
     e = html.escape
-    (folder / "result.json").write_text(dumps(suite), encoding="utf-8")
-    (folder / "config.resolved.json").write_text(dumps(cfg), encoding="utf-8")
+    write_text_atomic(folder / "result.json", dumps(suite))  # atomic: a suite's Tier 2 folder is written in place
+    write_text_atomic(folder / "config.resolved.json", dumps(cfg))
     fig = plots.plot_suite_spectra(suite, folder / "spectra.png")
     c = suite.check
     rows = [(Path(lab).name, f"{r.record.pga:.3g}", f"{r.modes[0].psa_m_s2:.4g}", f"{r.heights.left_m:.3f}", f"{r.heights.right_m:.3f}",
@@ -73,9 +75,47 @@ def write_suite_report(folder: Path, suite, cfg: dict, config_file: Path) -> Pat
 {len(suite.records)} records by rule {e(suite.rule)}: {e(suite.source)})</p>
 <p>First-mode period {suite.first.period_1_s:.3f} s; damping {100 * suite.first.settings.damping:g} %; the log dispersion of the
 records' heights {suite.dispersion_left:.2f} (left), {suite.dispersion_right:.2f} (right); freeboard {c.freeboard_left_m:.3f} /
-{c.freeboard_right_m:.3f} m; MARGINAL from {c.marginal_utilisation:g}.</p>{t}{_figures({"spectra.png": fig})}"""
-    (folder / "report.html").write_text(_page(f"Sloshing assessment: {suite.name or 'suite'}", body), encoding="utf-8")
-    return folder / "report.html"
+{c.freeboard_right_m:.3f} m; MARGINAL from {c.marginal_utilisation:g}.</p>{t}{_scaling_html(suite)}{_figures({"spectra.png": fig})}"""
+    if tier2 is not None:
+        body = _suite_tier2_html(tier2) + body
+    return write_text_atomic(folder / "report.html", _page(f"Sloshing assessment: {suite.name or 'suite'}", body))
+
+
+def _scaling_html(suite) -> str:
+    """The records' scale factors to the target spectrum (motion.scaling), where the suite was scaled."""
+    sc = suite.scaling
+    if sc is None:
+        return ""
+    e = html.escape
+    rows = [(Path(lab).name, f"{f:.4g}", f"{F:.4g}") for lab, f, F in zip(suite.labels, sc.fit, sc.factors)]
+    return (f"<h3>Scaling to the target spectrum</h3><p>Target {e(sc.target)} at {100 * sc.damping:g} % damping over "
+            f"{sc.periods_s[0]:.3g}-{sc.periods_s[1]:.3g} s: each record's log least-squares factor, then the suite's factor "
+            f"{sc.suite_factor:.4g} so that the mean spectrum is at least 90 % of the target (smallest ratio now "
+            f"{sc.mean_over_target_min:.3f}).</p>" + _table(rows, ["record", "fit factor", "applied factor"]))
+
+
+def _suite_tier2_html(t) -> str:
+    """The Tier 2 runs of a suite and their combination."""
+    e = html.escape
+    colour = {"PASS": "#2f855a", "MARGINAL": "#b7791f", "EXCEEDS": "#c53030"}.get(t.verdict, "#333")
+    rows = []
+    for r in t.runs:
+        o = r.outcome
+        if o.status == "complete":
+            rows.append((Path(r.label).name, f"{o.runup_m_by_side['left']:.3f}", f"{o.runup_m_by_side['right']:.3f}",
+                         "" if o.runup_uncertainty_m is None else f"{o.runup_uncertainty_m:.3f}", f"{o.utilisation:.2f}",
+                         f"{o.overflow_m3_per_m:.4g}", o.verdict, f"{o.wall_time_s or 0:.0f}" if r.ran else "(complete before)", r.folder))  # fmt: skip
+        else:
+            rows.append((Path(r.label).name, "", "", "", "", "", f"failed: {o.error}", "", r.folder))
+    rows.append((f"suite: {t.statistic} of {len(t.runs)}", f"{t.runup_m['left']:.3f}", f"{t.runup_m['right']:.3f}", "", f"{t.utilisation:.2f}",
+                 f"{t.overflow_m3_per_m:.4g}", t.verdict, f"{t.wall_time_s:.0f}", ""))  # fmt: skip
+    tab = _table(rows, ["record", "run-up left [m]", "run-up right [m]", "+- [m]", "utilisation", "overflow [m3/m]", "verdict", "wall time [s]",
+                        "run folder (its report.html)"])  # fmt: skip
+    return f"""<h2>Tier 2 over the suite (one SPH run per record)</h2>
+<p class="verdict" style="color:{colour}">{e(t.verdict)} &mdash; run-up utilisation {t.utilisation:.2f} ({e(t.statistic)} of {len(t.runs)} records
+by rule {e(t.rule)}: {e(t.source)})</p><p>The records' run-ups combine per bank by the rule, their overflow volumes the same way; any
+overflow makes the suite EXCEEDS. Log dispersion of the run-ups {t.dispersion['left']:.2f} (left), {t.dispersion['right']:.2f} (right).
+Each record's run folder holds its own report (credibility box, numerical uncertainty, discrepancy).</p>{tab}"""
 
 
 def _img(path: Path) -> str:

@@ -33,6 +33,7 @@ class SuiteResult:
     dispersion_right: float
     check: FreeboardCheck
     wall_time_s: float = 0.0
+    scaling: object = None  # the records' scaling to a target spectrum (motion.scaling.SuiteScaling), if any
 
     @property
     def verdict(self) -> str:
@@ -60,10 +61,11 @@ class SuiteResult:
             "freeboard_m": {"left": c.freeboard_left_m, "right": c.freeboard_right_m},
             "utilisation": {"left": c.utilisation_left, "right": c.utilisation_right, "max": c.utilisation},
             "marginal_utilisation": c.marginal_utilisation, "wall_time_s": self.wall_time_s,
+            "scaling": None if self.scaling is None else self.scaling.to_json(),
         }  # fmt: skip
 
 
-def combine(results, labels, rule: str, name: str = "") -> SuiteResult:
+def combine(results, labels, rule: str, name: str = "", scaling=None) -> SuiteResult:
     """The :class:`SuiteResult` of per-record Tier 1 ``results`` by ``rule``."""
     t0 = time.perf_counter()
     hl = np.array([r.heights.left_m for r in results])
@@ -74,4 +76,4 @@ def combine(results, labels, rule: str, name: str = "") -> SuiteResult:
     ul, ur, u = resp.utilisation(left, right, c0.freeboard_left_m, c0.freeboard_right_m)
     check = FreeboardCheck(c0.freeboard_left_m, c0.freeboard_right_m, ul, ur, u, c0.marginal_utilisation, resp.verdict(u, c0.marginal_utilisation))
     return SuiteResult(name, rule, how, S.RULES[rule].source, tuple(labels), tuple(results), left, right, S.log_dispersion(hl),
-                       S.log_dispersion(hr), check, sum(r.wall_time_s for r in results) + time.perf_counter() - t0)  # fmt: skip
+                       S.log_dispersion(hr), check, sum(r.wall_time_s for r in results) + time.perf_counter() - t0, scaling)  # fmt: skip

@@ -134,7 +134,7 @@ def time_step(dx, c0, cfl: float, h_factor: float, g: float = 9.81, viscosity: f
     return sph_time_step(h_factor * np.asarray(dx, float), c0, cfl, g, viscosity)
 
 
-def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g: float = 9.81, wave_height=None):
+def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g: float = 9.81, wave_height=None, tier2: dict | None = None):
     """Estimated wall time [s] of a Tier 2 run with the default plan rules, for screening many
     ponds at once (arrays): the spacing rule of :func:`spacing` with the ``tier2`` block's
     defaults (``min(h / 8, f / 2)`` but not under ``h / 30``); fluid particles ``W h / dx^2``
@@ -144,20 +144,32 @@ def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g:
     :func:`run_cost_s` with the watertight wall's (:func:`wall_constraint_particles`). ``wave_height`` [m] (Tier 1's): the
     default ``resolution: auto`` (``resolution.py``) runs the first resolution without the overflow zone's finer freeboard
     rule and refines where the answer is near a threshold; the expected cost adds one refinement (``refine_factor^3`` times
-    the first run: particles and steps) where Tier 1's height is within ``REFINE_BAND`` of the freeboard."""
+    the first run: particles and steps) where Tier 1's height is within ``REFINE_BAND`` of the freeboard. ``tier2``: fields
+    of the ``tier2`` block that replace the defaults (a screen's ``--tier2-config``): ``spacing_m`` or ``particles_per_depth``
+    fix the spacing, ``c0``, ``cfl``, ``h_factor`` and the spacing rule's fields apply, ``resolution: fixed`` adds no refinement."""
     t2 = {k: f.default for k, f in SCHEMA["tier2"].sub.items()}
+    t2.update({k: v for k, v in (tier2 or {}).items() if v is not None})
     h = np.asarray(depth, float)
     f = np.maximum(np.asarray(freeboard, float), 0.0)
     n_f = np.full(np.shape(f), float(t2["min_particles_over_freeboard"]))
+    if t2["resolution"] != "auto" and wave_height is not None and t2["overflow_zone"] != "none":
+        # one fixed run: where the overflow zone is built (Tier 1 reaches half the freeboard) its freeboard rule holds
+        zone = (np.asarray(wave_height, float) >= 0.5 * f) | (t2["overflow_zone"] == "both")
+        n_f = np.where(zone, np.maximum(n_f, float(t2["min_particles_over_freeboard_overflow"])), n_f)
     by_freeboard = np.where((f > 0) & (n_f > 0), f / np.maximum(n_f, 1e-300), np.inf)
     dx = np.maximum(np.minimum(h / t2["min_particles_per_depth"], by_freeboard), h / t2["max_particles_per_depth"])
+    if t2.get("spacing_m"):
+        dx = np.full(np.shape(h), float(t2["spacing_m"]))
+    elif t2.get("particles_per_depth"):
+        dx = h / float(t2["particles_per_depth"])
+    c0 = np.full(np.shape(h), float(t2["c0"])) if t2.get("c0") else sound_speed(h, f, g)
     steps = (np.asarray(record_s, float) + (SETTLE_PERIODS + TAIL_PERIODS) * np.asarray(period_s, float)) / time_step(
-        dx, sound_speed(h, f, g), t2["cfl"], t2["h_factor"], g
+        dx, c0, t2["cfl"], t2["h_factor"], g
     )
     W = np.asarray(surface_width, float)
     bed = W + 2.0 * (h + f)  # the bed to the crests, at most (banks steeper than 1:1 are shorter)
     first = run_cost_s(WALL_FACTOR * W * h / dx**2 + wall_constraint_particles(bed, 3, dx, t2["h_factor"], t2["wall_gap"]), steps)
-    if wave_height is None:
+    if wave_height is None or t2["resolution"] != "auto":
         return first
     ratio = np.asarray(wave_height, float) / np.where(f > 0, f, np.nan)
     near = (ratio >= REFINE_BAND[0]) & (ratio <= REFINE_BAND[1])

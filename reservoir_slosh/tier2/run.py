@@ -52,7 +52,7 @@ from .results import Tier2Result, Timing
 
 def require_record(cfg: dict) -> None:
     """Tier 2 needs a time history: a spectrum-only config is bad input, and so (for now) is a suite."""
-    refuse_suite(cfg, "a single ground_motion.record for Tier 2 (Tier 2 over a suite is not available yet; Tier 1 takes the suite)")
+    refuse_suite(cfg, "a single ground_motion.record for one Tier 2 run (assess --tier 2 runs a suite record by record: batch.suite_tier2)")
     if cfg["ground_motion"]["record"] is None:
         raise InputError("ground_motion.record", "missing (a design spectrum only)", "a ground-motion record for Tier 2 (a spectrum has no time history)")
 

@@ -1,0 +1,168 @@
+"""Tier 2 over a record suite (docs/tier2.md, "Tier 2 over a record suite"): one SPH run per
+record, each the workflow of ``assess --tier 2`` for that record alone, in its own run folder
+``DIR/records/NN-<file>/``, run in parallel in a local process pool (or on Dask) with one thread
+per run, as a screen runs its ponds (:mod:`.tier2`).
+
+The suite's answer combines the records' run-ups per bank by the suite's rule
+(:mod:`reservoir_slosh.motion.suite`: the mean, or the largest, with the records' log
+dispersion), and their overflow volumes the same way; the verdict comes from the combined
+utilisation (run-up / freeboard) against the thresholds, and is EXCEEDS whenever the combined
+overflow is above zero (under a mean rule: whenever any record overflowed, the safe side).
+
+A suite killed midway continues with ``--resume``: a record whose folder holds a complete run of
+the same inputs (its ``inputs.json`` key) is read from its ``summary.json``, not run again; an
+interrupted one continues from its checkpoint; the others run.
+"""
+
+from __future__ import annotations
+
+import copy
+import json
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from .. import config
+from ..config.keys import read_key
+from ..motion import suite as S
+from ..rom import response as resp
+from ..runfolder import read_marker
+from .tier2 import Job, Outcome, execute, pond_task, safe_name
+
+#: the records' run folders, inside the suite's folder
+FOLDER = "records"
+
+
+@dataclass(frozen=True)
+class RecordRun:
+    """One record's Tier 2 run in a suite: its label (the file), its folder, what it gave, and
+    whether this invocation ran it (``False``: read from a complete run of the same inputs)."""
+
+    label: str
+    folder: str
+    outcome: Outcome
+    ran: bool = True
+
+
+@dataclass(frozen=True)
+class SuiteTier2Result:
+    """Tier 2 over a suite (module docstring)."""
+
+    name: str
+    rule: str
+    statistic: str  # mean | max
+    source: str
+    runs: tuple[RecordRun, ...]
+    runup_m: dict  # {"left", "right"}: the combined run-up [m]
+    overflow_m3_per_m: float  # the combined overflow volume
+    dispersion: dict  # {"left", "right"}: log standard deviation of the records' run-ups
+    freeboard_m: dict
+    utilisation: float
+    marginal_utilisation: float
+    verdict: str
+    wall_time_s: float
+    estimate_s: float
+    tier1: object = field(default=None, repr=False)  # the suite's Tier 1 (tier1.suite.SuiteResult)
+
+    @property
+    def failed(self) -> list[RecordRun]:
+        return [r for r in self.runs if r.outcome.status != "complete"]
+
+    def to_json(self) -> dict:
+        t1 = self.tier1
+        return {
+            "name": self.name, "tier": 2, "kind": "suite", "verdict": self.verdict, "rule": self.rule, "statistic": self.statistic,
+            "rule_source": self.source, "runup_max_m": dict(self.runup_m), "runup_dispersion_ln": dict(self.dispersion),
+            "overflow_volume_m3_per_m": self.overflow_m3_per_m, "freeboard_m": dict(self.freeboard_m), "utilisation": self.utilisation,
+            "marginal_utilisation": self.marginal_utilisation, "wall_time_s": self.wall_time_s, "estimate_s": self.estimate_s,
+            "records": [{"record": r.label, "folder": r.folder, "ran_now": r.ran, "status": r.outcome.status, "verdict": r.outcome.verdict,
+                         "runup_max_m": r.outcome.runup_m_by_side, "utilisation": r.outcome.utilisation,
+                         "overflow_volume_m3_per_m": r.outcome.overflow_m3_per_m, "runup_uncertainty_m": r.outcome.runup_uncertainty_m,
+                         "wall_time_s": r.outcome.wall_time_s, "error": r.outcome.error} for r in self.runs],
+            "tier1": None if t1 is None else {"verdict": t1.verdict, "wave_height_m": {"left": t1.height_left_m, "right": t1.height_right_m},
+                                              "utilisation": t1.check.utilisation},
+        }  # fmt: skip
+
+
+def record_config(cfg: dict, k: int) -> dict:
+    """The validated config of record ``k`` of ``cfg``'s suite alone (``ground_motion.record``),
+    on one thread (the suite's runs share the cores)."""
+    out = copy.deepcopy(cfg)
+    out["ground_motion"]["record"] = out["ground_motion"]["records"][k]
+    out["ground_motion"]["records"] = None
+    out["tier2"]["threads"] = 1
+    return out
+
+
+def record_folder(k: int, rec: dict) -> str:
+    return f"{FOLDER}/{k + 1:02d}-{safe_name(Path(str(rec['file'])).stem)}"
+
+
+def jobs(cfg: dict, base: Path, out: Path, estimate) -> list[Job]:
+    """One :class:`~.tier2.Job` per record (``estimate(k, cfg) -> s``)."""
+    js = []
+    for k, rec in enumerate(cfg["ground_motion"]["records"]):
+        rc = record_config(cfg, k)
+        key = config.key_of(rc, base)
+        js.append(Job(str(rec["file"]), k + 2, k + 1, rc, str(base), str(out / record_folder(k, rec)), key.digest, float(estimate(k, rc))))
+    return js
+
+
+def stored(job: Job) -> Outcome | None:
+    """The outcome of a complete run of the same inputs in the job's folder, or ``None``."""
+    folder = Path(job.out)
+    m = read_marker(folder)
+    if m is None or m.get("status") != "complete":
+        return None
+    key = read_key(folder)
+    if key is None or key.digest != job.config_hash:
+        return None
+    try:
+        return Outcome.from_summary(job.id, json.loads((folder / "summary.json").read_text(encoding="utf-8")))
+    except (OSError, ValueError, KeyError):
+        return None
+
+
+def run(cfg: dict, base: Path, out: Path, tier1_suite, estimate, workers: int | None = None, client=None, resume: bool = False,
+        progress=None, worker_init=None, task=pond_task) -> SuiteTier2Result:  # fmt: skip
+    """Every record's Tier 2 into ``out/records/`` and the suite's answer (module docstring)."""
+    t0 = time.perf_counter()
+    js = jobs(cfg, Path(base), Path(out), estimate)
+    done: dict[str, RecordRun] = {}
+    todo = []
+    for j in js:
+        o = stored(j) if resume else None
+        if o is not None:
+            done[j.id] = RecordRun(j.id, str(Path(j.out).relative_to(out)), o, ran=False)
+        else:
+            todo.append(j)
+
+    def on_outcome(job, outcome):
+        done[job.id] = RecordRun(job.id, str(Path(job.out).relative_to(out)), outcome)
+
+    execute(todo, task, on_outcome, client=client, workers=workers, progress=progress, worker_init=worker_init)
+    runs = tuple(done[j.id] for j in js)
+    return combine(cfg, runs, tier1_suite, time.perf_counter() - t0, sum(j.estimate_s for j in todo))
+
+
+def combine(cfg: dict, runs: tuple[RecordRun, ...], tier1_suite, wall_time_s: float = 0.0, estimate_s: float = 0.0) -> SuiteTier2Result:
+    """The suite's Tier 2 answer from its records' runs (module docstring); a failed record makes
+    the suite's answer unknown (verdict ``UNKNOWN``): the rule needs every record."""
+    rule = cfg["ground_motion"]["suite_rule"]
+    ok = [r.outcome for r in runs if r.outcome.status == "complete"]
+    c1 = tier1_suite.check
+    fb = {"left": c1.freeboard_left_m, "right": c1.freeboard_right_m}
+    marginal = cfg["analysis"]["marginal_utilisation"]
+    name = cfg.get("name", "")
+    if len(ok) < len(runs):
+        nan = float("nan")
+        return SuiteTier2Result(name, rule, S.statistic(rule, len(runs)), S.RULES[rule].source, runs, {"left": nan, "right": nan}, nan,
+                                {"left": nan, "right": nan}, fb, nan, marginal, "UNKNOWN", wall_time_s, estimate_s, tier1_suite)  # fmt: skip
+    ru = {s: S.combine([o.runup_m_by_side[s] for o in ok], rule)[0] for s in ("left", "right")}
+    how = S.statistic(rule, len(ok))
+    vol = S.combine([o.overflow_m3_per_m for o in ok], rule)[0]
+    ul, ur, u = resp.utilisation(ru["left"], ru["right"], fb["left"], fb["right"])
+    verdict = "EXCEEDS" if vol > 0 else str(resp.verdict(u, marginal))
+    disp = {s: S.log_dispersion([o.runup_m_by_side[s] for o in ok]) for s in ("left", "right")}
+    return SuiteTier2Result(name, rule, how, S.RULES[rule].source, runs, ru, vol, disp, fb, float(u), marginal, verdict, wall_time_s, estimate_s,
+                            tier1_suite)  # fmt: skip

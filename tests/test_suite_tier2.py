@@ -1,0 +1,70 @@
+"""Tier 2 over a record suite (issue 24): one SPH run per record in parallel, each equal to
+``assess --tier 2`` of that record alone, combined by the suite's rule; a resumed suite runs
+only the records that are not complete."""
+
+from __future__ import annotations
+
+import json
+import shutil
+
+import pytest
+import yaml
+from typer.testing import CliRunner
+
+from reservoir_slosh.cli.main import app
+from reservoir_slosh.motion.synthetic import write_harmonic_record
+
+runner = CliRunner()
+RESERVOIR = {"bottom_width": 2.0, "depth": 0.5, "slope": "1:1", "freeboard": 0.25}
+
+
+def _record(path, amplitude_m):
+    write_harmonic_record(path, amplitude_m, 1.9, 6.0, 0.002)
+    return {"file": path.name, "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}
+
+
+@pytest.mark.xdist_group("suite_tier2")
+def test_tier2_over_a_suite_equals_each_record_alone_and_resumes(tmp_path):
+    recs = [_record(tmp_path / f"r{k}.txt", a) for k, a in enumerate((0.006, 0.010))]
+    cfg = {"name": "suite pond", "reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "mean"},
+           "tier2": {"resolution": "fixed"}}  # fmt: skip
+    p = tmp_path / "suite.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    out = tmp_path / "suite"
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    s = json.loads((out / "summary.json").read_text())
+    assert s["kind"] == "suite" and s["statistic"] == "mean" and len(s["records"]) == 2 and all(x["ran_now"] for x in s["records"])
+    # each record equals assess --tier 2 of that record alone (one thread, as the suite's runs)
+    for k, rec in enumerate(recs):
+        one = dict(cfg, ground_motion={"record": rec})
+        q = tmp_path / f"one{k}.yaml"
+        q.write_text(yaml.safe_dump(one))
+        a = runner.invoke(app, ["assess", str(q), "--tier", "2", "--out", str(tmp_path / f"one{k}"), "--threads", "1"])
+        assert a.exit_code == 0, a.output
+        alone = json.loads((tmp_path / f"one{k}" / "summary.json").read_text())
+        assert s["records"][k]["runup_max_m"] == alone["runup_max_m"]
+        assert s["records"][k]["verdict"] == alone["verdict"]
+    for side in ("left", "right"):  # the mean rule, per bank
+        assert s["runup_max_m"][side] == pytest.approx(sum(x["runup_max_m"][side] for x in s["records"]) / 2, rel=1e-12)
+    html = (out / "report.html").read_text(encoding="utf-8")
+    assert "Tier 2 over the suite" in html and "records/01-r0" in html
+    # a resume runs nothing that is complete; a record whose run was lost runs again, alone
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
+    assert r.exit_code == 0, r.output
+    again = json.loads((out / "summary.json").read_text())
+    assert not any(x["ran_now"] for x in again["records"]) and again["runup_max_m"] == s["runup_max_m"]
+    shutil.rmtree(out / again["records"][1]["folder"])
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
+    assert r.exit_code == 0, r.output
+    third = json.loads((out / "summary.json").read_text())
+    assert [x["ran_now"] for x in third["records"]] == [False, True] and third["runup_max_m"] == s["runup_max_m"]
+
+
+def test_a_suite_below_its_rules_count_is_refused_before_any_run(tmp_path):
+    recs = [_record(tmp_path / "r0.txt", 0.006), _record(tmp_path / "r1.txt", 0.01)]
+    cfg = {"reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "ec8"}}
+    p = tmp_path / "suite.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "o")])
+    assert r.exit_code == 2 and "at least 3" in r.output and not (tmp_path / "o").exists()
