@@ -127,3 +127,12 @@ def test_scaling_to_a_target_spectrum_against_a_hand_computation(tmp_path):
     p.write_text(yaml.safe_dump(data))
     r = runner.invoke(app, ["assess", str(p)])
     assert r.exit_code == 2 and "ground_motion.records[0].scale_to_pga_g" in r.output
+
+
+def test_the_shipped_suite_assesses_by_the_ec8_mean():
+    """configs/tameike_suite_ec8.yaml (docs/tier1.md): eight records, the EC8 mean; measured
+    0.187 m, PASS at 0.19 (Tier 1). The shipped files load wherever the project is cloned."""
+    s = api.assess_suite(*config.load(Path(__file__).resolve().parents[1] / "configs" / "tameike_suite_ec8.yaml"))
+    assert len(s.records) == 8 and s.statistic == "mean" and s.verdict == "PASS"
+    assert s.height_left_m == pytest.approx(np.mean([r.heights.left_m for r in s.records]), rel=1e-12)
+    assert s.height_left_m == pytest.approx(0.187, abs=0.001)
