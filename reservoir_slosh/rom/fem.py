@@ -148,9 +148,9 @@ def solve_surface_modes(section: Section, n_modes: int = 3, resolution: int = DE
 
     enforce(estimate_cost(section, n_modes, resolution), Limits() if limits is None else limits, "tier1")
     if longwave.applies(section):  # wider than longwave.ASPECT depths: the long-wave limit is exact to (k h)^2 / 6
-        lam, x, shape, M, ne = longwave.solve(section, n_modes)
+        lam, x, vec, M, ne = longwave.solve(section, n_modes)
         npts = len(section.wet_polygon())
-        return SurfaceModes(lam, x, shape, M, ne, x.size, npts, npts, 0.0)
+        return SurfaceModes(lam, x, _normalised(vec.T), M, ne, x.size, npts, npts, 0.0)
     poly_s, sx, d_mesh, size, n_bed, dev = _meshed_domain(section, n_modes, resolution)
     verts, tris = _triangulate(poly_s, size)
     nodes, elems = _p2_mesh(verts, tris)
@@ -161,13 +161,17 @@ def solve_surface_modes(section: Section, n_modes: int = 3, resolution: int = DE
         raise SolverError(f"the mesh has only {lam.size - 1} surface modes; raise the resolution")
     lam, vec = lam[1:] / d_mesh, vec[:, 1:]
     x_phys = nodes[surf_nodes, 0] * sx * d_mesh
-    shape = vec.T.copy()
-    for k in range(shape.shape[0]):
-        s = shape[k]
+    return SurfaceModes(lam, x_phys, _normalised(vec.T), Ms * sx * d_mesh, len(tris), len(nodes), n_bed, len(poly_s), dev)
+
+
+def _normalised(shapes: np.ndarray) -> np.ndarray:
+    """Mode shapes (rows) scaled to ``max |shape| = 1`` with the right shoreline value ``>= 0``."""
+    out = np.array(shapes, float)
+    for s in out:
         s /= np.abs(s).max()
         if s[-1] < 0 or (s[-1] == 0 and s[0] < 0):
             s *= -1
-    return SurfaceModes(lam, x_phys, shape, Ms * sx * d_mesh, len(tris), len(nodes), n_bed, len(poly_s), dev)
+    return out
 
 
 # ---------------------------------------------------------------------- meshing

@@ -53,9 +53,9 @@ def depth_at(section, x: np.ndarray) -> np.ndarray:
 
 
 def solve(section, n_modes: int):
-    """The first ``n_modes`` modes (see module docstring): ``(lam, x, shape, M, n_elements)`` with
-    ``lam = omega^2 / g`` [1/m], the surface nodes ``x`` [m], the shapes (``max |shape| = 1``, the
-    right shoreline value ``>= 0``) and the sparse surface mass matrix ``M`` [m]."""
+    """The first ``n_modes`` modes (see module docstring): ``(lam, x, vectors, M, n_elements)`` with
+    ``lam = omega^2 / g`` [1/m], the surface nodes ``x`` [m], the eigenvectors (columns, not
+    normalised) and the sparse surface mass matrix ``M`` [m]."""
     import scipy.sparse as sp
     from scipy.sparse.linalg import eigsh
 
@@ -95,11 +95,4 @@ def solve(section, n_modes: int):
     lam, vec = lam[order], vec[:, order]
     if lam.size < k or not np.all(np.isfinite(lam)):
         raise SolverError("the long-wave eigenproblem did not converge")
-    lam, vec = lam[1:], vec[:, 1:]
-    shape = vec.T.copy()
-    for j in range(shape.shape[0]):
-        v = shape[j]
-        v /= np.abs(v).max()
-        if v[-1] < 0 or (v[-1] == 0 and v[0] < 0):
-            v *= -1
-    return lam, nodes, shape, M, ne
+    return lam[1:], nodes, vec[:, 1:], M, ne
