@@ -26,7 +26,7 @@ def show_plan(plan, con, t2: dict | None = None) -> None:
     if plan.bed_points_modelled < plan.bed_points:
         t.add_row("surveyed bed modelled", f"{plan.bed_points_modelled:,} of {plan.bed_points:,} points", f"within {1000 * plan.bed_tolerance_m:.3g} mm "
                   f"({BED_TOLERANCE:g} spacings)")  # fmt: skip
-    t.add_row("fluid particles", f"{plan.fluid_particles_estimate}", "")
+    t.add_row("particles: fluid (estimate)", f"{plan.fluid_particles_estimate:,}", "surface width x depth / spacing^2, an upper bound")
     t2 = t2 or {}
 
     def rule(field: str, default: str, given=lambda v: v is not None) -> str:
@@ -83,7 +83,8 @@ def render_summary(s, out: Path) -> None:
     colour = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(s.verdict, "white")
     ru = s.runup_max_m
     fb = s.freeboard_m
-    con.print(f"{s.name or 'reservoir'}: Tier 2 SPH, {s.particles} particles, {s.steps} steps, {s.wall_time_s:.1f} s wall "
+    con.print(f"{s.name or 'reservoir'}: Tier 2 SPH, particles fluid / wall / total {s.fluid_particles:,} / {s.particles - s.fluid_particles:,} / "
+              f"{s.particles:,}, {s.steps:,} steps, {s.wall_time_s:.1f} s wall "
               f"({s.timing.total_s:.1f} s in all, estimate {s.timing.estimate_s:.0f} s), max density variation {100 * s.max_density_variation:.2f} %",
               style="bold")  # fmt: skip
     con.print(f"run-up: left {ru['left']:.3f} m / right {ru['right']:.3f} m against freeboard {fb['left']:.3f} / {fb['right']:.3f} m")

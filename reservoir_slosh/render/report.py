@@ -248,16 +248,17 @@ def _tier2_html(s, figs: dict) -> str:
     ws = "n/a" if d.omega_sph is None else f"{d.omega_sph:.4f}"
     disc = _table(
         [
-            ("omega_1 [rad/s]", f"{d.omega_equivalent_tank:.4f}", f"{d.omega_exact_linear:.4f}", ws),
-            ("peak height [m]", f"{d.height_tier1_spectral:.3f} (spectral)", f"{d.height_tier1_linear_history:.3f} (linear history)", f"{d.height_sph_runup:.3f} (run-up)"),
+            ("first-mode frequency omega_1 [rad/s]", f"{d.omega_equivalent_tank:.4f}", "", f"{d.omega_exact_linear:.4f}", ws),
+            ("peak height at the shoreline [m]", "", f"{d.height_tier1_spectral:.3f}", f"{d.height_tier1_linear_history:.3f}", f"{d.height_sph_runup:.3f}"),
         ],
-        ["", "equivalent tank / Tier 1 spectral", "exact linear", "SPH"],
+        ["", "equivalent tank (Ono et al. 2008)", "Tier 1: exact modes, spectrum", "exact modes, linear time history", "SPH (run-up gauge)"],
     )  # fmt: skip
     p = s.plan
     plan = _table(
         [
             ("particle spacing", f"{p.spacing_m:.3g} m", p.spacing_rule),
             ("particles over depth / freeboard", f"{p.particles_per_depth:.1f} / {p.particles_over_freeboard:.1f}", ""),
+            ("fluid particles (plan's estimate, an upper bound)", f"{p.fluid_particles_estimate:,}", ""),
             ("record + tail, settling", f"{p.record_duration_s:.1f} + {p.tail_s:.1f} s, {p.settle_s:.1f} s", ""),
             ("speed of sound, time step", f"{p.c0_m_s:.3g} m/s, {p.dt_s:.3g} s", ""),
             ("particles: fluid / wall / total", f"{s.fluid_particles:,} / {s.particles - s.fluid_particles:,} / {s.particles:,}", ""),

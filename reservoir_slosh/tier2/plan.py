@@ -87,7 +87,7 @@ class Plan:
         """The run's :class:`~reservoir_slosh.limits.CostEstimate` (what the cost guard compares)."""
         from ..limits import CostEstimate
 
-        return CostEstimate("the Tier 2 SPH run", f"about {WALL_FACTOR * self.fluid_particles_estimate:,.0f} particles over {self.steps_estimate:,} steps",
+        return CostEstimate("the Tier 2 SPH run", f"about {WALL_FACTOR * self.fluid_particles_estimate:,.0f} particles (fluid and wall) over {self.steps_estimate:,} steps",
                             self.memory_estimate_gb, self.wall_time_estimate_s, self.disk_estimate_gb)  # fmt: skip
 
     def to_dict(self) -> dict:
