@@ -41,6 +41,7 @@ class Job:
     out: str  # DIR/tier2/<id>
     config_hash: str  # the pond's Tier 2 key (batch.keys)
     estimate_s: float
+    files: tuple = ()  # (config path, file name, content): the inputs a worker without the client's files needs (portable)
 
 
 @dataclass(frozen=True)
@@ -250,9 +251,92 @@ def _run_pool(job_list, task, done, workers, worker_init=None) -> None:
 
 
 def _run_dask(job_list, task, done, client) -> None:
+    """Each job as a :class:`PortableTask` (a Dask worker need not see the client's files): the
+    job carries its input files, the worker runs it in a folder of its own and returns the run
+    folder as bytes, which the client publishes into the job's folder."""
     from distributed import as_completed  # lazy: only a Dask run needs it
 
-    _gather({client.submit(task, j, pure=False, key=f"tier2-{j.rank}-{j.config_hash}"): j for j in job_list}, as_completed, done)
+    portable = PortableTask(task)
+
+    def unpack(job, result):
+        if isinstance(result, Outcome):  # the task raised or its worker died (_gather made the outcome)
+            return done(job, result)
+        outcome, folder = result
+        if folder is not None:
+            publish_folder(job.out, folder, outcome.status == "complete")
+        done(job, outcome)
+
+    _gather({client.submit(portable, with_files(j), pure=False, key=f"tier2-{j.rank}-{j.config_hash}"): j for j in job_list}, as_completed,
+            unpack)  # fmt: skip
+
+
+def with_files(job: Job) -> Job:
+    """``job`` carrying the content of every file its config names (config.keys: the fields marked
+    ``file``), for a worker that cannot read them."""
+    from dataclasses import replace
+
+    key = config.key_of(job.cfg, job.base)
+    files = tuple((p, Path(f["path"]).name, Path(f["path"]).read_bytes()) for p, f in sorted(key.files.items()))
+    return replace(job, files=files)
+
+
+@dataclass(frozen=True)
+class PortableTask:
+    """``task(job)`` on a worker that shares no file system with the client: the job's files are
+    written into a temporary folder of the worker and the config pointed at them (the input key
+    is the same: files are keyed by content), the run goes into a temporary folder, and the
+    result is ``(outcome, the run folder as tar bytes)`` (``None`` if nothing was written)."""
+
+    task: object
+
+    def __call__(self, job: Job):
+        import copy
+        import io
+        import tarfile
+        import tempfile
+        from dataclasses import replace
+
+        from ..config.keys import set_field
+        from ..runfolder import MARKER
+
+        with tempfile.TemporaryDirectory(prefix="reservoir-slosh-task-") as tmp:
+            tmp = Path(tmp)
+            inputs = tmp / "inputs"
+            inputs.mkdir()
+            cfg = copy.deepcopy(job.cfg)
+            for k, (path, name, data) in enumerate(job.files):
+                f = inputs / f"{k:02d}-{name}"
+                f.write_bytes(data)
+                set_field(cfg, path, str(f))
+            run = tmp / "run"
+            outcome = self.task(replace(job, cfg=cfg, base=str(inputs), out=str(run), files=()))
+            if not run.is_dir():
+                return outcome, None
+            buf = io.BytesIO()
+            with tarfile.open(fileobj=buf, mode="w") as tar:
+                for p in sorted(run.iterdir()):
+                    if p.name != MARKER:
+                        tar.add(p, arcname=p.name)
+            return outcome, buf.getvalue()
+
+
+def publish_folder(out: str, data: bytes, complete: bool) -> None:
+    """Write a run folder a worker returned (tar bytes) into ``out``, through the run folder's
+    staging and marker (``complete``: else marked failed)."""
+    import io
+    import tarfile
+
+    from ..workflow import open_folder
+
+    folder = open_folder(out)
+    stage = folder.open_stage()
+    try:
+        with tarfile.open(fileobj=io.BytesIO(data), mode="r") as tar:
+            tar.extractall(stage, filter="data")
+        folder.publish(status="complete" if complete else "failed")
+    except BaseException:
+        folder.discard()
+        raise
 
 
 def _gather(futs: dict, as_completed, done) -> None:

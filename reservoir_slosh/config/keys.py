@@ -9,7 +9,9 @@ and its second component, a vertical record, a spectrum table, a surveyed profil
 inputs the caller adds (``extra``: a screen's settings, say). Its
 :attr:`~InputKey.digest` is the SHA-256 of all of that; :meth:`~InputKey.changes` says in words
 what differs between two keys (``reservoir.freeboard 1.0 -> 0.2``, ``the content of
-ground_motion.record.file``), which is how a refused resume explains itself.
+ground_motion.record.file``), which is how a refused resume explains itself. A file is keyed by
+its content, not by where it lives: the same bytes under another name or on another machine are
+the same input.
 """
 
 from __future__ import annotations
@@ -40,8 +42,17 @@ class InputKey:
 
     @property
     def digest(self) -> str:
-        """SHA-256 (hex) of every input."""
-        return hashlib.sha256(_canonical(self.to_json()).encode("utf-8")).hexdigest()
+        """SHA-256 (hex) of every input: the config with each file field's value replaced by the
+        SHA-256 of the file's content, and the tool. Where a file lives (its name, its folder, the
+        machine) is no input of the answer: a task that carries its files to a worker without the
+        client's file system keys its run exactly as the client does."""
+        return hashlib.sha256(_canonical(self._content()).encode("utf-8")).hexdigest()
+
+    def _content(self) -> dict:
+        cfg = json.loads(_canonical(self.config))
+        for p, f in self.files.items():
+            set_field(cfg, p, "sha256:" + f["sha256"])
+        return {"kind": self.kind, "tool_version": self.tool_version, "config": cfg, "extra": self.extra}
 
     def to_json(self) -> dict:
         return {"kind": self.kind, "tool_version": self.tool_version, "config": self.config, "files": self.files, "extra": self.extra}
@@ -57,9 +68,12 @@ class InputKey:
             out.append(f"the kind of run ({before.kind} -> {self.kind})")
         if before.tool_version != self.tool_version:
             out.append(f"the tool (version and code {before.tool_version} -> {self.tool_version})")
+        same_content = {p for p in set(before.files) & set(self.files) if before.files[p]["sha256"] == self.files[p]["sha256"]}
         for name, a, b in (("", before.config, self.config), ("extra.", before.extra, self.extra)):
             fa, fb = _flatten(a), _flatten(b)
             for p in sorted(set(fa) | set(fb)):
+                if not name and p in same_content:
+                    continue  # a file moved or renamed with the same content: the same input
                 if fa.get(p, _MISSING) != fb.get(p, _MISSING):
                     out.append(f"{name}{p} {_show(fa.get(p, _MISSING))} -> {_show(fb.get(p, _MISSING))}")
         for p in sorted(set(before.files) | set(self.files)):
@@ -68,12 +82,33 @@ class InputKey:
                 continue  # the file field itself changed: reported with the config above
             if a["sha256"] != b["sha256"]:
                 out.append(f"the content of {p} ({b['path']})")
-            elif a["path"] != b["path"]:
-                out.append(f"the file of {p} ({a['path']} -> {b['path']}, same content)")
         return out
 
 
 _MISSING = object()
+
+
+def set_field(cfg: dict, path: str, value) -> None:
+    """Set the field at a config path such as ``ground_motion.records[3].file`` (if present)."""
+    node = cfg
+    parts = path.replace("]", "").split(".")
+    for i, part in enumerate(parts):
+        name, _, idx = part.partition("[")
+        last = i == len(parts) - 1
+        if not isinstance(node, dict) or name not in node:
+            return
+        if idx:
+            seq = node[name]
+            if not isinstance(seq, list) or int(idx) >= len(seq):
+                return
+            if last:
+                seq[int(idx)] = value
+                return
+            node = seq[int(idx)]
+        elif last:
+            node[name] = value
+        else:
+            node = node[name]
 
 
 def _show(v) -> str:
