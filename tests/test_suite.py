@@ -136,3 +136,17 @@ def test_the_shipped_suite_assesses_by_the_ec8_mean():
     assert len(s.records) == 8 and s.statistic == "mean" and s.verdict == "PASS"
     assert s.height_left_m == pytest.approx(np.mean([r.heights.left_m for r in s.records]), rel=1e-12)
     assert s.height_left_m == pytest.approx(0.187, abs=0.001)
+
+
+def test_a_scale_block_is_checked_with_the_field_and_the_range(tmp_path):
+    recs = _harmonic_suite(tmp_path, [0.01, 0.02, 0.03], 5.0)
+    p = _cfg(tmp_path, recs, "ec8")
+    data = yaml.safe_load(p.read_text())
+    data["ground_motion"]["scale"] = {"target": {"type": "jra"}, "periods_s": [30.0, 3.0]}
+    p.write_text(yaml.safe_dump(data))
+    r = runner.invoke(app, ["assess", str(p)])
+    assert r.exit_code == 2 and "ground_motion.scale.periods_s" in r.output and "0 < T_min < T_max" in r.output
+    one = {"reservoir": POND, "ground_motion": {"record": recs[0], "scale": {"target": {"type": "jra"}}}}
+    p.write_text(yaml.safe_dump(one))
+    r = runner.invoke(app, ["assess", str(p)])
+    assert r.exit_code == 2 and "ground_motion.scale" in r.output and "a suite" in r.output
