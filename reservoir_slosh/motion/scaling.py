@@ -14,7 +14,6 @@ correction there). The default range is 0.2 T_1 to 2 T_1 (ASCE 7-10: to 1.5 T_1)
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -67,7 +66,3 @@ def scale_to_target(records, target, periods_s: tuple[float, float], damping: fl
     ratio = float(np.min(np.mean(factors[:, None] * S, axis=0) / tgt))
     return SuiteScaling(target.name, (float(periods_s[0]), float(periods_s[1])), float(damping), tuple(map(float, fit)), F,
                         tuple(map(float, factors)), ratio)  # fmt: skip
-
-
-def check_factor(f: float) -> bool:
-    return math.isfinite(f) and f > 0

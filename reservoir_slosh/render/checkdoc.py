@@ -73,10 +73,11 @@ def read_given(config_file) -> set[str] | None:
     from ..config import read_yaml
 
     from ..config.shorthand import expand
+    from ..errors import InputError, InputErrors
 
     try:
         return given_fields(expand(read_yaml(config_file, "config")[0]))
-    except Exception:  # the report must not fail on a file that changed meanwhile
+    except (InputError, InputErrors, OSError):  # the report must not fail on a file that changed meanwhile
         return None
 
 
