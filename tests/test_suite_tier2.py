@@ -19,7 +19,7 @@ RESERVOIR = {"bottom_width": 2.0, "depth": 0.5, "slope": "1:1", "freeboard": 0.2
 
 
 def _record(path, amplitude_m):
-    write_harmonic_record(path, amplitude_m, 1.9, 6.0, 0.002)
+    write_harmonic_record(path, amplitude_m, 1.9, 4.0, 0.002)
     return {"file": path.name, "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}
 
 
@@ -68,3 +68,46 @@ def test_a_suite_below_its_rules_count_is_refused_before_any_run(tmp_path):
     p.write_text(yaml.safe_dump(cfg))
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "o")])
     assert r.exit_code == 2 and "at least 3" in r.output and not (tmp_path / "o").exists()
+
+
+@pytest.mark.xdist_group("suite_tier2")
+def test_a_suite_killed_midway_resumes_with_no_record_lost_or_run_twice(tmp_path):
+    """Three records, two at a time: the suite process group is killed (SIGKILL, a crash) once the
+    first record is complete; ``--resume`` reads that record (not run again) and runs the others,
+    and the answer equals an uninterrupted suite's."""
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    recs = [_record(tmp_path / f"r{k}.txt", a) for k, a in enumerate((0.006, 0.008, 0.010))]
+    cfg = {"name": "killed suite", "reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "ec8"},
+           "tier2": {"resolution": "fixed"}}  # fmt: skip
+    p = tmp_path / "suite.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    out = tmp_path / "killed"
+    cmd = [sys.executable, "-m", "reservoir_slosh.cli.main", "assess", str(p), "--tier", "2", "--out", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
+    t0 = time.time()
+    done = []
+    while time.time() - t0 < 240 and proc.poll() is None:
+        done = [d for d in (out / "records").glob("*") if (d / "summary.json").is_file()] if (out / "records").is_dir() else []
+        if done:
+            break
+        time.sleep(0.05)
+    assert done and proc.poll() is None, "the suite finished before it could be killed"
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.wait(timeout=30)
+    first = {d.name: (d / "summary.json").stat().st_mtime_ns for d in done}
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
+    assert r.exit_code == 0, r.output
+    s = json.loads((out / "summary.json").read_text())
+    ran = {x["folder"].split("/")[-1]: x["ran_now"] for x in s["records"]}
+    assert all(not ran[name] for name in first) and sum(ran.values()) == 3 - len(first)
+    assert all((out / "records" / name / "summary.json").stat().st_mtime_ns == t for name, t in first.items())  # not written again
+    whole = tmp_path / "whole"
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(whole)])
+    assert r.exit_code == 0, r.output
+    w = json.loads((whole / "summary.json").read_text())
+    assert [x["runup_max_m"] for x in s["records"]] == [x["runup_max_m"] for x in w["records"]] and s["runup_max_m"] == w["runup_max_m"]
