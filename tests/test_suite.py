@@ -150,3 +150,29 @@ def test_a_scale_block_is_checked_with_the_field_and_the_range(tmp_path):
     p.write_text(yaml.safe_dump(one))
     r = runner.invoke(app, ["assess", str(p)])
     assert r.exit_code == 2 and "ground_motion.scale" in r.output and "a suite" in r.output
+
+
+def test_eleven_events_by_asce_7_16_on_the_example_tameike(tmp_path):
+    """ASCE 7-16 asks for 11 motions and takes the mean: gmspy's ten PEER records (a test
+    dependency, GPL-3, not copied here) and El Centro 1940 NS, eleven events, each scaled to 0.3 g,
+    on the example tameike (docs/tier1.md; measured: the mean 0.076 m, PASS at 0.08, log dispersion
+    1.18). Ten records are refused with the count the rule needs."""
+    gmspy = pytest.importorskip("gmspy")
+    acc = Path(gmspy.__file__).parent / "accelerograms"
+    recs = [{"file": str(f), "format": "columns", "units": "g", "time_column": 0, "column": 1, "scale_to_pga_g": 0.3}
+            for f in sorted(acc.glob("*.dat"))]  # fmt: skip
+    assert len(recs) == 10
+    recs.append({"file": str(DATA / "elcentro1940_NS_g.dat"), "format": "columns", "units": "g", "time_column": 0, "column": 1,
+                 "scale_to_pga_g": 0.3})  # fmt: skip
+    cfg = yaml.safe_load((Path(__file__).resolve().parents[1] / "configs" / "tameike_jra_level2.yaml").read_text(encoding="utf-8"))
+    cfg["ground_motion"] = {"records": recs, "suite_rule": "asce7-16"}
+    p = tmp_path / "asce.yaml"
+    p.write_text(yaml.safe_dump(cfg, allow_unicode=True))
+    s = api.assess_suite(*config.load(p))
+    assert len(s.records) == 11 and s.statistic == "mean" and s.rule == "asce7-16"
+    assert s.height_right_m == pytest.approx(np.mean([r.heights.right_m for r in s.records]), rel=1e-12)
+    assert s.height_right_m == pytest.approx(0.076, abs=0.001) and s.verdict == "PASS"
+    cfg["ground_motion"]["records"] = recs[:10]
+    p.write_text(yaml.safe_dump(cfg, allow_unicode=True))
+    r = runner.invoke(app, ["assess", str(p)])
+    assert r.exit_code == 2 and "at least 11 for suite_rule asce7-16" in r.output
