@@ -205,9 +205,11 @@ def test_surge_forced_tank_follows_faltinsen_better_than_linear_theory():
 def test_shallow_water_bores_arrive_with_bouscasse():
     """Bouscasse et al. (2013) Series 5 (h / L = 0.03, sway A = 70 mm at 1.231 w_1: a bore runs to and
     fro), 6 particles per depth: over the measured window t/T = 8.5-11 the three bores reach the
-    probe 0.05 m from the wall within 16 deg of the experiment (measured +0.3, +5.1, +10.9 deg) and
-    their crests are within 25 % of the largest measured elevation (measured 17, 21 and 13 % low at
-    6 per depth; 1-13 % at 10, docs/sph.md)."""
+    probe 0.05 m from the wall within 16 deg of the experiment and their crests are within 25 % of
+    the largest measured elevation. Measured on 2026-12-17 (the same to the last digit on 1 thread
+    and on 2): -0.6, +4.0, +15.0 deg and 13.5, 24.7, 17.7 % low at 6 per depth (the engine's later
+    changes moved them from +0.3, +5.1, +10.9 deg and 17, 21, 13 %: the margins of the third phase
+    and the second crest are now thin, docs/sph.md; 1-13 % at 10 per depth)."""
     b = E.bouscasse(QUICK["bouscasse_ppd"])
     arrivals = [x for x in b["extrema"] if x["kind"] == "up-crossing"]
     crests = [x for x in b["extrema"] if x["kind"] == "crest"]
