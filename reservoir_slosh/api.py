@@ -227,7 +227,11 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
         lkey = config.key_of(lcfg, base)
         folder = tier2_resolution.level_folder(ppd)
         lout = _Path(out) / folder
-        results.append(tier2_run.execute(lcfg, tier1, lplan, lout, vertical, progress, tier2_run.can_resume(lout, lkey), prov, lkey))
+        try:
+            results.append(tier2_run.execute(lcfg, tier1, lplan, lout, vertical, progress, tier2_run.can_resume(lout, lkey), prov, lkey))
+        except tier2_run.Tier2Failed as e:  # the answer stands on the resolutions that ran, and says so
+            why = f"the refinement to {ppd:.3g} particles per depth failed ({str(e).splitlines()[0]}; its folder {folder} keeps log.txt)"
+            break
         folders.append(folder)
     answer = tier2_resolution.over_levels(cfg, results, folders, why)
     tier2_run.write_summary(_Path(out), answer)

@@ -260,3 +260,39 @@ def test_80_column_output_breaks_no_word(tmp_path, cmd):
     seconds = re.compile(r"^\d+(\.\d+)?$")  # a timing differs between the two runs
     broken = [t for t in _tokens(narrow) if t not in wide_words and not seconds.match(t)]
     assert not broken, broken
+
+
+def test_a_refinement_that_fails_leaves_the_answer_of_the_resolutions_that_ran(tmp_path, monkeypatch):
+    """resolution auto: the first run completes, the refinement blows up; the answer is the first
+    run's, its reason names the failed refinement, and that refinement's folder keeps its log."""
+    from reservoir_slosh import api as A
+    from reservoir_slosh.motion.synthetic import write_harmonic_record
+    from reservoir_slosh.tier2 import run as R
+
+    write_harmonic_record(tmp_path / "rec.txt", 0.01, 1.9, 4.0, 0.002)
+    cfg = {"name": "refine", "reservoir": {"bottom_width": 2.0, "depth": 0.5, "slope": "1:1", "freeboard": 0.25},
+           "ground_motion": {"record": {"file": "rec.txt", "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}}}  # fmt: skip
+    p = tmp_path / "c.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    calls = {"n": 0}
+    real_execute = R.execute
+
+    def execute(*a, **k):
+        calls["n"] += 1
+        if calls["n"] == 2:
+            out = Path(a[3])
+            out.mkdir(parents=True, exist_ok=True)
+            raise R._failed(out, a[2], "SPH blow-up at t = 1 s: density varies by 6 % (> 5 %, compression); raise the speed of sound", None, None)
+        return real_execute(*a, **k)
+
+    def next_resolution(cfg_, results, unc):
+        return (1.5 * results[-1].plan.particles_per_depth, "forced by the test") if len(results) == 1 else (None, "")
+
+    monkeypatch.setattr(R, "execute", execute)
+    monkeypatch.setattr(A.tier2_resolution, "next_resolution", next_resolution)
+    out = tmp_path / "run"
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    s = json.loads((out / "summary.json").read_text())
+    assert "refinement to 12 particles per depth failed" in s["uncertainty"]["reason"] and len(s["uncertainty"]["levels"]) == 1
+    assert list((out / "refinements").glob("*/log.txt"))
