@@ -290,3 +290,24 @@ def test_every_row_of_a_shipped_inventory_equals_assess_of_that_pond(name, tmp_p
         for w in a.warnings:
             if not w.startswith("equivalent-tank formula"):  # its error is the table's against exact FE's: the same to 0.1 %
                 assert w in r["warnings"], (r["id"], w)
+
+
+def test_the_queue_estimate_applies_the_screens_tier2_config():
+    """--tier2-config in the escalation's cost (issue 25): twice the particles per depth costs
+    about 2^3 (particles x steps) times the default's, resolution fixed drops the expected
+    refinement, and the overflow zone's freeboard rule applies to a fixed run where Tier 1 reaches
+    half the freeboard."""
+    import numpy as np
+
+    from reservoir_slosh.tier2.plan import cost_estimate_s
+
+    h, f, W, T = np.array([2.0]), np.array([1.0]), np.array([40.0]), np.array([10.0])
+    base = cost_estimate_s(h, f, W, T, 60.0, tier2={"particles_per_depth": 8, "resolution": "fixed"})
+    fine = cost_estimate_s(h, f, W, T, 60.0, tier2={"particles_per_depth": 16, "resolution": "fixed"})
+    assert 6.0 < float(fine[0] / base[0]) < 9.0
+    near = np.array([0.9])  # Tier 1's height near the freeboard: auto expects one refinement
+    auto = cost_estimate_s(h, f, W, T, 60.0, wave_height=near)
+    fixed = cost_estimate_s(h, f, W, T, 60.0, wave_height=near, tier2={"resolution": "fixed", "min_particles_over_freeboard_overflow": 2})
+    assert float(auto[0]) > 2.0 * float(fixed[0])
+    zone = cost_estimate_s(h, f, W, T, 60.0, wave_height=near, tier2={"resolution": "fixed"})  # 6 particles over the freeboard
+    assert float(zone[0]) > float(fixed[0])
