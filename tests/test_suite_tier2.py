@@ -43,7 +43,10 @@ def test_tier2_over_a_suite_equals_each_record_alone_and_resumes(tmp_path):
         a = runner.invoke(app, ["assess", str(q), "--tier", "2", "--out", str(tmp_path / f"one{k}"), "--threads", "1"])
         assert a.exit_code == 0, a.output
         alone = json.loads((tmp_path / f"one{k}" / "summary.json").read_text())
-        assert s["records"][k]["runup_max_m"] == alone["runup_max_m"]
+        # equal to round-off (measured 1e-14 relative in a clean clone: a freshly compiled engine and a cached one
+        # may differ in the last bits, as tests/test_batch_tier2.py notes); bit for bit where both load the same cache
+        for side in ("left", "right"):
+            assert s["records"][k]["runup_max_m"][side] == pytest.approx(alone["runup_max_m"][side], rel=1e-12)
         assert s["records"][k]["verdict"] == alone["verdict"]
     for side in ("left", "right"):  # the mean rule, per bank
         assert s["runup_max_m"][side] == pytest.approx(sum(x["runup_max_m"][side] for x in s["records"]) / 2, rel=1e-12)
@@ -58,7 +61,8 @@ def test_tier2_over_a_suite_equals_each_record_alone_and_resumes(tmp_path):
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
     assert r.exit_code == 0, r.output
     third = json.loads((out / "summary.json").read_text())
-    assert [x["ran_now"] for x in third["records"]] == [False, True] and third["runup_max_m"] == s["runup_max_m"]
+    assert [x["ran_now"] for x in third["records"]] == [False, True]
+    assert all(third["runup_max_m"][k] == pytest.approx(s["runup_max_m"][k], rel=1e-12) for k in ("left", "right"))
 
 
 def test_a_suite_below_its_rules_count_is_refused_before_any_run(tmp_path):
@@ -110,4 +114,6 @@ def test_a_suite_killed_midway_resumes_with_no_record_lost_or_run_twice(tmp_path
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(whole)])
     assert r.exit_code == 0, r.output
     w = json.loads((whole / "summary.json").read_text())
-    assert [x["runup_max_m"] for x in s["records"]] == [x["runup_max_m"] for x in w["records"]] and s["runup_max_m"] == w["runup_max_m"]
+    for a, b in zip([*s["records"], s], [*w["records"], w]):  # to round-off (see the test above)
+        assert a["runup_max_m"]["left"] == pytest.approx(b["runup_max_m"]["left"], rel=1e-12)
+        assert a["runup_max_m"]["right"] == pytest.approx(b["runup_max_m"]["right"], rel=1e-12)
