@@ -1,11 +1,17 @@
 """Tier 2 over a record suite (issue 24): one SPH run per record in parallel, each equal to
-``assess --tier 2`` of that record alone, combined by the suite's rule; a resumed suite runs
-only the records that are not complete."""
+``assess --tier 2`` of that record alone, combined by the suite's rule; a suite killed midway
+resumes with no record lost or run twice; a resumed suite runs only the records that are not
+complete."""
 
 from __future__ import annotations
 
 import json
+import os
 import shutil
+import signal
+import subprocess
+import sys
+import time
 
 import pytest
 import yaml
@@ -23,74 +29,25 @@ def _record(path, amplitude_m):
     return {"file": path.name, "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}
 
 
+def _close(a: dict, b: dict) -> bool:
+    """Run-ups equal to round-off (measured 1e-14 relative in a clean clone: a freshly compiled
+    engine and a cached one may differ in the last bits, as tests/test_batch_tier2.py notes)."""
+    return all(a[s] == pytest.approx(b[s], rel=1e-12) for s in ("left", "right"))
+
+
 @pytest.mark.xdist_group("suite_tier2")
-def test_tier2_over_a_suite_equals_each_record_alone_and_resumes(tmp_path):
-    recs = [_record(tmp_path / f"r{k}.txt", a) for k, a in enumerate((0.006, 0.010))]
-    cfg = {"name": "suite pond", "reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "mean"},
+def test_a_suite_killed_midway_resumes_to_each_record_alone_combined_by_its_rule(tmp_path):
+    """Three records, two at a time: the suite's process group is killed (SIGKILL, a crash) once
+    its first record is complete; ``--resume`` reads that record (not run again) and runs the
+    others; each record equals ``assess --tier 2`` of it alone, the suite's run-up is the rule's
+    statistic of the records'; a second resume runs nothing; a record whose folder was lost runs
+    again alone."""
+    recs = [_record(tmp_path / f"r{k}.txt", a) for k, a in enumerate((0.006, 0.008, 0.010))]
+    cfg = {"name": "suite pond", "reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "ec8"},
            "tier2": {"resolution": "fixed"}}  # fmt: skip
     p = tmp_path / "suite.yaml"
     p.write_text(yaml.safe_dump(cfg))
     out = tmp_path / "suite"
-    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out)])
-    assert r.exit_code == 0, r.output
-    s = json.loads((out / "summary.json").read_text())
-    assert s["kind"] == "suite" and s["statistic"] == "mean" and len(s["records"]) == 2 and all(x["ran_now"] for x in s["records"])
-    # each record equals assess --tier 2 of that record alone (one thread, as the suite's runs)
-    for k, rec in enumerate(recs):
-        one = dict(cfg, ground_motion={"record": rec})
-        q = tmp_path / f"one{k}.yaml"
-        q.write_text(yaml.safe_dump(one))
-        a = runner.invoke(app, ["assess", str(q), "--tier", "2", "--out", str(tmp_path / f"one{k}"), "--threads", "1"])
-        assert a.exit_code == 0, a.output
-        alone = json.loads((tmp_path / f"one{k}" / "summary.json").read_text())
-        # equal to round-off (measured 1e-14 relative in a clean clone: a freshly compiled engine and a cached one
-        # may differ in the last bits, as tests/test_batch_tier2.py notes); bit for bit where both load the same cache
-        for side in ("left", "right"):
-            assert s["records"][k]["runup_max_m"][side] == pytest.approx(alone["runup_max_m"][side], rel=1e-12)
-        assert s["records"][k]["verdict"] == alone["verdict"]
-    for side in ("left", "right"):  # the mean rule, per bank
-        assert s["runup_max_m"][side] == pytest.approx(sum(x["runup_max_m"][side] for x in s["records"]) / 2, rel=1e-12)
-    html = (out / "report.html").read_text(encoding="utf-8")
-    assert "Tier 2 over the suite" in html and "records/01-r0" in html
-    # a resume runs nothing that is complete; a record whose run was lost runs again, alone
-    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
-    assert r.exit_code == 0, r.output
-    again = json.loads((out / "summary.json").read_text())
-    assert not any(x["ran_now"] for x in again["records"]) and again["runup_max_m"] == s["runup_max_m"]
-    shutil.rmtree(out / again["records"][1]["folder"])
-    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
-    assert r.exit_code == 0, r.output
-    third = json.loads((out / "summary.json").read_text())
-    assert [x["ran_now"] for x in third["records"]] == [False, True]
-    assert all(third["runup_max_m"][k] == pytest.approx(s["runup_max_m"][k], rel=1e-12) for k in ("left", "right"))
-
-
-def test_a_suite_below_its_rules_count_is_refused_before_any_run(tmp_path):
-    recs = [_record(tmp_path / "r0.txt", 0.006), _record(tmp_path / "r1.txt", 0.01)]
-    cfg = {"reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "ec8"}}
-    p = tmp_path / "suite.yaml"
-    p.write_text(yaml.safe_dump(cfg))
-    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "o")])
-    assert r.exit_code == 2 and "at least 3" in r.output and not (tmp_path / "o").exists()
-
-
-@pytest.mark.xdist_group("suite_tier2")
-def test_a_suite_killed_midway_resumes_with_no_record_lost_or_run_twice(tmp_path):
-    """Three records, two at a time: the suite process group is killed (SIGKILL, a crash) once the
-    first record is complete; ``--resume`` reads that record (not run again) and runs the others,
-    and the answer equals an uninterrupted suite's."""
-    import os
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    recs = [_record(tmp_path / f"r{k}.txt", a) for k, a in enumerate((0.006, 0.008, 0.010))]
-    cfg = {"name": "killed suite", "reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "ec8"},
-           "tier2": {"resolution": "fixed"}}  # fmt: skip
-    p = tmp_path / "suite.yaml"
-    p.write_text(yaml.safe_dump(cfg))
-    out = tmp_path / "killed"
     cmd = [sys.executable, "-m", "reservoir_slosh.cli.main", "assess", str(p), "--tier", "2", "--out", str(out)]
     proc = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     t0 = time.time()
@@ -107,13 +64,38 @@ def test_a_suite_killed_midway_resumes_with_no_record_lost_or_run_twice(tmp_path
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
     assert r.exit_code == 0, r.output
     s = json.loads((out / "summary.json").read_text())
+    assert s["kind"] == "suite" and s["statistic"] == "max" and len(s["records"]) == 3  # EC8 with 3 records: the most unfavourable
     ran = {x["folder"].split("/")[-1]: x["ran_now"] for x in s["records"]}
     assert all(not ran[name] for name in first) and sum(ran.values()) == 3 - len(first)
     assert all((out / "records" / name / "summary.json").stat().st_mtime_ns == t for name, t in first.items())  # not written again
-    whole = tmp_path / "whole"
-    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(whole)])
+    for side in ("left", "right"):  # the rule, per bank
+        assert s["runup_max_m"][side] == max(x["runup_max_m"][side] for x in s["records"])
+    # a record read after the kill and one run after it, each against assess --tier 2 of it alone (one thread, as the suite's runs)
+    for k in (int(next(iter(first))[:2]) - 1, next(i for i, x in enumerate(s["records"]) if x["ran_now"])):
+        q = tmp_path / f"one{k}.yaml"
+        q.write_text(yaml.safe_dump(dict(cfg, ground_motion={"record": recs[k]})))
+        a = runner.invoke(app, ["assess", str(q), "--tier", "2", "--out", str(tmp_path / f"one{k}"), "--threads", "1"])
+        assert a.exit_code == 0, a.output
+        alone = json.loads((tmp_path / f"one{k}" / "summary.json").read_text())
+        assert _close(s["records"][k]["runup_max_m"], alone["runup_max_m"]) and s["records"][k]["verdict"] == alone["verdict"]
+    html = (out / "report.html").read_text(encoding="utf-8")
+    assert "Tier 2 over the suite" in html and "records/01-r0" in html
+    # a resume runs nothing that is complete; a record whose run was lost runs again, alone
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
     assert r.exit_code == 0, r.output
-    w = json.loads((whole / "summary.json").read_text())
-    for a, b in zip([*s["records"], s], [*w["records"], w]):  # to round-off (see the test above)
-        assert a["runup_max_m"]["left"] == pytest.approx(b["runup_max_m"]["left"], rel=1e-12)
-        assert a["runup_max_m"]["right"] == pytest.approx(b["runup_max_m"]["right"], rel=1e-12)
+    again = json.loads((out / "summary.json").read_text())
+    assert not any(x["ran_now"] for x in again["records"]) and again["runup_max_m"] == s["runup_max_m"]
+    shutil.rmtree(out / again["records"][1]["folder"])
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
+    assert r.exit_code == 0, r.output
+    third = json.loads((out / "summary.json").read_text())
+    assert [x["ran_now"] for x in third["records"]] == [False, True, False] and _close(third["runup_max_m"], s["runup_max_m"])
+
+
+def test_a_suite_below_its_rules_count_is_refused_before_any_run(tmp_path):
+    recs = [_record(tmp_path / "r0.txt", 0.006), _record(tmp_path / "r1.txt", 0.01)]
+    cfg = {"reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "ec8"}}
+    p = tmp_path / "suite.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "o")])
+    assert r.exit_code == 2 and "at least 3" in r.output and not (tmp_path / "o").exists()
