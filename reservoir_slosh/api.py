@@ -142,8 +142,6 @@ def suite_config(cfg: dict, base: _Path | None = None):
     times the processed record's PGA, which scales it by exactly that factor), and the
     :class:`~reservoir_slosh.motion.scaling.SuiteScaling` (``None`` without a scale block: ``cfg``
     as given)."""
-    import copy
-
     from .motion import scaling as SC
     from .tier1.assessment import modes as tier1_modes
 
@@ -157,11 +155,21 @@ def suite_config(cfg: dict, base: _Path | None = None):
     periods = tuple(sc["periods_s"]) if sc["periods_s"] else SC.default_range(T1, gm["suite_rule"])
     recs = [load_record(r, base, cfg["reservoir"]["azimuth_deg"]) for r in gm["records"]]
     s = SC.scale_to_target(recs, site.from_design(build_spectrum(sc["target"], base), zeta), periods, zeta)
+    return scaled_suite_config(cfg, s), s
+
+
+def scaled_suite_config(cfg: dict, scaling) -> dict:
+    """``cfg`` with the records of a :class:`~reservoir_slosh.motion.scaling.SuiteScaling` scaled:
+    each record's ``scale_to_pga`` (``cfg`` itself without a scaling)."""
+    import copy
+
+    if scaling is None:
+        return cfg
     out = copy.deepcopy(cfg)
-    for blk, r, f in zip(out["ground_motion"]["records"], recs, s.factors):
-        blk["scale_to_pga"] = f * r.pga
+    for blk, pga in zip(out["ground_motion"]["records"], scaling.pga_m_s2):
+        blk["scale_to_pga"] = pga
     out["ground_motion"]["scale"] = None
-    return out, s
+    return out
 
 
 def assess_suite(cfg: dict, base: _Path | None = None, config_file=None):

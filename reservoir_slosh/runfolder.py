@@ -164,9 +164,9 @@ class RunFolder:
         return self.stage
 
     @contextmanager
-    def staging(self):
-        """Context manager: the staging folder; published on success, removed on failure
-        (kept, marked ``interrupted``, after a Ctrl-C when ``resumable(stage)`` is true)."""
+    def staging(self, status: str = "complete"):
+        """Context manager: the staging folder; published on success (marked ``status``), removed
+        on failure (kept, marked ``interrupted``, after a Ctrl-C when ``resumable(stage)`` is true)."""
         stage = self.open_stage()
         try:
             yield stage
@@ -177,7 +177,7 @@ class RunFolder:
                 self.discard()
             raise
         try:
-            self.publish()
+            self.publish(status)
         except BaseException:
             self.discard()
             raise

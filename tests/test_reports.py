@@ -282,7 +282,7 @@ def test_a_refinement_that_fails_leaves_the_answer_of_the_resolutions_that_ran(t
         if calls["n"] == 2:
             out = Path(a[3])
             out.mkdir(parents=True, exist_ok=True)
-            raise R._failed(out, a[2], "SPH blow-up at t = 1 s: density varies by 6 % (> 5 %, compression); raise the speed of sound", None, None)
+            raise R._failed(out, a[2], "SPH blow-up at t = 1 s: density varies by 6 % (> 5 %, compression); raise the speed of sound", None)
         return real_execute(*a, **k)
 
     def next_resolution(cfg_, results, unc):

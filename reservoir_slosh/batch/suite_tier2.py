@@ -104,7 +104,8 @@ def jobs(cfg: dict, base: Path, out: Path, estimate) -> list[Job]:
     for k, rec in enumerate(cfg["ground_motion"]["records"]):
         rc = record_config(cfg, k)
         key = config.key_of(rc, base)
-        js.append(Job(str(rec["file"]), k + 2, k + 1, rc, str(base), str(out / record_folder(k, rec)), key.digest, float(estimate(k, rc))))
+        folder = record_folder(k, rec)  # the job's id too: a record file may appear twice in a suite
+        js.append(Job(folder, k + 2, k + 1, rc, str(base), str(out / folder), key.digest, float(estimate(k, rc))))
     return js
 
 
@@ -128,17 +129,18 @@ def run(cfg: dict, base: Path, out: Path, tier1_suite, estimate, workers: int | 
     """Every record's Tier 2 into ``out/records/`` and the suite's answer (module docstring)."""
     t0 = time.perf_counter()
     js = jobs(cfg, Path(base), Path(out), estimate)
+    label = {j.id: str(rec["file"]) for j, rec in zip(js, cfg["ground_motion"]["records"])}
     done: dict[str, RecordRun] = {}
     todo = []
     for j in js:
         o = stored(j) if resume else None
         if o is not None:
-            done[j.id] = RecordRun(j.id, str(Path(j.out).relative_to(out)), o, ran=False)
+            done[j.id] = RecordRun(label[j.id], j.id, o, ran=False)
         else:
             todo.append(j)
 
     def on_outcome(job, outcome):
-        done[job.id] = RecordRun(job.id, str(Path(job.out).relative_to(out)), outcome)
+        done[job.id] = RecordRun(label[job.id], job.id, outcome)
 
     execute(todo, task, on_outcome, client=client, workers=workers, progress=progress, worker_init=worker_init)
     runs = tuple(done[j.id] for j in js)
@@ -161,7 +163,7 @@ def combine(cfg: dict, runs: tuple[RecordRun, ...], tier1_suite, wall_time_s: fl
     ru = {s: S.combine([o.runup_m_by_side[s] for o in ok], rule)[0] for s in ("left", "right")}
     how = S.statistic(rule, len(ok))
     vol = S.combine([o.overflow_m3_per_m for o in ok], rule)[0]
-    ul, ur, u = resp.utilisation(ru["left"], ru["right"], fb["left"], fb["right"])
+    u = resp.utilisation(ru["left"], ru["right"], fb["left"], fb["right"])[2]
     verdict = "EXCEEDS" if vol > 0 else str(resp.verdict(u, marginal))
     disp = {s: S.log_dispersion([o.runup_m_by_side[s] for o in ok]) for s in ("left", "right")}
     return SuiteTier2Result(name, rule, how, S.RULES[rule].source, runs, ru, vol, disp, fb, float(u), marginal, verdict, wall_time_s, estimate_s,

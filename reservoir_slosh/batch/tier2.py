@@ -328,15 +328,8 @@ def publish_folder(out: str, data: bytes, complete: bool) -> None:
 
     from ..workflow import open_folder
 
-    folder = open_folder(out)
-    stage = folder.open_stage()
-    try:
-        with tarfile.open(fileobj=io.BytesIO(data), mode="r") as tar:
-            tar.extractall(stage, filter="data")
-        folder.publish(status="complete" if complete else "failed")
-    except BaseException:
-        folder.discard()
-        raise
+    with open_folder(out).staging(status="complete" if complete else "failed") as stage, tarfile.open(fileobj=io.BytesIO(data), mode="r") as tar:
+        tar.extractall(stage, filter="data")
 
 
 def _gather(futs: dict, as_completed, done) -> None:

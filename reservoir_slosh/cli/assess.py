@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import EXIT_EXCEEDS, EXIT_FAILED, EXIT_INTERRUPTED, console, handle_errors, threads_setting
+from .common import EXIT_EXCEEDS, EXIT_FAILED, EXIT_INTERRUPTED, console, handle_errors, threads_setting, verdict_style
 
 
 @handle_errors
@@ -128,13 +128,13 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
                         o.verdict or o.status]  # fmt: skip
             t.add_row(*row)
         con.print(t)
-        colour = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(s.verdict, "white")
+        colour = verdict_style(s.verdict)
         con.print(f"suite ({s.statistic} of {len(s.records)}): height {s.height_left_m:.3f} / {s.height_right_m:.3f} m (log dispersion "
                   f"{s.dispersion_left:.2f} / {s.dispersion_right:.2f}) against freeboard {s.check.freeboard_left_m:.3f} / "
                   f"{s.check.freeboard_right_m:.3f} m", markup=False)  # fmt: skip
         con.print(f"Tier 1 verdict: {s.verdict} (utilisation {s.check.utilisation:.2f})", style=f"bold {colour}")
         if t2 is not None:
-            c2 = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(t2.verdict, "white")
+            c2 = verdict_style(t2.verdict)
             ran = sum(r.ran for r in t2.runs)
             con.print(f"Tier 2 over the suite ({t2.statistic} of {len(t2.runs)}): run-up {t2.runup_m['left']:.3f} / {t2.runup_m['right']:.3f} m, "
                       f"overflow {t2.overflow_m3_per_m:.4g} m3 per m; {ran} run now, {len(t2.runs) - ran} already complete; "
@@ -164,7 +164,7 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet):
     from ..runfolder import RunFolder, write_text_atomic
     from .workers import one_thread
 
-    cfg, _ = api.suite_config(cfg, base)  # the records scaled to the target, as Tier 1 took them
+    cfg = api.scaled_suite_config(cfg, s.scaling)  # the records scaled to the target, as Tier 1 took them
     plans = [api.plan_tier2(ST.record_config(cfg, k), r) for k, r in enumerate(s.records)]
     total = sum(p.wall_time_estimate_s for p in plans)
     enforce(CostEstimate("Tier 2 over the suite", f"{len(plans)} SPH runs", max(p.memory_estimate_gb for p in plans), total,
@@ -202,7 +202,7 @@ def render_tier1(r, out) -> None:
     from rich.table import Table
 
     con = console()
-    colour = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(r.verdict, "white")
+    colour = verdict_style(r.verdict)
     sec = r.section.describe()
     con.print(f"{r.name or 'reservoir'}: {sec['kind']}, surface width {sec['surface_width_m']:.4g} m, depth {sec['depth_m']:.4g} m", style="bold")
     d = r.demand

@@ -35,6 +35,11 @@ def threads_setting(option, configured):
     return configured
 
 
+def verdict_style(verdict: str) -> str:
+    """The terminal colour of a verdict (PASS green, MARGINAL yellow, EXCEEDS red)."""
+    return {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(verdict, "white")
+
+
 def console(stderr: bool = False):
     """A rich console that prints every string literally: no markup (``[s]`` in a unit or
     ``[/]`` in a pond's name stays as typed), no emoji codes, no highlighting. Styling is

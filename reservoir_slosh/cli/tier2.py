@@ -7,7 +7,7 @@ from pathlib import Path
 
 import typer
 
-from .common import EXIT_INTERRUPTED, console
+from .common import EXIT_INTERRUPTED, console, verdict_style
 
 
 def show_plan(plan, con, t2: dict | None = None) -> None:
@@ -80,7 +80,7 @@ def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool
 def render_summary(s, out: Path) -> None:
     """A Tier 2 result as terminal lines."""
     con = console()
-    colour = {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(s.verdict, "white")
+    colour = verdict_style(s.verdict)
     ru = s.runup_max_m
     fb = s.freeboard_m
     con.print(f"{s.name or 'reservoir'}: Tier 2 SPH, particles fluid / wall / total {s.fluid_particles:,} / {s.particles - s.fluid_particles:,} / "

@@ -42,10 +42,12 @@ class SuiteScaling:
     suite_factor: float
     factors: tuple[float, ...]
     mean_over_target_min: float
+    pga_m_s2: tuple[float, ...] = ()  # each record's PGA once scaled (its scale_to_pga in a resolved config)
 
     def to_json(self) -> dict:
         return {"method": "amplitude", "target": self.target, "periods_s": list(self.periods_s), "damping": self.damping, "fit_factors": list(self.fit),
-                "suite_factor": self.suite_factor, "factors": list(self.factors), "mean_over_target_min": self.mean_over_target_min}  # fmt: skip
+                "suite_factor": self.suite_factor, "factors": list(self.factors), "mean_over_target_min": self.mean_over_target_min,
+                "pga_m_s2": list(self.pga_m_s2)}  # fmt: skip
 
 
 def default_range(period_1_s: float, rule: str) -> tuple[float, float]:
@@ -65,4 +67,4 @@ def scale_to_target(records, target, periods_s: tuple[float, float], damping: fl
     factors = F * fit
     ratio = float(np.min(np.mean(factors[:, None] * S, axis=0) / tgt))
     return SuiteScaling(target.name, (float(periods_s[0]), float(periods_s[1])), float(damping), tuple(map(float, fit)), F,
-                        tuple(map(float, factors)), ratio)  # fmt: skip
+                        tuple(map(float, factors)), ratio, tuple(float(f * r.pga) for f, r in zip(factors, records)))  # fmt: skip

@@ -216,10 +216,10 @@ def plot_section_dimensions(section, azimuth_deg: float, path) -> Path:
         for th, x, ha in ((sec.theta_left_deg, 0.5 * (xl - 0.5 * L) + inward, "left"), (sec.theta_right_deg, 0.5 * (xr + 0.5 * L) - inward, "right")):
             ax.text(x, 0.5 * zb, f"bank 1:{np.tan(np.radians(th)):.3g}\n({th:.1f} deg from vertical)", ha=ha, va="center", fontsize=7,
                     color="#6b4f2a")  # fmt: skip
-    for side, x, fb, ha in (("left", float(sec.bed[0, 0]), sec.freeboard_left, "left"), ("right", float(sec.bed[-1, 0]), sec.freeboard_right, "right")):
+    for x, fb, ha in ((float(sec.bed[0, 0]), sec.freeboard_left, "left"), (float(sec.bed[-1, 0]), sec.freeboard_right, "right")):
         if np.isfinite(fb):
             ax.plot([x], [fb], "v", color="k")
-            ax.text(x, fb, f" f = {fb:.3g} m " if ha == "left" else f" f = {fb:.3g} m ", ha=ha, va="bottom", fontsize=8)
+            ax.text(x, fb, f" f = {fb:.3g} m ", ha=ha, va="bottom", fontsize=8)
     ax.set_xlabel(f"x [m]  (left bank: x < 0, toward azimuth {(azimuth_deg + 180) % 360:g} deg;  right bank: x > 0, toward {azimuth_deg % 360:g} deg)")
     ax.set_ylabel("z [m] (still water z = 0)")
     ax.set_title("Section as assessed (dimensions)")

@@ -13,6 +13,14 @@ from ..runfolder import write_text_atomic
 from . import checkdoc as cd
 from . import plots
 
+#: the verdicts' colours in the reports
+VERDICT_COLOURS = {"PASS": "#2f855a", "MARGINAL": "#b7791f", "EXCEEDS": "#c53030"}
+
+
+def verdict_colour(verdict: str) -> str:
+    return VERDICT_COLOURS.get(verdict, "#333")
+
+
 #: figure captions (a file name is no caption)
 CAPTIONS = {
     "dimensions.png": "The section as assessed, with its dimensions and the banks' sides.",
@@ -69,7 +77,7 @@ def write_suite_report(folder: Path, suite, cfg: dict, config_file: Path, tier2=
     rows.append((f"suite: {suite.statistic} of {len(suite.records)}", "", "", f"{suite.height_left_m:.3f}", f"{suite.height_right_m:.3f}",
                  f"{c.utilisation:.2f}", c.verdict))  # fmt: skip
     t = _table(rows, ["record", "PGA [m/s2]", "PSa at T1 [m/s2]", "height left [m]", "height right [m]", "utilisation", "verdict"])
-    colour = {"PASS": "#2f855a", "MARGINAL": "#b7791f", "EXCEEDS": "#c53030"}.get(c.verdict, "#333")
+    colour = verdict_colour(c.verdict)
     body = f"""<h1>{e(suite.name or 'reservoir')}: Tier 1 over a record suite</h1>
 <p class="verdict" style="color:{colour}">{e(c.verdict)} &mdash; utilisation {c.utilisation:.2f} ({e(suite.statistic)} of
 {len(suite.records)} records by rule {e(suite.rule)}: {e(suite.source)})</p>
@@ -97,7 +105,7 @@ def _scaling_html(suite) -> str:
 def _suite_tier2_html(t) -> str:
     """The Tier 2 runs of a suite and their combination."""
     e = html.escape
-    colour = {"PASS": "#2f855a", "MARGINAL": "#b7791f", "EXCEEDS": "#c53030"}.get(t.verdict, "#333")
+    colour = verdict_colour(t.verdict)
     rows = []
     for r in t.runs:
         o = r.outcome
@@ -195,7 +203,7 @@ def _tier1_html(r, figs: dict) -> str:
     t2 = ("<p><b>Tier 2 recommended:</b> " + e("; ".join(r.tier2_reasons)) + "</p>") if r.tier2_recommended else ""
     gm = r.demand
     gm_txt = gm.name if gm.kind == "spectrum" else f"{gm.name}, PGA {gm.record.pga:.3g} m/s2"
-    colour = {"PASS": "#2f855a", "MARGINAL": "#b7791f", "EXCEEDS": "#c53030"}.get(r.verdict, "#333")
+    colour = verdict_colour(r.verdict)
     sec = r.section.describe()
     return f"""<h2>Tier 1 (linear)</h2>
 <p class="verdict" style="color:{colour}">{e(r.verdict)} &mdash; utilisation {c.utilisation:.2f}</p>{t2}
@@ -236,7 +244,7 @@ def _uncertainty_html(u) -> str:
 
 def _tier2_html(s, figs: dict) -> str:
     e = html.escape
-    colour = {"PASS": "#2f855a", "MARGINAL": "#b7791f", "EXCEEDS": "#c53030"}.get(s.verdict, "#333")
+    colour = verdict_colour(s.verdict)
     fb = s.freeboard_m
     ru = _table(
         [(side, f"{s.runup_max_m[side]:.3f}", f"{fb[side]:.3f}", f"{s.overflow_m3_per_m_by_side[side]:.4g}") for side in ("left", "right")],

@@ -51,7 +51,7 @@ from .results import Tier2Result, Timing
 
 
 def require_record(cfg: dict) -> None:
-    """Tier 2 needs a time history: a spectrum-only config is bad input, and so (for now) is a suite."""
+    """Tier 2 needs a time history: a spectrum-only config is bad input; a suite runs record by record (batch.suite_tier2)."""
     refuse_suite(cfg, "a single ground_motion.record for one Tier 2 run (assess --tier 2 runs a suite record by record: batch.suite_tier2)")
     if cfg["ground_motion"]["record"] is None:
         raise InputError("ground_motion.record", "missing (a design spectrum only)", "a ground-motion record for Tier 2 (a spectrum has no time history)")
@@ -126,7 +126,7 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
     try:
         sim, geom, t_build, t_settle = build(section, plan, exc, settle=not resume)
     except SolverError as e:
-        raise _failed(out, plan, str(e), None, None) from None
+        raise _failed(out, plan, str(e), None) from None
     if resume:
         geom.from_reference(json.loads((out / "reference.json").read_text()))
     else:
@@ -165,7 +165,7 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
         raise
     except SolverError as e:
         _write_probes(out, rows, plan, lid)
-        raise _failed(out, plan, str(e), sim, rows) from None
+        raise _failed(out, plan, str(e), sim) from None
     _checkpoint(sim, rows, out)
     _write_probes(out, rows, plan, lid)
     t_end = time.perf_counter()
@@ -175,7 +175,7 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
     return result
 
 
-def _failed(out: Path, plan: Plan, message: str, sim, rows) -> "Tier2Failed":
+def _failed(out: Path, plan: Plan, message: str, sim) -> "Tier2Failed":
     """Write what a failed run leaves (``failure.json``, ``log.txt``, the state at failure; the
     plan and the partial probes are already there) and return the error to raise."""
     f = failure.describe(message, plan, sim)
