@@ -99,3 +99,18 @@ def test_a_suite_below_its_rules_count_is_refused_before_any_run(tmp_path):
     p.write_text(yaml.safe_dump(cfg))
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "o")])
     assert r.exit_code == 2 and "at least 3" in r.output and not (tmp_path / "o").exists()
+
+
+def test_one_record_file_twice_in_a_suite_gives_two_runs(tmp_path):
+    """The same file under two scalings is two records: each gets its own job and folder (a job id
+    of the file alone made the second overwrite the first's result)."""
+    from pathlib import Path
+
+    from reservoir_slosh import config
+    from reservoir_slosh.batch import suite_tier2 as ST
+
+    rec = _record(tmp_path / "r.txt", 0.006)
+    recs = [dict(rec, scale_to_pga=0.5), dict(rec, scale_to_pga=1.0)]
+    cfg = config.validate({"reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "mean"}})
+    js = ST.jobs(cfg, tmp_path, Path(tmp_path / "o"), lambda k, rc: 1.0)
+    assert len({j.id for j in js}) == 2 and len({j.out for j in js}) == 2 and js[0].config_hash != js[1].config_hash
