@@ -6,8 +6,9 @@ STAMP  := $(VENV)/.installed
 
 .PHONY: demo test test-fast venv clean bench table
 
-# uv (from PyPI) installs the same packages about 4x faster than pip (measured: 16 s against 64 s
-# for a fresh venv, load 3.0); where uv cannot be installed or fails, pip does the install.
+# uv (from PyPI) installs the same packages about 5x faster than pip (measured in one run beside a
+# busy process, both caches warm: 13.9 s against 70.4 s for a fresh venv, load 1.7-2.0); where uv
+# cannot be installed or fails, pip does the install.
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	($(BIN)/python -m pip install --quiet uv && $(BIN)/python -m uv pip install --quiet --python $(BIN)/python -e ".[test]") \
