@@ -27,6 +27,7 @@ from .tier1.results import Tier1Result, Tier1Settings
 from .tier2 import plan as tier2_plan
 from .tier2 import resolution as tier2_resolution
 from .tier2 import run as tier2_run
+from .tier2 import shallow_water as tier2_shallow_water
 from .tier2.scene_run import run_scene
 from .units import G
 
@@ -217,8 +218,17 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
         on_plan(plan)
     prov = provenance(cfg, config_file, key.digest)
     result = tier2_run.execute(cfg, tier1, plan, out, vertical, progress, resume, prov, key)
-    if not tier2_resolution.is_auto(cfg):
-        return result
+    answer = _refined(cfg, base, tier1, result, out, vertical, progress, on_plan, prov) if tier2_resolution.is_auto(cfg) else result
+    if tier2_shallow_water.wanted(cfg):
+        answer = tier2_shallow_water.add(cfg, tier1, plan, answer, out, vertical)
+    if answer is not result:
+        tier2_run.write_summary(_Path(out), answer)
+    return answer
+
+
+def _refined(cfg: dict, base, tier1: Tier1Result, result, out: _Path, vertical, progress, on_plan, prov):
+    """The answer of resolution ``auto`` (``tier2.resolution``): finer runs into the run folder's
+    ``refinements/`` while a finer run could change the verdict, from the first run ``result``."""
     results, folders = [result], ["."]
     while True:
         ppd, why = tier2_resolution.next_resolution(cfg, results, tier2_resolution.over_levels(cfg, results, folders).uncertainty)
@@ -241,9 +251,7 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
             why = f"the refinement to {ppd:.3g} particles per depth failed ({str(e).splitlines()[0]}; its folder {folder} keeps log.txt)"
             break
         folders.append(folder)
-    answer = tier2_resolution.over_levels(cfg, results, folders, why)
-    tier2_run.write_summary(_Path(out), answer)
-    return answer
+    return tier2_resolution.over_levels(cfg, results, folders, why)
 
 
 def input_key(cfg: dict, base: _Path | None) -> config.InputKey:

@@ -201,6 +201,14 @@ class Section:
         """Right shoreline x [m]."""
         return float(self.wet_polygon()[-1, 0])
 
+    def shore_theta_deg(self, side: str) -> float:
+        """The bed's angle from the vertical [deg] where the still water meets it on ``side``
+        (``left`` / ``right``): the wet bed's first segment from that shoreline (0: a vertical wall)."""
+        w = self.wet_polygon()
+        a, b = (w[0], w[1]) if side == "left" else (w[-1], w[-2])
+        dx, dz = abs(float(b[0] - a[0])), abs(float(b[1] - a[1]))
+        return math.degrees(math.atan2(dx, dz)) if dx + dz > 0 else 0.0
+
     @property
     def surface_width(self) -> float:
         """Free-surface width ``W`` [m] (``L + 2 h tan(theta)`` for a symmetric trapezoid)."""

@@ -119,3 +119,88 @@ def test_the_first_mode_of_a_trapezoid_and_its_amplitude():
     print(f"period {100 * excess:.2f} % short of the exact mode")
     assert 0.0045 < excess < 0.008
     assert abs(np.abs(y[t > 3 * T1]).max() / np.abs(y[t < T1]).max() - 1) < 0.01
+
+
+def test_a_linear_drag_damps_the_first_mode_at_its_stated_ratio():
+    """A drag -c q with c = 2 zeta omega_1 (what the shallow-water answer uses to damp the first
+    mode as Tier 1 does): the free 4 mm first-mode wave of the tameike decays at zeta = 0.5 %
+    identified over 3 periods as 0.504 % (measured; tolerance 5 %), and without it at 3e-5."""
+    sec = Section.trapezoid(80.0 - 2 * 4.0 * 2.5, 4.0, math.degrees(math.atan(2.5)), freeboard=1.0)
+    m1 = natural_modes(sec, "exact", 1).modes[0]
+    w = m1.omega_rad_s
+    T1 = 2 * math.pi / w
+    g = M.Grid.for_section(sec, 200)
+    h0 = np.where(g.z < 0, np.maximum(0.004 * np.interp(g.x, m1.surface_x_m, m1.surface_shape) - g.z, 0.0), 0.0)
+    r = M.run(g, *_nothing(), 4 * T1, T1 / 100, stations_x=(sec.x_left + 0.1 * sec.surface_width,), h0=h0, linear_drag=2 * 0.005 * w)
+    t, y = r.time_s, r.eta_m[:, 0] - r.eta_m[:, 0].mean()
+    zeta = -math.log(np.abs(y[t > 3 * T1]).max() / np.abs(y[t < T1]).max()) / (2 * math.pi * 3)
+    assert zeta == pytest.approx(0.005, rel=0.05)
+
+
+# ------------------------------------------------------------------ the shallow-water answer of a section (swe.hybrid)
+def test_the_split_sums_to_the_record_and_separates_long_from_short_waves():
+    """A 0.05 Hz and a 1 Hz sinusoid split at 0.2 Hz: the parts sum to the record to round-off and
+    each part is its sinusoid within 1 % of the amplitude away from the ends (a record that does
+    not start at zero: the zeros around it, not the filter's odd extension, hold the ends)."""
+    from reservoir_slosh.swe import hybrid as H
+
+    dt = 0.01
+    t = np.arange(0, 200, dt)
+    slow, fast = np.sin(2 * math.pi * 0.05 * t + 0.7), 0.5 * np.sin(2 * math.pi * 1.0 * t)
+    a_long, a_short = H.split(slow + fast, dt, 0.2)
+    assert np.abs(a_long + a_short - slow - fast).max() < 1e-13
+    mid = (t > 40) & (t < 160)
+    assert np.abs(a_long - slow)[mid].max() < 0.01 and np.abs(a_short - fast)[mid].max() < 0.01
+
+
+@pytest.fixture(scope="module")
+def tameike_tier1():
+    """Tier 1 of the example tameike under the SCT 1985 record (configs/tameike_sct1985.yaml) at a scale."""
+    from pathlib import Path
+
+    from reservoir_slosh import api, config
+
+    cfg, base = config.load(Path(__file__).resolve().parents[1] / "configs" / "tameike_sct1985.yaml")
+
+    def at(pga_g: float, freeboard: float = 1.0):
+        c = dict(cfg, reservoir=dict(cfg["reservoir"], freeboard=freeboard),
+                 ground_motion=dict(cfg["ground_motion"], record=dict(cfg["ground_motion"]["record"], scale_to_pga_g=pga_g)))  # fmt: skip
+        return api.assess(c, base)
+
+    return at
+
+
+def _answer(t1):
+    from reservoir_slosh.swe import hybrid as H
+
+    return H.assess(t1.section, t1.modal, t1.record, 2 * 2 * math.pi / float(t1.modal.omega_rad_s[0]), crest_width_m=3.0)
+
+
+def test_small_waves_give_tier1s_linear_history(tameike_tier1):
+    """At 1 % of the example's record (0.004 g: a 5 mm wave) the nonlinear correction vanishes and
+    the answer is Tier 1's linear modal history: measured 0.992 / 1.008 of its peaks (the rest is
+    the shallow-water model's own frequency excess in the long-wave part); tolerance 2 %.
+    Mass to round-off on both grids."""
+    r = _answer(tameike_tier1(0.004))
+    for s in ("left", "right"):
+        assert r.runup_max_m[s] / r.linear_peak_m[s] == pytest.approx(1.0, abs=0.02)
+    assert all(abs(lv.mass_error) < 1e-13 for lv in r.levels) and r.verdict == "PASS"
+
+
+def test_the_tameike_against_converged_sph(tameike_tier1):
+    """The example tameike under SCT 1985 at 0.4 g: the peak run-up against SPH's at 24 particles
+    per depth, 0.492 m (the run-up gauge, measured at stop 27 and in docs/tier2.md; 8 per depth
+    gives 0.492 too): measured 0.472 m (-4.1 %), tolerance 8 % (the issue's 10 % less a margin);
+    the two grids within 0.01 m (measured 0.008)."""
+    r = _answer(tameike_tier1(0.4))
+    assert r.runup_m_max == pytest.approx(0.492, rel=0.08)
+    assert r.uncertainty_m < 0.01 and r.first_mode_kh == pytest.approx(0.156, abs=0.002)
+
+
+def test_a_crest_within_the_answer_is_exceeded(tameike_tier1):
+    """The same under a 0.3 m freeboard: the run-up (measured 0.48 m) reaches the crest, so the
+    verdict is EXCEEDS even where the long waves alone do not overtop (their overflow is the only
+    one counted: docs/swe.md), and the mass balance holds to round-off."""
+    r = _answer(tameike_tier1(0.4, freeboard=0.3))
+    assert r.verdict == "EXCEEDS" and r.exceedance_events >= 1 and r.runup_m_max > 0.3
+    assert all(abs(lv.mass_error) < 1e-13 for lv in r.levels)

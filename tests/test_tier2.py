@@ -173,11 +173,18 @@ def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path):
     td = s["tier_discrepancy"]
     assert td["omega_1_rad_s"]["exact_linear"] == pytest.approx(_omega1(), rel=1e-3)
     assert td["statement"]
+    # tier2.model both (the default): the shallow-water answer beside SPH, its history and its statement
+    sw = s["shallow_water"]
+    assert sw["verdict"] in ("PASS", "MARGINAL", "EXCEEDS") and sw["runup_max_m"]["left"] > 0 and len(sw["levels"]) == 2
+    assert td["wave_height_m"]["shallow_water_runup"] == pytest.approx(max(sw["runup_max_m"].values()))
+    assert td["shallow_water_statement"].startswith("shallow water")
+    assert (out / "shallow_water.csv").is_file()
     for f in ("probes.csv", "plan.json", "config.resolved.yaml", "runup.png", "snapshots.png", "checkpoint.npz", "reference.json",
               "section.json", "result.json", "report.html", "spectrum.png"):  # fmt: skip
         assert (out / f).is_file(), f
     html = (out / "report.html").read_text()  # one report for both tiers, with its provenance
     assert "Tier 2 (SPH under the record)" in html and "Tier 1 (linear)" in html and "config SHA-256" in html
+    assert "shallow water + linear short waves" in html
     assert json.loads((out / "result.json").read_text())["tier"] == 1
     assert s["timing"]["total_s"] > 0 and s["timing"]["estimate_s"] > 0
     assert len(list((out / "snapshots").glob("*.npz"))) >= 2

@@ -65,6 +65,8 @@ class Outcome:
     resolutions: str | None = None  # the particles per depth run, coarse to fine
     runup_m_by_side: dict | None = None  # {"left", "right"} [m]
     overflow_m3_per_m_by_side: dict | None = None  # {"left", "right"}
+    swe_runup_m: float | None = None  # the shallow-water model's peak run-up beside SPH (tier2.model: both)
+    swe_verdict: str | None = None
 
     @staticmethod
     def from_summary(job_id: str, d: dict, wall_time_s: float | None = None) -> "Outcome":
@@ -76,7 +78,9 @@ class Outcome:
                        runup_uncertainty_m=d.get("runup_uncertainty_m"), verdict_stable=None if d.get("verdict_stable") is None
                        else ("yes" if d["verdict_stable"] else "no"),
                        resolutions=" ".join(f"{v['particles_per_depth']:.3g}" for v in levels) or None,
-                       runup_m_by_side=dict(d["runup_max_m"]), overflow_m3_per_m_by_side=dict(d["overflow_volume_m3_per_m_by_side"]))  # fmt: skip
+                       runup_m_by_side=dict(d["runup_max_m"]), overflow_m3_per_m_by_side=dict(d["overflow_volume_m3_per_m_by_side"]),
+                       swe_runup_m=max(sw["runup_max_m"].values()) if (sw := d.get("shallow_water")) else None,
+                       swe_verdict=sw["verdict"] if sw else None)  # fmt: skip
 
     @staticmethod
     def failed(job: Job, error: BaseException, wall_time_s: float | None = None) -> "Outcome":
@@ -102,7 +106,9 @@ def pond_task(job: Job) -> Outcome:
                        time.perf_counter() - t0, r.timing.estimate_s, r.discrepancy.short(), r.discrepancy.governs,
                        runup_uncertainty_m=u.uncertainty_m, verdict_stable="yes" if u.verdict_stable else "no",
                        resolutions=" ".join(f"{v.particles_per_depth:.3g}" for v in u.levels), runup_m_by_side=dict(r.runup_max_m),
-                       overflow_m3_per_m_by_side=dict(r.overflow_m3_per_m_by_side))  # fmt: skip
+                       overflow_m3_per_m_by_side=dict(r.overflow_m3_per_m_by_side),
+                       swe_runup_m=None if r.shallow_water is None else r.shallow_water.runup_m_max,
+                       swe_verdict=None if r.shallow_water is None else r.shallow_water.verdict)  # fmt: skip
     except (ReservoirSloshError, OSError, ValueError, ArithmeticError, MemoryError) as e:
         return Outcome.failed(job, e, time.perf_counter() - t0)
 

@@ -18,7 +18,7 @@ from .store import Store
 
 #: the Tier 2 columns of results.csv, and the verdict that counts
 CSV_TIER2 = ("tier2_verdict", "runup_max_m", "runup_uncertainty_m", "tier2_verdict_stable", "tier2_resolutions", "overflow_m3_per_m", "overflow_m3",
-             "tier2_wall_time_s", "tier_discrepancy")  # fmt: skip
+             "tier2_wall_time_s", "tier_discrepancy", "swe_runup_m", "swe_verdict")  # fmt: skip
 
 
 def record_blocks(inv: Inventory, site: dict | None, settings: Settings):
@@ -107,7 +107,7 @@ def tier2_stage(inv, queue, records, record_errors, settings, o, out, store, cli
                   "overflow_m3_per_m": outcome.overflow_m3_per_m, "overflow_m3": outcome.overflow_m3, "tier2_wall_time_s": outcome.wall_time_s,
                   "tier2_estimate_s": outcome.estimate_s or job.estimate_s, "tier_discrepancy": outcome.tier_discrepancy,
                   "runup_uncertainty_m": outcome.runup_uncertainty_m, "tier2_verdict_stable": outcome.verdict_stable,
-                  "tier2_resolutions": outcome.resolutions}  # fmt: skip
+                  "tier2_resolutions": outcome.resolutions, "swe_runup_m": outcome.swe_runup_m, "swe_verdict": outcome.swe_verdict}  # fmt: skip
         store.write_tier2(job.id, str(inv.name[pos[job.id]]), job.row, job.config_hash, values, outcome.status, outcome.error or "")
         rows[job.id]["status"] = outcome.status if outcome.status == "complete" else f"failed: {outcome.error}"
         stage.runs += 1

@@ -98,6 +98,11 @@ def render_summary(s, out: Path) -> None:
     con.print(f"peak height (m): Tier 1 spectral {d.height_tier1_spectral:.3f}, Tier 1 linear history {d.height_tier1_linear_history:.3f}, "
               f"SPH {d.height_sph_runup:.3f}")  # fmt: skip
     con.print(f"tier discrepancy: {d.statement}")
+    w = s.shallow_water
+    if w is not None:
+        con.print(f"shallow water (long waves, kh < {w.cutoff_kh:g}) + linear modes (short): run-up left {w.runup_max_m['left']:.3f} / right "
+                  f"{w.runup_max_m['right']:.3f} m +- {w.uncertainty_m:.3f}, {w.verdict}, {w.wall_time_s:.1f} s")  # fmt: skip
+        con.print(f"model discrepancy: {d.swe_statement}")
     u = s.uncertainty
     if u is not None:
         lv = u.levels

@@ -27,7 +27,7 @@ CAPTIONS = {
     "spectrum.png": "The site's pseudo-spectral acceleration at the sloshing damping, with the modes' periods.",
     "section.png": "The linear wave envelope (SRSS of the modes) over the section, against the crests.",
     "time_history.png": "Linear shoreline elevations under the record (the modes summed in time), with the freeboard.",
-    "runup.png": "Tier 2: run-up on each bank against the freeboard, with Tier 1's linear modal history.",
+    "runup.png": "Tier 2: run-up on each bank against the freeboard, with Tier 1's linear modal history (and the shallow-water model's, beside SPH).",
     "snapshots.png": "Tier 2: the section at the peak run-up on each bank.",
     "spectra.png": "Every record's spectrum, their combination by the suite's rule.",
 }
@@ -254,12 +254,15 @@ def _tier2_html(s, figs: dict) -> str:
                 ["crest exceeded", "time [s]", "peak above the crest [m]"]) if s.exceedance_events else "<p>No crest exceedance.</p>"  # fmt: skip
     d = s.discrepancy
     ws = "n/a" if d.omega_sph is None else f"{d.omega_sph:.4f}"
+    w = s.shallow_water
+    swe_cols = ([""], [f"{d.height_swe_runup:.3f} ± {d.swe_uncertainty_m:.3f}"], ["shallow water + linear short waves"]) if w is not None else ([], [], [])
     disc = _table(
         [
-            ("first-mode frequency omega_1 [rad/s]", f"{d.omega_equivalent_tank:.4f}", "", f"{d.omega_exact_linear:.4f}", ws),
-            ("peak height at the shoreline [m]", "", f"{d.height_tier1_spectral:.3f}", f"{d.height_tier1_linear_history:.3f}", f"{d.height_sph_runup:.3f}"),
+            ("first-mode frequency omega_1 [rad/s]", f"{d.omega_equivalent_tank:.4f}", "", f"{d.omega_exact_linear:.4f}", *swe_cols[0], ws),
+            ("peak height at the shoreline [m]", "", f"{d.height_tier1_spectral:.3f}", f"{d.height_tier1_linear_history:.3f}", *swe_cols[1],
+             f"{d.height_sph_runup:.3f} ± {d.uncertainty_m:.3f}"),
         ],
-        ["", "equivalent tank (Ono et al. 2008)", "Tier 1: exact modes, spectrum", "exact modes, linear time history", "SPH (run-up gauge)"],
+        ["", "equivalent tank (Ono et al. 2008)", "Tier 1: exact modes, spectrum", "exact modes, linear time history", *swe_cols[2], "SPH (run-up gauge)"],
     )  # fmt: skip
     p = s.plan
     plan = _table(
@@ -281,13 +284,16 @@ def _tier2_html(s, figs: dict) -> str:
     flags = cd.credibility_flags(s)
     flag_html = "".join(f"<p class='flag'>Read with care: {e(f)}.</p>" for f in flags)
     statement = e(d.statement) if not flags else f"With the cautions above: {e(d.statement)}"
+    swe_html = "" if w is None else (f"<p>The shallow-water model (docs/swe.md: the long waves, kh &lt; {w.cutoff_kh:g}, i.e. periods over "
+                                     f"{w.cutoff_period_s:.1f} s, nonlinear; the shorter ones by the exact linear modes; {w.wall_time_s:.1f} s): "
+                                     f"verdict {e(w.verdict)}; {e(d.swe_statement)}.</p>")  # fmt: skip
     return f"""<h2>Tier 2 (SPH under the record)</h2>
 <p class="verdict" style="color:{colour}">{e(s.verdict)} &mdash; run-up utilisation {s.utilisation:.2f}</p>
 <p>Overflow {s.overflow_m3_per_m:.4g} m3 per metre of embankment{'' if v3 is None else f', {v3:.4g} m3 in total'};
 maximum density variation {100 * s.max_density_variation:.2f} %; mass balance error {s.mass_balance['relative_error']:.1e}.</p>
 {ru}{ev}{unc}
 <h3>Credibility of the run</h3>{cd.facts_html(cd.credibility_facts(s))}{flag_html}
-<h3>How far the tiers disagree, and why</h3>{disc}<p>{statement}</p>
+<h3>How far the tiers disagree, and why</h3>{disc}<p>{statement}</p>{swe_html}
 <h3>Plan (docs/tier2.md)</h3>{plan}
 <h3>Warnings</h3><ul>{warn}</ul>
 <h3>Figures</h3>{_figures(figs)}"""

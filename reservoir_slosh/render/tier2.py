@@ -15,7 +15,8 @@ def _snapshots(out: Path) -> list[Path]:
 
 
 def plot_runup(result, path: Path) -> None:
-    """Run-up on both banks with the freeboard line and Tier 1's linear time history."""
+    """Run-up on both banks with the freeboard line, Tier 1's linear time history and, beside SPH,
+    the shallow-water model's (``tier2.model: both``)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -27,6 +28,9 @@ def plot_runup(result, path: Path) -> None:
     for ax, side, lin_eta in ((axes[0], "left", lin.eta_left_m), (axes[1], "right", lin.eta_right_m)):
         ax.plot(rows[:, PR.col("time_s")], rows[:, PR.col(f"runup_{side}_m")], color="C0", lw=1.2, label="SPH run-up (vertical)")
         ax.plot(lin.time_s, lin_eta, color="C1", lw=1.0, ls="--", label="Tier 1 linear modal history")
+        if result.shallow_water is not None:
+            w = result.shallow_water
+            ax.plot(w.time_s, w.runup_m[:, 0 if side == "left" else 1], color="C2", lw=0.9, alpha=0.85, label="shallow water + linear short waves")
         ax.axhline(fb[side], color="C3", lw=1.2, label=f"freeboard {fb[side]:.2f} m")
         ax.axvline(result.plan.record_duration_s, color="0.6", lw=0.8, ls=":")
         for e in result.exceedance_events:

@@ -46,6 +46,7 @@ class Params(NamedTuple):
     edge_left: int  # the face index (0..n) whose mass flux is the left overflow
     edge_right: int
     manning: float  # Manning's n [s/m^(1/3)] (0: frictionless)
+    linear_drag: float  # c [1/s] of a linear drag -c q on the discharge (0: none; 2 zeta omega gives a mode of omega the damping ratio zeta)
 
 
 @nb.njit(cache=True, inline="always")
@@ -212,6 +213,9 @@ def advance(h, q, z, t, t_end, prm, ag_tab, av_tab, dt_tab, out_flux):
                 if h[i] > prm.h_dry:  # implicit: q / (1 + dt g n^2 |u| / h^(4/3))
                     uu = abs(q[i] / h[i])
                     q[i] = q[i] / (1.0 + dt * g * prm.manning * prm.manning * uu / h[i] ** (4.0 / 3.0))
+        if prm.linear_drag > 0.0:
+            for i in range(n):  # implicit: q / (1 + dt c)
+                q[i] = q[i] / (1.0 + dt * prm.linear_drag)
         out_flux[0] -= 0.5 * dt * (fm[prm.edge_left] + fm1[prm.edge_left])
         out_flux[1] += 0.5 * dt * (fm[prm.edge_right] + fm1[prm.edge_right])
         t += dt

@@ -164,14 +164,16 @@ def probes(grid: Grid, h: np.ndarray, stations_x) -> tuple:
 
 
 def run(grid: Grid, acc: np.ndarray, dt_acc: float, duration_s: float, output_interval_s: float, stations_x=(), vertical=None,
-        g: float = 9.81, cfl: float = 0.45, manning: float = 0.0, h0=None, q0=None) -> SWERun:  # fmt: skip
+        g: float = 9.81, cfl: float = 0.45, manning: float = 0.0, h0=None, q0=None, linear_drag: float = 0.0) -> SWERun:  # fmt: skip
     """The section under the horizontal ground acceleration ``acc`` [m/s^2] (sampled every ``dt_acc``
     [s]; ``vertical`` the same for the vertical one) for ``duration_s``, probed every
-    ``output_interval_s``; from still water unless ``h0`` / ``q0`` (depth, discharge per cell) are given."""
+    ``output_interval_s``; from still water unless ``h0`` / ``q0`` (depth, discharge per cell) are
+    given. ``manning``: Manning's n [s/m^(1/3)]; ``linear_drag``: c [1/s] of a drag ``-c q`` (a mode
+    of angular frequency omega gets the damping ratio c / (2 omega))."""
     from . import kernels as K
 
     prm = K.Params(dx=grid.dx, g=g, cfl=cfl, h_dry=H_DRY * grid.depth, left=grid.left, right=grid.right, edge_left=grid.edge_left,
-                   edge_right=grid.edge_right, manning=manning)  # fmt: skip
+                   edge_right=grid.edge_right, manning=manning, linear_drag=linear_drag)  # fmt: skip
     h = grid.still() if h0 is None else np.asarray(h0, float).copy()
     q = np.zeros(grid.n) if q0 is None else np.asarray(q0, float).copy()
     ag = np.ascontiguousarray(acc, float)

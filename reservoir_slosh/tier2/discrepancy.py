@@ -21,6 +21,13 @@ no cause: the statement says the tiers agree within it.
 
 ``governs`` is ``tier2`` when SPH is higher than linear by more than 15 % or water overtopped;
 ``tier1`` when they agree or SPH is lower (Tier 1 is then the conservative answer).
+
+With the shallow-water model beside SPH (``tier2.model: both``, :func:`with_shallow_water`) a
+third height joins the linear one and SPH's, and a second statement compares the two nonlinear
+models: agreement within their combined numerical uncertainty or within 15 % (the verdict does not
+hang on the model), otherwise the physics one has and the other lacks: the first mode beyond the
+long-wave limit, steep banks (vertical accelerations the shallow-water equations neglect), bores
+(breaking, which SPH dissipates and the shallow-water model carries as shocks), overtopping.
 """
 
 from __future__ import annotations
@@ -47,6 +54,9 @@ class Discrepancy:
     reasons: tuple[str, ...]
     statement: str
     uncertainty_m: float = 0.0  # Tier 2's run-up uncertainty the statement allowed for
+    height_swe_runup: float | None = None  # the shallow-water model's run-up [m] (tier2.model: both)
+    swe_uncertainty_m: float | None = None
+    swe_statement: str = ""  # how the shallow-water model and SPH compare, and why
 
     @property
     def height_ratio_sph_to_linear(self) -> float | None:
@@ -66,12 +76,14 @@ class Discrepancy:
             "omega_ratio_sph_to_exact": (ws / wx) if ws else None,
             "omega_ratio_equivalent_to_exact": (we / wx) if we else None,
             "wave_height_m": {"tier1_spectral": self.height_tier1_spectral, "tier1_linear_time_history": hl, "sph_runup": self.height_sph_runup,
-                              "sph_runup_uncertainty": self.uncertainty_m},
+                              "sph_runup_uncertainty": self.uncertainty_m, "shallow_water_runup": self.height_swe_runup,
+                              "shallow_water_runup_uncertainty": self.swe_uncertainty_m},
             "height_ratio_sph_to_linear": self.height_ratio_sph_to_linear,
             "height_ratio_spectral_to_linear": self.height_tier1_spectral / hl if hl > 0 else None,
             "governs": self.governs,
             "reasons": list(self.reasons),
             "statement": self.statement,
+            "shallow_water_statement": self.swe_statement or None,
         }
 
 
@@ -132,3 +144,42 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
         governs = "tier2"
         statement = "Tier 2 governs: " + ("; ".join(reasons) if reasons else "the tiers differ by more than 15 %")
     return Discrepancy(w_eq, w_exact, omega_sph, h_spec, h_lin, h_sph, governs, tuple(reasons), statement, uncertainty_m)
+
+
+STEEP_BANK_THETA_DEG = 45.0  # a bank steeper than this (theta from the vertical below it): vertical accelerations matter at the shore
+
+
+def with_shallow_water(d: Discrepancy, swe, section) -> Discrepancy:
+    """``d`` with the shallow-water model's run-up (a :class:`~reservoir_slosh.swe.hybrid.ShallowWaterResult`)
+    as a third height and the statement comparing it with SPH's (module docstring)."""
+    import dataclasses
+    import math
+
+    h_sph, h_swe = d.height_sph_runup, swe.runup_m_max
+    u = math.hypot(d.uncertainty_m, swe.uncertainty_m)
+    r = h_swe / h_sph if h_sph > 0 else None
+    head = f"shallow water {h_swe:.3f} +- {swe.uncertainty_m:.3f} m against SPH {h_sph:.3f} +- {d.uncertainty_m:.3f} m"
+    if abs(h_swe - h_sph) <= u:
+        text = f"{head}: the two nonlinear models agree within their combined numerical uncertainty; the verdict does not hang on the model"
+    elif r is not None and abs(r - 1) <= AGREE:
+        text = f"{head} ({r:.2f} x): the two nonlinear models agree within {100 * AGREE:.0f} %; the verdict does not hang on the model"
+    else:
+        why = []
+        if swe.first_mode_kh > swe.cutoff_kh:
+            why.append(f"the first mode (kh = {swe.first_mode_kh:.2f}) is beyond the long-wave limit (kh = {swe.cutoff_kh:g}), "
+                       "where the shallow-water model adds nothing to the linear history")  # fmt: skip
+        steep = [s for s in ("left", "right") if section.shore_theta_deg(s) < STEEP_BANK_THETA_DEG]
+        if steep:
+            why.append(f"steep bank{'s' if len(steep) > 1 else ''} ({', '.join(steep)}): the vertical acceleration at the shore, which the "
+                       "shallow-water equations neglect")  # fmt: skip
+        if d.height_sph_runup > 0 and (swe.overflow_m3_per_m > 0 or d.reasons and any(x.startswith("overtopping") for x in d.reasons)):
+            why.append("overtopping: the shallow-water overflow is the long waves' only")
+        lw, ll = max(swe.long_wave_swe_peak_m.values()), max(swe.long_wave_linear_peak_m.values())
+        if ll > 0 and lw > (1 + AGREE) * ll and r is not None and r > 1:
+            why.append(f"bores: the long waves steepen ({lw / ll:.2f} x their linear height in the shallow-water run); SPH dissipates "
+                       "breaking fronts, the shallow-water model carries them as shocks up the bank")  # fmt: skip
+        if not why:
+            why.append("no named cause (dispersion of the long waves or the short-long wave interaction the split leaves out)")
+        side = "higher" if (r or 0) > 1 else "lower"
+        text = f"{head} ({r:.2f} x, shallow water {side}): " + "; ".join(why)
+    return dataclasses.replace(d, height_swe_runup=h_swe, swe_uncertainty_m=swe.uncertainty_m, swe_statement=text)

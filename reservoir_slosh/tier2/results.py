@@ -69,6 +69,7 @@ class Tier2Result:
     uncertainty: Uncertainty | None = None  # the answer's numerical uncertainty over its resolutions
     folder: str = "."  # the run folder of this result, relative to the answer's (tier2.resolution)
     max_density_variation_time_s: float | None = None  # when the largest density variation occurred [s of simulated time]
+    shallow_water: object | None = None  # the shallow-water model's answer beside SPH (swe.hybrid.ShallowWaterResult; tier2.model: both)
 
     @property
     def freeboard_m(self) -> dict:
@@ -123,6 +124,7 @@ class Tier2Result:
                       "utilisation": t1.check.utilisation},  # fmt: skip
             "warnings": list(self.warnings),
             "tier_discrepancy": self.discrepancy.to_json(),
+            "shallow_water": None if self.shallow_water is None else self.shallow_water.to_json(),
         }
         if self.provenance is not None:
             d["provenance"] = self.provenance.to_json()

@@ -1,0 +1,94 @@
+"""Benchmark: where the shallow-water model agrees with SPH (issue 23's validity map).
+
+    python benchmarks/swe_vs_sph.py [--ppd 16] [--ponds r05_s2.5,...] [--scale-g 0.4] [--workers 2] [--json]
+
+Ponds 4 m deep with depth / surface width 0.03-0.3 and banks 1:2.5, 1:1 or vertical, freeboard
+2 m (run-up, not overflow, is compared), under the 60 s strong-motion window of the Mexico City
+SCT 1985 EW record (long-period content, ``configs/records``) scaled to ``--scale-g``. Each pond
+runs ``assess --tier 2``'s code path (``api.run_tier2``) with ``tier2.model: both`` at a fixed
+SPH resolution (``--ppd`` particles per depth, one thread per run, ``--workers`` runs at once).
+Per pond it prints the peak run-up of SPH, of the shallow-water model (with its two-grid
+uncertainty) and of Tier 1's linear history, the ratio shallow water / SPH, the first mode's kh
+and the wall times of both models (their ratio measured in the same run); ``/proc/loadavg`` beside
+every row.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import tempfile
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(ROOT))
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+
+from _load import loadavg  # noqa: E402
+
+DEPTH = 4.0
+RATIOS = {"r03": 0.03, "r05": 0.05, "r10": 0.1, "r20": 0.2, "r30": 0.3}
+SLOPES = {"s2.5": "1:2.5", "s1": "1:1", "sv": 0.0}
+DEFAULT = ["r03_s2.5", "r05_s2.5", "r10_s2.5", "r20_s2.5", "r30_s2.5", "r05_s1", "r10_s1", "r20_s1", "r05_sv", "r10_sv", "r20_sv"]
+RECORD = {"file": str(ROOT / "configs" / "records" / "mexico1985_SCT_t_NS_EW_V_g.txt"), "format": "columns", "units": "g", "time_column": 0,
+          "column": 2, "window_s": [25.0, 85.0], "baseline": 1}  # fmt: skip
+
+
+def reservoir(pond: str) -> dict:
+    r, s = pond.split("_")
+    return {"surface_width": DEPTH / RATIOS[r], "depth": DEPTH, "slope": SLOPES[s], "freeboard": 2.0, "crest_width": 3.0, "length": 100.0}
+
+
+def run(pond: str, ppd: float, scale_g: float) -> dict:
+    import yaml
+
+    from reservoir_slosh import api, config
+
+    with tempfile.TemporaryDirectory() as tmp:
+        cfg_path = Path(tmp) / f"{pond}.yaml"
+        cfg_path.write_text(yaml.safe_dump({"name": pond, "reservoir": reservoir(pond), "ground_motion": {"record": dict(RECORD, scale_to_pga_g=scale_g)},
+                                            "analysis": {"modes": 3, "damping": 0.005},
+                                            "tier2": {"model": "both", "resolution": "fixed", "particles_per_depth": ppd, "max_particles_per_depth": 400,
+                                                      "overflow_zone": "none", "threads": 1, "checkpoint_interval_s": 1e6}}))  # fmt: skip
+        cfg, base = config.load(cfg_path)
+        t0 = time.perf_counter()
+        s = api.run_tier2(cfg, base, Path(tmp) / "run")
+        wall = time.perf_counter() - t0
+    w, d = s.shallow_water, s.discrepancy
+    sph = max(s.runup_max_m.values())
+    return {"pond": pond, "depth_over_width": RATIOS[pond.split("_")[0]], "slope": SLOPES[pond.split("_")[1]], "ppd": ppd, "scale_g": scale_g,
+            "sph_runup_m": {k: round(v, 4) for k, v in s.runup_max_m.items()}, "swe_runup_m": {k: round(v, 4) for k, v in w.runup_max_m.items()},
+            "swe_uncertainty_m": round(w.uncertainty_m, 4), "linear_m": {k: round(v, 4) for k, v in w.linear_peak_m.items()},
+            "swe_over_sph": round(w.runup_m_max / sph, 4) if sph > 0 else None, "linear_over_sph": round(d.height_tier1_linear_history / sph, 4),
+            "first_mode_kh": round(w.first_mode_kh, 3), "sph_damping": s.first_mode.damping_ratio, "sph_density_variation": s.max_density_variation,
+            "sph_wall_s": round(s.timing.total_s, 2), "swe_wall_s": round(w.wall_time_s, 3), "run_wall_s": round(wall, 1),
+            "sph_over_swe_time": round(s.timing.total_s / w.wall_time_s, 1), "statement": d.swe_statement, "load": loadavg()}  # fmt: skip
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--ppd", type=float, default=16.0)
+    ap.add_argument("--ponds", default=",".join(DEFAULT))
+    ap.add_argument("--scale-g", type=float, default=0.4)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args()
+    ponds = a.ponds.split(",")
+    rows = []
+    with ProcessPoolExecutor(a.workers) as ex:
+        for r in ex.map(run, ponds, [a.ppd] * len(ponds), [a.scale_g] * len(ponds)):
+            rows.append(r)
+            if a.json:
+                print(json.dumps(r), flush=True)
+            else:
+                print(f"{r['pond']:9s} h/W {r['depth_over_width']:.2f} kh1 {r['first_mode_kh']:.2f}  SPH {r['sph_runup_m']['left']:.3f}/{r['sph_runup_m']['right']:.3f}"
+                      f"  SWE {r['swe_runup_m']['left']:.3f}/{r['swe_runup_m']['right']:.3f} +- {r['swe_uncertainty_m']:.3f}"
+                      f"  linear {r['linear_m']['left']:.3f}/{r['linear_m']['right']:.3f}  SWE/SPH {r['swe_over_sph']:.3f}  linear/SPH "
+                      f"{r['linear_over_sph']:.3f}  time SPH {r['sph_wall_s']:.1f} s SWE {r['swe_wall_s']:.2f} s  load {r['load']}", flush=True)  # fmt: skip
+
+
+if __name__ == "__main__":
+    main()
