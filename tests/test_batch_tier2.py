@@ -107,7 +107,7 @@ def test_dask_local_cluster_gives_the_same_rows(local, tmp_path):
     assert a.keys() == b.keys() and s["tier2_complete"] == 2
     ran = {k for k, r in b.items() if r["tier2_verdict"]}
     assert len(ran) == 2
-    tier1 = [c for c in next(iter(a.values())) if c != "tier" and not c.startswith(("tier2", "runup", "overflow", "tier_", "final"))]
+    tier1 = [c for c in next(iter(a.values())) if c != "tier" and not c.startswith(("tier2", "runup", "overflow", "tier_", "final", "swe_"))]
     for k in a:
         for c in (a[k] if k in ran else tier1):
             x, y = a[k][c], b[k][c]

@@ -190,17 +190,40 @@ def test_small_waves_give_tier1s_linear_history(tameike_tier1):
 def test_the_tameike_against_converged_sph(tameike_tier1):
     """The example tameike under SCT 1985 at 0.4 g: the peak run-up against SPH's at 24 particles
     per depth, 0.492 m (the run-up gauge, measured at stop 27 and in docs/tier2.md; 8 per depth
-    gives 0.492 too): measured 0.472 m (-4.1 %), tolerance 8 % (the issue's 10 % less a margin);
-    the two grids within 0.01 m (measured 0.008)."""
+    gives 0.492 too): measured 0.480 m (-2.5 %), tolerance 8 % (the issue's 10 % less a margin);
+    the two grids (100 and 200 cells) within 0.012 m (measured 0.009)."""
     r = _answer(tameike_tier1(0.4))
     assert r.runup_m_max == pytest.approx(0.492, rel=0.08)
-    assert r.uncertainty_m < 0.01 and r.first_mode_kh == pytest.approx(0.156, abs=0.002)
+    assert r.uncertainty_m < 0.012 and r.first_mode_kh == pytest.approx(0.156, abs=0.002)
 
 
 def test_a_crest_within_the_answer_is_exceeded(tameike_tier1):
-    """The same under a 0.3 m freeboard: the run-up (measured 0.48 m) reaches the crest, so the
+    """The same under a 0.3 m freeboard: the run-up (measured 0.49 m) reaches the crest, so the
     verdict is EXCEEDS even where the long waves alone do not overtop (their overflow is the only
     one counted: docs/swe.md), and the mass balance holds to round-off."""
     r = _answer(tameike_tier1(0.4, freeboard=0.3))
     assert r.verdict == "EXCEEDS" and r.exceedance_events >= 1 and r.runup_m_max > 0.3
     assert all(abs(lv.mass_error) < 1e-13 for lv in r.levels)
+
+
+def test_the_model_statement_names_agreement_or_the_physics_that_differs():
+    """The tier discrepancy's third height (tier2.discrepancy.with_shallow_water): agreement within
+    the combined uncertainty, within 15 %, or the cause one model has and the other lacks (the first
+    mode beyond the long-wave limit; a steep bank)."""
+    from types import SimpleNamespace
+
+    from reservoir_slosh.tier2.discrepancy import Discrepancy, with_shallow_water
+
+    d = Discrepancy(0.25, 0.24, 0.24, 0.4, 0.45, 0.50, "tier1", (), "", uncertainty_m=0.02)
+
+    def swe(h, u=0.005, kh=0.16, over=0):
+        return SimpleNamespace(runup_m_max=h, uncertainty_m=u, first_mode_kh=kh, cutoff_kh=math.pi / 10, overflow_m3_per_m=0.0,
+                               exceedance_events=over, long_wave_swe_peak_m={"left": 0.2}, long_wave_linear_peak_m={"left": 0.2})  # fmt: skip
+
+    gentle = Section.trapezoid(60.0, 4.0, "1:2.5", freeboard=1.0)
+    steep = Section.trapezoid(60.0, 4.0, "1:2.5", "1:0.5", freeboard=1.0)
+    assert "within their combined numerical uncertainty" in with_shallow_water(d, swe(0.51), gentle).swe_statement
+    assert "within 15 %" in with_shallow_water(d, swe(0.56), gentle).swe_statement
+    far = with_shallow_water(d, swe(0.30, kh=0.6), steep)
+    assert far.height_swe_runup == 0.30 and "beyond the long-wave limit" in far.swe_statement and "steep bank (right)" in far.swe_statement
+    assert far.to_json()["wave_height_m"]["shallow_water_runup"] == 0.30

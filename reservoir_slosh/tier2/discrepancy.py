@@ -172,8 +172,8 @@ def with_shallow_water(d: Discrepancy, swe, section) -> Discrepancy:
         if steep:
             why.append(f"steep bank{'s' if len(steep) > 1 else ''} ({', '.join(steep)}): the vertical acceleration at the shore, which the "
                        "shallow-water equations neglect")  # fmt: skip
-        if d.height_sph_runup > 0 and (swe.overflow_m3_per_m > 0 or d.reasons and any(x.startswith("overtopping") for x in d.reasons)):
-            why.append("overtopping: the shallow-water overflow is the long waves' only")
+        if swe.exceedance_events > 0 or any(x.startswith("overtopping") for x in d.reasons):
+            why.append("overtopping: above the crest the run-up is truncated differently, and the shallow-water overflow is the long waves' only")
         lw, ll = max(swe.long_wave_swe_peak_m.values()), max(swe.long_wave_linear_peak_m.values())
         if ll > 0 and lw > (1 + AGREE) * ll and r is not None and r > 1:
             why.append(f"bores: the long waves steepen ({lw / ll:.2f} x their linear height in the shallow-water run); SPH dissipates "
