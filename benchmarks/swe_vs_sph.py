@@ -1,6 +1,7 @@
 """Benchmark: where the shallow-water model agrees with SPH (issue 23's validity map).
 
     python benchmarks/swe_vs_sph.py [--ppd 16] [--ponds r05_s2.5,...] [--scale-g 0.4] [--workers 2] [--json]
+                                    [--sph-from RUNS.jsonl]
 
 Ponds 4 m deep with depth / surface width 0.03-0.3 and banks 1:2.5, 1:1 or vertical, freeboard
 2 m (run-up, not overflow, is compared), under the 60 s strong-motion window of the Mexico City
@@ -10,7 +11,9 @@ SPH resolution (``--ppd`` particles per depth, one thread per run, ``--workers``
 Per pond it prints the peak run-up of SPH, of the shallow-water model (with its two-grid
 uncertainty) and of Tier 1's linear history, the ratio shallow water / SPH, the first mode's kh
 and the wall times of both models (their ratio measured in the same run); ``/proc/loadavg`` beside
-every row.
+every row. ``--sph-from`` takes the SPH side from an earlier run's ``--json`` lines (same ponds,
+resolution and scale) and computes only Tier 1 and the shallow-water side again: the SPH runs are
+the expensive part, and they do not depend on the shallow-water model or on Tier 1's mode count.
 """
 
 from __future__ import annotations
@@ -30,9 +33,9 @@ sys.path.insert(0, str(Path(__file__).resolve().parent))
 from _load import loadavg  # noqa: E402
 
 DEPTH = 4.0
-RATIOS = {"r03": 0.03, "r05": 0.05, "r10": 0.1, "r20": 0.2, "r30": 0.3}
+RATIOS = {"r03": 0.03, "r05": 0.05, "r10": 0.1, "r15": 0.15, "r20": 0.2, "r30": 0.3}
 SLOPES = {"s2.5": "1:2.5", "s1": "1:1", "sv": 0.0}
-DEFAULT = ["r03_s2.5", "r05_s2.5", "r10_s2.5", "r20_s2.5", "r30_s2.5", "r05_s1", "r10_s1", "r20_s1", "r05_sv", "r10_sv", "r20_sv"]
+DEFAULT = ["r03_s2.5", "r05_s2.5", "r10_s2.5", "r15_s2.5", "r05_s1", "r10_s1", "r20_s1", "r05_sv", "r10_sv", "r20_sv", "r30_sv"]
 RECORD = {"file": str(ROOT / "configs" / "records" / "mexico1985_SCT_t_NS_EW_V_g.txt"), "format": "columns", "units": "g", "time_column": 0,
           "column": 2, "window_s": [25.0, 85.0], "baseline": 1}  # fmt: skip
 
@@ -40,6 +43,35 @@ RECORD = {"file": str(ROOT / "configs" / "records" / "mexico1985_SCT_t_NS_EW_V_g
 def reservoir(pond: str) -> dict:
     r, s = pond.split("_")
     return {"surface_width": DEPTH / RATIOS[r], "depth": DEPTH, "slope": SLOPES[s], "freeboard": 2.0, "crest_width": 3.0, "length": 100.0}
+
+
+def swe_only(pond: str, scale_g: float, sph: dict) -> dict:
+    """The shallow-water side of a pond again beside a stored SPH row (``--sph-from``)."""
+    import math
+
+    import yaml
+
+    from reservoir_slosh import api, config
+    from reservoir_slosh.swe import hybrid
+    from reservoir_slosh.tier2.run import linear_modes
+
+    with tempfile.TemporaryDirectory() as tmp:
+        cfg_path = Path(tmp) / f"{pond}.yaml"
+        cfg_path.write_text(yaml.safe_dump({"name": pond, "reservoir": reservoir(pond), "ground_motion": {"record": dict(RECORD, scale_to_pga_g=scale_g)},
+                                            "analysis": {"modes": 3, "damping": 0.005}}))  # fmt: skip
+        cfg, base = config.load(cfg_path)
+        t1 = api.assess(cfg, base)
+    tail = 2.0 * 2 * math.pi / float(t1.modal.omega_rad_s[0])
+    t0 = time.perf_counter()
+    w = hybrid.assess(t1.section, linear_modes(t1), t1.record, tail, crest_width_m=3.0)
+    wall = time.perf_counter() - t0
+    top = max(sph["sph_runup_m"].values())
+    lin = max(w.linear_peak_m.values())
+    return dict(sph, swe_runup_m={k: round(v, 4) for k, v in w.runup_max_m.items()}, swe_uncertainty_m=round(w.uncertainty_m, 4),
+                linear_m={k: round(v, 4) for k, v in w.linear_peak_m.items()}, swe_over_sph=round(w.runup_m_max / top, 4) if top > 0 else None,
+                linear_over_sph=round(lin / top, 4) if top > 0 else None, first_mode_kh=round(w.first_mode_kh, 3), swe_wall_s=round(wall, 3),
+                linear_modes=len(linear_modes(t1).modes), sph_over_swe_time=round(sph["sph_wall_s"] / wall, 1), statement=None, load=loadavg(),
+                sph_load=sph.get("load"))  # fmt: skip
 
 
 def run(pond: str, ppd: float, scale_g: float) -> dict:
@@ -75,19 +107,31 @@ def main() -> None:
     ap.add_argument("--scale-g", type=float, default=0.4)
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--json", action="store_true")
+    ap.add_argument("--sph-from", help="reuse the SPH side of these --json lines; compute Tier 1 and the shallow-water side again")
     a = ap.parse_args()
     ponds = a.ponds.split(",")
-    rows = []
-    with ProcessPoolExecutor(a.workers) as ex:
-        for r in ex.map(run, ponds, [a.ppd] * len(ponds), [a.scale_g] * len(ponds)):
-            rows.append(r)
-            if a.json:
-                print(json.dumps(r), flush=True)
-            else:
-                print(f"{r['pond']:9s} h/W {r['depth_over_width']:.2f} kh1 {r['first_mode_kh']:.2f}  SPH {r['sph_runup_m']['left']:.3f}/{r['sph_runup_m']['right']:.3f}"
-                      f"  SWE {r['swe_runup_m']['left']:.3f}/{r['swe_runup_m']['right']:.3f} +- {r['swe_uncertainty_m']:.3f}"
-                      f"  linear {r['linear_m']['left']:.3f}/{r['linear_m']['right']:.3f}  SWE/SPH {r['swe_over_sph']:.3f}  linear/SPH "
-                      f"{r['linear_over_sph']:.3f}  time SPH {r['sph_wall_s']:.1f} s SWE {r['swe_wall_s']:.2f} s  load {r['load']}", flush=True)  # fmt: skip
+
+    def results():
+        if a.sph_from:
+            stored = {}
+            for line in Path(a.sph_from).read_text().splitlines():
+                if line.startswith("{") and "sph_runup_m" in line:
+                    d = json.loads(line)
+                    if d["ppd"] == a.ppd and d["scale_g"] == a.scale_g:
+                        stored[d["pond"]] = d
+            yield from (swe_only(p, a.scale_g, stored[p]) for p in ponds if p in stored)
+        else:
+            with ProcessPoolExecutor(a.workers) as ex:
+                yield from ex.map(run, ponds, [a.ppd] * len(ponds), [a.scale_g] * len(ponds))
+
+    for r in results():
+        if a.json:
+            print(json.dumps(r), flush=True)
+        else:
+            print(f"{r['pond']:9s} h/W {r['depth_over_width']:.2f} kh1 {r['first_mode_kh']:.2f}  SPH {r['sph_runup_m']['left']:.3f}/{r['sph_runup_m']['right']:.3f}"
+                  f"  SWE {r['swe_runup_m']['left']:.3f}/{r['swe_runup_m']['right']:.3f} +- {r['swe_uncertainty_m']:.3f}"
+                  f"  linear {r['linear_m']['left']:.3f}/{r['linear_m']['right']:.3f}  SWE/SPH {r['swe_over_sph']:.3f}  linear/SPH "
+                  f"{r['linear_over_sph']:.3f}  time SPH {r['sph_wall_s']:.1f} s SWE {r['swe_wall_s']:.2f} s  load {r['load']}", flush=True)  # fmt: skip
 
 
 if __name__ == "__main__":

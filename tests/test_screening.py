@@ -288,7 +288,9 @@ def test_every_row_of_a_shipped_inventory_equals_assess_of_that_pond(name, tmp_p
         assert float(r["utilisation"]) == pytest.approx(a.check.utilisation, rel=5e-5), r["id"]
         assert r["verdict"] == a.verdict, r["id"]
         for w in a.warnings:
-            if not w.startswith("equivalent-tank formula"):  # its error is the table's against exact FE's: the same to 0.1 %
+            # the equivalent tank's error is the table's against exact FE's (the same to 0.1 %); the modal truncation check solves
+            # the exact modes again with 10, which the screen's table of 3 modes does not (docs/tier1.md "Modal truncation")
+            if not w.startswith(("equivalent-tank formula", "modal truncation")):
                 assert w in r["warnings"], (r["id"], w)
 
 

@@ -20,7 +20,7 @@ from ..motion.site import SpectralDemand
 from ..provenance import Provenance
 from ..rom import response as resp
 from ..rom.modes import ModalResult, natural_modes
-from . import checks
+from . import checks, truncation
 from .codes import code_formulas
 from .results import FreeboardCheck, MethodComparison, ModeResponse, Tier1Result, Tier1Settings
 
@@ -50,6 +50,9 @@ def assess(section: Section, demand: SpectralDemand, settings: Tier1Settings = T
         warnings += checks.record_usability(demand.record, modal.modes[0].period_s)
         tail = TAIL_PERIODS * modal.modes[0].period_s if settings.tail_s is None else settings.tail_s
         th = resp.modal_time_history(modal, demand.record.padded(tail).acc, demand.record.dt, settings.damping, settings.g)
+    trunc = truncation.measure(section, modal, demand, settings, heights.max_m, th, tail) if method == "exact" else None
+    if trunc is not None and trunc.warning():
+        warnings.append(trunc.warning())
     reasons = checks.tier2_reasons(check.verdict, nl, responses, demand.record is not None)
     mode1 = max(responses[0].wave_height_left_m, responses[0].wave_height_right_m)
     formulas = code_formulas(section, lambda T: float(demand.psa(np.array([T]))[0][0]), heights.max_m, mode1, settings.g)
@@ -57,7 +60,7 @@ def assess(section: Section, demand: SpectralDemand, settings: Tier1Settings = T
         name=name, section=section, modal=modal, demand=demand, settings=settings, mode_method=method, modes=responses,
         heights=heights, check=check, comparison=comparison, nonlinearity=nl, dominant_periods_s=dominant,
         tier2_reasons=tuple(reasons), warnings=tuple(warnings), time_history=th, tail_s=tail, pond_length_m=pond_length_m,
-        wall_time_s=time.perf_counter() - t0, provenance=provenance, code_formulas=formulas,
+        wall_time_s=time.perf_counter() - t0, provenance=provenance, code_formulas=formulas, truncation=trunc,
     )  # fmt: skip
 
 

@@ -158,6 +158,7 @@ class Tier1Result:
     provenance: Provenance | None = None
     references: tuple[str, ...] = field(default=REFERENCES)
     code_formulas: tuple = ()  # the codes' closed forms beside the exact height (tier1.codes.CodeFormula)
+    truncation: object | None = None  # what the modes left out could carry (tier1.truncation.ModalTruncation)
 
     @property
     def verdict(self) -> str:
@@ -209,6 +210,7 @@ class Tier1Result:
             },
             "method_comparison": self.comparison.to_json(),
             "code_formulas": [c.to_json() for c in self.code_formulas],
+            "modal_truncation": None if self.truncation is None else self.truncation.to_json(),
             "nonlinearity": self.nonlinearity.to_json(),
             "tier2_recommended": self.tier2_recommended,
             "tier2_reasons": list(self.tier2_reasons),
