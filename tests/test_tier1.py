@@ -335,9 +335,9 @@ def test_the_modal_truncation_check_finds_the_short_period_modes_of_steep_banks(
     """docs/tier1.md "Modal truncation": a 40 x 4 m pond with 1:1 banks under the SCT 1985 record
     at 0.4 g (60 s window). With 3 modes the spectral height is 0.410 m and the linear history's
     peak 0.481 m; solved again with 10 modes, 0.566 and 0.877 m (+82 %; SPH at 16 per depth gives
-    0.807 m: the record's 2 s waves on steep banks, not nonlinearity), so Tier 1 says so and names
-    the count. On the example tameike (1:2.5) the same check moves the height +5 % and the history
-    -6 %: no warning."""
+    0.807 m: the record's 2 s waves on steep banks, not nonlinearity), and with 20, 0.566 and 0.872
+    m (10 were enough), so Tier 1 says so and names the count. On the example tameike (1:2.5) the
+    same check moves the height +5 % and the history -6 %: no warning, no second step."""
     import yaml
 
     from reservoir_slosh import api, config
@@ -349,10 +349,10 @@ def test_the_modal_truncation_check_finds_the_short_period_modes_of_steep_banks(
                                  "ground_motion": {"record": rec}, "analysis": {"modes": 3}}))  # fmt: skip
     a = api.assess(*config.load(p))
     t = a.truncation
-    assert t.modes == 3 and t.check_modes == 10 and t.significant
+    assert t.modes == 3 and t.check_modes == 20 and t.significant and t.converged and t.enough_modes == 10
     assert t.height_m == pytest.approx(0.410, rel=0.01) and t.check_height_m == pytest.approx(0.566, rel=0.01)
-    assert t.check_history_peak_m == pytest.approx(0.877, rel=0.02) and t.increase > 0.7
+    assert t.check_history_peak_m == pytest.approx(0.872, rel=0.02) and t.increase > 0.7
     assert any(w.startswith("modal truncation") and "analysis.modes: 10" in w for w in a.warnings)
     assert a.to_json()["modal_truncation"]["significant"] is True
     b = api.assess(*config.load(ROOT / "configs" / "tameike_sct1985.yaml"))
-    assert not b.truncation.significant and not any(w.startswith("modal truncation") for w in b.warnings)
+    assert not b.truncation.significant and b.truncation.check_modes == 10 and not any(w.startswith("modal truncation") for w in b.warnings)

@@ -11,7 +11,10 @@ ordinate warns everywhere (it put 164 % on the example tameike, where 3 modes ar
 the check is measured instead: the exact modes are solved again with ``CHECK_MODES`` (or twice
 the count asked for, at most 20; a tenth of a second for 10), and the spectral height and the
 linear history's peak with them are compared with the answer's. An increase over
-``WARN_FRACTION`` is stated, with the count to use.
+``WARN_FRACTION`` is stated, with the count to use, and the check goes on (10 to 20 modes) while
+the last step still moves them by more than that: a long rectangular tank under the same record
+needs 20 and more (its linear history 0.35, 0.76, 1.35 m with 3, 10, 20 modes), and is then said
+not to be converged in its modes.
 """
 
 from __future__ import annotations
@@ -34,6 +37,8 @@ class ModalTruncation:
     check_height_m: float
     history_peak_m: float | None
     check_history_peak_m: float | None
+    converged: bool = True  # the check's last step (to check_modes) moved neither by more than WARN_FRACTION
+    enough_modes: int | None = None  # the fewest modes the check found enough (None: not converged)
 
     @property
     def increase(self) -> float:
@@ -49,14 +54,16 @@ class ModalTruncation:
         if not self.significant:
             return None
         hist = "" if self.history_peak_m is None else f", the linear history's peak {self.history_peak_m:.3f} -> {self.check_history_peak_m:.3f} m"
+        tail = (f"set analysis.modes: {self.enough_modes}" if self.converged else
+                f"and {self.check_modes} modes (the limit) still move it by more than {100 * WARN_FRACTION:.0f} %: the linear answer is not "
+                "converged in its modes here (short-period waves on steep walls); SPH (Tier 2) is the answer to trust")  # fmt: skip
         return (f"modal truncation: with {self.check_modes} modes instead of {self.modes} the spectral height goes {self.height_m:.3f} -> "
-                f"{self.check_height_m:.3f} m{hist} (+{100 * self.increase:.0f} %): the short-period modes matter here; set "
-                f"analysis.modes: {self.check_modes}")  # fmt: skip
+                f"{self.check_height_m:.3f} m{hist} (+{100 * self.increase:.0f} %): the short-period modes matter here; {tail}")  # fmt: skip
 
     def to_json(self) -> dict:
         return {"modes": self.modes, "check_modes": self.check_modes, "height_m": self.height_m, "check_height_m": self.check_height_m,
                 "history_peak_m": self.history_peak_m, "check_history_peak_m": self.check_history_peak_m, "increase": self.increase,
-                "significant": self.significant}  # fmt: skip
+                "significant": self.significant, "converged": self.converged, "enough_modes": self.enough_modes}  # fmt: skip
 
 
 def check_modes(n_modes: int) -> int | None:
@@ -72,15 +79,27 @@ def measure(section, modal, demand, settings, height_m: float, history, tail_s) 
     from ..rom import response as resp
     from ..rom.modes import natural_modes
 
-    n2 = check_modes(len(modal.modes))
-    if n2 is None:
-        return None
-    m2 = natural_modes(section, "exact", n2, settings.g, limits=settings.limits)
-    h2 = resp.spectral_wave_heights(m2, demand.psa(m2.period_s)[0], settings.combination, settings.g).max_m
-    peak = peak2 = None
-    if history is not None:
-        rec = demand.record.padded(tail_s)
-        th2 = resp.modal_time_history(m2, rec.acc, rec.dt, settings.damping, settings.g)
-        peak = float(max(history.eta_left_m.max(), history.eta_right_m.max()))
-        peak2 = float(max(th2.eta_left_m.max(), th2.eta_right_m.max()))
-    return ModalTruncation(len(modal.modes), n2, float(height_m), float(h2), peak, peak2)
+    def solve(n: int):
+        m = natural_modes(section, "exact", n, settings.g, limits=settings.limits)
+        h = float(resp.spectral_wave_heights(m, demand.psa(m.period_s)[0], settings.combination, settings.g).max_m)
+        if history is None:
+            return h, None
+        th = resp.modal_time_history(m, rec.acc, rec.dt, settings.damping, settings.g)
+        return h, float(max(th.eta_left_m.max(), th.eta_right_m.max()))
+
+    rec = demand.record.padded(tail_s) if history is not None else None
+    n0 = len(modal.modes)
+    h0 = float(height_m)
+    p0 = None if history is None else float(max(history.eta_left_m.max(), history.eta_right_m.max()))
+    n, h, p = n0, h0, p0
+    converged, enough = True, n0
+    while (n2 := check_modes(n)) is not None:
+        h2, p2 = solve(n2)
+        step = max([abs(h2 - h) / h if h > 0 else 0.0] + ([abs(p2 - p) / p] if p else []))
+        converged = step <= WARN_FRACTION
+        if converged:
+            enough = n  # the step to n2 moved nothing: n modes were enough
+        n, h, p = n2, h2, p2
+        if converged:
+            break
+    return None if n == n0 else ModalTruncation(n0, n, h0, h, p0, p, converged, enough if converged else None)
