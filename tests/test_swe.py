@@ -227,3 +227,34 @@ def test_the_model_statement_names_agreement_or_the_physics_that_differs():
     far = with_shallow_water(d, swe(0.30, kh=0.6), steep)
     assert far.height_swe_runup == 0.30 and "beyond the long-wave limit" in far.swe_statement and "steep bank (right)" in far.swe_statement
     assert far.to_json()["wave_height_m"]["shallow_water_runup"] == 0.30
+
+
+def test_bouscasse_series_5_bores_by_the_shallow_water_model():
+    """Bouscasse et al. (2013) Series 5 (the 1 m tank, 0.03 m of water, swayed 70 mm at 1.231 w_1
+    from an impulsive start, as the SPH validation runs it): a bore runs to and fro, a long wave
+    (kh 0.1) for which the shallow-water equations are the model. Over the measured window t/T =
+    8.5-11 at the probe 0.05 m from the wall, 200 cells: the three bores arrive +6.5, +11.1, +17.1
+    deg late and their crests are 17.6, 24.3, 22.6 % of the largest measured elevation low
+    (converged: 800 cells give +6.0 / +10.6 / +16.6 deg and 17.1 / 23.8 / 22.1 %; SPH at 6 per
+    depth -0.6 / +4.0 / +15.0 deg and 13.5 / 24.7 / 17.7 %, test_validation.py); tolerances 20 deg
+    and 27 %. Mass to round-off."""
+    from reservoir_slosh.motion.synthetic import harmonic_acceleration
+    from reservoir_slosh.validation import experiments as E
+
+    c = E.BOUSCASSE
+    L, h = c["L_m"], c["h_m"]
+    w = c["omega_ratio"] * math.sqrt(G * (math.pi / L) * math.tanh(math.pi * h / L))
+    T = 2 * math.pi / w
+    dt = T / 400
+    _, ag = harmonic_acceleration(c["A_m"], T, c["periods"] * T + 0.5 * dt, dt, 0.0)
+    g = M.Grid.over(np.array([[0.0, -h], [L, -h]]), 200, K.WALL, K.WALL, h)
+    h0 = g.still()
+    r = M.run(g, ag, dt, c["periods"] * T, T / 200, stations_x=(c["probe_m"],), h0=h0, q0=h0 * (-c["A_m"] * w))
+    exp = E.experimental_data("Bouscasse2013_series5_fig19")
+    scale = float(exp[:, 1].max())
+    rows = E.compare_extrema(exp[:, 0], exp[:, 1], r.time_s / T, r.eta_m[:, 0], 1.0, 0.7 * scale)
+    arrivals = [x for x in rows if x["kind"] == "up-crossing"]
+    crests = [x for x in rows if x["kind"] == "crest"]
+    assert len(arrivals) == 3 and all(abs(x["phase_error_deg"]) < 20 for x in arrivals), arrivals
+    assert len(crests) == 3 and all(abs(x["error_m"]) < 0.27 * scale for x in crests), crests
+    assert abs(r.mass_error) < 1e-13

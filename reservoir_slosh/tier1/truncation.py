@@ -19,7 +19,7 @@ not to be converged in its modes.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 CHECK_MODES = 10  # the check solves at least this many modes
 MAX_MODES = 20  # natural_modes' limit
@@ -39,6 +39,7 @@ class ModalTruncation:
     check_history_peak_m: float | None
     converged: bool = True  # the check's last step (to check_modes) moved neither by more than WARN_FRACTION
     enough_modes: int | None = None  # the fewest modes the check found enough (None: not converged)
+    check_modal: object = field(default=None, repr=False, compare=False)  # the check's last modes (a ModalResult), for Tier 2's linear comparisons
 
     @property
     def increase(self) -> float:
@@ -83,18 +84,18 @@ def measure(section, modal, demand, settings, height_m: float, history, tail_s) 
         m = natural_modes(section, "exact", n, settings.g, limits=settings.limits)
         h = float(resp.spectral_wave_heights(m, demand.psa(m.period_s)[0], settings.combination, settings.g).max_m)
         if history is None:
-            return h, None
+            return m, h, None
         th = resp.modal_time_history(m, rec.acc, rec.dt, settings.damping, settings.g)
-        return h, float(max(th.eta_left_m.max(), th.eta_right_m.max()))
+        return m, h, float(max(th.eta_left_m.max(), th.eta_right_m.max()))
 
     rec = demand.record.padded(tail_s) if history is not None else None
     n0 = len(modal.modes)
     h0 = float(height_m)
     p0 = None if history is None else float(max(history.eta_left_m.max(), history.eta_right_m.max()))
     n, h, p = n0, h0, p0
-    converged, enough = True, n0
+    converged, enough, m2 = True, n0, None
     while (n2 := check_modes(n)) is not None:
-        h2, p2 = solve(n2)
+        m2, h2, p2 = solve(n2)
         step = max([abs(h2 - h) / h if h > 0 else 0.0] + ([abs(p2 - p) / p] if p else []))
         converged = step <= WARN_FRACTION
         if converged:
@@ -102,4 +103,4 @@ def measure(section, modal, demand, settings, height_m: float, history, tail_s) 
         n, h, p = n2, h2, p2
         if converged:
             break
-    return None if n == n0 else ModalTruncation(n0, n, h0, h, p0, p, converged, enough if converged else None)
+    return None if n == n0 else ModalTruncation(n0, n, h0, h, p0, p, converged, enough if converged else None, m2)

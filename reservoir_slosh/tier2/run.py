@@ -281,11 +281,7 @@ def linear_modes(tier1):
     """The exact modes Tier 2's linear comparisons use: Tier 1's, or the truncation check's larger
     set where Tier 1's modes leave out a significant part of the height (``tier1.truncation``)."""
     t = tier1.truncation
-    if t is None or not t.significant:
-        return tier1.modal
-    from ..rom.modes import natural_modes
-
-    return natural_modes(tier1.section, "exact", t.check_modes, tier1.settings.g, limits=tier1.settings.limits)
+    return tier1.modal if t is None or not t.significant or t.check_modal is None else t.check_modal
 
 
 def linear_history(tier1, plan: Plan, modal=None):
