@@ -74,14 +74,37 @@ def swe_only(pond: str, scale_g: float, sph: dict) -> dict:
                 sph_load=sph.get("load"))  # fmt: skip
 
 
-def run(pond: str, ppd: float, scale_g: float) -> dict:
+def resonant_record(pond: str, folder: Path, amplitude_m: float, periods: float) -> dict:
+    """A record block of a sinusoidal table motion ``amplitude_m sin(w_1 t)`` at the pond's first
+    exact mode for ``periods`` periods (acceleration -A w^2 sin(w t), m/s2, a columns file)."""
+    import math
+
+    import numpy as np
+
+    from reservoir_slosh import api
+
+    from reservoir_slosh.geometry import Section
+
+    r = reservoir(pond)
+    n = float(str(r["slope"]).split(":")[1]) if isinstance(r["slope"], str) else 0.0  # 1:n banks, or vertical
+    sec = Section.trapezoid(r["surface_width"] - 2 * r["depth"] * n, r["depth"], r["slope"], freeboard=r["freeboard"])
+    w = float(api.frequency(sec, "exact", 1).omega_rad_s[0])
+    dt = 0.01
+    t = np.arange(0.0, periods * 2 * math.pi / w + dt / 2, dt)
+    f = folder / "resonant.txt"
+    np.savetxt(f, np.column_stack([t, -amplitude_m * w * w * np.sin(w * t)]), fmt="%.6f")
+    return {"file": str(f), "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}
+
+
+def run(pond: str, ppd: float, scale_g: float, forcing: str = "sct", amplitude_m: float = 0.0, periods: float = 6.0) -> dict:
     import yaml
 
     from reservoir_slosh import api, config
 
     with tempfile.TemporaryDirectory() as tmp:
         cfg_path = Path(tmp) / f"{pond}.yaml"
-        cfg_path.write_text(yaml.safe_dump({"name": pond, "reservoir": reservoir(pond), "ground_motion": {"record": dict(RECORD, scale_to_pga_g=scale_g)},
+        record = dict(RECORD, scale_to_pga_g=scale_g) if forcing == "sct" else resonant_record(pond, Path(tmp), amplitude_m, periods)
+        cfg_path.write_text(yaml.safe_dump({"name": pond, "reservoir": reservoir(pond), "ground_motion": {"record": record},
                                             "analysis": {"modes": 3, "damping": 0.005},
                                             "tier2": {"model": "both", "resolution": "fixed", "particles_per_depth": ppd, "max_particles_per_depth": 400,
                                                       "overflow_zone": "none", "threads": 1, "checkpoint_interval_s": 1e6}}))  # fmt: skip
@@ -92,6 +115,7 @@ def run(pond: str, ppd: float, scale_g: float) -> dict:
     w, d = s.shallow_water, s.discrepancy
     sph = max(s.runup_max_m.values())
     return {"pond": pond, "depth_over_width": RATIOS[pond.split("_")[0]], "slope": SLOPES[pond.split("_")[1]], "ppd": ppd, "scale_g": scale_g,
+            "forcing": forcing if forcing == "sct" else f"resonant {amplitude_m:g} m x {periods:g} periods",
             "sph_runup_m": {k: round(v, 4) for k, v in s.runup_max_m.items()}, "swe_runup_m": {k: round(v, 4) for k, v in w.runup_max_m.items()},
             "swe_uncertainty_m": round(w.uncertainty_m, 4), "linear_m": {k: round(v, 4) for k, v in w.linear_peak_m.items()},
             "swe_over_sph": round(w.runup_m_max / sph, 4) if sph > 0 else None, "linear_over_sph": round(d.height_tier1_linear_history / sph, 4),
@@ -106,6 +130,10 @@ def main() -> None:
     ap.add_argument("--ponds", default=",".join(DEFAULT))
     ap.add_argument("--scale-g", type=float, default=0.4)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--forcing", choices=("sct", "resonant"), default="sct",
+                    help="resonant: a sinusoidal table motion at each pond's first mode (--amplitude-m, --periods) instead of the record")
+    ap.add_argument("--amplitude-m", type=float, default=0.02)
+    ap.add_argument("--periods", type=float, default=6.0)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--sph-from", help="reuse the SPH side of these --json lines; compute Tier 1 and the shallow-water side again")
     a = ap.parse_args()
@@ -122,7 +150,8 @@ def main() -> None:
             yield from (swe_only(p, a.scale_g, stored[p]) for p in ponds if p in stored)
         else:
             with ProcessPoolExecutor(a.workers) as ex:
-                yield from ex.map(run, ponds, [a.ppd] * len(ponds), [a.scale_g] * len(ponds))
+                n = len(ponds)
+                yield from ex.map(run, ponds, [a.ppd] * n, [a.scale_g] * n, [a.forcing] * n, [a.amplitude_m] * n, [a.periods] * n)
 
     for r in results():
         if a.json:

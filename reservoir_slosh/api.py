@@ -186,12 +186,12 @@ def assess_suite(cfg: dict, base: _Path | None = None, config_file=None):
     section = build_section(cfg["reservoir"], base)
     zeta = cfg["analysis"]["damping"]
     results, labels = [], []
-    computed = None
+    computed, checked = None, {}
     for rec in gm["records"]:
         settings = Tier1Settings.from_config(cfg["analysis"], rec, cfg.get("limits"))
         computed = computed or tier1_modes(section, settings)
         demand = site.from_record(load_record(rec, base, cfg["reservoir"]["azimuth_deg"]), zeta)
-        results.append(tier1_assess(section, demand, settings, cfg.get("name", ""), cfg["reservoir"].get("length"), prov, computed))
+        results.append(tier1_assess(section, demand, settings, cfg.get("name", ""), cfg["reservoir"].get("length"), prov, computed, checked))
         labels.append(str(rec["file"]))
     return tier1_suite.combine(results, labels, gm["suite_rule"], cfg.get("name", ""), scaling)
 

@@ -31,9 +31,11 @@ TAIL_PERIODS = 3.0
 
 
 def assess(section: Section, demand: SpectralDemand, settings: Tier1Settings = Tier1Settings(), name: str = "",
-           pond_length_m: float | None = None, provenance: Provenance | None = None, computed_modes=None) -> Tier1Result:  # fmt: skip
+           pond_length_m: float | None = None, provenance: Provenance | None = None, computed_modes=None,
+           check_modes: dict | None = None) -> Tier1Result:  # fmt: skip
     """Tier 1 of ``section`` under ``demand`` (see module docstring); ``computed_modes``: the
-    section's :func:`modes` already computed (a record suite computes them once)."""
+    section's :func:`modes` already computed, and ``check_modes`` the truncation check's
+    (:func:`.truncation.measure`; a record suite computes both once)."""
     t0 = time.perf_counter()
     modal, equivalent, method, warnings = modes(section, settings) if computed_modes is None else computed_modes
     warnings = list(warnings)
@@ -50,7 +52,7 @@ def assess(section: Section, demand: SpectralDemand, settings: Tier1Settings = T
         warnings += checks.record_usability(demand.record, modal.modes[0].period_s)
         tail = TAIL_PERIODS * modal.modes[0].period_s if settings.tail_s is None else settings.tail_s
         th = resp.modal_time_history(modal, demand.record.padded(tail).acc, demand.record.dt, settings.damping, settings.g)
-    trunc = truncation.measure(section, modal, demand, settings, heights.max_m, th, tail) if method == "exact" else None
+    trunc = truncation.measure(section, modal, demand, settings, heights.max_m, th, tail, check_modes) if method == "exact" else None
     if trunc is not None and trunc.warning():
         warnings.append(trunc.warning())
     reasons = checks.tier2_reasons(check.verdict, nl, responses, demand.record is not None)

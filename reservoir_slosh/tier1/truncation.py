@@ -72,16 +72,21 @@ def check_modes(n_modes: int) -> int | None:
     return None if n_modes >= MAX_MODES else min(max(2 * n_modes, CHECK_MODES), MAX_MODES)
 
 
-def measure(section, modal, demand, settings, height_m: float, history, tail_s) -> ModalTruncation | None:
+def measure(section, modal, demand, settings, height_m: float, history, tail_s, solved: dict | None = None) -> ModalTruncation | None:
     """The truncation check (module docstring) of the exact modes ``modal`` of ``section`` under
     ``demand``, against the answer's combined spectral height ``height_m`` [m] and its linear
     history ``history`` (a ``ModalTimeHistory`` over the record plus ``tail_s`` [s], or ``None``);
-    ``None`` where there is nothing to check (already 20 modes)."""
+    ``None`` where there is nothing to check (already 20 modes). ``solved``: the section's modes
+    already solved, by count (a record suite checks every record against the same modes)."""
     from ..rom import response as resp
     from ..rom.modes import natural_modes
 
+    solved = {} if solved is None else solved
+
     def solve(n: int):
-        m = natural_modes(section, "exact", n, settings.g, limits=settings.limits)
+        if n not in solved:
+            solved[n] = natural_modes(section, "exact", n, settings.g, limits=settings.limits)
+        m = solved[n]
         h = float(resp.spectral_wave_heights(m, demand.psa(m.period_s)[0], settings.combination, settings.g).max_m)
         if history is None:
             return m, h, None
