@@ -53,7 +53,6 @@ def swe_only(pond: str, scale_g: float, sph: dict) -> dict:
 
     from reservoir_slosh import api, config
     from reservoir_slosh.swe import hybrid
-    from reservoir_slosh.tier2.run import linear_modes
 
     with tempfile.TemporaryDirectory() as tmp:
         cfg_path = Path(tmp) / f"{pond}.yaml"
@@ -63,14 +62,14 @@ def swe_only(pond: str, scale_g: float, sph: dict) -> dict:
         t1 = api.assess(cfg, base)
     tail = 2.0 * 2 * math.pi / float(t1.modal.omega_rad_s[0])
     t0 = time.perf_counter()
-    w = hybrid.assess(t1.section, linear_modes(t1), t1.record, tail, crest_width_m=3.0)
+    w = hybrid.assess(t1.section, t1.modal, t1.record, tail, crest_width_m=3.0)
     wall = time.perf_counter() - t0
     top = max(sph["sph_runup_m"].values())
     lin = max(w.linear_peak_m.values())
     return dict(sph, swe_runup_m={k: round(v, 4) for k, v in w.runup_max_m.items()}, swe_uncertainty_m=round(w.uncertainty_m, 4),
                 linear_m={k: round(v, 4) for k, v in w.linear_peak_m.items()}, swe_over_sph=round(w.runup_m_max / top, 4) if top > 0 else None,
                 linear_over_sph=round(lin / top, 4) if top > 0 else None, first_mode_kh=round(w.first_mode_kh, 3), swe_wall_s=round(wall, 3),
-                linear_modes=len(linear_modes(t1).modes), sph_over_swe_time=round(sph["sph_wall_s"] / wall, 1), statement=None, load=loadavg(),
+                linear_modes=len(t1.modal.modes), sph_over_swe_time=round(sph["sph_wall_s"] / wall, 1), statement=None, load=loadavg(),
                 sph_load=sph.get("load"))  # fmt: skip
 
 

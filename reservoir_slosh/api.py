@@ -326,7 +326,7 @@ def check(path) -> CheckReport:
     estimates = []
     if section is not None and not errors:
         lim = Limits.from_block(cfg.get("limits"))
-        n_modes = cfg["analysis"]["modes"] if kind == "assess" else max(3, cfg["excitation"]["mode"])
+        n_modes = Tier1Settings.from_config(cfg["analysis"]).n_modes if kind == "assess" else max(3, cfg["excitation"]["mode"])
         est = estimate_cost(section, n_modes)
         estimates.append(est)
         try:

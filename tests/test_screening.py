@@ -279,8 +279,8 @@ def test_every_row_of_a_shipped_inventory_equals_assess_of_that_pond(name, tmp_p
         res = {"surface_width": float(get("surface_width", "水面幅", "満水面幅")), "depth": float(get("depth", "水深")),
                "slope": get("slope", "法勾配"), "freeboard": float(get("freeboard", "余裕高"))}  # fmt: skip
         cfg_path = tmp_path / f"{r['id']}.yaml"
-        cfg_path.write_text(yaml.safe_dump({"name": r["name"], "reservoir": res, "ground_motion": {"spectrum": _spectrum_block(r["spectrum"])}},
-                                           allow_unicode=True))  # fmt: skip
+        cfg_path.write_text(yaml.safe_dump({"name": r["name"], "reservoir": res, "ground_motion": {"spectrum": _spectrum_block(r["spectrum"])},
+                                            "analysis": {"modes": 3}}, allow_unicode=True))  # fmt: skip (the screen's table holds 3 modes)
         cfg, base = config.load(cfg_path)
         a = api.assess(cfg, base)
         assert float(r["period_s"]) == pytest.approx(a.modal.period_s[0], rel=2e-6), r["id"]

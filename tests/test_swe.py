@@ -258,3 +258,28 @@ def test_bouscasse_series_5_bores_by_the_shallow_water_model():
     assert len(arrivals) == 3 and all(abs(x["phase_error_deg"]) < 20 for x in arrivals), arrivals
     assert len(crests) == 3 and all(abs(x["error_m"]) < 0.27 * scale for x in crests), crests
     assert abs(r.mass_error) < 1e-13
+
+
+def test_a_resonant_long_wave_runs_up_as_sph_says_not_as_linear_theory(tmp_path):
+    """The shallow-water model's reason to be (docs/swe.md "Against SPH"): the example tameike's
+    section (80 x 4 m, 1:2.5) swayed 0.2 m at its first mode for 6 periods, where the resonant
+    wave steepens into bores. SPH at 16 per depth (benchmarks/swe_vs_sph.py --forcing resonant,
+    measured 2026-12-17, 387 s): 1.413 m; the linear history 0.720 m. The shallow-water answer
+    (1 s): measured 1.374 m (-2.8 %), tolerance 10 %; and at least 1.6 x the linear history
+    (measured 1.91 x), which a model without the long waves' nonlinearity cannot reach."""
+    import yaml
+
+    from reservoir_slosh import api, config
+    from reservoir_slosh.swe import hybrid as H
+
+    res = {"surface_width": 80.0, "depth": 4.0, "slope": "1:2.5", "freeboard": 2.0, "crest_width": 3.0, "length": 100.0}  # the benchmark's r05_s2.5
+    w = float(api.frequency(Section.trapezoid(60.0, 4.0, "1:2.5", freeboard=2.0), "exact", 1).omega_rad_s[0])
+    t = np.arange(0.0, 6 * 2 * math.pi / w + 0.005, 0.01)
+    np.savetxt(tmp_path / "resonant.txt", np.column_stack([t, -0.2 * w * w * np.sin(w * t)]), fmt="%.6f")
+    rec = {"file": str(tmp_path / "resonant.txt"), "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}
+    p = tmp_path / "res.yaml"
+    p.write_text(yaml.safe_dump({"reservoir": res, "ground_motion": {"record": rec}, "analysis": {"modes": 3}}))
+    t1 = api.assess(*config.load(p))
+    r = H.assess(t1.section, t1.modal, t1.record, 2 * 2 * math.pi / float(t1.modal.omega_rad_s[0]), crest_width_m=3.0)
+    assert r.runup_m_max == pytest.approx(1.413, rel=0.10)
+    assert r.runup_m_max > 1.6 * max(r.linear_peak_m.values())

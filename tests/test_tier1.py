@@ -336,8 +336,9 @@ def test_the_modal_truncation_check_finds_the_short_period_modes_of_steep_banks(
     at 0.4 g (60 s window). With 3 modes the spectral height is 0.410 m and the linear history's
     peak 0.481 m; solved again with 10 modes, 0.566 and 0.877 m (+82 %; SPH at 16 per depth gives
     0.807 m: the record's 2 s waves on steep banks, not nonlinearity), and with 20, 0.566 and 0.872
-    m (10 were enough), so Tier 1 says so and names the count. On the example tameike (1:2.5) the
-    same check moves the height +5 % and the history -6 %: no warning, no second step."""
+    m (10 were enough), so Tier 1 (analysis.modes: auto) takes those modes and says so; a count the
+    config gives is kept, with the warning. On the example tameike (1:2.5) the
+    same check moves the height +5 % and the history -6 %: no warning, no second step, 3 modes."""
     import yaml
 
     from reservoir_slosh import api, config
@@ -346,13 +347,22 @@ def test_the_modal_truncation_check_finds_the_short_period_modes_of_steep_banks(
            "column": 2, "window_s": [25.0, 85.0], "baseline": 1, "scale_to_pga_g": 0.4}  # fmt: skip
     p = tmp_path / "steep.yaml"
     p.write_text(yaml.safe_dump({"reservoir": {"surface_width": 40.0, "depth": 4.0, "slope": "1:1", "freeboard": 2.0},
-                                 "ground_motion": {"record": rec}, "analysis": {"modes": 3}}))  # fmt: skip
+                                 "ground_motion": {"record": rec}}))  # fmt: skip (analysis.modes: auto, the default)
     a = api.assess(*config.load(p))
     t = a.truncation
     assert t.modes == 3 and t.check_modes == 20 and t.significant and t.converged and t.enough_modes == 10
     assert t.height_m == pytest.approx(0.410, rel=0.01) and t.check_height_m == pytest.approx(0.566, rel=0.01)
     assert t.check_history_peak_m == pytest.approx(0.872, rel=0.02) and t.increase > 0.7
-    assert any(w.startswith("modal truncation") and "analysis.modes: 10" in w for w in a.warnings)
+    assert any(w.startswith("modal truncation") and "10 were enough; the answer uses 20 modes" in w for w in a.warnings)
     assert a.to_json()["modal_truncation"]["significant"] is True
+    # the answer takes the check's modes: its height and history are the 20 modes'
+    assert len(a.modal.modes) == 20 and a.heights.max_m == pytest.approx(t.check_height_m, rel=1e-9)
+    assert max(a.time_history.eta_left_m.max(), a.time_history.eta_right_m.max()) == pytest.approx(t.check_history_peak_m, rel=1e-9)
+    # a count the config gives is kept, and the check says what it leaves out
+    cfg, base = config.load(p)
+    kept = api.assess(dict(cfg, analysis=dict(cfg["analysis"], modes=3)), base)
+    assert len(kept.modal.modes) == 3 and kept.heights.max_m == pytest.approx(0.410, rel=0.01)
+    assert any(w.startswith("modal truncation") and "keeps the 3 of analysis.modes: set auto or 10" in w for w in kept.warnings)
     b = api.assess(*config.load(ROOT / "configs" / "tameike_sct1985.yaml"))
     assert not b.truncation.significant and b.truncation.check_modes == 10 and not any(w.startswith("modal truncation") for w in b.warnings)
+    assert len(b.modal.modes) == 3

@@ -21,7 +21,7 @@ class F:
     what it refuses (threads, checkpoints, extra outputs, cost guards), never what it answers, so
     it is left out of the input key and may change between an interrupted run and its resume."""
 
-    kind: str  # number | int | str | slope | choice | list | map | bool | threads
+    kind: str  # number | int | str | slope | choice | list | map | bool | threads | modes
     default: Any = None
     unit: str = ""
     doc: str = ""
@@ -136,9 +136,9 @@ def _validate_value(v, f: F, p: str, errors):
         if key not in f.choices:
             errors.append(InputError(p, v, "one of " + ", ".join(map(str, f.choices))))
         return key
-    if f.kind in ("threads", "slope"):
+    if f.kind in ("threads", "slope", "modes"):
         try:
-            return (parse_threads if f.kind == "threads" else parse_slope)(v, p)
+            return {"threads": parse_threads, "slope": parse_slope, "modes": parse_modes}[f.kind](v, p)
         except InputError as e:
             errors.append(e)
             return None
@@ -160,6 +160,23 @@ def _validate_value(v, f: F, p: str, errors):
                 errors.append(InputError(p, v, msg))
         return str(v)
     raise AssertionError(f.kind)
+
+
+MAX_MODES = 20  # rom.modes.natural_modes' limit
+
+
+def parse_modes(value, field: str = "analysis.modes"):
+    """``"auto"`` or a whole number of modes in [1, 20]."""
+    if isinstance(value, str) and value.strip().lower() == "auto":
+        return "auto"
+    ok = not isinstance(value, bool) and isinstance(value, (int, float, str))
+    try:
+        f = float(str(value).strip()) if ok else math.nan
+    except ValueError:
+        f = math.nan
+    if not (1 <= f <= MAX_MODES and f == int(f)):
+        raise InputError(field, value, f"auto or a whole number of modes in [1, {MAX_MODES}]")
+    return int(f)
 
 
 def parse_threads(value, field: str = "threads"):

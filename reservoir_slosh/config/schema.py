@@ -130,7 +130,8 @@ SCHEMA = {
         {},
         doc="Tier 1 settings.",
         sub={
-            "modes": F("int", 3, "", "Number of sloshing modes.", between(1, 20)),
+            "modes": F("modes", "auto", "", "Sloshing modes: auto (3, or 10 / 20 where the modal truncation check finds the short-period modes "
+                       "matter, docs/tier1.md) or a number (exactly that many; the check still warns).", lambda _v: "auto, or in [1, 20]"),
             "damping": F("number", 0.005, "", "Sloshing damping ratio (of critical).", between(0.0001, 0.2)),
             "mode_method": F("choice", "exact", "", "Natural-mode method.", choices=("exact", "table", "equivalent")),
             "combination": F("choice", "srss", "", "Modal combination.", choices=("srss", "abs")),

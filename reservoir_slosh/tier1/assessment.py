@@ -39,6 +39,15 @@ def assess(section: Section, demand: SpectralDemand, settings: Tier1Settings = T
     t0 = time.perf_counter()
     modal, equivalent, method, warnings = modes(section, settings) if computed_modes is None else computed_modes
     warnings = list(warnings)
+    tail = None
+    if demand.record is not None:
+        tail = TAIL_PERIODS * modal.modes[0].period_s if settings.tail_s is None else settings.tail_s
+    trunc = truncation.measure(section, modal, demand, settings, tail, check_modes) if method == "exact" else None
+    if trunc is not None and trunc.significant:
+        if settings.modes == "auto":  # the answer takes the modes the check needed
+            modal = trunc.check_modal
+            equivalent = natural_modes(section, "equivalent", len(modal.modes), settings.g, reference=modal)
+        warnings.append(trunc.warning(applied=settings.modes == "auto"))
     dominant = tuple(checks.dominant_periods(demand.record)) if demand.record is not None else ()
     responses = mode_responses(modal, demand, section, settings, dominant)
     heights = resp.spectral_wave_heights(modal, [m.psa_m_s2 for m in responses], settings.combination, settings.g)
@@ -47,15 +56,13 @@ def assess(section: Section, demand: SpectralDemand, settings: Tier1Settings = T
     nl = resp.nonlinearity(heights.max_m, section.depth, section.surface_width)
     warnings += checks.long_period_rule(responses, demand)
     warnings += checks.nonlinearity_warnings(nl)
-    th = tail = None
+    th = None
     if demand.record is not None:
         warnings += checks.record_usability(demand.record, modal.modes[0].period_s)
-        tail = TAIL_PERIODS * modal.modes[0].period_s if settings.tail_s is None else settings.tail_s
         th = resp.modal_time_history(modal, demand.record.padded(tail).acc, demand.record.dt, settings.damping, settings.g)
-    trunc = truncation.measure(section, modal, demand, settings, heights.max_m, th, tail, check_modes) if method == "exact" else None
-    if trunc is not None and trunc.warning():
-        warnings.append(trunc.warning())
     reasons = checks.tier2_reasons(check.verdict, nl, responses, demand.record is not None)
+    if trunc is not None and not trunc.converged:
+        reasons.append(f"modal truncation: the linear answer is not converged in its modes ({trunc.check_modes}, the limit)")
     mode1 = max(responses[0].wave_height_left_m, responses[0].wave_height_right_m)
     formulas = code_formulas(section, lambda T: float(demand.psa(np.array([T]))[0][0]), heights.max_m, mode1, settings.g)
     return Tier1Result(
@@ -73,7 +80,7 @@ def modes(section: Section, settings: Tier1Settings) -> tuple[ModalResult, Modal
     if method == "table" and not (section.kind == "trapezoid" and section.is_symmetric):
         warnings.append("mode_method table applies to symmetric trapezoids only; exact used")
         method = "exact"
-    n_modes = settings.modes if method != "table" else min(settings.modes, 3)
+    n_modes = settings.n_modes if method != "table" else min(settings.n_modes, 3)
     modal = natural_modes(section, method, n_modes, settings.g, **({} if method == "table" else {"limits": settings.limits}))
     warnings += list(modal.warnings)
     equivalent = natural_modes(section, "equivalent", n_modes, settings.g, reference=modal) if method != "equivalent" else modal

@@ -18,11 +18,14 @@ from ..rom.modes import ModalResult, Mode
 from ..rom.response import ModalTimeHistory, Nonlinearity, ShorelineHeights
 
 
+AUTO_MODES = 3  # analysis.modes auto: the count Tier 1 starts from
+
+
 @dataclass(frozen=True)
 class Tier1Settings:
     """The ``analysis`` settings of an assessment (``docs/config.md``)."""
 
-    modes: int = 3
+    modes: int | str = "auto"  # a count, or auto: AUTO_MODES raised by the modal truncation check where it matters
     damping: float = 0.005  # sloshing damping ratio (of critical)
     mode_method: str = "exact"
     combination: str = "srss"
@@ -30,6 +33,11 @@ class Tier1Settings:
     g: float = 9.81  # [m/s^2]
     tail_s: float | None = None  # free vibration after a record [s] (None: 3 first-mode periods)
     limits: Limits = Limits()  # cost guard of the exact FE solve
+
+    @property
+    def n_modes(self) -> int:
+        """The modes Tier 1 starts from (``auto``: ``AUTO_MODES``)."""
+        return AUTO_MODES if self.modes == "auto" else int(self.modes)
 
     @staticmethod
     def from_config(analysis: dict, record_block: dict | None = None, limits: dict | None = None) -> "Tier1Settings":

@@ -11,10 +11,10 @@ ordinate warns everywhere (it put 164 % on the example tameike, where 3 modes ar
 the check is measured instead: the exact modes are solved again with ``CHECK_MODES`` (or twice
 the count asked for, at most 20; a tenth of a second for 10), and the spectral height and the
 linear history's peak with them are compared with the answer's. An increase over
-``WARN_FRACTION`` is stated, with the count to use, and the check goes on (10 to 20 modes) while
-the last step still moves them by more than that: a long rectangular tank under the same record
-needs 20 and more (its linear history 0.35, 0.76, 1.35 m with 3, 10, 20 modes), and is then said
-not to be converged in its modes.
+``WARN_FRACTION`` makes the answer take the check's modes (Tier 1 then says so), and the check goes
+on (10 to 20 modes) while the last step still moves them by more than that: a long rectangular
+tank under the same record needs 20 and more (its linear history 0.35, 0.76, 1.35 m with 3, 10,
+20 modes), and is then said not to be converged in its modes, with Tier 2 recommended.
 """
 
 from __future__ import annotations
@@ -51,15 +51,19 @@ class ModalTruncation:
     def significant(self) -> bool:
         return self.increase > WARN_FRACTION
 
-    def warning(self) -> str | None:
+    def warning(self, applied: bool = True) -> str | None:
+        """The statement of a significant truncation; ``applied``: the answer took the check's modes
+        (``analysis.modes: auto``), else it keeps the count the config asked for."""
         if not self.significant:
             return None
         hist = "" if self.history_peak_m is None else f", the linear history's peak {self.history_peak_m:.3f} -> {self.check_history_peak_m:.3f} m"
-        tail = (f"set analysis.modes: {self.enough_modes}" if self.converged else
-                f"and {self.check_modes} modes (the limit) still move it by more than {100 * WARN_FRACTION:.0f} %: the linear answer is not "
+        used = (f"the answer uses {self.check_modes} modes (analysis.modes: auto)" if applied else
+                f"the answer keeps the {self.modes} of analysis.modes: set auto or {self.enough_modes or self.check_modes}")  # fmt: skip
+        tail = (f"{self.enough_modes} were enough" if self.converged else
+                f"{self.check_modes} (the limit) still move it by more than {100 * WARN_FRACTION:.0f} %: the linear answer is not "
                 "converged in its modes here (short-period waves on steep walls); SPH (Tier 2) is the answer to trust")  # fmt: skip
         return (f"modal truncation: with {self.check_modes} modes instead of {self.modes} the spectral height goes {self.height_m:.3f} -> "
-                f"{self.check_height_m:.3f} m{hist} (+{100 * self.increase:.0f} %): the short-period modes matter here; {tail}")  # fmt: skip
+                f"{self.check_height_m:.3f} m{hist} (+{100 * self.increase:.0f} %): the short-period modes matter here; {tail}; {used}")  # fmt: skip
 
     def to_json(self) -> dict:
         return {"modes": self.modes, "check_modes": self.check_modes, "height_m": self.height_m, "check_height_m": self.check_height_m,
@@ -72,35 +76,42 @@ def check_modes(n_modes: int) -> int | None:
     return None if n_modes >= MAX_MODES else min(max(2 * n_modes, CHECK_MODES), MAX_MODES)
 
 
-def measure(section, modal, demand, settings, height_m: float, history, tail_s, solved: dict | None = None) -> ModalTruncation | None:
+def measure(section, modal, demand, settings, tail_s: float | None, solved: dict | None = None) -> ModalTruncation | None:
     """The truncation check (module docstring) of the exact modes ``modal`` of ``section`` under
-    ``demand``, against the answer's combined spectral height ``height_m`` [m] and its linear
-    history ``history`` (a ``ModalTimeHistory`` over the record plus ``tail_s`` [s], or ``None``);
-    ``None`` where there is nothing to check (already 20 modes). ``solved``: the section's modes
-    already solved, by count (a record suite checks every record against the same modes)."""
+    ``demand``: their combined spectral height and, under a record (followed by ``tail_s`` [s] of
+    free motion), their linear history's peak against the check's modes'. ``None`` where there is
+    nothing to check (already 20 modes). ``solved``: the section's modes already solved, by count
+    (a record suite checks every record against the same modes)."""
+    from ..limits import CostError
     from ..rom import response as resp
     from ..rom.modes import natural_modes
 
     solved = {} if solved is None else solved
 
+    def answer(m):
+        h = float(resp.spectral_wave_heights(m, demand.psa(m.period_s)[0], settings.combination, settings.g).max_m)
+        if rec is None:
+            return h, None
+        th = resp.modal_time_history(m, rec.acc, rec.dt, settings.damping, settings.g)
+        return h, float(max(th.eta_left_m.max(), th.eta_right_m.max()))
+
     def solve(n: int):
         if n not in solved:
             solved[n] = natural_modes(section, "exact", n, settings.g, limits=settings.limits)
-        m = solved[n]
-        h = float(resp.spectral_wave_heights(m, demand.psa(m.period_s)[0], settings.combination, settings.g).max_m)
-        if history is None:
-            return m, h, None
-        th = resp.modal_time_history(m, rec.acc, rec.dt, settings.damping, settings.g)
-        return m, h, float(max(th.eta_left_m.max(), th.eta_right_m.max()))
+        return (solved[n], *answer(solved[n]))
 
-    rec = demand.record.padded(tail_s) if history is not None else None
+    rec = demand.record.padded(tail_s) if demand.record is not None else None
     n0 = len(modal.modes)
-    h0 = float(height_m)
-    p0 = None if history is None else float(max(history.eta_left_m.max(), history.eta_right_m.max()))
+    h0, p0 = answer(modal)
     n, h, p = n0, h0, p0
     converged, enough, m2 = True, n0, None
     while (n2 := check_modes(n)) is not None:
-        m2, h2, p2 = solve(n2)
+        try:
+            m_next, h2, p2 = solve(n2)
+        except CostError:  # the finer solve is beyond the config's limits: the check stops where it is
+            converged = False
+            break
+        m2 = m_next
         step = max([abs(h2 - h) / h if h > 0 else 0.0] + ([abs(p2 - p) / p] if p else []))
         converged = step <= WARN_FRACTION
         if converged:

@@ -117,9 +117,9 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
     elif ratio is not None and ratio > 1 + AGREE:
         reasons.append(f"SPH run-up {100 * (ratio - 1):.0f} % above linear although Tier 1's nonlinearity flags are not raised (run-up on the slope)")
     tr = getattr(tier1, "truncation", None)
-    if tr is not None and tr.significant:
-        reasons.append(f"modal truncation: Tier 1's {tr.modes} modes leave out {100 * tr.increase:.0f} % of the height; the linear time "
-                       f"history here uses {tr.check_modes} modes")  # fmt: skip
+    if tr is not None and tr.significant and len(tier1.modal.modes) < tr.check_modes:
+        reasons.insert(0, f"modal truncation: the linear history has the {tr.modes} modes of analysis.modes, which leave out "
+                          f"{100 * tr.increase:.0f} % of the height (Tier 1's check with {tr.check_modes}); set analysis.modes: auto")  # fmt: skip
     if tier1.modes and tier1.modes[0].in_peak_band:
         reasons.append("resonance build-up: the first sloshing period lies in the record's peak band")
     modal_peaks = np.asarray(pk["modal_left_m"]) + np.asarray(pk["modal_right_m"])

@@ -277,19 +277,10 @@ def _write_probes(out: Path, rows, plan: Plan, lid: bool, name: str = "probes.cs
     return path
 
 
-def linear_modes(tier1):
-    """The exact modes Tier 2's linear comparisons use: Tier 1's, or the truncation check's larger
-    set where Tier 1's modes leave out a significant part of the height (``tier1.truncation``)."""
-    t = tier1.truncation
-    return tier1.modal if t is None or not t.significant or t.check_modal is None else t.check_modal
-
-
-def linear_history(tier1, plan: Plan, modal=None):
-    """The linear modal time history (of ``modal``, by default :func:`linear_modes`) under the same
-    record and over the same duration as the SPH run."""
+def linear_history(tier1, plan: Plan):
+    """Tier 1's linear modal time history under the same record and over the same duration as the SPH run."""
     rec = tier1.record
-    modal = linear_modes(tier1) if modal is None else modal
-    return modal_time_history(modal, rec.padded(plan.tail_s).acc, rec.dt, tier1.settings.damping, tier1.settings.g)
+    return modal_time_history(tier1.modal, rec.padded(plan.tail_s).acc, rec.dt, tier1.settings.damping, tier1.settings.g)
 
 
 def summarise(cfg, tier1, plan: Plan, sim, rows: np.ndarray, timing: Timing, provenance: Provenance | None = None) -> Tier2Result:

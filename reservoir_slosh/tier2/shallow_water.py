@@ -28,9 +28,7 @@ def add(cfg: dict, tier1, plan: Plan, result, out: Path, vertical=None):
 
     if plan.lid_height_m is not None:
         return dataclasses.replace(result, warnings=result.warnings + ("tier2.model both: the shallow-water model has no lid; SPH alone here",))
-    from .run import linear_modes
-
-    swe = hybrid.assess(tier1.section, linear_modes(tier1), tier1.record, plan.tail_s, tier1.settings.damping, tier1.settings.g,
+    swe = hybrid.assess(tier1.section, tier1.modal, tier1.record, plan.tail_s, tier1.settings.damping, tier1.settings.g,
                         cfg["analysis"]["marginal_utilisation"], vertical, crest_width_m=plan.crest_width_m)  # fmt: skip
     with atomic_writer(Path(out) / FILE) as f:
         w = csv.writer(f)
