@@ -40,9 +40,12 @@ RECORD = {"file": str(ROOT / "configs" / "records" / "mexico1985_SCT_t_NS_EW_V_g
           "column": 2, "window_s": [25.0, 85.0], "baseline": 1}  # fmt: skip
 
 
-def reservoir(pond: str) -> dict:
+FREEBOARD_M = 2.0  # run-up compared; --freeboard with --overflow compares the overflow too
+
+
+def reservoir(pond: str, freeboard: float = FREEBOARD_M) -> dict:
     r, s = pond.split("_")
-    return {"surface_width": DEPTH / RATIOS[r], "depth": DEPTH, "slope": SLOPES[s], "freeboard": 2.0, "crest_width": 3.0, "length": 100.0}
+    return {"surface_width": DEPTH / RATIOS[r], "depth": DEPTH, "slope": SLOPES[s], "freeboard": freeboard, "crest_width": 3.0, "length": 100.0}
 
 
 def swe_only(pond: str, scale_g: float, sph: dict) -> dict:
@@ -95,7 +98,8 @@ def resonant_record(pond: str, folder: Path, amplitude_m: float, periods: float)
     return {"file": str(f), "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}
 
 
-def run(pond: str, ppd: float, scale_g: float, forcing: str = "sct", amplitude_m: float = 0.0, periods: float = 6.0) -> dict:
+def run(pond: str, ppd: float, scale_g: float, forcing: str = "sct", amplitude_m: float = 0.0, periods: float = 6.0,
+        freeboard: float = FREEBOARD_M, overflow: bool = False) -> dict:  # fmt: skip
     import yaml
 
     from reservoir_slosh import api, config
@@ -103,10 +107,11 @@ def run(pond: str, ppd: float, scale_g: float, forcing: str = "sct", amplitude_m
     with tempfile.TemporaryDirectory() as tmp:
         cfg_path = Path(tmp) / f"{pond}.yaml"
         record = dict(RECORD, scale_to_pga_g=scale_g) if forcing == "sct" else resonant_record(pond, Path(tmp), amplitude_m, periods)
-        cfg_path.write_text(yaml.safe_dump({"name": pond, "reservoir": reservoir(pond), "ground_motion": {"record": record},
+        cfg_path.write_text(yaml.safe_dump({"name": pond, "reservoir": reservoir(pond, freeboard), "ground_motion": {"record": record},
                                             "analysis": {"modes": 3, "damping": 0.005},
                                             "tier2": {"model": "both", "resolution": "fixed", "particles_per_depth": ppd, "max_particles_per_depth": 400,
-                                                      "overflow_zone": "none", "threads": 1, "checkpoint_interval_s": 1e6}}))  # fmt: skip
+                                                      "overflow_zone": "both" if overflow else "none", "threads": 1,
+                                                      "checkpoint_interval_s": 1e6}}))  # fmt: skip
         cfg, base = config.load(cfg_path)
         t0 = time.perf_counter()
         s = api.run_tier2(cfg, base, Path(tmp) / "run")
@@ -114,7 +119,9 @@ def run(pond: str, ppd: float, scale_g: float, forcing: str = "sct", amplitude_m
     w, d = s.shallow_water, s.discrepancy
     sph = max(s.runup_max_m.values())
     return {"pond": pond, "depth_over_width": RATIOS[pond.split("_")[0]], "slope": SLOPES[pond.split("_")[1]], "ppd": ppd, "scale_g": scale_g,
-            "forcing": forcing if forcing == "sct" else f"resonant {amplitude_m:g} m x {periods:g} periods",
+            "forcing": forcing if forcing == "sct" else f"resonant {amplitude_m:g} m x {periods:g} periods", "freeboard_m": freeboard,
+            "sph_overflow_m3_per_m": s.overflow_m3_per_m, "swe_overflow_m3_per_m": w.overflow_m3_per_m, "sph_verdict": s.verdict,
+            "swe_verdict": w.verdict,
             "sph_runup_m": {k: round(v, 4) for k, v in s.runup_max_m.items()}, "swe_runup_m": {k: round(v, 4) for k, v in w.runup_max_m.items()},
             "swe_uncertainty_m": round(w.uncertainty_m, 4), "linear_m": {k: round(v, 4) for k, v in w.linear_peak_m.items()},
             "swe_over_sph": round(w.runup_m_max / sph, 4) if sph > 0 else None, "linear_over_sph": round(d.height_tier1_linear_history / sph, 4),
@@ -133,6 +140,8 @@ def main() -> None:
                     help="resonant: a sinusoidal table motion at each pond's first mode (--amplitude-m, --periods) instead of the record")
     ap.add_argument("--amplitude-m", type=float, default=0.02)
     ap.add_argument("--periods", type=float, default=6.0)
+    ap.add_argument("--freeboard", type=float, default=FREEBOARD_M, help="[m] (2 m: the run-up is compared, not the overflow)")
+    ap.add_argument("--overflow", action="store_true", help="build the crest platforms and sinks (tier2.overflow_zone: both)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--sph-from", help="reuse the SPH side of these --json lines; compute Tier 1 and the shallow-water side again")
     a = ap.parse_args()
@@ -150,7 +159,8 @@ def main() -> None:
         else:
             with ProcessPoolExecutor(a.workers) as ex:
                 n = len(ponds)
-                yield from ex.map(run, ponds, [a.ppd] * n, [a.scale_g] * n, [a.forcing] * n, [a.amplitude_m] * n, [a.periods] * n)
+                yield from ex.map(run, ponds, [a.ppd] * n, [a.scale_g] * n, [a.forcing] * n, [a.amplitude_m] * n, [a.periods] * n,
+                                  [a.freeboard] * n, [a.overflow] * n)
 
     for r in results():
         if a.json:

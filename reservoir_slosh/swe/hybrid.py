@@ -35,7 +35,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 CUTOFF_KH = math.pi / 10  # the long-wave limit h / L = 1/20 (kh = 0.31): the shallow-water phase speed 1.6 % above the exact one
-CELLS = 100  # the coarser grid's cells between the bank tops (the finer has twice as many; docs/swe.md: 100 to 1600 agree within 0.01 m on the tameike)
+CELLS = 100  # the coarser grid's cells between the bank tops (the finer has twice as many; convergence: docs/swe.md)
 CREST_PLATFORM_M = 3.0  # the crest platform's width when the section does not give one [m]
 OUTPUT_INTERVAL_S = 0.05  # probe interval [s]
 FILTER_ORDER = 4  # Butterworth order of the split (zero phase: the order is doubled)

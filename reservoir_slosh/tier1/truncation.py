@@ -2,19 +2,16 @@
 
 Under a steady acceleration the modal sum of the wave-height factors at a shore is its abscissa
 (``sum_n F_n(x_s) = x_s``, the surface's static tilt), and the first few modes hold nearly all of
-it (99.7 % on 1:2.5 banks, 97 % on 1:1, 94 % on 1:0.5 with 3 modes). The modes left out respond at
-short periods, though, where a record's spectrum (1-3 s for most) can be many times its value at
-the sloshing periods: on a 40 x 4 m pond with 1:1 banks under the SCT 1985 record at 0.4 g, 3
-modes give a spectral height of 0.41 m and a linear history of 0.48 m, 10 modes 0.57 and 0.88 m
-(``docs/tier1.md``, "Modal truncation"). A bound from the residual and the largest short-period
-ordinate warns everywhere (it put 164 % on the example tameike, where 3 modes are within 6 %), so
-the check is measured instead: the exact modes are solved again with ``CHECK_MODES`` (or twice
-the count asked for, at most 20; a tenth of a second for 10), and the spectral height and the
-linear history's peak with them are compared with the answer's. An increase over
-``WARN_FRACTION`` makes the answer take the check's modes (Tier 1 then says so), and the check goes
-on (10 to 20 modes) while the last step still moves them by more than that: a long rectangular
-tank under the same record needs 20 and more (its linear history 0.35, 0.76, 1.35 m with 3, 10,
-20 modes), and is then said not to be converged in its modes, with Tier 2 recommended.
+it. The modes left out respond at short periods, though, where a record's spectrum (1-3 s for
+most) can be many times its value at the sloshing periods, and on steep banks and walls their
+share of the shoreline height is not small (``docs/tier1.md``, "Modal truncation", has the
+measurements). A bound from the residual and the largest short-period ordinate warns nearly
+everywhere, so the check is measured instead: the exact modes are solved again with
+``CHECK_MODES`` (or twice the count asked for, at most 20), and the spectral height and the linear
+history's peak with them are compared with the answer's. An increase over ``WARN_FRACTION`` makes
+the answer take the check's modes (``analysis.modes: auto``; Tier 1 then says so), and the check
+goes on (10 to 20 modes) while the last step still moves them by more than that; where 20 still
+move them the answer is said not to be converged in its modes, with Tier 2 recommended.
 """
 
 from __future__ import annotations
