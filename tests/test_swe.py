@@ -227,6 +227,8 @@ def test_the_model_statement_names_agreement_or_the_physics_that_differs():
     far = with_shallow_water(d, swe(0.30, kh=0.6), steep)
     assert far.height_swe_runup == 0.30 and "beyond the long-wave limit" in far.swe_statement and "steep bank (right)" in far.swe_statement
     assert far.to_json()["wave_height_m"]["shallow_water_runup"] == 0.30
+    near = with_shallow_water(d, swe(0.30, kh=0.2), gentle)  # benchmarks/swe_vs_sph.py: resonant r10_s1 (kh 0.31) read 0.55 x SPH
+    assert "near the long-wave limit" in near.swe_statement
 
 
 def test_bouscasse_series_5_bores_by_the_shallow_water_model():

@@ -40,6 +40,7 @@ CREST_PLATFORM_M = 3.0  # the crest platform's width when the section does not g
 OUTPUT_INTERVAL_S = 0.05  # probe interval [s]
 FILTER_ORDER = 4  # Butterworth order of the split (zero phase: the order is doubled)
 PAD_PERIODS = 4.0  # zeros on each side of the record while it is split [cut-off periods]
+NEAR_LIMIT = 0.5  # a first mode with kh above this fraction of the cut-off is near the limit (its resonance split between the models)
 
 
 def cutoff_frequency_hz(depth_m: float, cutoff_kh: float = CUTOFF_KH, g: float = 9.81) -> float:
@@ -202,8 +203,11 @@ def assess(section, modal, record, tail_s: float, damping: float = 0.005, g: flo
     kh1 = _kh_from_omega(float(modal.omega_rad_s[0]), section.depth, g)  # the first mode's kh from its frequency and the depth
     notes = []
     if kh1 > cutoff_kh:
-        notes.append(f"the first mode (kh = {kh1:.2f}) is beyond the long-wave limit kh = {cutoff_kh:g}: the shallow-water run adds almost "
+        notes.append(f"the first mode (kh = {kh1:.2f}) is beyond the long-wave limit kh = {cutoff_kh:.3g}: the shallow-water run adds almost "
                      "nothing to Tier 1's linear history here; SPH is the nonlinear model of this section")  # fmt: skip
+    elif kh1 > NEAR_LIMIT * cutoff_kh:
+        notes.append(f"the first mode (kh = {kh1:.2f}) is near the long-wave limit kh = {cutoff_kh:.3g}: the split leaves part of its "
+                     "resonant forcing to the linear modes, so a steepening first mode is under-read here; SPH is the nonlinear model")  # fmt: skip
     return ShallowWaterResult(
         cutoff_kh=cutoff_kh, cutoff_period_s=1.0 / f_cut, first_mode_kh=kh1, levels=tuple(levels), runup_max_m=dict(fine.runup_max_m),
         uncertainty_m=float(unc), overflow_m3_per_m_by_side=dict(fine.overflow_m3_per_m_by_side), exceedance_events=int(events), utilisation=util,

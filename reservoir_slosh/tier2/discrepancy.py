@@ -36,6 +36,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..swe.hybrid import NEAR_LIMIT
+
 AGREE = 0.15  # |SPH / linear - 1| below this: the tiers agree
 HIGHER_MODES = 0.3  # a mode >= 2 above this fraction of mode 1's linear peak is named
 
@@ -170,8 +172,11 @@ def with_shallow_water(d: Discrepancy, swe, section) -> Discrepancy:
     else:
         why = []
         if swe.first_mode_kh > swe.cutoff_kh:
-            why.append(f"the first mode (kh = {swe.first_mode_kh:.2f}) is beyond the long-wave limit (kh = {swe.cutoff_kh:g}), "
+            why.append(f"the first mode (kh = {swe.first_mode_kh:.2f}) is beyond the long-wave limit (kh = {swe.cutoff_kh:.3g}), "
                        "where the shallow-water model adds nothing to the linear history")  # fmt: skip
+        elif swe.first_mode_kh > NEAR_LIMIT * swe.cutoff_kh:
+            why.append(f"the first mode (kh = {swe.first_mode_kh:.2f}) is near the long-wave limit (kh = {swe.cutoff_kh:.3g}): part of its "
+                       "resonant forcing goes to the linear modes, so its steepening is under-read")  # fmt: skip
         steep = [s for s in ("left", "right") if section.shore_theta_deg(s) < STEEP_BANK_THETA_DEG]
         if steep:
             why.append(f"steep bank{'s' if len(steep) > 1 else ''} ({', '.join(steep)}): the vertical acceleration at the shore, which the "
