@@ -60,7 +60,7 @@ def swe_only(pond: str, scale_g: float, sph: dict) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         cfg_path = Path(tmp) / f"{pond}.yaml"
         cfg_path.write_text(yaml.safe_dump({"name": pond, "reservoir": reservoir(pond), "ground_motion": {"record": dict(RECORD, scale_to_pga_g=scale_g)},
-                                            "analysis": {"modes": 3, "damping": 0.005}}))  # fmt: skip
+                                            "analysis": {"damping": 0.005}}))  # fmt: skip
         cfg, base = config.load(cfg_path)
         t1 = api.assess(cfg, base)
     tail = 2.0 * 2 * math.pi / float(t1.modal.omega_rad_s[0])
@@ -108,7 +108,7 @@ def run(pond: str, ppd: float, scale_g: float, forcing: str = "sct", amplitude_m
         cfg_path = Path(tmp) / f"{pond}.yaml"
         record = dict(RECORD, scale_to_pga_g=scale_g) if forcing == "sct" else resonant_record(pond, Path(tmp), amplitude_m, periods)
         cfg_path.write_text(yaml.safe_dump({"name": pond, "reservoir": reservoir(pond, freeboard), "ground_motion": {"record": record},
-                                            "analysis": {"modes": 3, "damping": 0.005},
+                                            "analysis": {"damping": 0.005},
                                             "tier2": {"model": "both", "resolution": "fixed", "particles_per_depth": ppd, "max_particles_per_depth": 400,
                                                       "overflow_zone": "both" if overflow else "none", "threads": 1,
                                                       "checkpoint_interval_s": 1e6}}))  # fmt: skip

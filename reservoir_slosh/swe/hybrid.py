@@ -4,7 +4,10 @@ The nonlinear shallow-water equations have no dispersion: the short waves a reco
 content makes at the banks (kh of 1-4 in a few metres of water) run up in full and a finer grid
 resolves more of them, so the run-up of the whole record grows with the grid (docs/swe.md). Split
 at the long-wave limit instead. With ``a = a_long + a_short`` (a zero-phase low-pass of the
-record at the frequency where kh reaches ``cutoff_kh``) and the shoreline elevations ``eta``:
+record at the frequency where kh reaches ``cutoff_kh``, or, for a first mode inside that limit, at
+``MODE1_FACTOR`` times its frequency if that is higher: a first mode near the limit would otherwise
+have its resonance split between the two models and its steepening lost) and the shoreline
+elevations ``eta``:
 
     eta(t) = eta_linear(t; a) + [eta_swe(t; a_long) - eta_linear(t; a_long)]
 
@@ -40,7 +43,7 @@ CREST_PLATFORM_M = 3.0  # the crest platform's width when the section does not g
 OUTPUT_INTERVAL_S = 0.05  # probe interval [s]
 FILTER_ORDER = 4  # Butterworth order of the split (zero phase: the order is doubled)
 PAD_PERIODS = 4.0  # zeros on each side of the record while it is split [cut-off periods]
-NEAR_LIMIT = 0.5  # a first mode with kh above this fraction of the cut-off is near the limit (its resonance split between the models)
+MODE1_FACTOR = 1.5  # the cut-off is at least this many times the first mode's frequency (its resonance wholly in the nonlinear part)
 
 
 def cutoff_frequency_hz(depth_m: float, cutoff_kh: float = CUTOFF_KH, g: float = 9.81) -> float:
@@ -165,7 +168,11 @@ def assess(section, modal, record, tail_s: float, damping: float = 0.005, g: flo
     rec = record.padded(tail_s)
     acc, dt = np.asarray(rec.acc, float), float(rec.dt)
     duration = (len(acc) - 1) * dt
+    f1 = float(modal.omega_rad_s[0]) / (2 * math.pi)
+    kh1 = _kh_from_omega(2 * math.pi * f1, section.depth, g)  # the first mode's kh from its frequency and the depth
     f_cut = cutoff_frequency_hz(section.depth, cutoff_kh, g)
+    if kh1 <= cutoff_kh:  # a long first mode: its resonance wholly in the nonlinear part
+        f_cut = max(f_cut, MODE1_FACTOR * f1)
     a_long, _ = split(acc, dt, f_cut)
     lin = modal_time_history(modal, acc, dt, damping, g)
     lin_long = modal_time_history(modal, a_long, dt, damping, g)
@@ -200,16 +207,14 @@ def assess(section, modal, record, tail_s: float, damping: float = 0.005, g: flo
     events = max(fine.exceedance_events, above)
     overflow = sum(fine.overflow_m3_per_m_by_side.values())
     verdict = "EXCEEDS" if (overflow > 0 or events) else verdict_of(util, marginal)
-    kh1 = _kh_from_omega(float(modal.omega_rad_s[0]), section.depth, g)  # the first mode's kh from its frequency and the depth
+    kh_cut = _kh_from_omega(2 * math.pi * f_cut, section.depth, g)
     notes = []
     if kh1 > cutoff_kh:
-        notes.append(f"the first mode (kh = {kh1:.2f}) is beyond the long-wave limit kh = {cutoff_kh:.3g}: the shallow-water run adds almost "
-                     "nothing to Tier 1's linear history here; SPH is the nonlinear model of this section")  # fmt: skip
-    elif kh1 > NEAR_LIMIT * cutoff_kh:
-        notes.append(f"the first mode (kh = {kh1:.2f}) is near the long-wave limit kh = {cutoff_kh:.3g}: the split leaves part of its "
-                     "resonant forcing to the linear modes, so a steepening first mode is under-read here; SPH is the nonlinear model")  # fmt: skip
+        excess = math.sqrt(kh1 / math.tanh(kh1)) - 1  # the shallow-water phase speed's excess at the first mode
+        notes.append(f"the first mode (kh = {kh1:.2f}) is beyond the long-wave limit kh = {cutoff_kh:.3g}: the shallow-water model carries it "
+                     f"{100 * excess:.1f} % too fast; SPH is the nonlinear model of this section")  # fmt: skip
     return ShallowWaterResult(
-        cutoff_kh=cutoff_kh, cutoff_period_s=1.0 / f_cut, first_mode_kh=kh1, levels=tuple(levels), runup_max_m=dict(fine.runup_max_m),
+        cutoff_kh=kh_cut, cutoff_period_s=1.0 / f_cut, first_mode_kh=kh1, levels=tuple(levels), runup_max_m=dict(fine.runup_max_m),
         uncertainty_m=float(unc), overflow_m3_per_m_by_side=dict(fine.overflow_m3_per_m_by_side), exceedance_events=int(events), utilisation=util,
         verdict=verdict, linear_peak_m={"left": float(lin.eta_left_m.max()), "right": float(lin.eta_right_m.max())},
         long_wave_swe_peak_m={"left": float(run.runup_m[:, 0].max()), "right": float(run.runup_m[:, 1].max())},

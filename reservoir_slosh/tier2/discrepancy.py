@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..swe.hybrid import NEAR_LIMIT
+from ..swe.hybrid import CUTOFF_KH as LONG_WAVE_KH
 
 AGREE = 0.15  # |SPH / linear - 1| below this: the tiers agree
 HIGHER_MODES = 0.3  # a mode >= 2 above this fraction of mode 1's linear peak is named
@@ -171,12 +171,9 @@ def with_shallow_water(d: Discrepancy, swe, section) -> Discrepancy:
         text = f"{head} ({r:.2f} x): the two nonlinear models agree within {100 * AGREE:.0f} %; the verdict does not hang on the model"
     else:
         why = []
-        if swe.first_mode_kh > swe.cutoff_kh:
-            why.append(f"the first mode (kh = {swe.first_mode_kh:.2f}) is beyond the long-wave limit (kh = {swe.cutoff_kh:.3g}), "
-                       "where the shallow-water model adds nothing to the linear history")  # fmt: skip
-        elif swe.first_mode_kh > NEAR_LIMIT * swe.cutoff_kh:
-            why.append(f"the first mode (kh = {swe.first_mode_kh:.2f}) is near the long-wave limit (kh = {swe.cutoff_kh:.3g}): part of its "
-                       "resonant forcing goes to the linear modes, so its steepening is under-read")  # fmt: skip
+        if swe.first_mode_kh > LONG_WAVE_KH:
+            why.append(f"the first mode (kh = {swe.first_mode_kh:.2f}) is beyond the long-wave limit (kh = {LONG_WAVE_KH:.3g}), where the "
+                       "shallow-water model lacks the dispersion that SPH has")  # fmt: skip
         steep = [s for s in ("left", "right") if section.shore_theta_deg(s) < STEEP_BANK_THETA_DEG]
         if steep:
             why.append(f"steep bank{'s' if len(steep) > 1 else ''} ({', '.join(steep)}): the vertical acceleration at the shore, which the "
