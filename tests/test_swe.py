@@ -39,6 +39,23 @@ def test_still_water_in_a_section_with_banks_stays_still():
     assert abs(r.mass_error) < 1e-13
 
 
+def test_a_section_with_vertical_walls_has_a_flat_bed_and_stays_still():
+    """A wall at an end is no cell's bed (the grid had taken the wall's top as the bed's first point:
+    an 80 x 4 m rectangle's bed sloped from +2 to -4 m, found by the resonant map of docs/swe.md):
+    the rectangle's cells are all 4 m deep, one vertical wall facing a 1:2.5 bank keeps its flat
+    foot, and still water stays still to 1e-10 m in both over 60 s."""
+    rect = Section.trapezoid(80.0, 4.0, 0.0, freeboard=2.0)
+    g = M.Grid.for_section(rect, 100, platform=(3.0, 3.0))
+    assert np.allclose(g.z, -4.0) and g.left == K.WALL and g.right == K.WALL
+    half = Section.trapezoid(60.0, 4.0, 0.0, "1:2.5", freeboard=2.0)
+    gh = M.Grid.for_section(half, 100, platform=(3.0, 3.0))
+    assert np.allclose(gh.z[:50], -4.0) and gh.left == K.WALL and gh.right == K.OUTFALL
+    for grid in (g, gh):
+        r = M.run(grid, *_nothing(), 60.0, 5.0)
+        wet = r.h > 0
+        assert np.abs(r.h + grid.z)[wet].max() < 1e-10 and np.abs(r.q).max() < 1e-10 and abs(r.mass_error) < 1e-13
+
+
 def test_a_lake_at_rest_around_an_emerged_bump_stays_at_rest():
     """SWASHES 1D bump, lake at rest with an emerged bump (type 1, domain 1, choice 5): the bed of
     SWASHES' table, water only left of the bump; measured |q| 1e-16, |eta| 1e-16 after 50 s."""

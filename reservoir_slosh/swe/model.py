@@ -34,7 +34,12 @@ def _cell_means(bed: np.ndarray, edges: np.ndarray) -> np.ndarray:
     """The mean of the piecewise-linear ``bed`` (x increasing, vertical steps allowed) over each
     cell ``[edges[k], edges[k + 1]]``."""
     x, z = bed[:, 0], bed[:, 1]
-    keep = np.concatenate([[True], np.diff(x) > 1e-12])  # a vertical step: the polyline's lower end carries on
+    # a wall at an end (a vertical first or last segment) is no cell's bed: the bed starts at its foot
+    if x.size > 2 and abs(x[1] - x[0]) <= 1e-12:
+        x, z = x[1:], z[1:]
+    if x.size > 2 and abs(x[-1] - x[-2]) <= 1e-12:
+        x, z = x[:-1], z[:-1]
+    keep = np.concatenate([[True], np.diff(x) > 1e-12])  # an interior vertical step: the polyline's point before it carries on
     x, z = x[keep], z[keep]
     # cumulative integral of z over x at the polyline's points, then interpolated at the edges
     area = np.concatenate([[0.0], np.cumsum(0.5 * (z[1:] + z[:-1]) * np.diff(x))])
