@@ -362,7 +362,8 @@ def test_the_modal_truncation_check_finds_the_short_period_modes_of_steep_banks(
     cfg, base = config.load(p)
     kept = api.assess(dict(cfg, analysis=dict(cfg["analysis"], modes=3)), base)
     assert len(kept.modal.modes) == 3 and kept.heights.max_m == pytest.approx(0.410, rel=0.01)
-    assert any(w.startswith("modal truncation") and "keeps the 3 of analysis.modes: set auto or 10" in w for w in kept.warnings)
+    assert any(w.startswith("modal truncation") and "keeps the 3 of analysis.modes: set auto" in w for w in kept.warnings)
+    assert kept.truncation.check_modes == 10  # one step only for a count the config gives
     b = api.assess(*config.load(ROOT / "configs" / "tameike_sct1985.yaml"))
     assert not b.truncation.significant and b.truncation.check_modes == 10 and not any(w.startswith("modal truncation") for w in b.warnings)
     assert len(b.modal.modes) == 3

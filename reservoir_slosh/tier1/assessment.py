@@ -42,12 +42,13 @@ def assess(section: Section, demand: SpectralDemand, settings: Tier1Settings = T
     tail = None
     if demand.record is not None:
         tail = TAIL_PERIODS * modal.modes[0].period_s if settings.tail_s is None else settings.tail_s
-    trunc = truncation.measure(section, modal, demand, settings, tail, check_modes) if method == "exact" else None
+    auto = settings.modes == "auto"  # the answer may take the check's modes; a count of the config is kept (one check step tells it)
+    trunc = truncation.measure(section, modal, demand, settings, tail, check_modes, 2 if auto else 1) if method == "exact" else None
     if trunc is not None and trunc.significant:
-        if settings.modes == "auto":  # the answer takes the modes the check needed
+        if auto:  # the answer takes the modes the check needed
             modal = trunc.check_modal
             equivalent = natural_modes(section, "equivalent", len(modal.modes), settings.g, reference=modal)
-        warnings.append(trunc.warning(applied=settings.modes == "auto"))
+        warnings.append(trunc.warning(applied=auto))
     dominant = tuple(checks.dominant_periods(demand.record)) if demand.record is not None else ()
     responses = mode_responses(modal, demand, section, settings, dominant)
     heights = resp.spectral_wave_heights(modal, [m.psa_m_s2 for m in responses], settings.combination, settings.g)
@@ -61,7 +62,7 @@ def assess(section: Section, demand: SpectralDemand, settings: Tier1Settings = T
         warnings += checks.record_usability(demand.record, modal.modes[0].period_s)
         th = resp.modal_time_history(modal, demand.record.padded(tail).acc, demand.record.dt, settings.damping, settings.g)
     reasons = checks.tier2_reasons(check.verdict, nl, responses, demand.record is not None)
-    if trunc is not None and not trunc.converged:
+    if trunc is not None and trunc.significant and auto and not trunc.converged:
         reasons.append(f"modal truncation: the linear answer is not converged in its modes ({trunc.check_modes}, the limit)")
     mode1 = max(responses[0].wave_height_left_m, responses[0].wave_height_right_m)
     formulas = code_formulas(section, lambda T: float(demand.psa(np.array([T]))[0][0]), heights.max_m, mode1, settings.g)

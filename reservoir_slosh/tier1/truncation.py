@@ -54,8 +54,11 @@ class ModalTruncation:
         if not self.significant:
             return None
         hist = "" if self.history_peak_m is None else f", the linear history's peak {self.history_peak_m:.3f} -> {self.check_history_peak_m:.3f} m"
-        used = (f"the answer uses {self.check_modes} modes (analysis.modes: auto)" if applied else
-                f"the answer keeps the {self.modes} of analysis.modes: set auto or {self.enough_modes or self.check_modes}")  # fmt: skip
+        if not applied:
+            return (f"modal truncation: with {self.check_modes} modes instead of {self.modes} the spectral height goes {self.height_m:.3f} -> "
+                    f"{self.check_height_m:.3f} m{hist} (+{100 * self.increase:.0f} %): the short-period modes matter here; the answer keeps "
+                    f"the {self.modes} of analysis.modes: set auto (it takes {self.check_modes} or more)")  # fmt: skip
+        used = f"the answer uses {self.check_modes} modes (analysis.modes: auto)"
         tail = (f"{self.enough_modes} were enough" if self.converged else
                 f"{self.check_modes} (the limit) still move it by more than {100 * WARN_FRACTION:.0f} %: the linear answer is not "
                 "converged in its modes here (short-period waves on steep walls); SPH (Tier 2) is the answer to trust")  # fmt: skip
@@ -73,12 +76,13 @@ def check_modes(n_modes: int) -> int | None:
     return None if n_modes >= MAX_MODES else min(max(2 * n_modes, CHECK_MODES), MAX_MODES)
 
 
-def measure(section, modal, demand, settings, tail_s: float | None, solved: dict | None = None) -> ModalTruncation | None:
+def measure(section, modal, demand, settings, tail_s: float | None, solved: dict | None = None, steps: int = 2) -> ModalTruncation | None:
     """The truncation check (module docstring) of the exact modes ``modal`` of ``section`` under
     ``demand``: their combined spectral height and, under a record (followed by ``tail_s`` [s] of
     free motion), their linear history's peak against the check's modes'. ``None`` where there is
     nothing to check (already 20 modes). ``solved``: the section's modes already solved, by count
-    (a record suite checks every record against the same modes)."""
+    (a record suite checks every record against the same modes); ``steps``: at most this many
+    solves (1: only the first, for an answer that keeps its own count)."""
     from ..limits import CostError
     from ..rom import response as resp
     from ..rom.modes import natural_modes
@@ -102,7 +106,8 @@ def measure(section, modal, demand, settings, tail_s: float | None, solved: dict
     h0, p0 = answer(modal)
     n, h, p = n0, h0, p0
     converged, enough, m2 = True, n0, None
-    while (n2 := check_modes(n)) is not None:
+    while (n2 := check_modes(n)) is not None and steps > 0:
+        steps -= 1
         try:
             m_next, h2, p2 = solve(n2)
         except CostError:  # the finer solve is beyond the config's limits: the check stops where it is
