@@ -381,3 +381,19 @@ def test_unknown_inventory_columns_are_ignored_with_a_warning(tmp_path):
     assert r.exit_code == 0, r.output
     assert "column(s) not used by the screen, ignored: 'owner', '[bold]notes'" in r.output
     assert len(_rows(tmp_path / "o" / "results.csv")) == 2
+
+
+@pytest.mark.parametrize("value, ok", [("auto", True), (10, True), ("20", True), (0, False), (21, False), (2.5, False), ("x", False),
+                                       (True, False), (None, True), ("1e400", False)])  # fmt: skip (None: left empty, the default)
+def test_analysis_modes_is_auto_or_a_count(tmp_path, value, ok):
+    """analysis.modes (docs/tier1.md "Modal truncation"): auto or a whole number in [1, 20]; anything
+    else is one line naming the field, the value and the range, exit 2, nothing written."""
+    p = tmp_path / "m.yaml"
+    p.write_text(yaml.safe_dump({"reservoir": {"surface_width": 80.0, "depth": 4.0, "slope": "1:2.5", "freeboard": 1.0},
+                                 "ground_motion": {"spectrum": {"type": "jra", "level": "2-I", "ground": "II"}}, "analysis": {"modes": value}}))
+    r = runner.invoke(app, ["check", str(p)])
+    if ok:
+        assert r.exit_code == 0, r.output
+    else:
+        assert r.exit_code == 2 and "analysis.modes" in r.output and "auto or a whole number of modes in [1, 20]" in r.output, r.output
+        assert "Traceback" not in r.output
