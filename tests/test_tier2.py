@@ -362,3 +362,19 @@ def test_vertical_component_enters_the_body_force(tmp_path):
     r = api.assess(cfg, base).record
     vert = api.load_record(cfg["ground_motion"]["vertical"], base)
     assert np.allclose(R.excitation(r, vert).av, r.acc)
+
+
+def test_a_failing_shallow_water_model_leaves_the_sph_answer(quick_cfg, tmp_path, monkeypatch):
+    """tier2.model both: the shallow-water cross-check failing (here made to raise) costs the run
+    its third height and says so in the warnings; the SPH answer and its verdict stand."""
+    from reservoir_slosh.swe import hybrid
+
+    def broken(*a, **k):
+        raise FloatingPointError("made to fail")
+
+    monkeypatch.setattr(hybrid, "assess", broken)
+    cfg, base = config.load(quick_cfg)
+    r = api.run_tier2(cfg, base, tmp_path / "run")
+    assert r.shallow_water is None and r.verdict in ("PASS", "MARGINAL", "EXCEEDS")
+    assert any("the shallow-water model failed (FloatingPointError: made to fail)" in w for w in r.warnings)
+    assert json.loads((tmp_path / "run" / "summary.json").read_text())["shallow_water"] is None

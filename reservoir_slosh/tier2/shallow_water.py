@@ -9,6 +9,7 @@ import csv
 import dataclasses
 from pathlib import Path
 
+from ..errors import ReservoirSloshError
 from ..runfolder import atomic_writer
 from .discrepancy import with_shallow_water
 from .plan import Plan
@@ -28,8 +29,13 @@ def add(cfg: dict, tier1, plan: Plan, result, out: Path, vertical=None):
 
     if plan.lid_height_m is not None:
         return dataclasses.replace(result, warnings=result.warnings + ("tier2.model both: the shallow-water model has no lid; SPH alone here",))
-    swe = hybrid.assess(tier1.section, tier1.modal, tier1.record, plan.tail_s, tier1.settings.damping, tier1.settings.g,
-                        cfg["analysis"]["marginal_utilisation"], vertical, crest_width_m=plan.crest_width_m)  # fmt: skip
+    try:
+        swe = hybrid.assess(tier1.section, tier1.modal, tier1.record, plan.tail_s, tier1.settings.damping, tier1.settings.g,
+                            cfg["analysis"]["marginal_utilisation"], vertical, crest_width_m=plan.crest_width_m)  # fmt: skip
+    except (ReservoirSloshError, ValueError, ArithmeticError, MemoryError) as e:  # the cross-check never takes the SPH answer down
+        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        return dataclasses.replace(result, warnings=result.warnings + (f"tier2.model both: the shallow-water model failed ({type(e).__name__}: {msg}); "
+                                                                        "SPH alone here",))  # fmt: skip
     with atomic_writer(Path(out) / FILE) as f:
         w = csv.writer(f)
         w.writerow(["time_s", "runup_left_m", "runup_right_m"])
