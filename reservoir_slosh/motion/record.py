@@ -141,6 +141,16 @@ class Record:
             acc = np.interp(t_new, self.time, self.acc)
         return self._new(acc, f"resampled to dt {dt:g} s", dt=float(dt))
 
+    def samples(self, dt: float, n: int) -> np.ndarray:
+        """The acceleration [m/s^2] on another record's time grid: resampled to ``dt`` [s] where its
+        own step differs, then cut or padded with zeros to ``n`` samples (a vertical component
+        beside its horizontal one)."""
+        r = self if math.isclose(self.dt, dt, rel_tol=1e-9) else self.resampled(dt)
+        out = np.zeros(int(n))
+        k = min(int(n), r.n)
+        out[:k] = r.acc[:k]
+        return out
+
     def windowed(self, t_start: float, t_end: float) -> "Record":
         """Only the samples with ``t_start <= t <= t_end`` [s] (time restarts at 0)."""
         i0 = max(0, int(math.floor(t_start / self.dt + 1e-9)))

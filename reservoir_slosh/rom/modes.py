@@ -34,9 +34,10 @@ from ..units import G
 from . import equivalent, table
 from .types import ModalResult, Mode
 
-__all__ = ["FORMULA_SEVERE_PCT", "FORMULA_WARNING_PCT", "METHODS", "ModalResult", "Mode", "formula_warnings", "natural_modes"]
+__all__ = ["FORMULA_SEVERE_PCT", "FORMULA_WARNING_PCT", "MAX_MODES", "METHODS", "ModalResult", "Mode", "formula_warnings", "natural_modes"]
 
 METHODS = ("exact", "table", "equivalent")
+MAX_MODES = 20  # the most modes a section is solved for (config.fields.MAX_MODES, below it in the layers, says the same)
 #: the equivalent-tank formula is flagged when its omega differs from exact by more than this [%]
 FORMULA_WARNING_PCT = 2.0
 FORMULA_SEVERE_PCT = 5.0  # beyond this the formula is outside its trustworthy region (docs/validation.md map)
@@ -52,8 +53,8 @@ def natural_modes(section: Section, method: str = "exact", n_modes: int = 3, g: 
     if method not in METHODS:
         raise InputError("method", method, "one of " + ", ".join(METHODS))
     n_modes = int(n_modes)
-    if not (1 <= n_modes <= 20):
-        raise InputError("modes", n_modes, "an integer in [1, 20]")
+    if not (1 <= n_modes <= MAX_MODES):
+        raise InputError("modes", n_modes, f"an integer in [1, {MAX_MODES}]")
     Lp, h = section.equivalent_tank()
     n = np.arange(1, n_modes + 1)
     w_eq = tuple(float(w) for w in equivalent.omega(Lp, h, n, g))

@@ -168,21 +168,16 @@ def assess(section, modal, record, tail_s: float, damping: float = 0.005, g: flo
     rec = record.padded(tail_s)
     acc, dt = np.asarray(rec.acc, float), float(rec.dt)
     duration = (len(acc) - 1) * dt
-    f1 = float(modal.omega_rad_s[0]) / (2 * math.pi)
-    kh1 = _kh_from_omega(2 * math.pi * f1, section.depth, g)  # the first mode's kh from its frequency and the depth
+    w1 = float(modal.omega_rad_s[0])
+    kh1 = _kh_from_omega(w1, section.depth, g)  # the first mode's kh from its frequency and the depth
     f_cut = cutoff_frequency_hz(section.depth, cutoff_kh, g)
     if kh1 <= cutoff_kh:  # a long first mode: its resonance wholly in the nonlinear part
-        f_cut = max(f_cut, MODE1_FACTOR * f1)
+        f_cut = max(f_cut, MODE1_FACTOR * w1 / (2 * math.pi))
     a_long, _ = split(acc, dt, f_cut)
     lin = modal_time_history(modal, acc, dt, damping, g)
     lin_long = modal_time_history(modal, a_long, dt, damping, g)
-    drag = 2.0 * damping * float(modal.omega_rad_s[0])  # the first mode damped as Tier 1 damps it (higher modes less)
-    av = None
-    if vertical is not None:
-        v = vertical if math.isclose(vertical.dt, dt, rel_tol=1e-9) else vertical.resampled(dt)
-        av = np.zeros(len(acc))
-        k = min(len(acc), v.n)
-        av[:k] = v.acc[:k]
+    drag = 2.0 * damping * w1  # the first mode damped as Tier 1 damps it (higher modes less)
+    av = None if vertical is None else vertical.samples(dt, len(acc))
     cw = CREST_PLATFORM_M if crest_width_m is None else float(crest_width_m)
     levels, answer = [], None
     for n in (cells, 2 * cells):

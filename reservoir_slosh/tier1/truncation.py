@@ -18,8 +18,9 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 
+from ..rom.modes import MAX_MODES
+
 CHECK_MODES = 10  # the check solves at least this many modes
-MAX_MODES = 20  # natural_modes' limit
 WARN_FRACTION = 0.10  # a height that grows by more than this with the check's modes: the truncation is stated
 
 

@@ -32,6 +32,8 @@ long-wave limit, steep banks (vertical accelerations the shallow-water equations
 
 from __future__ import annotations
 
+import dataclasses
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -158,9 +160,6 @@ STEEP_BANK_THETA_DEG = 45.0  # a bank steeper than this (theta from the vertical
 def with_shallow_water(d: Discrepancy, swe, section) -> Discrepancy:
     """``d`` with the shallow-water model's run-up (a :class:`~reservoir_slosh.swe.hybrid.ShallowWaterResult`)
     as a third height and the statement comparing it with SPH's (module docstring)."""
-    import dataclasses
-    import math
-
     h_sph, h_swe = d.height_sph_runup, swe.runup_m_max
     u = math.hypot(d.uncertainty_m, swe.uncertainty_m)
     r = h_swe / h_sph if h_sph > 0 else None

@@ -61,13 +61,8 @@ def excitation(rec, vert):
     """Tank-frame excitation from the horizontal record and an optional vertical one."""
     from ..sph.solver import Excitation  # numba
 
-    av = None
-    if vert is not None:
-        v = vert if math.isclose(vert.dt, rec.dt, rel_tol=1e-9) else vert.resampled(rec.dt)
-        av = np.zeros(rec.n)
-        k = min(rec.n, v.n)
-        av[:k] = v.acc[:k]
-    return Excitation(np.asarray(rec.acc, float), np.zeros(rec.n) if av is None else av, rec.dt)
+    av = np.zeros(rec.n) if vert is None else vert.samples(rec.dt, rec.n)
+    return Excitation(np.asarray(rec.acc, float), av, rec.dt)
 
 
 def build(section, plan: Plan, exc, settle: bool = True):
