@@ -198,12 +198,19 @@ def assess_suite(cfg: dict, base: _Path | None = None, config_file=None):
 
 # ---------------------------------------------------------------------- Tier 2
 def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | None = None, progress=None, on_plan=None,
-              resume: bool = False, config_file=None):  # fmt: skip
-    """Tier 2 of a validated config into the run folder ``out`` (``docs/tier2.md``): the Tier 1
-    result (computed unless given), the plan (printed through ``on_plan(plan)``), the SPH run.
-    On ``resume`` the interrupted run in ``out`` continues only if it started with the same inputs
-    (:func:`check_resume`) and the plan made now (the cost guards apply to every run) equals its
-    own. Returns a :class:`~reservoir_slosh.tier2.results.Tier2Result`."""
+              resume: bool = False, config_file=None, on_choice=None):  # fmt: skip
+    """Tier 2 of a validated config into the run folder ``out`` (``docs/tier2.md``, ``docs/swe.md``):
+    the Tier 1 result (computed unless given), the model that gives the verdict (``tier2.model``:
+    :mod:`~reservoir_slosh.tier2.model_choice`, told through ``on_choice(choice)`` before any SPH
+    run), and the shallow-water answer, the SPH run (its plan told through ``on_plan(plan)``) or both.
+    On ``resume`` the interrupted SPH run in ``out`` continues only if it started with the same
+    inputs (:func:`check_resume`) and the plan made now (the cost guards apply to every run)
+    equals its own. Returns a :class:`~reservoir_slosh.tier2.results.Tier2Result`, or a
+    :class:`~reservoir_slosh.tier2.results.ShallowWaterTier2` where the shallow-water model alone
+    gives the verdict."""
+    from .swe import validity as swe_validity
+    from .tier2 import model_choice
+
     tier2_run.require_record(cfg)
     key = config.key_of(cfg, base)
     if resume:
@@ -211,18 +218,39 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
     tier1 = tier1 if tier1 is not None else assess(cfg, base, config_file)
     vert = cfg["ground_motion"].get("vertical")
     vertical = load_record(vert, base, 0.0) if vert else None
-    plan = plan_tier2(cfg, tier1)
+    plan = tier2_plan.make_plan(cfg, tier1, tier1.record.duration)  # the cost guard below, once SPH is chosen
+    req = model_choice.requested(cfg)
+    lid = plan.lid_height_m is not None
+    choice, swe, failure = model_choice.before(req, lid), None, None
+    if choice is None:
+        validity = swe_validity.check(tier1.section, float(tier1.modal.omega_rad_s[0]), lid, tier1.settings.g)
+        try:
+            swe = tier2_shallow_water.compute(cfg, tier1, vertical)
+        except tier2_shallow_water.FAILURES as e:
+            if req == "swe":
+                raise
+            failure = tier2_shallow_water.failed_reason(e)
+            choice = model_choice.ModelChoice(req, "sph", True, False, (failure,), validity)
+        else:
+            fb = {"left": tier1.section.freeboard_left, "right": tier1.section.freeboard_right}
+            choice = model_choice.after(req, validity, swe, fb, cfg["analysis"]["marginal_utilisation"])
+    if on_choice is not None:
+        on_choice(choice)
+    prov = provenance(cfg, config_file, key.digest)
+    if not choice.runs_sph:
+        tier2_run.write_inputs(cfg, tier1.section, _Path(out), key)
+        answer = tier2_shallow_water.alone(cfg, tier1, swe, choice, _Path(out), prov)
+        tier2_run.write_summary(_Path(out), answer)
+        return answer
+    enforce(plan.cost(), Limits.from_block(cfg.get("limits")), "tier2")
     if resume:
         tier2_run.check_same_plan(out, plan)
     if on_plan is not None:
         on_plan(plan)
-    prov = provenance(cfg, config_file, key.digest)
     result = tier2_run.execute(cfg, tier1, plan, out, vertical, progress, resume, prov, key)
     answer = _refined(cfg, base, tier1, result, out, vertical, progress, on_plan, prov) if tier2_resolution.is_auto(cfg) else result
-    if tier2_shallow_water.wanted(cfg):
-        answer = tier2_shallow_water.add(cfg, tier1, plan, answer, out, vertical)
-    if answer is not result:
-        tier2_run.write_summary(_Path(out), answer)
+    answer = tier2_shallow_water.beside(answer, swe, choice, _Path(out), failure)
+    tier2_run.write_summary(_Path(out), answer)
     return answer
 
 

@@ -18,10 +18,10 @@ from pathlib import Path
 
 from . import api
 from .render.report import write_report, write_tier1
-from .render.tier2 import write_all
+from .render.tier2 import write_all, write_shallow_water
 from .runfolder import STAGE_PREFIX, RunFolder
 from .tier2 import run as tier2_run
-from .tier2.results import Tier2Result
+from .tier2.results import ShallowWaterTier2, Tier2Result
 
 KIND = "assess"  # a Tier 2 run folder is an assessment's folder: result.json (Tier 1), summary.json (Tier 2), report.html
 
@@ -37,27 +37,31 @@ def open_folder(out, *, force: bool = False, resume: bool = False) -> RunFolder:
 
 
 def tier2(cfg: dict, base, folder: RunFolder, *, tier1=None, progress=None, on_plan=None, animation: bool = False, vtk: bool = False,
-          config_file=None) -> Tier2Result:  # fmt: skip
-    """Tier 2 of the validated ``cfg`` into ``folder``: the run, its figures (``animation`` and
-    ``vtk`` as well as the config's), ``report.html``; published when it completes."""
+          config_file=None, on_choice=None) -> Tier2Result | ShallowWaterTier2:  # fmt: skip
+    """Tier 2 of the validated ``cfg`` into ``folder``: the run (the model chosen by ``tier2.model``,
+    told through ``on_choice``), its figures (``animation`` and ``vtk`` as well as the config's,
+    for an SPH run), ``report.html``; published when it completes."""
     if folder.resume:
         api.check_resume(cfg, base, folder.stage)  # before staging: a refused resume keeps the checkpoint
     t2 = cfg["tier2"]
     tier1 = tier1 if tier1 is not None else api.assess(cfg, base, config_file)
     with folder.staging() as stage:
         try:
-            result = api.run_tier2(cfg, base, stage, tier1, progress, on_plan, folder.resume, config_file)
+            result = api.run_tier2(cfg, base, stage, tier1, progress, on_plan, folder.resume, config_file, on_choice)
         except tier2_run.Tier2Failed as e:  # a failed run's folder is published, marked failed, with what it left
             write_tier1(tier1, cfg, stage)
             folder.publish(status="failed")
             left = ", ".join(sorted(p.name for p in Path(folder.out).iterdir() if not p.name.startswith(".")))
             raise tier2_run.Tier2Failed(f"{e}\nthe failed run is kept in {folder.out}: {left}", e.failure) from None
-        write_all(result, stage, animation or t2["animation"], vtk or t2["vtk"])
+        if isinstance(result, ShallowWaterTier2):
+            write_shallow_water(result, stage)
+        else:
+            write_all(result, stage, animation or t2["animation"], vtk or t2["vtk"])
         write_report(stage, result.tier1, cfg, config_file, tier2=result)
     return result
 
 
-def pond(cfg: dict, base, out, config_file=None, progress=None) -> Tier2Result:
+def pond(cfg: dict, base, out, config_file=None, progress=None) -> Tier2Result | ShallowWaterTier2:
     """A screen's pond into its own run folder ``out`` (the screen owns it): an interrupted run
     there continues if it started with the same inputs, and is replaced otherwise."""
     resume = tier2_run.can_resume(Path(out) / f"{STAGE_PREFIX}{KIND}", api.input_key(cfg, base))

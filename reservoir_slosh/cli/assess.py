@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import EXIT_EXCEEDS, EXIT_FAILED, EXIT_INTERRUPTED, console, handle_errors, threads_setting, verdict_style
+from .common import EXIT_EXCEEDS, EXIT_FAILED, EXIT_INTERRUPTED, console, handle_errors, model_setting, threads_setting, verdict_style
 
 
 @handle_errors
@@ -22,6 +22,7 @@ def assess(
     vtk: bool = typer.Option(False, "--vtk", help="Tier 2: also write the snapshots as VTK files."),
     force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous run (no file the tool did not write is touched)."),
     threads: Optional[str] = typer.Option(None, "--threads", help="Tier 2: threads of the SPH run, auto or a number (overrides tier2.threads; docs/sph.md)."),
+    model: Optional[str] = typer.Option(None, "--model", help="Tier 2: auto, sph, swe or both (overrides tier2.model; docs/swe.md)."),
 ):
     """Sloshing periods, resonance and freeboard check of a reservoir (Tier 1; Tier 2 runs SPH)."""
     from .. import api, config
@@ -32,6 +33,7 @@ def assess(
         raise InputError("--tier", tier, "1, 2 or auto")
     cfg, base = config.load(config_file)
     cfg["tier2"]["threads"] = threads_setting(threads, cfg["tier2"]["threads"])
+    cfg["tier2"]["model"] = model_setting(model, cfg["tier2"]["model"])
     if tier == "2" and out is None:
         raise InputError("--out", "missing", "a run folder for Tier 2 (summary, probes, snapshots, plots)")
     if resume and tier == "1":

@@ -35,6 +35,18 @@ def threads_setting(option, configured):
     return configured
 
 
+def model_setting(option: str | None, configured: str) -> str:
+    """The Tier 2 model of a run: ``--model`` if given (checked), else the config's ``tier2.model``."""
+    from ..errors import InputError
+    from ..tier2.model_choice import MODELS
+
+    if option is None:
+        return configured
+    if option not in MODELS:
+        raise InputError("--model", option, " | ".join(MODELS))
+    return option
+
+
 def verdict_style(verdict: str) -> str:
     """The terminal colour of a verdict (PASS green, MARGINAL yellow, EXCEEDS red)."""
     return {"PASS": "green", "MARGINAL": "yellow", "EXCEEDS": "red"}.get(verdict, "white")

@@ -19,6 +19,8 @@ def screen(
     record: Optional[Path] = typer.Option(None, "--record", help="Tier 2: the site accelerogram for every pond (else the inventory's record column)."),
     record_config: Optional[Path] = typer.Option(None, "--record-config", help="Tier 2: YAML of record fields (format, units, window_s, scale_to_pga_g, ...)."),
     tier2_config: Optional[Path] = typer.Option(None, "--tier2-config", help="Tier 2: YAML of tier2 fields for every pond (e.g. particles_per_depth)."),
+    tier2_model: Optional[str] = typer.Option(None, "--tier2-model", help="Tier 2: auto (default: the shallow-water model where its validity rule "
+                                              "holds and its verdict is clear, SPH otherwise), sph, swe or both (docs/swe.md)."),
     workers: Optional[int] = typer.Option(None, "--workers", help="Tier 2 processes (default: the cores); with --scheduler local, the LocalCluster's workers."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="Dask: scheduler address (tcp://host:8786), scheduler file, or 'local' (a LocalCluster of --workers)."),
     resume: bool = typer.Option(False, "--resume", help="Skip ponds (and Tier 2 runs) already in the results store with the same inputs."),
@@ -51,6 +53,10 @@ def screen(
     if workers is not None and workers < 1:
         raise InputError("--workers", workers, ">= 1")
     t2cfg = _tier2_block(tier2_config) if tier2_config is not None else None
+    from ..tier2.model_choice import MODELS
+
+    if tier2_model is not None and tier2_model not in MODELS:
+        raise InputError("--tier2-model", tier2_model, " | ".join(MODELS))
     import os
 
     from .workers import one_thread
@@ -58,13 +64,13 @@ def screen(
     delay = float(os.environ.get("RESERVOIR_SLOSH_TEST_CHUNK_DELAY", "0") or 0)  # a testing aid (the kill tests)
     opts = ScreenOptions(spectrum=spectrum, tier2=tier2, tier2_threshold=tier2_threshold, tier2_max=tier2_max, tier2_budget_hours=tier2_budget_hours,
                          record=None if record is None else str(record), record_config=None if record_config is None else str(record_config),
-                         tier2_config=t2cfg, workers=workers, chunk_size=chunk_size, damping=damping, worst_n=worst, encoding=encoding,
+                         tier2_config=t2cfg, tier2_model=tier2_model, workers=workers, chunk_size=chunk_size, damping=damping, worst_n=worst, encoding=encoding,
                          chunk_delay_s=delay, excel=excel, write_configs=write_configs)  # fmt: skip
     err = console(stderr=True)
     bar = (BarColumn(), TextColumn("{task.completed}/{task.total} ponds"), TimeRemainingColumn())
     with Progress(TextColumn("{task.description}"), *bar, console=err, transient=True, disable=json_out) as prog:
         t1 = prog.add_task("Tier 1 screening", total=None)
-        t2 = prog.add_task("Tier 2 (SPH)", total=None, visible=False)
+        t2 = prog.add_task("Tier 2", total=None, visible=False)
 
         def tier2_progress(k, n):
             prog.update(t2, completed=k, total=n, visible=True)

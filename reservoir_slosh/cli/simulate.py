@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import console, handle_errors, threads_setting
+from .common import console, handle_errors, model_setting, threads_setting
 
 
 @handle_errors
@@ -20,6 +20,7 @@ def simulate(
     vtk: bool = typer.Option(False, "--vtk", help="Config: also write the snapshots as VTK files."),
     force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous run (no file the tool did not write is touched)."),
     threads: Optional[str] = typer.Option(None, "--threads", help="Threads of the SPH run, auto or a number (overrides the config's; docs/sph.md)."),
+    model: Optional[str] = typer.Option(None, "--model", help="Tier 2: auto, sph, swe or both (overrides tier2.model; docs/swe.md)."),
 ):
     """Run the SPH engine on a scene, or Tier 2 on an assessment config; write the run folder."""
 
@@ -34,6 +35,7 @@ def simulate(
     block = cfg["tier2" if kind == "assess" else "settings"]
     block["threads"] = threads_setting(threads, block["threads"])
     if kind == "assess":
+        cfg["tier2"]["model"] = model_setting(model, cfg["tier2"]["model"])
         from ..workflow import open_folder
         from .tier2 import render_summary, run_tier2
 
@@ -46,6 +48,10 @@ def simulate(
         else:
             render_summary(summary, out)
         return
+    if model is not None:
+        from ..errors import InputError
+
+        raise InputError("--model", model, "given with an assessment config (an SPH scene runs SPH)")
     scene = cfg
     folder = RunFolder(out, "simulate", force=force)
     err = console(stderr=True)

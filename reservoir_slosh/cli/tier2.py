@@ -68,7 +68,12 @@ def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool
                 if not quiet:
                     show_plan(plan, err, cfg["tier2"])
 
-            return workflow.tier2(cfg, base, folder, tier1=tier1, progress=cb, on_plan=on_plan, animation=animation, vtk=vtk, config_file=config_file)
+            def on_choice(choice):
+                if not quiet and choice.requested != "sph" and choice.runs_sph:  # a shallow-water answer alone prints it with the result
+                    err.print(choice.line())
+
+            return workflow.tier2(cfg, base, folder, tier1=tier1, progress=cb, on_plan=on_plan, animation=animation, vtk=vtk, config_file=config_file,
+                                  on_choice=on_choice)  # fmt: skip
     except KeyboardInterrupt:
         if (folder.stage / "checkpoint.npz").is_file():
             err.print(f"interrupted: the checkpoint is kept in {folder.out}; continue with the same command and --resume")
@@ -79,6 +84,8 @@ def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool
 
 def render_summary(s, out: Path) -> None:
     """A Tier 2 result as terminal lines."""
+    if s.model == "swe":
+        return _render_shallow_water(s, out)
     con = console()
     colour = verdict_style(s.verdict)
     ru = s.runup_max_m
@@ -96,7 +103,7 @@ def render_summary(s, out: Path) -> None:
     ws = "n/a" if d.omega_sph is None else f"{d.omega_sph:.4f}"
     con.print(f"omega_1 (rad/s): equivalent tank {d.omega_equivalent_tank:.4f}, exact linear {d.omega_exact_linear:.4f}, SPH {ws}")
     con.print(f"peak height (m): Tier 1 spectral {d.height_tier1_spectral:.3f}, Tier 1 linear history {d.height_tier1_linear_history:.3f}, "
-              f"SPH {d.height_sph_runup:.3f}")  # fmt: skip
+              f"SPH {d.height_tier2_runup:.3f}")  # fmt: skip
     con.print(f"tier discrepancy: {d.statement}")
     w = s.shallow_water
     if w is not None:
@@ -116,3 +123,24 @@ def render_summary(s, out: Path) -> None:
     for wmsg in s.warnings:
         con.print(f"warning: {wmsg}", style="yellow")
     con.print(f"wrote {out}: report.html, summary.json, result.json (Tier 1), probes.csv, runup.png, snapshots.png, snapshots/")
+
+
+def _render_shallow_water(s, out: Path) -> None:
+    """A Tier 2 answer of the shallow-water model alone (tier2.results.ShallowWaterTier2) as terminal lines."""
+    con = console()
+    w, d, fb = s.swe, s.discrepancy, s.freeboard_m
+    cells = " and ".join(str(lv.cells) for lv in w.levels)
+    con.print(f"{s.name or 'reservoir'}: Tier 2 by the shallow-water model (long waves, kh < {w.cutoff_kh:.3g}; short waves by the linear modes), "
+              f"{cells} cells, {s.wall_time_s:.1f} s wall; no SPH run", style="bold")  # fmt: skip
+    con.print(s.model_choice.line())
+    con.print(f"run-up: left {w.runup_max_m['left']:.3f} m / right {w.runup_max_m['right']:.3f} m +- {w.uncertainty_m:.3f} against freeboard "
+              f"{fb['left']:.3f} / {fb['right']:.3f} m")  # fmt: skip
+    v3 = s.overflow_m3
+    con.print(f"overflow (long waves): {s.overflow_m3_per_m:.4g} m3 per m of embankment" + (f", {v3:.4g} m3 in total" if v3 is not None else ""))
+    con.print(f"peak height (m): Tier 1 spectral {d.height_tier1_spectral:.3f}, Tier 1 linear history {d.height_tier1_linear_history:.3f}, "
+              f"shallow water {d.height_tier2_runup:.3f}")  # fmt: skip
+    con.print(f"tier discrepancy: {d.statement}")
+    con.print(f"Tier 2 verdict: {s.verdict} (run-up utilisation {s.utilisation:.2f})", style=f"bold {verdict_style(s.verdict)}")
+    for wmsg in s.warnings:
+        con.print(f"warning: {wmsg}", style="yellow")
+    con.print(f"wrote {out}: report.html, summary.json, result.json (Tier 1), shallow_water.csv, runup.png")

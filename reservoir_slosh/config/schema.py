@@ -144,8 +144,10 @@ SCHEMA = {
         {},
         doc="Tier 2 (SPH) run; every value left empty is resolved by the documented rule (docs/tier2.md).",
         sub={
-            "model": F("choice", "both", "", "sph: the SPH run alone; both: the shallow-water model of the section beside it (about a second; "
-                       "a third height in the tier discrepancy, docs/swe.md).", choices=("sph", "both")),
+            "model": F("choice", "both", "", "The model of the Tier 2 verdict (docs/swe.md). both: SPH, with the shallow-water model beside it "
+                       "(about a second; a third height in the tier discrepancy); sph: SPH alone; swe: the shallow-water model alone; auto: the "
+                       "shallow-water model where its validity rule holds and its verdict is clear of the thresholds, SPH otherwise.",
+                       choices=("both", "sph", "swe", "auto")),
             "particles_per_depth": F("number", None, "", "Particles over the depth (default: the spacing rule).", between(4, 200)),
             "spacing_m": F("number", None, "m", "Particle spacing (overrides the rule and particles_per_depth).", gt(0)),
             "min_particles_per_depth": F("number", 8, "", "Spacing rule: at least this many particles over the depth.", between(4, 100)),

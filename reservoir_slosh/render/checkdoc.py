@@ -261,8 +261,9 @@ def banks_text(azimuth_deg: float) -> str:
             f"{azimuth_deg % 360:g} deg (clockwise from north; reservoir.azimuth_deg).")  # fmt: skip
 
 
-def assumptions(section, azimuth_deg: float, tier2: bool, pond_length_m: float | None) -> list[str]:
-    """The assumptions and limits the answer rests on, in plain words."""
+def assumptions(section, azimuth_deg: float, tier2: str | None, pond_length_m: float | None) -> list[str]:
+    """The assumptions and limits the answer rests on, in plain words; ``tier2`` the model of a
+    Tier 2 answer (``sph`` | ``swe``) or ``None`` (Tier 1 alone)."""
     other = (azimuth_deg + 90) % 360
     out = [
         "Two-dimensional cross-section: the flow is plane, the pond is taken as infinitely long along the embankment and its end walls "
@@ -274,7 +275,11 @@ def assumptions(section, azimuth_deg: float, tier2: bool, pond_length_m: float |
         "stated damping, the modes combined as stated; the nonlinearity indicators of result.json say where that is in doubt.",
         "The water stands at the stated level; the freeboard is measured from it to the crest.",
     ]
-    if tier2:
+    if tier2 == "swe":
+        out.append("Tier 2: the shallow-water answer (docs/swe.md): the record's long waves by the nonlinear shallow-water equations "
+                   "(hydrostatic pressure, no dispersion, bores as shocks), its short waves by the exact linear modes, their interaction "
+                   "neglected; trusted in place of SPH only inside its validity rule (long first mode, banks no steeper than 1:1).")  # fmt: skip
+    elif tier2:
         out.append("Tier 2: weakly-compressible SPH (density variations kept small by the speed of sound), inviscid unless a viscosity "
                    "is set, free slip at the walls; water that crosses a crest platform has overflowed and is removed.")  # fmt: skip
     if section.kind != "trapezoid":

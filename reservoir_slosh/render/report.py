@@ -260,7 +260,7 @@ def _tier2_html(s, figs: dict) -> str:
         [
             ("first-mode frequency omega_1 [rad/s]", f"{d.omega_equivalent_tank:.4f}", "", f"{d.omega_exact_linear:.4f}", *swe_cols[0], ws),
             ("peak height at the shoreline [m]", "", f"{d.height_tier1_spectral:.3f}", f"{d.height_tier1_linear_history:.3f}", *swe_cols[1],
-             f"{d.height_sph_runup:.3f} ± {d.uncertainty_m:.3f}"),
+             f"{d.height_tier2_runup:.3f} ± {d.uncertainty_m:.3f}"),
         ],
         ["", "equivalent tank (Ono et al. 2008)", "Tier 1: exact modes, spectrum", "exact modes, linear time history", *swe_cols[2], "SPH (run-up gauge)"],
     )  # fmt: skip
@@ -293,8 +293,46 @@ def _tier2_html(s, figs: dict) -> str:
 maximum density variation {100 * s.max_density_variation:.2f} %; mass balance error {s.mass_balance['relative_error']:.1e}.</p>
 {ru}{ev}{unc}
 <h3>Credibility of the run</h3>{cd.facts_html(cd.credibility_facts(s))}{flag_html}
-<h3>How far the tiers disagree, and why</h3>{disc}<p>{statement}</p>{swe_html}
+<h3>How far the tiers disagree, and why</h3>{disc}<p>{statement}</p>{swe_html}{_choice_html(s.model_choice)}
 <h3>Plan (docs/tier2.md)</h3>{plan}
+<h3>Warnings</h3><ul>{warn}</ul>
+<h3>Figures</h3>{_figures(figs)}"""
+
+
+def _choice_html(c) -> str:
+    """The model choice of a Tier 2 answer (tier2.model_choice) as a paragraph."""
+    if c is None:
+        return ""
+    e = html.escape
+    name = {"sph": "SPH", "swe": "the shallow-water model"}[c.model]
+    return f"<p><b>Model</b> (tier2.model {e(c.requested)}): {e(name)} gives the verdict. {e('; '.join(c.reasons))}.</p>"
+
+
+def _swe_html(s, figs: dict) -> str:
+    """Tier 2 by the shallow-water answer alone (tier2.results.ShallowWaterTier2)."""
+    e = html.escape
+    w, d, fb = s.swe, s.discrepancy, s.freeboard_m
+    ru = _table([(side, f"{w.runup_max_m[side]:.3f}", f"{fb[side]:.3f}", f"{w.overflow_m3_per_m_by_side[side]:.4g}") for side in ("left", "right")],
+                ["bank", "max run-up [m]", "freeboard [m]", "overflow, long waves [m3/m]"])  # fmt: skip
+    levels = _table([(f"{lv.cells}", f"{lv.dx_m:.3g}", f"{lv.runup_max_m['left']:.3f} / {lv.runup_max_m['right']:.3f}", f"{lv.mass_error:.1e}",
+                      f"{lv.wall_time_s:.2f}") for lv in w.levels],
+                    ["cells between the bank tops", "dx [m]", "run-up left / right [m]", "mass balance error", "wall time [s]"])  # fmt: skip
+    band = s.model_choice.sph_utilisation_band
+    disc = _table([("peak height at the shoreline [m]", f"{d.height_tier1_spectral:.3f}", f"{d.height_tier1_linear_history:.3f}",
+                    f"{d.height_tier2_runup:.3f} ± {w.uncertainty_m:.3f}")],
+                  ["", "Tier 1: exact modes, spectrum", "exact modes, linear time history", "shallow water + linear short waves"])  # fmt: skip
+    warn = "".join(f"<li>{e(x)}</li>" for x in s.warnings) or "<li>none</li>"
+    v3 = s.overflow_m3
+    return f"""<h2>Tier 2 (the shallow-water model under the record)</h2>
+<p class="verdict" style="color:{verdict_colour(s.verdict)}">{e(s.verdict)} &mdash; run-up utilisation {s.utilisation:.2f}</p>
+{_choice_html(s.model_choice)}
+<p>The record split at kh = {w.cutoff_kh:.3g} (periods over {w.cutoff_period_s:.1f} s): the long waves by the nonlinear shallow-water
+equations, the shorter ones by the exact linear modes (docs/swe.md); first mode kh = {w.first_mode_kh:.3f}. Run-up uncertainty
+± {w.uncertainty_m:.3f} m (the difference of two grids){'' if band is None else f'; inside the validity rule SPH would give a utilisation of {band[0]:.2f}-{band[1]:.2f}'}.
+Overflow of the long waves {s.overflow_m3_per_m:.4g} m3 per metre of embankment{'' if v3 is None else f', {v3:.4g} m3 in total'}; {w.exceedance_events} crest exceedance(s).
+No SPH run was made.</p>
+{ru}{levels}
+<h3>How far the tiers disagree, and why</h3>{disc}<p>{e(d.statement)}</p>
 <h3>Warnings</h3><ul>{warn}</ul>
 <h3>Figures</h3>{_figures(figs)}"""
 
@@ -309,7 +347,9 @@ def _html(r, cfg: dict, figs: dict, config_file: Path, tier2=None, t2figs=None) 
     az = float(cfg["reservoir"].get("azimuth_deg") or 0.0)
     figs = dict(figs)
     dims = {"dimensions.png": figs.pop("dimensions.png")} if "dimensions.png" in figs else {}
-    body = (_tier2_html(tier2, t2figs or {}) if tier2 is not None else "") + _tier1_html(r, figs)
+    model = None if tier2 is None else tier2.model
+    t2html = "" if tier2 is None else (_swe_html(tier2, t2figs or {}) if model == "swe" else _tier2_html(tier2, t2figs or {}))
+    body = t2html + _tier1_html(r, figs)
     rows = cd.input_rows(cfg, cd.read_given(config_file), tier2 is not None)
     if tier2 is not None:
         crit = cd.criteria_facts(r.check, tier2.runup_max_m["left"], tier2.runup_max_m["right"], "Tier 2 run-up")
@@ -324,7 +364,7 @@ def _html(r, cfg: dict, figs: dict, config_file: Path, tier2=None, t2figs=None) 
 <h2>Inputs</h2><p>Config: {e(str(config_file))}. Every value with its unit, and whether the config gave it or the documented default
 filled it (docs/config.md){'; the Tier 2 values not given are in the plan table' if tier2 is not None else ''}. {e(cd.banks_text(az))}</p>{cd.inputs_html(rows, r.section)}{_figures(dims)}
 <h2>Ground motion as used</h2>{cd.facts_html(gm)}
-<h2>Assumptions and limits</h2>{cd.list_html(cd.assumptions(r.section, az, tier2 is not None, r.pond_length_m))}
+<h2>Assumptions and limits</h2>{cd.list_html(cd.assumptions(r.section, az, model, r.pond_length_m))}
 <h2>References</h2><ul>{refs}</ul>
 <h2 class="appendix">Appendix: the resolved config (JSON)</h2><pre>{e(dumps(cfg))}</pre>
 <p><small>{prov}</small></p>""")

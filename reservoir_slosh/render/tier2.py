@@ -17,30 +17,45 @@ def _snapshots(out: Path) -> list[Path]:
 def plot_runup(result, path: Path) -> None:
     """Run-up on both banks with the freeboard line, Tier 1's linear time history and, beside SPH,
     the shallow-water model's (``tier2.model: both``)."""
+    rows = result.rows
+    sph = {side: (rows[:, PR.col("time_s")], rows[:, PR.col(f"runup_{side}_m")]) for side in ("left", "right")}
+    _runup_figure(result, path, sph, result.shallow_water, result.plan.record_duration_s)
+
+
+def plot_runup_shallow_water(result, path: Path) -> None:
+    """The shallow-water answer's run-up on both banks (a :class:`~..tier2.results.ShallowWaterTier2`)
+    with the freeboard line and Tier 1's linear time history."""
+    _runup_figure(result, path, None, result.swe, result.record_duration_s)
+
+
+def _runup_figure(result, path: Path, sph: dict | None, swe, record_s: float) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    rows, lin = result.rows, result.linear
+    lin = result.linear
     fb = result.freeboard_m
+    events = result.exceedance_events if sph is not None else ()
     fig, axes = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True)
-    for ax, side, lin_eta in ((axes[0], "left", lin.eta_left_m), (axes[1], "right", lin.eta_right_m)):
-        ax.plot(rows[:, PR.col("time_s")], rows[:, PR.col(f"runup_{side}_m")], color="C0", lw=1.2, label="SPH run-up (vertical)")
+    for k, (ax, side, lin_eta) in enumerate(((axes[0], "left", lin.eta_left_m), (axes[1], "right", lin.eta_right_m))):
+        if sph is not None:
+            ax.plot(*sph[side], color="C0", lw=1.2, label="SPH run-up (vertical)")
         ax.plot(lin.time_s, lin_eta, color="C1", lw=1.0, ls="--", label="Tier 1 linear modal history")
-        if result.shallow_water is not None:
-            w = result.shallow_water
-            ax.plot(w.time_s, w.runup_m[:, 0 if side == "left" else 1], color="C2", lw=0.9, alpha=0.85, label="shallow water + linear short waves")
+        if swe is not None:
+            ax.plot(swe.time_s, swe.runup_m[:, k], color="C2", lw=0.9 if sph is not None else 1.2, alpha=0.85,
+                    label="shallow water + linear short waves")  # fmt: skip
         ax.axhline(fb[side], color="C3", lw=1.2, label=f"freeboard {fb[side]:.2f} m")
-        ax.axvline(result.plan.record_duration_s, color="0.6", lw=0.8, ls=":")
-        for e in result.exceedance_events:
+        ax.axvline(record_s, color="0.6", lw=0.8, ls=":")
+        for e in events:
             if e["side"] == side:
                 ax.axvspan(e["start_s"], e["end_s"], color="C3", alpha=0.15)
         ax.set_ylabel(f"{side} bank [m]")
         ax.grid(alpha=0.3)
     axes[0].legend(loc="upper right", fontsize=8)
     axes[1].set_xlabel("time [s] (dotted: end of record)")
-    fig.suptitle(f"{result.name or 'reservoir'}: Tier 2 verdict {result.verdict}")
+    model = "" if sph is not None else " (shallow-water model)"
+    fig.suptitle(f"{result.name or 'reservoir'}: Tier 2 verdict {result.verdict}{model}")
     save(fig, path)
 
 
@@ -145,3 +160,9 @@ def write_all(result, out: Path, animation: bool = False, vtk: bool = False) -> 
         write_vtk(out)
         written.append("vtk/")
     return written
+
+
+def write_shallow_water(result, out: Path) -> list[str]:
+    """The figure of a shallow-water Tier 2 answer into ``out``."""
+    plot_runup_shallow_water(result, Path(out) / "runup.png")
+    return ["summary.json", "shallow_water.csv", "runup.png"]

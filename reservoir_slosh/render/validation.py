@@ -87,9 +87,12 @@ def _figures(res: dict, figs: Path) -> None:
     save(fig, figs / "validation_table5.png")
     # speed vs accuracy
     for key, fname, ylab in (("speed_accuracy_frequency", "validation_speed_accuracy_frequency.png", "|omega_1 error| [%]"),
-                             ("speed_accuracy_wave_height", "validation_speed_accuracy_wave_height.png", "|peak height error| [%]")):  # fmt: skip
+                             ("speed_accuracy_wave_height", "validation_speed_accuracy_wave_height.png", "|peak height error| [%]"),
+                             ("speed_accuracy_long_wave", "validation_speed_accuracy_long_wave.png", "|omega_1 error| [%]")):  # fmt: skip
+        if key not in res:
+            continue
         rows = res[key]["rows"]
-        err_key = "omega_error_pct" if "frequency" in key else "error_pct"
+        err_key = "error_pct" if key == "speed_accuracy_wave_height" else "omega_error_pct"
         fig, ax = plt.subplots(figsize=(7, 4.5))
         for r in rows:
             if r.get("failed"):
@@ -296,6 +299,13 @@ def markdown(r: dict) -> str:
     for x in wh["rows"]:
         L.append(f"| {x['method']} | {x['wall_time_s']:.3g} | {x['peak_m']:.4f} | {x['error_pct']:+.2f} |")
     L += ["", "![frequency](figures/validation_speed_accuracy_frequency.png) ![wave height](figures/validation_speed_accuracy_wave_height.png)", ""]
+    lw = r.get("speed_accuracy_long_wave")
+    if lw is not None:
+        L += [f"Frequency on a long-wave section (the example tameike, 80 x 4 m, 1:2.5; kh_1 = 0.156, inside the shallow-water model's validity "
+              f"rule; reference: exact FE at resolution 10, omega_1 = {lw['omega_reference_rad_s']:.5f} rad/s; no SPH, whose free decay there costs "
+              "minutes):", "", "| method | wall time [s] | omega_1 error [%] |", "|---|---|---|"]  # fmt: skip
+        L += [f"| {x['method']} | {x['wall_time_s']:.3g} | {x['omega_error_pct']:+.3f} |" for x in lw["rows"]]
+        L += ["", "![long-wave frequency](figures/validation_speed_accuracy_long_wave.png)", ""]
     L += ["## Where methods fail", "", "![equivalent error](figures/validation_equivalent_error_map.png)", "",
           "SPH stability (rectangle 1 x 0.5 m, 10 per depth, 1 s of free decay), one factor at a time:", "", "| factor | value | stable | note |", "|---|---|---|---|"]  # fmt: skip
     for k, lab in (("cfl", "CFL"), ("c0_factor", "c0 / sqrt(2 g h)"), ("alpha", "alpha")):

@@ -169,7 +169,7 @@ def assess(section, modal, record, tail_s: float, damping: float = 0.005, g: flo
     acc, dt = np.asarray(rec.acc, float), float(rec.dt)
     duration = (len(acc) - 1) * dt
     w1 = float(modal.omega_rad_s[0])
-    kh1 = _kh_from_omega(w1, section.depth, g)  # the first mode's kh from its frequency and the depth
+    kh1 = kh_from_omega(w1, section.depth, g)  # the first mode's kh from its frequency and the depth
     f_cut = cutoff_frequency_hz(section.depth, cutoff_kh, g)
     if kh1 <= cutoff_kh:  # a long first mode: its resonance wholly in the nonlinear part
         f_cut = max(f_cut, MODE1_FACTOR * w1 / (2 * math.pi))
@@ -202,7 +202,7 @@ def assess(section, modal, record, tail_s: float, damping: float = 0.005, g: flo
     events = max(fine.exceedance_events, above)
     overflow = sum(fine.overflow_m3_per_m_by_side.values())
     verdict = "EXCEEDS" if (overflow > 0 or events) else verdict_of(util, marginal)
-    kh_cut = _kh_from_omega(2 * math.pi * f_cut, section.depth, g)
+    kh_cut = kh_from_omega(2 * math.pi * f_cut, section.depth, g)
     notes = []
     if kh1 > cutoff_kh:
         excess = math.sqrt(kh1 / math.tanh(kh1)) - 1  # the shallow-water phase speed's excess at the first mode
@@ -218,7 +218,7 @@ def assess(section, modal, record, tail_s: float, damping: float = 0.005, g: flo
     )  # fmt: skip
 
 
-def _kh_from_omega(omega: float, depth: float, g: float) -> float:
+def kh_from_omega(omega: float, depth: float, g: float) -> float:
     """kh of a linear wave of angular frequency ``omega`` [rad/s] in water ``depth`` [m] deep
     (the dispersion relation omega^2 = g k tanh(kh), solved by Newton's method)."""
     y = omega**2 * depth / g  # = kh tanh(kh)

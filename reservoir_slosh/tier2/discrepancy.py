@@ -19,6 +19,9 @@ The plain statement names what governs, in this order of evidence:
 A difference of the heights within Tier 2's numerical uncertainty (``tier2.uncertainty``) names
 no cause: the statement says the tiers agree within it.
 
+The Tier 2 height is SPH's, or the shallow-water answer's where that gives the verdict alone
+(``tier2.model: swe``, or ``auto`` where it chose it); the statement names the model.
+
 ``governs`` is ``tier2`` when SPH is higher than linear by more than 15 % or water overtopped;
 ``tier1`` when they agree or SPH is lower (Tier 1 is then the conservative answer).
 
@@ -53,7 +56,7 @@ class Discrepancy:
     omega_sph: float | None
     height_tier1_spectral: float
     height_tier1_linear_history: float
-    height_sph_runup: float
+    height_tier2_runup: float
     governs: str  # tier1 | tier2
     reasons: tuple[str, ...]
     statement: str
@@ -61,30 +64,39 @@ class Discrepancy:
     height_swe_runup: float | None = None  # the shallow-water model's run-up [m] (tier2.model: both)
     swe_uncertainty_m: float | None = None
     swe_statement: str = ""  # how the shallow-water model and SPH compare, and why
+    model: str = "SPH"  # the model of height_tier2_runup: SPH, or "shallow water" (tier2.model swe, or auto where it chose it)
 
     @property
-    def height_ratio_sph_to_linear(self) -> float | None:
+    def height_ratio_tier2_to_linear(self) -> float | None:
         h = self.height_tier1_linear_history
-        return self.height_sph_runup / h if h > 0 else None
+        return self.height_tier2_runup / h if h > 0 else None
 
     def short(self) -> str:
         """One line for a table (``screen``'s ``tier_discrepancy`` column)."""
-        r = self.height_ratio_sph_to_linear
-        return f"{self.governs} governs; SPH/linear {r:.2f}" if r is not None else f"{self.governs} governs"
+        r = self.height_ratio_tier2_to_linear
+        tag = "SPH" if self.model == "SPH" else "SW"
+        return f"{self.governs} governs; {tag}/linear {r:.2f}" if r is not None else f"{self.governs} governs"
 
     def to_json(self) -> dict:
         we, wx, ws = self.omega_equivalent_tank, self.omega_exact_linear, self.omega_sph
         hl = self.height_tier1_linear_history
+        sph = self.model == "SPH"
+        heights = {"tier1_spectral": self.height_tier1_spectral, "tier1_linear_time_history": hl}
+        if sph:
+            heights |= {"sph_runup": self.height_tier2_runup, "sph_runup_uncertainty": self.uncertainty_m,
+                        "shallow_water_runup": self.height_swe_runup, "shallow_water_runup_uncertainty": self.swe_uncertainty_m}
+        else:  # the shallow-water answer alone is the Tier 2 height
+            heights |= {"shallow_water_runup": self.height_tier2_runup, "shallow_water_runup_uncertainty": self.uncertainty_m}
         return {
             "omega_1_rad_s": {"equivalent_tank": we, "exact_linear": wx, "sph_identified": ws},
             "omega_ratio_sph_to_exact": (ws / wx) if ws else None,
             "omega_ratio_equivalent_to_exact": (we / wx) if we else None,
-            "wave_height_m": {"tier1_spectral": self.height_tier1_spectral, "tier1_linear_time_history": hl, "sph_runup": self.height_sph_runup,
-                              "sph_runup_uncertainty": self.uncertainty_m, "shallow_water_runup": self.height_swe_runup,
-                              "shallow_water_runup_uncertainty": self.swe_uncertainty_m},
-            "height_ratio_sph_to_linear": self.height_ratio_sph_to_linear,
+            "wave_height_m": heights,
+            "tier2_model": self.model,
+            ("height_ratio_sph_to_linear" if sph else "height_ratio_shallow_water_to_linear"): self.height_ratio_tier2_to_linear,
             "height_ratio_spectral_to_linear": self.height_tier1_spectral / hl if hl > 0 else None,
             "governs": self.governs,
+            "short": self.short(),
             "reasons": list(self.reasons),
             "statement": self.statement,
             "shallow_water_statement": self.swe_statement or None,
@@ -92,12 +104,14 @@ class Discrepancy:
 
 
 def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float, n_events: int, omega_sph: float | None,
-                     damping_sph: float | None, uncertainty_m: float = 0.0) -> Discrepancy:  # fmt: skip
+                     damping_sph: float | None, uncertainty_m: float = 0.0, model: str = "SPH") -> Discrepancy:  # fmt: skip
     """The discrepancy between a Tier 1 result (:class:`~reservoir_slosh.tier1.results.Tier1Result`),
     its linear modal history under the Tier 2 record (``linear``) and the SPH outcome: the peak
     run-up [m] and its numerical uncertainty [m] (``tier2.uncertainty``), the overflowed volume
     [m^3/m], the number of crest exceedance events and the identified first mode. A difference
-    of the heights within the uncertainty is stated as such, with no physical cause named."""
+    of the heights within the uncertainty is stated as such, with no physical cause named.
+    ``model`` names the Tier 2 model in the statement (``SPH``, or ``shallow water`` for the
+    shallow-water answer alone, which has no identified first mode)."""
     w_exact = float(tier1.modal.omega_rad_s[0])
     w_eq = float(2 * np.pi / tier1.comparison.equivalent_period_1_s)
     pk = linear.peaks()
@@ -119,7 +133,7 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
             "higher up the slope than linear theory"
         )
     elif ratio is not None and ratio > 1 + AGREE:
-        reasons.append(f"SPH run-up {100 * (ratio - 1):.0f} % above linear although Tier 1's nonlinearity flags are not raised (run-up on the slope)")
+        reasons.append(f"{model} run-up {100 * (ratio - 1):.0f} % above linear although Tier 1's nonlinearity flags are not raised (run-up on the slope)")
     tr = getattr(tier1, "truncation", None)
     if tr is not None and tr.significant and len(tier1.modal.modes) < tr.check_modes:
         reasons.insert(0, f"modal truncation: the linear history has the {tr.modes} modes of analysis.modes, which leave out "
@@ -131,27 +145,27 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
         reasons.append(f"higher modes: mode {int(np.argmax(modal_peaks[1:])) + 2} reaches {100 * modal_peaks[1:].max() / modal_peaks[0]:.0f} % of mode 1")
     if ratio is not None and ratio < 1 - AGREE and not overflow:
         reasons.append(
-            f"SPH run-up {100 * (1 - ratio):.0f} % below linear: the peak is built by short-period waves, which the linear model sums "
-            "without nonlinear dispersion or breaking and which SPH damps at this particle spacing"
+            f"{model} run-up {100 * (1 - ratio):.0f} % below linear: the peak is built by short-period waves, which the linear model sums "
+            "without nonlinear dispersion or breaking" + (" and which SPH damps at this particle spacing" if model == "SPH" else "")
             + (f" (first-mode damping identified {100 * damping_sph:.2f} % of critical)" if damping_sph else "")
-            + "; the linear value is the conservative one, a finer tier2.particles_per_depth tells how much is physical"
+            + "; the linear value is the conservative one" + (", a finer tier2.particles_per_depth tells how much is physical" if model == "SPH" else "")
         )
     amplified = overflow or (ratio is not None and ratio > 1 + AGREE)
     if not overflow and ratio is not None and abs(h_sph - h_lin) <= uncertainty_m:
         governs = "tier1"
         reasons = [r for r in reasons if r.startswith(("resonance", "higher modes"))]
-        statement = (f"the tiers agree within Tier 2's numerical uncertainty: SPH run-up {h_sph:.3f} +- {uncertainty_m:.3f} m against "
+        statement = (f"the tiers agree within Tier 2's numerical uncertainty: {model} run-up {h_sph:.3f} +- {uncertainty_m:.3f} m against "
                      f"{h_lin:.3f} m of the linear time history ({ratio:.2f} x); no physical cause is named for a difference inside it")  # fmt: skip
     elif ratio is not None and abs(ratio - 1) <= AGREE and not overflow:
         governs = "tier1"
-        statement = f"the tiers agree: SPH run-up is {ratio:.2f} x the linear time history; Tier 1 alone suffices for this case"
+        statement = f"the tiers agree: {model} run-up is {ratio:.2f} x the linear time history; Tier 1 alone suffices for this case"
     elif not amplified and ratio is not None:
         governs = "tier1"
-        statement = f"Tier 1 is conservative here (SPH run-up {ratio:.2f} x the linear time history): " + "; ".join(reasons)
+        statement = f"Tier 1 is conservative here ({model} run-up {ratio:.2f} x the linear time history): " + "; ".join(reasons)
     else:
         governs = "tier2"
         statement = "Tier 2 governs: " + ("; ".join(reasons) if reasons else "the tiers differ by more than 15 %")
-    return Discrepancy(w_eq, w_exact, omega_sph, h_spec, h_lin, h_sph, governs, tuple(reasons), statement, uncertainty_m)
+    return Discrepancy(w_eq, w_exact, omega_sph, h_spec, h_lin, h_sph, governs, tuple(reasons), statement, uncertainty_m, model=model)
 
 
 STEEP_BANK_THETA_DEG = 45.0  # a bank steeper than this (theta from the vertical below it): vertical accelerations matter at the shore
@@ -160,7 +174,7 @@ STEEP_BANK_THETA_DEG = 45.0  # a bank steeper than this (theta from the vertical
 def with_shallow_water(d: Discrepancy, swe, section) -> Discrepancy:
     """``d`` with the shallow-water model's run-up (a :class:`~reservoir_slosh.swe.hybrid.ShallowWaterResult`)
     as a third height and the statement comparing it with SPH's (module docstring)."""
-    h_sph, h_swe = d.height_sph_runup, swe.runup_m_max
+    h_sph, h_swe = d.height_tier2_runup, swe.runup_m_max
     u = math.hypot(d.uncertainty_m, swe.uncertainty_m)
     r = h_swe / h_sph if h_sph > 0 else None
     head = f"shallow water {h_swe:.3f} +- {swe.uncertainty_m:.3f} m against SPH {h_sph:.3f} +- {d.uncertainty_m:.3f} m"

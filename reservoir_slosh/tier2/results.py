@@ -12,6 +12,7 @@ from ..provenance import Provenance
 from ..rom.response import ModalTimeHistory
 from ..sph.identify import FirstMode
 from .discrepancy import Discrepancy
+from .model_choice import ModelChoice
 from .plan import Plan
 from .uncertainty import Uncertainty
 
@@ -32,6 +33,23 @@ class Timing:
         return {"estimate_s": self.estimate_s, "build_s": self.build_s, "settle_s": self.settle_s, "run_s": self.run_s, "total_s": self.total_s,
                 "measured_over_estimate": self.total_s / self.estimate_s if self.estimate_s > 0 else None,
                 "first_step_after_start_s": self.first_step_after_start_s, "threads": self.threads}  # fmt: skip
+
+
+def tier1_brief(t1) -> dict:
+    """The Tier 1 answer a Tier 2 summary repeats: verdict, wave heights [m], utilisation."""
+    return {"verdict": t1.verdict, "wave_height_m": {"left": t1.heights.left_m, "right": t1.heights.right_m, "max": t1.heights.max_m},
+            "utilisation": t1.check.utilisation}  # fmt: skip
+
+
+def summary_head(r) -> dict:
+    """The first keys of a Tier 2 ``summary.json``, the same for every model's result ``r``."""
+    return {"name": r.name, "tier": 2, "model": r.model, "status": r.status, "verdict": r.verdict, "run_folder": r.folder,
+            "section": r.section.describe(), "runup_max_m": dict(r.runup_max_m)}  # fmt: skip
+
+
+def freeboards(section: Section) -> dict:
+    """The freeboard per side [m] of a section."""
+    return {"left": section.freeboard_left, "right": section.freeboard_right}
 
 
 @dataclass(frozen=True)
@@ -70,10 +88,12 @@ class Tier2Result:
     folder: str = "."  # the run folder of this result, relative to the answer's (tier2.resolution)
     max_density_variation_time_s: float | None = None  # when the largest density variation occurred [s of simulated time]
     shallow_water: object | None = None  # the shallow-water model's answer beside SPH (swe.hybrid.ShallowWaterResult; tier2.model: both)
+    model_choice: ModelChoice | None = None  # which model gives the verdict and why (tier2.model_choice)
+    model: str = "sph"  # the model of this result's verdict
 
     @property
     def freeboard_m(self) -> dict:
-        return {"left": self.section.freeboard_left, "right": self.section.freeboard_right}
+        return freeboards(self.section)
 
     @property
     def overflow_m3_per_m(self) -> float:
@@ -87,13 +107,7 @@ class Tier2Result:
     def to_json(self) -> dict:
         t1 = self.tier1
         d = {
-            "name": self.name,
-            "tier": 2,
-            "status": self.status,
-            "verdict": self.verdict,
-            "run_folder": self.folder,
-            "section": self.section.describe(),
-            "runup_max_m": dict(self.runup_max_m),
+            **summary_head(self),
             "runup_uncertainty_m": None if self.uncertainty is None else self.uncertainty.uncertainty_m,
             "runup_peaks": None if self.peaks is None else {s: p.to_json() for s, p in self.peaks.items()},
             "freeboard_m": self.freeboard_m,
@@ -120,11 +134,82 @@ class Tier2Result:
             "wall_constraint": self.wall,
             "timing": self.timing.to_json(),
             "plan": self.plan.to_dict(),
-            "tier1": {"verdict": t1.verdict, "wave_height_m": {"left": t1.heights.left_m, "right": t1.heights.right_m, "max": t1.heights.max_m},
-                      "utilisation": t1.check.utilisation},  # fmt: skip
+            "tier1": tier1_brief(t1),
             "warnings": list(self.warnings),
             "tier_discrepancy": self.discrepancy.to_json(),
             "shallow_water": None if self.shallow_water is None else self.shallow_water.to_json(),
+            "model_choice": None if self.model_choice is None else self.model_choice.to_json(),
+        }
+        if self.provenance is not None:
+            d["provenance"] = self.provenance.to_json()
+        return d
+
+
+@dataclass(frozen=True)
+class ShallowWaterTier2:
+    """A Tier 2 assessment by the shallow-water answer alone (``tier2.model: swe``, or ``auto``
+    where the validity rule and the verdict's clearance chose it: :mod:`.model_choice`): the
+    answer (``swe``, a :class:`~reservoir_slosh.swe.hybrid.ShallowWaterResult`) with the verdict's
+    quantities, the tier discrepancy against Tier 1 and the choice. ``linear`` is Tier 1's modal
+    history over the same duration (the renderers' live part). Its JSON form is ``summary.json``
+    with the SPH result's keys where they have a meaning here (docs/swe.md)."""
+
+    name: str
+    tier1: object  # Tier1Result
+    section: Section
+    linear: ModalTimeHistory
+    swe: object  # swe.hybrid.ShallowWaterResult
+    model_choice: ModelChoice
+    discrepancy: Discrepancy
+    record_duration_s: float
+    tail_s: float
+    pond_length_m: float | None
+    wall_time_s: float  # the whole answer: both grids and the linear histories
+    warnings: tuple[str, ...] = ()
+    provenance: Provenance | None = None
+    status: str = "complete"
+    model: str = "swe"
+    folder: str = "."
+
+    @property
+    def verdict(self) -> str:
+        return self.swe.verdict
+
+    runup_max_m = property(lambda self: dict(self.swe.runup_max_m), doc="peak run-up per side [m above still water]")
+    utilisation = property(lambda self: self.swe.utilisation, doc="run-up / freeboard, the larger side")
+    overflow_m3_per_m_by_side = property(lambda self: dict(self.swe.overflow_m3_per_m_by_side), doc="the long waves' overflow per side [m^3/m]")
+    overflow_m3_per_m = property(lambda self: self.swe.overflow_m3_per_m, doc="the long waves' overflow, both sides [m^3/m]")
+
+    @property
+    def freeboard_m(self) -> dict:
+        return freeboards(self.section)
+
+    @property
+    def overflow_m3(self) -> float | None:
+        L = self.pond_length_m
+        return self.overflow_m3_per_m * L if L else None
+
+    def to_json(self) -> dict:
+        t1, w = self.tier1, self.swe
+        d = {
+            **summary_head(self),
+            "runup_uncertainty_m": w.uncertainty_m,
+            "freeboard_m": self.freeboard_m,
+            "utilisation": self.utilisation,
+            "exceedance_event_count": w.exceedance_events,  # the events themselves are the SPH probes'; the answer counts them
+            "overflow_volume_m3_per_m": self.overflow_m3_per_m,
+            "overflow_volume_m3_per_m_by_side": self.overflow_m3_per_m_by_side,
+            "overflow_volume_m3": self.overflow_m3,
+            "pond_length_m": self.pond_length_m,
+            "record_duration_s": self.record_duration_s,
+            "tail_s": self.tail_s,
+            "wall_time_s": self.wall_time_s,
+            "timing": {"estimate_s": None, "total_s": self.wall_time_s},
+            "tier1": tier1_brief(t1),
+            "warnings": list(self.warnings),
+            "tier_discrepancy": self.discrepancy.to_json(),
+            "shallow_water": w.to_json(),
+            "model_choice": self.model_choice.to_json(),
         }
         if self.provenance is not None:
             d["provenance"] = self.provenance.to_json()

@@ -99,24 +99,29 @@ def _write_json(path: Path, obj) -> None:
     write_text_atomic(path, dumps(obj))
 
 
+def write_inputs(cfg: dict, section: Section, out: Path, key: InputKey | None) -> None:
+    """A run folder's inputs: the input key (first), ``config.resolved.yaml``, ``section.json``."""
+    import yaml
+
+    if key is not None:
+        _write_json(out / KEY_FILE, key.to_json())
+    write_text_atomic(out / "config.resolved.yaml", yaml.safe_dump(cfg, sort_keys=False, allow_unicode=True))
+    _write_json(out / "section.json", section.to_dict())
+
+
 def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=None, resume: bool = False,
             provenance: Provenance | None = None, key: InputKey | None = None) -> Tier2Result:  # fmt: skip
     """Run the Tier 2 ``plan`` of ``cfg`` (validated) under ``tier1``'s processed record (and an
     optional ``vertical`` record) into ``out``; ``key`` (the run's input key) is written first, so
     that a checkpoint is never continued under other inputs (:func:`check_resume`). See the module
     docstring."""
-    import yaml
-
     t_start = time.perf_counter()
     out = Path(out)
     section, rec = tier1.section, tier1.record
     (out / "snapshots").mkdir(parents=True, exist_ok=True)
     if not resume:
-        if key is not None:
-            _write_json(out / KEY_FILE, key.to_json())
-        write_text_atomic(out / "config.resolved.yaml", yaml.safe_dump(cfg, sort_keys=False, allow_unicode=True))
+        write_inputs(cfg, section, out, key)
         _write_json(out / "plan.json", plan.to_dict())
-        _write_json(out / "section.json", section.to_dict())
     exc = excitation(rec, vertical)
     try:
         sim, geom, t_build, t_settle = build(section, plan, exc, settle=not resume)

@@ -1,44 +1,90 @@
-"""The shallow-water model beside the SPH run (``tier2.model: both``): its answer on the same
-section, record and tail (:mod:`reservoir_slosh.swe.hybrid`), written to the run folder as
-``shallow_water.csv`` (time, run-up left and right [m]) and joined to the Tier 2 result with a
-third height in the tier discrepancy (:func:`~.discrepancy.with_shallow_water`)."""
+"""The shallow-water model in Tier 2 (``tier2.model``, :mod:`.model_choice`): its answer on the
+same section, record and tail as the SPH run (:mod:`reservoir_slosh.swe.hybrid`), written to the
+run folder as ``shallow_water.csv`` (time, run-up left and right [m]), and either joined to the SPH
+result as a third height in the tier discrepancy (:func:`beside`; ``both``, or ``auto`` where SPH
+decides) or the Tier 2 answer alone (:func:`alone`; ``swe``, or ``auto`` where it decides)."""
 
 from __future__ import annotations
 
 import csv
 import dataclasses
+import math
+import time
 from pathlib import Path
 
 from ..errors import ReservoirSloshError
 from ..runfolder import atomic_writer
-from .discrepancy import with_shallow_water
-from .plan import Plan
+from .discrepancy import tier_discrepancy, with_shallow_water
+from .model_choice import ModelChoice
+from .plan import TAIL_PERIODS
+from .results import ShallowWaterTier2
 
 FILE = "shallow_water.csv"
+FAILURES = (ReservoirSloshError, ValueError, ArithmeticError, MemoryError)  # what a failing shallow-water run raises
 
 
-def wanted(cfg: dict) -> bool:
-    """True if the config asks for the shallow-water model beside SPH."""
-    return cfg["tier2"].get("model", "both") == "both"
+def tail_s(cfg: dict, tier1) -> float:
+    """The free-motion tail after the record [s]: the SPH plan's (``tier2.tail_s``, else two first-mode periods)."""
+    t = cfg["tier2"]["tail_s"]
+    return TAIL_PERIODS * 2 * math.pi / float(tier1.modal.omega_rad_s[0]) if t is None else float(t)
 
 
-def add(cfg: dict, tier1, plan: Plan, result, out: Path, vertical=None):
-    """``result`` (a :class:`~.results.Tier2Result`) with the shallow-water answer of the same run
-    beside it; a covered tank (a lid) keeps SPH alone, with a warning."""
+def crest_width_m(cfg: dict) -> float:
+    """The crest platform's width [m] (``reservoir.crest_width``, as the SPH plan reads it)."""
+    return float(cfg["reservoir"].get("crest_width") or 3.0)
+
+
+def compute(cfg: dict, tier1, vertical=None):
+    """The shallow-water answer (:class:`~reservoir_slosh.swe.hybrid.ShallowWaterResult`) of a
+    validated config with its Tier 1 result; raises what the model raises (``FAILURES``)."""
     from ..swe import hybrid
 
-    if plan.lid_height_m is not None:
-        return dataclasses.replace(result, warnings=result.warnings + ("tier2.model both: the shallow-water model has no lid; SPH alone here",))
-    try:
-        swe = hybrid.assess(tier1.section, tier1.modal, tier1.record, plan.tail_s, tier1.settings.damping, tier1.settings.g,
-                            cfg["analysis"]["marginal_utilisation"], vertical, crest_width_m=plan.crest_width_m)  # fmt: skip
-    except (ReservoirSloshError, ValueError, ArithmeticError, MemoryError) as e:  # the cross-check never takes the SPH answer down
-        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-        return dataclasses.replace(result, warnings=result.warnings + (f"tier2.model both: the shallow-water model failed ({type(e).__name__}: {msg}); "
-                                                                        "SPH alone here",))  # fmt: skip
+    return hybrid.assess(tier1.section, tier1.modal, tier1.record, tail_s(cfg, tier1), tier1.settings.damping, tier1.settings.g,
+                         cfg["analysis"]["marginal_utilisation"], vertical, crest_width_m=crest_width_m(cfg))  # fmt: skip
+
+
+def failed_reason(e: BaseException) -> str:
+    """One line for a failed shallow-water run."""
+    msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+    return f"the shallow-water model failed ({type(e).__name__}: {msg})"
+
+
+def write_csv(swe, out: Path) -> None:
+    """``shallow_water.csv``: the answer's shoreline histories."""
     with atomic_writer(Path(out) / FILE) as f:
         w = csv.writer(f)
         w.writerow(["time_s", "runup_left_m", "runup_right_m"])
         for t, (a, b) in zip(swe.time_s, swe.runup_m):
             w.writerow([f"{t:.6g}", f"{a:.6g}", f"{b:.6g}"])
-    return dataclasses.replace(result, shallow_water=swe, discrepancy=with_shallow_water(result.discrepancy, swe, tier1.section))
+
+
+def beside(result, swe, choice: ModelChoice, out: Path, failure: str | None = None):
+    """The SPH ``result`` (a :class:`~.results.Tier2Result`) with the shallow-water answer ``swe``
+    beside it and the model choice; ``swe`` ``None``: SPH alone, with the reason (a lid, or
+    ``failure``, the failed run's line) as a warning where the config asked for the cross-check."""
+    if swe is None:
+        warn = () if choice.requested == "sph" else (f"tier2.model {choice.requested}: {failure or '; '.join(choice.reasons)}; SPH alone here",)
+        return dataclasses.replace(result, model_choice=choice, warnings=result.warnings + warn)
+    write_csv(swe, out)
+    return dataclasses.replace(result, shallow_water=swe, model_choice=choice,
+                               discrepancy=with_shallow_water(result.discrepancy, swe, result.section))  # fmt: skip
+
+
+def alone(cfg: dict, tier1, swe, choice: ModelChoice, out: Path, provenance=None) -> ShallowWaterTier2:
+    """The Tier 2 answer of the shallow-water model alone (:class:`~.results.ShallowWaterTier2`),
+    with ``shallow_water.csv`` written into ``out``."""
+    from ..rom.response import modal_time_history
+
+    t0 = time.perf_counter()
+    tail = tail_s(cfg, tier1)
+    rec = tier1.record.padded(tail)
+    s = tier1.settings
+    linear = modal_time_history(tier1.modal, rec.acc, rec.dt, s.damping, s.g)
+    d = tier_discrepancy(tier1, linear, swe.runup_m_max, swe.overflow_m3_per_m, swe.exceedance_events, None, None, swe.uncertainty_m,
+                         model="shallow water")  # fmt: skip
+    warnings = tuple(f"outside the shallow-water model's validity rule (docs/swe.md): {o}; this verdict is not defensible without SPH "
+                     "(tier2.model auto or both)" for o in (choice.validity.outside if choice.validity else ()))  # fmt: skip
+    write_csv(swe, out)
+    return ShallowWaterTier2(cfg.get("name", ""), tier1, tier1.section, linear, swe, choice, d, tier1.record.duration, tail,
+                             cfg["reservoir"].get("length"), swe.wall_time_s + time.perf_counter() - t0, warnings + tuple(swe.notes),
+                             provenance)  # fmt: skip
