@@ -134,7 +134,7 @@ def test_escalation_budget_and_plots(tmp_path):
     # the watertight wall's term (the bed's length W + 2 (h + f) at a few segments: 0.1 % here, tier2.plan.wall_constraint_particles)
     from reservoir_slosh.tier2.plan import STARTUP_S
 
-    c = tier2_cost_hours(np.array([4.0, 4.0]), np.array([1.0, 1.0]), np.array([50.0, 200.0]), np.array([10.0, 10.0])) - STARTUP_S / 3600
+    c = tier2_cost_hours(np.array([4.0, 4.0]), np.array([1.0, 1.0]), np.array([50.0, 200.0]), np.array([10.0, 10.0]), tier2={"model": "sph"}) - STARTUP_S / 3600
     assert c[1] == pytest.approx(4 * c[0], rel=2e-3) and c[1] != 4 * c[0] and c[0] > 0
 
 

@@ -12,7 +12,7 @@ import numpy as np
 
 from ..geometry import trapezoid_surface_width
 from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT
-from ..tier2.plan import cost_estimate_s
+from ..tier2.plan import TAIL_PERIODS, cost_estimate_s
 
 #: the queue's status of a pond waiting for its Tier 2 run
 TIER2_QUEUED = "queued"
@@ -22,11 +22,34 @@ TIER2_QUEUED = "queued"
 NONLINEAR_CANDIDATE_UTILISATION = 0.5
 
 
-def tier2_cost_hours(depth, freeboard, surface_width, period_s, duration_s=60.0, wave_height=None, tier2: dict | None = None) -> np.ndarray:
-    """Estimated wall time [h] of a Tier 2 run per pond, for a record of ``duration_s``: the Tier 2
-    plan rules (the defaults, with the screen's ``--tier2-config`` fields ``tier2`` over them) and
-    measured throughput (:func:`reservoir_slosh.tier2.plan.cost_estimate_s`)."""
-    return cost_estimate_s(depth, freeboard, surface_width, period_s, duration_s, wave_height=wave_height, tier2=tier2) / 3600.0
+def tier2_cost_hours(depth, freeboard, surface_width, period_s, duration_s=60.0, wave_height=None, tier2: dict | None = None,
+                     theta_left_deg=None, theta_right_deg=None, marginal: float = 0.8) -> np.ndarray:  # fmt: skip
+    """Estimated wall time [h] of a Tier 2 run per pond, for a record of ``duration_s``, by the
+    model of ``tier2["model"]`` (the screen's ``--tier2-config`` fields ``tier2`` over the defaults):
+    SPH by the Tier 2 plan rules and measured throughput
+    (:func:`reservoir_slosh.tier2.plan.cost_estimate_s`), the shallow-water answer by its cost
+    model (:func:`reservoir_slosh.swe.cost.cost_s`); ``both`` is the two, and ``auto`` the
+    shallow-water answer plus SPH where the pond is outside the validity rule (its first period,
+    depth and banks ``theta_*_deg``) or Tier 1's utilisation, taken as the forecast of the
+    shallow-water one, would not give one verdict over the rule's band (``swe.validity``)."""
+    from ..swe import cost as swe_cost
+    from ..swe import validity as swe_validity
+
+    model = (tier2 or {}).get("model") or "both"
+    sph = cost_estimate_s(depth, freeboard, surface_width, period_s, duration_s, wave_height=wave_height, tier2=tier2)
+    if model == "sph":
+        return sph / 3600.0
+    tail = (tier2 or {}).get("tail_s")
+    simulated = np.asarray(duration_s, float) + (TAIL_PERIODS * np.asarray(period_s, float) if tail is None else float(tail))
+    swe = swe_cost.cost_s(depth, surface_width, simulated)
+    if model == "swe":
+        return swe / 3600.0
+    if model == "both" or theta_left_deg is None or wave_height is None:
+        return (swe + sph) / 3600.0
+    f = np.asarray(freeboard, float)
+    ratio = np.asarray(wave_height, float) / np.where(f > 0, f, np.nan)
+    alone = swe_validity.inside_arrays(period_s, depth, theta_left_deg, theta_right_deg) & swe_validity.clear_arrays(ratio, marginal)
+    return (swe + np.where(alone, 0.0, sph)) / 3600.0
 
 
 def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | None = None, tier2: dict | None = None) -> dict:
@@ -54,7 +77,7 @@ def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | N
     T1 = np.array([res["period_s"][k] for k in idx], float)
     dur = np.array([(durations or {}).get(res["id"][k], 60.0) for k in idx], float)
     wave = np.array([res["wave_height_m"][k] for k in idx], float)
-    cost = tier2_cost_hours(depth, fb, W, T1, dur, wave, tier2) if idx.size else np.array([])
+    cost = tier2_cost_hours(depth, fb, W, T1, dur, wave, tier2, inv.theta_left[at], inv.theta_right[at]) if idx.size else np.array([])
     rows = []
     total = 0.0
     for j, k in enumerate(idx):

@@ -65,22 +65,29 @@ class Outcome:
     resolutions: str | None = None  # the particles per depth run, coarse to fine
     runup_m_by_side: dict | None = None  # {"left", "right"} [m]
     overflow_m3_per_m_by_side: dict | None = None  # {"left", "right"}
-    swe_runup_m: float | None = None  # the shallow-water model's peak run-up beside SPH (tier2.model: both)
+    swe_runup_m: float | None = None  # the shallow-water model's peak run-up (beside SPH, or alone)
     swe_verdict: str | None = None
+    model: str | None = None  # the model of the verdict: sph | swe (tier2.model_choice)
 
     @staticmethod
     def from_summary(job_id: str, d: dict, wall_time_s: float | None = None) -> "Outcome":
-        """The outcome a completed run's ``summary.json`` (``d``) records."""
+        """The outcome a completed run's ``summary.json`` (``d``) records: an SPH result's, or a
+        shallow-water answer's (``model`` swe: its two grids are its resolutions)."""
         u = d.get("uncertainty") or {}
-        levels = u.get("levels") or []
+        sw = d.get("shallow_water")
+        if d.get("model") == "swe":
+            res = " ".join(f"{lv['cells']}c" for lv in sw["levels"])
+        else:
+            res = " ".join(f"{v['particles_per_depth']:.3g}" for v in (u.get("levels") or [])) or None
+        td = d.get("tier_discrepancy") or {}
+        stable = d.get("verdict_stable")
         return Outcome(job_id, "complete", d["verdict"], d["utilisation"], max(d["runup_max_m"].values()), d["overflow_volume_m3_per_m"],
                        d.get("overflow_volume_m3"), wall_time_s, (d.get("timing") or {}).get("estimate_s"),
-                       runup_uncertainty_m=d.get("runup_uncertainty_m"), verdict_stable=None if d.get("verdict_stable") is None
-                       else ("yes" if d["verdict_stable"] else "no"),
-                       resolutions=" ".join(f"{v['particles_per_depth']:.3g}" for v in levels) or None,
-                       runup_m_by_side=dict(d["runup_max_m"]), overflow_m3_per_m_by_side=dict(d["overflow_volume_m3_per_m_by_side"]),
-                       swe_runup_m=max(sw["runup_max_m"].values()) if (sw := d.get("shallow_water")) else None,
-                       swe_verdict=sw["verdict"] if sw else None)  # fmt: skip
+                       td.get("short"), td.get("governs"),
+                       runup_uncertainty_m=d.get("runup_uncertainty_m"), verdict_stable=None if stable is None else ("yes" if stable else "no"),
+                       resolutions=res, runup_m_by_side=dict(d["runup_max_m"]), overflow_m3_per_m_by_side=dict(d["overflow_volume_m3_per_m_by_side"]),
+                       swe_runup_m=max(sw["runup_max_m"].values()) if sw else None, swe_verdict=sw["verdict"] if sw else None,
+                       model=d.get("model") or "sph")  # fmt: skip
 
     @staticmethod
     def failed(job: Job, error: BaseException, wall_time_s: float | None = None) -> "Outcome":
@@ -101,14 +108,7 @@ def pond_task(job: Job) -> Outcome:
     t0 = time.perf_counter()
     try:
         r = workflow.pond(job.cfg, Path(job.base), job.out, Path(job.out) / "config.resolved.yaml")
-        u = r.uncertainty
-        return Outcome(job.id, "complete", r.verdict, r.utilisation, max(r.runup_max_m.values()), r.overflow_m3_per_m, r.overflow_m3,
-                       time.perf_counter() - t0, r.timing.estimate_s, r.discrepancy.short(), r.discrepancy.governs,
-                       runup_uncertainty_m=u.uncertainty_m, verdict_stable="yes" if u.verdict_stable else "no",
-                       resolutions=" ".join(f"{v.particles_per_depth:.3g}" for v in u.levels), runup_m_by_side=dict(r.runup_max_m),
-                       overflow_m3_per_m_by_side=dict(r.overflow_m3_per_m_by_side),
-                       swe_runup_m=None if r.shallow_water is None else r.shallow_water.runup_m_max,
-                       swe_verdict=None if r.shallow_water is None else r.shallow_water.verdict)  # fmt: skip
+        return Outcome.from_summary(job.id, r.to_json(), time.perf_counter() - t0)
     except (ReservoirSloshError, OSError, ValueError, ArithmeticError, MemoryError) as e:
         return Outcome.failed(job, e, time.perf_counter() - t0)
 

@@ -17,7 +17,7 @@ from .store import Store
 
 
 #: the Tier 2 columns of results.csv, and the verdict that counts
-CSV_TIER2 = ("tier2_verdict", "runup_max_m", "runup_uncertainty_m", "tier2_verdict_stable", "tier2_resolutions", "overflow_m3_per_m", "overflow_m3",
+CSV_TIER2 = ("tier2_verdict", "tier2_model", "runup_max_m", "runup_uncertainty_m", "tier2_verdict_stable", "tier2_resolutions", "overflow_m3_per_m", "overflow_m3",
              "tier2_wall_time_s", "tier_discrepancy", "swe_runup_m", "swe_verdict")  # fmt: skip
 
 
@@ -86,7 +86,7 @@ def tier2_stage(inv, queue, records, record_errors, settings, o, out, store, cli
     def estimate(k, cfg):
         return 3600.0 * next(r["est_cost_h"] for r in queue["rows"] if r["id"] == inv.id[k])
 
-    jobs, skipped = T2.jobs(inv, runnable, records, settings, out, o.tier2_config, estimate)
+    jobs, skipped = T2.jobs(inv, runnable, records, settings, out, o.tier2_fields, estimate)
     for pid, why in skipped.items():
         rows[pid]["status"] = why
         if why.startswith("failed"):
@@ -107,7 +107,8 @@ def tier2_stage(inv, queue, records, record_errors, settings, o, out, store, cli
                   "overflow_m3_per_m": outcome.overflow_m3_per_m, "overflow_m3": outcome.overflow_m3, "tier2_wall_time_s": outcome.wall_time_s,
                   "tier2_estimate_s": outcome.estimate_s or job.estimate_s, "tier_discrepancy": outcome.tier_discrepancy,
                   "runup_uncertainty_m": outcome.runup_uncertainty_m, "tier2_verdict_stable": outcome.verdict_stable,
-                  "tier2_resolutions": outcome.resolutions, "swe_runup_m": outcome.swe_runup_m, "swe_verdict": outcome.swe_verdict}  # fmt: skip
+                  "tier2_resolutions": outcome.resolutions, "swe_runup_m": outcome.swe_runup_m, "swe_verdict": outcome.swe_verdict,
+                  "tier2_model": outcome.model}  # fmt: skip
         store.write_tier2(job.id, str(inv.name[pos[job.id]]), job.row, job.config_hash, values, outcome.status, outcome.error or "")
         rows[job.id]["status"] = outcome.status if outcome.status == "complete" else f"failed: {outcome.error}"
         stage.runs += 1
@@ -131,7 +132,7 @@ def retire_stale_tier2(inv: Inventory, records: dict, settings: Settings, o: Scr
     never an answer again, whether or not the pond is run again in this screen."""
     stored = store.tier2_rows()
     ids = [pid for pid in stored if pid in set(inv.id)]
-    now = T2.current_keys(inv, ids, records, settings, o.tier2_config)
+    now = T2.current_keys(inv, ids, records, settings, o.tier2_fields)
     store.retire([pid for pid in ids if now.get(pid) != stored[pid]["config_hash"]], 2)
 
 
