@@ -151,6 +151,30 @@ def free_decay(section: Section, ppd: int, periods: float = 5, amplitude_frac: f
             "particles": r.particles, "steps": r.steps, "wall_time_s": time.perf_counter() - t0, "wall": r.wall, "spacing_m": dx}  # fmt: skip
 
 
+def swe_free_decay(section: Section, cells: int, periods: float = 5, amplitude_frac: float = 0.02) -> dict:
+    """omega_1 and damping of the shallow-water model (``swe.model``, ``cells`` between the bank
+    tops) by free decay from the exact first-mode surface, identified as :func:`free_decay`
+    identifies SPH's (the surface projected on the mode's shape). The wall time excludes the
+    kernel's first compile or cache load (one short run before)."""
+    from ..swe import model as SM
+
+    m1 = natural_modes(section, "exact", 1).modes[0]
+    T1 = 2 * math.pi / m1.omega_rad_s
+    A = amplitude_frac * section.depth
+    xs = np.linspace(section.x_left + 0.15 * section.surface_width, section.x_right - 0.15 * section.surface_width, 41)
+    grid = SM.Grid.for_section(section, cells)
+    h0 = np.where(grid.z < 0, np.maximum(A * np.interp(grid.x, m1.surface_x_m, m1.surface_shape) - grid.z, 0.0), 0.0)
+    SM.run(grid, np.zeros(2), 1.0, 0.01 * T1, 0.01 * T1, h0=h0)  # the kernel loaded
+    t0 = time.perf_counter()
+    r = SM.run(grid, np.zeros(2), 1.0, periods * T1, T1 / 100, stations_x=tuple(xs), h0=h0)
+    wall = time.perf_counter() - t0
+    psi = np.interp(xs, m1.surface_x_m, m1.surface_shape)
+    q = np.trapezoid(r.eta_m * psi[None, :], xs, axis=1)
+    wn, zeta, _ = fit_damped(r.time_s, q, m1.omega_rad_s)
+    return {"omega_rad_s": wn, "damping_ratio": zeta, "omega_exact_rad_s": m1.omega_rad_s, "error_pct": 100 * (wn / m1.omega_rad_s - 1),
+            "cells": cells, "steps": r.steps, "wall_time_s": wall}  # fmt: skip
+
+
 def runup_run(sec, ppd: int, ex, duration: float, settings=None):
     """SPH run of ``sec`` under ``ex``; returns (time, right-wall run-up) measured by the Tier 2
     contact-line probe (a column probe next to a wall is truncated by it and under-reads)."""

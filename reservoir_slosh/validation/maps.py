@@ -93,9 +93,10 @@ def nonlinearity_map(amplitudes_m=(0.001, 0.004, 0.01, 0.02), ppd: int = 12, rat
     return {"forcing_period_over_T1": ratio, "particles_per_depth": ppd, "rows": rows}
 
 
-def speed_accuracy(sph_ppds=(6, 10, 16), section=None) -> dict:
-    """Wall time and omega_1 error [%] vs the converged exact solution for every method, on a
-    40-degree tank L = 1 m, h = 0.5 m (where the formula errs) unless ``section`` is given."""
+def speed_accuracy(sph_ppds=(6, 10, 16), section=None, swe_cells=(100, 200, 400), sph: bool = True) -> dict:
+    """Wall time and omega_1 error [%] vs the converged exact solution for every method (the
+    shallow-water model at ``swe_cells``; SPH unless ``sph`` is false), on a 40-degree tank L = 1 m,
+    h = 0.5 m (where the formula errs) unless ``section`` is given."""
     sec = section or Section.trapezoid(1.0, 0.5, 40.0)
     ref = natural_modes(sec, "exact", 1, resolution=10).omega_rad_s[0]
     rows = []
@@ -113,7 +114,7 @@ def speed_accuracy(sph_ppds=(6, 10, 16), section=None) -> dict:
     for res in (2, 3, 5):
         r, t = timed(lambda: natural_modes(sec, "exact", 1, resolution=res), 5)
         rows.append({"method": f"exact FE (resolution {res})", "wall_time_s": t, "omega_error_pct": 100 * (r.omega_rad_s[0] / ref - 1)})
-    for ppd in sph_ppds:
+    for ppd in sph_ppds if sph else ():
         try:
             fd = C.free_decay(sec, ppd, periods=4)
         except SolverError as e:  # reported as a failure in the table and the gaps, never hidden
@@ -121,12 +122,26 @@ def speed_accuracy(sph_ppds=(6, 10, 16), section=None) -> dict:
             continue
         rows.append({"method": f"SPH default, free decay, {ppd}/depth", "wall_time_s": fd["wall_time_s"], "omega_error_pct": 100 * (fd["omega_rad_s"] / ref - 1),
                      "damping_ratio": fd["damping_ratio"]})  # fmt: skip
-    fd = C.free_decay(sec, 10, periods=4, settings=solver.paper_settings())
-    rows.append({"method": "SPH paper scheme, free decay, 10/depth", "wall_time_s": fd["wall_time_s"], "omega_error_pct": 100 * (fd["omega_rad_s"] / ref - 1),
-                 "damping_ratio": fd["damping_ratio"]})  # fmt: skip
-    sw = C.sine_sweep(sec, 10)
-    rows.append({"method": "SPH default, sine sweep (7 x 10 periods), 10/depth", "wall_time_s": sw["wall_time_s"], "omega_error_pct": 100 * (sw["omega_rad_s"] / ref - 1)})
+    if sph:
+        fd = C.free_decay(sec, 10, periods=4, settings=solver.paper_settings())
+        rows.append({"method": "SPH paper scheme, free decay, 10/depth", "wall_time_s": fd["wall_time_s"], "omega_error_pct": 100 * (fd["omega_rad_s"] / ref - 1),
+                     "damping_ratio": fd["damping_ratio"]})  # fmt: skip
+        sw = C.sine_sweep(sec, 10)
+        rows.append({"method": "SPH default, sine sweep (7 x 10 periods), 10/depth", "wall_time_s": sw["wall_time_s"],
+                     "omega_error_pct": 100 * (sw["omega_rad_s"] / ref - 1)})  # fmt: skip
+    for cells in swe_cells:  # no dispersion: its error is the long-wave excess at this tank's kh_1 (docs/swe.md)
+        fd = C.swe_free_decay(sec, cells, periods=4)
+        rows.append({"method": f"shallow water, free decay, {cells} cells", "wall_time_s": fd["wall_time_s"], "omega_error_pct": 100 * (fd["omega_rad_s"] / ref - 1),
+                     "damping_ratio": fd["damping_ratio"]})  # fmt: skip
     return {"section": sec.describe(), "omega_reference_rad_s": ref, "rows": rows}
+
+
+def long_wave_speed_accuracy(swe_cells=(50, 100, 200, 400)) -> dict:
+    """:func:`speed_accuracy` without SPH on a long-wave section, the example tameike's (80 x 4 m at
+    the surface, 1:2.5 banks; kh_1 = 0.156), where the shallow-water model is inside its validity
+    rule: the formulas, the exact FE at its resolutions and the shallow-water model's grids."""
+    sec = Section.trapezoid(60.0, 4.0, "1:2.5", freeboard=1.0)
+    return speed_accuracy((), sec, swe_cells, sph=False)
 
 
 def wave_height_speed_accuracy(ppds=(6, 10, 16), ref_ppd: int = 24, periods: int = 3) -> dict:

@@ -38,6 +38,7 @@ def run(quick: bool = True, progress=None) -> dict:
         ("table5", lambda: C.table5(cfg["table5_ppd"])),
         ("speed_accuracy_frequency", lambda: M.speed_accuracy(cfg["sa_ppds"])),
         ("speed_accuracy_wave_height", lambda: M.wave_height_speed_accuracy(cfg["wh_ppds"], cfg["wh_ref"])),
+        ("speed_accuracy_long_wave", M.long_wave_speed_accuracy),
         ("equivalent_error_map", M.equivalent_error_map),
         ("stability_map", M.stability_map),
         ("nonlinearity_map", lambda: M.nonlinearity_map(ppd=cfg["nl_ppd"])),
