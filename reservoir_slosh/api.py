@@ -14,7 +14,7 @@ from dataclasses import dataclass
 from pathlib import Path as _Path
 
 from . import config
-from .errors import InputError
+from .errors import InputError, SolverError
 from .geometry import LENGTH_RANGE_M, Section, trapezoid_bottom_width
 from .limits import CostError, Limits, enforce
 from .motion import design, site
@@ -227,9 +227,9 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
         try:
             swe = tier2_shallow_water.compute(cfg, tier1, vertical)
         except tier2_shallow_water.FAILURES as e:
-            if req == "swe":
-                raise
             failure = tier2_shallow_water.failed_reason(e)
+            if req == "swe":  # the answer asked for alone: its failure is the run's
+                raise SolverError(f"tier2.model swe: {failure}") from e
             choice = model_choice.ModelChoice(req, "sph", True, False, (failure,), validity)
         else:
             fb = {"left": tier1.section.freeboard_left, "right": tier1.section.freeboard_right}

@@ -182,3 +182,20 @@ def test_a_screen_takes_the_shallow_water_model_where_it_is_valid_and_keys_the_m
     again = json.loads((out / "tier2" / "G1" / "summary.json").read_text())
     assert again["model_choice"]["requested"] == "swe" and again["provenance"]["config_sha256"] != first
     assert "0 already done" in r.output
+
+
+def test_a_failing_shallow_water_answer_alone_fails_the_run_in_one_line(tmp_path, monkeypatch):
+    """tier2.model swe with the shallow-water model failing (made to raise): the run fails with one
+    line naming the model and the cause (exit 4, a failed run; no traceback) and leaves no result behind;
+    under auto the same failure leaves SPH to decide (tests/test_tier2.py has both's)."""
+    from reservoir_slosh.swe import hybrid
+
+    def broken(*a, **k):
+        raise FloatingPointError("made to fail")
+
+    monkeypatch.setattr(hybrid, "assess", broken)
+    out = tmp_path / "run"
+    r = CliRunner().invoke(app, ["assess", str(ROOT / "configs" / "tameike_sct1985.yaml"), "--tier", "2", "--model", "swe", "--out", str(out)])
+    assert r.exit_code == 4 and "tier2.model swe: the shallow-water model failed (FloatingPointError: made to fail)" in r.output
+    assert "Traceback" not in r.output and not (out / "summary.json").exists()
+    assert not out.exists() or not any(p.name for p in out.iterdir() if not p.name.startswith("."))
