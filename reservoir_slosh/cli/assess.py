@@ -140,7 +140,7 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
             ran = sum(r.ran for r in t2.runs)
             con.print(f"Tier 2 over the suite ({t2.statistic} of {len(t2.runs)}): run-up {t2.runup_m['left']:.3f} / {t2.runup_m['right']:.3f} m, "
                       f"overflow {t2.overflow_m3_per_m:.4g} m3 per m; {ran} run now, {len(t2.runs) - ran} already complete; "
-                      f"{t2.wall_time_s:.0f} s against an estimate of {t2.estimate_s:.0f} s of SPH")  # fmt: skip
+                      f"{t2.wall_time_s:.0f} s against an estimate of {t2.estimate_s:.0f} s")  # fmt: skip
             for r in t2.failed:
                 con.print(f"failed: {r.label}: {r.outcome.error}", style="red")
             con.print(f"Tier 2 verdict: {t2.verdict} (run-up utilisation {t2.utilisation:.2f})", style=f"bold {c2}")
@@ -167,20 +167,28 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet):
     from .workers import one_thread
 
     cfg = api.scaled_suite_config(cfg, s.scaling)  # the records scaled to the target, as Tier 1 took them
-    plans = [api.plan_tier2(ST.record_config(cfg, k), r) for k, r in enumerate(s.records)]
-    total = sum(p.wall_time_estimate_s for p in plans)
-    enforce(CostEstimate("Tier 2 over the suite", f"{len(plans)} SPH runs", max(p.memory_estimate_gb for p in plans), total,
-                         sum(p.disk_estimate_gb for p in plans)), Limits.from_block(cfg.get("limits")), "tier2")  # fmt: skip
-    workers = min(len(plans), os.cpu_count() or 1)
+    if cfg["tier2"]["model"] == "swe":  # the shallow-water answer alone: its own cost, no SPH plan or guard
+        from ..swe.cost import cost_s
+        from ..tier2.shallow_water import tail_s
+
+        seconds = [float(cost_s(r.section.depth, r.section.surface_width, r.record.duration + tail_s(cfg, r))) for r in s.records]
+        what = "of the shallow-water model"
+    else:
+        plans = [api.plan_tier2(ST.record_config(cfg, k), r) for k, r in enumerate(s.records)]
+        seconds = [p.wall_time_estimate_s for p in plans]
+        enforce(CostEstimate("Tier 2 over the suite", f"{len(plans)} SPH runs", max(p.memory_estimate_gb for p in plans), sum(seconds),
+                             sum(p.disk_estimate_gb for p in plans)), Limits.from_block(cfg.get("limits")), "tier2")  # fmt: skip
+        what = "of SPH at most (the shallow-water model first)" if cfg["tier2"]["model"] == "auto" else "of SPH"
+    workers = min(len(seconds), os.cpu_count() or 1)
     err = console(stderr=True)
     if not quiet:
-        err.print(f"Tier 2 over {len(plans)} records: estimated {total:.0f} s of SPH in all ({max(p.wall_time_estimate_s for p in plans):.0f} s "
+        err.print(f"Tier 2 over {len(seconds)} records: estimated {sum(seconds):.0f} s {what} in all ({max(seconds):.0f} s "
                   f"the longest), {workers} at a time")  # fmt: skip
     folder = RunFolder(out, "assess-suite", force=force, resume=resume)
     folder.claim()
     folder.record(ST.FOLDER, "result.json", "summary.json", "report.html", "spectra.png", "config.resolved.json")
     try:
-        t2 = ST.run(cfg, base, out, s, lambda k, rc: plans[k].wall_time_estimate_s, workers=workers, resume=resume, worker_init=one_thread,
+        t2 = ST.run(cfg, base, out, s, lambda k, rc: seconds[k], workers=workers, resume=resume, worker_init=one_thread,
                     progress=None if quiet else (lambda k, n: err.print(f"  {k} of {n} records done")))  # fmt: skip
     except KeyboardInterrupt:
         err.print(f"interrupted: the complete records are kept in {out}/{ST.FOLDER}; continue with the same command and --resume")

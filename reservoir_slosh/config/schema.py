@@ -142,7 +142,7 @@ SCHEMA = {
     "tier2": F(
         "map",
         {},
-        doc="Tier 2 (SPH) run; every value left empty is resolved by the documented rule (docs/tier2.md).",
+        doc="Tier 2 run (SPH, the shallow-water model or both: model); every value left empty is resolved by the documented rule (docs/tier2.md).",
         sub={
             "model": F("choice", "both", "", "The model of the Tier 2 verdict (docs/swe.md). both: SPH, with the shallow-water model beside it "
                        "(about a second; a third height in the tier discrepancy); sph: SPH alone; swe: the shallow-water model alone; auto: the "
