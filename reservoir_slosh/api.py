@@ -225,7 +225,7 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
     if choice is None:
         validity = swe_validity.check(tier1.section, float(tier1.modal.omega_rad_s[0]), lid, tier1.settings.g)
         try:
-            swe = tier2_shallow_water.compute(cfg, tier1, vertical)
+            swe = tier2_shallow_water.compute(cfg, tier1, plan, vertical)
         except tier2_shallow_water.FAILURES as e:
             failure = tier2_shallow_water.failed_reason(e)
             if req == "swe":  # the answer asked for alone: its failure is the run's
@@ -239,7 +239,7 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
     prov = provenance(cfg, config_file, key.digest)
     if not choice.runs_sph:
         tier2_run.write_inputs(cfg, tier1.section, _Path(out), key)
-        answer = tier2_shallow_water.alone(cfg, tier1, swe, choice, _Path(out), prov)
+        answer = tier2_shallow_water.alone(cfg, tier1, swe, choice, _Path(out), plan.tail_s, prov)
         tier2_run.write_summary(_Path(out), answer)
         return answer
     enforce(plan.cost(), Limits.from_block(cfg.get("limits")), "tier2")

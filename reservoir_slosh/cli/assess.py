@@ -169,9 +169,10 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet):
     cfg = api.scaled_suite_config(cfg, s.scaling)  # the records scaled to the target, as Tier 1 took them
     if cfg["tier2"]["model"] == "swe":  # the shallow-water answer alone: its own cost, no SPH plan or guard
         from ..swe.cost import cost_s
-        from ..tier2.shallow_water import tail_s
+        from ..tier2.plan import make_plan
 
-        seconds = [float(cost_s(r.section.depth, r.section.surface_width, r.record.duration + tail_s(cfg, r))) for r in s.records]
+        tails = [make_plan(ST.record_config(cfg, k), r, r.record.duration).tail_s for k, r in enumerate(s.records)]
+        seconds = [float(cost_s(r.section.depth, r.section.surface_width, r.record.duration + t)) for r, t in zip(s.records, tails)]
         what = "of the shallow-water model"
     else:
         plans = [api.plan_tier2(ST.record_config(cfg, k), r) for k, r in enumerate(s.records)]

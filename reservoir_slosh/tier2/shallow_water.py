@@ -8,7 +8,6 @@ from __future__ import annotations
 
 import csv
 import dataclasses
-import math
 import time
 from pathlib import Path
 
@@ -16,31 +15,20 @@ from ..errors import ReservoirSloshError
 from ..runfolder import atomic_writer
 from .discrepancy import tier_discrepancy, with_shallow_water
 from .model_choice import ModelChoice
-from .plan import TAIL_PERIODS
 from .results import ShallowWaterTier2
 
 FILE = "shallow_water.csv"
 FAILURES = (ReservoirSloshError, ValueError, ArithmeticError, MemoryError)  # what a failing shallow-water run raises
 
 
-def tail_s(cfg: dict, tier1) -> float:
-    """The free-motion tail after the record [s]: the SPH plan's (``tier2.tail_s``, else two first-mode periods)."""
-    t = cfg["tier2"]["tail_s"]
-    return TAIL_PERIODS * 2 * math.pi / float(tier1.modal.omega_rad_s[0]) if t is None else float(t)
-
-
-def crest_width_m(cfg: dict) -> float:
-    """The crest platform's width [m] (``reservoir.crest_width``, as the SPH plan reads it)."""
-    return float(cfg["reservoir"].get("crest_width") or 3.0)
-
-
-def compute(cfg: dict, tier1, vertical=None):
+def compute(cfg: dict, tier1, plan, vertical=None):
     """The shallow-water answer (:class:`~reservoir_slosh.swe.hybrid.ShallowWaterResult`) of a
-    validated config with its Tier 1 result; raises what the model raises (``FAILURES``)."""
+    validated config with its Tier 1 result, over the SPH ``plan``'s tail and crest platforms (the
+    same scene whichever model runs); raises what the model raises (``FAILURES``)."""
     from ..swe import hybrid
 
-    return hybrid.assess(tier1.section, tier1.modal, tier1.record, tail_s(cfg, tier1), tier1.settings.damping, tier1.settings.g,
-                         cfg["analysis"]["marginal_utilisation"], vertical, crest_width_m=crest_width_m(cfg))  # fmt: skip
+    return hybrid.assess(tier1.section, tier1.modal, tier1.record, plan.tail_s, tier1.settings.damping, tier1.settings.g,
+                         cfg["analysis"]["marginal_utilisation"], vertical, crest_width_m=plan.crest_width_m)  # fmt: skip
 
 
 def failed_reason(e: BaseException) -> str:
@@ -70,13 +58,13 @@ def beside(result, swe, choice: ModelChoice, out: Path, failure: str | None = No
                                discrepancy=with_shallow_water(result.discrepancy, swe, result.section))  # fmt: skip
 
 
-def alone(cfg: dict, tier1, swe, choice: ModelChoice, out: Path, provenance=None) -> ShallowWaterTier2:
-    """The Tier 2 answer of the shallow-water model alone (:class:`~.results.ShallowWaterTier2`),
-    with ``shallow_water.csv`` written into ``out``."""
+def alone(cfg: dict, tier1, swe, choice: ModelChoice, out: Path, tail: float, provenance=None) -> ShallowWaterTier2:
+    """The Tier 2 answer of the shallow-water model alone (:class:`~.results.ShallowWaterTier2`;
+    ``tail`` [s] of free motion after the record, as ``swe`` was computed), with
+    ``shallow_water.csv`` written into ``out``."""
     from ..rom.response import modal_time_history
 
     t0 = time.perf_counter()
-    tail = tail_s(cfg, tier1)
     rec = tier1.record.padded(tail)
     s = tier1.settings
     linear = modal_time_history(tier1.modal, rec.acc, rec.dt, s.damping, s.g)
