@@ -221,3 +221,33 @@ def advance(h, q, z, t, t_end, prm, ag_tab, av_tab, dt_tab, out_flux):
         t += dt
         steps += 1
     return t, steps
+
+
+@nb.njit(cache=True)
+def shore_probes(h, z, lo, hi, k0, wet_h, crest_left, crest_right, out):
+    """The shoreline probes of a state (``model.probes``, where they are documented) into ``out``:
+    run-up left and right [m] (the last wet cell's surface walking out from the deepest cell
+    ``k0``, a cell wet above ``wet_h`` [m]), crest exceedance left and right [m] (the run-up above
+    the crest, or the depth on a crest platform's first cell if that is more), and the basin's
+    depth sum over cells ``lo`` to ``hi - 1`` (times ``dx``: its volume per metre)."""
+    n = h.size
+    for s in range(2):
+        step = -1 if s == 0 else 1
+        end = lo if s == 0 else hi - 1
+        k = k0
+        while k != end and h[k + step] > wet_h:
+            k += step
+        out[s] = h[k] + z[k] if h[k] > wet_h else z[k]
+    for s in range(2):
+        crest = crest_left if s == 0 else crest_right
+        pk = lo - 1 if s == 0 else hi
+        e = out[s] - crest
+        if 0 <= pk < n and (pk < lo or pk >= hi) and h[pk] > wet_h:
+            e = max(e, h[pk])
+        if not math.isfinite(e):
+            e = -crest
+        out[2 + s] = e
+    total = 0.0
+    for k in range(lo, hi):
+        total += h[k]
+    out[4] = total

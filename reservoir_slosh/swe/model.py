@@ -142,30 +142,23 @@ class SWERun:
 
 
 def probes(grid: Grid, h: np.ndarray, stations_x) -> tuple:
-    """(run-up (2,), exceedance (2,), stations' eta, basin volume) of a state (module docstring)."""
-    wet = h > WET * grid.depth
-    eta = h + grid.z
+    """(run-up (2,), exceedance (2,), stations' eta, basin volume) of a state (module docstring;
+    the shoreline ones by ``kernels.shore_probes``)."""
+    from . import kernels as K
+
     lo, hi = grid.edge_left, grid.edge_right
     k0 = lo + int(np.argmin(grid.z[lo:hi]))
-    ru = np.zeros(2)
-    for s, step in ((0, -1), (1, 1)):
-        k = k0
-        end = lo if step < 0 else hi - 1
-        while k != end and wet[k + step]:
-            k += step
-        ru[s] = eta[k] if wet[k] else grid.z[k]
-    exc = np.zeros(2)
-    for s, crest, pk in ((0, grid.crest_m[0], lo - 1), (1, grid.crest_m[1], hi)):
-        on = h[pk] if 0 <= pk < grid.n and (pk < lo or pk >= hi) else -np.inf
-        exc[s] = max(ru[s] - crest, on if on > WET * grid.depth else -np.inf)
-        if not np.isfinite(exc[s]):
-            exc[s] = -crest
-    x = grid.x
-    sel = wet.copy()
-    sel[:lo] = False
-    sel[hi:] = False
-    st = np.interp(np.asarray(stations_x, float), x[sel], eta[sel]) if sel.any() else np.zeros(len(stations_x))
-    return ru, exc, st, float(h[lo:hi].sum() * grid.dx)
+    out = np.empty(5)
+    K.shore_probes(h, grid.z, lo, hi, k0, WET * grid.depth, float(grid.crest_m[0]), float(grid.crest_m[1]), out)
+    if len(stations_x):
+        wet = h > WET * grid.depth
+        wet[:lo] = False
+        wet[hi:] = False
+        eta = h + grid.z
+        st = np.interp(np.asarray(stations_x, float), grid.x[wet], eta[wet]) if wet.any() else np.zeros(len(stations_x))
+    else:
+        st = np.zeros(0)
+    return out[0:2].copy(), out[2:4].copy(), st, float(out[4] * grid.dx)
 
 
 def run(grid: Grid, acc: np.ndarray, dt_acc: float, duration_s: float, output_interval_s: float, stations_x=(), vertical=None,
@@ -184,11 +177,10 @@ def run(grid: Grid, acc: np.ndarray, dt_acc: float, duration_s: float, output_in
     ag = np.ascontiguousarray(acc, float)
     av = np.zeros(ag.size) if vertical is None else np.ascontiguousarray(vertical, float)
     flux = np.zeros(2)
-    lo, hi = grid.edge_left, grid.edge_right
-    initial = float(h[lo:hi].sum() * grid.dx)
+    rows = [probes(grid, h, stations_x)]
+    initial = rows[0][3]  # summed as every later basin volume is (the mass balance compares like sums)
     n_out = int(math.ceil(duration_s / output_interval_s - 1e-9))
     times = [0.0]
-    rows = [probes(grid, h, stations_x)]
     flux_rows = [flux.copy()]
     t = 0.0
     steps = 0
