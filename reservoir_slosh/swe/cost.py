@@ -3,7 +3,7 @@
 The kernel's time step is ``cfl dx / max(|u| + sqrt(g h))``; with the flow's speed about a
 quarter of ``sqrt(g h)`` at the deepest point (``SPEED_FACTOR``) a grid of ``n`` cells over the
 width ``W`` takes ``duration * SPEED_FACTOR sqrt(g h) n / (cfl W)`` steps of ``n`` cells. The
-throughput and start-up are measured by ``benchmarks/swe_vs_sph.py`` (docs/swe.md holds the numbers).
+throughput and start-up are measured by ``benchmarks/tier2_models.py`` (docs/swe.md holds the numbers).
 """
 
 from __future__ import annotations
@@ -12,8 +12,8 @@ import numpy as np
 
 from .hybrid import CELLS
 
-EXPECTED_CELL_STEPS_PER_S = 2.5e6  # cell-steps/s of the kernel on one thread of the 2-core machine
-STARTUP_S = 0.6  # loading the compiled kernel, the split and the two linear histories [s]
+EXPECTED_CELL_STEPS_PER_S = 1.0e7  # cell-steps/s of the kernel on one thread of the 2-core machine, probes included
+STARTUP_S = 0.5  # loading the compiled kernels, the split and the two linear histories [s]
 SPEED_FACTOR = 1.25  # max(|u| + c) / sqrt(g h) over a run (1.22 on the example tameike)
 CFL = 0.45  # swe.model.run's default
 

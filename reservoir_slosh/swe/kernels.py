@@ -251,3 +251,20 @@ def shore_probes(h, z, lo, hi, k0, wet_h, crest_left, crest_right, out):
     for k in range(lo, hi):
         total += h[k]
     out[4] = total
+
+
+@nb.njit(cache=True)
+def advance_probed(h, q, z, t, t_ends, prm, ag_tab, av_tab, dt_tab, out_flux, lo, hi, k0, wet_h, crest_left, crest_right, times, shore, fluxes):
+    """:func:`advance` from ``t`` to each of ``t_ends`` in turn, with after each the time, the
+    shoreline probes (:func:`shore_probes`) and the accumulated edge fluxes into row ``k + 1`` of
+    ``times``, ``shore`` (n + 1, 5) and ``fluxes`` (n + 1, 2): a whole run in one call (no
+    stations). Returns the steps."""
+    steps = 0
+    for k in range(t_ends.size):
+        t, s = advance(h, q, z, t, t_ends[k], prm, ag_tab, av_tab, dt_tab, out_flux)
+        steps += s
+        times[k + 1] = t
+        shore_probes(h, z, lo, hi, k0, wet_h, crest_left, crest_right, shore[k + 1])
+        fluxes[k + 1, 0] = out_flux[0]
+        fluxes[k + 1, 1] = out_flux[1]
+    return steps

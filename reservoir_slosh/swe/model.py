@@ -177,16 +177,23 @@ def run(grid: Grid, acc: np.ndarray, dt_acc: float, duration_s: float, output_in
     ag = np.ascontiguousarray(acc, float)
     av = np.zeros(ag.size) if vertical is None else np.ascontiguousarray(vertical, float)
     flux = np.zeros(2)
-    rows = [probes(grid, h, stations_x)]
-    initial = rows[0][3]  # summed as every later basin volume is (the mass balance compares like sums)
+    first = probes(grid, h, stations_x)
+    initial = first[3]  # summed as every later basin volume is (the mass balance compares like sums)
     n_out = int(math.ceil(duration_s / output_interval_s - 1e-9))
-    times = [0.0]
-    flux_rows = [flux.copy()]
-    t = 0.0
-    steps = 0
+    t_ends = np.minimum(np.arange(1, n_out + 1) * output_interval_s, duration_s)
     t0 = time.perf_counter()
-    for k in range(1, n_out + 1):
-        t, s = K.advance(h, q, grid.z, t, min(k * output_interval_s, duration_s), prm, ag, av, float(dt_acc), flux)
+    if not len(stations_x):  # the whole run in one kernel call
+        lo, hi = grid.edge_left, grid.edge_right
+        times, shore, fluxes = np.zeros(n_out + 1), np.empty((n_out + 1, 5)), np.zeros((n_out + 1, 2))
+        shore[0, :2], shore[0, 2:4], shore[0, 4] = first[0], first[1], initial / grid.dx
+        steps = K.advance_probed(h, q, grid.z, 0.0, t_ends, prm, ag, av, float(dt_acc), flux, lo, hi, lo + int(np.argmin(grid.z[lo:hi])),
+                                 WET * grid.depth, float(grid.crest_m[0]), float(grid.crest_m[1]), times, shore, fluxes)  # fmt: skip
+        return SWERun(times, shore[:, 0:2].copy(), shore[:, 2:4].copy(), fluxes, np.zeros((n_out + 1, 0)), shore[:, 4] * grid.dx, initial, grid.n,
+                      grid.dx, int(steps), time.perf_counter() - t0, (), h, q)  # fmt: skip
+    times, rows, flux_rows = [0.0], [first], [flux.copy()]
+    t, steps = 0.0, 0
+    for t_end in t_ends:
+        t, s = K.advance(h, q, grid.z, t, float(t_end), prm, ag, av, float(dt_acc), flux)
         steps += s
         times.append(t)
         rows.append(probes(grid, h, stations_x))
