@@ -234,8 +234,8 @@ def test_validate_writes_the_report_of_a_suite_run(tmp_path, monkeypatch):
     assert r.exit_code == 0, r.output
     md = (out / "validation.md").read_text()
     assert "Table 2" in md and "Table 4" in md and "Table 5" in md and "Lobovsky" in md
-    for f in ("hydrostatic", "dam_break", "table5", "speed_accuracy_frequency", "speed_accuracy_wave_height", "equivalent_error_map", "nonlinearity",
-              "experiments"):  # fmt: skip
+    for f in ("hydrostatic", "dam_break", "table5", "speed_accuracy_frequency", "speed_accuracy_wave_height", "speed_accuracy_long_wave",
+              "equivalent_error_map", "nonlinearity", "experiments"):  # fmt: skip
         assert (out / "figures" / f"validation_{f}.png").is_file(), f
     assert "Table 5 (21 of 21 tanks ran)" in r.output and json.loads((out / "validation.json").read_text())["mode"] == stored["mode"]
 
