@@ -359,7 +359,9 @@ def check(path) -> CheckReport:
         estimates.append(est)
         try:
             enforce(est, lim, "tier1")
-            if kind == "assess" and record is not None:
+            if kind == "assess" and record is not None and cfg["tier2"]["model"] == "swe":  # the shallow-water answer alone: its cost
+                estimates.append(_swe_estimate(cfg, assess(cfg, base)))
+            elif kind == "assess" and record is not None:
                 plan = plan_tier2(cfg, assess(cfg, base))
                 estimates.append(plan.cost())
             elif kind == "scene":
@@ -371,6 +373,19 @@ def check(path) -> CheckReport:
     if errors:
         raise InputErrors(_unique(errors))
     return CheckReport(kind, tuple(estimates))
+
+
+def _swe_estimate(cfg: dict, tier1: Tier1Result):
+    """The :class:`~reservoir_slosh.limits.CostEstimate` of the shallow-water answer of a config
+    (``tier2.model: swe``; ``swe.cost``), over the SPH plan's tail (the plan's own cost guard not applied)."""
+    from .limits import CostEstimate
+    from .swe.cost import cost_s
+    from .swe.hybrid import CELLS
+
+    sec = tier1.section
+    simulated = tier1.record.duration + tier2_plan.make_plan(cfg, tier1, tier1.record.duration).tail_s
+    return CostEstimate("the shallow-water answer", f"two grids of {CELLS} and {2 * CELLS} cells over {simulated:.0f} s", 0.01,
+                        float(cost_s(sec.depth, sec.surface_width, simulated)))  # fmt: skip
 
 
 def _scene_estimate(scene: dict, section: Section, record, limits):

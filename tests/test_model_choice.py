@@ -199,3 +199,20 @@ def test_a_failing_shallow_water_answer_alone_fails_the_run_in_one_line(tmp_path
     assert r.exit_code == 4 and "tier2.model swe: the shallow-water model failed (FloatingPointError: made to fail)" in r.output
     assert "Traceback" not in r.output and not (out / "summary.json").exists()
     assert not out.exists() or not any(p.name for p in out.iterdir() if not p.name.startswith("."))
+
+
+def test_check_estimates_the_shallow_water_answer_under_model_swe(tmp_path):
+    """`check` of a config under tier2.model swe estimates the shallow-water answer (about a second
+    on the tameike), not the SPH run: a time limit of 10 s that refuses the tameike's SPH plan (about
+    15 s) passes the same config under swe."""
+    raw = yaml.safe_load((ROOT / "configs" / "tameike_sct1985.yaml").read_text())
+    raw["ground_motion"]["record"]["file"] = str(ROOT / "configs" / raw["ground_motion"]["record"]["file"])
+    raw["limits"] = {"max_tier2_time_h": 10.0 / 3600}
+    cfg = tmp_path / "c.yaml"
+    cfg.write_text(yaml.safe_dump(raw))
+    r = CliRunner().invoke(app, ["check", str(cfg)])
+    assert r.exit_code == 2 and "SPH" in r.output
+    raw["tier2"]["model"] = "swe"
+    cfg.write_text(yaml.safe_dump(raw))
+    r = CliRunner().invoke(app, ["check", str(cfg)])
+    assert r.exit_code == 0 and "ok:" in r.output and "the shallow-water answer" in r.output, r.output
