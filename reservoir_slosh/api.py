@@ -230,10 +230,9 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
             failure = tier2_shallow_water.failed_reason(e)
             if req == "swe":  # the answer asked for alone: its failure is the run's
                 raise SolverError(f"tier2.model swe: {failure}") from e
-            choice = model_choice.ModelChoice(req, "sph", True, False, (failure,), validity)
+            choice = model_choice.ModelChoice(req, "sph", False, (failure,), validity)
         else:
-            fb = {"left": tier1.section.freeboard_left, "right": tier1.section.freeboard_right}
-            choice = model_choice.after(req, validity, swe, fb, cfg["analysis"]["marginal_utilisation"])
+            choice = model_choice.after(req, validity, swe, tier1.section.freeboard_m, cfg["analysis"]["marginal_utilisation"])
     if on_choice is not None:
         on_choice(choice)
     prov = provenance(cfg, config_file, key.digest)

@@ -243,6 +243,11 @@ class Section:
         """The smaller crest height above still water [m] (``nan`` if not given)."""
         return float(min(self.freeboard_left, self.freeboard_right))
 
+    @property
+    def freeboard_m(self) -> dict:
+        """The crest height above still water per side [m]: ``{"left", "right"}``."""
+        return {"left": self.freeboard_left, "right": self.freeboard_right}
+
     def equivalent_tank(self) -> tuple[float, float]:
         """Ono et al. (2008) equivalent rectangular tank ``(L', h)`` [m].
 

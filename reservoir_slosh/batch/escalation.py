@@ -52,10 +52,11 @@ def tier2_cost_hours(depth, freeboard, surface_width, period_s, duration_s=60.0,
     return (swe + np.where(alone, 0.0, sph)) / 3600.0
 
 
-def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | None = None, tier2: dict | None = None) -> dict:
+def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | None = None, tier2: dict | None = None,
+             marginal: float = 0.8) -> dict:  # fmt: skip
     """The Tier 2 candidates, ranked by utilisation and cut by the count and the budget (each
     pond's cost estimated for its record's duration, 60 s where it has none, under the screen's
-    ``--tier2-config`` fields ``tier2``)."""
+    ``--tier2-config`` fields ``tier2`` and its MARGINAL utilisation ``marginal``)."""
     n = len(res["id"])
     ut = np.array([np.inf if v is None else v for v in res["utilisation"]], float)
     urs = np.array([0.0 if v is None else v for v in res["ursell"]], float)
@@ -77,7 +78,7 @@ def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | N
     T1 = np.array([res["period_s"][k] for k in idx], float)
     dur = np.array([(durations or {}).get(res["id"][k], 60.0) for k in idx], float)
     wave = np.array([res["wave_height_m"][k] for k in idx], float)
-    cost = tier2_cost_hours(depth, fb, W, T1, dur, wave, tier2, inv.theta_left[at], inv.theta_right[at]) if idx.size else np.array([])
+    cost = tier2_cost_hours(depth, fb, W, T1, dur, wave, tier2, inv.theta_left[at], inv.theta_right[at], marginal) if idx.size else np.array([])
     rows = []
     total = 0.0
     for j, k in enumerate(idx):

@@ -67,7 +67,7 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
         skipped = len(inv) - len(todo)
         res = collect(mem) if skipped == 0 else from_store(store, inv)
         records, durations, record_errors = record_blocks(inv, site_record, settings)
-        queue = escalate(res, o.tier2, o.tier2_threshold, o.tier2_max, o.tier2_budget_hours, inv, durations, o.tier2_fields)
+        queue = escalate(res, o.tier2, o.tier2_threshold, o.tier2_max, o.tier2_budget_hours, inv, durations, o.tier2_fields, o.marginal)
         if o.write_configs:
             write_configs(inv, queue["rows"], settings, records, out / CONFIGS)
         retire_stale_tier2(inv, records, settings, o, store)

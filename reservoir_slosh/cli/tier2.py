@@ -87,7 +87,6 @@ def render_summary(s, out: Path) -> None:
     if s.model == "swe":
         return _render_shallow_water(s, out)
     con = console()
-    colour = verdict_style(s.verdict)
     ru = s.runup_max_m
     fb = s.freeboard_m
     con.print(f"{s.name or 'reservoir'}: Tier 2 SPH, particles fluid / wall / total {s.fluid_particles:,} / {s.particles - s.fluid_particles:,} / "
@@ -119,9 +118,7 @@ def render_summary(s, out: Path) -> None:
         if u.overflow_band_m3_per_m is not None and u.overflow_m3_per_m > 0:
             con.print(f"overflow volume {u.overflow_band_m3_per_m[0]:.4g}-{u.overflow_band_m3_per_m[1]:.4g} m3 per m")
         con.print(f"verdict {'stable' if u.verdict_stable else 'NOT stable'}: {u.reason}", style=None if u.verdict_stable else "yellow")
-    con.print(f"Tier 2 verdict: {s.verdict} (run-up utilisation {s.utilisation:.2f})", style=f"bold {colour}")
-    for wmsg in s.warnings:
-        con.print(f"warning: {wmsg}", style="yellow")
+    _verdict_lines(con, s)
     con.print(f"wrote {out}: report.html, summary.json, result.json (Tier 1), probes.csv, runup.png, snapshots.png, snapshots/")
 
 
@@ -140,7 +137,12 @@ def _render_shallow_water(s, out: Path) -> None:
     con.print(f"peak height (m): Tier 1 spectral {d.height_tier1_spectral:.3f}, Tier 1 linear history {d.height_tier1_linear_history:.3f}, "
               f"shallow water {d.height_tier2_runup:.3f}")  # fmt: skip
     con.print(f"tier discrepancy: {d.statement}")
+    _verdict_lines(con, s)
+    con.print(f"wrote {out}: report.html, summary.json, result.json (Tier 1), shallow_water.csv, runup.png")
+
+
+def _verdict_lines(con, s) -> None:
+    """The Tier 2 verdict and the warnings of a result of either model."""
     con.print(f"Tier 2 verdict: {s.verdict} (run-up utilisation {s.utilisation:.2f})", style=f"bold {verdict_style(s.verdict)}")
     for wmsg in s.warnings:
         con.print(f"warning: {wmsg}", style="yellow")
-    con.print(f"wrote {out}: report.html, summary.json, result.json (Tier 1), shallow_water.csv, runup.png")

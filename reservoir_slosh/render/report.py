@@ -242,14 +242,17 @@ def _uncertainty_html(u) -> str:
 {u.utilisation_band[0]:.2f}-{u.utilisation_band[1]:.2f}{e(vb)}. Verdict <b>{'stable' if u.verdict_stable else 'not stable'}</b>: {e(u.reason)}.</p>{t}"""
 
 
+def _runup_table(s, overflow_head: str) -> str:
+    """The run-up, freeboard and overflow per bank of a Tier 2 answer (either model's)."""
+    fb = s.freeboard_m
+    return _table([(side, f"{s.runup_max_m[side]:.3f}", f"{fb[side]:.3f}", f"{s.overflow_m3_per_m_by_side[side]:.4g}") for side in ("left", "right")],
+                  ["bank", "max run-up [m]", "freeboard [m]", overflow_head])  # fmt: skip
+
+
 def _tier2_html(s, figs: dict) -> str:
     e = html.escape
     colour = verdict_colour(s.verdict)
-    fb = s.freeboard_m
-    ru = _table(
-        [(side, f"{s.runup_max_m[side]:.3f}", f"{fb[side]:.3f}", f"{s.overflow_m3_per_m_by_side[side]:.4g}") for side in ("left", "right")],
-        ["bank", "max run-up [m]", "freeboard [m]", "overflow [m3/m]"],
-    )
+    ru = _runup_table(s, "overflow [m3/m]")
     ev = _table([(x["side"], f"{x['start_s']:.1f}-{x['end_s']:.1f}", f"{x['peak_exceedance_m']:.3f}") for x in s.exceedance_events],
                 ["crest exceeded", "time [s]", "peak above the crest [m]"]) if s.exceedance_events else "<p>No crest exceedance.</p>"  # fmt: skip
     d = s.discrepancy
@@ -311,9 +314,8 @@ def _choice_html(c) -> str:
 def _swe_html(s, figs: dict) -> str:
     """Tier 2 by the shallow-water answer alone (tier2.results.ShallowWaterTier2)."""
     e = html.escape
-    w, d, fb = s.swe, s.discrepancy, s.freeboard_m
-    ru = _table([(side, f"{w.runup_max_m[side]:.3f}", f"{fb[side]:.3f}", f"{w.overflow_m3_per_m_by_side[side]:.4g}") for side in ("left", "right")],
-                ["bank", "max run-up [m]", "freeboard [m]", "overflow, long waves [m3/m]"])  # fmt: skip
+    w, d = s.swe, s.discrepancy
+    ru = _runup_table(s, "overflow, long waves [m3/m]")
     levels = _table([(f"{lv.cells}", f"{lv.dx_m:.3g}", f"{lv.runup_max_m['left']:.3f} / {lv.runup_max_m['right']:.3f}", f"{lv.mass_error:.1e}",
                       f"{lv.wall_time_s:.2f}") for lv in w.levels],
                     ["cells between the bank tops", "dx [m]", "run-up left / right [m]", "mass balance error", "wall time [s]"])  # fmt: skip

@@ -96,7 +96,8 @@ class ShallowWaterResult:
     [m above still water] with its uncertainty [m], the long-wave overflow [m^3/m], the verdict
     against the freeboards, and the parts it is built from: the peak of Tier 1's linear history of
     the whole record and, for the long-wave part, of the shallow-water run and of the linear one.
-    ``time_s`` and ``runup_m`` (n_t, 2: left, right) are the answer's shoreline histories."""
+    ``time_s`` and ``runup_m`` (n_t, 2: left, right) are the answer's shoreline histories,
+    ``linear`` the linear history it is built on."""
 
     cutoff_kh: float
     cutoff_period_s: float
@@ -115,6 +116,7 @@ class ShallowWaterResult:
     notes: tuple = ()
     time_s: np.ndarray = field(repr=False, default=None)
     runup_m: np.ndarray = field(repr=False, default=None)
+    linear: object = field(repr=False, default=None)  # Tier 1's linear modal history of the whole record (rom.response.ModalTimeHistory)
 
     @property
     def runup_m_max(self) -> float:
@@ -195,7 +197,7 @@ def assess(section, modal, record, tail_s: float, damping: float = 0.005, g: flo
     coarse, fine = levels
     t, ru, run = answer
     unc = max(abs(fine.runup_max_m[s] - coarse.runup_max_m[s]) for s in ("left", "right"))
-    fb = {"left": section.freeboard_left, "right": section.freeboard_right}
+    fb = section.freeboard_m
     util = max(fine.runup_max_m[s] / fb[s] if fb[s] > 0 else math.inf for s in fb)
     # the answer's own shoreline above a crest counts as an exceedance (the short waves' part is not in the shallow-water run)
     above = sum(int(ru[:, k].max() >= fb[s]) for k, s in enumerate(("left", "right")))
@@ -214,7 +216,7 @@ def assess(section, modal, record, tail_s: float, damping: float = 0.005, g: flo
         verdict=verdict, linear_peak_m={"left": float(lin.eta_left_m.max()), "right": float(lin.eta_right_m.max())},
         long_wave_swe_peak_m={"left": float(run.runup_m[:, 0].max()), "right": float(run.runup_m[:, 1].max())},
         long_wave_linear_peak_m={"left": float(lin_long.eta_left_m.max()), "right": float(lin_long.eta_right_m.max())},
-        wall_time_s=float(sum(lv.wall_time_s for lv in levels)), notes=tuple(notes), time_s=t, runup_m=ru,
+        wall_time_s=float(sum(lv.wall_time_s for lv in levels)), notes=tuple(notes), time_s=t, runup_m=ru, linear=lin,
     )  # fmt: skip
 
 

@@ -141,15 +141,21 @@ class SWERun:
         return float((self.basin_m3_per_m[-1] + self.overflow_m3_per_m[-1].sum() - self.initial_m3_per_m) / self.initial_m3_per_m)
 
 
+def _shore_args(grid: Grid) -> tuple:
+    """The grid's arguments of ``kernels.shore_probes``: the basin's cells, its deepest cell, the
+    wet threshold [m] and the crests [m]."""
+    lo, hi = grid.edge_left, grid.edge_right
+    return lo, hi, lo + int(np.argmin(grid.z[lo:hi])), WET * grid.depth, float(grid.crest_m[0]), float(grid.crest_m[1])
+
+
 def probes(grid: Grid, h: np.ndarray, stations_x) -> tuple:
     """(run-up (2,), exceedance (2,), stations' eta, basin volume) of a state (module docstring;
     the shoreline ones by ``kernels.shore_probes``)."""
     from . import kernels as K
 
     lo, hi = grid.edge_left, grid.edge_right
-    k0 = lo + int(np.argmin(grid.z[lo:hi]))
     out = np.empty(5)
-    K.shore_probes(h, grid.z, lo, hi, k0, WET * grid.depth, float(grid.crest_m[0]), float(grid.crest_m[1]), out)
+    K.shore_probes(h, grid.z, *_shore_args(grid), out)
     if len(stations_x):
         wet = h > WET * grid.depth
         wet[:lo] = False
@@ -183,11 +189,9 @@ def run(grid: Grid, acc: np.ndarray, dt_acc: float, duration_s: float, output_in
     t_ends = np.minimum(np.arange(1, n_out + 1) * output_interval_s, duration_s)
     t0 = time.perf_counter()
     if not len(stations_x):  # the whole run in one kernel call
-        lo, hi = grid.edge_left, grid.edge_right
         times, shore, fluxes = np.zeros(n_out + 1), np.empty((n_out + 1, 5)), np.zeros((n_out + 1, 2))
         shore[0, :2], shore[0, 2:4], shore[0, 4] = first[0], first[1], initial / grid.dx
-        steps = K.advance_probed(h, q, grid.z, 0.0, t_ends, prm, ag, av, float(dt_acc), flux, lo, hi, lo + int(np.argmin(grid.z[lo:hi])),
-                                 WET * grid.depth, float(grid.crest_m[0]), float(grid.crest_m[1]), times, shore, fluxes)  # fmt: skip
+        steps = K.advance_probed(h, q, grid.z, 0.0, t_ends, prm, ag, av, float(dt_acc), flux, *_shore_args(grid), times, shore, fluxes)
         return SWERun(times, shore[:, 0:2].copy(), shore[:, 2:4].copy(), fluxes, np.zeros((n_out + 1, 0)), shore[:, 4] * grid.dx, initial, grid.n,
                       grid.dx, int(steps), time.perf_counter() - t0, (), h, q)  # fmt: skip
     times, rows, flux_rows = [0.0], [first], [flux.copy()]

@@ -53,15 +53,37 @@ class Validity:
                 "ratio_band_swe_to_sph": [LOW_RATIO, HIGH_RATIO], "mapped": MAPPED}  # fmt: skip
 
 
+def long_first_mode(omega_1_rad_s, depth_m, g: float = 9.81):
+    """Condition 1 (scalars or arrays): ``kh_1 <= pi/10``, which by the dispersion relation is
+    ``omega_1^2 h / g <= (pi/10) tanh(pi/10)``."""
+    import numpy as np
+
+    return np.asarray(omega_1_rad_s, float) ** 2 * np.asarray(depth_m, float) / g <= CUTOFF_KH * math.tanh(CUTOFF_KH) * (1 + 1e-9)
+
+
+def gentle_bank(theta_deg):
+    """Condition 2 for one bank (scalars or arrays): no steeper than 1:1 (``theta >= MIN_THETA_DEG``)."""
+    import numpy as np
+
+    return np.asarray(theta_deg, float) >= MIN_THETA_DEG - 1e-9
+
+
+def one_verdict(utilisation_low, utilisation_high, marginal: float = 0.8):
+    """Whether the two ends of a utilisation band give the same verdict (scalars or arrays)."""
+    from ..rom.response import verdicts
+
+    return verdicts(utilisation_low, marginal) == verdicts(utilisation_high, marginal)
+
+
 def check(section, omega_1_rad_s: float, lid: bool = False, g: float = 9.81) -> Validity:
     """The rule for a :class:`~reservoir_slosh.geometry.Section` whose first mode has the angular
     frequency ``omega_1_rad_s`` (Tier 1's exact one); ``lid``: the basin is covered."""
     kh1 = kh_from_omega(omega_1_rad_s, section.depth, g)
     theta = {s: float(section.shore_theta_deg(s)) for s in ("left", "right")}
     outside = []
-    if kh1 > CUTOFF_KH * (1 + 1e-9):
+    if not long_first_mode(omega_1_rad_s, section.depth, g):
         outside.append(f"the first mode is not a long wave (kh_1 = {kh1:.3f} > pi/10 = {CUTOFF_KH:.3f}): the shallow-water model lacks its dispersion")
-    steep = [f"{s} {theta[s]:.0f} deg" for s in theta if theta[s] < MIN_THETA_DEG - 1e-9]
+    steep = [f"{s} {theta[s]:.0f} deg" for s in theta if not gentle_bank(theta[s])]
     if steep:
         outside.append(f"a bank steeper than 1:1 at the shoreline ({', '.join(steep)} from the vertical; the rule needs >= {MIN_THETA_DEG:.0f}): "
                        "the water climbs it by vertical acceleration, which the shallow-water equations neglect")  # fmt: skip
@@ -86,15 +108,11 @@ def utilisation_band(runup_m: dict, uncertainty_m: float, freeboard_m: dict) -> 
 
 
 def inside_arrays(period_s, depth_m, theta_left_deg, theta_right_deg, g: float = 9.81):
-    """The rule's section conditions (a long first mode, banks no steeper than 1:1) over arrays of
-    ponds, for a screen's cost estimate before any run: ``kh_1 <= pi/10`` is
-    ``omega_1^2 h / g <= (pi/10) tanh(pi/10)`` by the dispersion relation."""
+    """The rule's section conditions (:func:`long_first_mode`, :func:`gentle_bank` on both sides)
+    over arrays of ponds, for a screen's cost estimate before any run."""
     import numpy as np
 
-    w = 2 * np.pi / np.asarray(period_s, float)
-    long_wave = w**2 * np.asarray(depth_m, float) / g <= CUTOFF_KH * math.tanh(CUTOFF_KH) * (1 + 1e-9)
-    gentle = (np.asarray(theta_left_deg, float) >= MIN_THETA_DEG - 1e-9) & (np.asarray(theta_right_deg, float) >= MIN_THETA_DEG - 1e-9)
-    return long_wave & gentle
+    return long_first_mode(2 * np.pi / np.asarray(period_s, float), depth_m, g) & gentle_bank(theta_left_deg) & gentle_bank(theta_right_deg)
 
 
 def clear_arrays(utilisation, marginal: float = 0.8):
@@ -102,7 +120,5 @@ def clear_arrays(utilisation, marginal: float = 0.8):
     give one verdict over the rule's ratio band (its numerical uncertainty left out)."""
     import numpy as np
 
-    from ..rom.response import verdicts
-
     u = np.asarray(utilisation, float)
-    return verdicts(u / HIGH_RATIO, marginal) == verdicts(u / LOW_RATIO, marginal)
+    return one_verdict(u / HIGH_RATIO, u / LOW_RATIO, marginal)

@@ -24,17 +24,21 @@ MODELS = ("auto", "sph", "swe", "both")
 @dataclass(frozen=True)
 class ModelChoice:
     """The model of a Tier 2 verdict: what the config asked (``requested``), what gives the
-    verdict (``model``: ``sph`` | ``swe``), whether SPH runs and the shallow-water answer is
-    computed, why (plain sentences), the rule's judgement and the utilisation band the
+    verdict (``model``: ``sph`` | ``swe``; SPH runs where it does), whether the shallow-water
+    answer is computed, why (plain sentences), the rule's judgement and the utilisation band the
     shallow-water answer implies for SPH (``None`` before it ran)."""
 
     requested: str
     model: str
-    runs_sph: bool
     runs_swe: bool
     reasons: tuple[str, ...]
     validity: V.Validity | None = None
     sph_utilisation_band: tuple[float, float] | None = None
+
+    @property
+    def runs_sph(self) -> bool:
+        """SPH runs exactly where it gives the verdict."""
+        return self.model == "sph"
 
     def to_json(self) -> dict:
         return {"requested": self.requested, "model": self.model, "runs_sph": self.runs_sph, "runs_swe": self.runs_swe,
@@ -56,9 +60,9 @@ def before(req: str, lid: bool) -> ModelChoice | None:
     """The choice where it needs no shallow-water answer (``sph``; ``both`` or ``auto`` of a covered
     basin), else ``None`` (the answer is computed first and :func:`after` decides)."""
     if req == "sph":
-        return ModelChoice(req, "sph", True, False, ())
+        return ModelChoice(req, "sph", False, ())
     if lid and req in ("both", "auto"):
-        return ModelChoice(req, "sph", True, False, ("a covered basin (tier2 lid): the shallow-water model has no lid",))
+        return ModelChoice(req, "sph", False, ("a covered basin (tier2 lid): the shallow-water model has no lid",))
     return None
 
 
@@ -67,15 +71,15 @@ def after(req: str, validity: V.Validity, swe, freeboard_m: dict, marginal: floa
     (:class:`~reservoir_slosh.swe.hybrid.ShallowWaterResult`) is known (module docstring)."""
     band = V.utilisation_band(swe.runup_max_m, swe.uncertainty_m, freeboard_m)
     if req == "both":
-        return ModelChoice(req, "sph", True, True, ("both: SPH gives the verdict, the shallow-water answer is its cross-check",), validity, band)
+        return ModelChoice(req, "sph", True, ("both: SPH gives the verdict, the shallow-water answer is its cross-check",), validity, band)
     if req == "swe":
         why = ("tier2.model swe",) + tuple(f"outside the validity rule: {o}" for o in validity.outside)
-        return ModelChoice(req, "swe", False, True, why, validity, band)
+        return ModelChoice(req, "swe", True, why, validity, band)
     if not validity.holds:
-        return ModelChoice(req, "sph", True, True, tuple(f"outside the shallow-water model's validity: {o}" for o in validity.outside), validity, band)
+        return ModelChoice(req, "sph", True, tuple(f"outside the shallow-water model's validity: {o}" for o in validity.outside), validity, band)
     lo, hi = verdict_of(band[0], marginal), verdict_of(band[1], marginal)
-    if lo == hi:
-        return ModelChoice(req, "swe", False, True, (f"inside the validity rule, and the SPH run-up the shallow-water answer implies "
+    if V.one_verdict(*band, marginal):
+        return ModelChoice(req, "swe", True, (f"inside the validity rule, and the SPH run-up the shallow-water answer implies "
                                                      f"(utilisation {band[0]:.2f}-{band[1]:.2f}) gives one verdict, {lo}",), validity, band)  # fmt: skip
-    return ModelChoice(req, "sph", True, True, (f"inside the validity rule, but the SPH run-up the shallow-water answer implies (utilisation "
+    return ModelChoice(req, "sph", True, (f"inside the validity rule, but the SPH run-up the shallow-water answer implies (utilisation "
                                                 f"{band[0]:.2f}-{band[1]:.2f}) spans {lo} to {hi}: SPH decides",), validity, band)  # fmt: skip

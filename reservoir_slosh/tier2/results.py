@@ -47,11 +47,6 @@ def summary_head(r) -> dict:
             "section": r.section.describe(), "runup_max_m": dict(r.runup_max_m)}  # fmt: skip
 
 
-def freeboards(section: Section) -> dict:
-    """The freeboard per side [m] of a section."""
-    return {"left": section.freeboard_left, "right": section.freeboard_right}
-
-
 @dataclass(frozen=True)
 class Tier2Result:
     """A Tier 2 assessment (``docs/tier2.md``). ``tier1``, ``plan``, ``section``, ``rows`` (the
@@ -93,7 +88,7 @@ class Tier2Result:
 
     @property
     def freeboard_m(self) -> dict:
-        return freeboards(self.section)
+        return self.section.freeboard_m
 
     @property
     def overflow_m3_per_m(self) -> float:
@@ -182,7 +177,7 @@ class ShallowWaterTier2:
 
     @property
     def freeboard_m(self) -> dict:
-        return freeboards(self.section)
+        return self.section.freeboard_m
 
     @property
     def overflow_m3(self) -> float | None:

@@ -293,7 +293,7 @@ def summarise(cfg, tier1, plan: Plan, sim, rows: np.ndarray, timing: Timing, pro
     eta = rows[:, PR.ETA_FIRST : PR.ETA_FIRST + ns]
     events = PR.events(t, exc["left"], "left") + PR.events(t, exc["right"], "right")
     events.sort(key=lambda e: e["start_s"])
-    fb = {"left": section.freeboard_left, "right": section.freeboard_right}
+    fb = section.freeboard_m
     spread = {s: rows[:, PR.col(f"runup_spread_{s}_m")] for s in ("left", "right")}
     particle = {s: rows[:, PR.col(f"runup_particle_{s}_m")] for s in ("left", "right")}
     peaks = UN.bank_peaks(t, ru, spread, particle, 2 * math.pi / float(tier1.modal.omega_rad_s[-1]))

@@ -62,12 +62,8 @@ def alone(cfg: dict, tier1, swe, choice: ModelChoice, out: Path, tail: float, pr
     """The Tier 2 answer of the shallow-water model alone (:class:`~.results.ShallowWaterTier2`;
     ``tail`` [s] of free motion after the record, as ``swe`` was computed), with
     ``shallow_water.csv`` written into ``out``."""
-    from ..rom.response import modal_time_history
-
     t0 = time.perf_counter()
-    rec = tier1.record.padded(tail)
-    s = tier1.settings
-    linear = modal_time_history(tier1.modal, rec.acc, rec.dt, s.damping, s.g)
+    linear = swe.linear  # the same record, tail, modes and damping as Tier 1's history over them
     d = tier_discrepancy(tier1, linear, swe.runup_m_max, swe.overflow_m3_per_m, swe.exceedance_events, None, None, swe.uncertainty_m,
                          model="shallow water")  # fmt: skip
     warnings = tuple(f"outside the shallow-water model's validity rule (docs/swe.md): {o}; this verdict is not defensible without SPH "
