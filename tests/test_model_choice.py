@@ -146,12 +146,21 @@ def test_assess_with_model_auto_answers_the_tameike_by_the_shallow_water_model(t
 
 
 def test_a_bad_model_is_refused(tmp_path):
-    """--model outside auto | sph | swe | both, or given with an SPH scene: exit 2, one line, nothing written."""
+    """--model (or --tier2-model of a screen, or tier2.model in a config) outside auto | sph | swe | both,
+    or --model given with an SPH scene: exit 2, one line naming the quantity, nothing written."""
     r = CliRunner().invoke(app, ["assess", str(ROOT / "configs" / "tameike_sct1985.yaml"), "--tier", "2", "--model", "fast", "--out", str(tmp_path / "o")])
     assert r.exit_code == 2 and "--model" in r.output and not (tmp_path / "o").exists()
     scene = next((ROOT / "configs" / "scenes").glob("*.yaml"))
     r = CliRunner().invoke(app, ["simulate", str(scene), "--model", "swe", "--out", str(tmp_path / "s")])
     assert r.exit_code == 2 and "--model" in r.output and not (tmp_path / "s").exists()
+    r = CliRunner().invoke(app, ["screen", str(ROOT / "configs" / "inventory_tier2.csv"), "--tier2-model", "fast", "--out", str(tmp_path / "scr")])
+    assert r.exit_code == 2 and "--tier2-model" in r.output and "auto | sph | swe | both" in r.output and not (tmp_path / "scr").exists()
+    raw = yaml.safe_load((ROOT / "configs" / "tameike_sct1985.yaml").read_text())
+    raw["ground_motion"]["record"]["file"] = str(ROOT / "configs" / raw["ground_motion"]["record"]["file"])
+    raw["tier2"]["model"] = "fast"
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump(raw))
+    r = CliRunner().invoke(app, ["check", str(tmp_path / "c.yaml")])
+    assert r.exit_code == 2 and "tier2.model" in r.output and "Traceback" not in r.output
 
 
 def _gentle_inventory(tmp_path: Path) -> tuple[Path, Path]:
