@@ -56,6 +56,13 @@ class Excitation:
     av: np.ndarray
     dt: float
 
+    def __post_init__(self):
+        # the compiled loop takes its own writeable C float64 copies: numba compiles a separate
+        # specialisation of the whole time loop for a read-only array (a record's samples are
+        # read-only), which the warm-up's does not cover; a copy costs microseconds, that a minute
+        for name in ("ag", "av"):
+            object.__setattr__(self, name, np.require(getattr(self, name), np.float64, ["C", "W"]))
+
     @staticmethod
     def none() -> "Excitation":
         return Excitation(np.zeros(0), np.zeros(0), 1.0)

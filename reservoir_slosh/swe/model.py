@@ -180,8 +180,9 @@ def run(grid: Grid, acc: np.ndarray, dt_acc: float, duration_s: float, output_in
                    edge_right=grid.edge_right, manning=manning, linear_drag=linear_drag)  # fmt: skip
     h = grid.still() if h0 is None else np.asarray(h0, float).copy()
     q = np.zeros(grid.n) if q0 is None else np.asarray(q0, float).copy()
-    ag = np.ascontiguousarray(acc, float)
-    av = np.zeros(ag.size) if vertical is None else np.ascontiguousarray(vertical, float)
+    # writeable C copies where needed: a read-only array (a record's samples) is another numba specialisation of the kernels
+    ag = np.require(acc, np.float64, ["C", "W"])
+    av = np.zeros(ag.size) if vertical is None else np.require(vertical, np.float64, ["C", "W"])
     flux = np.zeros(2)
     first = probes(grid, h, stations_x)
     initial = first[3]  # summed as every later basin volume is (the mass balance compares like sums)

@@ -1,0 +1,59 @@
+"""The warm-up compiles what a run uses (reservoir_slosh.sph.warmup, reservoir_slosh.swe.warmup).
+
+numba compiles one specialisation of a function per argument type, and a read-only array is a
+type of its own: a record's samples are read-only (motion.record), and when they reached the SPH
+time loop as they were, every fresh install compiled the loop a second time (measured: 78 s of a
+90 s Tier 2 run on an idle machine, in the first test of each pytest worker and in a user's first
+``assess``). This test runs the warm-ups and then a small Tier 2 of a record file (SPH and the
+shallow-water answer beside it) in a fresh process, and fails if the run needed any
+specialisation the warm-ups did not make.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+
+SCRIPT = r"""
+import math, sys
+from pathlib import Path
+import numpy as np, yaml
+from reservoir_slosh.sph import warmup as sph_warmup, kernels as SK
+from reservoir_slosh.swe import warmup as swe_warmup, kernels as WK
+
+def signatures():
+    out = set()
+    for mod in (SK, WK):
+        for name in dir(mod):
+            f = getattr(mod, name)
+            if hasattr(f, "signatures") and hasattr(f, "py_func"):
+                out |= {(mod.__name__ + "." + name, str(s)) for s in f.signatures}
+    return out
+
+sph_warmup.warm("default")
+swe_warmup.warm()
+warm = signatures()
+
+from reservoir_slosh import api, config
+d = Path(sys.argv[1])
+t = np.arange(0.0, 3.0, 0.01)
+np.savetxt(d / "r.txt", np.column_stack([t, 0.3 * np.sin(2 * math.pi * t / 1.5)]))
+(d / "cfg.yaml").write_text(yaml.safe_dump({
+    "name": "warm", "reservoir": {"bottom_width": 0.6, "depth": 0.15, "slope": "1:2", "freeboard": 0.1},
+    "analysis": {"modes": 2, "damping": 0.005}, "tier2": {"particles_per_depth": 5, "tail_s": 0.0},
+    "ground_motion": {"record": {"file": "r.txt", "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}}}))
+cfg, base = config.load(d / "cfg.yaml")
+r = api.run_tier2(cfg, base, d / "run")
+assert r.shallow_water is not None
+for name, sig in sorted(signatures() - warm):
+    print(name, sig)
+"""
+
+
+def test_a_tier2_run_of_a_record_needs_no_compilation_beyond_the_warm_ups(tmp_path):
+    r = subprocess.run([sys.executable, "-c", SCRIPT, str(tmp_path)], capture_output=True, text=True, cwd=ROOT)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert r.stdout.strip() == "", "specialisations compiled beyond the warm-ups:\n" + r.stdout
