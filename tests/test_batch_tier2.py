@@ -158,7 +158,7 @@ def test_a_pond_whose_tier2_fails_is_reported_and_the_others_finish(tmp_path):
     d.mkdir()
     shutil.copy(REC.parent / "RSN1106_KOBE_KJM000.AT2", d)
     (d / "broken.AT2").write_text("PEER NGA STRONG MOTION DATABASE RECORD\nbroken\nACCELERATION TIME SERIES IN UNITS OF G\nNPTS=  100, DT= .0200 SEC\n0.1 0.2\n")
-    lines = INV.read_text().splitlines()
+    lines = [ln for ln in INV.read_text().splitlines() if not ln.startswith("S06")]  # S06's run (the costliest that works) adds nothing here
     out_lines = [lines[0] + ",record"] + [ln + (",broken.AT2" if ln.startswith("S03") else ",RSN1106_KOBE_KJM000.AT2") for ln in lines[1:]]
     (d / "inv.csv").write_text("\n".join(out_lines) + "\n")
     (d / "rec.yaml").write_text("window_s: [2.0, 12.0]\nscale_to_pga_g: 0.5\nfile: RSN1106_KOBE_KJM000.AT2\n")
@@ -169,7 +169,7 @@ def test_a_pond_whose_tier2_fails_is_reported_and_the_others_finish(tmp_path):
     errs = list(csv.DictReader(open(tmp_path / "o" / "errors.csv", encoding="utf-8")))
     assert any(e["column"] == "record" and "NPTS" in e["why"] for e in errs), errs
     q = {r_["id"]: r_ for r_ in csv.DictReader(open(tmp_path / "o" / "tier2_queue.csv", encoding="utf-8"))}
-    assert q["S03"]["status"].startswith("failed") and q["S06"]["status"] == "complete"
+    assert q["S03"]["status"].startswith("failed") and q["S01"]["status"] == "complete" and q["S02"]["status"] == "complete"
     assert rows(tmp_path / "o" / "results.csv")["S03"]["final_verdict"] == "EXCEEDS"  # Tier 1's, where Tier 2 could not run
 
 
@@ -185,8 +185,10 @@ def test_a_killed_screen_whose_record_changed_reruns_every_pond_with_the_new_rec
     shutil.copy(REC.parent / "RSN1106_KOBE_KJM000.AT2", d / "kobe.AT2")
     rec = d / "rec.yaml"
     rec.write_text(REC.read_text().replace("RSN1106_KOBE_KJM000.AT2", "kobe.AT2"))
+    inv = d / "inv.csv"  # without S03 and S06 (the finest runs: the freeboard rule): the two escalated ponds are S01 and S02
+    inv.write_text("\n".join(ln for ln in INV.read_text().splitlines() if not ln.startswith(("S03", "S06"))) + "\n")
     killed = tmp_path / "killed"
-    cmd = [sys.executable, "-m", "reservoir_slosh.cli.main", "screen", str(INV), "--out", str(killed), "--record-config", str(rec),
+    cmd = [sys.executable, "-m", "reservoir_slosh.cli.main", "screen", str(inv), "--out", str(killed), "--record-config", str(rec),
            "--tier2-config", str(T2), "--workers", "1", "--no-plots", "--tier2-max", "2"]  # fmt: skip
     p = subprocess.Popen(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, start_new_session=True)
     db = killed / "results.sqlite"
@@ -204,12 +206,12 @@ def test_a_killed_screen_whose_record_changed_reruns_every_pond_with_the_new_rec
     text[5] = text[5].replace("E-0", "E-1", 1)  # one sample of the accelerogram a tenth of what it was
     (d / "kobe.AT2").write_text("\n".join(text) + "\n")
     new_sha = hashlib.sha256((d / "kobe.AT2").read_bytes()).hexdigest()
-    r = runner.invoke(app, ["screen", str(INV), "--out", str(killed), "--record-config", str(rec), "--tier2-config", str(T2), "--json",
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(killed), "--record-config", str(rec), "--tier2-config", str(T2), "--json",
                             "--no-plots", "--resume", "--workers", "1", "--tier2-max", "2"])  # fmt: skip
     assert r.exit_code == 0, r.output
     s = json.loads(r.stdout)
     assert s["tier2_skipped_resume"] == 0 and s["tier2_runs"] == 2
-    for pid in ("S03", "S06"):  # the two highest-ranked ponds
+    for pid in ("S01", "S02"):  # the two escalated ponds
         key = json.loads((killed / "tier2" / pid / "inputs.json").read_text())
         assert key["files"]["ground_motion.record.file"]["sha256"] == new_sha, pid
         assert not (killed / "tier2" / pid / ".partial-assess").exists()

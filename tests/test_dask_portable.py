@@ -66,7 +66,8 @@ def test_dask_workers_without_the_clients_files_give_the_local_pools_rows(tmp_pa
         pytest.skip("unshare -m with a tmpfs mount is not permitted here (needs a mount namespace)")
     # the inputs live only in the client's folder: the inventory, the record and its options
     inv = client_dir / "inv.csv"
-    inv.write_bytes((ROOT / "configs" / "inventory_tier2.csv").read_bytes())
+    # without S03 and S06 (the finest runs, by the freeboard rule): the two ponds of --tier2-max 2 are S01 and S02
+    inv.write_text("\n".join(ln for ln in (ROOT / "configs" / "inventory_tier2.csv").read_text().splitlines() if not ln.startswith(("S03", "S06"))) + "\n")
     (client_dir / "kobe.at2").write_bytes((ROOT / "configs" / "records" / "RSN1106_KOBE_KJM000.AT2").read_bytes())
     rec = yaml.safe_load((ROOT / "configs" / "records" / "kobe_tier2.yaml").read_text())
     rec["file"] = "kobe.at2"

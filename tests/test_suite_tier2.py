@@ -44,7 +44,7 @@ def test_a_suite_killed_midway_resumes_to_each_record_alone_combined_by_its_rule
     again alone."""
     recs = [_record(tmp_path / f"r{k}.txt", a) for k, a in enumerate((0.006, 0.008, 0.010))]
     cfg = {"name": "suite pond", "reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "ec8"},
-           "tier2": {"resolution": "fixed"}}  # fmt: skip
+           "tier2": {"resolution": "fixed", "particles_per_depth": 6}}  # 6 per depth: the resume machinery is under test, not the run-up  # fmt: skip
     p = tmp_path / "suite.yaml"
     p.write_text(yaml.safe_dump(cfg))
     out = tmp_path / "suite"
