@@ -148,6 +148,7 @@ def test_a_japanese_inventory_reads_back_in_excel_and_each_queued_pond_assesses_
     by_id = {row["id"]: row for row in rows}
     for q in queue:
         p = out / "configs" / f"{q['id']}.yaml"
+        assert yaml.safe_load(p.read_text(encoding="utf-8"))["tier2"] == {"model": "auto"}  # the screen's Tier 2 fields (its default model)
         a = runner.invoke(app, ["assess", str(p), "--json"])
         assert a.exit_code == 0, a.output
         res = json.loads(a.stdout)

@@ -69,7 +69,7 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
         records, durations, record_errors = record_blocks(inv, site_record, settings)
         queue = escalate(res, o.tier2, o.tier2_threshold, o.tier2_max, o.tier2_budget_hours, inv, durations, o.tier2_fields, o.marginal)
         if o.write_configs:
-            write_configs(inv, queue["rows"], settings, records, out / CONFIGS)
+            write_configs(inv, queue["rows"], settings, records, out / CONFIGS, o.tier2_fields)
         retire_stale_tier2(inv, records, settings, o, store)
         t2 = tier2_stage(inv, queue, records, record_errors, settings, o, out, store, client, resume, tier2_task, tier2_progress, worker_init)
         errors = sorted(errors + t2.errors, key=lambda e: e.row)
