@@ -114,3 +114,26 @@ def test_one_record_file_twice_in_a_suite_gives_two_runs(tmp_path):
     cfg = config.validate({"reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "mean"}})
     js = ST.jobs(cfg, tmp_path, Path(tmp_path / "o"), lambda k, rc: 1.0)
     assert len({j.id for j in js}) == 2 and len({j.out for j in js}) == 2 and js[0].config_hash != js[1].config_hash
+
+
+def test_a_suite_under_the_shallow_water_model_runs_it_for_every_record_and_says_so(tmp_path):
+    """``tier2.model: swe`` over three records: each record's run folder holds the shallow-water
+    Tier 2 (``summary.json`` model swe, no SPH), the suite combines their run-ups by the rule (EC8
+    with 3: the largest, per bank), and the summary, the terminal and the report name the model."""
+    recs = [_record(tmp_path / f"r{k}.txt", a) for k, a in enumerate((0.006, 0.008, 0.010))]
+    cfg = {"name": "suite pond", "reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "ec8"}, "tier2": {"model": "swe"}}
+    p = tmp_path / "suite.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    out = tmp_path / "suite"
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    assert "of the shallow-water model in all" in r.output and "max of 3, the shallow-water model" in r.output
+    s = json.loads((out / "summary.json").read_text())
+    assert s["models"] == {"swe": 3} and [x["model"] for x in s["records"]] == ["swe"] * 3
+    for x in s["records"]:
+        one = json.loads((out / x["folder"] / "summary.json").read_text())
+        assert one["model"] == "swe" and one["runup_max_m"] == x["runup_max_m"]
+        assert not (out / x["folder"] / "probes.csv").exists()  # no SPH run
+    for side in ("left", "right"):
+        assert s["runup_max_m"][side] == max(x["runup_max_m"][side] for x in s["records"])
+    assert "one run per record: the shallow-water model" in (out / "report.html").read_text(encoding="utf-8")

@@ -1,5 +1,6 @@
-"""Tier 2 over a record suite (docs/tier2.md, "Tier 2 over a record suite"): one SPH run per
-record, each the workflow of ``assess --tier 2`` for that record alone, in its own run folder
+"""Tier 2 over a record suite (docs/tier2.md, "Tier 2 over a record suite"): one Tier 2 run per
+record (by the config's ``tier2.model``: SPH, the shallow-water model, or under ``auto`` the cheaper
+valid one, record by record), each the workflow of ``assess --tier 2`` for that record alone, in its own run folder
 ``DIR/records/NN-<file>/``, run in parallel in a local process pool (or on Dask) with one thread
 per run, as a screen runs its ponds (:mod:`.tier2`).
 
@@ -68,6 +69,25 @@ class SuiteTier2Result:
     def failed(self) -> list[RecordRun]:
         return [r for r in self.runs if r.outcome.status != "complete"]
 
+    @property
+    def models(self) -> dict[str, int]:
+        """``{model: records}`` of the complete runs (``sph`` | ``swe``: the model of each record's verdict)."""
+        out: dict[str, int] = {}
+        for r in self.runs:
+            if r.outcome.status == "complete":
+                m = r.outcome.model or "sph"
+                out[m] = out.get(m, 0) + 1
+        return dict(sorted(out.items()))
+
+    @property
+    def models_text(self) -> str:
+        """The models in words: "SPH", "the shallow-water model", or "SPH for 2, the shallow-water model for 5"."""
+        names = {"sph": "SPH", "swe": "the shallow-water model"}
+        m = self.models
+        if len(m) <= 1:
+            return names.get(next(iter(m), "sph"), "SPH")
+        return ", ".join(f"{names.get(k, k)} for {n}" for k, n in m.items())
+
     def to_json(self) -> dict:
         t1 = self.tier1
         return {
@@ -75,7 +95,9 @@ class SuiteTier2Result:
             "rule_source": self.source, "runup_max_m": dict(self.runup_m), "runup_dispersion_ln": dict(self.dispersion),
             "overflow_volume_m3_per_m": self.overflow_m3_per_m, "freeboard_m": dict(self.freeboard_m), "utilisation": self.utilisation,
             "marginal_utilisation": self.marginal_utilisation, "wall_time_s": self.wall_time_s, "estimate_s": self.estimate_s,
+            "models": self.models,
             "records": [{"record": r.label, "folder": r.folder, "ran_now": r.ran, "status": r.outcome.status, "verdict": r.outcome.verdict,
+                         "model": r.outcome.model,
                          "runup_max_m": r.outcome.runup_m_by_side, "utilisation": r.outcome.utilisation,
                          "overflow_volume_m3_per_m": r.outcome.overflow_m3_per_m, "runup_uncertainty_m": r.outcome.runup_uncertainty_m,
                          "wall_time_s": r.outcome.wall_time_s, "error": r.outcome.error} for r in self.runs],

@@ -138,7 +138,7 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
         if t2 is not None:
             c2 = verdict_style(t2.verdict)
             ran = sum(r.ran for r in t2.runs)
-            con.print(f"Tier 2 over the suite ({t2.statistic} of {len(t2.runs)}): run-up {t2.runup_m['left']:.3f} / {t2.runup_m['right']:.3f} m, "
+            con.print(f"Tier 2 over the suite ({t2.statistic} of {len(t2.runs)}, {t2.models_text}): run-up {t2.runup_m['left']:.3f} / {t2.runup_m['right']:.3f} m, "
                       f"overflow {t2.overflow_m3_per_m:.4g} m3 per m; {ran} run now, {len(t2.runs) - ran} already complete; "
                       f"{t2.wall_time_s:.0f} s against an estimate of {t2.estimate_s:.0f} s")  # fmt: skip
             for r in t2.failed:

@@ -119,7 +119,7 @@ def _suite_tier2_html(t) -> str:
                  f"{t.overflow_m3_per_m:.4g}", t.verdict, f"{t.wall_time_s:.0f}", ""))  # fmt: skip
     tab = _table(rows, ["record", "run-up left [m]", "run-up right [m]", "+- [m]", "utilisation", "overflow [m3/m]", "verdict", "wall time [s]",
                         "run folder (its report.html)"])  # fmt: skip
-    return f"""<h2>Tier 2 over the suite (one SPH run per record)</h2>
+    return f"""<h2>Tier 2 over the suite (one run per record: {e(t.models_text)})</h2>
 <p class="verdict" style="color:{colour}">{e(t.verdict)} &mdash; run-up utilisation {t.utilisation:.2f} ({e(t.statistic)} of {len(t.runs)} records
 by rule {e(t.rule)}: {e(t.source)})</p><p>The records' run-ups combine per bank by the rule, their overflow volumes the same way; any
 overflow makes the suite EXCEEDS. Log dispersion of the run-ups {t.dispersion['left']:.2f} (left), {t.dispersion['right']:.2f} (right).
