@@ -67,8 +67,10 @@ def test_columns_dt_and_units(tmp_path):
         ("0 0.1\n0.01 0.2 0.3\n", dict(units="g"), "columns"),
         ("0.1\n0.2\n0.3\n", dict(units="g"), "dt"),
         ("0 0.1\n0.02 0.2\n0.01 0.2\n", dict(units="g", time_column=0), "line 3"),
+        ("0 0.1\n0.01 1e308\n0.02 0.2\n", dict(units="g", time_column=0), "record.acc[1]"),  # finite in g, beyond the float range in m/s2
     ],
 )
+@pytest.mark.filterwarnings("error")  # an input error, not a numpy warning on the way to it
 def test_malformed_columns(tmp_path, content, kwargs, needle):
     f = tmp_path / "bad.txt"
     f.write_text(content)

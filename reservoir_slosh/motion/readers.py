@@ -62,12 +62,14 @@ def read_record(
         raise InputError("format", format, "one of " + ", ".join(FORMATS))
     text = read_text(p, "record", fallback="latin-1")
     fmt = detect_format(text) if format == "auto" else format
-    if fmt == "knet":
-        rec = _read_knet(text, str(p))
-    elif fmt == "at2":
-        rec = _read_at2(text, str(p))
-    else:
-        rec = _read_columns(text, str(p), units, dt, time_column, column)
+    # a value beyond the float range once in m/s2 becomes inf (or nan), which Record refuses with its index: an input error, not a warning
+    with np.errstate(over="ignore", invalid="ignore"):
+        if fmt == "knet":
+            rec = _read_knet(text, str(p))
+        elif fmt == "at2":
+            rec = _read_at2(text, str(p))
+        else:
+            rec = _read_columns(text, str(p), units, dt, time_column, column)
     lo, hi = DT_RANGE_S
     if not lo <= rec.dt <= hi:
         raise InputError("time step", rec.dt, f"in [{lo:g}, {hi:g}] s (an accelerogram's sampling)", source=str(p))
