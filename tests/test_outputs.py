@@ -167,8 +167,10 @@ def test_ctrl_c_during_tier2_keeps_a_checkpoint_exits_130_and_resumes(tmp_path):
     while not (out / ".partial-assess" / "checkpoint.npz").is_file() and p.poll() is None and time.time() - t0 < 300:
         time.sleep(0.05)
     time.sleep(0.5)
+    running = p.poll() is None  # a run that ended before the Ctrl-C says so, instead of failing on its exit code
     p.send_signal(signal.SIGINT)
     _, err = p.communicate(timeout=120)
+    assert running, f"the run ended (exit {p.returncode}) before the Ctrl-C, {time.time() - t0:.1f} s after it started: {err[-2000:]}"
     assert p.returncode == 130, err
     assert "Traceback" not in err and "--resume" in err
     assert not (out / "summary.json").exists()
