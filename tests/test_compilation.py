@@ -11,6 +11,7 @@ specialisation the warm-ups did not make.
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from pathlib import Path
@@ -57,3 +58,40 @@ def test_a_tier2_run_of_a_record_needs_no_compilation_beyond_the_warm_ups(tmp_pa
     r = subprocess.run([sys.executable, "-c", SCRIPT, str(tmp_path)], capture_output=True, text=True, cwd=ROOT)
     assert r.returncode == 0, r.stderr[-3000:]
     assert r.stdout.strip() == "", "specialisations compiled beyond the warm-ups:\n" + r.stdout
+
+
+
+def test_the_cache_check_tells_a_compiled_engine_from_a_fresh_one(tmp_path, monkeypatch):
+    """``sph.warmup.compiled``: True after the warm-ups (conftest ran them), False for an engine
+    source with no cache index newer than it (a fresh install, an edited engine); where it is
+    False, ``assess --tier 2`` says that the first run compiles the engine before it runs."""
+    import shutil
+
+    import yaml
+    from typer.testing import CliRunner
+
+    from reservoir_slosh.cli.main import app
+    from reservoir_slosh.motion.synthetic import write_harmonic_record
+    from reservoir_slosh.sph import warmup
+
+    assert warmup.compiled("default") and warmup.compiled("paper")
+    fresh = tmp_path / "fresh" / "kernels.py"
+    fresh.parent.mkdir()
+    shutil.copy(ROOT / "reservoir_slosh" / "sph" / "kernels.py", fresh)
+    assert not warmup.compiled("default", fresh)
+    (fresh.parent / "__pycache__").mkdir()
+    old = fresh.parent / "__pycache__" / "kernels.advance_wendland-949.py311.nbi"
+    old.write_bytes(b"")
+    os.utime(old, (fresh.stat().st_mtime - 60, fresh.stat().st_mtime - 60))  # an index older than its source: stale
+    assert not warmup.compiled("default", fresh)
+    os.utime(old, (fresh.stat().st_mtime + 60, fresh.stat().st_mtime + 60))
+    assert warmup.compiled("default", fresh) and not warmup.compiled("paper", fresh)
+
+    monkeypatch.setattr(warmup, "compiled", lambda scheme="default", source=None: False)
+    write_harmonic_record(tmp_path / "r.txt", 0.002, 1.5, 1.5, 0.01)
+    (tmp_path / "c.yaml").write_text(yaml.safe_dump({
+        "reservoir": {"bottom_width": 0.6, "depth": 0.15, "slope": "1:2", "freeboard": 0.1}, "tier2": {"particles_per_depth": 5, "tail_s": 0.0},
+        "ground_motion": {"record": {"file": "r.txt", "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}}}))  # fmt: skip
+    r = CliRunner().invoke(app, ["assess", str(tmp_path / "c.yaml"), "--tier", "2", "--out", str(tmp_path / "run"), "--model", "sph"])
+    assert r.exit_code == 0, r.output
+    assert "the SPH engine is not in numba's cache yet" in r.output

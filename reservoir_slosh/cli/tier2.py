@@ -52,6 +52,7 @@ def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from .. import workflow
+    from ..sph.warmup import compiled
 
     err = console(stderr=True)
     try:
@@ -67,6 +68,9 @@ def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool
             def on_plan(plan):
                 if not quiet:
                     show_plan(plan, err, cfg["tier2"])
+                    if not compiled(cfg["tier2"].get("scheme") or "default"):
+                        err.print("the SPH engine is not in numba's cache yet: this first run on the machine compiles it first "
+                                  "(about a minute more, once; docs/sph.md)", style="yellow")  # fmt: skip
 
             def on_choice(choice):
                 if not quiet and choice.requested != "sph" and choice.runs_sph:  # a shallow-water answer alone prints it with the result

@@ -11,8 +11,29 @@ from __future__ import annotations
 
 import subprocess
 import sys
+from pathlib import Path
 
 SCHEMES = ("default", "paper")
+ENTRY = {"default": "advance_wendland", "paper": "advance_cubic"}  # the time loop of each scheme (sph.kernels)
+
+
+def compiled(scheme: str = "default", source: Path | None = None) -> bool:
+    """Is the time loop of ``scheme`` in numba's cache, written after its source was? Read from the
+    cache's index files (``kernels.<entry>-*.nbi`` beside the module, or under numba's
+    ``CACHE_DIR``), without loading numba's compiler: True means a run will load the engine in
+    about a second, False that it will most likely compile it first (once per install; the time is
+    in docs/sph.md). A heuristic: an index numba finds stale for another reason reads as True.
+    ``source``: the module file to look for (default: this package's ``kernels.py``; tests)."""
+    import numba
+
+    src = Path(source) if source is not None else Path(__file__).with_name("kernels.py")
+    stamp = src.stat().st_mtime
+    where = [src.parent / "__pycache__"] + ([Path(numba.config.CACHE_DIR)] if numba.config.CACHE_DIR else [])
+    pattern = f"kernels.{ENTRY[scheme]}-*.nbi"
+    for d in where:
+        if d.is_dir() and any(idx.stat().st_mtime >= stamp for idx in (d.glob(pattern) if d == src.parent / "__pycache__" else d.rglob(pattern))):
+            return True
+    return False
 
 
 def warm(scheme: str = "default") -> None:

@@ -42,7 +42,7 @@ from ..sph.settings import time_step as sph_time_step
 #: the cost model of a Tier 2 run (:func:`run_cost_s`), from benchmarks/tier2_tameike.py (docs/tier2.md holds the numbers):
 EXPECTED_PPS = 2.5e6  # particle-steps/s of the SPH loop on one thread of the 2-core machine (more with two, idle)
 PACKING_STEPS = 600  # particle packing and neighbour set-up cost about this many steps
-STARTUP_S = 0.5  # loading the compiled engine from numba's cache [s] (the first run on a machine compiles it: ~20 s more)
+STARTUP_S = 0.5  # loading the compiled engine from numba's cache [s] (the first run on a machine compiles it first: docs/sph.md)
 WALL_FACTOR = 1.5  # all particles / fluid particles (the walls add about half again on the example configs)
 MIN_PARTICLES_PER_DEPTH = 4  # coarser than this the water column is not resolved at all
 TAIL_PERIODS = 2.0  # default free-decay tail after the record [first-mode periods]
