@@ -313,3 +313,33 @@ def test_the_queue_estimate_applies_the_screens_tier2_config():
     assert float(auto[0]) > 2.0 * float(fixed[0])
     zone = cost_estimate_s(h, f, W, T, 60.0, wave_height=near, tier2={"resolution": "fixed"})  # 6 particles over the freeboard
     assert float(zone[0]) > float(fixed[0])
+
+
+def _dies_for_some(job):
+    """A Tier 2 task whose worker process dies (SIGKILL, as the out-of-memory killer sends) for
+    pond B every time and for pond D the first time only (its folder holds the mark of a first try)."""
+    from reservoir_slosh.batch import tier2 as T2
+
+    mark = Path(job.out) / "tried"
+    if job.id == "B" or (job.id == "D" and not mark.exists()):
+        mark.parent.mkdir(parents=True, exist_ok=True)
+        mark.write_text("")
+        os.kill(os.getpid(), signal.SIGKILL)
+    time.sleep(0.2)
+    return T2.Outcome(job.id, "complete", "PASS", 0.1)
+
+
+def test_a_worker_that_dies_fails_only_its_own_pond(tmp_path):
+    """A local pool breaks whole when one worker dies (every job in it raised BrokenProcessPool:
+    measured, all six ponds failed for one killed worker). Now the ponds in flight run again one at
+    a time: B, whose worker dies again, fails alone with the cause; D, whose worker died once (a
+    stray kill), completes; the others complete; each pond is reported once."""
+    from reservoir_slosh.batch import tier2 as T2
+
+    jobs = [T2.Job(i, k + 2, k + 1, {}, str(tmp_path), str(tmp_path / i), "key", 1.0) for k, i in enumerate("ABCDEF")]
+    seen: list = []
+    T2.execute(jobs, _dies_for_some, lambda j, o: seen.append((j.id, o.status, o.error)), workers=2)
+    assert sorted(x[0] for x in seen) == list("ABCDEF")
+    status = {i: (st, err) for i, st, err in seen}
+    assert status["B"][0] == "failed" and status["B"][1].startswith("WorkerDied: its worker process died")
+    assert all(status[i] == ("complete", None) for i in "ACDEF"), status

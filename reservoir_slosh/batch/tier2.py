@@ -224,7 +224,9 @@ def execute(job_list: list[Job], task, on_outcome, client=None, workers: int | N
     """Run ``task(job) -> Outcome`` for every job, in rank order: on Dask when ``client`` (a
     ``distributed.Client``) is given, else in a local process pool of ``workers`` processes
     (default: the cores). ``on_outcome(job, outcome)`` is called in this process as each result
-    arrives (to commit it); a task that raises or whose worker dies becomes a failed outcome.
+    arrives (to commit it); a task that raises becomes a failed outcome, and so does one whose
+    worker process dies (in a local pool: twice, the second time alone, :func:`_run_pool`; on Dask:
+    as often as the scheduler's allowed failures), the others running on.
     ``worker_init`` is the local pool's initializer (picklable; the CLI's sets one thread)."""
     prog = Progress()
 
@@ -246,14 +248,60 @@ def execute(job_list: list[Job], task, on_outcome, client=None, workers: int | N
     return prog
 
 
+class WorkerDied(RuntimeError):
+    """A pond's worker process died while it ran (killed: out of memory, a signal; or crashed)."""
+
+
 def _run_pool(job_list, task, done, workers, worker_init=None) -> None:
+    """The jobs in a local process pool. A worker that dies (killed, out of memory, a crash) breaks
+    the whole pool: every job in it raises ``BrokenProcessPool``. So the jobs not finished run again
+    in a fresh pool: first the ones that may have been in flight (the earliest not finished: a pool
+    takes its jobs in order), one at a time, so that a second death names its job, which fails
+    alone ("its worker process died"); then the rest, in parallel again. A death that does not
+    recur (another process's memory, a stray signal) fails nothing."""
+    n = max(1, workers or os.cpu_count() or 1)
+    todo = list(job_list)
+    isolate = 0  # > 0: run the first ``isolate`` jobs one at a time
+    while todo:
+        batch = todo[:isolate] if isolate else todo
+        finished, broken = _pool_round(batch, task, done, 1 if isolate else min(n, len(batch)), worker_init)
+        left = [j for k, j in enumerate(batch) if k not in finished]
+        rest = todo[len(batch):]
+        if broken and isolate:  # one at a time, in order: the first job not finished was running when its worker died
+            culprit = left.pop(0)
+            done(culprit, Outcome.failed(culprit, WorkerDied("its worker process died while running it, twice (killed: out of memory? or "
+                                                             "crashed); the other ponds ran on")))  # fmt: skip
+            isolate = 0
+        elif broken:
+            isolate = min(n, len(left)) + 1  # the jobs in flight, and the one queued behind them
+        else:
+            isolate = 0
+        todo = left + rest
+
+
+def _pool_round(batch, task, done, width: int, worker_init) -> tuple[set, bool]:
+    """Run ``batch`` in one pool of ``width`` processes; ``done`` for every job that finished (a
+    task that raised is a failed outcome); returns (the positions finished, whether the pool broke)."""
     import multiprocessing as mp
     from concurrent.futures import ProcessPoolExecutor, as_completed
+    from concurrent.futures.process import BrokenProcessPool
 
-    n = max(1, workers or os.cpu_count() or 1)
-    with ProcessPoolExecutor(max_workers=min(n, len(job_list)), mp_context=mp.get_context("spawn"),
-                             initializer=worker_init) as ex:
-        _gather({ex.submit(task, j): j for j in job_list}, as_completed, done)
+    finished: set = set()
+    broken = False
+    with ProcessPoolExecutor(max_workers=width, mp_context=mp.get_context("spawn"), initializer=worker_init) as ex:
+        futs = {ex.submit(task, j): k for k, j in enumerate(batch)}
+        for f in as_completed(list(futs)):
+            k = futs[f]
+            try:
+                outcome = f.result()
+            except BrokenProcessPool:
+                broken = True
+                continue
+            except Exception as e:  # noqa: BLE001 - an unexpected error fails this pond only
+                outcome = Outcome.failed(batch[k], e)
+            finished.add(k)
+            done(batch[k], outcome)
+    return finished, broken
 
 
 def _run_dask(job_list, task, done, client) -> None:
