@@ -208,9 +208,6 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
     equals its own. Returns a :class:`~reservoir_slosh.tier2.results.Tier2Result`, or a
     :class:`~reservoir_slosh.tier2.results.ShallowWaterTier2` where the shallow-water model alone
     gives the verdict."""
-    from .swe import validity as swe_validity
-    from .tier2 import model_choice
-
     tier2_run.require_record(cfg)
     key = config.key_of(cfg, base)
     if resume:
@@ -219,20 +216,7 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
     vert = cfg["ground_motion"].get("vertical")
     vertical = load_record(vert, base, 0.0) if vert else None
     plan = tier2_plan.make_plan(cfg, tier1, tier1.record.duration)  # the cost guard below, once SPH is chosen
-    req = model_choice.requested(cfg)
-    lid = plan.lid_height_m is not None
-    choice, swe, failure = model_choice.before(req, lid), None, None
-    if choice is None:
-        validity = swe_validity.check(tier1.section, float(tier1.modal.omega_rad_s[0]), lid, tier1.settings.g)
-        try:
-            swe = tier2_shallow_water.compute(cfg, tier1, plan, vertical)
-        except tier2_shallow_water.FAILURES as e:
-            failure = tier2_shallow_water.failed_reason(e)
-            if req == "swe":  # the answer asked for alone: its failure is the run's
-                raise SolverError(f"tier2.model swe: {failure}") from e
-            choice = model_choice.ModelChoice(req, "sph", False, (failure,), validity)
-        else:
-            choice = model_choice.after(req, validity, swe, tier1.section.freeboard_m, cfg["analysis"]["marginal_utilisation"])
+    choice, swe, failure = _choose_model(cfg, tier1, plan, vertical)
     if on_choice is not None:
         on_choice(choice)
     prov = provenance(cfg, config_file, key.digest)
@@ -251,6 +235,40 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
     answer = tier2_shallow_water.beside(answer, swe, choice, _Path(out), failure)
     tier2_run.write_summary(_Path(out), answer)
     return answer
+
+
+def _choose_model(cfg: dict, tier1: Tier1Result, plan, vertical):
+    """The model that gives the verdict (``tier2.model``, :mod:`~reservoir_slosh.tier2.model_choice`):
+    ``(choice, the shallow-water answer or None, why it failed or None)``; the answer is computed
+    unless SPH alone was asked for (about a second)."""
+    from .swe import validity as swe_validity
+    from .tier2 import model_choice
+
+    req = model_choice.requested(cfg)
+    lid = plan.lid_height_m is not None
+    choice, swe, failure = model_choice.before(req, lid), None, None
+    if choice is None:
+        validity = swe_validity.check(tier1.section, float(tier1.modal.omega_rad_s[0]), lid, tier1.settings.g)
+        try:
+            swe = tier2_shallow_water.compute(cfg, tier1, plan, vertical)
+        except tier2_shallow_water.FAILURES as e:
+            failure = tier2_shallow_water.failed_reason(e)
+            if req == "swe":  # the answer asked for alone: its failure is the run's
+                raise SolverError(f"tier2.model swe: {failure}") from e
+            choice = model_choice.ModelChoice(req, "sph", False, (failure,), validity)
+        else:
+            choice = model_choice.after(req, validity, swe, tier1.section.freeboard_m, cfg["analysis"]["marginal_utilisation"])
+    return choice, swe, failure
+
+
+def model_for(cfg: dict, base: _Path | None, tier1: Tier1Result):
+    """The :class:`~reservoir_slosh.tier2.model_choice.ModelChoice` a Tier 2 run of ``cfg`` will make
+    (the shallow-water answer computed to decide: about a second), before anything runs or is
+    written: a record suite's cost forecast under ``auto`` guards only the records SPH will run."""
+    tier2_run.require_record(cfg)
+    vert = cfg["ground_motion"].get("vertical")
+    vertical = load_record(vert, base, 0.0) if vert else None
+    return _choose_model(cfg, tier1, tier2_plan.make_plan(cfg, tier1, tier1.record.duration), vertical)[0]
 
 
 def _refined(cfg: dict, base, tier1: Tier1Result, result, out: _Path, vertical, progress, on_plan, prov):

@@ -137,3 +137,28 @@ def test_a_suite_under_the_shallow_water_model_runs_it_for_every_record_and_says
     for side in ("left", "right"):
         assert s["runup_max_m"][side] == max(x["runup_max_m"][side] for x in s["records"])
     assert "one run per record: the shallow-water model" in (out / "report.html").read_text(encoding="utf-8")
+
+
+def test_a_suite_under_auto_guards_only_the_sph_runs_it_will_make(tmp_path):
+    """Under ``tier2.model: auto`` each record's model is chosen before the suite's cost guard: the
+    example tameike (inside the shallow-water model's rule) under three of the shipped suite's
+    records, with a time limit below their SPH runs' sum (about 55 s) but above the shallow-water
+    answers': the suite runs, every record by the shallow-water model (before, the guard summed an
+    SPH run per record and refused it)."""
+    from pathlib import Path
+
+    configs = Path(__file__).resolve().parent.parent / "configs"
+    cfg = yaml.safe_load((configs / "tameike_suite_ec8.yaml").read_text())
+    for r in cfg["ground_motion"]["records"]:
+        r["file"] = str(configs / r["file"])
+    cfg["ground_motion"]["records"] = cfg["ground_motion"]["records"][:3]
+    cfg["tier2"] = {"model": "auto"}
+    cfg["limits"] = {"max_tier2_time_h": 0.01}  # 36 s
+    p = tmp_path / "suite.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    sph = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "sph"), "--model", "sph"])
+    assert sph.exit_code == 2 and "Tier 2 over the suite" in sph.output and not (tmp_path / "sph").exists(), sph.output
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "auto")])
+    assert r.exit_code == 0, r.output
+    assert "(SPH for 0, the shallow-water model for 3)" in r.output
+    assert json.loads((tmp_path / "auto" / "summary.json").read_text())["models"] == {"swe": 3}

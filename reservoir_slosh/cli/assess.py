@@ -154,8 +154,9 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
 
 
 def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet):
-    """Tier 2 over the suite ``s`` into ``out`` (batch.suite_tier2): the plan of every record
-    (each under the cost guards, and their sum under ``limits.max_tier2_time_h``), then the runs."""
+    """Tier 2 over the suite ``s`` into ``out`` (batch.suite_tier2): the plan of every record that SPH
+    will run (each under the cost guards, and their sum under ``limits.max_tier2_time_h``; under
+    ``auto`` each record's model is chosen first), then the runs."""
     import os
 
     from .. import api
@@ -175,11 +176,24 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet):
         seconds = [float(cost_s(r.section.depth, r.section.surface_width, r.record.duration + t)) for r, t in zip(s.records, tails)]
         what = "of the shallow-water model"
     else:
-        plans = [api.plan_tier2(ST.record_config(cfg, k), r) for k, r in enumerate(s.records)]
-        seconds = [p.wall_time_estimate_s for p in plans]
-        enforce(CostEstimate("Tier 2 over the suite", f"{len(plans)} SPH runs", max(p.memory_estimate_gb for p in plans), sum(seconds),
-                             sum(p.disk_estimate_gb for p in plans)), Limits.from_block(cfg.get("limits")), "tier2")  # fmt: skip
-        what = "of SPH at most (the shallow-water model first)" if cfg["tier2"]["model"] == "auto" else "of SPH"
+        from ..swe.cost import cost_s
+
+        # under auto each record's model is chosen first (its shallow-water answer: about a second), so
+        # that the guard holds the SPH runs that will be made, not one per record
+        sph = [True] * len(s.records) if cfg["tier2"]["model"] != "auto" else \
+            [api.model_for(ST.record_config(cfg, k), base, r).runs_sph for k, r in enumerate(s.records)]  # fmt: skip
+        from ..tier2.plan import make_plan
+
+        plans = {k: api.plan_tier2(ST.record_config(cfg, k), r) for k, r in enumerate(s.records) if sph[k]}
+        seconds = [plans[k].wall_time_estimate_s if sph[k] else
+                   float(cost_s(r.section.depth, r.section.surface_width, r.record.duration + make_plan(ST.record_config(cfg, k), r, r.record.duration).tail_s))
+                   for k, r in enumerate(s.records)]  # fmt: skip
+        if plans:
+            enforce(CostEstimate("Tier 2 over the suite", f"{len(plans)} SPH runs", max(p.memory_estimate_gb for p in plans.values()),
+                                 sum(p.wall_time_estimate_s for p in plans.values()), sum(p.disk_estimate_gb for p in plans.values())),
+                    Limits.from_block(cfg.get("limits")), "tier2")  # fmt: skip
+        n_swe = len(s.records) - len(plans)
+        what = f"(SPH for {len(plans)}, the shallow-water model for {n_swe})" if cfg["tier2"]["model"] == "auto" else "of SPH"
     workers = min(len(seconds), os.cpu_count() or 1)
     err = console(stderr=True)
     if not quiet:
