@@ -165,35 +165,31 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet):
     from ..limits import CostEstimate, Limits, enforce
     from ..render.report import write_suite_report
     from ..runfolder import RunFolder, write_text_atomic
+    from ..swe.cost import cost_s
+    from ..tier2.plan import make_plan
     from .workers import one_thread
 
     cfg = api.scaled_suite_config(cfg, s.scaling)  # the records scaled to the target, as Tier 1 took them
-    if cfg["tier2"]["model"] == "swe":  # the shallow-water answer alone: its own cost, no SPH plan or guard
-        from ..swe.cost import cost_s
-        from ..tier2.plan import make_plan
+    model = cfg["tier2"]["model"]
 
-        tails = [make_plan(ST.record_config(cfg, k), r, r.record.duration).tail_s for k, r in enumerate(s.records)]
-        seconds = [float(cost_s(r.section.depth, r.section.surface_width, r.record.duration + t)) for r, t in zip(s.records, tails)]
+    def swe_seconds(k, r):  # the shallow-water answer of record k: its cost model over the record and the plan's tail
+        return float(cost_s(r.section.depth, r.section.surface_width, r.record.duration + make_plan(ST.record_config(cfg, k), r, r.record.duration).tail_s))
+
+    if model == "swe":  # the shallow-water answer alone: its own cost, no SPH plan or guard
+        seconds = [swe_seconds(k, r) for k, r in enumerate(s.records)]
         what = "of the shallow-water model"
     else:
-        from ..swe.cost import cost_s
-
         # under auto each record's model is chosen first (its shallow-water answer: about a second), so
         # that the guard holds the SPH runs that will be made, not one per record
-        sph = [True] * len(s.records) if cfg["tier2"]["model"] != "auto" else \
-            [api.model_for(ST.record_config(cfg, k), base, r).runs_sph for k, r in enumerate(s.records)]  # fmt: skip
-        from ..tier2.plan import make_plan
-
+        sph = [model != "auto" or api.model_for(ST.record_config(cfg, k), base, r).runs_sph for k, r in enumerate(s.records)]
         plans = {k: api.plan_tier2(ST.record_config(cfg, k), r) for k, r in enumerate(s.records) if sph[k]}
-        seconds = [plans[k].wall_time_estimate_s if sph[k] else
-                   float(cost_s(r.section.depth, r.section.surface_width, r.record.duration + make_plan(ST.record_config(cfg, k), r, r.record.duration).tail_s))
-                   for k, r in enumerate(s.records)]  # fmt: skip
+        seconds = [plans[k].wall_time_estimate_s if sph[k] else swe_seconds(k, r) for k, r in enumerate(s.records)]
         if plans:
             enforce(CostEstimate("Tier 2 over the suite", f"{len(plans)} SPH runs", max(p.memory_estimate_gb for p in plans.values()),
                                  sum(p.wall_time_estimate_s for p in plans.values()), sum(p.disk_estimate_gb for p in plans.values())),
                     Limits.from_block(cfg.get("limits")), "tier2")  # fmt: skip
         n_swe = len(s.records) - len(plans)
-        what = f"(SPH for {len(plans)}, the shallow-water model for {n_swe})" if cfg["tier2"]["model"] == "auto" else "of SPH"
+        what = f"(SPH for {len(plans)}, the shallow-water model for {n_swe})" if model == "auto" else "of SPH"
     workers = min(len(seconds), os.cpu_count() or 1)
     err = console(stderr=True)
     if not quiet:
