@@ -286,22 +286,10 @@ def _pool_round(batch, task, done, width: int, worker_init) -> tuple[set, bool]:
     from concurrent.futures import ProcessPoolExecutor, as_completed
     from concurrent.futures.process import BrokenProcessPool
 
-    finished: set = set()
-    broken = False
     with ProcessPoolExecutor(max_workers=width, mp_context=mp.get_context("spawn"), initializer=worker_init) as ex:
-        futs = {ex.submit(task, j): k for k, j in enumerate(batch)}
-        for f in as_completed(list(futs)):
-            k = futs[f]
-            try:
-                outcome = f.result()
-            except BrokenProcessPool:
-                broken = True
-                continue
-            except Exception as e:  # noqa: BLE001 - an unexpected error fails this pond only
-                outcome = Outcome.failed(batch[k], e)
-            finished.add(k)
-            done(batch[k], outcome)
-    return finished, broken
+        unfinished = _gather({ex.submit(task, j): j for j in batch}, as_completed, done, retry=BrokenProcessPool)
+    lost = {id(j) for j in unfinished}
+    return {k for k, j in enumerate(batch) if id(j) not in lost}, bool(unfinished)
 
 
 def _run_dask(job_list, task, done, client) -> None:
@@ -386,12 +374,18 @@ def publish_folder(out: str, data: bytes, complete: bool) -> None:
         tar.extractall(stage, filter="data")
 
 
-def _gather(futs: dict, as_completed, done) -> None:
-    """``done(job, outcome)`` for each future as it completes (a local pool's or Dask's)."""
+def _gather(futs: dict, as_completed, done, retry=()) -> list:
+    """``done(job, outcome)`` for each future as it completes (a local pool's or Dask's); a future
+    that raised ``retry`` (a broken local pool) is not done: its job is returned, to run again."""
+    unfinished = []
     for f in as_completed(list(futs)):
         j = futs[f]
         try:
             outcome = f.result()
+        except retry:
+            unfinished.append(j)
+            continue
         except Exception as e:  # noqa: BLE001 - a dead or lost worker, or an unexpected error, fails this pond only
             outcome = Outcome.failed(j, e)
         done(j, outcome)
+    return unfinished

@@ -30,10 +30,7 @@ def compiled(scheme: str = "default", source: Path | None = None) -> bool:
     stamp = src.stat().st_mtime
     where = [src.parent / "__pycache__"] + ([Path(numba.config.CACHE_DIR)] if numba.config.CACHE_DIR else [])
     pattern = f"kernels.{ENTRY[scheme]}-*.nbi"
-    for d in where:
-        if d.is_dir() and any(idx.stat().st_mtime >= stamp for idx in (d.glob(pattern) if d == src.parent / "__pycache__" else d.rglob(pattern))):
-            return True
-    return False
+    return any(idx.stat().st_mtime >= stamp for d in where if d.is_dir() for idx in d.rglob(pattern))
 
 
 def warm(scheme: str = "default") -> None:
