@@ -145,6 +145,28 @@ def test_screen_without_resume_starts_a_fresh_store(tmp_path):
 
 
 @pytest.mark.slow
+def test_a_ctrl_c_inside_compiled_code_is_deferred_and_an_ignored_one_stays_ignored():
+    """``sph.interrupt.uninterrupted``: with Python's handler, a SIGINT inside the block is raised as
+    KeyboardInterrupt after it; with SIGINT ignored (a process started by ``cmd &`` or nohup) it
+    stays ignored inside the block too (it was recorded and raised there, and lost between blocks:
+    such a run finished as if never interrupted in 2 of 8 tries)."""
+    from reservoir_slosh.sph.interrupt import uninterrupted
+
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)  # as in a terminal (this worker may have inherited SIG_IGN)
+    try:
+        with pytest.raises(KeyboardInterrupt):
+            with uninterrupted():
+                os.kill(os.getpid(), signal.SIGINT)
+                time.sleep(0.01)  # delivered, and deferred to the end of the block
+        signal.signal(signal.SIGINT, signal.SIG_IGN)
+        with uninterrupted():
+            os.kill(os.getpid(), signal.SIGINT)
+            time.sleep(0.01)
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGINT, before)
+
+
 def test_ctrl_c_during_tier2_keeps_a_checkpoint_exits_130_and_resumes(tmp_path):
     """Ctrl-C (SIGINT) in the middle of `assess --tier 2`: one line, exit 130, no traceback, no
     summary published; `--resume` after an edit of the config or of the record's content is
@@ -162,7 +184,11 @@ def test_ctrl_c_during_tier2_keeps_a_checkpoint_exits_130_and_resumes(tmp_path):
     out = tmp_path / "run"
     cmd = [sys.executable, "-m", "reservoir_slosh.cli.main", "assess", str(cfg), "--tier", "2", "--out", str(out)]
     env = dict(os.environ, NUMBA_NUM_THREADS="1")
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+
+    def as_from_a_terminal():  # Ctrl-C reaches a foreground process: under `make test &` or nohup the shell passes SIGINT down ignored
+        signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, preexec_fn=as_from_a_terminal)
     t0 = time.time()
     while not (out / ".partial-assess" / "checkpoint.npz").is_file() and p.poll() is None and time.time() - t0 < 300:
         time.sleep(0.05)
