@@ -116,18 +116,27 @@ def test_one_record_file_twice_in_a_suite_gives_two_runs(tmp_path):
     assert len({j.id for j in js}) == 2 and len({j.out for j in js}) == 2 and js[0].config_hash != js[1].config_hash
 
 
-def test_a_suite_under_the_shallow_water_model_runs_it_for_every_record_and_says_so(tmp_path):
+@pytest.fixture(scope="module")
+def swe_suite(tmp_path_factory):
+    """Three records under ``tier2.model: swe``, assessed at Tier 2 in the local pool: (the config, its run folder, the terminal text)."""
+    d = tmp_path_factory.mktemp("swe_suite")
+    recs = [_record(d / f"r{k}.txt", a) for k, a in enumerate((0.006, 0.008, 0.010))]
+    cfg = {"name": "suite pond", "reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "ec8"}, "tier2": {"model": "swe"}}
+    p = d / "suite.yaml"
+    p.write_text(yaml.safe_dump(cfg))
+    out = d / "suite"
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out)])
+    assert r.exit_code == 0, r.output
+    return p, out, r.output
+
+
+@pytest.mark.xdist_group("swe_suite")
+def test_a_suite_under_the_shallow_water_model_runs_it_for_every_record_and_says_so(swe_suite):
     """``tier2.model: swe`` over three records: each record's run folder holds the shallow-water
     Tier 2 (``summary.json`` model swe, no SPH), the suite combines their run-ups by the rule (EC8
     with 3: the largest, per bank), and the summary, the terminal and the report name the model."""
-    recs = [_record(tmp_path / f"r{k}.txt", a) for k, a in enumerate((0.006, 0.008, 0.010))]
-    cfg = {"name": "suite pond", "reservoir": RESERVOIR, "ground_motion": {"records": recs, "suite_rule": "ec8"}, "tier2": {"model": "swe"}}
-    p = tmp_path / "suite.yaml"
-    p.write_text(yaml.safe_dump(cfg))
-    out = tmp_path / "suite"
-    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out)])
-    assert r.exit_code == 0, r.output
-    assert "of the shallow-water model in all" in r.output and "max of 3, the shallow-water model" in r.output
+    _, out, output = swe_suite
+    assert "of the shallow-water model in all" in output and "max of 3, the shallow-water model" in output
     s = json.loads((out / "summary.json").read_text())
     assert s["models"] == {"swe": 3} and [x["model"] for x in s["records"]] == ["swe"] * 3
     for x in s["records"]:
@@ -137,6 +146,34 @@ def test_a_suite_under_the_shallow_water_model_runs_it_for_every_record_and_says
     for side in ("left", "right"):
         assert s["runup_max_m"][side] == max(x["runup_max_m"][side] for x in s["records"])
     assert "one run per record: the shallow-water model" in (out / "report.html").read_text(encoding="utf-8")
+
+
+@pytest.mark.xdist_group("swe_suite")
+def test_a_suite_on_dask_gives_the_local_pools_records(swe_suite, tmp_path):
+    """``assess --tier 2 --scheduler local --workers 2``: the suite's records run as Dask tasks
+    (which carry their input files, batch.tier2) and the client writes each record's run folder;
+    every record's answer and the suite's equal the local pool's. ``--scheduler`` without a suite
+    is refused (exit 2), and an unreachable scheduler is refused before anything is written."""
+    pytest.importorskip("distributed")
+    p, local, _ = swe_suite
+    out = tmp_path / "dask"
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--scheduler", "local", "--workers", "2"])
+    assert r.exit_code == 0, r.output
+    assert "on the Dask scheduler local" in r.output
+    a, b = (json.loads((d / "summary.json").read_text()) for d in (local, out))
+    assert [x["folder"] for x in a["records"]] == [x["folder"] for x in b["records"]]
+    for x, y in zip(a["records"], b["records"]):
+        assert x["runup_max_m"] == y["runup_max_m"] and x["verdict"] == y["verdict"], (x, y)
+        assert (out / y["folder"] / "summary.json").is_file() and (out / y["folder"] / "report.html").is_file()
+    assert a["runup_max_m"] == b["runup_max_m"] and a["verdict"] == b["verdict"]
+    one = {"reservoir": RESERVOIR, "ground_motion": {"record": yaml.safe_load(p.read_text())["ground_motion"]["records"][0]}}
+    one["ground_motion"]["record"]["file"] = str(p.parent / one["ground_motion"]["record"]["file"])
+    q = tmp_path / "one.yaml"
+    q.write_text(yaml.safe_dump(one))
+    r = runner.invoke(app, ["assess", str(q), "--tier", "2", "--out", str(tmp_path / "one"), "--scheduler", "local"])
+    assert r.exit_code == 2 and "--scheduler" in r.output and not (tmp_path / "one").exists(), r.output
+    r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "none"), "--scheduler", "tcp://127.0.0.1:1"])
+    assert r.exit_code == 2 and "--scheduler" in r.output and not (tmp_path / "none").exists(), r.output
 
 
 def test_a_suite_under_auto_guards_only_the_sph_runs_it_will_make(tmp_path):

@@ -23,6 +23,8 @@ def assess(
     force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous run (no file the tool did not write is touched)."),
     threads: Optional[str] = typer.Option(None, "--threads", help="Tier 2: threads of the SPH run, auto or a number (overrides tier2.threads; docs/sph.md)."),
     model: Optional[str] = typer.Option(None, "--model", help="Tier 2: auto, sph, swe or both (overrides tier2.model; docs/swe.md)."),
+    workers: Optional[int] = typer.Option(None, "--workers", help="A suite's Tier 2: records at a time (default: the cores); with --scheduler local, the LocalCluster's workers."),
+    scheduler: Optional[str] = typer.Option(None, "--scheduler", help="A suite's Tier 2 on Dask: scheduler address (tcp://host:8786), scheduler file, or 'local'."),
 ):
     """Sloshing periods, resonance and freeboard check of a reservoir (Tier 1; Tier 2 runs SPH)."""
     from .. import api, config
@@ -38,8 +40,13 @@ def assess(
         raise InputError("--out", "missing", "a run folder for Tier 2 (summary, probes, snapshots, plots)")
     if resume and tier == "1":
         raise InputError("--resume", "with --tier 1", "used with --tier 2 or auto (Tier 1 has nothing to resume)")
+    if workers is not None and workers < 1:
+        raise InputError("--workers", str(workers), "at least 1")
     if cfg["ground_motion"]["records"]:
-        return _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed, resume)
+        return _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed, resume, workers, scheduler)
+    if scheduler is not None or workers is not None:
+        raise InputError("--scheduler" if scheduler is not None else "--workers", scheduler or str(workers),
+                         "used with a record suite (ground_motion.records: its records run in parallel); one run uses --threads")
     if tier == "2":
         from ..tier2.run import require_record
 
@@ -85,10 +92,10 @@ def assess(
         raise typer.Exit(EXIT_EXCEEDS)
 
 
-def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed, resume=False) -> None:
+def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed, resume=False, workers=None, scheduler=None) -> None:
     """``assess`` of a config with a record suite: Tier 1 over every record; with ``--tier 2`` (or
-    ``auto`` when a record's Tier 1 calls for it) one SPH run per record, in parallel
-    (batch.suite_tier2)."""
+    ``auto`` when a record's Tier 1 calls for it) one Tier 2 run per record, in parallel: a local
+    pool of ``workers`` processes, or on Dask at ``scheduler`` (batch.suite_tier2)."""
     from rich.table import Table
 
     from .. import api
@@ -101,7 +108,7 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
         raise InputError("--out", "missing", "a run folder for Tier 2 over the suite (one run folder per record inside it)")
     if resume and not run2:
         raise InputError("--resume", "with Tier 1 only", "used with --tier 2 (Tier 1 has nothing to resume)")
-    t2 = _suite_tier2(cfg, base, config_file, s, out, force, resume, json_out) if run2 else None
+    t2 = _suite_tier2(cfg, base, config_file, s, out, force, resume, json_out, workers, scheduler) if run2 else None
     if not run2 and out is not None:
         from ..render.report import write_suite_report
         from ..workflow import open_folder
@@ -153,14 +160,17 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
         raise typer.Exit(EXIT_EXCEEDS)
 
 
-def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet):
+def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet, workers=None, scheduler=None):
     """Tier 2 over the suite ``s`` into ``out`` (batch.suite_tier2): the plan of every record that SPH
     will run (each under the cost guards, and their sum under ``limits.max_tier2_time_h``; under
-    ``auto`` each record's model is chosen first), then the runs."""
+    ``auto`` each record's model is chosen first), then the runs: ``workers`` at a time in a local
+    pool (default: the cores), or as tasks on the Dask scheduler ``scheduler`` (an address, a
+    scheduler file or ``local``; the tasks carry their input files, batch.tier2)."""
     import os
 
     from .. import api
     from ..batch import suite_tier2 as ST
+    from ..batch.execution import dask_client
     from ..jsonio import dumps
     from ..limits import CostEstimate, Limits, enforce
     from ..render.report import write_suite_report
@@ -190,20 +200,25 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet):
                     Limits.from_block(cfg.get("limits")), "tier2")  # fmt: skip
         n_swe = len(s.records) - len(plans)
         what = f"(SPH for {len(plans)}, the shallow-water model for {n_swe})" if model == "auto" else "of SPH"
-    workers = min(len(seconds), os.cpu_count() or 1)
+    width = min(len(seconds), workers or os.cpu_count() or 1)
     err = console(stderr=True)
+    folder = RunFolder(out, "assess-suite", force=force, resume=resume)
+    client, owned = dask_client(scheduler, workers) if scheduler is not None else (None, False)  # an unreachable scheduler: refused, nothing written
+    where = f"on the Dask scheduler {scheduler}" if client is not None else f"{width} at a time"
     if not quiet:
         err.print(f"Tier 2 over {len(seconds)} records: estimated {sum(seconds):.0f} s {what} in all ({max(seconds):.0f} s "
-                  f"the longest), {workers} at a time")  # fmt: skip
-    folder = RunFolder(out, "assess-suite", force=force, resume=resume)
-    folder.claim()
-    folder.record(ST.FOLDER, "result.json", "summary.json", "report.html", "spectra.png", "config.resolved.json")
+                  f"the longest), {where}", markup=False)  # fmt: skip
     try:
-        t2 = ST.run(cfg, base, out, s, lambda k, rc: seconds[k], workers=workers, resume=resume, worker_init=one_thread,
+        folder.claim()
+        folder.record(ST.FOLDER, "result.json", "summary.json", "report.html", "spectra.png", "config.resolved.json")
+        t2 = ST.run(cfg, base, out, s, lambda k, rc: seconds[k], workers=width, client=client, resume=resume, worker_init=one_thread,
                     progress=None if quiet else (lambda k, n: err.print(f"  {k} of {n} records done")))  # fmt: skip
     except KeyboardInterrupt:
         err.print(f"interrupted: the complete records are kept in {out}/{ST.FOLDER}; continue with the same command and --resume")
         raise typer.Exit(EXIT_INTERRUPTED) from None
+    finally:
+        if owned:
+            client.close()
     write_text_atomic(out / "summary.json", dumps(t2))
     write_suite_report(out, s, cfg, config_file, tier2=t2)
     folder.record(status="complete")
