@@ -1,13 +1,16 @@
 """A screen's Tier 2 on a Dask cluster that shares no file system with the client (issue 24): a
 scheduler and two workers started as separate processes, each worker under ``unshare -m`` with an
 empty tmpfs mounted over the client's folder, so that any path of the client's that leaks into a
-task fails it. The tasks carry their input files and return their run folders, which the client
-writes; the rows equal the local pool's."""
+task fails it. Where a mount namespace is not permitted (an unprivileged container), each worker
+runs under a Python audit hook that refuses every file operation inside the client's folder
+instead (:data:`SANDBOX`): the test never skips. The tasks carry their input files and return
+their run folders, which the client writes; the rows equal the local pool's."""
 
 from __future__ import annotations
 
 import csv
 import json
+import os
 import shutil
 import socket
 import subprocess
@@ -42,6 +45,65 @@ def _can_unshare(folder: Path) -> bool:
         return False
 
 
+#: a Dask worker that cannot touch the client's folder (argv[1]): every audited file operation (open,
+#: os.mkdir, os.listdir, os.scandir, os.rename, os.remove, shutil.*, ...) on a path inside it raises
+#: PermissionError (PEP 578 audit hooks; a hook binds its own process only, so the worker runs without
+#: a nanny); the rest of argv goes to ``dask worker``
+SANDBOX = """
+import os, sys
+root = os.path.realpath(sys.argv.pop(1))
+def inside(a):
+    if isinstance(a, (str, bytes, os.PathLike)):
+        try:
+            p = os.path.realpath(os.fsdecode(a))
+        except (TypeError, ValueError):
+            return False
+        return p == root or p.startswith(root + os.sep)
+    return False
+def hook(event, args):
+    if (event == "open" or event.startswith(("os.", "shutil."))) and any(inside(a) for a in args):
+        raise PermissionError(f"the client's folder is not visible to this worker ({event})")
+sys.addaudithook(hook)
+from distributed.cli.dask_worker import main
+sys.argv[0] = "dask-worker"
+main()
+"""
+
+
+def _worker_command(client_dir: Path, port: int, sandbox: str) -> list[str]:
+    """A ``dask worker`` process that cannot see ``client_dir``: under ``unshare -m`` with a tmpfs
+    over it (``sandbox`` "unshare"), or under :data:`SANDBOX` ("audit")."""
+    args = [f"tcp://127.0.0.1:{port}", "--nworkers", "1", "--nthreads", "1", "--no-dashboard"]
+    if sandbox == "unshare":
+        dask = str(Path(sys.executable).with_name("dask"))
+        return ["unshare", "-m", "--propagation", "private", "sh", "-c", f"mount -t tmpfs none {client_dir} && exec {dask} worker {' '.join(args)}"]
+    # no nanny: the worker runs in this process, under its hook (a nanny's worker is a new process without it)
+    return [sys.executable, "-c", SANDBOX, str(client_dir), f"tcp://127.0.0.1:{port}", "--no-nanny", "--nthreads", "1", "--no-dashboard"]
+
+
+def _sandbox(client_dir: Path) -> str:
+    """``unshare`` where a mount namespace is permitted, else ``audit``; the environment variable
+    ``RESERVOIR_SLOSH_TEST_SANDBOX=audit`` forces the audit hook (to test it where unshare works)."""
+    forced = os.environ.get("RESERVOIR_SLOSH_TEST_SANDBOX")
+    if forced in ("unshare", "audit"):
+        return forced
+    return "unshare" if shutil.which("unshare") is not None and _can_unshare(client_dir) else "audit"
+
+
+def _workers_cannot_read(client, probe: Path) -> None:
+    """Every worker fails to read ``probe`` (a file in the client's folder): the sandbox works."""
+
+    def read(p=str(probe)):
+        try:
+            with open(p, encoding="utf-8") as f:
+                return f.read()
+        except OSError as e:
+            return f"refused: {type(e).__name__}"
+
+    got = client.run(read)
+    assert len(got) == 2 and all(v.startswith("refused") for v in got.values()), got
+
+
 def test_a_file_is_keyed_by_its_content_not_its_place(tmp_path):
     rec = ROOT / "configs" / "records" / "RSN1106_KOBE_KJM000.AT2"
     cfg = {"reservoir": {"surface_width": 20.0, "depth": 2.0, "slope": "1:2", "freeboard": 0.5},
@@ -62,8 +124,7 @@ def test_dask_workers_without_the_clients_files_give_the_local_pools_rows(tmp_pa
     client_dir = tmp_path / "client"
     client_dir.mkdir()
     (client_dir / "probe").write_text("the client's file")
-    if shutil.which("unshare") is None or not _can_unshare(client_dir):
-        pytest.skip("unshare -m with a tmpfs mount is not permitted here (needs a mount namespace)")
+    sandbox = _sandbox(client_dir)
     # the inputs live only in the client's folder: the inventory, the record and its options
     inv = client_dir / "inv.csv"
     # without S03 and S06 (the finest runs, by the freeboard rule): the two ponds of --tier2-max 2 are S01 and S02
@@ -85,10 +146,12 @@ def test_dask_workers_without_the_clients_files_give_the_local_pools_rows(tmp_pa
     try:
         time.sleep(2.0)
         for _ in range(2):
-            procs.append(subprocess.Popen(
-                ["unshare", "-m", "--propagation", "private", "sh", "-c",
-                 f"mount -t tmpfs none {client_dir} && exec {dask} worker tcp://127.0.0.1:{port} --nworkers 1 --nthreads 1 --no-dashboard"],
-                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))  # fmt: skip
+            procs.append(subprocess.Popen(_worker_command(client_dir, port, sandbox), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        from distributed import Client
+
+        with Client(f"tcp://127.0.0.1:{port}", timeout="30s") as c:
+            c.wait_for_workers(2, timeout=60)
+            _workers_cannot_read(c, client_dir / "probe")
         r = runner.invoke(app, [*common, "--out", str(client_dir / "dask"), "--scheduler", f"tcp://127.0.0.1:{port}"])
     finally:
         for p in procs:
