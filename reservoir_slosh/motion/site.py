@@ -38,7 +38,9 @@ class SpectralDemand:
     period where the spectrum is defined (beyond it the long-period rule holds; ``inf`` for a
     record); ``record``: the processed record (``None`` for a design spectrum);
     ``peak_period_s``: the period of the PSa peak of a record (``None`` for a design spectrum);
-    ``design``: the design spectrum itself (its damping correction and long-period rule).
+    ``design``: the design spectrum itself (its damping correction and long-period rule);
+    ``curve``: a record's spectrum as computed on its period grid, ``(periods [s], PSa [m/s^2])``
+    (for drawing it without computing it again; the values at a mode's period come from :meth:`psa`).
     """
 
     name: str
@@ -50,6 +52,7 @@ class SpectralDemand:
     peak_period_s: float | None = None
     _psa: Callable = field(default=None, repr=False)
     design: DesignSpectrum | None = field(default=None, repr=False)  # the design spectrum (None for a record)
+    curve: tuple | None = field(default=None, repr=False)  # a record's (periods, PSa) on its grid
 
     @property
     def kind(self) -> str:
@@ -79,7 +82,8 @@ def from_record(record: Record, damping: float) -> SpectralDemand:
         return response_spectrum(record, T, damping).psa_m_s2, np.zeros(T.shape, bool)
 
     i = int(np.argmax(grid.psa_m_s2))
-    return SpectralDemand(_record_name(record), damping, grid.peak_band(), math.inf, record.describe(), record, float(grid.period_s[i]), psa)
+    return SpectralDemand(_record_name(record), damping, grid.peak_band(), math.inf, record.describe(), record, float(grid.period_s[i]), psa,
+                          curve=(grid.period_s, grid.psa_m_s2))  # fmt: skip
 
 
 def from_record_gridded(record: Record, damping: float) -> SpectralDemand:

@@ -89,8 +89,12 @@ def plot_assessment_spectrum(result, path) -> Path:
     a marker above its own bar means that mode alone overtops."""
     plt = _plt()
     d = result.demand
-    T = np.geomspace(0.05, max(300.0, 2 * result.period_1_s), 400)
-    psa, ext = d.psa(T)
+    if d.curve is not None and d.curve[0][-1] >= 2 * result.period_1_s:  # a record's spectrum as Tier 1 computed it (not again)
+        T, psa = (np.asarray(v, float) for v in d.curve)
+        ext = np.zeros(T.shape, bool)
+    else:
+        T = np.geomspace(0.05, max(300.0, 2 * result.period_1_s), 400)
+        psa, ext = d.psa(T)
     fig, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
     ax.loglog(T[~ext], psa[~ext], "k-", label="site PSa")
     if np.any(ext):
