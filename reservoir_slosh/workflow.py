@@ -8,7 +8,8 @@ fails is published too, marked failed, with its plan, the Tier 1 result, the log
 failure (:mod:`reservoir_slosh.tier2.failure`). A resume
 is checked against the interrupted run's input key *before* the staging folder is opened, so a
 refused resume leaves the checkpoint as it was. :func:`pond` is a screen's pond: it continues an
-interrupted run of the same inputs and starts afresh otherwise. Nothing here prints or reads the
+interrupted run of the same inputs and starts afresh otherwise (a record suite's folder, one run
+folder of this workflow per record, is ``batch.suite_tier2``'s). Nothing here prints or reads the
 environment; the callers (the CLI, batch) do the talking.
 """
 
@@ -66,3 +67,4 @@ def pond(cfg: dict, base, out, config_file=None, progress=None) -> Tier2Result |
     there continues if it started with the same inputs, and is replaced otherwise."""
     resume = tier2_run.can_resume(Path(out) / f"{STAGE_PREFIX}{KIND}", api.input_key(cfg, base))
     return tier2(cfg, base, open_folder(out, resume=resume), progress=progress, config_file=config_file)
+

@@ -55,7 +55,8 @@ def tier2_cost_hours(depth, freeboard, surface_width, period_s, duration_s=60.0,
 def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | None = None, tier2: dict | None = None,
              marginal: float = 0.8) -> dict:  # fmt: skip
     """The Tier 2 candidates, ranked by utilisation and cut by the count and the budget (each
-    pond's cost estimated for its record's duration, 60 s where it has none, under the screen's
+    pond's cost estimated for its record's duration, 60 s where it has none, summed over the runs
+    of a suite's records (``durations``: a tuple per pond), under the screen's
     ``--tier2-config`` fields ``tier2`` and its MARGINAL utilisation ``marginal``)."""
     n = len(res["id"])
     ut = np.array([np.inf if v is None else v for v in res["utilisation"]], float)
@@ -76,9 +77,15 @@ def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | N
     W = trapezoid_surface_width(inv.bottom_width[at], depth, inv.theta_left[at], inv.theta_right[at])
     fb = np.array([res["freeboard_m"][k] for k in idx], float)
     T1 = np.array([res["period_s"][k] for k in idx], float)
-    dur = np.array([(durations or {}).get(res["id"][k], 60.0) for k in idx], float)
+    # a record's duration, or a suite's (one per record: a run each, so their costs add)
+    durs = [(durations or {}).get(res["id"][k], 60.0) for k in idx]
+    durs = [d if isinstance(d, tuple) else (d,) for d in durs]
     wave = np.array([res["wave_height_m"][k] for k in idx], float)
-    cost = tier2_cost_hours(depth, fb, W, T1, dur, wave, tier2, inv.theta_left[at], inv.theta_right[at], marginal) if idx.size else np.array([])
+    cost = np.zeros(idx.size)
+    for j in range(max((len(d) for d in durs), default=0)):
+        has = np.array([j < len(d) for d in durs])
+        dur = np.array([d[j] if j < len(d) else 60.0 for d in durs], float)
+        cost += np.where(has, tier2_cost_hours(depth, fb, W, T1, dur, wave, tier2, inv.theta_left[at], inv.theta_right[at], marginal), 0.0)
     rows = []
     total = 0.0
     for j, k in enumerate(idx):

@@ -17,7 +17,7 @@ from pathlib import Path
 import yaml
 
 from ..runfolder import write_text_atomic
-from .tier2 import safe_name
+from .tier2 import is_suite, safe_name
 
 FOLDER = "configs"
 
@@ -62,8 +62,10 @@ def write_configs(inv, queue_rows, settings, records: dict, folder: Path, tier2:
         rec = records.get(r["id"])
         if rec is not None:
             block = {k_: v for k_, v in rec.items() if v is not None}
-            text += "# Tier 2 in the screen ran under this record; for assess --tier 2, replace ground_motion above with:\n"
-            text += "".join(f"# {line}\n" for line in yaml.safe_dump({"ground_motion": {"record": block}}, sort_keys=False).splitlines())
+            what = "record suite" if is_suite(rec) else "record"
+            text += f"# Tier 2 in the screen ran under this {what}; for assess --tier 2, replace ground_motion above with:\n"
+            gm = block if is_suite(rec) else {"record": block}
+            text += "".join(f"# {line}\n" for line in yaml.safe_dump({"ground_motion": gm}, sort_keys=False).splitlines())
         p = folder / f"{safe_name(str(r['id']))}.yaml"
         write_text_atomic(p, text)
         out.append(p)

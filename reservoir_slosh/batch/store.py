@@ -27,9 +27,9 @@ from .screen import RESULT_COLUMNS
 #: the Tier 2 part of a pond's row (tier = 2)
 TIER2_COLUMNS = ("tier2_verdict", "tier2_utilisation", "runup_max_m", "overflow_m3_per_m", "overflow_m3", "tier2_wall_time_s",
                  "tier2_estimate_s", "tier_discrepancy", "runup_uncertainty_m", "tier2_verdict_stable", "tier2_resolutions", "swe_runup_m",
-                 "swe_verdict", "tier2_model")  # fmt: skip
+                 "swe_verdict", "tier2_model", "tier2_suite")  # fmt: skip
 TEXT_COLUMNS = {"id", "name", "verdict", "spectrum", "tier2", "warnings", "tier2_verdict", "tier_discrepancy", "tier2_verdict_stable", "tier2_resolutions",
-                "swe_verdict", "tier2_model"}  # fmt: skip
+                "swe_verdict", "tier2_model", "tier2_suite"}  # fmt: skip
 INT_COLUMNS = {"tier"}
 ALL_COLUMNS = RESULT_COLUMNS + TIER2_COLUMNS
 #: every column of a stored row, in one order for both tables

@@ -13,6 +13,9 @@ overflow is above zero (under a mean rule: whenever any record overflowed, the s
 A suite killed midway continues with ``--resume``: a record whose folder holds a complete run of
 the same inputs (its ``inputs.json`` key) is read from its ``summary.json``, not run again; an
 interrupted one continues from its checkpoint; the others run.
+
+:func:`into_folder` is the whole of it into a suite's folder (behind ``assess --tier 2`` of a
+suite); :func:`screen_task` is a screen's pond, under a suite (``screen --records``) or one record.
 """
 
 from __future__ import annotations
@@ -27,11 +30,12 @@ from .. import config
 from ..config.keys import read_key
 from ..motion import suite as S
 from ..rom import response as resp
-from ..runfolder import read_marker
+from ..runfolder import MARKER, RunFolder, read_marker, write_text_atomic
 from .tier2 import Job, Outcome, execute, pond_task, safe_name
 
 #: the records' run folders, inside the suite's folder
 FOLDER = "records"
+KIND = "assess-suite"  # a suite's folder, used in place: records/ (a run folder each), result.json, summary.json, report.html
 
 
 @dataclass(frozen=True)
@@ -147,8 +151,10 @@ def stored(job: Job) -> Outcome | None:
 
 
 def run(cfg: dict, base: Path, out: Path, tier1_suite, estimate, workers: int | None = None, client=None, resume: bool = False,
-        progress=None, worker_init=None, task=pond_task) -> SuiteTier2Result:  # fmt: skip
-    """Every record's Tier 2 into ``out/records/`` and the suite's answer (module docstring)."""
+        progress=None, worker_init=None, task=pond_task, inline: bool = False) -> SuiteTier2Result:  # fmt: skip
+    """Every record's Tier 2 into ``out/records/`` and the suite's answer (module docstring); with
+    ``inline`` the records run one after another in this process (a screen's pond, already in a
+    worker of its own)."""
     t0 = time.perf_counter()
     js = jobs(cfg, Path(base), Path(out), estimate)
     label = {j.id: str(rec["file"]) for j, rec in zip(js, cfg["ground_motion"]["records"])}
@@ -164,7 +170,13 @@ def run(cfg: dict, base: Path, out: Path, tier1_suite, estimate, workers: int | 
     def on_outcome(job, outcome):
         done[job.id] = RecordRun(label[job.id], job.id, outcome)
 
-    execute(todo, task, on_outcome, client=client, workers=workers, progress=progress, worker_init=worker_init)
+    if inline:
+        for k, j in enumerate(todo):
+            on_outcome(j, task(j))  # the task never raises: a failure is its outcome
+            if progress:
+                progress(k + 1, len(todo))
+    else:
+        execute(todo, task, on_outcome, client=client, workers=workers, progress=progress, worker_init=worker_init)
     runs = tuple(done[j.id] for j in js)
     return combine(cfg, runs, tier1_suite, time.perf_counter() - t0, sum(j.estimate_s for j in todo))
 
@@ -190,3 +202,48 @@ def combine(cfg: dict, runs: tuple[RecordRun, ...], tier1_suite, wall_time_s: fl
     disp = {s: S.log_dispersion([o.runup_m_by_side[s] for o in ok]) for s in ("left", "right")}
     return SuiteTier2Result(name, rule, how, S.RULES[rule].source, runs, ru, vol, disp, fb, float(u), marginal, verdict, wall_time_s, estimate_s,
                             tier1_suite)  # fmt: skip
+
+
+def into_folder(cfg: dict, base, out, tier1_suite, estimate, *, force: bool = False, resume: bool = False, workers: int | None = None, client=None,
+                progress=None, worker_init=None, inline: bool = False, config_file=None) -> SuiteTier2Result:  # fmt: skip
+    """Tier 2 over the record suite of ``cfg`` (its records scaled as ``tier1_suite`` took them:
+    ``api.scaled_suite_config``) into the folder ``out``, used in place so that a killed suite
+    resumes record by record: :func:`run` (``workers`` at a time, on Dask with ``client``, or one
+    after another in this process with ``inline``; ``resume`` reads the complete records of the
+    same inputs), then the suite's ``summary.json`` and ``report.html``."""
+    from ..jsonio import dumps
+    from ..render.report import write_suite_report
+
+    out = Path(out)
+    folder = RunFolder(out, KIND, force=force, resume=resume)
+    folder.claim()
+    folder.record(FOLDER, "result.json", "summary.json", "report.html", "spectra.png", "config.resolved.json")
+    t2 = run(cfg, base, out, tier1_suite, estimate, workers=workers, client=client, resume=resume, progress=progress, worker_init=worker_init,
+             inline=inline)  # fmt: skip
+    write_text_atomic(out / "summary.json", dumps(t2))
+    write_suite_report(out, tier1_suite, cfg, config_file, tier2=t2)
+    folder.record(status="complete")
+    return t2
+
+
+def screen_task(job: Job) -> Outcome:
+    """A screen's pond (``batch.tier2.pond_task`` for one record). Under a record suite: Tier 1
+    over the suite, then :func:`into_folder` with the records one after another in this process
+    (the screen runs its ponds in parallel); the records of a previous suite run in the pond's
+    folder with the same inputs are read, not run again (each record keyed by its own inputs), so
+    a killed screen loses only the record in flight. Never raises: a failure is the outcome."""
+    if not job.cfg["ground_motion"].get("records"):
+        return pond_task(job)
+    from .. import api
+    from ..errors import ReservoirSloshError
+
+    t0 = time.perf_counter()
+    try:
+        s = api.assess_suite(job.cfg, Path(job.base))
+        m = read_marker(Path(job.out)) if (Path(job.out) / MARKER).is_file() else None
+        again = m is not None and m.get("kind") == KIND
+        t2 = into_folder(api.scaled_suite_config(job.cfg, s.scaling), Path(job.base), job.out, s, lambda k, rc: 0.0, force=True, resume=again,
+                         inline=True)  # fmt: skip
+        return Outcome.from_suite(job.id, t2, job.cfg["reservoir"].get("length"), time.perf_counter() - t0)
+    except (ReservoirSloshError, OSError, ValueError, ArithmeticError, MemoryError) as e:
+        return Outcome.failed(job, e, time.perf_counter() - t0)

@@ -67,7 +67,8 @@ class Outcome:
     overflow_m3_per_m_by_side: dict | None = None  # {"left", "right"}
     swe_runup_m: float | None = None  # the shallow-water model's peak run-up (beside SPH, or alone)
     swe_verdict: str | None = None
-    model: str | None = None  # the model of the verdict: sph | swe (tier2.model_choice)
+    model: str | None = None  # the model of the verdict: sph | swe (tier2.model_choice); a suite's: every record's, or "sph+swe"
+    suite: str | None = None  # a pond under a record suite: its rule, statistic and record count, e.g. "ec8: mean of 8"
 
     @staticmethod
     def from_summary(job_id: str, d: dict, wall_time_s: float | None = None) -> "Outcome":
@@ -90,6 +91,20 @@ class Outcome:
                        model=d.get("model") or "sph")  # fmt: skip
 
     @staticmethod
+    def from_suite(job_id: str, t2, length_m: float | None, wall_time_s: float | None = None) -> "Outcome":
+        """The outcome of a pond's Tier 2 over a record suite (``t2``: a
+        :class:`~.suite_tier2.SuiteTier2Result`): the rule's run-up per bank, its overflow, the
+        verdict by the rule; failed (with the first record's error) when a record failed."""
+        if t2.failed:
+            r = t2.failed[0]
+            return Outcome(job_id, "failed", error=f"{len(t2.failed)} of {len(t2.runs)} records failed; {r.label}: {r.outcome.error}",
+                           wall_time_s=wall_time_s)  # fmt: skip
+        vol = t2.overflow_m3_per_m
+        return Outcome(job_id, "complete", t2.verdict, t2.utilisation, max(t2.runup_m.values()), vol, None if length_m is None else vol * length_m,
+                       wall_time_s, t2.estimate_s or None, runup_m_by_side=dict(t2.runup_m), model="+".join(t2.models) or None,
+                       suite=f"{t2.rule}: {t2.statistic} of {len(t2.runs)}")  # fmt: skip
+
+    @staticmethod
     def failed(job: Job, error: BaseException, wall_time_s: float | None = None) -> "Outcome":
         msg = str(error).strip().splitlines()[0] if str(error).strip() else type(error).__name__
         return Outcome(job.id, "failed", error=f"{type(error).__name__}: {msg}", wall_time_s=wall_time_s)
@@ -98,7 +113,7 @@ class Outcome:
 def pond_task(job: Job) -> Outcome:
     """One pond of a screen: ``assess --tier 2`` of its config into its run folder, the same
     workflow (``workflow.pond``: an interrupted run of the same inputs continues, a stale one is
-    replaced), on one thread. Never raises: a failure is the outcome, with its cause. Runs in a
+    replaced), on one thread (a pond under a record suite: ``suite_tier2.screen_task``). Never raises: a failure is the outcome, with its cause. Runs in a
     worker process (a local pool or Dask), which imports neither typer nor rich."""
     import time
 
@@ -153,9 +168,48 @@ def record_block(record: str | None, record_config: str | Path | None) -> dict |
     return out
 
 
+#: the fields of a suite file (``screen --records SUITE.yaml``): a config's ground_motion suite fields
+SUITE_FIELDS = ("records", "suite_rule", "scale")
+
+
+def suite_block(path: str | Path, what: str = "--records") -> dict:
+    """A record suite from a YAML file (``path``): the suite fields of a config's ``ground_motion``
+    block (``records``: a list of record blocks, their files relative to the suite file;
+    ``suite_rule``; ``scale``), at its top level or under ``ground_motion``. Validated as a config's
+    suite is (each record, the count its rule needs, every file present); returns the block with
+    the files made absolute. ``what``: the option or column named in errors."""
+    from ..config.checks import suite_count_errors
+    from ..config.schema import SCHEMA
+
+    data, p = config.read_yaml(path, what)
+    if isinstance(data, dict) and isinstance(data.get("ground_motion"), dict):
+        data = data["ground_motion"]
+    if not isinstance(data, dict) or not isinstance(data.get("records"), list):
+        raise InputError(what, str(path), "a YAML suite: a mapping with 'records' (a list of record blocks), and optionally 'suite_rule' and 'scale'")
+    errors: list = []
+    out = config.validate_block(dict(data), {k: SCHEMA["ground_motion"].sub[k] for k in SUITE_FIELDS}, "ground_motion", errors)
+    if errors:
+        raise InputErrors(errors)
+    for i, rec in enumerate(out["records"]):
+        f = (p.parent / str(rec["file"])).resolve()
+        if not f.is_file():
+            raise InputError(f"{what} {Path(path).name}: records[{i}].file", str(rec["file"]), "an existing record file (relative to the suite file)")
+        rec["file"] = str(f)
+    errs = suite_count_errors(len(out["records"]), out.get("suite_rule") or "ec8")
+    if errs:
+        raise InputErrors(errs)
+    return out
+
+
+def is_suite(motion: dict | None) -> bool:
+    """Is a pond's Tier 2 ground motion (a record block, or a suite block) a record suite?"""
+    return isinstance(motion, dict) and isinstance(motion.get("records"), list)
+
+
 def pond_config(inv, k: int, record: dict, settings, tier2: dict | None = None) -> dict:
     """The validated assessment config of pond ``k`` of ``inv`` (the inventory's geometry, the
-    record, the screen's Tier 1 settings and one thread: ``tier2.threads = 1``)."""
+    record, or a record suite (:func:`suite_block`), the screen's Tier 1 settings and one thread:
+    ``tier2.threads = 1``)."""
     fb = float(inv.freeboard[k])
     raw = {
         "name": str(inv.name[k] or inv.id[k]),
@@ -163,7 +217,7 @@ def pond_config(inv, k: int, record: dict, settings, tier2: dict | None = None) 
             "bottom_width": float(inv.bottom_width[k]), "depth": float(inv.depth[k]), "slope": float(inv.theta_left[k]),
             "slope_right": float(inv.theta_right[k]), "freeboard": fb, "azimuth_deg": float(inv.azimuth_deg[k]),
         },
-        "ground_motion": {"record": dict(record)},
+        "ground_motion": {k_: v for k_, v in record.items() if v is not None} if is_suite(record) else {"record": dict(record)},
         "analysis": {"damping": settings.damping, "marginal_utilisation": settings.marginal, "g": settings.g},
         "tier2": {"threads": 1, **(tier2 or {})},
     }  # fmt: skip

@@ -10,6 +10,7 @@ from pathlib import Path
 from .. import config
 from ..errors import InputError, InputErrors
 from . import tier2 as T2
+from .suite_tier2 import screen_task
 from .inventory import Inventory, RowError
 from .options import ScreenOptions
 from .screen import Settings
@@ -17,21 +18,27 @@ from .store import Store
 
 
 #: the Tier 2 columns of results.csv, and the verdict that counts
-CSV_TIER2 = ("tier2_verdict", "tier2_model", "runup_max_m", "runup_uncertainty_m", "tier2_verdict_stable", "tier2_resolutions", "overflow_m3_per_m", "overflow_m3",
+CSV_TIER2 = ("tier2_verdict", "tier2_model", "tier2_suite", "runup_max_m", "runup_uncertainty_m", "tier2_verdict_stable", "tier2_resolutions", "overflow_m3_per_m", "overflow_m3",
              "tier2_wall_time_s", "tier_discrepancy", "swe_runup_m", "swe_verdict")  # fmt: skip
 
 
 def record_blocks(inv: Inventory, site: dict | None, settings: Settings):
-    """Each pond's record block (the row's ``record`` column, read with the site block's options,
-    else the site record), each record's processed duration [s], and the ponds whose record cannot
-    be read (``{id: reason}``): a bad record fails that pond's Tier 2 only."""
+    """Each pond's Tier 2 ground motion: a record block (the row's ``record`` column, read with the
+    site block's options, else the site record), or a record suite (the site suite of ``screen
+    --records``, or a row whose ``record`` column names a suite's YAML file, ``batch.tier2.suite_block``);
+    each one's processed duration [s] (a suite: a tuple, one per record); and the ponds whose
+    ground motion cannot be read (``{id: reason}``): a bad record fails that pond's Tier 2 only."""
     from .. import api
 
     blocks, durations, bad = {}, {}, {}
     cache: dict = {}
     for k, pid in enumerate(inv.id):
         if inv.record[k]:
-            blk = dict(site or {}, file=str((Path(settings.base) / inv.record[k]).resolve()))
+            path = (Path(settings.base) / inv.record[k]).resolve()
+            if path.suffix.lower() in (".yaml", ".yml"):  # the row names a suite
+                blk = {"suite_file": str(path)}
+            else:
+                blk = dict(site if site is not None and not T2.is_suite(site) else {}, file=str(path))
         elif site is not None:
             blk = site
         else:
@@ -39,11 +46,19 @@ def record_blocks(inv: Inventory, site: dict | None, settings: Settings):
         key = json.dumps(blk, sort_keys=True, default=str)
         if key not in cache:
             try:
-                errs: list = []
-                v = config.validate_block(blk, config.RECORD, "record", errs)
-                if errs:
-                    raise InputErrors(errs)
-                cache[key] = (v, api.load_record(v, Path(settings.base), float(inv.azimuth_deg[k])).duration, None)
+                if "suite_file" in blk:
+                    v = T2.suite_block(blk["suite_file"], f"record (row {int(inv.row[k])})")
+                elif T2.is_suite(blk):
+                    v = blk  # the site suite, validated when it was read
+                else:
+                    errs: list = []
+                    v = config.validate_block(blk, config.RECORD, "record", errs)
+                    if errs:
+                        raise InputErrors(errs)
+                az = float(inv.azimuth_deg[k])
+                base = Path(settings.base)
+                dur = tuple(api.load_record(r, base, az).duration for r in v["records"]) if T2.is_suite(v) else api.load_record(v, base, az).duration
+                cache[key] = (v, dur, None)
             except (InputError, InputErrors) as e:
                 cache[key] = (None, None, str(e).splitlines()[0])
         v, dur, why = cache[key]
@@ -80,7 +95,7 @@ def tier2_stage(inv, queue, records, record_errors, settings, o, out, store, cli
             stage.errors.append(RowError(int(inv.row[pos[pid]]), "record", inv.record[pos[pid]] or (o.record or ""), why))
     if o.tier2 == "never":
         return stage
-    task = task or T2.pond_task
+    task = task or screen_task
     runnable = [r for r in queue["rows"] if r["id"] not in record_errors]
 
     def estimate(k, cfg):
@@ -108,7 +123,7 @@ def tier2_stage(inv, queue, records, record_errors, settings, o, out, store, cli
                   "tier2_estimate_s": outcome.estimate_s or job.estimate_s, "tier_discrepancy": outcome.tier_discrepancy,
                   "runup_uncertainty_m": outcome.runup_uncertainty_m, "tier2_verdict_stable": outcome.verdict_stable,
                   "tier2_resolutions": outcome.resolutions, "swe_runup_m": outcome.swe_runup_m, "swe_verdict": outcome.swe_verdict,
-                  "tier2_model": outcome.model}  # fmt: skip
+                  "tier2_model": outcome.model, "tier2_suite": outcome.suite}  # fmt: skip
         store.write_tier2(job.id, str(inv.name[pos[job.id]]), job.row, job.config_hash, values, outcome.status, outcome.error or "")
         rows[job.id]["status"] = outcome.status if outcome.status == "complete" else f"failed: {outcome.error}"
         stage.runs += 1

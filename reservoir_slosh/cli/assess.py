@@ -171,10 +171,8 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet, workers=N
     from .. import api
     from ..batch import suite_tier2 as ST
     from ..batch.execution import dask_client
-    from ..jsonio import dumps
     from ..limits import CostEstimate, Limits, enforce
-    from ..render.report import write_suite_report
-    from ..runfolder import RunFolder, write_text_atomic
+    from ..runfolder import RunFolder
     from ..swe.cost import cost_s
     from ..tier2.plan import make_plan
     from .workers import one_thread
@@ -202,26 +200,22 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet, workers=N
         what = f"(SPH for {len(plans)}, the shallow-water model for {n_swe})" if model == "auto" else "of SPH"
     width = min(len(seconds), workers or os.cpu_count() or 1)
     err = console(stderr=True)
-    folder = RunFolder(out, "assess-suite", force=force, resume=resume)
+    RunFolder(out, ST.KIND, force=force, resume=resume)  # checked before connecting: a folder refused, nothing started
     client, owned = dask_client(scheduler, workers) if scheduler is not None else (None, False)  # an unreachable scheduler: refused, nothing written
     where = f"on the Dask scheduler {scheduler}" if client is not None else f"{width} at a time"
     if not quiet:
         err.print(f"Tier 2 over {len(seconds)} records: estimated {sum(seconds):.0f} s {what} in all ({max(seconds):.0f} s "
                   f"the longest), {where}", markup=False)  # fmt: skip
     try:
-        folder.claim()
-        folder.record(ST.FOLDER, "result.json", "summary.json", "report.html", "spectra.png", "config.resolved.json")
-        t2 = ST.run(cfg, base, out, s, lambda k, rc: seconds[k], workers=width, client=client, resume=resume, worker_init=one_thread,
-                    progress=None if quiet else (lambda k, n: err.print(f"  {k} of {n} records done")))  # fmt: skip
+        t2 = ST.into_folder(cfg, base, out, s, lambda k, rc: seconds[k], force=force, resume=resume, workers=width, client=client,
+                            worker_init=one_thread, progress=None if quiet else (lambda k, n: err.print(f"  {k} of {n} records done")),
+                            config_file=config_file)  # fmt: skip
     except KeyboardInterrupt:
         err.print(f"interrupted: the complete records are kept in {out}/{ST.FOLDER}; continue with the same command and --resume")
         raise typer.Exit(EXIT_INTERRUPTED) from None
     finally:
         if owned:
             client.close()
-    write_text_atomic(out / "summary.json", dumps(t2))
-    write_suite_report(out, s, cfg, config_file, tier2=t2)
-    folder.record(status="complete")
     return t2
 
 

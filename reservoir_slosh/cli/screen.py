@@ -18,6 +18,8 @@ def screen(
     tier2: str = typer.Option("auto", "--tier2", help="auto | never | all: which ponds get Tier 2 (auto: those Tier 1 escalates)."),
     record: Optional[Path] = typer.Option(None, "--record", help="Tier 2: the site accelerogram for every pond (else the inventory's record column)."),
     record_config: Optional[Path] = typer.Option(None, "--record-config", help="Tier 2: YAML of record fields (format, units, window_s, scale_to_pga_g, ...)."),
+    records: Optional[Path] = typer.Option(None, "--records", help="Tier 2: a YAML record suite (records, suite_rule, scale) that every escalated pond runs, "
+                                           "combined by its rule (docs/screening.md)."),
     tier2_config: Optional[Path] = typer.Option(None, "--tier2-config", help="Tier 2: YAML of tier2 fields for every pond (e.g. particles_per_depth)."),
     tier2_model: Optional[str] = typer.Option(None, "--tier2-model", help="Tier 2: auto (default: the shallow-water model where its validity rule "
                                               "holds and its verdict is clear, SPH otherwise), sph, swe or both (docs/swe.md)."),
@@ -64,6 +66,7 @@ def screen(
     delay = float(os.environ.get("RESERVOIR_SLOSH_TEST_CHUNK_DELAY", "0") or 0)  # a testing aid (the kill tests)
     opts = ScreenOptions(spectrum=spectrum, tier2=tier2, tier2_threshold=tier2_threshold, tier2_max=tier2_max, tier2_budget_hours=tier2_budget_hours,
                          record=None if record is None else str(record), record_config=None if record_config is None else str(record_config),
+                         records=None if records is None else str(records),
                          tier2_config=t2cfg, tier2_model=tier2_model, workers=workers, chunk_size=chunk_size, damping=damping, worst_n=worst, encoding=encoding,
                          chunk_delay_s=delay, excel=excel, write_configs=write_configs)  # fmt: skip
     err = console(stderr=True)
