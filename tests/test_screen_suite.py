@@ -143,4 +143,5 @@ def test_a_record_column_naming_a_suite_file_runs_that_suite_and_its_estimate_co
         with open(folder / "tier2_queue.csv", newline="", encoding="utf-8") as f:
             return {x["id"]: float(x["est_cost_h"]) for x in csv.DictReader(f)}
 
-    assert est(tmp_path / "col")["S01"] == pytest.approx(3 * est(tmp_path / "one")["S01"], rel=1e-9)
+    # tier2_queue.csv keeps 3 significant digits: equal within their rounding (0.5 units of the 3rd digit, twice)
+    assert est(tmp_path / "col")["S01"] == pytest.approx(3 * est(tmp_path / "one")["S01"], rel=6e-3)

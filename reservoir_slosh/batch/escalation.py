@@ -18,6 +18,11 @@ from ..tier2.plan import TAIL_PERIODS, cost_estimate_s
 TIER2_QUEUED = "queued"
 
 
+#: the run folder of one Tier 2 run beside its model's own time [s]: its Tier 1, figures and report
+#: (docs/screening.md, "Escalation policy", has the measurement); negligible beside SPH, most of a
+#: shallow-water run's time
+RUN_FOLDER_S = 1.5
+
 #: a pond with a nonlinearity flag is a Tier 2 candidate from this utilisation on
 NONLINEAR_CANDIDATE_UTILISATION = 0.5
 
@@ -85,7 +90,8 @@ def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | N
     for j in range(max((len(d) for d in durs), default=0)):
         has = np.array([j < len(d) for d in durs])
         dur = np.array([d[j] if j < len(d) else 60.0 for d in durs], float)
-        cost += np.where(has, tier2_cost_hours(depth, fb, W, T1, dur, wave, tier2, inv.theta_left[at], inv.theta_right[at], marginal), 0.0)
+        run = tier2_cost_hours(depth, fb, W, T1, dur, wave, tier2, inv.theta_left[at], inv.theta_right[at], marginal) + RUN_FOLDER_S / 3600.0
+        cost += np.where(has, run, 0.0)
     rows = []
     total = 0.0
     for j, k in enumerate(idx):
