@@ -145,3 +145,20 @@ def test_a_record_column_naming_a_suite_file_runs_that_suite_and_its_estimate_co
 
     # tier2_queue.csv keeps 3 significant digits: equal within their rounding (0.5 units of the 3rd digit, twice)
     assert est(tmp_path / "col")["S01"] == pytest.approx(3 * est(tmp_path / "one")["S01"], rel=6e-3)
+
+
+@pytest.mark.xdist_group("screen_suite")
+def test_a_suite_pond_on_dask_gives_the_local_pools_row_and_folders(screened, tmp_path):
+    """The worst pond's suite as a Dask task (``--scheduler local``): the task carries every record
+    file of the suite, the worker returns the pond's folder with its records' run folders, and the
+    row and the record folders' names equal the local pool's."""
+    pytest.importorskip("distributed")
+    d, common, _ = screened
+    r = runner.invoke(app, [*common, "--out", str(tmp_path / "dask"), "--scheduler", "local", "--tier2-max", "1"])
+    assert r.exit_code == 0, r.output
+    a, b = _rows(d / "out" / "results.csv"), _rows(tmp_path / "dask" / "results.csv")
+    pid = next(k for k, x in b.items() if x["tier2_verdict"])
+    for c in ("tier2_verdict", "tier2_suite", "tier2_model", "runup_max_m", "overflow_m3_per_m"):
+        assert a[pid][c] == b[pid][c], (c, a[pid][c], b[pid][c])
+    names = sorted(p.name for p in (tmp_path / "dask" / "tier2" / pid / "records").iterdir())
+    assert names == sorted(p.name for p in (d / "out" / "tier2" / pid / "records").iterdir()) and len(names) == 3

@@ -401,7 +401,8 @@ class PortableTask:
             inputs.mkdir()
             cfg = copy.deepcopy(job.cfg)
             for k, (path, name, data) in enumerate(job.files):
-                f = inputs / f"{k:02d}-{name}"
+                f = inputs / f"{k:02d}" / name  # a folder each: two files of one name stay apart, and each keeps its name (reports, run folders)
+                f.parent.mkdir()
                 f.write_bytes(data)
                 set_field(cfg, path, str(f))
             run = tmp / "run"
