@@ -145,7 +145,15 @@ def test_a_suite_under_the_shallow_water_model_runs_it_for_every_record_and_says
         assert not (out / x["folder"] / "probes.csv").exists()  # no SPH run
     for side in ("left", "right"):
         assert s["runup_max_m"][side] == max(x["runup_max_m"][side] for x in s["records"])
-    assert "one run per record: the shallow-water model" in (out / "report.html").read_text(encoding="utf-8")
+    html = (out / "report.html").read_text(encoding="utf-8")
+    assert "one run per record: the shallow-water model" in html
+    # the tier discrepancy, each record's (its own run against its linear history) and the suite's (each tier combined by the rule)
+    assert all(x["tier_discrepancy"] and "SW/linear" in x["tier_discrepancy"] for x in s["records"])
+    td = s["tier_discrepancy"]
+    for side in ("left", "right"):
+        assert td["runup_over_tier1_height"][side] == pytest.approx(s["runup_max_m"][side] / s["tier1"]["wave_height_m"][side], rel=1e-12)
+    assert td["governs"] == ("tier2" if s["utilisation"] > s["tier1"]["utilisation"] else "tier1")
+    assert "Tier discrepancy of the suite" in html and f"tier discrepancy of the suite: {td['short']}" in " ".join(output.split())
 
 
 @pytest.mark.xdist_group("swe_suite")

@@ -92,6 +92,21 @@ class SuiteTier2Result:
             return names.get(next(iter(m), "sph"), "SPH")
         return ", ".join(f"{names.get(k, k)} for {n}" for k, n in m.items())
 
+    @property
+    def tier_discrepancy(self) -> dict | None:
+        """The suite's Tier 2 against its Tier 1, each combined by the rule: per bank the Tier 2
+        run-up over the Tier 1 height, and which tier's utilisation governs (the larger); ``None``
+        without a Tier 1 suite or with a failed record."""
+        t1 = self.tier1
+        if t1 is None or self.failed:
+            return None
+        h1 = {"left": t1.height_left_m, "right": t1.height_right_m}
+        ratio = {s: (self.runup_m[s] / h1[s] if h1[s] > 0 else None) for s in ("left", "right")}
+        governs = "tier2" if self.utilisation > t1.check.utilisation else "tier1"
+        text = " / ".join("-" if v is None else f"{v:.2f}" for v in ratio.values())
+        return {"runup_over_tier1_height": ratio, "governs": governs, "tier1_utilisation": t1.check.utilisation,
+                "short": f"{governs} governs; Tier 2 / Tier 1 {text} (left / right)"}  # fmt: skip
+
     def to_json(self) -> dict:
         t1 = self.tier1
         return {
@@ -99,9 +114,9 @@ class SuiteTier2Result:
             "rule_source": self.source, "runup_max_m": dict(self.runup_m), "runup_dispersion_ln": dict(self.dispersion),
             "overflow_volume_m3_per_m": self.overflow_m3_per_m, "freeboard_m": dict(self.freeboard_m), "utilisation": self.utilisation,
             "marginal_utilisation": self.marginal_utilisation, "wall_time_s": self.wall_time_s, "estimate_s": self.estimate_s,
-            "models": self.models,
+            "models": self.models, "tier_discrepancy": self.tier_discrepancy,
             "records": [{"record": r.label, "folder": r.folder, "ran_now": r.ran, "status": r.outcome.status, "verdict": r.outcome.verdict,
-                         "model": r.outcome.model,
+                         "model": r.outcome.model, "tier_discrepancy": r.outcome.tier_discrepancy,
                          "runup_max_m": r.outcome.runup_m_by_side, "utilisation": r.outcome.utilisation,
                          "overflow_volume_m3_per_m": r.outcome.overflow_m3_per_m, "runup_uncertainty_m": r.outcome.runup_uncertainty_m,
                          "wall_time_s": r.outcome.wall_time_s, "error": r.outcome.error} for r in self.runs],

@@ -100,9 +100,10 @@ class Outcome:
             return Outcome(job_id, "failed", error=f"{len(t2.failed)} of {len(t2.runs)} records failed; {r.label}: {r.outcome.error}",
                            wall_time_s=wall_time_s)  # fmt: skip
         vol = t2.overflow_m3_per_m
+        td = t2.tier_discrepancy or {}
         return Outcome(job_id, "complete", t2.verdict, t2.utilisation, max(t2.runup_m.values()), vol, None if length_m is None else vol * length_m,
-                       wall_time_s, t2.estimate_s or None, runup_m_by_side=dict(t2.runup_m), model="+".join(t2.models) or None,
-                       suite=f"{t2.rule}: {t2.statistic} of {len(t2.runs)}")  # fmt: skip
+                       wall_time_s, t2.estimate_s or None, td.get("short"), td.get("governs"), runup_m_by_side=dict(t2.runup_m),
+                       model="+".join(t2.models) or None, suite=f"{t2.rule}: {t2.statistic} of {len(t2.runs)}")  # fmt: skip
 
     @staticmethod
     def failed(job: Job, error: BaseException, wall_time_s: float | None = None) -> "Outcome":

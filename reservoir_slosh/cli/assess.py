@@ -148,6 +148,8 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
             con.print(f"Tier 2 over the suite ({t2.statistic} of {len(t2.runs)}, {t2.models_text}): run-up {t2.runup_m['left']:.3f} / {t2.runup_m['right']:.3f} m, "
                       f"overflow {t2.overflow_m3_per_m:.4g} m3 per m; {ran} run now, {len(t2.runs) - ran} already complete; "
                       f"{t2.wall_time_s:.0f} s against an estimate of {t2.estimate_s:.0f} s")  # fmt: skip
+            if t2.tier_discrepancy:
+                con.print(f"tier discrepancy of the suite: {t2.tier_discrepancy['short']}")
             for r in t2.failed:
                 con.print(f"failed: {r.label}: {r.outcome.error}", style="red")
             con.print(f"Tier 2 verdict: {t2.verdict} (run-up utilisation {t2.utilisation:.2f})", style=f"bold {c2}")

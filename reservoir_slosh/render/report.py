@@ -112,18 +112,28 @@ def _suite_tier2_html(t) -> str:
         if o.status == "complete":
             rows.append((Path(r.label).name, f"{o.runup_m_by_side['left']:.3f}", f"{o.runup_m_by_side['right']:.3f}",
                          "" if o.runup_uncertainty_m is None else f"{o.runup_uncertainty_m:.3f}", f"{o.utilisation:.2f}",
-                         f"{o.overflow_m3_per_m:.4g}", o.verdict, f"{o.wall_time_s or 0:.0f}" if r.ran else "(complete before)", r.folder))  # fmt: skip
+                         f"{o.overflow_m3_per_m:.4g}", o.verdict, o.tier_discrepancy or "", f"{o.wall_time_s or 0:.0f}" if r.ran else "(complete before)",
+                         r.folder))  # fmt: skip
         else:
-            rows.append((Path(r.label).name, "", "", "", "", "", f"failed: {o.error}", "", r.folder))
+            rows.append((Path(r.label).name, "", "", "", "", "", f"failed: {o.error}", "", "", r.folder))
+    td = t.tier_discrepancy
     rows.append((f"suite: {t.statistic} of {len(t.runs)}", f"{t.runup_m['left']:.3f}", f"{t.runup_m['right']:.3f}", "", f"{t.utilisation:.2f}",
-                 f"{t.overflow_m3_per_m:.4g}", t.verdict, f"{t.wall_time_s:.0f}", ""))  # fmt: skip
-    tab = _table(rows, ["record", "run-up left [m]", "run-up right [m]", "+- [m]", "utilisation", "overflow [m3/m]", "verdict", "wall time [s]",
-                        "run folder (its report.html)"])  # fmt: skip
+                 f"{t.overflow_m3_per_m:.4g}", t.verdict, td["short"] if td else "", f"{t.wall_time_s:.0f}", ""))  # fmt: skip
+    tab = _table(rows, ["record", "run-up left [m]", "run-up right [m]", "+- [m]", "utilisation", "overflow [m3/m]", "verdict", "tier discrepancy",
+                        "wall time [s]", "run folder (its report.html)"])  # fmt: skip
+    if td:
+        gov = ("Tier 2 governs: its combined run-up utilisation is above Tier 1's" if td["governs"] == "tier2"
+               else "Tier 1 governs: its combined utilisation is at or above Tier 2's")  # fmt: skip
+        disc = (f"<p>Tier discrepancy of the suite (each tier combined by the rule): {e(gov)} ({t.utilisation:.2f} against "
+                f"{td['tier1_utilisation']:.2f}); the Tier 2 run-up over the Tier 1 height is {e(td['short'].split('Tier 2 / Tier 1 ')[1])}. "
+                "Each record's discrepancy (its own Tier 2 against its own linear history) is in its row and its report.</p>")  # fmt: skip
+    else:
+        disc = ""
     return f"""<h2>Tier 2 over the suite (one run per record: {e(t.models_text)})</h2>
 <p class="verdict" style="color:{colour}">{e(t.verdict)} &mdash; run-up utilisation {t.utilisation:.2f} ({e(t.statistic)} of {len(t.runs)} records
 by rule {e(t.rule)}: {e(t.source)})</p><p>The records' run-ups combine per bank by the rule, their overflow volumes the same way; any
 overflow makes the suite EXCEEDS. Log dispersion of the run-ups {t.dispersion['left']:.2f} (left), {t.dispersion['right']:.2f} (right).
-Each record's run folder holds its own report (credibility box, numerical uncertainty, discrepancy).</p>{tab}"""
+Each record's run folder holds its own report (credibility box, numerical uncertainty, discrepancy).</p>{tab}{disc}"""
 
 
 def _img(path: Path) -> str:
