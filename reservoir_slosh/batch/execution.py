@@ -28,7 +28,8 @@ def dask_client(scheduler, workers: int | None = None):
     from distributed import Client, LocalCluster  # lazy: only a Dask run needs it
 
     if scheduler == "local":
-        cluster = LocalCluster(n_workers=max(1, workers or os.cpu_count() or 1), threads_per_worker=1, processes=True, dashboard_address=None,
+        # dashboard_address ":0": its HTTP server on a free port (None still binds 8787, and a second cluster on the machine warns)
+        cluster = LocalCluster(n_workers=max(1, workers or os.cpu_count() or 1), threads_per_worker=1, processes=True, dashboard_address=":0",
                                env={"NUMBA_NUM_THREADS": "1", "OMP_NUM_THREADS": "1"})  # one thread per worker  # fmt: skip
         client = Client(cluster)
         client.close = _closing(client, cluster)
