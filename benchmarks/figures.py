@@ -3,7 +3,8 @@ and record; under the shallow-water model they are most of a run's time).
 
     python benchmarks/figures.py [--config configs/tameike_sct1985.yaml] [--repeat 3] [--json]
 
-Assesses the config at Tier 1 once, then draws each of its Tier 1 figures ``--repeat`` times into
+Assesses the config at Tier 1 once, then draws each of its Tier 1 figures (those of
+``render.report.write_tier1``, written into every run folder) ``--repeat`` times into
 a temporary folder and prints the median seconds per figure and their sum, with ``/proc/loadavg``.
 """
 
@@ -34,8 +35,11 @@ def main() -> None:
 
     cfg, base = config.load(a.config)
     r = api.assess(cfg, base)
-    figures = {"spectrum.png": plots.plot_assessment_spectrum, "section.png": plots.plot_section_wave, "time_history.png": plots.plot_time_history,
-               "modes.png": plots.plot_modes}  # fmt: skip
+    az = float(cfg["reservoir"].get("azimuth_deg") or 0.0)
+    figures = {"dimensions.png": lambda r, p: plots.plot_section_dimensions(r.section, az, p), "spectrum.png": plots.plot_assessment_spectrum,
+               "section.png": plots.plot_section_wave}  # the Tier 1 figures of render.report.write_tier1  # fmt: skip
+    if r.time_history is not None:
+        figures["time_history.png"] = plots.plot_time_history
     load0 = loadavg()
     out = {}
     with tempfile.TemporaryDirectory() as d:
