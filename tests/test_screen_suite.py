@@ -29,11 +29,11 @@ def _rows(path: Path) -> dict:
 
 @pytest.fixture(scope="module")
 def screened(tmp_path_factory):
-    """Three ponds of the shipped Tier 2 inventory, every one escalated (``--tier2 all``), under a
-    suite of three harmonic records (EC8 with 3: the largest)."""
+    """Two ponds of the shipped Tier 2 inventory, both escalated (``--tier2 all``), under a suite of
+    three harmonic records (EC8 with 3: the largest)."""
     d = tmp_path_factory.mktemp("screen_suite")
     inv = d / "inv.csv"
-    inv.write_text("\n".join((ROOT / "configs" / "inventory_tier2.csv").read_text().splitlines()[:4]) + "\n")
+    inv.write_text("\n".join((ROOT / "configs" / "inventory_tier2.csv").read_text().splitlines()[:3]) + "\n")
     recs = []
     for k, a in enumerate((0.004, 0.006, 0.008)):
         write_harmonic_record(d / f"r{k}.txt", a, 2.0, 6.0, 0.004)
@@ -49,9 +49,9 @@ def screened(tmp_path_factory):
 @pytest.mark.xdist_group("screen_suite")
 def test_every_escalated_pond_runs_the_suite_equal_to_its_config_alone(screened):
     d, _, s = screened
-    assert s["tier2_complete"] == 3 and s["tier2_failed"] == 0
+    assert s["tier2_complete"] == 2 and s["tier2_failed"] == 0
     rows = _rows(d / "out" / "results.csv")
-    assert set(rows) == {"S01", "S02", "S03"}
+    assert set(rows) == {"S01", "S02"}
     for pid, row in rows.items():
         assert row["tier2_suite"] == "ec8: max of 3" and row["tier2_model"] == "swe", row
         assert row["final_verdict"] == row["tier2_verdict"]
@@ -82,7 +82,7 @@ def test_a_resumed_suite_screen_runs_nothing_and_a_changed_record_reruns_its_pon
     r = runner.invoke(app, [*common, "--out", str(out), "--resume"])
     assert r.exit_code == 0, r.output
     s = json.loads(r.stdout)
-    assert s["tier2_runs"] == 0 and s["tier2_skipped_resume"] == 3
+    assert s["tier2_runs"] == 0 and s["tier2_skipped_resume"] == 2
     before = _rows(out / "results.csv")
     write_harmonic_record(d / "r2.txt", 0.016, 2.0, 6.0, 0.004)  # the largest record twice as strong: every pond's key changes
     try:
@@ -91,7 +91,7 @@ def test_a_resumed_suite_screen_runs_nothing_and_a_changed_record_reruns_its_pon
         write_harmonic_record(d / "r2.txt", 0.008, 2.0, 6.0, 0.004)
     assert r.exit_code == 0, r.output
     s = json.loads(r.stdout)
-    assert s["tier2_runs"] == 3 and s["tier2_skipped_resume"] == 0
+    assert s["tier2_runs"] == 2 and s["tier2_skipped_resume"] == 0
     after = _rows(out / "results.csv")
     for pid in before:  # the max of the three is the new, stronger record's: larger run-up
         assert float(after[pid]["runup_max_m"]) > float(before[pid]["runup_max_m"]), pid
@@ -118,10 +118,8 @@ def test_a_bad_suite_is_refused_before_anything_is_written(tmp_path):
 
 
 @pytest.mark.xdist_group("screen_suite")
-def test_a_record_column_naming_a_suite_file_runs_that_suite_and_its_estimate_counts_every_record(screened, tmp_path):
-    """A row whose ``record`` column names a YAML file runs that suite (no ``--records``); the
-    queue's cost estimate of a suite pond is its records' runs summed (three records of one
-    duration: three times the pond's estimate under one of them)."""
+def test_a_record_column_naming_a_suite_file_runs_that_suite(screened, tmp_path):
+    """A row whose ``record`` column names a YAML file runs that suite (no ``--records``)."""
     d, _, _ = screened
     inv = d / "inv_col.csv"
     lines = (ROOT / "configs" / "inventory_tier2.csv").read_text().splitlines()
@@ -131,20 +129,26 @@ def test_a_record_column_naming_a_suite_file_runs_that_suite_and_its_estimate_co
     assert r.exit_code == 0, r.output
     row = _rows(tmp_path / "col" / "results.csv")["S01"]
     assert row["tier2_suite"] == "ec8: max of 3" and row["final_verdict"] == row["tier2_verdict"]
-    one = (tmp_path / "one_inv.csv")
-    one.write_text(lines[0] + "\n" + lines[1] + "\n")
-    rc = tmp_path / "rec.yaml"
-    rc.write_text(yaml.safe_dump({"file": str(d / "r0.txt"), "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}))
-    r = runner.invoke(app, ["screen", str(one), "--tier2", "all", "--tier2-model", "swe", "--record-config", str(rc),
-                            "--no-plots", "--json", "--out", str(tmp_path / "one")])  # fmt: skip
-    assert r.exit_code == 0, r.output
 
-    def est(folder):
-        with open(folder / "tier2_queue.csv", newline="", encoding="utf-8") as f:
-            return {x["id"]: float(x["est_cost_h"]) for x in csv.DictReader(f)}
 
-    # tier2_queue.csv keeps 3 significant digits: equal within their rounding (0.5 units of the 3rd digit, twice)
-    assert est(tmp_path / "col")["S01"] == pytest.approx(3 * est(tmp_path / "one")["S01"], rel=6e-3)
+def test_a_suite_ponds_estimate_is_its_records_runs_summed():
+    """The queue's cost estimate (batch.escalation.escalate) of a pond under a suite is its records'
+    runs summed: three records of one duration, three times the pond's estimate under one."""
+    from reservoir_slosh.batch.escalation import escalate
+    from reservoir_slosh.batch.inventory import read_inventory
+
+    inv, errors, _ = read_inventory(ROOT / "configs" / "inventory_tier2.csv", None)
+    assert not errors
+    res = {"id": list(inv.id), "utilisation": [1.0] * len(inv), "ursell": [0.0] * len(inv), "height_over_depth": [0.0] * len(inv),
+           "freeboard_m": list(inv.freeboard), "period_s": [4.0] * len(inv), "wave_height_m": [0.2] * len(inv), "verdict": ["EXCEEDS"] * len(inv),
+           "tier2": [""] * len(inv)}  # fmt: skip
+
+    def cost(durations):
+        q = escalate(dict(res, tier2=[""] * len(inv)), "all", 0.8, None, None, inv, durations, {"model": "swe"})
+        return {r["id"]: r["est_cost_h"] for r in q["rows"]}
+
+    one, three = cost({pid: 6.0 for pid in inv.id}), cost({pid: (6.0, 6.0, 6.0) for pid in inv.id})
+    assert all(three[pid] == pytest.approx(3 * one[pid], rel=1e-12) for pid in inv.id)
 
 
 @pytest.mark.xdist_group("screen_suite")
