@@ -192,6 +192,28 @@ def test_still_water_in_a_surveyed_bowl_stays_nearly_still(tmp_path):
 
 
 @pytest.mark.slow
+def test_a_free_oscillation_in_a_surveyed_bowl_keeps_its_frequency_and_amplitude():
+    """A free oscillation with moving shorelines over a curved, surveyed bed (issue 22;
+    validation/curved_bed.py): the 41-point bowl shaken at T_1 for 2 periods, then free for 3, at 8
+    per depth, each shoreline moving about 3 particle spacings (a/h 0.06). Measured (load 1.1): the
+    surface's first mode -0.48 % off the exact (FE) frequency with no measurable damping (amplitude
+    kept 1.000 over 3 periods), shorelines 3.5 / 3.3 dx, their last free crest 0.94 / 1.12 of the
+    first (the gauge's crest-to-crest scatter at a thin film), density variation 0.55 %; at 16 per
+    depth -0.13 %, 0.993, 0.95 / 1.00 (docs/tier2.md, "Curved beds"). Tolerances: the issue's 1 %
+    and 10 % for the oscillation; the shorelines beyond 2.5 dx (the regime under test) and their
+    crests within 15 % (measured 12 %); the density variation under 1 %."""
+    from reservoir_slosh.validation.curved_bed import oscillation
+
+    r = oscillation(8, 0.024)
+    assert abs(r["surface"]["omega_error_pct"]) < 1.0, r["surface"]
+    assert r["surface"]["amplitude_kept"] > 0.9, r["surface"]
+    for side in ("left", "right"):
+        b = r["banks"][side]
+        assert b["excursion_dx"] > 2.5 and abs(b["kept"] - 1) < 0.15, (side, b)
+    assert r["max_density_variation"] < 0.01
+
+
+@pytest.mark.slow
 @pytest.mark.xdist_group("auto_near")
 def test_an_interrupted_refinement_resumes_to_the_same_answer(near, monkeypatch):
     """The near-threshold tank of the test above, Ctrl-C during its refinement (the progress

@@ -1,0 +1,90 @@
+"""A free oscillation with moving shorelines over a curved, surveyed bed, through the whole Tier 2
+workflow (issue 22; ``benchmarks/curved_bed_oscillation.py`` sweeps the resolutions,
+``tests/test_gauge.py`` runs the coarsest).
+
+The bowl ``z = -h + h (x / b)^2`` (h = 0.4 m, b = 5 m: 10 m across at the still water, given as a
+41-point survey, as a surveyed pond is) is shaken at its exact first-mode period T_1 for
+``FORCED_PERIODS`` periods (table motion chosen so that Tier 1's linear shoreline peak is
+``shoreline_m``), then oscillates freely for ``FREE_PERIODS`` periods. Over the free part:
+
+* the oscillation: the surface's first-mode part (the stations 10 % in from each shore, their
+  antisymmetric half) fitted with a damped cosine (``sph.identify``): its frequency against the
+  exact first mode (linear potential theory, ``rom.modes``, the FE solver on the same survey) and
+  its amplitude kept over the free periods, ``exp(-2 pi n zeta)``;
+* the shorelines: each bank's sub-particle run-up (the gauge) crest in every free period, the
+  excursion of the first (horizontally, in particle spacings) and the last crest over the first;
+  the run-up's own fitted frequency (the shoreline is the wave's most nonlinear point).
+"""
+
+from __future__ import annotations
+
+import math
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+
+DEPTH_M, HALF_WIDTH_M, FREEBOARD_M = 0.4, 5.0, 0.176
+FORCED_PERIODS, FREE_PERIODS = 2, 3
+#: the bank's slope dz/dx at the still shoreline (x = b): 2 h / b
+SHORE_SLOPE = 2 * DEPTH_M / HALF_WIDTH_M
+
+
+def _bowl(folder: Path) -> dict:
+    x = np.linspace(-6.0, 6.0, 41)
+    np.savetxt(folder / "bowl.csv", np.column_stack([x, -DEPTH_M + DEPTH_M * (x / HALF_WIDTH_M) ** 2]), delimiter=",", header="x,z", comments="")
+    return {"profile": str(folder / "bowl.csv"), "water_level": 0.0, "freeboard": FREEBOARD_M}
+
+
+def _config(folder: Path, reservoir: dict, amplitude_m: float, T1: float, ppd: int):
+    import yaml
+
+    from .. import config as C
+    from ..motion.synthetic import write_harmonic_record
+
+    write_harmonic_record(folder / "r.txt", amplitude_m, T1, FORCED_PERIODS * T1, 0.002)
+    cfg = {"name": "bowl", "reservoir": reservoir, "analysis": {"modes": 3, "damping": 0.005},
+           "tier2": {"resolution": "fixed", "particles_per_depth": ppd, "tail_s": FREE_PERIODS * T1 + 0.5, "threads": 1},
+           "ground_motion": {"record": {"file": "r.txt", "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}}}  # fmt: skip
+    (folder / "cfg.yaml").write_text(yaml.safe_dump(cfg))
+    return C.load(folder / "cfg.yaml")
+
+
+def oscillation(ppd: int, shoreline_m: float, save: str | Path | None = None) -> dict:
+    """The bowl's forced-then-free oscillation at ``ppd`` particles per depth, with Tier 1's linear
+    shoreline peak ``shoreline_m`` [m] (module docstring); ``save``: a folder for the probe rows
+    (``bowl_<ppd>.npz``)."""
+    from .. import api
+    from ..rom.modes import natural_modes
+    from ..sph.identify import fit_damped
+    from ..tier2 import probes as PR
+
+    with tempfile.TemporaryDirectory() as d:
+        d = Path(d)
+        res = _bowl(d)
+        w1 = natural_modes(api.build_section(res), "exact", 1).modes[0].omega_rad_s
+        T1 = 2 * math.pi / w1
+        cfg, base = _config(d, res, 1e-3, T1, ppd)
+        lin = api.assess(cfg, base).time_history
+        amp = 1e-3 * shoreline_m / max(np.abs(lin.eta_left_m).max(), np.abs(lin.eta_right_m).max())  # linear in the table motion
+        cfg, base = _config(d, res, amp, T1, ppd)
+        t0 = time.perf_counter()
+        r = api.run_tier2(cfg, base, d / "run")
+        wall = time.perf_counter() - t0
+    t = r.rows[:, 0]
+    free = (t >= (FORCED_PERIODS + 0.25) * T1) & (t <= (FORCED_PERIODS + FREE_PERIODS) * T1)
+    e = r.rows[:, PR.ETA_FIRST : PR.ETA_FIRST + 3]
+    wn, zeta, a = fit_damped(t[free], 0.5 * (e[free, 0] - e[free, 2]), w1)
+    surface = {"omega_error_pct": 100 * (wn / w1 - 1), "damping_ratio": zeta, "amplitude_kept": math.exp(-2 * math.pi * FREE_PERIODS * zeta * wn / w1),
+               "amplitude_m": abs(a)}  # fmt: skip
+    banks = {}
+    for side in ("left", "right"):
+        y = r.rows[:, PR.col(f"runup_{side}_m")]
+        crests = [float(y[(t >= s) & (t < s + T1)].max()) for s in (FORCED_PERIODS + np.arange(FREE_PERIODS)) * T1]
+        banks[side] = {"crests_m": crests, "kept": crests[-1] / crests[0], "excursion_dx": crests[0] / SHORE_SLOPE / r.plan.spacing_m,
+                       "omega_error_pct": 100 * (fit_damped(t[free], y[free], w1)[0] / w1 - 1)}  # fmt: skip
+    if save is not None:
+        np.savez(Path(save) / f"bowl_{ppd}.npz", t=t, rows=r.rows, w1=w1, T1=T1)
+    return {"particles_per_depth": ppd, "spacing_m": r.plan.spacing_m, "wall_time_s": wall, "T1_s": T1, "table_amplitude_m": amp,
+            "max_density_variation": r.max_density_variation, "surface": surface, "banks": banks}  # fmt: skip
