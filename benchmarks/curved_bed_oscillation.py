@@ -3,6 +3,7 @@ bowl, through the whole Tier 2 workflow, at several resolutions (``validation/cu
 says what is measured).
 
     python benchmarks/curved_bed_oscillation.py [--ppd 8 16 24 32] [--shoreline-m 0.024] [--json]
+    python benchmarks/curved_bed_oscillation.py --wall-and-bank --ppd 8 16 --shoreline-m 0.015
 
 The default wave (Tier 1's linear shoreline peak 24 mm, a/h 0.06) moves each shoreline about 3
 particle spacings at 8 per depth, 6 at 16, 9 at 24 and 12 at 32. Prints one row per resolution
@@ -23,18 +24,19 @@ sys.path.insert(0, str(ROOT))
 
 
 def main() -> None:
-    from reservoir_slosh.validation.curved_bed import FREE_PERIODS, oscillation
+    from reservoir_slosh.validation.curved_bed import FREE_PERIODS, WALL_AND_BANK, oscillation
 
     ap = argparse.ArgumentParser()
     ap.add_argument("--ppd", type=int, nargs="+", default=[8, 16])
     ap.add_argument("--shoreline-m", type=float, default=0.024)
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--save", default=None, help="a folder for each run's probe rows (bowl_<ppd>.npz)")
+    ap.add_argument("--wall-and-bank", action="store_true", help="the asymmetric section (a vertical wall facing a 1:2 bank) instead of the bowl")
     a = ap.parse_args()
     rows = []
     for ppd in a.ppd:
         load0 = loadavg()
-        row = oscillation(ppd, a.shoreline_m, a.save)
+        row = oscillation(ppd, a.shoreline_m, a.save, WALL_AND_BANK if a.wall_and_bank else None)
         row["loadavg"] = [load0, loadavg()]
         rows.append(row)
         f, b = row["surface"], row["banks"]

@@ -214,6 +214,21 @@ def test_a_free_oscillation_in_a_surveyed_bowl_keeps_its_frequency_and_amplitude
 
 
 @pytest.mark.slow
+def test_an_asymmetric_section_oscillates_with_little_damping():
+    """Issue 22: a vertical wall facing a 1:2 bank (validation/curved_bed.py WALL_AND_BANK), forced at
+    T_1 for 2 periods then free for 3, 16 per depth, Tier 1's linear shoreline peak 15 mm (the bank's
+    shoreline moving 2 spacings). Measured (load 0.9): damping 0.194 % of critical (the issue asks
+    under 0.5 %; the symmetric 1:2 trapezoid of the same size 0.115 %; 0.27 / 0.24 % at a 5 mm
+    peak), the first-mode frequency +0.09 % off the exact one. Tolerances: damping 0.35 %
+    (1.8 x the measured), frequency 1 %."""
+    from reservoir_slosh.validation.curved_bed import WALL_AND_BANK, oscillation
+
+    r = oscillation(16, 0.015, reservoir=WALL_AND_BANK)
+    assert r["surface"]["damping_ratio"] < 0.0035 and abs(r["surface"]["omega_error_pct"]) < 1.0, r["surface"]
+    assert r["banks"]["right"]["excursion_dx"] > 1.5, r["banks"]
+
+
+@pytest.mark.slow
 @pytest.mark.xdist_group("auto_near")
 def test_an_interrupted_refinement_resumes_to_the_same_answer(near, monkeypatch):
     """The near-threshold tank of the test above, Ctrl-C during its refinement (the progress

@@ -26,9 +26,9 @@ from pathlib import Path
 import numpy as np
 
 DEPTH_M, HALF_WIDTH_M, FREEBOARD_M = 0.4, 5.0, 0.176
+#: an asymmetric section of issue 22: a vertical wall facing a 1:2 bank (1 m bottom, 0.25 m deep)
+WALL_AND_BANK = {"bottom_width": 1.0, "depth": 0.25, "slope": 0.0, "slope_right": "1:2", "freeboard": 0.15}
 FORCED_PERIODS, FREE_PERIODS = 2, 3
-#: the bank's slope dz/dx at the still shoreline (x = b): 2 h / b
-SHORE_SLOPE = 2 * DEPTH_M / HALF_WIDTH_M
 
 
 def _bowl(folder: Path) -> dict:
@@ -51,10 +51,23 @@ def _config(folder: Path, reservoir: dict, amplitude_m: float, T1: float, ppd: i
     return C.load(folder / "cfg.yaml")
 
 
-def oscillation(ppd: int, shoreline_m: float, save: str | Path | None = None) -> dict:
-    """The bowl's forced-then-free oscillation at ``ppd`` particles per depth, with Tier 1's linear
-    shoreline peak ``shoreline_m`` [m] (module docstring); ``save``: a folder for the probe rows
-    (``bowl_<ppd>.npz``)."""
+def _shore_slope(section, side: str) -> float:
+    """|dz/dx| of the bed where the still water meets it on ``side`` (``inf`` at a vertical wall)."""
+    bed = section.bed
+    x0 = section.x_left if side == "left" else section.x_right
+    for (xa, za), (xb, zb) in zip(bed[:-1], bed[1:]):
+        if min(za, zb) <= 0.0 <= max(za, zb) and min(xa, xb) - 1e-9 <= x0 <= max(xa, xb) + 1e-9:
+            return math.inf if abs(xb - xa) < 1e-12 else abs((zb - za) / (xb - xa))
+    return math.inf
+
+
+def oscillation(ppd: int, shoreline_m: float, save: str | Path | None = None, reservoir: dict | None = None) -> dict:
+    """The forced-then-free oscillation (module docstring) of the bowl, or of ``reservoir`` (a
+    config's reservoir block: a trapezoid with its own banks, say), at ``ppd`` particles per depth,
+    with Tier 1's linear shoreline peak ``shoreline_m`` [m]; ``save``: a folder for the probe rows
+    (``bowl_<ppd>.npz``). The surface's first-mode part is the stations' elevations projected on
+    the exact first mode's shape at the stations (for the bowl, half the difference of the outer
+    two)."""
     from .. import api
     from ..rom.modes import natural_modes
     from ..sph.identify import fit_damped
@@ -62,8 +75,10 @@ def oscillation(ppd: int, shoreline_m: float, save: str | Path | None = None) ->
 
     with tempfile.TemporaryDirectory() as d:
         d = Path(d)
-        res = _bowl(d)
-        w1 = natural_modes(api.build_section(res), "exact", 1).modes[0].omega_rad_s
+        res = _bowl(d) if reservoir is None else dict(reservoir)
+        section = api.build_section(res)
+        m1 = natural_modes(section, "exact", 1).modes[0]
+        w1 = m1.omega_rad_s
         T1 = 2 * math.pi / w1
         cfg, base = _config(d, res, 1e-3, T1, ppd)
         lin = api.assess(cfg, base).time_history
@@ -74,15 +89,18 @@ def oscillation(ppd: int, shoreline_m: float, save: str | Path | None = None) ->
         wall = time.perf_counter() - t0
     t = r.rows[:, 0]
     free = (t >= (FORCED_PERIODS + 0.25) * T1) & (t <= (FORCED_PERIODS + FREE_PERIODS) * T1)
-    e = r.rows[:, PR.ETA_FIRST : PR.ETA_FIRST + 3]
-    wn, zeta, a = fit_damped(t[free], 0.5 * (e[free, 0] - e[free, 2]), w1)
+    xs = np.asarray(r.plan.stations_x_m, float)
+    psi = np.interp(xs, m1.surface_x_m, m1.surface_shape)
+    e = r.rows[:, PR.ETA_FIRST : PR.ETA_FIRST + xs.size]
+    wn, zeta, a = fit_damped(t[free], e[free] @ psi / float(psi @ psi), w1)
     surface = {"omega_error_pct": 100 * (wn / w1 - 1), "damping_ratio": zeta, "amplitude_kept": math.exp(-2 * math.pi * FREE_PERIODS * zeta * wn / w1),
                "amplitude_m": abs(a)}  # fmt: skip
     banks = {}
     for side in ("left", "right"):
         y = r.rows[:, PR.col(f"runup_{side}_m")]
         crests = [float(y[(t >= s) & (t < s + T1)].max()) for s in (FORCED_PERIODS + np.arange(FREE_PERIODS)) * T1]
-        banks[side] = {"crests_m": crests, "kept": crests[-1] / crests[0], "excursion_dx": crests[0] / SHORE_SLOPE / r.plan.spacing_m,
+        slope = _shore_slope(section, side)
+        banks[side] = {"crests_m": crests, "kept": crests[-1] / crests[0], "excursion_dx": crests[0] / slope / r.plan.spacing_m,
                        "omega_error_pct": 100 * (fit_damped(t[free], y[free], w1)[0] / w1 - 1)}  # fmt: skip
     if save is not None:
         np.savez(Path(save) / f"bowl_{ppd}.npz", t=t, rows=r.rows, w1=w1, T1=T1)
