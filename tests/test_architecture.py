@@ -21,8 +21,8 @@ RANKS = {
     "rom": 4, "sph": 4,
     "tier1": 5, "swe": 5,
     "tier2": 6,
-    "validation": 7,
-    "api": 8,
+    "api": 7,
+    "validation": 8,  # the end-to-end cases run the tool through api, as a user would
     "render": 9,
     "workflow": 10,
     "batch": 11,
