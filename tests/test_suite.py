@@ -176,3 +176,47 @@ def test_eleven_events_by_asce_7_16_on_the_example_tameike(tmp_path):
     p.write_text(yaml.safe_dump(cfg, allow_unicode=True))
     r = runner.invoke(app, ["assess", str(p)])
     assert r.exit_code == 2 and "at least 11 for suite_rule asce7-16" in r.output
+
+
+def test_a_config_may_name_its_suite_in_a_file_of_its_own(tmp_path):
+    """``ground_motion.suite: FILE``: the suite's records, rule and scaling read from a YAML file
+    (the records' files relative to it; the shipped suite config is one), assessed exactly as the
+    same suite written inline; the resolved config lists every record; the file is keyed by its
+    content; beside records (or a missing file) it is refused with the field named."""
+    import json
+    import shutil
+
+    import yaml
+    from typer.testing import CliRunner
+
+    from reservoir_slosh import config
+    from reservoir_slosh.cli.main import app
+
+    configs = Path(__file__).resolve().parent.parent / "configs"
+    inline, _ = config.load(configs / "tameike_suite_ec8.yaml")
+    (tmp_path / "suites").mkdir()
+    shutil.copy(configs / "tameike_suite_ec8.yaml", tmp_path / "suites" / "s.yaml")
+    shutil.copytree(configs / "records", tmp_path / "suites" / "records")
+    raw = yaml.safe_load((configs / "tameike_suite_ec8.yaml").read_text())
+    raw["ground_motion"] = {"suite": "suites/s.yaml"}
+    p = tmp_path / "pond.yaml"
+    p.write_text(yaml.safe_dump(raw))
+    cfg, base = config.load(p)
+    assert [r["file"] for r in cfg["ground_motion"]["records"]] == [str(tmp_path / "suites" / r["file"]) for r in
+                                                                   yaml.safe_load((configs / "tameike_suite_ec8.yaml").read_text())["ground_motion"]["records"]]  # fmt: skip
+    runner = CliRunner()
+    a = json.loads(runner.invoke(app, ["assess", str(configs / "tameike_suite_ec8.yaml"), "--json"]).stdout)
+    r = runner.invoke(app, ["assess", str(p), "--json"])
+    assert r.exit_code == 0, r.output
+    b = json.loads(r.stdout)
+    assert (b["wave_height_m"], b["utilisation"], b["verdict"]) == (a["wave_height_m"], a["utilisation"], a["verdict"]) and len(b["records"]) == 8
+    key = config.key_of(cfg, base)
+    assert "ground_motion.suite" in key.files and inline["ground_motion"]["suite"] is None
+    (tmp_path / "suites" / "s.yaml").write_text((tmp_path / "suites" / "s.yaml").read_text() + "\n# edited\n")
+    assert config.key_of(config.load(p)[0], base).digest != key.digest
+    for bad, field in (({"suite": "suites/s.yaml", "records": cfg["ground_motion"]["records"][:3]}, "ground_motion.suite"),
+                       ({"suite": "nowhere.yaml"}, "ground_motion.suite")):  # fmt: skip
+        raw["ground_motion"] = bad
+        p.write_text(yaml.safe_dump(raw))
+        r = runner.invoke(app, ["check", str(p)])
+        assert r.exit_code == 2 and field in r.output, r.output

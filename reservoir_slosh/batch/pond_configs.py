@@ -17,7 +17,8 @@ from pathlib import Path
 import yaml
 
 from ..runfolder import write_text_atomic
-from .tier2 import is_suite, safe_name
+from ..config import is_suite
+from .tier2 import safe_name
 
 FOLDER = "configs"
 

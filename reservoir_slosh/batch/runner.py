@@ -14,6 +14,7 @@ import time
 from dataclasses import replace
 from pathlib import Path
 
+from .. import config
 from ..errors import InputError
 from ..jsonio import dumps
 from ..runfolder import RunFolder, write_text_atomic
@@ -29,7 +30,7 @@ from .pond_configs import write_configs
 from .outputs import OUTPUTS, ScreenResult, summary, write_queue, write_results
 from .screen import Settings
 from .store import Store
-from .tier2 import record_block, suite_block
+from .tier2 import record_block
 from .tier2_stage import merge_tier2, record_blocks, retire_stale_tier2, tier2_stage
 
 __all__ = ["ScreenOptions", "ScreenResult", "dask_client", "run", "tier2_cost_hours"]
@@ -49,7 +50,7 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
     folder = RunFolder(out, "screen", resume=resume, force=force)
     if o.records is not None and (o.record is not None or o.record_config is not None):
         raise InputError("--records", o.records, "given alone: a suite for every pond, or one record (--record / --record-config), not both")
-    site_record = suite_block(o.records) if o.records is not None else record_block(o.record, o.record_config)
+    site_record = config.suite_block(o.records) if o.records is not None else record_block(o.record, o.record_config)
     inv, errors, inv_warnings = read_inventory(inventory, o.spectrum, o.encoding)
     settings = Settings(damping=o.damping, marginal=o.marginal, base=str(Path(inventory).resolve().parent))
     ids = dict(zip(inv.row.tolist(), inv.id))  # the good rows' pond ids (a bad row's error has its own)

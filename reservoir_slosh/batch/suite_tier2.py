@@ -131,6 +131,7 @@ def record_config(cfg: dict, k: int) -> dict:
     out = copy.deepcopy(cfg)
     out["ground_motion"]["record"] = out["ground_motion"]["records"][k]
     out["ground_motion"]["records"] = None
+    out["ground_motion"]["suite"] = None  # the suite's file: each record is keyed by its own inputs, not by the others
     out["tier2"]["threads"] = 1
     return out
 

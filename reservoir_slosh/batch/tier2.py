@@ -22,6 +22,7 @@ from pathlib import Path
 
 from .. import config
 from ..errors import InputError, InputErrors
+from ..config.suite_file import is_suite
 from .keys import tier2_key
 
 #: folder of the per-pond run folders, inside the screen's --out
@@ -167,44 +168,6 @@ def record_block(record: str | None, record_config: str | Path | None) -> dict |
     if not Path(out["file"]).is_file():
         raise InputError("--record", out["file"], "an existing record file")
     return out
-
-
-#: the fields of a suite file (``screen --records SUITE.yaml``): a config's ground_motion suite fields
-SUITE_FIELDS = ("records", "suite_rule", "scale")
-
-
-def suite_block(path: str | Path, what: str = "--records") -> dict:
-    """A record suite from a YAML file (``path``): the suite fields of a config's ``ground_motion``
-    block (``records``: a list of record blocks, their files relative to the suite file;
-    ``suite_rule``; ``scale``), at its top level or under ``ground_motion``. Validated as a config's
-    suite is (each record, the count its rule needs, every file present); returns the block with
-    the files made absolute. ``what``: the option or column named in errors."""
-    from ..config.checks import suite_count_errors
-    from ..config.schema import SCHEMA
-
-    data, p = config.read_yaml(path, what)
-    if isinstance(data, dict) and isinstance(data.get("ground_motion"), dict):
-        data = data["ground_motion"]
-    if not isinstance(data, dict) or not isinstance(data.get("records"), list):
-        raise InputError(what, str(path), "a YAML suite: a mapping with 'records' (a list of record blocks), and optionally 'suite_rule' and 'scale'")
-    errors: list = []
-    out = config.validate_block(dict(data), {k: SCHEMA["ground_motion"].sub[k] for k in SUITE_FIELDS}, "ground_motion", errors)
-    if errors:
-        raise InputErrors(errors)
-    for i, rec in enumerate(out["records"]):
-        f = (p.parent / str(rec["file"])).resolve()
-        if not f.is_file():
-            raise InputError(f"{what} {Path(path).name}: records[{i}].file", str(rec["file"]), "an existing record file (relative to the suite file)")
-        rec["file"] = str(f)
-    errs = suite_count_errors(len(out["records"]), out.get("suite_rule") or "ec8")
-    if errs:
-        raise InputErrors(errs)
-    return out
-
-
-def is_suite(motion: dict | None) -> bool:
-    """Is a pond's Tier 2 ground motion (a record block, or a suite block) a record suite?"""
-    return isinstance(motion, dict) and isinstance(motion.get("records"), list)
 
 
 def pond_config(inv, k: int, record: dict, settings, tier2: dict | None = None) -> dict:

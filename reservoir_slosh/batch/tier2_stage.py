@@ -25,7 +25,7 @@ CSV_TIER2 = ("tier2_verdict", "tier2_model", "tier2_suite", "runup_max_m", "runu
 def record_blocks(inv: Inventory, site: dict | None, settings: Settings):
     """Each pond's Tier 2 ground motion: a record block (the row's ``record`` column, read with the
     site block's options, else the site record), or a record suite (the site suite of ``screen
-    --records``, or a row whose ``record`` column names a suite's YAML file, ``batch.tier2.suite_block``);
+    --records``, or a row whose ``record`` column names a suite's YAML file, ``config.suite_block``);
     each one's processed duration [s] (a suite: a tuple, one per record); and the ponds whose
     ground motion cannot be read (``{id: reason}``): a bad record fails that pond's Tier 2 only."""
     from .. import api
@@ -38,7 +38,7 @@ def record_blocks(inv: Inventory, site: dict | None, settings: Settings):
             if path.suffix.lower() in (".yaml", ".yml"):  # the row names a suite
                 blk = {"suite_file": str(path)}
             else:
-                blk = dict(site if site is not None and not T2.is_suite(site) else {}, file=str(path))
+                blk = dict(site if site is not None and not config.is_suite(site) else {}, file=str(path))
         elif site is not None:
             blk = site
         else:
@@ -47,8 +47,8 @@ def record_blocks(inv: Inventory, site: dict | None, settings: Settings):
         if key not in cache:
             try:
                 if "suite_file" in blk:
-                    v = T2.suite_block(blk["suite_file"], f"record (row {int(inv.row[k])})")
-                elif T2.is_suite(blk):
+                    v = config.suite_block(blk["suite_file"], f"record (row {int(inv.row[k])})")
+                elif config.is_suite(blk):
                     v = blk  # the site suite, validated when it was read
                 else:
                     errs: list = []
@@ -57,7 +57,7 @@ def record_blocks(inv: Inventory, site: dict | None, settings: Settings):
                         raise InputErrors(errs)
                 az = float(inv.azimuth_deg[k])
                 base = Path(settings.base)
-                dur = tuple(api.load_record(r, base, az).duration for r in v["records"]) if T2.is_suite(v) else api.load_record(v, base, az).duration
+                dur = tuple(api.load_record(r, base, az).duration for r in v["records"]) if config.is_suite(v) else api.load_record(v, base, az).duration
                 cache[key] = (v, dur, None)
             except (InputError, InputErrors) as e:
                 cache[key] = (None, None, str(e).splitlines()[0])

@@ -11,6 +11,8 @@ from .checks import cross_field_errors, scene_cross_field_errors
 from .fields import validate_block
 from .schema import SCENE, SCHEMA
 from .shorthand import expand
+from .suite_file import expand_suite
+from .yamlio import read_yaml
 
 
 def validate(data: Any, schema: dict | None = None, path: str = "") -> dict:
@@ -21,61 +23,6 @@ def validate(data: Any, schema: dict | None = None, path: str = "") -> dict:
         raise InputErrors(errors)
     return out
 
-
-
-def read_yaml(path: str | Path, what: str) -> tuple[Any, Path]:
-    """The YAML document of ``path`` and its path (``what`` names it in errors). The file may be
-    in any encoding :func:`~reservoir_slosh.textio.read_text` accepts; a key given twice in one
-    mapping is an error (YAML would silently keep the last)."""
-    import yaml
-
-    from ..textio import read_text
-
-    p = Path(path)
-    if not p.is_file():
-        raise InputError(what, str(p), "an existing YAML file" + (" (this is a folder)" if p.is_dir() else ""))
-    text = read_text(p, what)
-    try:
-        return yaml.load(text, Loader=_loader()), p
-    except yaml.YAMLError as e:
-        mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
-        where = f"line {mark.line + 1}" if mark else what
-        raise InputError(where, getattr(e, "problem", None) or str(e).splitlines()[0], "valid YAML", source=str(p)) from None
-    except RecursionError:
-        raise InputError(what, "nesting too deep", "a YAML config (docs/config.md)", source=str(p)) from None
-
-
-_LOADER = None
-
-
-def _loader():
-    """yaml's safe loader, refusing a key that appears twice in one mapping."""
-    global _LOADER
-    if _LOADER is None:
-        import yaml
-
-        class Loader(yaml.SafeLoader):
-            pass
-
-        def mapping(loader, node, deep=False):
-            seen = set()
-            for key_node, _ in node.value:
-                key = loader.construct_object(key_node, deep=deep)
-                try:
-                    dup = key in seen
-                except TypeError:  # an unhashable key: the constructor reports it
-                    dup = False
-                if dup:
-                    raise yaml.constructor.ConstructorError(None, None, f"the key {key!r} is given twice", key_node.start_mark)
-                try:
-                    seen.add(key)
-                except TypeError:
-                    pass
-            return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
-
-        Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
-        _LOADER = Loader
-    return _LOADER
 
 
 def load_any(path: str | Path) -> tuple[str, dict, Path]:
@@ -105,8 +52,11 @@ def collect(data: Any, schema: dict, base: Path) -> tuple[dict, list[InputError]
     if schema is SCHEMA:
         try:
             data = expand(data)  # an inventory's spectrum shorthand (jra:2-I:II:A) as its block
+            data = expand_suite(data, base)  # ground_motion.suite: FILE as the suite's records
         except InputError as e:
             return {}, [e]
+        except InputErrors as e:
+            return {}, list(e.errors)
     cfg = validate_block(data, schema, "", errors)
     if isinstance(data, dict):
         errors += (cross_field_errors if schema is SCHEMA else scene_cross_field_errors)(cfg, base, errors)

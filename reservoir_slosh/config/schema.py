@@ -113,6 +113,8 @@ SCHEMA = {
             "record": F("map", None, doc="A ground-motion record.", sub=RECORD),
             "records": F("maplist", None, doc="A suite of records (a list of record blocks) instead of one: Tier 1 assesses each and "
                                               "combines them by suite_rule (docs/tier1.md, Record suites).", sub=RECORD),
+            "suite": F("str", None, "", "A suite in a YAML file of its own (its records, suite_rule and scale, the records' files relative "
+                       "to it; an assessment config with a suite is one too), instead of records here.", file=True),
             "suite_rule": F("choice", "ec8", "", "How a suite combines: ec8 / asce7-10 (at least 3 records; the mean with 7 or more, "
                             "else the largest), asce7-16 (at least 11; the mean), mean, max.", choices=("ec8", "asce7-10", "asce7-16", "mean", "max")),
             "scale": F("map", None, doc="A suite: scale the records to a target spectrum around T_1 (motion.scaling; docs/tier1.md).", sub={

@@ -1,0 +1,63 @@
+"""Reading a YAML input file: any encoding the tool reads, a key given twice refused."""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Any
+
+from ..errors import InputError
+
+
+def read_yaml(path: str | Path, what: str) -> tuple[Any, Path]:
+    """The YAML document of ``path`` and its path (``what`` names it in errors). The file may be
+    in any encoding :func:`~reservoir_slosh.textio.read_text` accepts; a key given twice in one
+    mapping is an error (YAML would silently keep the last)."""
+    import yaml
+
+    from ..textio import read_text
+
+    p = Path(path)
+    if not p.is_file():
+        raise InputError(what, str(p), "an existing YAML file" + (" (this is a folder)" if p.is_dir() else ""))
+    text = read_text(p, what)
+    try:
+        return yaml.load(text, Loader=_loader()), p
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
+        where = f"line {mark.line + 1}" if mark else what
+        raise InputError(where, getattr(e, "problem", None) or str(e).splitlines()[0], "valid YAML", source=str(p)) from None
+    except RecursionError:
+        raise InputError(what, "nesting too deep", "a YAML config (docs/config.md)", source=str(p)) from None
+
+
+_LOADER = None
+
+
+def _loader():
+    """yaml's safe loader, refusing a key that appears twice in one mapping."""
+    global _LOADER
+    if _LOADER is None:
+        import yaml
+
+        class Loader(yaml.SafeLoader):
+            pass
+
+        def mapping(loader, node, deep=False):
+            seen = set()
+            for key_node, _ in node.value:
+                key = loader.construct_object(key_node, deep=deep)
+                try:
+                    dup = key in seen
+                except TypeError:  # an unhashable key: the constructor reports it
+                    dup = False
+                if dup:
+                    raise yaml.constructor.ConstructorError(None, None, f"the key {key!r} is given twice", key_node.start_mark)
+                try:
+                    seen.add(key)
+                except TypeError:
+                    pass
+            return yaml.SafeLoader.construct_mapping(loader, node, deep=deep)
+
+        Loader.add_constructor(yaml.resolver.BaseResolver.DEFAULT_MAPPING_TAG, mapping)
+        _LOADER = Loader
+    return _LOADER
