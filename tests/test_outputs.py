@@ -248,3 +248,47 @@ def test_run_folders_made_at_once_by_several_processes_share_their_parent(tmp_pa
     lonely = next(f for f in folders if parent not in f._created)
     lonely.discard()
     assert parent.is_dir() and not lonely.out.exists()
+
+
+def test_a_ctrl_c_during_a_snapshot_write_waits_for_it(tmp_path):
+    """A SIGINT that lands while the run writes a snapshot (a zip) is raised after the write: the
+    snapshot is whole and the run stops with its checkpoint. Before, the interrupt broke the zip
+    mid-write and its close raised ValueError ("Can't close the ZIP file while there is an open
+    writing handle"): `assess --tier 2` answered "internal error", exit 1, instead of 130 (seen in
+    a clean-clone run of the Ctrl-C test above). Run in a subprocess: the signal goes to it, not to
+    pytest."""
+    script = tmp_path / "snap.py"
+    script.write_text(f'''
+import os, signal, sys
+import numpy as np
+from pathlib import Path
+from reservoir_slosh import api, config
+from reservoir_slosh.tier2 import run as R
+from reservoir_slosh.motion.synthetic import write_harmonic_record
+
+signal.signal(signal.SIGINT, signal.default_int_handler)
+d = Path({str(tmp_path)!r})
+write_harmonic_record(d / "h.txt", 0.004, 1.8, 4.0)
+(d / "c.yaml").write_text("reservoir: {{bottom_width: 1.0, depth: 0.5, slope: 0, freeboard: 0.3}}\\n"
+    "ground_motion: {{record: {{file: h.txt, format: columns, units: m/s2, time_column: 0, column: 1}}}}\\n"
+    "tier2: {{particles_per_depth: 6, settle_s: 0.1, model: sph, resolution: fixed}}\\n")
+real = np.savez_compressed
+calls = []
+def interrupted(f, **kw):  # the Ctrl-C arrives as the third snapshot starts
+    calls.append(1)
+    if len(calls) == 3:
+        os.kill(os.getpid(), signal.SIGINT)
+    return real(f, **kw)
+R.np.savez_compressed = interrupted
+cfg, base = config.load(d / "c.yaml")
+try:
+    api.run_tier2(cfg, base, d / "run")
+    print("finished")
+except KeyboardInterrupt:
+    snaps = sorted((d / "run" / "snapshots").glob("*.npz"))
+    ok = all(len(np.load(s).files) > 0 for s in snaps)
+    print("interrupted", len(snaps), ok, (d / "run" / "checkpoint.npz").is_file())
+''')
+    r = subprocess.run([sys.executable, str(script)], capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert r.stdout.split()[-4:] == ["interrupted", "3", "True", "True"], r.stdout + r.stderr[-2000:]

@@ -40,6 +40,7 @@ from ..provenance import Provenance
 from ..rom.response import modal_time_history
 from ..rom.response import verdict as verdict_of
 from ..runfolder import atomic_writer, write_text_atomic
+from ..sph.interrupt import uninterrupted
 from ..sph.identify import first_mode
 from ..sph.scene import build_particles
 from . import failure
@@ -148,20 +149,22 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
     def on_block(sim):
         nonlocal n_snap, last_ckpt
         rows.append(_measure(sim, geom).row(sim.t))
-        if sim.t >= n_snap * plan.snapshot_interval_s - 0.5 * sim.dt:
-            _snapshot(sim, out, n_snap)
-            n_snap += 1
-        if time.perf_counter() - last_ckpt > plan.checkpoint_interval_s:
-            _checkpoint(sim, rows, out)
-            last_ckpt = time.perf_counter()
+        with uninterrupted():  # a Ctrl-C during a write is raised after it (sph.interrupt): no half-written zip, then the checkpoint below
+            if sim.t >= n_snap * plan.snapshot_interval_s - 0.5 * sim.dt:
+                _snapshot(sim, out, n_snap)
+                n_snap += 1
+            if time.perf_counter() - last_ckpt > plan.checkpoint_interval_s:
+                _checkpoint(sim, rows, out)
+                last_ckpt = time.perf_counter()
         if progress:
             progress(sim.t, plan.duration_s, sim.step, sim.wall_time_s)
 
     try:
         sim.run_steps(int(math.ceil(plan.duration_s / sim.dt)), on_block)
     except KeyboardInterrupt:
-        _checkpoint(sim, rows, out)
-        _write_probes(out, rows, plan, lid)
+        with uninterrupted():  # a second Ctrl-C waits for the checkpoint
+            _checkpoint(sim, rows, out)
+            _write_probes(out, rows, plan, lid)
         raise
     except SolverError as e:
         _write_probes(out, rows, plan, lid)
@@ -253,10 +256,16 @@ def _measure(sim, geom) -> PR.Measurement:
 
 
 def _snapshot(sim, out: Path, k: int) -> None:
+    """Snapshot ``k`` (through a temporary file and a rename: a reader, or a resume counting the
+    snapshots, never sees half of one)."""
     P = sim.P
-    np.savez_compressed(out / "snapshots" / f"{k:05d}.npz", t=sim.t, x=P.x.astype(np.float32), z=P.z.astype(np.float32),
-                        u=P.u.astype(np.float32), w=P.w.astype(np.float32), rho=P.rho.astype(np.float32), m=P.m, p=P.p.astype(np.float32),
-                        is_wall=P.is_wall, overflow_volume=sim.overflow_volume)  # fmt: skip
+    path = out / "snapshots" / f"{k:05d}.npz"
+    tmp = path.with_name(f".{path.name}.tmp")  # not *.npz: never counted as a snapshot
+    with open(tmp, "wb") as f:
+        np.savez_compressed(f, t=sim.t, x=P.x.astype(np.float32), z=P.z.astype(np.float32),
+                            u=P.u.astype(np.float32), w=P.w.astype(np.float32), rho=P.rho.astype(np.float32), m=P.m, p=P.p.astype(np.float32),
+                            is_wall=P.is_wall, overflow_volume=sim.overflow_volume)  # fmt: skip
+    tmp.replace(path)
 
 
 def _checkpoint(sim, rows, out: Path) -> None:
