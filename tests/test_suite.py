@@ -220,3 +220,26 @@ def test_a_config_may_name_its_suite_in_a_file_of_its_own(tmp_path):
         p.write_text(yaml.safe_dump(raw))
         r = runner.invoke(app, ["check", str(p)])
         assert r.exit_code == 2 and field in r.output, r.output
+
+
+def test_a_suite_files_every_path_is_its_own_and_its_records_are_checked_as_a_configs(tmp_path):
+    """``config.suite_block`` (a screen's ``--records``, a config's ``ground_motion.suite``) makes
+    every file the suite names absolute from the suite file's folder, second components included
+    (a relative ``file_2`` was left to be read from the config's or the inventory's folder), and
+    checks each record as a config's records are checked (``checks.suite_errors``): both scalings
+    of one record are refused, naming the field."""
+    from reservoir_slosh.errors import InputErrors
+    from reservoir_slosh.motion.synthetic import write_harmonic_record
+
+    sub = tmp_path / "suites"
+    sub.mkdir()
+    for n in ("a.txt", "b.txt"):
+        write_harmonic_record(sub / n, 0.004, 2.0, 6.0, 0.004)
+    rec = {"file": "a.txt", "file_2": "b.txt", "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}
+    (sub / "s.yaml").write_text(yaml.safe_dump({"records": [rec] * 3}))
+    got = config.suite_block(sub / "s.yaml")
+    assert all(r["file"] == str(sub / "a.txt") and r["file_2"] == str(sub / "b.txt") for r in got["records"])
+    (sub / "s.yaml").write_text(yaml.safe_dump({"records": [dict(rec, scale_to_pga=1.0, scale_to_pga_g=0.1)] + [rec] * 2}))
+    with pytest.raises(InputErrors) as e:
+        config.suite_block(sub / "s.yaml")
+    assert any(x.field == "ground_motion.records[0].scale_to_pga" for x in e.value.errors), str(e.value)

@@ -53,30 +53,9 @@ def cross_field_errors(cfg: dict, base: Path, errors: list) -> list[InputError]:
         rec = _complete(gm, "record", gsub["record"].sub, errors, "ground_motion.record")
         if rec is not None:
             errs += _record_errors(rec, base, "ground_motion.record", "the config")
-        suite = gm.get("records")
-        if isinstance(suite, list) and clean(errors, "ground_motion.records"):
-            for i, rec_i in enumerate(suite):
-                errs += _record_errors(rec_i, base, f"ground_motion.records[{i}]", "the config")
-            errs += suite_count_errors(len(suite), gm.get("suite_rule") or "ec8")
-            if gm.get("scale") is not None:
-                for i, rec_i in enumerate(suite):
-                    for k in ("scale_to_pga", "scale_to_pga_g"):
-                        if isinstance(rec_i, dict) and rec_i.get(k) is not None:
-                            errs.append(InputError(f"ground_motion.records[{i}].{k}", rec_i[k], "not given with ground_motion.scale "
-                                                   "(the scale block sets every record's factor)"))  # fmt: skip
-            if gm.get("vertical") is not None:
-                errs.append(InputError("ground_motion.vertical", "given with a suite", "a single ground_motion.record (a suite is Tier 1 only)"))
+        errs += suite_errors(gm, base, errors, "the config")
         if gm.get("scale") is not None and gm.get("records") is None:
             errs.append(InputError("ground_motion.scale", "given without a suite", "ground_motion.records (scaling to a target is for a suite)"))
-        sc = gm.get("scale")
-        if isinstance(sc, dict) and clean(errors, "ground_motion.scale"):
-            tgt = _complete(sc, "target", gsub["scale"].sub["target"].sub, errors, "ground_motion.scale.target")
-            if tgt is not None:
-                errs += _spectrum_errors(tgt, base, "ground_motion.scale.target")
-            ps = sc.get("periods_s")
-            if ps is not None and not (isinstance(ps, list) and len(ps) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in ps)
-                                       and 0 < ps[0] < ps[1]):  # fmt: skip
-                errs.append(InputError("ground_motion.scale.periods_s", ps, "[T_min, T_max] with 0 < T_min < T_max (s)"))
         vert = _complete(gm, "vertical", gsub["vertical"].sub, errors, "ground_motion.vertical")
         if vert is not None:
             if gm.get("record") is None:
@@ -89,6 +68,39 @@ def cross_field_errors(cfg: dict, base: Path, errors: list) -> list[InputError]:
                                    f"<= tier2.max_particles_per_depth ({t2['max_particles_per_depth']:g})"))  # fmt: skip
         if t2["stations_x_m"] is not None and not all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in t2["stations_x_m"]):
             errs.append(InputError("tier2.stations_x_m", t2["stations_x_m"], "a list of numbers (m)"))
+    return errs
+
+
+def suite_errors(gm: dict, base: Path, errors: list, relative_to: str) -> list[InputError]:
+    """The checks of a ``ground_motion`` block's suite (``records``, ``suite_rule``, ``scale``) that
+    involve several fields or its files (relative to ``base``, named ``relative_to`` in the
+    messages), for every part with no field errors (``errors``): each record's, the count its rule
+    needs, no record's own scaling beside a scale block, the scale's target and period range, no
+    vertical record. A config's checks (:func:`cross_field_errors`) and a suite file's
+    (``config.suite_file``) are these."""
+    errs: list[InputError] = []
+    suite = gm.get("records")
+    if isinstance(suite, list) and clean(errors, "ground_motion.records"):
+        for i, rec_i in enumerate(suite):
+            errs += _record_errors(rec_i, base, f"ground_motion.records[{i}]", relative_to)
+        errs += suite_count_errors(len(suite), gm.get("suite_rule") or "ec8")
+        if gm.get("scale") is not None:
+            for i, rec_i in enumerate(suite):
+                for k in ("scale_to_pga", "scale_to_pga_g"):
+                    if isinstance(rec_i, dict) and rec_i.get(k) is not None:
+                        errs.append(InputError(f"ground_motion.records[{i}].{k}", rec_i[k], "not given with ground_motion.scale "
+                                               "(the scale block sets every record's factor)"))  # fmt: skip
+        if gm.get("vertical") is not None:
+            errs.append(InputError("ground_motion.vertical", "given with a suite", "a single ground_motion.record (a suite is Tier 1 only)"))
+    sc = gm.get("scale")
+    if isinstance(sc, dict) and clean(errors, "ground_motion.scale"):
+        tgt = _complete(sc, "target", SCHEMA["ground_motion"].sub["scale"].sub["target"].sub, errors, "ground_motion.scale.target")
+        if tgt is not None:
+            errs += _spectrum_errors(tgt, base, "ground_motion.scale.target")
+        ps = sc.get("periods_s")
+        if ps is not None and not (isinstance(ps, list) and len(ps) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in ps)
+                                   and 0 < ps[0] < ps[1]):  # fmt: skip
+            errs.append(InputError("ground_motion.scale.periods_s", ps, "[T_min, T_max] with 0 < T_min < T_max (s)"))
     return errs
 
 

@@ -9,6 +9,11 @@ import copy
 from pathlib import Path
 
 from ..errors import InputError, InputErrors
+from .checks import suite_errors
+from .fields import validate_block
+from .keys import key_of, set_field
+from .schema import SCHEMA
+from .yamlio import read_yaml
 
 #: the fields of a suite file: a config's ground_motion suite fields
 SUITE_FIELDS = ("records", "suite_rule", "scale")
@@ -17,14 +22,9 @@ SUITE_FIELDS = ("records", "suite_rule", "scale")
 def suite_block(path: str | Path, what: str = "--records") -> dict:
     """A record suite from the YAML file ``path``: the suite fields of a config's ``ground_motion``
     block, at its top level or under ``ground_motion`` (so an assessment config with a suite is a
-    suite file too). Validated as a config's suite is (each record's fields, every file present,
-    the count its rule needs); returns the block with the files made absolute. ``what``: the
-    option or field named in errors."""
-    from .checks import suite_count_errors
-    from .fields import validate_block
-    from .schema import SCHEMA
-    from .yamlio import read_yaml
-
+    suite file too). Validated as a config's suite is (its fields, then ``checks.suite_errors``:
+    each record's files and fields, the count its rule needs, the scaling); returns the block with
+    every file it names made absolute. ``what``: the option or field named in errors."""
     data, p = read_yaml(path, what)
     if isinstance(data, dict) and isinstance(data.get("ground_motion"), dict):
         data = data["ground_motion"]
@@ -33,16 +33,12 @@ def suite_block(path: str | Path, what: str = "--records") -> dict:
     data = {k: v for k, v in data.items() if k in SUITE_FIELDS or v is not None}  # a config's resolved block carries its other fields as null
     errors: list = []
     out = validate_block(dict(data), {k: SCHEMA["ground_motion"].sub[k] for k in SUITE_FIELDS}, "ground_motion", errors)
+    errors += suite_errors(out, p.parent, errors, f"the suite file {p.name}")
     if errors:
         raise InputErrors(errors)
-    for i, rec in enumerate(out["records"]):
-        f = (p.parent / str(rec["file"])).resolve()
-        if not f.is_file():
-            raise InputError(f"{what} {Path(path).name}: records[{i}].file", str(rec["file"]), "an existing record file (relative to the suite file)")
-        rec["file"] = str(f)
-    errs = suite_count_errors(len(out["records"]), out.get("suite_rule") or "ec8")
-    if errs:
-        raise InputErrors(errs)
+    # every file the suite names (each record's, its second component's, a scale target's table), made absolute
+    for field, f in key_of({"ground_motion": out}, p.parent).files.items():
+        set_field(out, field.removeprefix("ground_motion."), f["path"])
     return out
 
 
