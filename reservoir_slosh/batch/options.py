@@ -16,7 +16,7 @@ class ScreenOptions:
     tier2_budget_hours: float | None = None
     record: str | None = None  # the inventory-wide accelerogram for Tier 2
     record_config: str | None = None  # a YAML file of record fields (format, units, window_s, ...)
-    records: str | None = None  # a YAML record suite for every pond's Tier 2 (batch.tier2.suite_block), instead of one record
+    records: str | None = None  # a YAML record suite for every pond's Tier 2 (config.suite_block), instead of one record
     tier2_config: dict | None = None  # overrides of the ponds' tier2 block (e.g. particles_per_depth)
     tier2_model: str | None = None  # the ponds' tier2.model (None: tier2_config's, else auto: the cheapest valid model first, docs/swe.md)
     workers: int | None = None  # Tier 2 processes (local pool), or the LocalCluster's workers with scheduler "local"

@@ -57,7 +57,7 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
     inv, ref_errors = _check_references(inv, settings)
     errors = sorted(errors + ref_errors, key=lambda e: e.row)
     # connect before anything is written: an unreachable scheduler leaves the folder as it was
-    client, owned = dask_client(scheduler, o.workers) if scheduler is not None else (None, False)
+    client, owned = dask_client(scheduler, o.workers)
     store = None
     try:
         folder.claim()  # without --resume the previous screen's own files (its store included) are removed

@@ -30,8 +30,8 @@ from .. import config
 from ..config.keys import read_key
 from ..motion import suite as S
 from ..rom import response as resp
-from ..runfolder import MARKER, RunFolder, read_marker, write_text_atomic
-from .tier2 import Job, Outcome, execute, pond_task, safe_name
+from ..runfolder import RunFolder, read_marker, write_text_atomic
+from .tier2 import Job, Outcome, execute, outcome_of, pond_task, safe_name
 
 #: the records' run folders, inside the suite's folder
 FOLDER = "records"
@@ -251,15 +251,12 @@ def screen_task(job: Job) -> Outcome:
     if not job.cfg["ground_motion"].get("records"):
         return pond_task(job)
     from .. import api
-    from ..errors import ReservoirSloshError
 
-    t0 = time.perf_counter()
-    try:
+    def run(t0):
         s = api.assess_suite(job.cfg, Path(job.base))
-        m = read_marker(Path(job.out)) if (Path(job.out) / MARKER).is_file() else None
-        again = m is not None and m.get("kind") == KIND
+        again = (read_marker(Path(job.out)) or {}).get("kind") == KIND
         t2 = into_folder(api.scaled_suite_config(job.cfg, s.scaling), Path(job.base), job.out, s, lambda k, rc: 0.0, force=True, resume=again,
                          inline=True)  # fmt: skip
         return Outcome.from_suite(job.id, t2, job.cfg["reservoir"].get("length"), time.perf_counter() - t0)
-    except (ReservoirSloshError, OSError, ValueError, ArithmeticError, MemoryError) as e:
-        return Outcome.failed(job, e, time.perf_counter() - t0)
+
+    return outcome_of(job, run)

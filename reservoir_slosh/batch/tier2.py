@@ -17,11 +17,12 @@ from __future__ import annotations
 import hashlib
 import os
 import re
+import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from .. import config
-from ..errors import InputError, InputErrors
+from ..errors import InputError, InputErrors, ReservoirSloshError
 from ..config.suite_file import is_suite
 from .keys import tier2_key
 
@@ -117,15 +118,22 @@ def pond_task(job: Job) -> Outcome:
     workflow (``workflow.pond``: an interrupted run of the same inputs continues, a stale one is
     replaced), on one thread (a pond under a record suite: ``suite_tier2.screen_task``). Never raises: a failure is the outcome, with its cause. Runs in a
     worker process (a local pool or Dask), which imports neither typer nor rich."""
-    import time
-
     from .. import workflow
-    from ..errors import ReservoirSloshError
 
-    t0 = time.perf_counter()
-    try:
+    def run(t0):
         r = workflow.pond(job.cfg, Path(job.base), job.out, Path(job.out) / "config.resolved.yaml")
         return Outcome.from_summary(job.id, r.to_json(), time.perf_counter() - t0)
+
+    return outcome_of(job, run)
+
+
+def outcome_of(job: Job, run) -> Outcome:
+    """``run(t0)``'s outcome for ``job`` (``t0``: its start, ``time.perf_counter()``), or a failed
+    one with the cause and the time taken when it raises a failure of the run (bad input, a
+    blow-up, a file, arithmetic, memory): a pond's task never raises."""
+    t0 = time.perf_counter()
+    try:
+        return run(t0)
     except (ReservoirSloshError, OSError, ValueError, ArithmeticError, MemoryError) as e:
         return Outcome.failed(job, e, time.perf_counter() - t0)
 
@@ -172,7 +180,7 @@ def record_block(record: str | None, record_config: str | Path | None) -> dict |
 
 def pond_config(inv, k: int, record: dict, settings, tier2: dict | None = None) -> dict:
     """The validated assessment config of pond ``k`` of ``inv`` (the inventory's geometry, the
-    record, or a record suite (:func:`suite_block`), the screen's Tier 1 settings and one thread:
+    record, or a record suite (``config.suite_block``), the screen's Tier 1 settings and one thread:
     ``tier2.threads = 1``)."""
     fb = float(inv.freeboard[k])
     raw = {

@@ -203,7 +203,7 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet, workers=N
     width = min(len(seconds), workers or os.cpu_count() or 1)
     err = console(stderr=True)
     RunFolder(out, ST.KIND, force=force, resume=resume)  # checked before connecting: a folder refused, nothing started
-    client, owned = dask_client(scheduler, workers) if scheduler is not None else (None, False)  # an unreachable scheduler: refused, nothing written
+    client, owned = dask_client(scheduler, workers)  # none without a scheduler; an unreachable one is refused, nothing written
     where = f"on the Dask scheduler {scheduler}" if client is not None else f"{width} at a time"
     if not quiet:
         err.print(f"Tier 2 over {len(seconds)} records: estimated {sum(seconds):.0f} s {what} in all ({max(seconds):.0f} s "
