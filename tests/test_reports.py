@@ -127,6 +127,20 @@ def test_a_tier2_run_that_blows_up_leaves_its_folder_with_a_suggestion(tmp_path)
     assert not (out / "failure.json").exists() and (out / "summary.json").is_file()
 
 
+def test_a_failed_tier2_run_crosses_a_process_boundary_whole():
+    """A process pool or a Dask worker hands a failure back pickled: Tier2Failed unpickles with its
+    message and its failure (before, unpickling raised TypeError and broke the pool: found by
+    benchmarks/verdict_matrix.py, whose pool lost every pond after one blow-up)."""
+    import pickle
+
+    from reservoir_slosh.tier2.failure import Failure
+    from reservoir_slosh.tier2.run import Tier2Failed
+
+    f = Failure("SPH blow-up at t = 2.4 s", 2.4, 1200, 30.0, 0.25, 0.05, "set tier2.c0: 45", {"c0": 45.0}, 12.0)
+    e = pickle.loads(pickle.dumps(Tier2Failed("SPH blow-up at t = 2.4 s; set tier2.c0: 45", f)))
+    assert isinstance(e, Tier2Failed) and str(e) == "SPH blow-up at t = 2.4 s; set tier2.c0: 45" and e.failure == f
+
+
 # ---------------------------------------------------------------------- a screen's deliverables
 def _excel_text(path: Path) -> str:
     """results.csv as Excel on Japanese Windows reads it: UTF-8 after a BOM, else the code page (CP932)."""

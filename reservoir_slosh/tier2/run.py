@@ -198,6 +198,9 @@ class Tier2Failed(SolverError):
         super().__init__(message)
         self.failure = failure_
 
+    def __reduce__(self):  # picklable (a process pool or a Dask worker hands it back): both arguments
+        return type(self), (str(self), self.failure)
+
 
 def write_summary(out: Path, result: Tier2Result) -> None:
     """``summary.json`` of a result (the answer of several resolutions replaces the first run's)."""
