@@ -230,6 +230,30 @@ def test_packed_particles_carry_the_mass_of_the_section():
         assert abs(P.n_fluid - sec.area / 0.002**2) <= 1.0
 
 
+def test_packing_never_pushes_a_particle_through_the_bed():
+    """The case that found it (benchmarks/verdict_matrix.py, pond M11: 7 m wide, 1 m deep, 1:1.5
+    banks, crest 0.19 m with platforms, 47.4 per depth): the gap filling put a particle in the
+    acute wedge at each shoreline, and packing pushed one of them into the embankment, through the
+    wall layers, within 100 iterations (its run stopped at the first check, "a particle crossed the
+    bed"). With the enclosure (sph.scene.Enclosure) no step crosses the bed; the first 150 of the
+    1000 iterations are run here (the particle was behind the bed from iteration 100 on)."""
+    from reservoir_slosh.geometry import inside_polygon
+    from reservoir_slosh.sph import scene as S
+
+    sec = Section.trapezoid(4.0, 1.0, math.degrees(math.atan(1.5)))
+    dx = 1.0 / 47.368421052631575
+    crest, platform = (0.19, 0.19), (3.0, 3.0)
+    P = S.build_particles(sec, dx, crest=crest, platform=platform, threads=1)
+    bed = S.crest_bed(sec, crest, platform, S.BED_TOLERANCE * dx)
+    f = ~P.is_wall
+    px, pz = S._fill_gaps(P.x[f], P.z[f], sec.wet_polygon(), bed, dx, int(round(sec.area / dx**2)) - int(f.sum()))
+    water_side = np.vstack([bed, [[bed[-1, 0], 10.0], [bed[0, 0], 10.0]]])
+    x, z = S.pack(px, pz, P.x[~f], P.z[~f], dx, 2.0, 3, iterations=150, threads=1, enclosure=S.Enclosure(bed, dx))
+    assert inside_polygon(x, z, water_side).all()
+    x, z = S.pack(px, pz, P.x[~f], P.z[~f], dx, 2.0, 3, iterations=150, threads=1)  # without it: the defect is still there to catch
+    assert (~inside_polygon(x, z, water_side)).sum() == 1
+
+
 def _free_decay(section, ppd, periods=6, amplitude=0.01, settings=None):
     """Free decay from the exact first-mode surface (validation.cases.free_decay, amplitude in m);
     returns (omega_sph, zeta_sph, omega_exact)."""

@@ -170,7 +170,7 @@ def build_particles(section: Section, dx: float, crest, eta0=None, rho0: float =
         # particle count, so the water's mass is that of the section.
         area = section.area  # of the wet polygon
         px, pz = _fill_gaps(px, pz, wet, bed, dx, int(round(area / (dx * dx))) - px.size)
-        px, pz = pack(px, pz, wx, wz, dx, h_factor, layers, threads=threads)
+        px, pz = pack(px, pz, wx, wz, dx, h_factor, layers, threads=threads, enclosure=Enclosure(bed, dx))
         vol = np.full(px.size, area / px.size)
     ph = rho0 * g * (-pz)
     nw = wx.size
@@ -203,14 +203,49 @@ def impose_surface(P: Particles, eta0, rho0: float = 1000.0, g: float = 9.81) ->
                      P.lid, P.id.copy())  # fmt: skip
 
 
-def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iterations: int = 1000, threads="auto"):
+class Enclosure:
+    """Where packing may move a fluid particle: anywhere on the water's side of the bed (the
+    banks walled to the crests, the crest platforms). The wall layers hold the particles in, but
+    not everywhere: at 47 particles per depth a particle squeezed into the wedge at a 1:1.5 bank's
+    shoreline (the acute corner of the bank and the temporary lid) was pushed through the layers
+    into the embankment over the many iterations, and the run stopped at its first check ("a
+    particle crossed the bed"; docs/sph.md, "Packing"). A step that would cross the bed is not
+    taken. (A particle pushed up through the lid stays allowed: it is above the bed, and it falls
+    back into the water as the run settles.)
+
+    The polygon test is made every iteration only for the particles within ``NEAR`` spacings of
+    the bed, a set made again every ``REFRESH`` iterations (packing moves a particle at most 0.02
+    spacings per iteration, so no other can reach the bed in between)."""
+
+    NEAR = 1.5
+    REFRESH = 20
+
+    def __init__(self, bed: np.ndarray, dx: float):
+        top = float(bed[:, 1].max()) + 1e3 * dx
+        self.region = np.vstack([bed, [[bed[-1, 0], top], [bed[0, 0], top]]])  # the bed closed high above it
+        self.bed, self.dx = bed, dx
+        self.near = None
+
+    def allowed(self, x: np.ndarray, z: np.ndarray, iteration: int) -> np.ndarray:
+        """Whether each of the positions ``(x, z)`` (all the fluid's) is on the water's side of the bed."""
+        if self.near is None or iteration % self.REFRESH == 0:
+            self.near = np.flatnonzero(distance_to_polyline(x, z, self.bed) < self.NEAR * self.dx)
+        ok = np.ones(x.shape, bool)
+        k = self.near
+        ok[k] = inside_polygon(x[k], z[k], self.region)
+        return ok
+
+
+def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iterations: int = 1000, threads="auto",
+         enclosure: Enclosure | None = None):  # fmt: skip
     """Relax fluid particles to a uniform arrangement against the walls (particle packing).
 
     The fluid is enclosed by the walls and a temporary lid of ``layers`` rows at
     ``z = (k + 1/2) dx`` above still water, and moved down the gradient of the zeroth-moment
     residual ``sum_j V_j grad W_ij`` (a uniform background pressure), the quantity whose
     non-zero value near a staircase gap drives spurious flow along sloping banks.
-    Steps are limited to ``0.02 dx``; the walls and lid stay fixed. (Colagrossi et al.
+    Steps are limited to ``0.02 dx``; the walls and lid stay fixed; with an ``enclosure``
+    (:class:`Enclosure`) a particle's step that would leave it is not taken. (Colagrossi et al.
     2012, "Particle packing algorithm for SPH schemes", CPC 183.)
     """
     from . import kernels as K  # numba: imported only when packing runs
@@ -235,7 +270,7 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
     cap = max_neighbours(2 * h, dx)
     ax, az = np.zeros(n), np.zeros(n)
     policy = Policy(threads, n)  # the same thread policy as a run (sph.threads)
-    for _ in range(iterations):
+    for it in range(iterations):
         par = policy.variant()
         t0 = time.perf_counter()
         with uninterrupted():
@@ -248,6 +283,8 @@ def pack(px, pz, wx, wz, dx: float, h_factor: float = 2.0, layers: int = 3, iter
         policy.record(par, time.perf_counter() - t0, 1)
         a = np.hypot(ax[:nf], az[:nf])
         step = np.minimum(0.02 * dx, 0.1 * dx * dx * a) / np.maximum(a, 1e-300)
+        if enclosure is not None:
+            step[~enclosure.allowed(x[:nf] + step * ax[:nf], z[:nf] + step * az[:nf], it)] = 0.0
         x[:nf] += step * ax[:nf]
         z[:nf] += step * az[:nf]
     return x[:nf].copy(), z[:nf].copy()
