@@ -94,7 +94,9 @@ def test_the_uncertainty_over_resolutions():
     assert not UN.combine([_level(8, 1.2, overflow=0.01, events=1)], FB, 0.8, 0.1).verdict_stable
     two = UN.combine([_level(8, 1.2, 0.010, 1), _level(12, 1.25, 0.013, 1)], FB, 0.8, 0.1)
     assert two.verdict_stable and two.volume_converged is False and not two.settled
-    assert two.overflow_band_m3_per_m == pytest.approx((0.010, 0.016))
+    # the volume's band as the run-up's with two runs (the change over r^p - 1, p assumed); its convergence on the change
+    assert two.overflow_band_m3_per_m == pytest.approx((0.013 - 0.003 / 0.5, 0.013 + 0.003 / 0.5))
+    assert UN.combine([_level(8, 1.2, 0.0120, 1), _level(12, 1.25, 0.0125, 1)], FB, 0.8, 0.1).volume_converged
 
 
 SLOPED = {"bottom_width": 1.0, "depth": 0.25, "slope": "1:2", "slope_right": "1:2.5", "freeboard": 0.2}

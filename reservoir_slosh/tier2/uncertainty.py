@@ -20,7 +20,10 @@ Several resolutions (:func:`combine`), spacing ratio ``r`` between successive ru
 Each is combined with the finest run's own uncertainty (root sum of squares). The verdict is
 stable when the utilisation's band (run-up +- uncertainty, over the freeboard) holds no verdict
 threshold (the marginal utilisation, 1) and, if water overflowed, the overflow was seen at two
-resolutions with its volume's change within ``tolerance``.
+resolutions; the volume has converged when its change between the last two is within
+``tolerance`` of it, and its band is the finer run's value +- that change over ``r^p - 1``
+(``p = ASSUMED_ORDER``, as the run-up's with two runs: the volume grows with resolution while
+the freeboard is resolved by few particles, docs/tier2.md "Overflow: how fine").
 """
 
 from __future__ import annotations
@@ -178,9 +181,11 @@ def combine(levels: list, freeboard: dict, marginal: float, tolerance: float) ->
     band = ((fine.runup_m[side] - u) / fb, (fine.runup_m[side] + u) / fb) if fb > 0 else (math.inf, math.inf)
     vol = fine.overflow_m3_per_m
     vband = None
-    if len(levels) > 1:
+    dv = 0.0
+    if len(levels) > 1:  # the finer run's error as the run-up's with two runs: the change over (r^p - 1), p assumed
         dv = abs(vol - levels[-2].overflow_m3_per_m)
-        vband = (max(0.0, vol - dv), vol + dv)
+        ev = dv / (ratios[-1] ** ASSUMED_ORDER - 1.0)
+        vband = (max(0.0, vol - ev), vol + ev)
     inside = [c for c in (marginal, 1.0) if band[0] < c < band[1]]
     overflowed = fine.events > 0 or vol > 0
     converged = None
@@ -190,10 +195,10 @@ def combine(levels: list, freeboard: dict, marginal: float, tolerance: float) ->
         stable, reason = False, "water reached the crest at the finest resolution only"
     elif overflowed:
         stable = True
-        converged = vol == 0 or (vband[1] - vol) <= tolerance * vol
+        converged = vol == 0 or dv <= tolerance * vol
         reason = "water reached the crest at two resolutions (EXCEEDS)"
         if vol > 0:
-            reason += (f"; the overflow volume moved {100 * (vband[1] - vol) / vol:.0f} % between them "
+            reason += (f"; the overflow volume moved {100 * dv / vol:.0f} % between them "
                        f"({'within' if converged else 'more than'} the {100 * tolerance:.0f} % tolerance)")  # fmt: skip
     elif inside:
         stable, reason = False, f"the utilisation band {band[0]:.2f}-{band[1]:.2f} holds the threshold {inside[0]:g}"
