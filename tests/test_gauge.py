@@ -286,3 +286,46 @@ def test_refining_stops_where_a_finer_run_could_not_settle_the_verdict():
     assert RS.next_resolution(cfg, res, off)[0] == 18.0
     one = UN.combine([_level(8, 0.81)], FB, 0.8, 0.1)
     assert RS.next_resolution(cfg, res[:1], one)[0] == 12.0
+
+
+SEVERITY = {"PASS": 0, "MARGINAL": 1, "EXCEEDS": 2}
+
+
+@pytest.mark.slow
+def test_a_pond_of_the_verdict_matrix_against_a_run_twice_as_fine(tmp_path):
+    """Issue 22's verdict matrix (configs/inventory_verdict_matrix.csv; the whole matrix is
+    benchmarks/verdict_matrix.py, docs/tier2.md): pond M06 (6 x 1.0 m, 1:2 banks, freeboard 0.31 m)
+    under the matrix's record (Kobe JMA 000 as recorded, its 10 s of strong motion) with the free
+    tail cut to 0.5 s (the reduced duration that CI can afford), under `resolution: auto` and again
+    at twice its finest particles per depth. Measured: auto one run at 8 per depth, PASS at 0.544
+    (band 0.38-0.71), the 16-per-depth reference PASS at 0.560. The auto verdict is the
+    reference's (or on its safe side) and its band holds the reference's utilisation."""
+    import csv
+    from pathlib import Path
+
+    import yaml
+
+    from reservoir_slosh import api, config
+
+    root = Path(__file__).resolve().parent.parent
+    with (root / "configs" / "inventory_verdict_matrix.csv").open(encoding="utf-8") as f:
+        row = next(r for r in csv.DictReader(f) if r["id"] == "M06")
+    reservoir = {k: (row[k] if k == "slope" else float(row[k])) for k in ("surface_width", "depth", "slope", "freeboard", "length")}
+    rec_cfg = root / "configs" / "records" / "kobe_matrix.yaml"
+    rec = yaml.safe_load(rec_cfg.read_text(encoding="utf-8"))
+    rec["file"] = str(rec_cfg.parent / rec["file"])
+
+    def run(name, tier2):
+        p = tmp_path / f"{name}.yaml"
+        p.write_text(yaml.safe_dump({"name": name, "reservoir": reservoir, "ground_motion": {"record": rec}, "analysis": {"modes": 3, "damping": 0.005},
+                                     "tier2": dict(tier2, model="sph", tail_s=0.5, checkpoint_interval_s=1e6)}))  # fmt: skip
+        cfg, base = config.load(p)
+        return api.run_tier2(cfg, base, tmp_path / name)
+
+    auto = run("auto", {"resolution": "auto"})
+    finest = max(lv.particles_per_depth for lv in auto.uncertainty.levels)
+    ref = run("reference", {"particles_per_depth": 2 * finest})
+    print(auto.verdict, auto.utilisation, auto.uncertainty.utilisation_band, ref.verdict, ref.utilisation)
+    assert SEVERITY[auto.verdict] >= SEVERITY[ref.verdict]
+    lo, hi = auto.uncertainty.utilisation_band
+    assert lo <= ref.utilisation <= hi
