@@ -18,6 +18,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from . import api
+from .render.pdf import print_report
 from .render.report import write_report, write_tier1
 from .render.tier2 import write_all, write_shallow_water
 from .runfolder import STAGE_PREFIX, RunFolder
@@ -38,10 +39,11 @@ def open_folder(out, *, force: bool = False, resume: bool = False) -> RunFolder:
 
 
 def tier2(cfg: dict, base, folder: RunFolder, *, tier1=None, progress=None, on_plan=None, animation: bool = False, vtk: bool = False,
-          config_file=None, on_choice=None) -> Tier2Result | ShallowWaterTier2:  # fmt: skip
+          config_file=None, on_choice=None, on_print=None) -> Tier2Result | ShallowWaterTier2:  # fmt: skip
     """Tier 2 of the validated ``cfg`` into ``folder``: the run (the model chosen by ``tier2.model``,
     told through ``on_choice``), its figures (``animation`` and ``vtk`` as well as the config's,
-    for an SPH run), ``report.html``; published when it completes."""
+    for an SPH run), ``report.html`` (and with ``on_print`` its A4 print, ``report.pdf``, whose
+    layout is handed to ``on_print``); published when it completes."""
     if folder.resume:
         api.check_resume(cfg, base, folder.stage)  # before staging: a refused resume keeps the checkpoint
     t2 = cfg["tier2"]
@@ -58,7 +60,7 @@ def tier2(cfg: dict, base, folder: RunFolder, *, tier1=None, progress=None, on_p
             write_shallow_water(result, stage)
         else:
             write_all(result, stage, animation or t2["animation"], vtk or t2["vtk"])
-        write_report(stage, result.tier1, cfg, config_file, tier2=result)
+        print_report(write_report(stage, result.tier1, cfg, config_file, tier2=result), on_print)
     return result
 
 

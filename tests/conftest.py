@@ -54,6 +54,40 @@ def martin_moyce_run():
     data = {n: np.loadtxt(Path(__file__).parent / "data" / f"MartinMoyce1952_surge_front_{n}.txt") for n in ("a1.125in", "a2.25in")}
     return np.array(fronts), data
 
+
+@pytest.fixture(scope="session")
+def check_print():
+    """A check of a folder's ``report.pdf`` (``--pdf``, render/pdf.py) as a reviewer's print: listed
+    in the folder's marker, every page A4 (595.3 x 841.9 pt, read by pypdf from the file) and
+    numbered "page k of n" in its own text, ``pages`` pages where given; returns the page count.
+    Skipped, saying why, where WeasyPrint cannot load the system's Pango."""
+    import json
+    import re
+    from pathlib import Path
+
+    import pypdf
+
+    from reservoir_slosh.errors import InputError
+    from reservoir_slosh.render import pdf as P
+
+    try:
+        P.require()
+    except InputError as e:
+        pytest.skip(str(e))
+
+    def check(folder, pages=None) -> int:
+        folder = Path(folder)
+        assert "report.pdf" in json.loads((folder / ".reservoir-slosh.json").read_text())["written"]
+        reader = pypdf.PdfReader(folder / "report.pdf")
+        n = len(reader.pages)
+        assert n >= 2 and (pages is None or n in pages), n
+        for k, page in enumerate(reader.pages, 1):
+            assert (round(float(page.mediabox.width), 1), round(float(page.mediabox.height), 1)) == (595.3, 841.9), k
+            assert re.search(rf"page {k} of {n}\b", page.extract_text()), (k, page.extract_text()[-200:])
+        return n
+
+    return check
+
 # hypothesis keeps no example database in the working tree (tests write only under tmp_path)
 from hypothesis import settings as _hyp_settings
 

@@ -93,6 +93,42 @@ def test_report_html_has_cover_criteria_assumptions_print_style_and_appendix(tmp
     assert config.key_of(cfg, base).digest == config.key_of(plain, qbase).digest
 
 
+# ---------------------------------------------------------------------- --pdf: the A4 print without a browser
+def test_the_tier1_and_screen_reports_print_to_numbered_a4_pages_with_nothing_clipped(tmp_path, check_print):
+    """``--pdf`` (render/pdf.py, WeasyPrint): report.pdf beside report.html, every page A4 and
+    numbered, and no box past the text width (the CLI warns "clipped" for each one). The Tier 2
+    report's print is checked in tests/test_tier2.py (its run folder's test)."""
+    out = tmp_path / "t1"
+    r = runner.invoke(app, ["assess", str(_sct_config(tmp_path)), "--out", str(out), "--pdf"])
+    assert r.exit_code == 0, r.output
+    assert "A4 pages" in r.output and "clipped" not in r.output, r.output
+    check_print(out)
+    scr = tmp_path / "screen"
+    r = runner.invoke(app, ["screen", str(CONFIGS / "inventory_example.csv"), "--out", str(scr), "--pdf"])
+    assert r.exit_code == 2, r.output  # the example holds two bad rows on purpose
+    assert "A4 pages" in r.output and "clipped" not in r.output, r.output
+    check_print(scr)
+    # refused before any work: no folder for the PDF, or no WeasyPrint
+    r = runner.invoke(app, ["assess", str(CONFIGS / "tameike_jra_level2.yaml"), "--pdf"])
+    assert r.exit_code == 2 and "--pdf: must be used with --out" in r.output
+
+
+def test_the_print_check_finds_a_table_wider_than_the_page(tmp_path, check_print):
+    """The layout check can fail: a table holding an unbreakable 300-character cell, and a pre line
+    as long, reach past the 182 mm text width and are named (the outermost box, not its cells);
+    the same page without them has none."""
+    from reservoir_slosh.render.pdf import write_pdf
+
+    style = "<style>@page{size:A4;margin:18mm 14mm}</style>"
+    (tmp_path / "wide.html").write_text(f"<html><head>{style}</head><body><p>text</p><table><tr><td>{'X' * 300}</td></tr></table>"
+                                        f"<pre>{'Y' * 300}</pre></body></html>")  # fmt: skip
+    (tmp_path / "fits.html").write_text(f"<html><head>{style}</head><body><p>text</p><table><tr><td>{'X ' * 150}</td></tr></table></body></html>")
+    wide = write_pdf(tmp_path / "wide.html")
+    assert [w.split(">")[0] for w in wide.wide] == ["page 1: <pre", "page 1: <table"], wide.wide
+    assert wide.page_mm == (210.0, 297.0) and (tmp_path / "wide.pdf").is_file()
+    assert write_pdf(tmp_path / "fits.html").wide == ()
+
+
 # ---------------------------------------------------------------------- a failed Tier 2 run leaves its folder
 def test_a_tier2_run_that_blows_up_leaves_its_folder_with_a_suggestion(tmp_path):
     from reservoir_slosh.motion.synthetic import write_harmonic_record

@@ -158,10 +158,11 @@ def quick_cfg(tmp_path_factory):
     return _config(d, rec, RECT, {"particles_per_depth": 10, "tail_s": 0.3, "settle_s": 0.2, "checkpoint_interval_s": 1000})
 
 
-def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path):
+def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path, check_print):
     out = tmp_path / "run"
-    r = CliRunner().invoke(app, ["assess", str(quick_cfg), "--tier", "2", "--out", str(out), "--json"])
+    r = CliRunner().invoke(app, ["assess", str(quick_cfg), "--tier", "2", "--out", str(out), "--json", "--pdf"])
     assert r.exit_code == 0, r.output
+    assert "A4 pages" in r.output and "clipped" not in r.output, r.output  # the report's print (--pdf), checked below
     s = json.loads((out / "summary.json").read_text())
     for k in ("verdict", "runup_max_m", "exceedance_events", "overflow_volume_m3_per_m", "overflow_volume_m3", "omega_identified_rad_s",
               "particles", "steps", "wall_time_s", "max_density_variation", "tier_discrepancy"):  # fmt: skip
@@ -186,6 +187,7 @@ def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path):
     assert "Tier 2 (SPH under the record)" in html and "Tier 1 (linear)" in html and "config SHA-256" in html
     assert "shallow water + linear short waves" in html
     assert json.loads((out / "result.json").read_text())["tier"] == 1
+    check_print(out)
     assert s["timing"]["total_s"] > 0 and s["timing"]["estimate_s"] > 0
     assert len(list((out / "snapshots").glob("*.npz"))) >= 2
     # the probes recomputed from the snapshots with the same code agree with the run's probes at those times

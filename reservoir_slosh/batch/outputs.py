@@ -18,7 +18,7 @@ from .tier2_stage import CSV_TIER2, Tier2Stage
 
 
 OUTPUTS = ("errors.csv", "results.sqlite", "results.csv", "tier2_queue.csv", "summary.json", "utilisation_hist.png", "period_vs_utilisation.png",
-           "map.png", "tier1_vs_tier2.png", T2.FOLDER, "configs", "report.html")  # fmt: skip
+           "map.png", "tier1_vs_tier2.png", T2.FOLDER, "configs", "report.html", "report.pdf")  # fmt: skip
 
 
 CSV_COLUMNS = RESULT_COLUMNS + CSV_TIER2 + ("final_verdict",)

@@ -221,23 +221,25 @@ def combine(cfg: dict, runs: tuple[RecordRun, ...], tier1_suite, wall_time_s: fl
 
 
 def into_folder(cfg: dict, base, out, tier1_suite, estimate, *, force: bool = False, resume: bool = False, workers: int | None = None, client=None,
-                progress=None, worker_init=None, inline: bool = False, config_file=None) -> SuiteTier2Result:  # fmt: skip
+                progress=None, worker_init=None, inline: bool = False, config_file=None, on_print=None) -> SuiteTier2Result:  # fmt: skip
     """Tier 2 over the record suite of ``cfg`` (its records scaled as ``tier1_suite`` took them:
     ``api.scaled_suite_config``) into the folder ``out``, used in place so that a killed suite
     resumes record by record: :func:`run` (``workers`` at a time, on Dask with ``client``, or one
     after another in this process with ``inline``; ``resume`` reads the complete records of the
-    same inputs), then the suite's ``summary.json`` and ``report.html``."""
+    same inputs), then the suite's ``summary.json`` and ``report.html`` (with ``on_print``, its A4
+    print ``report.pdf``, the layout handed to ``on_print``)."""
     from ..jsonio import dumps
+    from ..render.pdf import print_report
     from ..render.report import write_suite_report
 
     out = Path(out)
     folder = RunFolder(out, KIND, force=force, resume=resume)
     folder.claim()
-    folder.record(FOLDER, "result.json", "summary.json", "report.html", "spectra.png", "config.resolved.json")
+    folder.record(FOLDER, "result.json", "summary.json", "report.html", "report.pdf", "spectra.png", "config.resolved.json")
     t2 = run(cfg, base, out, tier1_suite, estimate, workers=workers, client=client, resume=resume, progress=progress, worker_init=worker_init,
              inline=inline)  # fmt: skip
     write_text_atomic(out / "summary.json", dumps(t2))
-    write_suite_report(out, tier1_suite, cfg, config_file, tier2=t2)
+    print_report(write_suite_report(out, tier1_suite, cfg, config_file, tier2=t2), on_print)
     folder.record(status="complete")
     return t2
 

@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import EXIT_EXCEEDS, EXIT_FAILED, EXIT_INTERRUPTED, console, handle_errors, model_setting, threads_setting, verdict_style
+from .common import EXIT_EXCEEDS, EXIT_FAILED, EXIT_INTERRUPTED, console, handle_errors, model_setting, pdf_printer, threads_setting, verdict_style
 
 
 @handle_errors
@@ -25,6 +25,7 @@ def assess(
     model: Optional[str] = typer.Option(None, "--model", help="Tier 2: auto, sph, swe or both (overrides tier2.model; docs/swe.md)."),
     workers: Optional[int] = typer.Option(None, "--workers", help="A suite's Tier 2: records at a time (default: the cores); with --scheduler local, the LocalCluster's workers."),
     scheduler: Optional[str] = typer.Option(None, "--scheduler", help="A suite's Tier 2 on Dask: scheduler address (tcp://host:8786), scheduler file, or 'local'."),
+    pdf: bool = typer.Option(False, "--pdf", help="Also write report.pdf, the report's A4 print (needs WeasyPrint: pip install 'reservoir-slosh[pdf]')."),
 ):
     """Sloshing periods, resonance and freeboard check of a reservoir (Tier 1; Tier 2 runs SPH)."""
     from .. import api, config
@@ -42,8 +43,9 @@ def assess(
         raise InputError("--resume", "with --tier 1", "used with --tier 2 or auto (Tier 1 has nothing to resume)")
     if workers is not None and workers < 1:
         raise InputError("--workers", str(workers), "at least 1")
+    on_print = pdf_printer(pdf, out)  # checked before any work
     if cfg["ground_motion"]["records"]:
-        return _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed, resume, workers, scheduler)
+        return _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed, resume, workers, scheduler, on_print)
     if scheduler is not None or workers is not None:
         raise InputError("--scheduler" if scheduler is not None else "--workers", scheduler or str(workers),
                          "used with a record suite (ground_motion.records: its records run in parallel); one run uses --threads")
@@ -69,7 +71,7 @@ def assess(
 
         if not json_out:
             render_tier1(result, None)
-        summary = run_tier2(cfg, base, folder, config_file, json_out, animate, vtk, tier1=result)
+        summary = run_tier2(cfg, base, folder, config_file, json_out, animate, vtk, tier1=result, on_print=on_print)
         if json_out:
             typer.echo(dumps(summary))
         else:
@@ -77,10 +79,11 @@ def assess(
         verdict = summary.verdict
     else:
         if folder is not None:
+            from ..render.pdf import print_report
             from ..render.report import write_report
 
             with folder.staging() as stage:
-                write_report(stage, result, cfg, config_file)
+                print_report(write_report(stage, result, cfg, config_file), on_print)
         if json_out:
             typer.echo(dumps(result))
         else:
@@ -92,7 +95,8 @@ def assess(
         raise typer.Exit(EXIT_EXCEEDS)
 
 
-def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed, resume=False, workers=None, scheduler=None) -> None:
+def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_exceed, resume=False, workers=None, scheduler=None,
+                  on_print=None) -> None:  # fmt: skip
     """``assess`` of a config with a record suite: Tier 1 over every record; with ``--tier 2`` (or
     ``auto`` when a record's Tier 1 calls for it) one Tier 2 run per record, in parallel: a local
     pool of ``workers`` processes, or on Dask at ``scheduler`` (batch.suite_tier2)."""
@@ -108,14 +112,15 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
         raise InputError("--out", "missing", "a run folder for Tier 2 over the suite (one run folder per record inside it)")
     if resume and not run2:
         raise InputError("--resume", "with Tier 1 only", "used with --tier 2 (Tier 1 has nothing to resume)")
-    t2 = _suite_tier2(cfg, base, config_file, s, out, force, resume, json_out, workers, scheduler) if run2 else None
+    t2 = _suite_tier2(cfg, base, config_file, s, out, force, resume, json_out, workers, scheduler, on_print) if run2 else None
     if not run2 and out is not None:
+        from ..render.pdf import print_report
         from ..render.report import write_suite_report
         from ..workflow import open_folder
 
         folder = open_folder(out, force=force)
         with folder.staging() as stage:
-            write_suite_report(stage, s, cfg, config_file)
+            print_report(write_suite_report(stage, s, cfg, config_file), on_print)
     if json_out:
         typer.echo(dumps(s if t2 is None else {"tier1": s.to_json(), "tier2": t2.to_json()}))
     else:
@@ -162,7 +167,7 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
         raise typer.Exit(EXIT_EXCEEDS)
 
 
-def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet, workers=None, scheduler=None):
+def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet, workers=None, scheduler=None, on_print=None):
     """Tier 2 over the suite ``s`` into ``out`` (batch.suite_tier2): the plan of every record that SPH
     will run (each under the cost guards, and their sum under ``limits.max_tier2_time_h``; under
     ``auto`` each record's model is chosen first), then the runs: ``workers`` at a time in a local
@@ -211,7 +216,7 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet, workers=N
     try:
         t2 = ST.into_folder(cfg, base, out, s, lambda k, rc: seconds[k], force=force, resume=resume, workers=width, client=client,
                             worker_init=one_thread, progress=None if quiet else (lambda k, n: err.print(f"  {k} of {n} records done")),
-                            config_file=config_file)  # fmt: skip
+                            config_file=config_file, on_print=on_print)  # fmt: skip
     except KeyboardInterrupt:
         err.print(f"interrupted: the complete records are kept in {out}/{ST.FOLDER}; continue with the same command and --resume")
         raise typer.Exit(EXIT_INTERRUPTED) from None

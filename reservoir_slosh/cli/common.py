@@ -139,3 +139,27 @@ def plot_path(path, option: str = "--plot"):
     if not os.access(parent, os.W_OK) or (p.exists() and not os.access(p, os.W_OK)):
         raise InputError(option, str(p), f"a file the tool may write ({parent} is not writable)")
     return p
+
+
+def pdf_printer(pdf: bool, out, stderr: bool = True):
+    """``--pdf``: None without it; else, checked before any work (an output folder given,
+    WeasyPrint loadable), the callback that a writer hands each report's
+    :class:`~reservoir_slosh.render.pdf.PrintLayout` to, which says what was printed (and any box
+    past the text width)."""
+    if not pdf:
+        return None
+    if out is None:
+        raise InputError("--pdf", "without --out", "used with --out (report.pdf is written beside report.html)")
+    from ..render import pdf as P
+
+    P.require()
+    from pathlib import Path
+
+    con = console(stderr=stderr)
+
+    def told(layout) -> None:  # the PDF may have been written in a staging folder: named where it is published
+        con.print(f"wrote {Path(out) / layout.pdf.name}: {layout.pages} A4 page{'' if layout.pages == 1 else 's'}", markup=False)
+        for w in layout.wide:
+            con.print(f"warning: the print of {layout.pdf.name} is clipped: {w}", style="yellow", markup=False)
+
+    return told

@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import EXIT_BAD_INPUT, EXIT_EXCEEDS, EXIT_INTERRUPTED, console, handle_errors
+from .common import EXIT_BAD_INPUT, EXIT_EXCEEDS, EXIT_INTERRUPTED, console, handle_errors, pdf_printer
 
 
 @handle_errors
@@ -39,6 +39,7 @@ def screen(
     force: bool = typer.Option(False, "--force", help="Write into a non-empty --out that is not a previous screen (no file the tool did not write is touched)."),
     excel: Optional[bool] = typer.Option(None, "--excel/--no-excel", help="results.csv with a UTF-8 byte-order mark for Excel (default: on for a CP932/Shift-JIS inventory)."),
     write_configs: bool = typer.Option(False, "--write-configs", help="Write DIR/configs/<id>.yaml for every pond queued for Tier 2, to assess it alone."),
+    pdf: bool = typer.Option(False, "--pdf", help="Also write report.pdf, the summary's A4 print (needs WeasyPrint: pip install 'reservoir-slosh[pdf]')."),
 ):
     """Screen a whole inventory with Tier 1, rank it, and run Tier 2 (SPH under a record) for the
     ponds Tier 1 escalates; exit 2 if any row or Tier 2 run failed (see errors.csv)."""
@@ -54,6 +55,7 @@ def screen(
         raise InputError("--chunk-size", chunk_size, ">= 1")
     if workers is not None and workers < 1:
         raise InputError("--workers", workers, ">= 1")
+    on_print = pdf_printer(pdf, out)  # checked before any work
     t2cfg = _tier2_block(tier2_config) if tier2_config is not None else None
     from ..tier2.model_choice import MODELS
 
@@ -89,9 +91,10 @@ def screen(
         from ..render.screening import plot_screening
 
         figures = plot_screening(s, out)
+    from ..render.pdf import print_report
     from ..render.screen_report import write_screen_report
 
-    write_screen_report(s, out, figures)
+    print_report(write_screen_report(s, out, figures), on_print)
     if json_out:
         typer.echo(dumps(s.to_dict()))
     else:

@@ -45,7 +45,7 @@ def show_plan(plan, con, t2: dict | None = None) -> None:
         con.print(f"warning: {w}", style="yellow")
 
 
-def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool, vtk: bool, tier1=None):
+def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool, vtk: bool, tier1=None, on_print=None):
     """Tier 2 into ``folder`` (``workflow.tier2``) with the plan shown and a progress bar. Ctrl-C
     keeps the checkpoint (``--resume`` continues) and exits 130. Returns the
     :class:`~reservoir_slosh.tier2.results.Tier2Result`."""
@@ -77,7 +77,7 @@ def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool
                     err.print(choice.line())
 
             return workflow.tier2(cfg, base, folder, tier1=tier1, progress=cb, on_plan=on_plan, animation=animation, vtk=vtk, config_file=config_file,
-                                  on_choice=on_choice)  # fmt: skip
+                                  on_choice=on_choice, on_print=on_print)  # fmt: skip
     except KeyboardInterrupt:
         if (folder.stage / "checkpoint.npz").is_file():
             err.print(f"interrupted: the checkpoint is kept in {folder.out}; continue with the same command and --resume")
