@@ -36,7 +36,7 @@ def once(threads: str) -> dict:
         t0 = time.perf_counter()
         subprocess.run(cmd, check=True, capture_output=True, text=True)
         wall = time.perf_counter() - t0
-        s = json.loads((out / "summary.json").read_text())
+        s = json.loads((out / "tier2.json").read_text())
     t = s["timing"]
     return {
         "command_wall_time_s": wall, "tier2_total_s": t["total_s"], "tier2_estimate_s": t["estimate_s"],

@@ -32,6 +32,10 @@ from .errors import InputError
 
 MARKER = ".reservoir-slosh.json"
 STAGE_PREFIX = ".partial-"
+#: an assessment folder's results, named by tier: Tier 1's (``tier1.results``, a suite's
+#: ``SuiteResult``) and Tier 2's (``tier2.results``, a suite's ``SuiteTier2Result``)
+TIER1_RESULT = "tier1.json"
+TIER2_RESULT = "tier2.json"
 
 
 def read_marker(folder: Path) -> dict | None:

@@ -25,7 +25,7 @@ from .runfolder import STAGE_PREFIX, RunFolder
 from .tier2 import run as tier2_run
 from .tier2.results import ShallowWaterTier2, Tier2Result
 
-KIND = "assess"  # a Tier 2 run folder is an assessment's folder: result.json (Tier 1), summary.json (Tier 2), report.html
+KIND = "assess"  # a Tier 2 run folder is an assessment's folder: tier1.json, tier2.json, report.html
 
 
 def resumable(stage: Path) -> bool:

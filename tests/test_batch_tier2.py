@@ -79,7 +79,7 @@ def test_escalated_ponds_get_tier2_rows_equal_to_assess(local, tmp_path):
     p.write_text(yaml.safe_dump(cfg))
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "one"), "--json", "--threads", "1"])
     assert r.exit_code == 0, r.output
-    one = json.loads((tmp_path / "one" / "summary.json").read_text())
+    one = json.loads((tmp_path / "one" / "tier2.json").read_text())
     b = res[pid]
     assert b["tier2_verdict"] == one["verdict"] == "EXCEEDS"
     # equal to round-off: a freshly compiled engine and a cached one may differ in the last bits
@@ -88,7 +88,7 @@ def test_escalated_ponds_get_tier2_rows_equal_to_assess(local, tmp_path):
     assert float(b["overflow_m3"]) == pytest.approx(one["overflow_volume_m3"], rel=1e-6, abs=1e-12)
     assert float(b["overflow_m3_per_m"]) > 0  # this pond overtops
     # the per-pond run folder and the SQLite rows of tier 2
-    for f in ("summary.json", "probes.csv", "runup.png", "report.html"):
+    for f in ("tier2.json", "probes.csv", "runup.png", "report.html"):
         assert (out / "tier2" / pid / f).is_file(), f
     db = sqlite3.connect(out / "results.sqlite")
     assert db.execute("SELECT COUNT(*) FROM results WHERE tier = 2").fetchone()[0] == len(ran)

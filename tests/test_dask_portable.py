@@ -180,7 +180,7 @@ def test_dask_workers_without_the_clients_files_give_the_local_pools_rows(tmp_pa
     ran = [k for k, x in b.items() if x["tier2_verdict"]]
     assert len(ran) == 2
     for k in ran:  # the client wrote each run folder the workers returned
-        for f in ("summary.json", "probes.csv", "report.html", "inputs.json"):
+        for f in ("tier2.json", "probes.csv", "report.html", "inputs.json"):
             assert (client_dir / "dask" / "tier2" / k / f).is_file(), (k, f)
         m = json.loads((client_dir / "dask" / "tier2" / k / ".reservoir-slosh.json").read_text())
         assert m["status"] == "complete"

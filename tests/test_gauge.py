@@ -168,9 +168,9 @@ def test_auto_resolution_refines_only_near_a_threshold(tmp_path, near):
     u = near.uncertainty
     assert [lv.particles_per_depth for lv in u.levels] == [8.0, 12.0] and near.folder == "refinements/ppd_12"
     assert near.plan.particles_per_depth == 12.0
-    summary = json.loads((folder / "run" / "summary.json").read_text())
+    summary = json.loads((folder / "run" / "tier2.json").read_text())
     assert summary["run_folder"] == "refinements/ppd_12" and summary["verdict_stable"] is False
-    assert (folder / "run" / "refinements" / "ppd_12" / "summary.json").is_file()
+    assert (folder / "run" / "refinements" / "ppd_12" / "tier2.json").is_file()
     assert not u.verdict_stable and u.utilisation_band[0] < 0.8 < u.utilisation_band[1]
     assert near.verdict == "MARGINAL" and "upper end" in u.reason
 
@@ -252,7 +252,7 @@ def test_an_interrupted_refinement_resumes_to_the_same_answer(near, monkeypatch)
 
     with pytest.raises(KeyboardInterrupt):
         api.run_tier2(cfg, base, d / "cut", progress=stop)
-    assert (d / "cut" / "refinements" / "ppd_12" / "checkpoint.npz").is_file() and not (d / "cut" / "refinements" / "ppd_12" / "summary.json").exists()
+    assert (d / "cut" / "refinements" / "ppd_12" / "checkpoint.npz").is_file() and not (d / "cut" / "refinements" / "ppd_12" / "tier2.json").exists()
     from reservoir_slosh.tier2 import run as R
 
     calls = []

@@ -133,11 +133,11 @@ def test_assess_with_model_auto_answers_the_tameike_by_the_shallow_water_model(t
     out = tmp_path / "run"
     r = CliRunner().invoke(app, ["assess", str(ROOT / "configs" / "tameike_sct1985.yaml"), "--tier", "2", "--model", "auto", "--out", str(out)])
     assert r.exit_code == 0, r.output
-    s = json.loads((out / "summary.json").read_text())
+    s = json.loads((out / "tier2.json").read_text())
     assert s["model"] == "swe" and s["verdict"] == "PASS" and s["model_choice"]["model"] == "swe" and s["model_choice"]["validity"]["holds"]
     assert s["runup_max_m"]["left"] == pytest.approx(0.48, abs=0.03) and 0 < s["runup_uncertainty_m"] < 0.02
     assert s["tier_discrepancy"]["tier2_model"] == "shallow water" and "shallow water run-up" in s["tier_discrepancy"]["statement"]
-    for f in ("shallow_water.csv", "runup.png", "report.html", "result.json", "inputs.json", "section.json", "config.resolved.yaml"):
+    for f in ("shallow_water.csv", "runup.png", "report.html", "tier1.json", "inputs.json", "section.json", "config.resolved.yaml"):
         assert (out / f).is_file(), f
     assert not (out / "probes.csv").exists() and not (out / "checkpoint.npz").exists() and not (out / "snapshots").exists()
     html = (out / "report.html").read_text()
@@ -184,10 +184,10 @@ def test_a_screen_takes_the_shallow_water_model_where_it_is_valid_and_keys_the_m
     row = next(csv.DictReader((out / "results.csv").open(encoding="utf-8")))
     assert row["tier2_model"] == "swe" and row["tier2_verdict"] == "PASS" and row["tier2_resolutions"] == "100c 200c"
     assert float(row["swe_runup_m"]) == pytest.approx(float(row["runup_max_m"])) and row["final_verdict"] == "PASS"
-    first = json.loads((out / "tier2" / "G1" / "summary.json").read_text())["provenance"]["config_sha256"]
+    first = json.loads((out / "tier2" / "G1" / "tier2.json").read_text())["provenance"]["config_sha256"]
     r = CliRunner().invoke(app, args + ["--resume", "--tier2-model", "swe"])
     assert r.exit_code == 0, r.output
-    again = json.loads((out / "tier2" / "G1" / "summary.json").read_text())
+    again = json.loads((out / "tier2" / "G1" / "tier2.json").read_text())
     assert again["model_choice"]["requested"] == "swe" and again["provenance"]["config_sha256"] != first
     assert "0 already done" in r.output
 
@@ -205,7 +205,7 @@ def test_a_failing_shallow_water_answer_alone_fails_the_run_in_one_line(tmp_path
     out = tmp_path / "run"
     r = CliRunner().invoke(app, ["assess", str(ROOT / "configs" / "tameike_sct1985.yaml"), "--tier", "2", "--model", "swe", "--out", str(out)])
     assert r.exit_code == 4 and "tier2.model swe: the shallow-water model failed (FloatingPointError: made to fail)" in r.output
-    assert "Traceback" not in r.output and not (out / "summary.json").exists()
+    assert "Traceback" not in r.output and not (out / "tier2.json").exists()
     assert not out.exists() or not any(p.name for p in out.iterdir() if not p.name.startswith("."))
 
 

@@ -35,7 +35,7 @@ def _user_folder(tmp_path: Path) -> Path:
     (d / "photos").mkdir(parents=True)
     (d / "notes.txt").write_text("survey notes, not reproducible")
     (d / "photos" / "crest.jpg").write_bytes(b"\xff\xd8 jpeg")
-    (d / "result.json").write_text('{"mine": true}')  # a file of one of the tool's names, not the tool's
+    (d / "tier1.json").write_text('{"mine": true}')  # a file of one of the tool's names, not the tool's
     return d
 
 
@@ -47,15 +47,15 @@ def test_assess_refuses_a_folder_of_the_users_and_touches_nothing(tmp_path):
     assert _tree(d) == before
     # --force writes beside the user's files, but never over one of them: the clash is refused
     r = runner.invoke(app, ["assess", str(CFG), "--out", str(d), "--force"])
-    assert r.exit_code == 2 and "result.json" in r.output
+    assert r.exit_code == 2 and "tier1.json" in r.output
     assert _tree(d) == before and not any(p.name.startswith(".partial") for p in d.iterdir())
-    (d / "result.json").unlink()
+    (d / "tier1.json").unlink()
     before = _tree(d)
     r = runner.invoke(app, ["assess", str(CFG), "--out", str(d), "--force"])
     assert r.exit_code == 0, r.output
     after = _tree(d)
     assert {k: after[k] for k in before} == before  # the user's files are unchanged
-    assert {"result.json", "report.html", "spectrum.png", MARKER} <= set(after)
+    assert {"tier1.json", "report.html", "spectrum.png", MARKER} <= set(after)
 
 
 def test_assess_out_dot_in_the_config_folder_keeps_the_config_and_the_survey(tmp_path, monkeypatch):
@@ -108,14 +108,14 @@ def test_a_failure_while_writing_leaves_nothing_behind(tmp_path):
     rf = RunFolder(out, "assess")
     with pytest.raises(RuntimeError):
         with rf.staging() as stage:
-            (stage / "result.json").write_text("{}")
+            (stage / "tier1.json").write_text("{}")
             raise RuntimeError("renderer crashed")
     assert not (tmp_path / "new").exists()  # the folders this run created are gone, nothing else was there
     keep = tmp_path / "keep"
     keep.mkdir()
     with pytest.raises(KeyboardInterrupt):
         with RunFolder(keep, "assess").staging() as stage:
-            (stage / "result.json").write_text("{}")
+            (stage / "tier1.json").write_text("{}")
             raise KeyboardInterrupt
     assert keep.is_dir() and list(keep.iterdir()) == []  # the user's empty folder stays, empty
 
@@ -199,7 +199,7 @@ def test_ctrl_c_during_tier2_keeps_a_checkpoint_exits_130_and_resumes(tmp_path):
     assert running, f"the run ended (exit {p.returncode}) before the Ctrl-C, {time.time() - t0:.1f} s after it started: {err[-2000:]}"
     assert p.returncode == 130, err
     assert "Traceback" not in err and "--resume" in err
-    assert not (out / "summary.json").exists()
+    assert not (out / "tier2.json").exists()
     # issue 21: a resume after an edit is refused with what changed, and the checkpoint is kept
     text = cfg.read_text()
     cfg.write_text(text.replace("freeboard: 0.3", "freeboard: 0.2"))
@@ -215,7 +215,7 @@ def test_ctrl_c_during_tier2_keeps_a_checkpoint_exits_130_and_resumes(tmp_path):
     rec.write_bytes(original)
     r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, env=env, timeout=600)
     assert r.returncode == 0, r.stderr
-    assert (out / "summary.json").is_file() and not (out / ".partial-assess").exists()
+    assert (out / "tier2.json").is_file() and not (out / ".partial-assess").exists()
 
 
 def test_run_folders_made_at_once_by_several_processes_share_their_parent(tmp_path):

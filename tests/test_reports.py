@@ -145,14 +145,14 @@ def test_a_tier2_run_that_blows_up_leaves_its_folder_with_a_suggestion(tmp_path)
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out)])
     assert r.exit_code == 4, r.output
     assert "blow-up" in r.output and "set tier2.c0" in r.output and f"the failed run is kept in {out}" in r.output
-    for f in ("plan.json", "result.json", "log.txt", "failure.json", "inputs.json", "config.resolved.yaml"):
+    for f in ("plan.json", "tier1.json", "log.txt", "failure.json", "inputs.json", "config.resolved.yaml"):
         assert (out / f).is_file(), f
     assert json.loads((out / ".reservoir-slosh.json").read_text())["status"] == "failed"
-    assert not (out / "report.html").exists() and not (out / "summary.json").exists() and not (out / "checkpoint.npz").exists()
+    assert not (out / "report.html").exists() and not (out / "tier2.json").exists() and not (out / "checkpoint.npz").exists()
     fail = json.loads((out / "failure.json").read_text())
     assert fail["suggested_tier2_settings"]["c0"] >= sound_speed(0.5, 0.25) - 1e-3  # the plan's own rule, which the stability map holds
     assert "FAILED" in (out / "log.txt").read_text()
-    assert json.loads((out / "result.json").read_text())["tier"] == 1
+    assert json.loads((out / "tier1.json").read_text())["tier"] == 1
     # the same folder takes the next run (the failed one is the tool's own); at 0.3 g this pond
     # blows up at the plan's own c0 too (at t = 2.4 s, the suggestion is then 1.5 x it): a milder motion
     cfg["tier2"]["c0"] = fail["suggested_tier2_settings"]["c0"]
@@ -160,7 +160,7 @@ def test_a_tier2_run_that_blows_up_leaves_its_folder_with_a_suggestion(tmp_path)
     p.write_text(yaml.safe_dump(cfg))
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out)])
     assert r.exit_code == 0, r.output
-    assert not (out / "failure.json").exists() and (out / "summary.json").is_file()
+    assert not (out / "failure.json").exists() and (out / "tier2.json").is_file()
 
 
 def test_a_failed_tier2_run_crosses_a_process_boundary_whole():
@@ -343,6 +343,6 @@ def test_a_refinement_that_fails_leaves_the_answer_of_the_resolutions_that_ran(t
     out = tmp_path / "run"
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out)])
     assert r.exit_code == 0, r.output
-    s = json.loads((out / "summary.json").read_text())
+    s = json.loads((out / "tier2.json").read_text())
     assert "refinement to 12 particles per depth failed" in s["uncertainty"]["reason"] and len(s["uncertainty"]["levels"]) == 1
     assert list((out / "refinements").glob("*/log.txt"))

@@ -55,7 +55,7 @@ def test_every_escalated_pond_runs_the_suite_equal_to_its_config_alone(screened)
     for pid, row in rows.items():
         assert row["tier2_suite"] == "ec8: max of 3" and row["tier2_model"] == "swe", row
         assert row["final_verdict"] == row["tier2_verdict"]
-        summ = json.loads((d / "out" / "tier2" / pid / "summary.json").read_text())
+        summ = json.loads((d / "out" / "tier2" / pid / "tier2.json").read_text())
         assert summ["kind"] == "suite" and len(summ["records"]) == 3 and all(x["model"] == "swe" for x in summ["records"])
         assert float(row["runup_max_m"]) == pytest.approx(max(summ["runup_max_m"].values()), rel=1e-6)
     # the pond's Tier 2 config as the screen resolved it (its folder's config.resolved.json), assessed alone: the same answer
@@ -63,7 +63,7 @@ def test_every_escalated_pond_runs_the_suite_equal_to_its_config_alone(screened)
     r = runner.invoke(app, ["assess", str(d / "out" / "tier2" / pid / "config.resolved.json"), "--tier", "2", "--out", str(d / "alone"), "--json"])
     assert r.exit_code == 0, r.output
     alone = json.loads(r.stdout)["tier2"]
-    summ = json.loads((d / "out" / "tier2" / pid / "summary.json").read_text())
+    summ = json.loads((d / "out" / "tier2" / pid / "tier2.json").read_text())
     assert alone["runup_max_m"] == pytest.approx(summ["runup_max_m"], rel=1e-12) and alone["verdict"] == rows[pid]["tier2_verdict"]
     # --write-configs: the suite the screen's Tier 2 ran, as the block to put in place of the spectrum
     text = (d / "out" / "configs" / f"{pid}.yaml").read_text()

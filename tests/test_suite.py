@@ -79,7 +79,7 @@ def test_seven_real_records_at_tier_1_with_their_plot(tmp_path):
     out = tmp_path / "out"
     r = runner.invoke(app, ["assess", str(p), "--out", str(out)])
     assert r.exit_code == 0, r.output
-    res = json.loads((out / "result.json").read_text())
+    res = json.loads((out / "tier1.json").read_text())
     assert res["kind"] == "suite" and res["statistic"] == "mean" and len(res["records"]) == 7
     assert all(rec["pga_m_s2"] == pytest.approx(0.3 * 9.81, rel=1e-6) for rec in res["records"])
     hl = [rec["wave_height_m"]["left"] for rec in res["records"]]
@@ -122,7 +122,7 @@ def test_scaling_to_a_target_spectrum_against_a_hand_computation(tmp_path):
     assert all(r.record.scale_factor == pytest.approx(f, rel=1e-9) for r, f in zip(s.records, sc.factors))
     out = tmp_path / "o"
     assert runner.invoke(app, ["assess", str(p), "--out", str(out)]).exit_code == 0
-    assert "Scaling to the target spectrum" in (out / "report.html").read_text() and json.loads((out / "result.json").read_text())["scaling"]
+    assert "Scaling to the target spectrum" in (out / "report.html").read_text() and json.loads((out / "tier1.json").read_text())["scaling"]
     data["ground_motion"]["records"][0]["scale_to_pga_g"] = 0.3  # the scale block sets every factor
     p.write_text(yaml.safe_dump(data))
     r = runner.invoke(app, ["assess", str(p)])

@@ -53,21 +53,21 @@ def test_a_suite_killed_midway_resumes_to_each_record_alone_combined_by_its_rule
     t0 = time.time()
     done = []
     while time.time() - t0 < 240 and proc.poll() is None:
-        done = [d for d in (out / "records").glob("*") if (d / "summary.json").is_file()] if (out / "records").is_dir() else []
+        done = [d for d in (out / "records").glob("*") if (d / "tier2.json").is_file()] if (out / "records").is_dir() else []
         if done:
             break
         time.sleep(0.05)
     assert done and proc.poll() is None, "the suite finished before it could be killed"
     os.killpg(proc.pid, signal.SIGKILL)
     proc.wait(timeout=30)
-    first = {d.name: (d / "summary.json").stat().st_mtime_ns for d in done}
+    first = {d.name: (d / "tier2.json").stat().st_mtime_ns for d in done}
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
     assert r.exit_code == 0, r.output
-    s = json.loads((out / "summary.json").read_text())
+    s = json.loads((out / "tier2.json").read_text())
     assert s["kind"] == "suite" and s["statistic"] == "max" and len(s["records"]) == 3  # EC8 with 3 records: the most unfavourable
     ran = {x["folder"].split("/")[-1]: x["ran_now"] for x in s["records"]}
     assert all(not ran[name] for name in first) and sum(ran.values()) == 3 - len(first)
-    assert all((out / "records" / name / "summary.json").stat().st_mtime_ns == t for name, t in first.items())  # not written again
+    assert all((out / "records" / name / "tier2.json").stat().st_mtime_ns == t for name, t in first.items())  # not written again
     for side in ("left", "right"):  # the rule, per bank
         assert s["runup_max_m"][side] == max(x["runup_max_m"][side] for x in s["records"])
     # a record read after the kill and one run after it, each against assess --tier 2 of it alone (one thread, as the suite's runs)
@@ -76,19 +76,19 @@ def test_a_suite_killed_midway_resumes_to_each_record_alone_combined_by_its_rule
         q.write_text(yaml.safe_dump(dict(cfg, ground_motion={"record": recs[k]})))
         a = runner.invoke(app, ["assess", str(q), "--tier", "2", "--out", str(tmp_path / f"one{k}"), "--threads", "1"])
         assert a.exit_code == 0, a.output
-        alone = json.loads((tmp_path / f"one{k}" / "summary.json").read_text())
+        alone = json.loads((tmp_path / f"one{k}" / "tier2.json").read_text())
         assert _close(s["records"][k]["runup_max_m"], alone["runup_max_m"]) and s["records"][k]["verdict"] == alone["verdict"]
     html = (out / "report.html").read_text(encoding="utf-8")
     assert "Tier 2 over the suite" in html and "records/01-r0" in html
     # a resume runs nothing that is complete; a record whose run was lost runs again, alone
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
     assert r.exit_code == 0, r.output
-    again = json.loads((out / "summary.json").read_text())
+    again = json.loads((out / "tier2.json").read_text())
     assert not any(x["ran_now"] for x in again["records"]) and again["runup_max_m"] == s["runup_max_m"]
     shutil.rmtree(out / again["records"][1]["folder"])
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--resume"])
     assert r.exit_code == 0, r.output
-    third = json.loads((out / "summary.json").read_text())
+    third = json.loads((out / "tier2.json").read_text())
     assert [x["ran_now"] for x in third["records"]] == [False, True, False] and _close(third["runup_max_m"], s["runup_max_m"])
 
 
@@ -133,14 +133,14 @@ def swe_suite(tmp_path_factory):
 @pytest.mark.xdist_group("swe_suite")
 def test_a_suite_under_the_shallow_water_model_runs_it_for_every_record_and_says_so(swe_suite):
     """``tier2.model: swe`` over three records: each record's run folder holds the shallow-water
-    Tier 2 (``summary.json`` model swe, no SPH), the suite combines their run-ups by the rule (EC8
+    Tier 2 (``tier2.json`` model swe, no SPH), the suite combines their run-ups by the rule (EC8
     with 3: the largest, per bank), and the summary, the terminal and the report name the model."""
     _, out, output = swe_suite
     assert "of the shallow-water model in all" in output and "max of 3, the shallow-water model" in output
-    s = json.loads((out / "summary.json").read_text())
+    s = json.loads((out / "tier2.json").read_text())
     assert s["models"] == {"swe": 3} and [x["model"] for x in s["records"]] == ["swe"] * 3
     for x in s["records"]:
-        one = json.loads((out / x["folder"] / "summary.json").read_text())
+        one = json.loads((out / x["folder"] / "tier2.json").read_text())
         assert one["model"] == "swe" and one["runup_max_m"] == x["runup_max_m"]
         assert not (out / x["folder"] / "probes.csv").exists()  # no SPH run
     for side in ("left", "right"):
@@ -168,11 +168,11 @@ def test_a_suite_on_dask_gives_the_local_pools_records(swe_suite, tmp_path):
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(out), "--scheduler", "local", "--workers", "2"])
     assert r.exit_code == 0, r.output
     assert "on the Dask scheduler local" in r.output
-    a, b = (json.loads((d / "summary.json").read_text()) for d in (local, out))
+    a, b = (json.loads((d / "tier2.json").read_text()) for d in (local, out))
     assert [x["folder"] for x in a["records"]] == [x["folder"] for x in b["records"]]
     for x, y in zip(a["records"], b["records"]):
         assert x["runup_max_m"] == y["runup_max_m"] and x["verdict"] == y["verdict"], (x, y)
-        assert (out / y["folder"] / "summary.json").is_file() and (out / y["folder"] / "report.html").is_file()
+        assert (out / y["folder"] / "tier2.json").is_file() and (out / y["folder"] / "report.html").is_file()
     assert a["runup_max_m"] == b["runup_max_m"] and a["verdict"] == b["verdict"]
     one = {"reservoir": RESERVOIR, "ground_motion": {"record": yaml.safe_load(p.read_text())["ground_motion"]["records"][0]}}
     one["ground_motion"]["record"]["file"] = str(p.parent / one["ground_motion"]["record"]["file"])
@@ -206,4 +206,4 @@ def test_a_suite_under_auto_guards_only_the_sph_runs_it_will_make(tmp_path):
     r = runner.invoke(app, ["assess", str(p), "--tier", "2", "--out", str(tmp_path / "auto")])
     assert r.exit_code == 0, r.output
     assert "(SPH for 0, the shallow-water model for 3)" in r.output
-    assert json.loads((tmp_path / "auto" / "summary.json").read_text())["models"] == {"swe": 3}
+    assert json.loads((tmp_path / "auto" / "tier2.json").read_text())["models"] == {"swe": 3}

@@ -162,11 +162,11 @@ def test_cli_exit_codes_and_outputs(tmp_path):
     out = tmp_path / "run"
     res = runner.invoke(app, ["assess", str(p), "--out", str(out), "--fail-on-exceed"])
     assert res.exit_code == 3, res.output
-    for f in ("result.json", "report.html", "spectrum.png", "section.png", "time_history.png"):
+    for f in ("tier1.json", "report.html", "spectrum.png", "section.png", "time_history.png"):
         assert (out / f).stat().st_size > 500, f
     html = (out / "report.html").read_text()
     assert "EXCEEDS" in html and "data:image/png;base64" in html
-    assert json.loads((out / "result.json").read_text())["verdict"] == "EXCEEDS"
+    assert json.loads((out / "tier1.json").read_text())["verdict"] == "EXCEEDS"
     # bad config: exit 2, one message per problem, nothing written
     bad = rect_cfg()
     bad["reservoir"]["depth"] = -3

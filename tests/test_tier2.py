@@ -94,7 +94,7 @@ def test_bad_tier2_inputs_exit_2_and_write_nothing(tmp_path):
     out = tmp_path / "run"
     r = CliRunner().invoke(app, ["assess", str(cfgp), "--tier", "2", "--out", str(out)])
     assert r.exit_code == 2 and "tier2.stations_x_m: must be inside the free surface" in r.output
-    assert not (out / "summary.json").exists()
+    assert not (out / "tier2.json").exists()
     bad = yaml.safe_load(cfgp.read_text())
     bad["ground_motion"]["record"]["window_s"] = [5, 1]
     bad["tier2"] = {"min_particles_per_depth": 50, "max_particles_per_depth": 20}
@@ -110,7 +110,7 @@ def test_bad_tier2_inputs_exit_2_and_write_nothing(tmp_path):
     cfgp.write_text(yaml.safe_dump(bad))
     r = CliRunner().invoke(app, ["assess", str(cfgp), "--tier", "2", "--out", str(out)])
     assert r.exit_code == 2 and "tier2.contact_factor: must be deleted (no longer a setting" in r.output and "wall_gap" in r.output
-    assert not (out / "summary.json").exists()
+    assert not (out / "tier2.json").exists()
 
 
 # ------------------------------------------------------------------ probes
@@ -163,7 +163,7 @@ def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path, check_print):
     r = CliRunner().invoke(app, ["assess", str(quick_cfg), "--tier", "2", "--out", str(out), "--json", "--pdf"])
     assert r.exit_code == 0, r.output
     assert "A4 pages" in r.output and "clipped" not in r.output, r.output  # the report's print (--pdf), checked below
-    s = json.loads((out / "summary.json").read_text())
+    s = json.loads((out / "tier2.json").read_text())
     for k in ("verdict", "runup_max_m", "exceedance_events", "overflow_volume_m3_per_m", "overflow_volume_m3", "omega_identified_rad_s",
               "particles", "steps", "wall_time_s", "max_density_variation", "tier_discrepancy"):  # fmt: skip
         assert k in s
@@ -181,12 +181,12 @@ def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path, check_print):
     assert td["shallow_water_statement"].startswith("shallow water")
     assert (out / "shallow_water.csv").is_file()
     for f in ("probes.csv", "plan.json", "config.resolved.yaml", "runup.png", "snapshots.png", "checkpoint.npz", "reference.json",
-              "section.json", "result.json", "report.html", "spectrum.png"):  # fmt: skip
+              "section.json", "tier1.json", "report.html", "spectrum.png"):  # fmt: skip
         assert (out / f).is_file(), f
     html = (out / "report.html").read_text()  # one report for both tiers, with its provenance
     assert "Tier 2 (SPH under the record)" in html and "Tier 1 (linear)" in html and "config SHA-256" in html
     assert "shallow water + linear short waves" in html
-    assert json.loads((out / "result.json").read_text())["tier"] == 1
+    assert json.loads((out / "tier1.json").read_text())["tier"] == 1
     check_print(out)
     assert s["timing"]["total_s"] > 0 and s["timing"]["estimate_s"] > 0
     assert len(list((out / "snapshots").glob("*.npz"))) >= 2
@@ -235,7 +235,7 @@ def test_resume_without_checkpoint_is_bad_input(quick_cfg, tmp_path):
 def test_simulate_accepts_an_assessment_config(quick_cfg, tmp_path):
     r = CliRunner().invoke(app, ["simulate", str(quick_cfg), "--out", str(tmp_path / "sim")])
     assert r.exit_code == 0, r.output
-    assert "Tier 2 verdict" in r.output and (tmp_path / "sim" / "summary.json").is_file()
+    assert "Tier 2 verdict" in r.output and (tmp_path / "sim" / "tier2.json").is_file()
 
 
 # ------------------------------------------------------------------ validations (issue 5)
@@ -379,4 +379,4 @@ def test_a_failing_shallow_water_model_leaves_the_sph_answer(quick_cfg, tmp_path
     r = api.run_tier2(cfg, base, tmp_path / "run")
     assert r.shallow_water is None and r.verdict in ("PASS", "MARGINAL", "EXCEEDS")
     assert any("the shallow-water model failed (FloatingPointError: made to fail)" in w for w in r.warnings)
-    assert json.loads((tmp_path / "run" / "summary.json").read_text())["shallow_water"] is None
+    assert json.loads((tmp_path / "run" / "tier2.json").read_text())["shallow_water"] is None

@@ -11,7 +11,7 @@ utilisation (run-up / freeboard) against the thresholds, and is EXCEEDS whenever
 overflow is above zero (under a mean rule: whenever any record overflowed, the safe side).
 
 A suite killed midway continues with ``--resume``: a record whose folder holds a complete run of
-the same inputs (its ``inputs.json`` key) is read from its ``summary.json``, not run again; an
+the same inputs (its ``inputs.json`` key) is read from its ``tier2.json``, not run again; an
 interrupted one continues from its checkpoint; the others run.
 
 :func:`into_folder` is the whole of it into a suite's folder (behind ``assess --tier 2`` of a
@@ -30,12 +30,12 @@ from .. import config
 from ..config.keys import read_key
 from ..motion import suite as S
 from ..rom import response as resp
-from ..runfolder import RunFolder, read_marker, write_text_atomic
+from ..runfolder import TIER1_RESULT, TIER2_RESULT, RunFolder, read_marker, write_text_atomic
 from .tier2 import Job, Outcome, execute, outcome_of, pond_task, safe_name
 
 #: the records' run folders, inside the suite's folder
 FOLDER = "records"
-KIND = "assess-suite"  # a suite's folder, used in place: records/ (a run folder each), result.json, summary.json, report.html
+KIND = "assess-suite"  # a suite's folder, used in place: records/ (a run folder each), tier1.json, tier2.json, report.html
 
 
 @dataclass(frozen=True)
@@ -161,7 +161,7 @@ def stored(job: Job) -> Outcome | None:
     if key is None or key.digest != job.config_hash:
         return None
     try:
-        return Outcome.from_summary(job.id, json.loads((folder / "summary.json").read_text(encoding="utf-8")))
+        return Outcome.from_summary(job.id, json.loads((folder / TIER2_RESULT).read_text(encoding="utf-8")))
     except (OSError, ValueError, KeyError):
         return None
 
@@ -226,7 +226,7 @@ def into_folder(cfg: dict, base, out, tier1_suite, estimate, *, force: bool = Fa
     ``api.scaled_suite_config``) into the folder ``out``, used in place so that a killed suite
     resumes record by record: :func:`run` (``workers`` at a time, on Dask with ``client``, or one
     after another in this process with ``inline``; ``resume`` reads the complete records of the
-    same inputs), then the suite's ``summary.json`` and ``report.html`` (with ``on_print``, its A4
+    same inputs), then the suite's ``tier2.json`` and ``report.html`` (with ``on_print``, its A4
     print ``report.pdf``, the layout handed to ``on_print``)."""
     from ..jsonio import dumps
     from ..render.pdf import print_report
@@ -235,10 +235,10 @@ def into_folder(cfg: dict, base, out, tier1_suite, estimate, *, force: bool = Fa
     out = Path(out)
     folder = RunFolder(out, KIND, force=force, resume=resume)
     folder.claim()
-    folder.record(FOLDER, "result.json", "summary.json", "report.html", "report.pdf", "spectra.png", "config.resolved.json")
+    folder.record(FOLDER, TIER1_RESULT, TIER2_RESULT, "report.html", "report.pdf", "spectra.png", "config.resolved.json")
     t2 = run(cfg, base, out, tier1_suite, estimate, workers=workers, client=client, resume=resume, progress=progress, worker_init=worker_init,
              inline=inline)  # fmt: skip
-    write_text_atomic(out / "summary.json", dumps(t2))
+    write_text_atomic(out / TIER2_RESULT, dumps(t2))
     print_report(write_suite_report(out, tier1_suite, cfg, config_file, tier2=t2), on_print)
     folder.record(status="complete")
     return t2

@@ -74,7 +74,7 @@ class Outcome:
 
     @staticmethod
     def from_summary(job_id: str, d: dict, wall_time_s: float | None = None) -> "Outcome":
-        """The outcome a completed run's ``summary.json`` (``d``) records: an SPH result's, or a
+        """The outcome a completed run's ``tier2.json`` (``d``) records: an SPH result's, or a
         shallow-water answer's (``model`` swe: its two grids are its resolutions)."""
         u = d.get("uncertainty") or {}
         sw = d.get("shallow_water")

@@ -15,7 +15,7 @@ def assess(
     config_file: Path = typer.Argument(..., metavar="CONFIG", help="Assessment config (YAML)."),
     tier: str = typer.Option("1", "--tier", help="1 (linear, instant), 2 (SPH under the record) or auto (Tier 2 only when Tier 1 calls for it)."),
     json_out: bool = typer.Option(False, "--json", help="Print the full result as JSON."),
-    out: Optional[Path] = typer.Option(None, "--out", help="Write result.json, plots and report.html here (Tier 2: the run folder)."),
+    out: Optional[Path] = typer.Option(None, "--out", help="Write tier1.json, plots and report.html here (Tier 2: the run folder, tier2.json too)."),
     fail_on_exceed: bool = typer.Option(False, "--fail-on-exceed", help="Exit with code 3 when the verdict is EXCEEDS."),
     resume: bool = typer.Option(False, "--resume", help="Tier 2: continue the run in --out from its last checkpoint."),
     animate: bool = typer.Option(False, "--animate", help="Tier 2: also write animation.gif."),
@@ -159,7 +159,7 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
                 con.print(f"failed: {r.label}: {r.outcome.error}", style="red")
             con.print(f"Tier 2 verdict: {t2.verdict} (run-up utilisation {t2.utilisation:.2f})", style=f"bold {c2}")
         if out is not None:
-            con.print(f"wrote {out}: report.html, result.json" + (", summary.json, records/" if t2 is not None else "") + ", spectra.png")
+            con.print(f"wrote {out}: report.html, tier1.json" + (", tier2.json, records/" if t2 is not None else "") + ", spectra.png")
     verdict = s.verdict if t2 is None else t2.verdict
     if t2 is not None and t2.failed:
         raise typer.Exit(EXIT_FAILED)
@@ -283,4 +283,4 @@ def render_tier1(r, out) -> None:
     for wmsg in r.warnings:
         con.print(f"warning: {wmsg}", style="yellow")
     if out is not None:
-        con.print(f"wrote {out}/result.json, report.html and plots")
+        con.print(f"wrote {out}/tier1.json, report.html and plots")

@@ -13,8 +13,8 @@ from .common import console, handle_errors, model_setting, threads_setting
 @handle_errors
 def simulate(
     scene_file: Path = typer.Argument(..., metavar="SCENE|CONFIG", help="SPH scene (docs/sph.md) or an assessment config (Tier 2, docs/tier2.md)."),
-    out: Path = typer.Option(..., "--out", help="Run folder: summary.json, probes.csv (and for a config: snapshots, plots)."),
-    json_out: bool = typer.Option(False, "--json", help="Print summary.json."),
+    out: Path = typer.Option(..., "--out", help="Run folder: a scene's summary.json and probes.csv; a config's Tier 2 folder (tier2.json, tier1.json, probes.csv, snapshots, plots, report.html)."),
+    json_out: bool = typer.Option(False, "--json", help="Print the result as JSON (a scene's summary.json, a config's tier2.json)."),
     resume: bool = typer.Option(False, "--resume", help="Config: continue the run in --out from its last checkpoint."),
     animate: bool = typer.Option(False, "--animate", help="Config: also write animation.gif."),
     vtk: bool = typer.Option(False, "--vtk", help="Config: also write the snapshots as VTK files."),

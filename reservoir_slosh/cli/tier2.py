@@ -123,7 +123,7 @@ def render_summary(s, out: Path) -> None:
             con.print(f"overflow volume {u.overflow_band_m3_per_m[0]:.4g}-{u.overflow_band_m3_per_m[1]:.4g} m3 per m")
         con.print(f"verdict {'stable' if u.verdict_stable else 'NOT stable'}: {u.reason}", style=None if u.verdict_stable else "yellow")
     _verdict_lines(con, s)
-    con.print(f"wrote {out}: report.html, summary.json, result.json (Tier 1), probes.csv, runup.png, snapshots.png, snapshots/")
+    con.print(f"wrote {out}: report.html, tier2.json, tier1.json, probes.csv, runup.png, snapshots.png, snapshots/")
 
 
 def _render_shallow_water(s, out: Path) -> None:
@@ -142,7 +142,7 @@ def _render_shallow_water(s, out: Path) -> None:
               f"shallow water {d.height_tier2_runup:.3f}")  # fmt: skip
     con.print(f"tier discrepancy: {d.statement}")
     _verdict_lines(con, s)
-    con.print(f"wrote {out}: report.html, summary.json, result.json (Tier 1), shallow_water.csv, runup.png")
+    con.print(f"wrote {out}: report.html, tier2.json, tier1.json, shallow_water.csv, runup.png")
 
 
 def _verdict_lines(con, s) -> None:

@@ -272,7 +272,7 @@ def assumptions(section, azimuth_deg: float, tier2: str | None, pond_length_m: f
         f"(azimuth {other:g} deg) is not checked: assess the section across it with its own dimensions and component.",
         "Rigid, impermeable banks and bed; free slip (no friction); no soil-structure interaction; no wind waves.",
         "Tier 1: linear potential theory (small waves, inviscid, incompressible); each mode's peak from the response spectrum at the "
-        "stated damping, the modes combined as stated; the nonlinearity indicators of result.json say where that is in doubt.",
+        "stated damping, the modes combined as stated; the nonlinearity indicators of tier1.json say where that is in doubt.",
         "The water stands at the stated level; the freeboard is measured from it to the crest.",
     ]
     if tier2 == "swe":

@@ -1,4 +1,4 @@
-"""The assessment report: ``result.json``, the Tier 1 figures and one self-contained
+"""The assessment report: ``tier1.json``, the Tier 1 figures and one self-contained
 ``report.html`` for Tier 1 alone or Tier 1 and Tier 2 (figures embedded, the run's date, tool
 version and config hash, every number the verdict rests on)."""
 
@@ -9,7 +9,7 @@ import html
 from pathlib import Path
 
 from ..jsonio import dumps
-from ..runfolder import write_text_atomic
+from ..runfolder import TIER1_RESULT, write_text_atomic
 from . import checkdoc as cd
 from . import plots
 
@@ -34,10 +34,10 @@ CAPTIONS = {
 
 
 def write_tier1(result, cfg: dict, folder: Path) -> dict:
-    """``result.json``, ``config.resolved.json`` and the Tier 1 figures into ``folder``; returns
+    """``tier1.json``, ``config.resolved.json`` and the Tier 1 figures into ``folder``; returns
     the figures written (name -> path)."""
     folder = Path(folder)
-    (folder / "result.json").write_text(dumps(result), encoding="utf-8")
+    (folder / TIER1_RESULT).write_text(dumps(result), encoding="utf-8")
     (folder / "config.resolved.json").write_text(dumps(cfg), encoding="utf-8")
     figs = {
         "dimensions.png": plots.plot_section_dimensions(result.section, float(cfg["reservoir"].get("azimuth_deg") or 0.0), folder / "dimensions.png"),
@@ -62,13 +62,13 @@ def write_report(folder: Path, tier1, cfg: dict, config_file: Path, tier2=None) 
 
 
 def write_suite_report(folder: Path, suite, cfg: dict, config_file: Path, tier2=None) -> Path:
-    """A record suite's Tier 1 into ``folder``: ``result.json``, ``config.resolved.json``,
+    """A record suite's Tier 1 into ``folder``: ``tier1.json``, ``config.resolved.json``,
     ``spectra.png`` (every record's spectrum) and ``report.html`` (the per-record table and the
     suite's verdict by its rule); with ``tier2`` (batch.suite_tier2.SuiteTier2Result) the
     records' Tier 2 runs and the suite's Tier 2 answer above it."""
     folder = Path(folder)
     e = html.escape
-    write_text_atomic(folder / "result.json", dumps(suite))  # atomic: a suite's Tier 2 folder is written in place
+    write_text_atomic(folder / TIER1_RESULT, dumps(suite))  # atomic: a suite's Tier 2 folder is written in place
     write_text_atomic(folder / "config.resolved.json", dumps(cfg))
     fig = plots.plot_suite_spectra(suite, folder / "spectra.png")
     c = suite.check
@@ -234,7 +234,7 @@ exact height of all modes, {h.max_m:.3f} m.</p>{codes}
 <h3>Method</h3><p>Natural modes of the cross-section from linear potential theory (finite elements, or the
 equivalent rectangular tank of Ono, Ogata &amp; Scawthorn 2008 for comparison). Peak shoreline elevation of mode n:
 |F_n| PSa(T_n)/g with the shoreline wave-height factor F_n = Gamma_n psi_n(x_s); utilisation = wave height / freeboard;
-MARGINAL from {c.marginal_utilisation:g}. Linear theory; see the nonlinearity indicators in result.json.</p>"""
+MARGINAL from {c.marginal_utilisation:g}. Linear theory; see the nonlinearity indicators in tier1.json.</p>"""
 
 
 def _uncertainty_html(u) -> str:

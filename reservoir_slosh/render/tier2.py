@@ -6,6 +6,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ..runfolder import TIER2_RESULT
 from ..tier2 import probes as PR
 from .plots import save
 
@@ -148,7 +149,7 @@ def write_vtk(out: Path) -> int:
 def write_all(result, out: Path, animation: bool = False, vtk: bool = False) -> list[str]:
     """The Tier 2 figures (and on request the animation and VTK files) of ``result`` into ``out``."""
     out = Path(out)
-    written = ["summary.json", "probes.csv"]
+    written = [TIER2_RESULT, "probes.csv"]
     plot_runup(result, out / "runup.png")
     written.append("runup.png")
     plot_peak_snapshots(result, out / result.folder, out / "snapshots.png")
@@ -165,4 +166,4 @@ def write_all(result, out: Path, animation: bool = False, vtk: bool = False) -> 
 def write_shallow_water(result, out: Path) -> list[str]:
     """The figure of a shallow-water Tier 2 answer into ``out``."""
     plot_runup_shallow_water(result, Path(out) / "runup.png")
-    return ["summary.json", "shallow_water.csv", "runup.png"]
+    return [TIER2_RESULT, "shallow_water.csv", "runup.png"]

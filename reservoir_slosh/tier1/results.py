@@ -1,7 +1,7 @@
 """The Tier 1 result: one typed object, its live parts as fields, and its JSON form.
 
 The renderers, the Tier 2 plan and the tier discrepancy read these fields; ``to_json()`` is
-what ``assess --json`` prints and ``result.json`` holds (``docs/tier1.md`` lists every key).
+what ``assess --json`` prints and ``tier1.json`` holds (``docs/tier1.md`` lists every key).
 Spectral values are **pseudo**-spectral accelerations ``PSa = omega^2 Sd``, named ``psa_*``
 (``motion.site``).
 """

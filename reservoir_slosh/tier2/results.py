@@ -1,5 +1,5 @@
 """The Tier 2 result: one typed object with its live parts as fields, and its JSON form
-(``summary.json``, every key listed in ``docs/tier2.md``)."""
+(``tier2.json``, every key listed in ``docs/tier2.md``)."""
 
 from __future__ import annotations
 
@@ -42,7 +42,7 @@ def tier1_brief(t1) -> dict:
 
 
 def summary_head(r) -> dict:
-    """The first keys of a Tier 2 ``summary.json``, the same for every model's result ``r``."""
+    """The first keys of a Tier 2 ``tier2.json``, the same for every model's result ``r``."""
     return {"name": r.name, "tier": 2, "model": r.model, "status": r.status, "verdict": r.verdict, "run_folder": r.folder,
             "section": r.section.describe(), "runup_max_m": dict(r.runup_max_m)}  # fmt: skip
 
@@ -146,7 +146,7 @@ class ShallowWaterTier2:
     where the validity rule and the verdict's clearance chose it: :mod:`.model_choice`): the
     answer (``swe``, a :class:`~reservoir_slosh.swe.hybrid.ShallowWaterResult`) with the verdict's
     quantities, the tier discrepancy against Tier 1 and the choice. ``linear`` is Tier 1's modal
-    history over the same duration (the renderers' live part). Its JSON form is ``summary.json``
+    history over the same duration (the renderers' live part). Its JSON form is ``tier2.json``
     with the SPH result's keys where they have a meaning here (docs/swe.md)."""
 
     name: str

@@ -4,7 +4,7 @@
 overflow zone, settles them, integrates block by block recording the probes (``probes.py``),
 saves snapshots every ``plan.snapshot_interval_s`` and a checkpoint every
 ``plan.checkpoint_interval_s`` of wall time, and returns the :class:`~.results.Tier2Result`
-(written as ``summary.json``). ``Ctrl-C`` writes a checkpoint and the partial probes and
+(written as ``tier2.json``). ``Ctrl-C`` writes a checkpoint and the partial probes and
 re-raises; ``execute(..., resume=True)`` continues from it to the same answer. ``out`` is the
 staging folder of a :class:`~reservoir_slosh.runfolder.RunFolder`.
 
@@ -17,7 +17,7 @@ interrupted run's.
 Run folder::
 
     inputs.json  config.resolved.yaml  plan.json  section.json  reference.json (the settled still-water zero of the probes)
-    probes.csv  summary.json  checkpoint.npz  checkpoint_probes.npy
+    probes.csv  tier2.json  checkpoint.npz  checkpoint_probes.npy
     snapshots/NNNNN.npz   (t, x, z, u, w, rho, m, p, is_wall)
 """
 
@@ -39,7 +39,7 @@ from ..jsonio import dumps
 from ..provenance import Provenance
 from ..rom.response import modal_time_history
 from ..rom.response import verdict as verdict_of
-from ..runfolder import atomic_writer, write_text_atomic
+from ..runfolder import TIER2_RESULT, atomic_writer, write_text_atomic
 from ..sph.interrupt import uninterrupted
 from ..sph.identify import first_mode
 from ..sph.scene import build_particles
@@ -174,7 +174,7 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
     t_end = time.perf_counter()
     timing = Timing(plan.wall_time_estimate_s, t_build, t_settle, t_end - t_loop, t_end - t_start, sim.ready_after_start_s, sim.threads.describe())
     result = summarise(cfg, tier1, plan, sim, np.asarray(rows, float), timing, provenance)
-    _write_json(out / "summary.json", result)
+    _write_json(out / TIER2_RESULT, result)
     return result
 
 
@@ -187,7 +187,7 @@ def _failed(out: Path, plan: Plan, message: str, sim) -> "Tier2Failed":
         sim.save(out / "state_at_failure.npz")
     (out / "checkpoint.npz").unlink(missing_ok=True)  # a failed run is not resumed: it would fail again
     left = sorted(p.name for p in out.iterdir() if p.is_file() and not p.name.startswith("."))
-    write_text_atomic(out / "log.txt", f.log(left + ["the Tier 1 result (result.json and its figures)"]))
+    write_text_atomic(out / "log.txt", f.log(left + ["the Tier 1 result (tier1.json and its figures)"]))
     return Tier2Failed(f"{message}; {f.suggestion}", f)
 
 
@@ -203,8 +203,8 @@ class Tier2Failed(SolverError):
 
 
 def write_summary(out: Path, result: Tier2Result) -> None:
-    """``summary.json`` of a result (the answer of several resolutions replaces the first run's)."""
-    _write_json(Path(out) / "summary.json", result)
+    """``tier2.json`` of a result (the answer of several resolutions replaces the first run's)."""
+    _write_json(Path(out) / TIER2_RESULT, result)
 
 
 def check_resume(out: Path, key: InputKey) -> None:
