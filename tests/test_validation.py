@@ -240,6 +240,25 @@ def test_validate_writes_the_report_of_a_suite_run(tmp_path, monkeypatch):
     assert "Table 5 (21 of 21 tanks ran)" in r.output and json.loads((out / "validation.json").read_text())["mode"] == stored["mode"]
 
 
+def test_the_speed_accuracy_chart_draws_one_case_one_line_per_method_and_the_pareto_front(tmp_path, monkeypatch):
+    """render.speed_accuracy: the Pareto front is the points no other beats on both time and
+    error, in order of time; a chart draws only its case (the sine sweep and a failed run are left
+    out) as one line per family over its resolutions."""
+    import matplotlib.axes
+    from reservoir_slosh.render.speed_accuracy import chart, pareto
+
+    assert pareto([(1.0, 10.0), (2.0, 5.0), (3.0, 7.0), (4.0, 1.0), (0.5, 20.0)]) == [4, 0, 1, 3]
+    rows = [{"family": "exact FE", "resolution": f"resolution {r}", "case": "modes", "wall_time_s": 0.001 * r, "omega_error_pct": 0.01 / r} for r in (2, 3)]
+    rows += [{"family": "SPH default", "resolution": f"{p}/depth", "case": "free decay", "wall_time_s": p / 5, "omega_error_pct": 10 / p} for p in (6, 10)]
+    rows += [{"family": "SPH default", "resolution": "10/depth", "case": "sine sweep", "wall_time_s": 40.0, "omega_error_pct": 2.0},
+             {"family": "SPH default", "resolution": "24/depth", "case": "free decay", "wall_time_s": None, "omega_error_pct": None, "failed": "blow-up"}]  # fmt: skip
+    drawn = []
+    real = matplotlib.axes.Axes.loglog
+    monkeypatch.setattr(matplotlib.axes.Axes, "loglog", lambda self, x, y, *a, **k: drawn.append((k["label"], list(x))) or real(self, x, y, *a, **k))  # fmt: skip
+    assert chart(rows, "omega_error_pct", "error [%]", "t", tmp_path / "c.png", ("modes", "free decay")).is_file()
+    assert drawn == [("exact FE", [0.002, 0.003]), ("SPH default", [1.2, 2.0])]
+
+
 def test_a_blow_up_in_the_speed_accuracy_runs_is_reported_not_hidden(monkeypatch):
     """Before the watertight bed, the full report's 24-per-depth free decay of the 40-degree tank
     leaked a particle through the bank (measured: t = 2.03 s); a run that fails is reported as

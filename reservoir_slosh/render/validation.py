@@ -11,6 +11,7 @@ from pathlib import Path
 import numpy as np
 
 from .plots import save
+from .speed_accuracy import chart as sa_chart
 
 def write_validation(res: dict, folder: Path) -> None:
     """validation.md, validation.json and figures/ of a validation run (:func:`reservoir_slosh.validation.suite.run`) into ``folder``.
@@ -85,25 +86,19 @@ def _figures(res: dict, figs: Path) -> None:
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
     save(fig, figs / "validation_table5.png")
-    # speed vs accuracy
-    for key, fname, ylab in (("speed_accuracy_frequency", "validation_speed_accuracy_frequency.png", "|omega_1 error| [%]"),
-                             ("speed_accuracy_wave_height", "validation_speed_accuracy_wave_height.png", "|peak height error| [%]"),
-                             ("speed_accuracy_long_wave", "validation_speed_accuracy_long_wave.png", "|omega_1 error| [%]")):  # fmt: skip
-        if key not in res:
-            continue
-        rows = res[key]["rows"]
-        err_key = "error_pct" if key == "speed_accuracy_wave_height" else "omega_error_pct"
-        fig, ax = plt.subplots(figsize=(7, 4.5))
-        for r in rows:
-            if r.get("failed"):
-                continue
-            e = max(abs(r[err_key]), 1e-4)
-            ax.loglog(r["wall_time_s"], e, "o")
-            ax.annotate(r["method"], (r["wall_time_s"], e), fontsize=7, xytext=(4, 2), textcoords="offset points")
-        ax.set_xlabel("wall time [s]")
-        ax.set_ylabel(ylab)
-        ax.grid(alpha=0.3, which="both")
-        save(fig, figs / fname)
+    # speed vs accuracy: one case per chart, one line per method (render.speed_accuracy)
+    freq = ("modes", "free decay")
+    for key, fname, ylab, cases, title in (
+        ("speed_accuracy_frequency", "validation_speed_accuracy_frequency.png", "|omega_1 error| [%]", freq,
+         "omega_1 of the 40-degree tank (1 x 0.5 m): the modes, or a free decay of the first mode"),
+        ("speed_accuracy_wave_height", "validation_speed_accuracy_wave_height.png", "|peak height error| [%]", ("harmonic forcing",),
+         "Peak wall elevation, rectangle 1 x 0.5 m, 2 cm table motion at 1.6 T_1"),
+        ("speed_accuracy_long_wave", "validation_speed_accuracy_long_wave.png", "|omega_1 error| [%]", freq,
+         "omega_1 of the example tameike's section (80 x 4 m, 1:2.5; kh_1 = 0.156)"),
+    ):  # fmt: skip
+        if key in res:
+            err_key = "error_pct" if key == "speed_accuracy_wave_height" else "omega_error_pct"
+            sa_chart(res[key]["rows"], err_key, ylab, title, figs / fname, cases)
     # equivalent-tank error map
     em = res["equivalent_error_map"]
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -287,18 +282,23 @@ def markdown(r: dict) -> str:
           + (f" **{len(fails)} run(s) blew up**: " + "; ".join(f"{x['theta_deg']} deg / {x['h_m']:g} m: {x['failed']}" for x in fails) if fails else ""), "",
           "![table 5](figures/validation_table5.png)", ""]  # fmt: skip
     L += ["## Speed against accuracy", "", f"Frequency (40 deg tank, 1 x 0.5 m; reference: exact FE at resolution 10, omega_1 = "
-          f"{r['speed_accuracy_frequency']['omega_reference_rad_s']:.5f} rad/s):", "", "| method | wall time [s] | omega_1 error [%] |", "|---|---|---|"]  # fmt: skip
+          f"{r['speed_accuracy_frequency']['omega_reference_rad_s']:.5f} rad/s; a free decay's damping is the identified one, "
+          "the water being inviscid: none is right):", "", "| method | wall time [s] | omega_1 error [%] | damping [% of critical] |", "|---|---|---|---|"]  # fmt: skip
     for x in r["speed_accuracy_frequency"]["rows"]:
         if x.get("failed"):
-            L.append(f"| {x['method']} | failed | {x['failed']} |")
+            L.append(f"| {x['method']} | failed | {x['failed']} | |")
             continue
-        L.append(f"| {x['method']} | {x['wall_time_s']:.3g} | {x['omega_error_pct']:+.3f} |")
+        d = x.get("damping_ratio")
+        L.append(f"| {x['method']} | {x['wall_time_s']:.3g} | {x['omega_error_pct']:+.3f} | {'' if d is None else f'{100 * d:.2f}'} |")
     wh = r["speed_accuracy_wave_height"]
     L += ["", f"Peak wall elevation (rectangle 1 x 0.5 m, 2 cm table motion at 1.6 T_1; reference: {wh['reference']}, {wh['reference_peak_m']:.4f} m):", "",
           "| method | wall time [s] | peak [m] | error [%] |", "|---|---|---|---|"]  # fmt: skip
     for x in wh["rows"]:
         L.append(f"| {x['method']} | {x['wall_time_s']:.3g} | {x['peak_m']:.4f} | {x['error_pct']:+.2f} |")
-    L += ["", "![frequency](figures/validation_speed_accuracy_frequency.png) ![wave height](figures/validation_speed_accuracy_wave_height.png)", ""]
+    L += ["", "Each chart draws one case (the sine sweep is in the table only), one line per method over its resolutions, "
+          "and the Pareto front (dashed: the fastest method for each accuracy). PySPH beside ours on the frequency case, from the "
+          "same particles: docs/sph.md, \"Speed against accuracy beside PySPH\" (`benchmarks/speed_accuracy_peer.py`).", "",
+          "![frequency](figures/validation_speed_accuracy_frequency.png) ![wave height](figures/validation_speed_accuracy_wave_height.png)", ""]  # fmt: skip
     lw = r.get("speed_accuracy_long_wave")
     if lw is not None:
         L += [f"Frequency on a long-wave section (the example tameike, 80 x 4 m, 1:2.5; kh_1 = 0.156, inside the shallow-water model's validity "

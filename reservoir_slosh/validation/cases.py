@@ -134,19 +134,33 @@ def martin_moyce(data: dict, ppd: int = 40) -> dict:
     return out
 
 
+def free_decay_start(section: Section, ppd: int, amplitude_frac: float = 0.02):
+    """The start of :func:`free_decay`: the section's first exact mode, its particles at rest under
+    that mode's surface (amplitude ``amplitude_frac`` x the depth) and the 41 probe abscissae [m]
+    over the middle 70 % of the surface (a peer code is run from the same particles:
+    benchmarks/speed_accuracy_peer.py)."""
+    m1 = natural_modes(section, "exact", 1).modes[0]
+    A = amplitude_frac * section.depth
+    P = build_particles(section, section.depth / ppd, crest=0.6 * section.depth, eta0=lambda x: A * np.interp(x, m1.surface_x_m, m1.surface_shape))
+    xs = np.linspace(section.x_left + 0.15 * section.surface_width, section.x_right - 0.15 * section.surface_width, 41)
+    return m1, P, xs
+
+
+def modal_amplitude(m1, xs, eta):
+    """The first mode's amplitude history: the surface elevations ``eta`` [m] (samples x probes at
+    ``xs``) projected on the mode's shape."""
+    psi = np.interp(xs, m1.surface_x_m, m1.surface_shape)
+    return np.trapezoid(np.asarray(eta) * psi[None, :], xs, axis=1)
+
+
 def free_decay(section: Section, ppd: int, periods: float = 5, amplitude_frac: float = 0.02, settings=None) -> dict:
     """omega_1 and damping by free decay from the exact first-mode surface (amplitude a fraction of h)."""
-    m1 = natural_modes(section, "exact", 1).modes[0]
     dx = section.depth / ppd
-    A = amplitude_frac * section.depth
     t0 = time.perf_counter()
-    P = build_particles(section, dx, crest=0.6 * section.depth, eta0=lambda x: A * np.interp(x, m1.surface_x_m, m1.surface_shape))
-    xs = np.linspace(section.x_left + 0.15 * section.surface_width, section.x_right - 0.15 * section.surface_width, 41)
+    m1, P, xs = free_decay_start(section, ppd, amplitude_frac)
     zb = np.interp(xs, section.bed[:, 0], section.bed[:, 1])
     r = solver.run(P, settings or solver.Settings(), solver.Excitation.none(), periods * 2 * math.pi / m1.omega_rad_s, probe_x=xs, depth=section.depth)
-    psi = np.interp(xs, m1.surface_x_m, m1.surface_shape)
-    q = np.trapezoid((r.probes + zb[None, :]) * psi[None, :], xs, axis=1)
-    wn, zeta, _ = fit_damped(r.time_s, q, m1.omega_rad_s)
+    wn, zeta, _ = fit_damped(r.time_s, modal_amplitude(m1, xs, r.probes + zb[None, :]), m1.omega_rad_s)
     return {"omega_rad_s": wn, "damping_ratio": zeta, "omega_exact_rad_s": m1.omega_rad_s, "error_pct": 100 * (wn / m1.omega_rad_s - 1),
             "particles": r.particles, "steps": r.steps, "wall_time_s": time.perf_counter() - t0, "wall": r.wall, "spacing_m": dx}  # fmt: skip
 
@@ -168,9 +182,7 @@ def swe_free_decay(section: Section, cells: int, periods: float = 5, amplitude_f
     t0 = time.perf_counter()
     r = SM.run(grid, np.zeros(2), 1.0, periods * T1, T1 / 100, stations_x=tuple(xs), h0=h0)
     wall = time.perf_counter() - t0
-    psi = np.interp(xs, m1.surface_x_m, m1.surface_shape)
-    q = np.trapezoid(r.eta_m * psi[None, :], xs, axis=1)
-    wn, zeta, _ = fit_damped(r.time_s, q, m1.omega_rad_s)
+    wn, zeta, _ = fit_damped(r.time_s, modal_amplitude(m1, xs, r.eta_m), m1.omega_rad_s)
     return {"omega_rad_s": wn, "damping_ratio": zeta, "omega_exact_rad_s": m1.omega_rad_s, "error_pct": 100 * (wn / m1.omega_rad_s - 1),
             "cells": cells, "steps": r.steps, "wall_time_s": wall}  # fmt: skip
 

@@ -93,10 +93,19 @@ def nonlinearity_map(amplitudes_m=(0.001, 0.004, 0.01, 0.02), ppd: int = 12, rat
     return {"forcing_period_over_T1": ratio, "particles_per_depth": ppd, "rows": rows}
 
 
-def speed_accuracy(sph_ppds=(6, 10, 16), section=None, swe_cells=(100, 200, 400), sph: bool = True) -> dict:
+def _row(family: str, resolution: str | None, wall_time_s, error_pct, case: str = "free decay", **more) -> dict:
+    """A speed-accuracy row: ``family`` is the method (one line of the chart over its
+    ``resolution`` labels), ``case`` what was computed (a chart draws one case)."""
+    method = family if resolution is None else f"{family}, {case}, {resolution}" if family.startswith("SPH") or family == "shallow water" else f"{family} ({resolution})"
+    return {"method": method, "family": family, "resolution": resolution, "case": case, "wall_time_s": wall_time_s, "omega_error_pct": error_pct, **more}
+
+
+def speed_accuracy(sph_ppds=(6, 10, 16), section=None, swe_cells=(100, 200, 400), sph: bool = True, sweep: bool = True) -> dict:
     """Wall time and omega_1 error [%] vs the converged exact solution for every method (the
     shallow-water model at ``swe_cells``; SPH unless ``sph`` is false), on a 40-degree tank L = 1 m,
-    h = 0.5 m (where the formula errs) unless ``section`` is given."""
+    h = 0.5 m (where the formula errs) unless ``section`` is given. Every SPH and shallow-water
+    row is a free decay from the first mode's surface (:func:`cases.free_decay`), the chart's one
+    case; with ``sweep`` a sine sweep at 10 per depth is added (another case: the table only)."""
     sec = section or Section.trapezoid(1.0, 0.5, 40.0)
     ref = natural_modes(sec, "exact", 1, resolution=10).omega_rad_s[0]
     rows = []
@@ -107,32 +116,32 @@ def speed_accuracy(sph_ppds=(6, 10, 16), section=None, swe_cells=(100, 200, 400)
             v = fn()
         return v, (time.perf_counter() - t0) / n
 
+    def err(omega):
+        return 100 * (omega / ref - 1)
+
     r, t = timed(lambda: natural_modes(sec, "equivalent", 1), 200)
-    rows.append({"method": "equivalent tank", "wall_time_s": t, "omega_error_pct": 100 * (r.omega_rad_s[0] / ref - 1)})
+    rows.append(_row("equivalent tank", None, t, err(r.omega_rad_s[0]), case="modes"))
     r, t = timed(lambda: natural_modes(sec, "table", 1), 50)
-    rows.append({"method": "table", "wall_time_s": t, "omega_error_pct": 100 * (r.omega_rad_s[0] / ref - 1)})
+    rows.append(_row("table", None, t, err(r.omega_rad_s[0]), case="modes"))
     for res in (2, 3, 5):
         r, t = timed(lambda: natural_modes(sec, "exact", 1, resolution=res), 5)
-        rows.append({"method": f"exact FE (resolution {res})", "wall_time_s": t, "omega_error_pct": 100 * (r.omega_rad_s[0] / ref - 1)})
+        rows.append(_row("exact FE", f"resolution {res}", t, err(r.omega_rad_s[0]), case="modes"))
     for ppd in sph_ppds if sph else ():
         try:
             fd = C.free_decay(sec, ppd, periods=4)
         except SolverError as e:  # reported as a failure in the table and the gaps, never hidden
-            rows.append({"method": f"SPH default, free decay, {ppd}/depth", "wall_time_s": None, "omega_error_pct": None, "failed": str(e)})
+            rows.append(_row("SPH default", f"{ppd}/depth", None, None, failed=str(e)))
             continue
-        rows.append({"method": f"SPH default, free decay, {ppd}/depth", "wall_time_s": fd["wall_time_s"], "omega_error_pct": 100 * (fd["omega_rad_s"] / ref - 1),
-                     "damping_ratio": fd["damping_ratio"]})  # fmt: skip
+        rows.append(_row("SPH default", f"{ppd}/depth", fd["wall_time_s"], err(fd["omega_rad_s"]), damping_ratio=fd["damping_ratio"]))
     if sph:
         fd = C.free_decay(sec, 10, periods=4, settings=solver.paper_settings())
-        rows.append({"method": "SPH paper scheme, free decay, 10/depth", "wall_time_s": fd["wall_time_s"], "omega_error_pct": 100 * (fd["omega_rad_s"] / ref - 1),
-                     "damping_ratio": fd["damping_ratio"]})  # fmt: skip
+        rows.append(_row("SPH paper scheme", "10/depth", fd["wall_time_s"], err(fd["omega_rad_s"]), damping_ratio=fd["damping_ratio"]))
+    if sph and sweep:
         sw = C.sine_sweep(sec, 10)
-        rows.append({"method": "SPH default, sine sweep (7 x 10 periods), 10/depth", "wall_time_s": sw["wall_time_s"],
-                     "omega_error_pct": 100 * (sw["omega_rad_s"] / ref - 1)})  # fmt: skip
+        rows.append(_row("SPH default", "10/depth", sw["wall_time_s"], err(sw["omega_rad_s"]), case="sine sweep (7 x 10 periods)"))
     for cells in swe_cells:  # no dispersion: its error is the long-wave excess at this tank's kh_1 (docs/swe.md)
         fd = C.swe_free_decay(sec, cells, periods=4)
-        rows.append({"method": f"shallow water, free decay, {cells} cells", "wall_time_s": fd["wall_time_s"], "omega_error_pct": 100 * (fd["omega_rad_s"] / ref - 1),
-                     "damping_ratio": fd["damping_ratio"]})  # fmt: skip
+        rows.append(_row("shallow water", f"{cells} cells", fd["wall_time_s"], err(fd["omega_rad_s"]), damping_ratio=fd["damping_ratio"]))
     return {"section": sec.describe(), "omega_reference_rad_s": ref, "rows": rows}
 
 
@@ -163,8 +172,9 @@ def wave_height_speed_accuracy(ppds=(6, 10, 16), ref_ppd: int = 24, periods: int
         lin = modal_time_history(modal, ex.ag, ex.dt, 0.005)
     t_lin = (time.perf_counter() - t0) / 20
     ref = peaks[ref_ppd]
-    rows = [{"method": "Tier 1 linear modal history", "wall_time_s": t_lin, "peak_m": float(lin.eta_right_m.max()),
-             "error_pct": 100 * (float(lin.eta_right_m.max()) / ref - 1)}]  # fmt: skip
+    rows = [{"method": "Tier 1 linear modal history", "family": "Tier 1 linear modal history", "resolution": None, "case": "harmonic forcing",
+             "wall_time_s": t_lin, "peak_m": float(lin.eta_right_m.max()), "error_pct": 100 * (float(lin.eta_right_m.max()) / ref - 1)}]  # fmt: skip
     for ppd in ppds:
-        rows.append({"method": f"SPH default, {ppd}/depth", "wall_time_s": times[ppd], "peak_m": peaks[ppd], "error_pct": 100 * (peaks[ppd] / ref - 1)})
+        rows.append({"method": f"SPH default, {ppd}/depth", "family": "SPH default", "resolution": f"{ppd}/depth", "case": "harmonic forcing",
+                     "wall_time_s": times[ppd], "peak_m": peaks[ppd], "error_pct": 100 * (peaks[ppd] / ref - 1)})  # fmt: skip
     return {"reference": f"SPH default, {ref_ppd}/depth", "reference_peak_m": ref, "reference_wall_time_s": times[ref_ppd], "rows": rows}
