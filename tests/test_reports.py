@@ -113,6 +113,23 @@ def test_the_tier1_and_screen_reports_print_to_numbered_a4_pages_with_nothing_cl
     assert r.exit_code == 2 and "--pdf: must be used with --out" in r.output
 
 
+def test_a_print_that_fails_leaves_the_assessment_whole_and_says_so(tmp_path, monkeypatch, check_print):
+    """WeasyPrint raising on a report (made to here) costs the PDF only: the folder is published
+    with everything else, the warning says why and where the report is, exit 0."""
+    import weasyprint
+
+    def broken(*a, **k):
+        raise ValueError("made to fail")
+
+    monkeypatch.setattr(weasyprint, "HTML", broken)
+    out = tmp_path / "t1"
+    r = runner.invoke(app, ["assess", str(CONFIGS / "tameike_jra_level2.yaml"), "--out", str(out), "--pdf"])
+    assert r.exit_code == 0, r.output
+    assert "report.pdf was not written (ValueError: made to fail)" in r.output
+    assert (out / "report.html").is_file() and (out / "tier1.json").is_file() and not (out / "report.pdf").exists()
+    assert not [p for p in out.iterdir() if p.name.endswith(".tmp")]
+
+
 def test_the_print_check_finds_a_table_wider_than_the_page(tmp_path, check_print):
     """The layout check can fail: a table holding an unbreakable 300-character cell, and a pre line
     as long, reach past the 182 mm text width and are named (the outermost box, not its cells);

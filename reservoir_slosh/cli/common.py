@@ -158,6 +158,10 @@ def pdf_printer(pdf: bool, out, stderr: bool = True):
     con = console(stderr=stderr)
 
     def told(layout) -> None:  # the PDF may have been written in a staging folder: named where it is published
+        if layout.error:
+            con.print(f"warning: report.pdf was not written ({layout.error}); report.html is complete: print it from a browser "
+                      "(docs/reports.md)", style="yellow", markup=False)  # fmt: skip
+            return
         con.print(f"wrote {Path(out) / layout.pdf.name}: {layout.pages} A4 page{'' if layout.pages == 1 else 's'}", markup=False)
         for w in layout.wide:
             con.print(f"warning: the print of {layout.pdf.name} is clipped: {w}", style="yellow", markup=False)

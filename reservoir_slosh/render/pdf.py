@@ -25,12 +25,13 @@ INSTALL = "pip install 'reservoir-slosh[pdf]' (WeasyPrint, which needs the syste
 class PrintLayout:
     """The A4 print of one report: ``pages``; ``page_mm`` (width, height) [mm]; ``wide``: a line per
     box that reaches past the text width (its tag and class, the page, by how much [mm]); empty
-    when nothing is clipped."""
+    when nothing is clipped; ``error``: why it could not be printed."""
 
     pdf: Path
     pages: int
     page_mm: tuple[float, float]
     wide: tuple[str, ...]
+    error: str | None = None  # why no PDF was written (:func:`print_report`); then nothing else is set
 
 
 def require() -> None:
@@ -65,9 +66,16 @@ def write_pdf(html_file: Path) -> PrintLayout:
 
 def print_report(html_file: Path, on_print) -> None:
     """With ``on_print`` (a writer's ``--pdf`` callback), :func:`write_pdf` of ``html_file`` and its
-    layout handed to ``on_print``; nothing without it."""
-    if on_print is not None:
-        on_print(write_pdf(html_file))
+    layout handed to ``on_print``; nothing without it. A print that fails (WeasyPrint raising on
+    a report) writes no PDF and hands over a layout with its ``error``: the folder is published
+    without it rather than lost (a Tier 2 run's hours with it)."""
+    if on_print is None:
+        return
+    try:
+        layout = write_pdf(html_file)
+    except Exception as e:  # noqa: BLE001 -- the report stands without its print: a run is never lost to its PDF
+        layout = PrintLayout(Path(html_file).with_suffix(".pdf"), 0, (0.0, 0.0), (), f"{type(e).__name__}: {str(e)[:300]}")
+    on_print(layout)
 
 
 def _wide_boxes(page, number: int) -> list[str]:
