@@ -31,9 +31,10 @@ demo: bytecode
 	$(BIN)/reservoir-slosh assess configs/tameike_jra_level2.yaml
 
 # the suite on every core (pytest-xdist; tests sharing an expensive fixture stay on one worker:
-# xdist_group); tests/conftest.py compiles the SPH engine once before the workers start
+# xdist_group); tests/conftest.py compiles the SPH engine once before the workers start. The 15
+# slowest tests are listed at the end (the 8-minute budget of README, "The two commands").
 test: bytecode
-	$(BIN)/python -m pytest -q -n auto --dist loadgroup
+	$(BIN)/python -m pytest -q -n auto --dist loadgroup --durations=15
 
 test-fast: bytecode
 	$(BIN)/python -m pytest -q -n auto --dist loadgroup -m "not slow"
