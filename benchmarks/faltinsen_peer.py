@@ -10,9 +10,12 @@ crests at 1.08, 2.57, 4.04, 7.72 and 9.15 s (the highest value within 0.25 s of 
 first beat's maximum, crest 3, the second beat's, crest 5) in mm, for the experiment (the
 digitised record of validation/data), linear potential theory under the same motion (Tier 1's
 modes, undamped), ours at ``--ppd`` per depth with the default settings and with artificial
-viscosity 0.1 (PySPH's), and PySPH 1.0b2's ``sloshing_tank_horizontal`` example as it ships at
-``--pysph-dx`` on 2 OpenMP threads (``benchmarks/peer/pysph_faltinsen.py``; its own venv, never a
-dependency). Prints the table, each run's wall time and ``/proc/loadavg``.
+viscosity 0.1 (PySPH's), and PySPH 1.0b2's ``sloshing_tank_horizontal`` example at
+``--pysph-dx`` on 2 OpenMP threads, as it ships (alpha 0.1) and with delta-SPH at alpha 0.02
+(``benchmarks/peer/pysph_faltinsen.py``; its own venv, never a dependency); then the trough
+after the first beat (measured -92 mm at 3.27 s) and the first beat split into its oscillation,
+(max - trough) / 2, and its mean level, (max + trough) / 2 (the second-order raise of a steep
+standing wave). Prints the table, each run's wall time and ``/proc/loadavg``.
 """
 
 from __future__ import annotations
@@ -32,22 +35,27 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 PEER = Path(__file__).resolve().parent / "peer" / "pysph_faltinsen.py"
 CRESTS_S = (1.08, 2.57, 4.04, 7.72, 9.15)
-NAMES = ("crest 1", "first beat max", "crest 3", "second beat", "crest 5")
+NAMES = ("crest 1", "first beat max", "crest 3", "second beat", "crest 5", "first beat trough")
+TROUGH_S = 3.27  # the measured trough after the first beat's maximum (-92 mm)
 WINDOW_S = 0.25
+#: PySPH's set-ups: its example as it ships (alpha 0.1), and delta-SPH at alpha 0.02 (the least viscous that ran on the free decay)
+PYSPH_VARIANTS = {"alpha 0.1 (as it ships)": [], "delta-SPH, alpha 0.02": ["--alpha", "0.02", "--delta-sph"]}
 
 
 def crests_mm(t, eta) -> list[float]:
-    """The highest elevation [mm] within WINDOW_S of each of CRESTS_S."""
+    """The highest elevation [mm] within WINDOW_S of each of CRESTS_S, then the lowest within
+    WINDOW_S of TROUGH_S."""
     t, eta = np.asarray(t, float), np.asarray(eta, float)
-    return [round(1000 * float(np.nanmax(eta[np.abs(t - tc) <= WINDOW_S])), 1) for tc in CRESTS_S]
+    out = [round(1000 * float(np.nanmax(eta[np.abs(t - tc) <= WINDOW_S])), 1) for tc in CRESTS_S]
+    return out + [round(1000 * float(np.nanmin(eta[np.abs(t - TROUGH_S) <= WINDOW_S])), 1)]
 
 
-def pysph_series(pysph_python: str, dx: float, tf: float) -> dict:
+def pysph_series(pysph_python: str, dx: float, tf: float, extra: list[str]) -> dict:
     with tempfile.TemporaryDirectory() as d:
         res = Path(d) / "result.npz"
         t0 = time.perf_counter()
-        r = subprocess.run([pysph_python, str(PEER), "--result", str(res), "--dx", str(dx), "--tf", str(tf), "--openmp", "-d", str(Path(d) / "run")],
-                           capture_output=True, text=True, cwd=d)  # fmt: skip
+        r = subprocess.run([pysph_python, str(PEER), "--result", str(res), "--dx", str(dx), "--tf", str(tf), "--openmp", "-d", str(Path(d) / "run"),
+                            *extra], capture_output=True, text=True, cwd=d)  # fmt: skip
         if r.returncode != 0:
             raise SystemExit(f"PySPH failed (exit {r.returncode}): {(r.stderr.strip().splitlines() or ['no message'])[-1]}")
         z = np.load(res)
@@ -74,15 +82,18 @@ def main() -> None:
             rows["linear theory, from rest"] = {"crests_mm": crests_mm(f["linear_t_s"], f["linear_eta_m"])}
         rows[label] = {"crests_mm": crests_mm(f["t_s"], f["eta_m"]), "wall_time_s": round(f["wall_time_s"], 1), "particles": f["particles"],
                        "loadavg": loadavg()}  # fmt: skip
-    p = pysph_series(a.pysph_python, a.pysph_dx, E.FALTINSEN["duration_s"])
-    rows[f"PySPH 1.0b2 sloshing_tank_horizontal, dx {a.pysph_dx:g} (alpha 0.1)"] = {"crests_mm": crests_mm(p["t_s"], p["eta_m"]),
-                                                                                  "wall_time_s": round(p["run_s"], 1), "loadavg": loadavg()}  # fmt: skip
+    for variant, extra in PYSPH_VARIANTS.items():
+        p = pysph_series(a.pysph_python, a.pysph_dx, E.FALTINSEN["duration_s"], extra)
+        rows[f"PySPH 1.0b2 sloshing_tank_horizontal, dx {a.pysph_dx:g}, {variant}"] = {"crests_mm": crests_mm(p["t_s"], p["eta_m"]),
+                                                                                     "wall_time_s": round(p["run_s"], 1), "loadavg": loadavg()}  # fmt: skip
     ex = rows["experiment"]["crests_mm"]
-    print(f"| | {' | '.join(NAMES)} | wall time [s] |")
-    print("|---|" + "---|" * (len(NAMES) + 1))
+    print(f"| | {' | '.join(NAMES)} | first beat: (max - trough) / 2, (max + trough) / 2 | wall time [s] |")
+    print("|---|" + "---|" * (len(NAMES) + 2))
     for label, r in rows.items():
         cells = [f"{c:.0f}" + ("" if label == "experiment" else f" ({100 * (c / e - 1):+.0f} %)") for c, e in zip(r["crests_mm"], ex)]
-        print(f"| {label} | {' | '.join(cells)} | {r.get('wall_time_s', '')} |")
+        top, low = r["crests_mm"][1], r["crests_mm"][-1]
+        r["first_beat_amplitude_mm"], r["first_beat_mean_mm"] = round((top - low) / 2, 1), round((top + low) / 2, 1)
+        print(f"| {label} | {' | '.join(cells)} | {r['first_beat_amplitude_mm']:.0f}, {r['first_beat_mean_mm']:+.0f} | {r.get('wall_time_s', '')} |")
     print(f"load average {start} at the start, {loadavg()} at the end")
     if a.json:
         Path(a.json).write_text(json.dumps({"crest_times_s": CRESTS_S, "names": NAMES, "window_s": WINDOW_S, "rows": rows,
