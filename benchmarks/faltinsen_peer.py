@@ -12,7 +12,9 @@ digitised record of validation/data), linear potential theory under the same mot
 modes, undamped), ours at ``--ppd`` per depth with the default settings and with artificial
 viscosity 0.1 (PySPH's), and PySPH 1.0b2's ``sloshing_tank_horizontal`` example at
 ``--pysph-dx`` on 2 OpenMP threads, as it ships (alpha 0.1) and with delta-SPH at alpha 0.02
-(``benchmarks/peer/pysph_faltinsen.py``; its own venv, never a dependency); then the trough
+(``benchmarks/peer/pysph_faltinsen.py``; its own venv, never a dependency), and an independent
+fully nonlinear potential-flow solution under the same motion
+(``benchmarks/reference/nonlinear_potential_tank.py``, ``--reference-grid``); then the trough
 after the first beat (measured -92 mm at 3.27 s) and the first beat split into its oscillation,
 (max - trough) / 2, and its mean level, (max + trough) / 2 (the second-order raise of a steep
 standing wave). Prints the table, each run's wall time and ``/proc/loadavg``.
@@ -67,6 +69,7 @@ def main() -> None:
     ap.add_argument("--pysph-python", required=True, help="the python of PySPH's own venv")
     ap.add_argument("--ppd", type=int, default=24, help="our particles per depth")
     ap.add_argument("--pysph-dx", type=float, default=0.02, help="PySPH's spacing [m] (its example's default: 0.01)")
+    ap.add_argument("--reference-grid", default="160x32", help="the potential-flow reference's columns x sigma levels")
     ap.add_argument("--json", help="write the table here")
     a = ap.parse_args()
     from reservoir_slosh.sph import solver
@@ -82,6 +85,13 @@ def main() -> None:
             rows["linear theory, from rest"] = {"crests_mm": crests_mm(f["linear_t_s"], f["linear_eta_m"])}
         rows[label] = {"crests_mm": crests_mm(f["t_s"], f["eta_m"]), "wall_time_s": round(f["wall_time_s"], 1), "particles": f["particles"],
                        "loadavg": loadavg()}  # fmt: skip
+    from reference.nonlinear_potential_tank import run as potential
+
+    t0 = time.perf_counter()
+    nx, nz = (int(v) for v in a.reference_grid.split("x"))
+    tp, ep, _ = potential(nx=nx, nz=nz)
+    rows[f"fully nonlinear potential flow, {nx} x {nz} (benchmarks/reference)"] = {"crests_mm": crests_mm(tp, ep),
+                                                                                  "wall_time_s": round(time.perf_counter() - t0, 1)}  # fmt: skip
     for variant, extra in PYSPH_VARIANTS.items():
         p = pysph_series(a.pysph_python, a.pysph_dx, E.FALTINSEN["duration_s"], extra)
         rows[f"PySPH 1.0b2 sloshing_tank_horizontal, dx {a.pysph_dx:g}, {variant}"] = {"crests_mm": crests_mm(p["t_s"], p["eta_m"]),
@@ -94,6 +104,11 @@ def main() -> None:
         top, low = r["crests_mm"][1], r["crests_mm"][-1]
         r["first_beat_amplitude_mm"], r["first_beat_mean_mm"] = round((top - low) / 2, 1), round((top + low) / 2, 1)
         print(f"| {label} | {' | '.join(cells)} | {r['first_beat_amplitude_mm']:.0f}, {r['first_beat_mean_mm']:+.0f} | {r.get('wall_time_s', '')} |")
+    ref = next(r for label, r in rows.items() if label.startswith("fully nonlinear"))["crests_mm"]
+    for label, r in rows.items():
+        if label.startswith("ours"):
+            r["against_reference_pct"] = [round(100 * (c / e - 1), 1) for c, e in zip(r["crests_mm"], ref)]
+            print(f"{label} against the potential-flow reference: " + ", ".join(f"{v:+.1f} %" for v in r["against_reference_pct"]))
     print(f"load average {start} at the start, {loadavg()} at the end")
     if a.json:
         Path(a.json).write_text(json.dumps({"crest_times_s": CRESTS_S, "names": NAMES, "window_s": WINDOW_S, "rows": rows,
