@@ -191,8 +191,19 @@ def test_surge_forced_tank_follows_faltinsen_better_than_linear_theory():
     and its mean |.| within 23 deg (measured -8.2 and 15.5 deg; linear -9.3 and 15.4); and the SPH
     nearer the experiment than linear theory, in the extrema (mean 14.9 % of the largest measured
     elevation, linear 18.8 %) and in the rms (16.9 %, linear 18.5 %): the nonlinear model is
-    required to beat the linear one on this nonlinear experiment. No particle in the wall."""
+    required to beat the linear one on this nonlinear experiment. No particle in the wall.
+
+    And the first beat against an independent fully nonlinear potential-flow solution under the same
+    motion (benchmarks/reference/nonlinear_potential_tank.py at 240 x 48 cells, converged to 1 mm;
+    docs/faltinsen_peer.json, docs/sph.md): its crest 204.2 mm at 2.57 s and trough -116.6 mm at
+    3.27 s, where the experiment has 142 and -92 and linear theory 158 and -142. Measured at 20 per
+    depth: +0.9 % and -1.0 %; tolerance 3 % (linear theory is 23 % low at the crest, PySPH's own
+    example 25 % low): the engine reproduces the nonlinear physics that makes the first beat exceed the
+    experiment's."""
     f = E.faltinsen(QUICK["faltinsen_ppd"])
+    t, eta = np.asarray(f["t_s"]), np.asarray(f["eta_m"])
+    crest, trough = eta[np.abs(t - 2.57) <= 0.25].max(), eta[np.abs(t - 3.27) <= 0.25].min()
+    assert abs(crest / 0.2042 - 1) < 0.03 and abs(trough / -0.1166 - 1) < 0.03, (crest, trough)
     s, lin = f["summary"], f["linear_summary"]
     assert s["crossings"] >= 10 and s["extrema"] >= 10
     assert abs(s["mean_phase_deg"]) < 12 and s["mean_abs_phase_deg"] < 23
