@@ -185,25 +185,29 @@ def test_dam_break_impact_on_the_far_wall_matches_lobovsky():
 @pytest.mark.slow
 def test_surge_forced_tank_follows_faltinsen_better_than_linear_theory():
     """Faltinsen et al. (2000) Fig. 7 (tank 1.73 m, h = 0.6 m, surge A = 32 mm, T = 1.3 s from rest;
-    the forced and free responses beat), elevation 0.05 m from the wall at 20 particles per depth,
+    the forced and free responses beat), elevation 0.05 m from the wall at 24 particles per depth,
     against the measurement and against linear potential theory under the same motion (Tier 1's
     modes): at least 10 zero crossings and 10 extrema compared; the mean phase error within 12 deg
-    and its mean |.| within 23 deg (measured -8.2 and 15.5 deg; linear -9.3 and 15.4); and the SPH
-    nearer the experiment than linear theory, in the extrema (mean 14.9 % of the largest measured
-    elevation, linear 18.8 %) and in the rms (16.9 %, linear 18.5 %): the nonlinear model is
+    and its mean |.| within 23 deg (measured -6.3 and 13.0 deg; linear -9.3 and 15.4); and the SPH
+    nearer the experiment than linear theory, in the extrema (mean 16.3 % of the largest measured
+    elevation, linear 18.8 %) and in the rms (16.2 %, linear 18.5 %): the nonlinear model is
     required to beat the linear one on this nonlinear experiment. No particle in the wall.
 
-    And the first beat against an independent fully nonlinear potential-flow solution under the same
-    motion (benchmarks/reference/nonlinear_potential_tank.py at 240 x 48 cells, converged to 1 mm;
-    docs/faltinsen_peer.json, docs/sph.md): its crest 204.2 mm at 2.57 s and trough -116.6 mm at
-    3.27 s, where the experiment has 142 and -92 and linear theory 158 and -142. Measured at 20 per
-    depth: +0.9 % and -1.0 %; tolerance 3 % (linear theory is 23 % low at the crest, PySPH's own
-    example 25 % low): the engine reproduces the nonlinear physics that makes the first beat exceed the
-    experiment's."""
+    And against an independent fully nonlinear potential-flow solution under the same motion
+    (benchmarks/reference/nonlinear_potential_tank.py at 240 x 48 cells, converged to 1 mm;
+    docs/faltinsen_peer.json, docs/sph.md): its crests near 1.08, 2.57, 4.04, 7.72 and 9.15 s and the
+    trough near 3.27 s, 88.7 / 204.2 / 140.2 / 157.3 / 163.0 / -116.6 mm, where the experiment has 75 /
+    142 / 109 / 125 / 141 / -92 and linear theory 81 / 158 / 125 / 127 / 140 / -142. Measured at 24
+    per depth: -2.5 / +0.4 / -5.0 / -3.8 / -5.7 / +1.8 %; tolerance 8 % on each, 2 % on the first
+    beat's crest (linear theory is 23 % low there, PySPH's own example 25 %): the engine reproduces the
+    nonlinear physics that makes the first beat exceed the experiment's. (At 20 per depth crests 1 and
+    3 read 25 % and 23 % low: 24 is the coarsest resolution asserted.)"""
     f = E.faltinsen(QUICK["faltinsen_ppd"])
     t, eta = np.asarray(f["t_s"]), np.asarray(f["eta_m"])
-    crest, trough = eta[np.abs(t - 2.57) <= 0.25].max(), eta[np.abs(t - 3.27) <= 0.25].min()
-    assert abs(crest / 0.2042 - 1) < 0.03 and abs(trough / -0.1166 - 1) < 0.03, (crest, trough)
+    ref = {1.08: 0.0887, 2.57: 0.2042, 4.04: 0.1402, 7.72: 0.1573, 9.15: 0.1630, 3.27: -0.1166}
+    got = {tc: (eta[np.abs(t - tc) <= 0.25].min() if r < 0 else eta[np.abs(t - tc) <= 0.25].max()) for tc, r in ref.items()}
+    err = {tc: got[tc] / r - 1 for tc, r in ref.items()}
+    assert all(abs(e) < 0.08 for e in err.values()) and abs(err[2.57]) < 0.02, err
     s, lin = f["summary"], f["linear_summary"]
     assert s["crossings"] >= 10 and s["extrema"] >= 10
     assert abs(s["mean_phase_deg"]) < 12 and s["mean_abs_phase_deg"] < 23

@@ -12,7 +12,7 @@ from . import experiments as E
 from . import maps as M
 
 QUICK = {"table2_ppd": 25, "mm_ppd": 20, "table4_ppd": 10, "table5_ppd": 10, "sa_ppds": (6, 10, 16), "wh_ppds": (6, 10), "wh_ref": 16, "nl_ppd": 10,
-         "lobovsky_ppd": 20, "faltinsen_ppd": 20, "bouscasse_ppd": 6}  # fmt: skip
+         "lobovsky_ppd": 20, "faltinsen_ppd": 24, "bouscasse_ppd": 6}  # fmt: skip
 FULL = {"table2_ppd": 40, "mm_ppd": 40, "table4_ppd": 15, "table5_ppd": 12, "sa_ppds": (6, 10, 16, 24), "wh_ppds": (6, 10, 16), "wh_ref": 24, "nl_ppd": 16,
         "lobovsky_ppd": 40, "faltinsen_ppd": 40, "bouscasse_ppd": 10}  # fmt: skip
 
