@@ -63,13 +63,14 @@ def _remove(path: Path) -> None:
 
 
 @contextmanager
-def atomic_writer(path: Path, newline: str = ""):
-    """A text file (UTF-8) written through a temporary file in the same folder and renamed onto
-    ``path`` when the block ends without an error: readers never see half a file."""
+def atomic_writer(path: Path, newline: str = "", binary: bool = False):
+    """A text file (UTF-8; with ``binary`` a byte stream) written through a temporary file in the
+    same folder and renamed onto ``path`` when the block ends without an error: readers never see
+    half a file."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.{uuid.uuid4().hex[:8]}.tmp")
     try:
-        with tmp.open("w", encoding="utf-8", newline=newline) as f:
+        with tmp.open("wb") if binary else tmp.open("w", encoding="utf-8", newline=newline) as f:
             yield f
         os.replace(tmp, path)
     except BaseException:

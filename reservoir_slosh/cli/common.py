@@ -141,7 +141,7 @@ def plot_path(path, option: str = "--plot"):
     return p
 
 
-def pdf_printer(pdf: bool, out, stderr: bool = True):
+def pdf_printer(pdf: bool, out):
     """``--pdf``: None without it; else, checked before any work (an output folder given,
     WeasyPrint loadable), the callback that a writer hands each report's
     :class:`~reservoir_slosh.render.pdf.PrintLayout` to, which says what was printed (and any box
@@ -155,7 +155,7 @@ def pdf_printer(pdf: bool, out, stderr: bool = True):
     P.require()
     from pathlib import Path
 
-    con = console(stderr=stderr)
+    con = console(stderr=True)
 
     def told(layout) -> None:  # the PDF may have been written in a staging folder: named where it is published
         if layout.error:

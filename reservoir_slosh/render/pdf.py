@@ -10,11 +10,11 @@ that reaches past the page's text width is what a reader sees as a clipped table
 
 from __future__ import annotations
 
-import os
 from dataclasses import dataclass
 from pathlib import Path
 
 from ..errors import InputError
+from ..runfolder import atomic_writer
 
 #: how far [CSS px, 1/96 in] a box may reach past the text width before it counts as wide (rounding)
 WIDE_TOLERANCE_PX = 0.5
@@ -54,12 +54,8 @@ def write_pdf(html_file: Path) -> PrintLayout:
     doc = weasyprint.HTML(filename=str(html_file), base_url=str(html_file.parent)).render()
     wide = tuple(w for k, page in enumerate(doc.pages, 1) for w in _wide_boxes(page, k))
     pdf = html_file.with_suffix(".pdf")
-    tmp = pdf.with_name(f".{pdf.name}.{os.getpid()}.tmp")
-    try:
-        doc.write_pdf(str(tmp))
-        os.replace(tmp, pdf)
-    finally:
-        tmp.unlink(missing_ok=True)
+    with atomic_writer(pdf, binary=True) as f:
+        doc.write_pdf(target=f)
     px_mm = 25.4 / 96
     return PrintLayout(pdf, len(doc.pages), (round(doc.pages[0].width * px_mm, 1), round(doc.pages[0].height * px_mm, 1)), wide)
 
