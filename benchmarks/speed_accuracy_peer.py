@@ -43,7 +43,9 @@ def pysph_row(pysph_python: str, sec, ppd: int, periods: float, ref: float, fami
     from reservoir_slosh.sph.identify import fit_damped
     from reservoir_slosh.sph.settings import auto_c0
     from reservoir_slosh.validation.cases import free_decay_start, modal_amplitude
+    from reservoir_slosh.validation.maps import row
 
+    label = f"{family}, free decay, {ppd}/depth"
     m1, P, xs = free_decay_start(sec, ppd)
     w = P.is_wall
     T = 2 * math.pi / m1.omega_rad_s
@@ -55,13 +57,11 @@ def pysph_row(pysph_python: str, sec, ppd: int, periods: float, ref: float, fami
                               *VARIANTS[family]], capture_output=True, text=True, cwd=d)  # fmt: skip
         if run.returncode != 0:
             why = (run.stderr.strip().splitlines() or [f"exit code {run.returncode}" + (" (a segmentation fault)" if run.returncode in (-11, 139) else "")])[-1]
-            return {"method": f"{family}, free decay, {ppd}/depth", "family": family, "resolution": f"{ppd}/depth", "case": "free decay",
-                    "wall_time_s": None, "omega_error_pct": None, "failed": why[:300]}  # fmt: skip
+            return row(label, family, f"{ppd}/depth", "free decay", None, omega_error_pct=None, failed=why[:300])
         r = np.load(res)
         wn, zeta, _ = fit_damped(r["t_s"], modal_amplitude(m1, xs, r["eta_m"]), m1.omega_rad_s)
-        return {"method": f"{family}, free decay, {ppd}/depth", "family": family, "resolution": f"{ppd}/depth", "case": "free decay",
-                "wall_time_s": float(r["run_s"]), "omega_error_pct": 100 * (wn / ref - 1), "damping_ratio": zeta, "particles": int(r["particles"]),
-                "steps": int(r["steps"]), "loadavg": loadavg()}  # fmt: skip
+        return row(label, family, f"{ppd}/depth", "free decay", float(r["run_s"]), omega_error_pct=100 * (wn / ref - 1), damping_ratio=zeta,
+                   particles=int(r["particles"]), steps=int(r["steps"]), loadavg=loadavg())  # fmt: skip
 
 
 def main() -> None:

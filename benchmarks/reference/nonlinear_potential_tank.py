@@ -149,18 +149,11 @@ def linear_check(nx: int, nz: int, amplitude: float = 0.00032, duration: float =
     motion (Tier 1's exact modes, undamped, as ``validation.experiments.faltinsen`` computes it):
     the peak elevation at the probe and the rms difference, both relative to linear theory's peak."""
     sys.path.insert(0, str(Path(__file__).resolve().parents[2]))
-    from reservoir_slosh.geometry import Section
-    from reservoir_slosh.rom.modes import natural_modes
-    from reservoir_slosh.rom.response import modal_elevation
-    from reservoir_slosh.sph import solver
-    from reservoir_slosh.validation import experiments as E
+    from reservoir_slosh.validation.experiments import faltinsen_linear
 
-    c = E.FALTINSEN
-    ex = solver.Excitation.harmonic(amplitude, c["T_s"], duration, dt=c["T_s"] / 400, phase_rad=0.5 * math.pi)
-    sec = Section.trapezoid(c["L_m"], c["h_m"], 0.0)
-    lin = modal_elevation(natural_modes(sec, "exact", E.LINEAR_MODES), ex.ag, ex.dt, [sec.x_left + c["probe_m"]], damping=0.0)[:, 0]
+    t_lin, lin, _ = faltinsen_linear(amplitude, duration)
     t, eta, _ = run(A=amplitude, nx=nx, nz=nz, duration=duration)
-    li = np.interp(t, np.arange(ex.ag.size) * ex.dt, lin)
+    li = np.interp(t, t_lin, lin)
     peak = float(np.abs(li).max())
     return {"peak_error_pct": 100 * (float(eta.max()) / float(li.max()) - 1), "rms_difference_pct_of_peak": 100 * float(np.sqrt(np.mean((eta - li) ** 2))) / peak}
 

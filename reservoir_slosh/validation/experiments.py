@@ -193,6 +193,18 @@ LINEAR_MODES = 14  # the first 14 modes of the rectangle (7 antisymmetric: those
 FALTINSEN = {"L_m": 1.73, "h_m": 0.6, "tank_height_m": 1.15, "A_m": 0.032, "T_s": 1.3, "probe_m": 0.05, "duration_s": 9.9}
 
 
+def faltinsen_linear(amplitude_m: float | None = None, duration_s: float | None = None):
+    """Linear potential theory under Faltinsen's motion (Tier 1's modes and modal coordinates,
+    undamped): (t [s], the elevation 0.05 m from the left wall [m]), at the experiment's amplitude
+    and duration unless given, and the excitation it used."""
+    c = FALTINSEN
+    ex = solver.Excitation.harmonic(c["A_m"] if amplitude_m is None else amplitude_m, c["T_s"], duration_s or c["duration_s"], dt=c["T_s"] / 400,
+                                    phase_rad=0.5 * math.pi)  # fmt: skip
+    sec = Section.trapezoid(c["L_m"], c["h_m"], 0.0)
+    eta = modal_elevation(natural_modes(sec, "exact", LINEAR_MODES), ex.ag, ex.dt, [sec.x_left + c["probe_m"]], damping=0.0)[:, 0]
+    return np.arange(ex.ag.size) * ex.dt, eta, ex
+
+
 def faltinsen(ppd: int = 30, settings=None) -> dict:
     """Faltinsen et al. (2000) Fig. 7: the tank surges as ``A cos(2 pi t / T)`` from rest (T below
     the first natural period, 1.67 s: the forced and the free response beat); the elevation 0.05
@@ -201,15 +213,11 @@ def faltinsen(ppd: int = 30, settings=None) -> dict:
     the record."""
     c = FALTINSEN
     T = c["T_s"]
-    ex = solver.Excitation.harmonic(c["A_m"], T, c["duration_s"], dt=T / 400, phase_rad=0.5 * math.pi)
+    t_lin, eta_lin, ex = faltinsen_linear()
     r = forced_tank(c["L_m"], c["h_m"], c["tank_height_m"] - c["h_m"], ex, c["duration_s"], ppd, c["probe_m"], settings)
     exp = experimental_data("Faltinsen2000_fig7_h0.6_T1.3")
     scale = float(np.abs(exp[:, 1]).max())
     rows = compare_extrema(exp[:, 0], exp[:, 1], r["t_s"], r["eta_m"], T, 0.25 * scale)
-    # linear potential theory under the same motion (Tier 1's modes and modal coordinates, undamped)
-    sec = Section.trapezoid(c["L_m"], c["h_m"], 0.0)
-    t_lin = np.arange(ex.ag.size) * ex.dt
-    eta_lin = modal_elevation(natural_modes(sec, "exact", LINEAR_MODES), ex.ag, ex.dt, [sec.x_left + c["probe_m"]], damping=0.0)[:, 0]
     lin_rows = compare_extrema(exp[:, 0], exp[:, 1], t_lin, eta_lin, T, 0.25 * scale)
     rms = _rms_difference(exp[:, 0], exp[:, 1], r["t_s"], r["eta_m"], 2000)
     rms_lin = _rms_difference(exp[:, 0], exp[:, 1], t_lin, eta_lin, 2000)

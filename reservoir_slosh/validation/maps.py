@@ -93,11 +93,16 @@ def nonlinearity_map(amplitudes_m=(0.001, 0.004, 0.01, 0.02), ppd: int = 12, rat
     return {"forcing_period_over_T1": ratio, "particles_per_depth": ppd, "rows": rows}
 
 
-def _row(family: str, resolution: str | None, wall_time_s, error_pct, case: str = "free decay", **more) -> dict:
-    """A speed-accuracy row: ``family`` is the method (one line of the chart over its
-    ``resolution`` labels), ``case`` what was computed (a chart draws one case)."""
-    method = family if resolution is None else f"{family}, {case}, {resolution}" if family.startswith("SPH") or family == "shallow water" else f"{family} ({resolution})"
-    return {"method": method, "family": family, "resolution": resolution, "case": case, "wall_time_s": wall_time_s, "omega_error_pct": error_pct, **more}
+def row(method: str, family: str, resolution: str | None, case: str, wall_time_s, **values) -> dict:
+    """A speed-accuracy row: ``method`` its label in the tables, ``family`` the method (one line of
+    a chart over its ``resolution`` labels), ``case`` what was computed (a chart draws one case),
+    the wall time [s] and ``values`` (the error, and what else was measured)."""
+    return {"method": method, "family": family, "resolution": resolution, "case": case, "wall_time_s": wall_time_s, **values}
+
+
+def _time_domain(family: str, resolution: str, wall_time_s, error_pct, case: str = "free decay", **values) -> dict:
+    """A time-domain method's omega_1 row, labelled "family, case, resolution"."""
+    return row(f"{family}, {case}, {resolution}", family, resolution, case, wall_time_s, omega_error_pct=error_pct, **values)
 
 
 def speed_accuracy(sph_ppds=(6, 10, 16), section=None, swe_cells=(100, 200, 400), sph: bool = True, sweep: bool = True) -> dict:
@@ -120,28 +125,28 @@ def speed_accuracy(sph_ppds=(6, 10, 16), section=None, swe_cells=(100, 200, 400)
         return 100 * (omega / ref - 1)
 
     r, t = timed(lambda: natural_modes(sec, "equivalent", 1), 200)
-    rows.append(_row("equivalent tank", None, t, err(r.omega_rad_s[0]), case="modes"))
+    rows.append(row("equivalent tank", "equivalent tank", None, "modes", t, omega_error_pct=err(r.omega_rad_s[0])))
     r, t = timed(lambda: natural_modes(sec, "table", 1), 50)
-    rows.append(_row("table", None, t, err(r.omega_rad_s[0]), case="modes"))
+    rows.append(row("table", "table", None, "modes", t, omega_error_pct=err(r.omega_rad_s[0])))
     for res in (2, 3, 5):
         r, t = timed(lambda: natural_modes(sec, "exact", 1, resolution=res), 5)
-        rows.append(_row("exact FE", f"resolution {res}", t, err(r.omega_rad_s[0]), case="modes"))
+        rows.append(row(f"exact FE (resolution {res})", "exact FE", f"resolution {res}", "modes", t, omega_error_pct=err(r.omega_rad_s[0])))
     for ppd in sph_ppds if sph else ():
         try:
             fd = C.free_decay(sec, ppd, periods=4)
         except SolverError as e:  # reported as a failure in the table and the gaps, never hidden
-            rows.append(_row("SPH default", f"{ppd}/depth", None, None, failed=str(e)))
+            rows.append(_time_domain("SPH default", f"{ppd}/depth", None, None, failed=str(e)))
             continue
-        rows.append(_row("SPH default", f"{ppd}/depth", fd["wall_time_s"], err(fd["omega_rad_s"]), damping_ratio=fd["damping_ratio"]))
+        rows.append(_time_domain("SPH default", f"{ppd}/depth", fd["wall_time_s"], err(fd["omega_rad_s"]), damping_ratio=fd["damping_ratio"]))
     if sph:
         fd = C.free_decay(sec, 10, periods=4, settings=solver.paper_settings())
-        rows.append(_row("SPH paper scheme", "10/depth", fd["wall_time_s"], err(fd["omega_rad_s"]), damping_ratio=fd["damping_ratio"]))
+        rows.append(_time_domain("SPH paper scheme", "10/depth", fd["wall_time_s"], err(fd["omega_rad_s"]), damping_ratio=fd["damping_ratio"]))
     if sph and sweep:
         sw = C.sine_sweep(sec, 10)
-        rows.append(_row("SPH default", "10/depth", sw["wall_time_s"], err(sw["omega_rad_s"]), case="sine sweep (7 x 10 periods)"))
+        rows.append(_time_domain("SPH default", "10/depth", sw["wall_time_s"], err(sw["omega_rad_s"]), case="sine sweep (7 x 10 periods)"))
     for cells in swe_cells:  # no dispersion: its error is the long-wave excess at this tank's kh_1 (docs/swe.md)
         fd = C.swe_free_decay(sec, cells, periods=4)
-        rows.append(_row("shallow water", f"{cells} cells", fd["wall_time_s"], err(fd["omega_rad_s"]), damping_ratio=fd["damping_ratio"]))
+        rows.append(_time_domain("shallow water", f"{cells} cells", fd["wall_time_s"], err(fd["omega_rad_s"]), damping_ratio=fd["damping_ratio"]))
     return {"section": sec.describe(), "omega_reference_rad_s": ref, "rows": rows}
 
 
@@ -172,9 +177,10 @@ def wave_height_speed_accuracy(ppds=(6, 10, 16), ref_ppd: int = 24, periods: int
         lin = modal_time_history(modal, ex.ag, ex.dt, 0.005)
     t_lin = (time.perf_counter() - t0) / 20
     ref = peaks[ref_ppd]
-    rows = [{"method": "Tier 1 linear modal history", "family": "Tier 1 linear modal history", "resolution": None, "case": "harmonic forcing",
-             "wall_time_s": t_lin, "peak_m": float(lin.eta_right_m.max()), "error_pct": 100 * (float(lin.eta_right_m.max()) / ref - 1)}]  # fmt: skip
+    peak_lin = float(lin.eta_right_m.max())
+    rows = [row("Tier 1 linear modal history", "Tier 1 linear modal history", None, "harmonic forcing", t_lin, peak_m=peak_lin,
+                error_pct=100 * (peak_lin / ref - 1))]  # fmt: skip
     for ppd in ppds:
-        rows.append({"method": f"SPH default, {ppd}/depth", "family": "SPH default", "resolution": f"{ppd}/depth", "case": "harmonic forcing",
-                     "wall_time_s": times[ppd], "peak_m": peaks[ppd], "error_pct": 100 * (peaks[ppd] / ref - 1)})  # fmt: skip
+        rows.append(row(f"SPH default, {ppd}/depth", "SPH default", f"{ppd}/depth", "harmonic forcing", times[ppd], peak_m=peaks[ppd],
+                        error_pct=100 * (peaks[ppd] / ref - 1)))  # fmt: skip
     return {"reference": f"SPH default, {ref_ppd}/depth", "reference_peak_m": ref, "reference_wall_time_s": times[ref_ppd], "rows": rows}
