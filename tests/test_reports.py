@@ -113,6 +113,16 @@ def test_the_tier1_and_screen_reports_print_to_numbered_a4_pages_with_nothing_cl
     assert r.exit_code == 2 and "--pdf: must be used with --out" in r.output
 
 
+def test_pdf_without_weasyprint_is_refused_before_anything_is_written(tmp_path, monkeypatch):
+    """Where WeasyPrint cannot be imported (made so: sys.modules holds None for it), --pdf is one
+    line naming what to install, exit 2, and no output folder is created."""
+    monkeypatch.setitem(sys.modules, "weasyprint", None)
+    for args in (["assess", str(CONFIGS / "tameike_jra_level2.yaml")], ["screen", str(CONFIGS / "inventory_example.csv")]):
+        r = runner.invoke(app, [*args, "--out", str(tmp_path / "o"), "--pdf"])
+        assert r.exit_code == 2 and "--pdf: must be given where WeasyPrint renders: pip install 'reservoir-slosh[pdf]'" in r.output, r.output
+        assert "Traceback" not in r.output and not (tmp_path / "o").exists()
+
+
 def test_a_print_that_fails_leaves_the_assessment_whole_and_says_so(tmp_path, monkeypatch, check_print):
     """WeasyPrint raising on a report (made to here) costs the PDF only: the folder is published
     with everything else, the warning says why and where the report is, exit 0."""

@@ -18,7 +18,7 @@ from ..runfolder import atomic_writer
 
 #: how far [CSS px, 1/96 in] a box may reach past the text width before it counts as wide (rounding)
 WIDE_TOLERANCE_PX = 0.5
-INSTALL = "pip install 'reservoir-slosh[pdf]' (WeasyPrint, which needs the system's Pango 1.44 or newer)"
+INSTALL = "given where WeasyPrint renders: pip install 'reservoir-slosh[pdf]' (it needs the system's Pango 1.44 or newer)"
 
 
 @dataclass(frozen=True)
