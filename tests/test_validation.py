@@ -139,19 +139,24 @@ def test_dam_break_against_the_papers_table_2():
 @pytest.mark.slow
 def test_table_4_tanks_free_decay_and_sine_sweep():
     """Table 4's two rectangular tanks at 10 per depth, default scheme: omega_1 by free decay within
-    1 % of theory (measured -0.69 %) and by the sine sweep's resonance within 0.65 % (measured
-    -0.43 %)."""
+    1 % of theory (measured -0.69 %) and by the sine sweep's resonance within 0.5 % (measured +0.04
+    %, and +0.09 % at Tier 2's CFL 0.5, benchmarks/cfl_accuracy.py; -0.43 % with the engine of
+    2026-12-17: the sweep's three-point parabola on steps of 2-3 % of omega_1 moves by about that
+    much when the peak responses change by a few per cent; the margin is 0.07 points above it)."""
     t4 = C.table4(QUICK["table4_ppd"], sweep=True)
     assert len(t4) == 2
     for x in t4:
-        assert abs(x["free_decay"]["error_pct"]) < 1.0 and abs(x["sine_sweep"]["error_pct"]) < 0.65, x
+        assert abs(x["free_decay"]["error_pct"]) < 1.0 and abs(x["sine_sweep"]["error_pct"]) < 0.5, x
 
 
 @pytest.mark.slow
 def test_table_5_sloping_tanks_against_the_exact_modes():
     """All 21 sloping tanks of Table 5 (L = 60 m, 0-60 deg, h = 10-30 m) at 10 per depth: omega_1
     within 2.2 % of the exact modes (measured max 1.47 %), mean |error| under 1 % (measured 0.68
-    %) and below the paper's own SPH (mean 2.2 %, up to 6.2 %)."""
+    %) and below the paper's own SPH (mean 2.2 %, up to 6.2 %). Three members whose particles
+    differ by 1e-9 spacings (benchmarks/cfl_accuracy.py, docs/cfl_accuracy.json): max 1.47 % in
+    each, mean 0.68-0.73 %. (At Tier 2's CFL 0.5 the mean is 0.91-0.94 % and the max 1.96-2.72 %:
+    this test keeps the engine's 0.25, whose tolerances it was set with; docs/sph.md, "The time step".)"""
     t5 = C.table5(QUICK["table5_ppd"])
     assert len(t5) == 21 and not any(x["failed"] for x in t5)
     errs = [abs(x["sph_error_pct"]) for x in t5]

@@ -246,9 +246,10 @@ def sine_sweep(section: Section, ppd: int, ratios=(0.9, 0.95, 0.98, 1.0, 1.02, 1
             "peak_elevation_m": peaks, "wall_time_s": time.perf_counter() - t0}  # fmt: skip
 
 
-def table4(ppd: int = 10, sweep: bool = True, scheme: str = "default") -> list[dict]:
-    """Table 4's rectangular tanks by free decay (and sine sweep)."""
-    st = solver.paper_settings() if scheme == "paper" else None
+def table4(ppd: int = 10, sweep: bool = True, scheme: str = "default", settings=None) -> list[dict]:
+    """Table 4's rectangular tanks by free decay (and sine sweep); ``settings`` for the
+    default scheme (None: the engine's defaults; the paper scheme takes the paper's)."""
+    st = solver.paper_settings() if scheme == "paper" else settings
     out = []
     for row in TABLE4:
         sec = Section.trapezoid(row["L"], row["h"], 0.0)
@@ -260,8 +261,11 @@ def table4(ppd: int = 10, sweep: bool = True, scheme: str = "default") -> list[d
     return out
 
 
-def table5(ppd: int = 8, thetas=(0, 10, 20, 30, 40, 50, 60), depths=(10.0, 20.0, 30.0)) -> list[dict]:
-    """Table 5's sloping tanks (L = 60 m): equivalent tank, exact, our SPH (free decay), the paper's SPH."""
+def table5(ppd: int = 8, thetas=(0, 10, 20, 30, 40, 50, 60), depths=(10.0, 20.0, 30.0), settings=None,
+           seed: int | None = None) -> list[dict]:  # fmt: skip
+    """Table 5's sloping tanks (L = 60 m): equivalent tank, exact, our SPH (free decay with
+    ``settings``, None: the engine's defaults; ``seed``: an ensemble member, :func:`displace_fluid`),
+    the paper's SPH."""
     paper = PAPER_TABLE5
     out = []
     for th in thetas:
@@ -269,7 +273,7 @@ def table5(ppd: int = 8, thetas=(0, 10, 20, 30, 40, 50, 60), depths=(10.0, 20.0,
             sec = Section.trapezoid(60.0, h, float(th))
             r = natural_modes(sec, "exact", 1)
             try:
-                fd = free_decay(sec, ppd, periods=4)
+                fd = free_decay(sec, ppd, periods=4, settings=settings, seed=seed)
             except SolverError as e:  # reported in the table as a failure, never hidden
                 fd = {"omega_rad_s": None, "error_pct": None, "wall_time_s": None, "failed": str(e)}
             out.append({"theta_deg": th, "h_m": h, "omega_equivalent": r.equivalent_omega_rad_s[0], "omega_exact": r.omega_rad_s[0],

@@ -248,7 +248,8 @@ def faltinsen(ppd: int = 30, settings=None, seed: int | None = None, start_up: d
 BOUSCASSE = {"L_m": 1.0, "h_m": 0.03, "tank_height_m": 0.5, "A_m": 0.07, "omega_ratio": 1.231, "probe_m": 0.05, "periods": 11}
 
 
-def bouscasse(ppd: int = 10, impulsive_start: bool = True, c0: float = 13.0, max_density_variation: float = 0.15, settings=None) -> dict:
+def bouscasse(ppd: int = 10, impulsive_start: bool = True, c0: float = 13.0, max_density_variation: float = 0.15, settings=None,
+              seed: int | None = None) -> dict:  # fmt: skip
     """Bouscasse et al. (2013) Series 5: the 1 m tank with 0.03 m of water swayed as ``A sin(w t)``,
     A = 0.07 m, w = 1.231 x the linear first-mode frequency; a bore runs to and fro. The
     elevation 0.05 m from the left wall over the measured window t/T = 8.5-11 against the data:
@@ -258,7 +259,9 @@ def bouscasse(ppd: int = 10, impulsive_start: bool = True, c0: float = 13.0, max
     The bore's impact on the wall compresses the water by about v / c0 (10 %) for an instant: the
     blow-up limit on compression is ``max_density_variation`` (the 5 % default stops the run at
     the first impact). The walls are 0.5 m high (PySPH's set-up: 0.2 m; at 10 per depth the bore's
-    jet up the wall passed over that)."""
+    jet up the wall passed over that). ``settings`` replace the engine's defaults with ``c0`` and
+    ``max_density_variation`` (then they are the settings' own); ``seed``: an ensemble member
+    (:func:`forced_tank`)."""
     c = BOUSCASSE
     L, h = c["L_m"], c["h_m"]
     k = math.pi / L
@@ -267,7 +270,7 @@ def bouscasse(ppd: int = 10, impulsive_start: bool = True, c0: float = 13.0, max
     dur = c["periods"] * T
     ex = solver.Excitation.harmonic(c["A_m"], T, dur, dt=T / 400)
     st = settings or solver.Settings(c0=c0, max_density_variation=max_density_variation)
-    r = forced_tank(L, h, c["tank_height_m"] - h, ex, dur, ppd, c["probe_m"], st, u0=-c["A_m"] * w if impulsive_start else 0.0)
+    r = forced_tank(L, h, c["tank_height_m"] - h, ex, dur, ppd, c["probe_m"], st, u0=-c["A_m"] * w if impulsive_start else 0.0, seed=seed)
     exp = experimental_data("Bouscasse2013_series5_fig19")  # t / T, eta [m]
     tau = np.asarray(r["t_s"]) / T
     scale = float(exp[:, 1].max())
