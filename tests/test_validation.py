@@ -141,8 +141,7 @@ def test_table_4_tanks_free_decay_and_sine_sweep():
     """Table 4's two rectangular tanks at 10 per depth, default scheme: omega_1 by free decay within
     1 % of theory (measured -0.69 %) and by the sine sweep's resonance within 0.5 % (measured +0.04
     %, and +0.09 % at Tier 2's CFL 0.5, benchmarks/cfl_accuracy.py; -0.43 % with the engine of
-    2026-12-17: the sweep's three-point parabola on steps of 2-3 % of omega_1 moves by about that
-    much when the peak responses change by a few per cent; the margin is 0.07 points above it)."""
+    2026-12-17: the tolerance is the worst measured plus 0.07 points)."""
     t4 = C.table4(QUICK["table4_ppd"], sweep=True)
     assert len(t4) == 2
     for x in t4:

@@ -259,8 +259,8 @@ def bouscasse(ppd: int = 10, impulsive_start: bool = True, c0: float = 13.0, max
     The bore's impact on the wall compresses the water by about v / c0 (10 %) for an instant: the
     blow-up limit on compression is ``max_density_variation`` (the 5 % default stops the run at
     the first impact). The walls are 0.5 m high (PySPH's set-up: 0.2 m; at 10 per depth the bore's
-    jet up the wall passed over that). ``settings`` replace the engine's defaults with ``c0`` and
-    ``max_density_variation`` (then they are the settings' own); ``seed``: an ensemble member
+    jet up the wall passed over that). ``settings``: the engine's (None: its defaults with ``c0`` and
+    ``max_density_variation``; given, they carry their own); ``seed``: an ensemble member
     (:func:`forced_tank`)."""
     c = BOUSCASSE
     L, h = c["L_m"], c["h_m"]
