@@ -50,7 +50,7 @@ class CostEstimate:
 
     def describe(self) -> str:
         disk = f", {self.disk_gb:.3g} GB of snapshots" if self.disk_gb else ""
-        return f"{self.work}: {self.size}, about {self.memory_gb:.3g} GB of memory and {_duration(self.time_s)}{disk}"
+        return f"{self.work}: {self.size}, about {self.memory_gb:.3g} GB of memory and {duration_text(self.time_s)}{disk}"
 
 
 class CostError(InputError):
@@ -76,16 +76,19 @@ def enforce(estimate: CostEstimate, limits: Limits, time_limit: str) -> None:
         raise CostError(estimate, "memory", f"{estimate.memory_gb:.3g} GB", f"{L.max_memory_gb:g} GB", L.option("max_memory_gb"))
     if time_limit == "tier1":
         if estimate.time_s > L.max_tier1_time_s:
-            raise CostError(estimate, "time", _duration(estimate.time_s), f"{L.max_tier1_time_s:g} s", L.option("max_tier1_time_s"))
+            raise CostError(estimate, "time", duration_text(estimate.time_s), f"{L.max_tier1_time_s:g} s", L.option("max_tier1_time_s"))
     elif estimate.time_s > 3600.0 * L.max_tier2_time_h:
-        raise CostError(estimate, "time", _duration(estimate.time_s), f"{L.max_tier2_time_h:g} h", L.option("max_tier2_time_h"))
+        raise CostError(estimate, "time", duration_text(estimate.time_s), f"{L.max_tier2_time_h:g} h", L.option("max_tier2_time_h"))
     if estimate.disk_gb > L.max_disk_gb:
         raise CostError(estimate, "disk", f"{estimate.disk_gb:.3g} GB", f"{L.max_disk_gb:g} GB", L.option("max_disk_gb"))
 
 
-def _duration(s: float) -> str:
-    if s < 120:
+def duration_text(s: float) -> str:
+    """A duration [s] for a message: seconds, minutes, hours, days or years, to about 3 digits."""
+    if s < 10:
         return f"{s:.2g} s"
+    if s < 120:
+        return f"{s:.0f} s"  # (.2g wrote 1.2e+02 from 99.5 s up)
     if s < 7200:
         return f"{s / 60:.3g} min"
     if s < 3 * 86400:

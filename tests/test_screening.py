@@ -306,8 +306,8 @@ def test_every_row_of_a_shipped_inventory_equals_assess_of_that_pond(name, tmp_p
 def test_the_queue_estimate_applies_the_screens_tier2_config():
     """--tier2-config in the escalation's cost (issue 25): twice the particles per depth costs
     about 2^3 (particles x steps) times the default's, resolution fixed drops the expected
-    refinement, and the overflow zone's freeboard rule applies to a fixed run where Tier 1 reaches
-    half the freeboard."""
+    refinement (so does a fixed spacing under auto: one run), and the overflow zone's freeboard rule
+    applies to a fixed run where Tier 1 reaches half the freeboard."""
     import numpy as np
 
     from reservoir_slosh.tier2.plan import cost_estimate_s
@@ -322,6 +322,10 @@ def test_the_queue_estimate_applies_the_screens_tier2_config():
     assert float(auto[0]) > 2.0 * float(fixed[0])
     zone = cost_estimate_s(h, f, W, T, 60.0, wave_height=near, tier2={"resolution": "fixed"})  # 6 particles over the freeboard
     assert float(zone[0]) > float(fixed[0])
+    # a fixed spacing under resolution auto is one run (tier2.plan.refines, as the run decides): no refinement expected
+    # (the estimate counted them: 4.4x the run's, measured 83.6 s against 19.1 s on a 30 x 2 m pond)
+    given = cost_estimate_s(h, f, W, T, 60.0, wave_height=near, tier2={"particles_per_depth": 8})
+    assert float(given[0]) == float(cost_estimate_s(h, f, W, T, 60.0, wave_height=near, tier2={"particles_per_depth": 8, "resolution": "fixed"})[0])
     # the settling and the tail the config sets, as the plan takes them (before, always 0.6 and 2 periods: 80 s of the 140 s here)
     longer = cost_estimate_s(h, f, W, T, 60.0, tier2={"particles_per_depth": 8, "resolution": "fixed", "settle_s": 36.0, "tail_s": 44.0})
     # the steps grow by 140 / 86 = 1.63; the cost model's fixed start-up keeps the time's ratio a little under it (measured 1.59)

@@ -7,6 +7,7 @@ from typing import Optional
 
 import typer
 
+from ..limits import duration_text
 from .common import EXIT_BAD_INPUT, EXIT_EXCEEDS, EXIT_INTERRUPTED, console, handle_errors, pdf_printer
 
 
@@ -73,7 +74,7 @@ def screen(
         def tier2_start(st):
             where = f"{st.workers} workers" if st.workers else "the workers"
             done = f" ({st.already_done} already done)" if st.already_done else ""
-            prog.console.print(f"Tier 2: {st.runs} ponds to run{done}, estimated {_duration(st.estimate_s)} of one worker in all, on {where}")
+            prog.console.print(f"Tier 2: {st.runs} ponds to run{done}, estimated {duration_text(st.estimate_s)} of one worker in all, on {where}")
 
         try:
             s = run(inventory, out, opts, scheduler=scheduler, resume=resume, force=force, tier2_progress=tier2_progress, worker_init=one_thread, tier2_start=tier2_start,
@@ -98,11 +99,6 @@ def screen(
         raise typer.Exit(EXIT_BAD_INPUT)
     if fail_on_exceed and s.verdicts_by_tier.get("final", s.verdicts).get("EXCEEDS"):
         raise typer.Exit(EXIT_EXCEEDS)
-
-
-def _duration(s: float) -> str:
-    """A duration for the terminal: seconds, minutes or hours."""
-    return f"{s:.0f} s" if s < 120 else f"{s / 60:.0f} min" if s < 7200 else f"{s / 3600:.1f} h"
 
 
 def _tier2_block(path: Path) -> dict:
@@ -137,8 +133,7 @@ def _render(s) -> None:
     for w in s.worst:
         t.add_row(str(w["id"]), str(w["name"]), f"{w['period_s']:.2f}", f"{w['wave_height_m']:.3f}", f"{w['freeboard_m']:.2f}", f"{w['utilisation']:.2f}", w["verdict"])
     con.print(t)
-    est = f"{s.tier2_budget_hours:.1f} h" if s.tier2_budget_hours >= 1 else f"{3600 * s.tier2_budget_hours:.0f} s"
-    con.print(f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} in tier2_queue.csv (estimated {est})")
+    con.print(f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} in tier2_queue.csv (estimated {duration_text(3600 * s.tier2_budget_hours)})")
     if s.tier2_runs or s.tier2_skipped_resume:
         f = s.verdicts_by_tier.get("final", {})
         est = f" against an estimate of {s.tier2_estimate_s:.0f} s" if s.tier2_estimate_s else ""

@@ -15,8 +15,7 @@ def show_plan(plan, con, t2: dict | None = None) -> None:
     from rich.table import Table
 
     from ..sph.scene import BED_TOLERANCE
-    from ..tier2.plan import EXPECTED_PPS, refinement_ladder, with_defaults
-    from ..tier2.resolution import is_auto
+    from ..tier2.plan import EXPECTED_PPS, refinement_ladder, refines, with_defaults
 
     t = Table(title="Tier 2 plan (resolved; every value can be set in the config's tier2 block)")
     t.add_column("quantity")
@@ -42,7 +41,7 @@ def show_plan(plan, con, t2: dict | None = None) -> None:
     t.add_row("steps (estimate)", f"{plan.steps_estimate}", "")
     t.add_row("wall time (estimate)", f"{plan.wall_time_estimate_s:.0f} s", f"packing, settling and the run at {EXPECTED_PPS / 1e6:.1f} M particle-steps/s")
     full = with_defaults(t2)
-    ladder = refinement_ladder(plan.particles_per_depth, full) if is_auto({"tier2": full}) else []
+    ladder = refinement_ladder(plan.particles_per_depth, full) if refines(full) else []
     if ladder:
         t.add_row("refinements it may add", ", ".join(f"{p:.3g}" for p, _ in ladder) + " per depth",
                   "resolution auto: each only while the verdict or the overflow volume is unsettled; about "

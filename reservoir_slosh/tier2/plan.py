@@ -139,6 +139,12 @@ def with_defaults(tier2: dict | None) -> dict:
     return {k: f.default for k, f in SCHEMA["tier2"].sub.items()} | {k: v for k, v in (tier2 or {}).items() if v is not None}
 
 
+def refines(tier2: dict) -> bool:
+    """True if a (complete) ``tier2`` block lets the verdict choose the resolution: ``resolution:
+    auto`` with neither ``particles_per_depth`` nor ``spacing_m`` fixing it (``resolution.py``)."""
+    return tier2["resolution"] == "auto" and not tier2.get("particles_per_depth") and not tier2.get("spacing_m")
+
+
 def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g: float = 9.81, wave_height=None, tier2: dict | None = None):
     """Estimated wall time [s] of a Tier 2 run with the default plan rules, for screening many
     ponds at once (arrays): the spacing rule of :func:`spacing` with the ``tier2`` block's
@@ -152,7 +158,7 @@ def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g:
     of :func:`refinement_factor` by Tier 1's height over the freeboard. ``tier2``: fields
     of the ``tier2`` block that replace the defaults (a screen's ``--tier2-config``): ``spacing_m`` or ``particles_per_depth``
     fix the spacing, ``c0``, ``cfl``, ``h_factor``, ``viscosity`` (its step limit), ``settle_s``, ``tail_s`` and the spacing rule's fields
-    apply, ``resolution: fixed`` adds no refinement."""
+    apply, ``resolution: fixed`` (or a fixed spacing) adds no refinement."""
     t2 = with_defaults(tier2)
     h = np.asarray(depth, float)
     f = np.maximum(np.asarray(freeboard, float), 0.0)
@@ -175,7 +181,7 @@ def cost_estimate_s(depth, freeboard, surface_width, period_s, record_s=60.0, g:
     W = np.asarray(surface_width, float)
     bed = W + 2.0 * (h + f)  # the bed to the crests, at most (banks steeper than 1:1 are shorter)
     first = run_cost_s(WALL_FACTOR * W * h / dx**2 + wall_constraint_particles(bed, 3, dx, t2["h_factor"], t2["wall_gap"]), steps)
-    if wave_height is None or t2["resolution"] != "auto":
+    if wave_height is None or not refines(t2):
         return first
     with np.errstate(divide="ignore", invalid="ignore"):  # no freeboard: water over the crest (an infinite ratio)
         ratio = np.where(f > 0, np.asarray(wave_height, float) / np.where(f > 0, f, 1.0), np.inf)
