@@ -341,10 +341,9 @@ def test_the_queue_estimate_expects_the_refinements_of_an_overflow():
     at refine_factor^3 of the run before, none past max_particles_per_depth or max_refinements."""
     import numpy as np
 
-    from reservoir_slosh.config.schema import SCHEMA
-    from reservoir_slosh.tier2.plan import refinement_factor
+    from reservoir_slosh.tier2.plan import refinement_factor, with_defaults
 
-    t2 = {k: f.default for k, f in SCHEMA["tier2"].sub.items()}
+    t2 = with_defaults(None)
     r = t2["refine_factor"]
     got = refinement_factor(np.array([0.3, 0.7, 1.0, 2.3, 6.0]), np.full(5, 8.0), t2)
     assert np.allclose(got, [1.0, 1 + r**3, 1 + r**3 + 0.5 * r**6, 1 + r**3 + 0.5 * r**6, 1 + r**3 + 0.5 * r**6])
