@@ -96,7 +96,7 @@ def tameike_run(cfl: float, member: int) -> dict:
 
 def _call(job):
     fn, cfl, member = job
-    return globals()[fn](cfl, member)
+    return fn(cfl, member)
 
 
 def main() -> None:
@@ -107,9 +107,9 @@ def main() -> None:
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--json", type=Path)
     a = ap.parse_args()
-    jobs = [("bore_run", c, m) for c in a.cfl for m in range(a.bore_members)]  # the longest first
-    jobs += [("table5_run", c, m) for c in a.cfl for m in range(a.members)] + [("table4_run", c, 0) for c in a.cfl]
-    jobs += [("tameike_run", c, 0) for c in a.cfl]
+    jobs = [(bore_run, c, m) for c in a.cfl for m in range(a.bore_members)]  # the longest first
+    jobs += [(table5_run, c, m) for c in a.cfl for m in range(a.members)] + [(table4_run, c, 0) for c in a.cfl]
+    jobs += [(tameike_run, c, 0) for c in a.cfl]
     load0 = loadavg()
     t0 = time.perf_counter()
     with ProcessPoolExecutor(a.workers) as ex:
@@ -119,6 +119,8 @@ def main() -> None:
     print("\nTable 5 (21 sloping tanks, 10 per depth): |omega_1 error| [%] over the tanks, mean / largest, per member")
     for c in a.cfl:
         rs = [r for r in runs if r["case"] == "table5" and r["cfl"] == c]
+        if not rs:  # --members 0
+            continue
         print(f"  CFL {c:<5g} " + "  ".join(f"{r['mean_abs_error_pct']:.2f} / {r['max_abs_error_pct']:.2f}" for r in rs)
               + f"   ({np.mean([r['wall_time_s'] for r in rs]):.0f} s a run)" + ("  FAILED: " + "; ".join(f for r in rs for f in r["failed"]) if any(r["failed"] for r in rs) else ""))
     print("Table 4 (rectangles, 10 per depth): omega_1 error [%] by free decay, by sine sweep")
