@@ -133,10 +133,10 @@ def _render(s) -> None:
     for w in s.worst:
         t.add_row(str(w["id"]), str(w["name"]), f"{w['period_s']:.2f}", f"{w['wave_height_m']:.3f}", f"{w['freeboard_m']:.2f}", f"{w['utilisation']:.2f}", w["verdict"])
     con.print(t)
-    con.print(f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} in tier2_queue.csv (estimated {duration_text(3600 * s.tier2_budget_hours)})")
+    con.print(f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} in tier2_queue.csv (estimated from Tier 1 at {duration_text(3600 * s.tier2_budget_hours)})")
     if s.tier2_runs or s.tier2_skipped_resume:
         f = s.verdicts_by_tier.get("final", {})
-        est = f" against an estimate of {s.tier2_estimate_s:.0f} s" if s.tier2_estimate_s else ""
+        est = f" against the runs' own plans' estimate of {s.tier2_estimate_s:.0f} s" if s.tier2_estimate_s else ""
         con.print(f"  {s.tier2_complete} run, {s.tier2_failed} failed, {s.tier2_skipped_resume} already done; {s.tier2_wall_time_s:.0f} s of Tier 2{est}; "
                   f"final verdicts: PASS {f.get('PASS', 0)}, MARGINAL {f.get('MARGINAL', 0)}, EXCEEDS {f.get('EXCEEDS', 0)}")  # fmt: skip
     elif s.tier2_queued:
