@@ -11,8 +11,9 @@ bottom, 0.25 m deep) over 5. Prints the bowl's largest station elevation and gau
 the tank's gauge value at the end [spacings] (its drift), each run's wall time and the load.
 
 Then the gauge test's forced run at each delta (the same tank shaken at omega_1, table motion 2
-mm, 5 periods, ``tests/test_gauge.py``): the gauge's peak against the linear modal shoreline
-history, with the same run unforced taken out (as the test does) and without.
+mm, 5 periods, ``tests/test_gauge.py``): the gauge's peak against the inviscid linear modal
+shoreline history, with the same run unforced taken out (as the test does) and without, and
+against Tier 1's history at the config's damping (0.5 %).
 
 ``--tameike``: instead, the example tameike's section (``configs/tameike_jra_level2.yaml``: 80 m
 at the surface, 4 m deep, banks 1:2.5, freeboard 1 m) still over 3 first-mode periods at each
@@ -58,12 +59,12 @@ def main() -> None:
         dx = tank["spacing_m"]
         print(f"| {delta:g} | {1000 * bowl['stations_max_m']:.1f} | {1000 * b['left']['max_m']:.1f} / {1000 * b['right']['max_m']:.1f} | "
               f"{t['left']['end_m'] / dx:+.3f} / {t['right']['end_m'] / dx:+.3f} | {bowl['wall_time_s']:.0f} / {tank['wall_time_s']:.0f} |", flush=True)  # fmt: skip
-    print("\n| delta | gauge / linear - 1, left / right (still run taken out) | the same, raw |")
-    print("|---|---|---|")
+    print("\n| delta | gauge / inviscid linear - 1, left / right (still run taken out) | the same, raw | against Tier 1's damped history |")
+    print("|---|---|---|---|")
     for delta in a.deltas:
         g = gauge_against_linear(a.ppd[0], tier2={"delta": delta, **extra})
-        net, raw = (" / ".join(f"{100 * g[side][k]:+.1f}" for side in ("left", "right")) for k in ("gauge", "raw"))
-        print(f"| {delta:g} | {net} % | {raw} % |", flush=True)
+        net, raw, damped = (" / ".join(f"{100 * g[side][k]:+.1f}" for side in ("left", "right")) for k in ("gauge", "raw", "gauge_damped"))
+        print(f"| {delta:g} | {net} % | {raw} % | {damped} % |", flush=True)
     print(f"load average {loadavg()} at the end")
 
 

@@ -120,21 +120,49 @@ def _forced(tmp_path, name, reservoir, amplitude_m, periods, tier2):
     return api.run_tier2(cfg, base, d / "run")
 
 
+@pytest.fixture(scope="module")
+def gauge_8():
+    """The gauge case at 8 per depth (validation.curved_bed.gauge_against_linear), shared by the two tests below."""
+    return gauge_against_linear(8)
+
+
 @pytest.mark.slow
-def test_the_gauge_follows_linear_theory_on_sloping_banks():
+@pytest.mark.xdist_group("gauge_8")
+def test_the_gauge_follows_linear_theory_on_sloping_banks(gauge_8):
     """Banks 1:2 and 1:2.5 (1 m bottom, 0.25 m deep) at 8 per depth, forced at omega_1 (table
-    motion 2 mm, 5 periods: the linear shoreline peak is 13 mm, 0.43 dx, H/h 0.05). The still
-    water's own drift (the same run without forcing) is taken out: it is the engine's, measured
-    +0.066 / +0.047 dx over the 5 periods (tolerance 0.1 dx). The gauge's peak against the linear
-    modal history: measured +1.2 % / -4.1 % (left / right; at 16 per depth +2.7 / +0.4 %), the
-    particle run-up's -3.7 / -9.0 %: tolerance 5 %, and the gauge closer on both banks
-    (validation.curved_bed.gauge_against_linear)."""
-    g = gauge_against_linear(8)
+    motion 2 mm, 5 periods: the linear shoreline peak is 14 mm, 0.46 dx, H/h 0.06), against the
+    inviscid linear modal history (the fluid the engine models: Tier 1's history at the config's
+    0.5 % damping is 7.5 / 6.7 % lower after the 5 resonant periods, and against it this check read
+    +1.2 / -4.1 %, an error hidden by a reference the run does not model). The still water's own
+    drift (the same run without forcing) is taken out: it is the engine's, measured +0.066 / +0.047
+    dx over the 5 periods (tolerance 0.1 dx). Measured 2026-12-25, left / right: the gauge -6.3 /
+    -10.5 %, the particle run-up -10.9 / -15.0 %. Of the gauge's, its reading point (0.5 dx /
+    sin(beta) in from the shoreline, where the exact first mode stands at 0.968 / 0.952 of its
+    shoreline value; ``reading_point``) is -3.2 / -4.8 % and the engine's numerical damping (0.196
+    % of critical in the same tank's free oscillation, docs/tier2.md) about -3 %: left
+    -0.2 % and right -3.4 % are unexplained. Tolerances: the measured plus 2 points, and the gauge
+    at least 3 points closer than the particle run-up (measured 4.6 / 4.5 points)."""
+    bound = {"left": 0.085, "right": 0.125}
     for side in ("left", "right"):
-        gauge, particle, drift = g[side]["gauge"], g[side]["particle"], g[side]["drift_dx"]
-        print(side, f"gauge {100 * gauge:+.1f} %, particle {100 * particle:+.1f} %, still-water drift {drift:+.3f} dx")
-        assert abs(gauge) < 0.05 and abs(gauge) < abs(particle)
-        assert abs(drift) < 0.1
+        g = gauge_8[side]
+        print(side, f"gauge {100 * g['gauge']:+.1f} %, particle {100 * g['particle']:+.1f} %, reading point {100 * g['reading_point']:+.1f} %, "
+              f"against the damped history {100 * g['gauge_damped']:+.1f} %, still-water drift {g['drift_dx']:+.3f} dx")  # fmt: skip
+        assert abs(g["gauge"]) < bound[side] and abs(g["gauge"]) < abs(g["particle"]) - 0.03, (side, g)
+        assert abs(g["drift_dx"]) < 0.1
+    assert -0.035 < gauge_8["left"]["reading_point"] < -0.030 and -0.05 < gauge_8["right"]["reading_point"] < -0.045  # 1 - 0.968, 1 - 0.952
+
+
+@pytest.mark.slow
+@pytest.mark.xdist_group("gauge_8")
+@pytest.mark.xfail(
+    strict=True,
+    reason="issue 22 target not met: the sub-particle run-up within 3 % of the linear shoreline peak at 8 per depth on banks 1:2 and "
+    "1:2.5; measured -6.3 / -10.5 % against inviscid linear theory (the gauge's reading point -3.2 / -4.8 %, the engine's numerical "
+    "damping about -3 %, -0.2 / -3.4 % unexplained; docs/tier2.md, 'The gauge against linear theory')",
+)
+def test_the_gauge_within_3_percent_of_linear_theory_at_8_per_depth(gauge_8):
+    """Issue 22's target for the gauge, against the inviscid linear shoreline history (the test above)."""
+    assert all(abs(gauge_8[side]["gauge"]) < 0.03 for side in ("left", "right"))
 
 
 AUTO = {"min_particles_over_freeboard": 0, "tail_s": 0.0, "max_refinements": 1}

@@ -274,15 +274,17 @@ def test_simulate_accepts_an_assessment_config(quick_cfg, tmp_path):
 @pytest.mark.slow
 def test_harmonic_below_resonance_matches_linear_modal_history(tmp_path):
     """Rectangle 1 x 0.5 m, 20 particles per depth, table motion 2 cm at 1.6 T_1 for 4 periods.
-    Source: linear potential theory (Tier 1 modal time history, exact modes; Lamb 1932 sec. 257).
-    Tolerances from issue 5: amplitude (half peak-to-peak) 5 %, frequency 1 %; the mean offset of the
-    contact line (measured +4 mm on the right wall, 0.16 dx) within a quarter spacing."""
+    Source: linear potential theory (the modal time history of the exact modes, inviscid as the
+    engine; Lamb 1932 sec. 257). Measured 2026-12-25: amplitude (half peak-to-peak) -0.03 %,
+    frequency -0.07 % (against Tier 1's history at its 0.5 % damping +2.9 % and -0.08 %).
+    Tolerances: amplitude 1.5 %, frequency 0.5 % (issue 5 asked 5 % and 1 %); the mean offset of
+    the contact line (measured +5 mm on the right wall, 0.2 dx) within a quarter spacing."""
     w1 = _omega1()
     Tf = 1.6 * 2 * math.pi / w1
     rec = _harmonic_record(tmp_path / "h.txt", 0.02, Tf, 4 * Tf)
     cfg, base = config.load(_config(tmp_path, rec, RECT, {"particles_per_depth": 20, "tail_s": 0.0}))
     s = api.run_tier2(cfg, base, tmp_path / "run")
-    rows, lin = s.rows, s.linear
+    rows, lin = s.rows, R.linear_history(s.tier1, s.plan, damping=0.0)  # inviscid, as the engine
     t = rows[:, 0]
     sph = rows[:, 2]  # run-up on the right wall (vertical: the contact-line elevation)
     lin_r = np.interp(t, lin.time_s, lin.eta_right_m)
@@ -300,32 +302,38 @@ def test_harmonic_below_resonance_matches_linear_modal_history(tmp_path):
 
     sc = minimize_scalar(misfit, bounds=(0.9, 1.1), method="bounded").x
     print(f"amplitude error {100 * amp_err:+.2f} %, frequency error {100 * (sc - 1):+.2f} %, mean offset {offset * 1000:+.2f} mm")
-    assert abs(amp_err) < 0.05
-    assert abs(sc - 1) < 0.01
+    assert abs(amp_err) < 0.015
+    assert abs(sc - 1) < 0.005
     assert abs(offset) < 0.25 * dx  # contact-line quantisation: a quarter of the particle spacing
 
 
 @pytest.mark.slow
 def test_resonant_forcing_grows_at_the_linear_rate_for_the_first_cycles(tmp_path):
     """Rectangle 1 x 0.5 m at 16 particles per depth, forced at omega_1 (table motion 2 mm).
-    Linear theory: the wall elevation grows linearly, each cycle's peak within 10 % of the modal
-    history for cycles 2-4 (cycle 1 is below 1 particle spacing). Later cycles depart: docs/tier2.md.
-    The engine's growth is read by the particle run-up: on a vertical wall the sub-particle gauge
-    reads the contact line's creep as well (+0.08 dx over these 5 periods in still water, docs/tier2.md)."""
+    Linear theory, inviscid as the engine is (Tier 1's history at the config's 0.5 % damping damps
+    the build-up, which the engine does not model): the wall elevation grows linearly, so each
+    cycle's peak over the inviscid history's is the same in cycles 2-4 (cycle 1 is below 1 particle
+    spacing). Measured 2026-12-25: 0.920, 0.918, 0.931 (the particle run-up reads the contact line
+    about 7 % low at this amplitude, 0.2-0.3 dx); against the damped history 0.943, 0.955, 0.982,
+    rising with the damping's deficit. Tolerances: each in 0.88-0.97 and their spread under 0.03
+    (measured 0.013). Later cycles depart: docs/tier2.md. The engine's growth is read by the
+    particle run-up: on a vertical wall the sub-particle gauge reads the contact line's creep as
+    well (+0.08 dx over these 5 periods in still water, docs/tier2.md)."""
     w1 = _omega1()
     T1 = 2 * math.pi / w1
     rec = _harmonic_record(tmp_path / "h.txt", 0.002, T1, 5 * T1)
     cfg, base = config.load(_config(tmp_path, rec, RECT, {"particles_per_depth": 16, "tail_s": 0.0}))
     s = api.run_tier2(cfg, base, tmp_path / "run")
-    rows, lin = s.rows, s.linear
+    rows, lin = s.rows, R.linear_history(s.tier1, s.plan, damping=0.0)
     t = rows[:, 0]
     ratios = []
     for c in range(1, 5):
         sel = (t >= c * T1) & (t < (c + 1) * T1)
         ls = (lin.time_s >= c * T1) & (lin.time_s < (c + 1) * T1)
         ratios.append(rows[sel, PR.col("runup_particle_right_m")].max() / lin.eta_right_m[ls].max())
-    print("cycle peak ratios SPH / linear:", np.round(ratios, 3))
-    assert np.all(np.abs(np.array(ratios[:3]) - 1) < 0.10)
+    print("cycle peak ratios SPH / inviscid linear:", np.round(ratios, 3))
+    r = np.array(ratios[:3])
+    assert np.all((r > 0.88) & (r < 0.97)) and np.ptp(r) < 0.03, r
     assert lin.eta_right_m.max() > 2.5 * lin.eta_right_m[lin.time_s < 2 * T1].max()  # it does grow
 
 

@@ -2,10 +2,12 @@
 
     python docs/scripts/tier2_validation.py            # ~6 min on 2 cores
     python docs/scripts/tier2_validation.py tameike    # only the example (the other parts kept)
+    python docs/scripts/tier2_validation.py resonance  # only the resonance (the other parts kept)
 
 Writes docs/tier2_validation.json and docs/figures/tier2_*.png:
 * resonance: rectangle 1 x 0.5 m, 16 particles per depth, forced at omega_1 (table motion 5 mm)
-  for 10 periods: SPH vs the linear modal history, cycle by cycle;
+  for 10 periods: SPH vs the linear modal history, cycle by cycle, inviscid as the engine is (and
+  Tier 1's history at the config's 0.5 % damping beside it, which the engine does not model);
 * overflow: rectangle with 10 cm freeboard forced at resonance (15 mm, 4 periods) at 10, 14, 20,
   28, 40 and 56 particles per depth, and the convergence of the volume (successive ratios 1.4);
 * the example tameike under the Mexico City SCT 1985 EW record (configs/tameike_sct1985.yaml).
@@ -72,6 +74,7 @@ def main() -> None:
     from reservoir_slosh.tier2 import probes as PR
 
     only_tameike = sys.argv[1:] == ["tameike"]
+    only_resonance = sys.argv[1:] == ["resonance"]
 
     figs = ROOT / "docs" / "figures"
     out: dict = {}
@@ -79,37 +82,16 @@ def main() -> None:
     T1 = 2 * math.pi / w1
     rect = {"bottom_width": 1.0, "depth": 0.5, "slope": 0.0, "freeboard": 0.3}
     path = ROOT / "docs" / "tier2_validation.json"
-    if only_tameike:
+    if only_tameike or only_resonance:
         out = json.loads(path.read_text())
     with tempfile.TemporaryDirectory() as tmp:
         d = Path(tmp)
         if only_tameike:
             return _tameike(out, figs, path, plot_runup, plot_peak_snapshots, to_jsonable, api, config)
-        # --- resonance: growth, then departure
-        rec = _record(d / "res.txt", 0.005, T1, 10 * T1)
-        cfg, base = config.load(_cfg(d, rec, rect, {"particles_per_depth": 16, "tail_s": 0.0}))
-        t0 = time.perf_counter()
-        s = api.run_tier2(cfg, base, d / "res")
-        rows, lin = s.rows, s.linear
-        t = rows[:, 0]
-        wall = PR.col("runup_particle_right_m")  # a vertical wall: the particle run-up (docs/tier2.md, Limits)
-        ratios = []
-        for c in range(10):
-            sel = (t >= c * T1) & (t < (c + 1) * T1)
-            ls = (lin.time_s >= c * T1) & (lin.time_s < (c + 1) * T1)
-            ratios.append(float(rows[sel, wall].max() / lin.eta_right_m[ls].max()))
-        out["resonance"] = {"cycle_peak_ratio_sph_to_linear": ratios, "linear_peak_m": float(lin.eta_right_m.max()),
-                            "sph_peak_m": float(rows[:, wall].max()), "wall_time_s": time.perf_counter() - t0}  # fmt: skip
-        fig, ax = plt.subplots(figsize=(9, 3.5))
-        ax.plot(t, rows[:, wall], label="SPH run-up (particle), right wall (16 per depth)")
-        ax.plot(lin.time_s, lin.eta_right_m, "--", label="linear modal history")
-        ax.set_xlabel("time [s]")
-        ax.set_ylabel("wall elevation [m]")
-        ax.set_title("rectangle 1 x 0.5 m forced at omega_1 (table motion 5 mm)")
-        ax.grid(alpha=0.3)
-        ax.legend()
-        fig.savefig(figs / "tier2_resonance.png", dpi=110)
-        plt.close(fig)
+        _resonance(out, d, figs, plt, api, config, PR, T1, rect)
+        if only_resonance:
+            path.write_text(json.dumps(to_jsonable(out), indent=2, default=float))
+            return
         # --- overflow convergence
         rec = _record(d / "ovf.txt", 0.015, T1, 4 * T1)
         ov = []
@@ -126,6 +108,51 @@ def main() -> None:
         out["overflow"] = ov
         out["overflow_convergence"] = _convergence([o["particles_per_depth"] for o in ov], [o["overflow_m3_per_m"] for o in ov])
     _tameike(out, figs, path, plot_runup, plot_peak_snapshots, to_jsonable, api, config)
+
+
+def _cycle_peaks(t, y, lin_t, lin_y, T1, n) -> list[float]:
+    """Each cycle's peak of ``y`` over the linear history's peak in the same cycle."""
+    out = []
+    for c in range(n):
+        sel = (t >= c * T1) & (t < (c + 1) * T1)
+        ls = (lin_t >= c * T1) & (lin_t < (c + 1) * T1)
+        out.append(float(y[sel].max() / lin_y[ls].max()))
+    return out
+
+
+def _resonance(out, d, figs, plt, api, config, PR, T1, rect) -> None:
+    """Growth, then departure: the rectangle forced at omega_1 (5 mm, 10 periods, 16 per depth)
+    against the inviscid linear modal history (the fluid the engine models) and, beside it, Tier
+    1's history at the config's damping (0.5 %), which damps the resonant build-up (by 14 % after
+    10 periods) where the inviscid engine has only its numerical damping."""
+    from reservoir_slosh.tier2.run import linear_history
+
+    rec = _record(d / "res.txt", 0.005, T1, 10 * T1)
+    cfg, base = config.load(_cfg(d, rec, rect, {"particles_per_depth": 16, "tail_s": 0.0}))
+    t0 = time.perf_counter()
+    s = api.run_tier2(cfg, base, d / "res")
+    rows, damped = s.rows, s.linear
+    lin = linear_history(s.tier1, s.plan, damping=0.0)
+    t = rows[:, 0]
+    y = rows[:, PR.col("runup_particle_right_m")]  # a vertical wall: the particle run-up (docs/tier2.md, Limits)
+    out["resonance"] = {"cycle_peak_ratio_sph_to_linear": _cycle_peaks(t, y, lin.time_s, lin.eta_right_m, T1, 10),
+                        "cycle_peak_ratio_sph_to_linear_damped": _cycle_peaks(t, y, damped.time_s, damped.eta_right_m, T1, 10),
+                        "cycle_peak_ratio_gauge_to_linear": _cycle_peaks(t, rows[:, PR.col("runup_right_m")], lin.time_s, lin.eta_right_m, T1, 10),
+                        "linear_reference": "inviscid (damping 0); _damped: Tier 1's analysis.damping 0.005",
+                        "linear_peak_m": float(lin.eta_right_m.max()), "linear_damped_peak_m": float(damped.eta_right_m.max()),
+                        "sph_peak_m": float(y.max()), "wall_time_s": time.perf_counter() - t0}  # fmt: skip
+    print(out["resonance"], flush=True)
+    fig, ax = plt.subplots(figsize=(9, 3.5))
+    ax.plot(t, y, label="SPH run-up (particle), right wall (16 per depth)")
+    ax.plot(lin.time_s, lin.eta_right_m, "--", label="linear modal history, inviscid")
+    ax.plot(damped.time_s, damped.eta_right_m, ":", color="0.5", label="linear, 0.5 % damping (Tier 1's default)")
+    ax.set_xlabel("time [s]")
+    ax.set_ylabel("wall elevation [m]")
+    ax.set_title("rectangle 1 x 0.5 m forced at omega_1 (table motion 5 mm)")
+    ax.grid(alpha=0.3)
+    ax.legend()
+    fig.savefig(figs / "tier2_resonance.png", dpi=110)
+    plt.close(fig)
 
 
 def _tameike(out, figs, path, plot_runup, plot_peak_snapshots, to_jsonable, api, config):

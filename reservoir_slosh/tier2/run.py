@@ -343,10 +343,13 @@ def _write_probes(out: Path, rows, plan: Plan, lid: bool, name: str = "probes.cs
     return path
 
 
-def linear_history(tier1, plan: Plan):
-    """Tier 1's linear modal time history under the same record and over the same duration as the SPH run."""
+def linear_history(tier1, plan: Plan, damping: float | None = None):
+    """Tier 1's linear modal time history under the same record and over the same duration as the
+    SPH run, at Tier 1's damping (``analysis.damping``) or at ``damping`` [of critical] (0: the
+    inviscid linear theory of the fluid the SPH engine models, for a verification)."""
     rec = tier1.record
-    return modal_time_history(tier1.modal, rec.padded(plan.tail_s).acc, rec.dt, tier1.settings.damping, tier1.settings.g)
+    zeta = tier1.settings.damping if damping is None else damping
+    return modal_time_history(tier1.modal, rec.padded(plan.tail_s).acc, rec.dt, zeta, tier1.settings.g)
 
 
 def summarise(cfg, tier1, plan: Plan, sim, rows: np.ndarray, timing: Timing, provenance: Provenance | None = None) -> Tier2Result:

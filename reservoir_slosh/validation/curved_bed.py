@@ -150,21 +150,38 @@ def still_water(ppd: int, periods: float, reservoir: dict | None = None, tier2: 
 def gauge_against_linear(ppd: int, reservoir: dict | None = None, tier2: dict | None = None, amplitude_m: float = 0.002, periods: float = 5) -> dict:
     """The gauge against linear theory on a sloping-bank tank (``reservoir``, default
     :data:`SLOPING_BANKS`) shaken at omega_1 (table motion ``amplitude_m`` [m], ``periods``
-    periods), at ``ppd`` per depth with the ``tier2`` fields given. Per bank, each against the
-    peak of Tier 1's linear modal shoreline history: the gauge's peak with the same run unforced
-    taken out (``gauge``), the particle run-up's the same way (``particle``), the gauge's raw peak
-    (``raw``), all as fractions (``0.012``: 1.2 % high); and the unforced run's gauge at the end
-    in spacings (``drift_dx``, the still water's own drift)."""
+    periods), at ``ppd`` per depth with the ``tier2`` fields given. The reference is the peak of
+    the linear modal shoreline history of the fluid the engine models, inviscid (no damping: Tier 1's
+    history at the config's ``analysis.damping`` carries a physical damping of the resonant build-up
+    that the inviscid SPH run does not model; docs/tier2.md, "The gauge against linear theory"). Per bank, as fractions of that peak (``-0.063``: 6.3 % low):
+    the gauge's peak with the same run unforced taken out (``gauge``), the particle run-up's the
+    same way (``particle``), the gauge's raw peak (``raw``), the gauge against Tier 1's damped
+    history (``gauge_damped``); the gauge's own
+    reading under a linear first-mode wave (``reading_point``: the exact first mode's elevation
+    where the gauge's line, ``GAUGE_OFFSET`` spacings from the bed, meets a level surface,
+    ``GAUGE_OFFSET dx / sin(beta)`` in from the shoreline, over its shoreline value, minus 1); and
+    the unforced run's gauge at the end in spacings (``drift_dx``, the still water's own drift)."""
     from ..tier2 import probes as PR
+    from ..tier2.gauge import GAUGE_OFFSET
+    from ..tier2.run import linear_history
 
     forced, _, _ = harmonic_run(ppd, periods, amplitude_m, reservoir or SLOPING_BANKS, tier2)
     still, _, _ = harmonic_run(ppd, periods, 1e-9, reservoir or SLOPING_BANKS, tier2)
     n = min(len(forced.rows), len(still.rows))
     t, dx = forced.rows[:n, 0], forced.plan.spacing_m
+    inviscid = linear_history(forced.tier1, forced.plan, damping=0.0)
+    m1 = forced.tier1.modal.modes[0]
+    xs, shape = np.asarray(m1.surface_x_m, float), np.asarray(m1.surface_shape, float)
     out = {}
     for side in ("left", "right"):
-        lin = np.interp(t, forced.linear.time_s, getattr(forced.linear, f"eta_{side}_m")).max()
+        lin = np.interp(t, inviscid.time_s, getattr(inviscid, f"eta_{side}_m")).max()
+        damped = np.interp(t, forced.linear.time_s, getattr(forced.linear, f"eta_{side}_m")).max()
         c, cp = PR.col(f"runup_{side}_m"), PR.col(f"runup_particle_{side}_m")
-        out[side] = {"gauge": (forced.rows[:n, c] - still.rows[:n, c]).max() / lin - 1, "particle": (forced.rows[:n, cp] - still.rows[:n, cp]).max() / lin - 1,
-                     "raw": forced.rows[:n, c].max() / lin - 1, "drift_dx": still.rows[n - 1, c] / dx}  # fmt: skip
+        gauge = (forced.rows[:n, c] - still.rows[:n, c]).max()
+        slope = _shore_slope(forced.section, side)
+        inward = GAUGE_OFFSET * dx * math.hypot(1.0, slope) / slope  # 0.5 dx / sin(beta)
+        at = np.interp(xs[0] + inward if side == "left" else xs[-1] - inward, xs, shape) / (shape[0] if side == "left" else shape[-1])
+        out[side] = {"gauge": gauge / lin - 1, "particle": (forced.rows[:n, cp] - still.rows[:n, cp]).max() / lin - 1,
+                     "raw": forced.rows[:n, c].max() / lin - 1, "gauge_damped": gauge / damped - 1, "reading_point": float(at) - 1,
+                     "drift_dx": still.rows[n - 1, c] / dx}  # fmt: skip
     return out
