@@ -337,6 +337,40 @@ def test_resonant_forcing_grows_at_the_linear_rate_for_the_first_cycles(tmp_path
     assert lin.eta_right_m.max() > 2.5 * lin.eta_right_m[lin.time_s < 2 * T1].max()  # it does grow
 
 
+def test_the_tier_discrepancy_names_tier1s_damping_where_it_is_the_difference(tmp_path):
+    """A resonant build-up (the rectangle forced at omega_1, 5 mm for 10 periods; H/h about 0.3, so
+    Tier 1's nonlinearity flags are up) with Tier 1's damping at 0.5 %: its linear history peaks
+    14 % below the undamped one (docs/tier2.md, "Resonance: how far SPH departs"). A Tier 2 run-up
+    at the undamped peak is 16 % above the damped history: the statement names Tier 1's damping and
+    the undamped height, not nonlinearity. One 30 % above the undamped peak is nonlinearity, its
+    excess counted against the undamped history. At the config's smallest damping nothing is said
+    of it."""
+    from reservoir_slosh.rom.response import modal_time_history
+    from reservoir_slosh.tier2.discrepancy import tier_discrepancy, undamped_peak
+
+    T1 = 2 * math.pi / _omega1()
+    rec = _harmonic_record(tmp_path / "h.txt", 0.005, T1, 10 * T1)
+    for zeta in (0.005, 0.0001):
+        cfg, base = config.load(_config(tmp_path, rec, RECT))
+        cfg["analysis"]["damping"] = zeta
+        t1 = api.assess(cfg, base)
+        lin = modal_time_history(t1.modal, t1.record.acc, t1.record.dt, zeta)
+        h_lin = max(lin.eta_left_m.max(), lin.eta_right_m.max())
+        free = undamped_peak(t1, lin)
+        if zeta == 0.0001:
+            assert free == pytest.approx(h_lin, rel=0.01)
+            d = tier_discrepancy(t1, lin, 1.3 * free, 0.0, 0, None, None)
+            assert d.height_tier1_linear_undamped == pytest.approx(free) and not any("damping" in r for r in d.reasons), d.reasons
+            continue
+        assert 1.12 < free / h_lin < 1.2 and bool(t1.nonlinearity.any)
+        d = tier_discrepancy(t1, lin, free, 0.0, 0, None, None)
+        assert d.governs == "tier2" and d.reasons[0].startswith("Tier 1's damping: its linear history damps the build-up at 0.5 % of critical")
+        assert f"undamped, linear theory gives {free:.3f} m (SPH/that 1.00)" in d.statement and "nonlinearity" not in d.statement, d.statement
+        assert d.to_json()["wave_height_m"]["tier1_linear_time_history_undamped"] == pytest.approx(free)
+        d = tier_discrepancy(t1, lin, 1.3 * free, 0.0, 0, None, None)
+        assert "steep crests run 30 % higher up the slope than undamped linear theory" in d.statement, d.statement
+
+
 @pytest.mark.slow
 def test_overflow_volume_converges_under_refinement_and_conserves_mass(tmp_path):
     """Rectangle 1 x 0.5 m with 10 cm freeboard forced at resonance (table motion 15 mm, 4 periods)

@@ -11,6 +11,11 @@ The plain statement names what governs, in this order of evidence:
   the crest and the linear height (which has no crest) is not comparable above it;
 * **nonlinearity**: H/h > 0.1 or Ursell > 26 (Tier 1's own flags) with SPH run-up more than
   15 % above the linear time history (steepened, asymmetric crests run further up a slope);
+* **Tier 1's damping**: the linear history damps the build-up at ``analysis.damping``, which
+  neither Tier 2 model carries as such (SPH is inviscid, the shallow-water bed frictionless by
+  default); where the undamped history is more than ``DAMPING_SHARE`` higher, the statement
+  gives it, and an SPH excess over the damped history that the undamped one does not show is
+  named as the damping, not as nonlinearity;
 * **resonance build-up**: the first period lies in the record's peak band (or SPH and the
   linear history both grow over many cycles);
 * **higher modes**: modes >= 2 contribute more than 30 % of the linear peak;
@@ -41,9 +46,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ..rom.response import modal_time_history
 from ..swe.hybrid import CUTOFF_KH as LONG_WAVE_KH
 
 AGREE = 0.15  # |SPH / linear - 1| below this: the tiers agree
+DAMPING_SHARE = 0.05  # Tier 1's damping is named where the undamped linear peak is this much higher
 HIGHER_MODES = 0.3  # a mode >= 2 above this fraction of mode 1's linear peak is named
 
 
@@ -65,6 +72,7 @@ class Discrepancy:
     swe_uncertainty_m: float | None = None
     swe_statement: str = ""  # how the shallow-water model and SPH compare, and why
     model: str = "SPH"  # the model of height_tier2_runup: SPH, or "shallow water" (tier2.model swe, or auto where it chose it)
+    height_tier1_linear_undamped: float | None = None  # the same linear history without damping [m] (None: Tier 1 has none)
 
     @property
     def height_ratio_tier2_to_linear(self) -> float | None:
@@ -81,7 +89,8 @@ class Discrepancy:
         we, wx, ws = self.omega_equivalent_tank, self.omega_exact_linear, self.omega_sph
         hl = self.height_tier1_linear_history
         sph = self.model == "SPH"
-        heights = {"tier1_spectral": self.height_tier1_spectral, "tier1_linear_time_history": hl}
+        heights = {"tier1_spectral": self.height_tier1_spectral, "tier1_linear_time_history": hl,
+                   "tier1_linear_time_history_undamped": self.height_tier1_linear_undamped}
         if sph:
             heights |= {"sph_runup": self.height_tier2_runup, "sph_runup_uncertainty": self.uncertainty_m,
                         "shallow_water_runup": self.height_swe_runup, "shallow_water_runup_uncertainty": self.swe_uncertainty_m}
@@ -119,6 +128,10 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
     h_spec = float(tier1.heights.max_m)
     h_sph = float(runup_max_m)
     ratio = h_sph / h_lin if h_lin > 0 else None
+    h_free = undamped_peak(tier1, linear)
+    zeta = float(tier1.settings.damping)
+    damping_named = h_free is not None and h_lin > 0 and h_free > (1 + DAMPING_SHARE) * h_lin
+    ratio_free = h_sph / h_free if damping_named and h_free > 0 else ratio  # against the undamped history where the damping matters
     reasons = []
     nl = tier1.nonlinearity
     overflow = overflow_m3_per_m > 0 or n_events > 0
@@ -127,13 +140,21 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
             f"overtopping truncation: water reached the crest ({n_events} event(s), "
             f"{overflow_m3_per_m:.3g} m3/m left the basin); above the crest the linear height has no meaning"
         )
-    if ratio is not None and ratio > 1 + AGREE and bool(nl.any):
+    if damping_named:
         reasons.append(
-            f"nonlinearity: H/h = {nl.height_over_depth:.2f}, Ursell = {nl.ursell:.0f}; steep crests run {100 * (ratio - 1):.0f} % "
-            "higher up the slope than linear theory"
+            f"Tier 1's damping: its linear history damps the build-up at {100 * zeta:.3g} % of critical (analysis.damping), which the "
+            f"{model} run does not carry as such; undamped, linear theory gives {h_free:.3f} m ({model}/that {ratio_free:.2f})"
+        )
+    if ratio is not None and ratio > 1 + AGREE and ratio_free <= 1 + AGREE:
+        pass  # the excess over the damped history is the damping (named above), not nonlinearity
+    elif ratio is not None and ratio > 1 + AGREE and bool(nl.any):
+        reasons.append(
+            f"nonlinearity: H/h = {nl.height_over_depth:.2f}, Ursell = {nl.ursell:.0f}; steep crests run {100 * (ratio_free - 1):.0f} % "
+            "higher up the slope than " + ("undamped " if damping_named else "") + "linear theory"
         )
     elif ratio is not None and ratio > 1 + AGREE:
-        reasons.append(f"{model} run-up {100 * (ratio - 1):.0f} % above linear although Tier 1's nonlinearity flags are not raised (run-up on the slope)")
+        reasons.append(f"{model} run-up {100 * (ratio_free - 1):.0f} % above " + ("undamped " if damping_named else "")
+                       + "linear although Tier 1's nonlinearity flags are not raised (run-up on the slope)")  # fmt: skip
     tr = getattr(tier1, "truncation", None)
     if tr is not None and tr.significant and len(tier1.modal.modes) < tr.check_modes:
         reasons.insert(0, f"modal truncation: the linear history has the {tr.modes} modes of analysis.modes, which leave out "
@@ -153,7 +174,7 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
     amplified = overflow or (ratio is not None and ratio > 1 + AGREE)
     if not overflow and ratio is not None and abs(h_sph - h_lin) <= uncertainty_m:
         governs = "tier1"
-        reasons = [r for r in reasons if r.startswith(("resonance", "higher modes"))]
+        reasons = [r for r in reasons if r.startswith(("resonance", "higher modes", "Tier 1's damping"))]
         statement = (f"the tiers agree within Tier 2's numerical uncertainty: {model} run-up {h_sph:.3f} +- {uncertainty_m:.3f} m against "
                      f"{h_lin:.3f} m of the linear time history ({ratio:.2f} x); no physical cause is named for a difference inside it")  # fmt: skip
     elif ratio is not None and abs(ratio - 1) <= AGREE and not overflow:
@@ -165,7 +186,22 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
     else:
         governs = "tier2"
         statement = "Tier 2 governs: " + ("; ".join(reasons) if reasons else "the tiers differ by more than 15 %")
-    return Discrepancy(w_eq, w_exact, omega_sph, h_spec, h_lin, h_sph, governs, tuple(reasons), statement, uncertainty_m, model=model)
+    return Discrepancy(w_eq, w_exact, omega_sph, h_spec, h_lin, h_sph, governs, tuple(reasons), statement, uncertainty_m, model=model,
+                       height_tier1_linear_undamped=h_free)  # fmt: skip
+
+
+def undamped_peak(tier1, linear) -> float | None:
+    """The peak [m] of Tier 1's linear modal history without damping, under the same record over the
+    same samples as ``linear`` (the record then zeros, as ``Record.padded``); None where Tier 1 has
+    no record or no damping."""
+    rec = getattr(tier1, "record", None)
+    if rec is None or not tier1.settings.damping > 0:
+        return None
+    acc = np.zeros(len(linear.time_s))
+    n = min(rec.acc.size, acc.size)
+    acc[:n] = rec.acc[:n]
+    h = modal_time_history(tier1.modal, acc, rec.dt, 0.0, tier1.settings.g)
+    return float(max(h.eta_left_m.max(), h.eta_right_m.max()))
 
 
 STEEP_BANK_THETA_DEG = 45.0  # a bank steeper than this (theta from the vertical below it): vertical accelerations matter at the shore
