@@ -12,10 +12,11 @@ The plain statement names what governs, in this order of evidence:
 * **nonlinearity**: H/h > 0.1 or Ursell > 26 (Tier 1's own flags) with SPH run-up more than
   15 % above the linear time history (steepened, asymmetric crests run further up a slope);
 * **Tier 1's damping**: the linear history damps the build-up at ``analysis.damping``, which
-  neither Tier 2 model carries as such (SPH is inviscid, the shallow-water bed frictionless by
-  default); where the undamped history is more than ``DAMPING_SHARE`` higher, the statement
-  gives it, and an SPH excess over the damped history that the undamped one does not show is
-  named as the damping, not as nonlinearity;
+  the SPH run does not carry (it is inviscid; the shallow-water model damps its first mode as
+  Tier 1 does, ``swe.hybrid``, so its comparison names no damping); where the undamped history
+  is more than ``DAMPING_SHARE`` higher, the statement gives it, and an SPH excess over the
+  damped history that the undamped one does not show is named as the damping, not as
+  nonlinearity;
 * **resonance build-up**: the first period lies in the record's peak band (or SPH and the
   linear history both grow over many cycles);
 * **higher modes**: modes >= 2 contribute more than 30 % of the linear peak;
@@ -128,7 +129,7 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
     h_spec = float(tier1.heights.max_m)
     h_sph = float(runup_max_m)
     ratio = h_sph / h_lin if h_lin > 0 else None
-    h_free = undamped_peak(tier1, linear)
+    h_free = undamped_peak(tier1, linear) if model == "SPH" else None  # the shallow-water model is damped as Tier 1 (swe.hybrid)
     zeta = float(tier1.settings.damping)
     damping_named = h_free is not None and h_lin > 0 and h_free > (1 + DAMPING_SHARE) * h_lin
     ratio_free = h_sph / h_free if damping_named and h_free > 0 else ratio  # against the undamped history where the damping matters
@@ -143,7 +144,7 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
     if damping_named:
         reasons.append(
             f"Tier 1's damping: its linear history damps the build-up at {100 * zeta:.3g} % of critical (analysis.damping), which the "
-            f"{model} run does not carry as such; undamped, linear theory gives {h_free:.3f} m ({model}/that {ratio_free:.2f})"
+            f"inviscid SPH run does not carry; undamped, linear theory gives {h_free:.3f} m (SPH/that {ratio_free:.2f})"
         )
     if ratio is not None and ratio > 1 + AGREE and ratio_free <= 1 + AGREE:
         pass  # the excess over the damped history is the damping (named above), not nonlinearity
