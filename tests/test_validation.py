@@ -139,13 +139,14 @@ def test_dam_break_against_the_papers_table_2():
 @pytest.mark.slow
 def test_table_4_tanks_free_decay_and_sine_sweep():
     """Table 4's two rectangular tanks at 10 per depth, default scheme: omega_1 by free decay within
-    1 % of theory (measured -0.69 %) and by the sine sweep's resonance within 0.5 % (measured +0.04
-    %, and +0.09 % at Tier 2's CFL 0.5, benchmarks/cfl_accuracy.py; -0.43 % with the engine of
-    2026-12-17: the tolerance is the worst measured plus 0.07 points)."""
+    1 % of theory (measured -0.69 %) and by the sine sweep's resonance within 0.15 % (measured
+    +0.038 % on both tanks on 2026-12-25, which scale into each other exactly, and +0.09 % at Tier
+    2's CFL 0.5, benchmarks/cfl_accuracy.py; -0.43 % with the engine of 2026-12-17, which this
+    bound fails: the tolerance is today's value plus about 0.1 point)."""
     t4 = C.table4(QUICK["table4_ppd"], sweep=True)
     assert len(t4) == 2
     for x in t4:
-        assert abs(x["free_decay"]["error_pct"]) < 1.0 and abs(x["sine_sweep"]["error_pct"]) < 0.5, x
+        assert abs(x["free_decay"]["error_pct"]) < 1.0 and abs(x["sine_sweep"]["error_pct"]) < 0.15, x
 
 
 @pytest.mark.slow
