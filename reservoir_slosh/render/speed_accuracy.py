@@ -12,7 +12,7 @@ from .plots import save
 ERROR_FLOOR_PCT = 1e-4
 #: each method's colour, the same in every chart (others take the next free colours)
 COLOURS = {"equivalent tank": "C0", "table": "C1", "exact FE": "C2", "SPH default": "C3", "SPH paper scheme": "C4", "shallow water": "C5",
-           "Tier 1 linear modal history": "C0"}  # fmt: skip
+           "linear modal history (inviscid)": "C0"}  # fmt: skip
 
 
 def pareto(points: list[tuple[float, float]]) -> list[int]:

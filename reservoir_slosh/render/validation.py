@@ -37,6 +37,7 @@ def _figures(res: dict, figs: Path) -> None:
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
+    import matplotlib.ticker
 
 
     # hydrostatic scatter (the paper's Fig. 2)
@@ -117,8 +118,9 @@ def _figures(res: dict, figs: Path) -> None:
     ax.semilogx([r["H_over_h_linear"] for r in nl], [r["ratio"] for r in nl], "o-")
     ax.axhline(1, color="k", lw=0.8)
     ax.axvline(0.1, color="C3", ls="--", label="Tier 1 flag H/h = 0.1")
-    ax.set_xlabel("linear peak H / h")
+    ax.set_xlabel("linear (inviscid) peak H / h")
     ax.set_ylabel("SPH / linear peak")
+    ax.xaxis.set_minor_formatter(matplotlib.ticker.NullFormatter())  # the minor labels of a short log axis overlap
     ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     save(fig, figs / "validation_nonlinearity.png")
@@ -312,7 +314,7 @@ def markdown(r: dict) -> str:
         for x in r["stability_map"][k]:
             note = f"density variation {100 * x['max_density_variation']:.2f} %" if x["stable"] else x["cause"].split(";")[0]
             L.append(f"| {lab} | {x['value']:g} | {'yes' if x['stable'] else 'no'} | {note} |")
-    L += ["", "Linear (Tier 1) vs SPH peak as the forcing grows (0.9 T_1):", "", "| table amplitude [m] | linear H/h | SPH / linear |", "|---|---|---|"]
+    L += ["", "Linear theory (the exact modes, inviscid as the engine) vs SPH (alpha 0.01) peak as the forcing grows (0.9 T_1):", "", "| table amplitude [m] | linear H/h | SPH / linear |", "|---|---|---|"]
     for x in r["nonlinearity_map"]["rows"]:
         L.append(f"| {x['amplitude_m']:g} | {x['H_over_h_linear']:.3f} | {x['ratio']:.3f} |")
     L += ["", "![nonlinearity](figures/validation_nonlinearity.png)", ""]

@@ -75,7 +75,9 @@ def stability_map(cfls=(0.1, 0.25, 0.4, 0.6, 1.0, 2.0), c0_factors=(2.0, 5.0, 10
 
 
 def nonlinearity_map(amplitudes_m=(0.001, 0.004, 0.01, 0.02), ppd: int = 12, ratio: float = 0.9, periods: int = 6) -> dict:
-    """SPH vs linear peak wall run-up (rectangle 1 x 0.5 m) under table motion at ``ratio x T_1``."""
+    """SPH vs linear peak wall run-up (rectangle 1 x 0.5 m) under table motion at ``ratio x T_1``;
+    the linear history inviscid, as the fluid the engine models (its run has ``alpha = 0.01`` of
+    artificial viscosity, its own dissipation)."""
     sec = Section.trapezoid(1.0, 0.5, 0.0)
     modal = natural_modes(sec, "exact", 3)
     T1 = 2 * math.pi / modal.omega_rad_s[0]
@@ -83,7 +85,7 @@ def nonlinearity_map(amplitudes_m=(0.001, 0.004, 0.01, 0.02), ppd: int = 12, rat
     rows = []
     for A in amplitudes_m:
         ex = solver.Excitation.harmonic(A, T, periods * T, dt=T / 200)
-        lin = modal_time_history(modal, ex.ag, ex.dt, 0.005)
+        lin = modal_time_history(modal, ex.ag, ex.dt, 0.0)
         t0 = time.perf_counter()
         _, ru = C.runup_run(sec, ppd, ex, periods * T, solver.Settings(alpha=0.01))
         h_lin = float(lin.eta_right_m.max())  # crest: rise above still water, like the run-up
@@ -160,7 +162,8 @@ def long_wave_speed_accuracy(swe_cells=(50, 100, 200, 400)) -> dict:
 
 def wave_height_speed_accuracy(ppds=(6, 10, 16), ref_ppd: int = 24, periods: int = 3) -> dict:
     """Peak wall run-up (contact line) of the rectangle 1 x 0.5 m under 2 cm table motion at 1.6 T_1:
-    Tier 1 linear history and SPH at ``ppds``, each against the SPH run at ``ref_ppd``."""
+    the linear modal history (inviscid, as the engine) and SPH at ``ppds``, each against the SPH
+    run at ``ref_ppd``."""
     sec = Section.trapezoid(1.0, 0.5, 0.0)
     modal = natural_modes(sec, "exact", 3)
     T = 1.6 * 2 * math.pi / modal.omega_rad_s[0]
@@ -174,11 +177,11 @@ def wave_height_speed_accuracy(ppds=(6, 10, 16), ref_ppd: int = 24, periods: int
         peaks[ppd] = float(np.nanmax(ru))
     t0 = time.perf_counter()
     for _ in range(20):
-        lin = modal_time_history(modal, ex.ag, ex.dt, 0.005)
+        lin = modal_time_history(modal, ex.ag, ex.dt, 0.0)
     t_lin = (time.perf_counter() - t0) / 20
     ref = peaks[ref_ppd]
     peak_lin = float(lin.eta_right_m.max())
-    rows = [row("Tier 1 linear modal history", "Tier 1 linear modal history", None, "harmonic forcing", t_lin, peak_m=peak_lin,
+    rows = [row("linear modal history (inviscid)", "linear modal history (inviscid)", None, "harmonic forcing", t_lin, peak_m=peak_lin,
                 error_pct=100 * (peak_lin / ref - 1))]  # fmt: skip
     for ppd in ppds:
         rows.append(row(f"SPH default, {ppd}/depth", "SPH default", f"{ppd}/depth", "harmonic forcing", times[ppd], peak_m=peaks[ppd],
