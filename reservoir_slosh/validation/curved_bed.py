@@ -151,12 +151,12 @@ def gauge_against_linear(ppd: int, reservoir: dict | None = None, tier2: dict | 
     """The gauge against linear theory on a sloping-bank tank (``reservoir``, default
     :data:`SLOPING_BANKS`) shaken at omega_1 (table motion ``amplitude_m`` [m], ``periods``
     periods), at ``ppd`` per depth with the ``tier2`` fields given. The reference is the peak of
-    the linear modal shoreline history of the fluid the engine models, inviscid (no damping: Tier 1's
-    history at the config's ``analysis.damping`` carries a physical damping of the resonant build-up
-    that the inviscid SPH run does not model; docs/tier2.md, "The gauge against linear theory"). Per bank, as fractions of that peak (``-0.063``: 6.3 % low):
-    the gauge's peak with the same run unforced taken out (``gauge``), the particle run-up's the
-    same way (``particle``), the gauge's raw peak (``raw``), the gauge against Tier 1's damped
-    history (``gauge_damped``); the gauge's own
+    the linear modal shoreline history of the fluid the engine models, inviscid (Tier 1's history
+    at the config's ``analysis.damping`` damps the resonant build-up, which the inviscid SPH run
+    does not model; docs/tier2.md, "The gauge against linear theory"). Per bank, as fractions of
+    that peak (``-0.063``: 6.3 % low): the gauge's peak with the same run unforced taken out
+    (``gauge``), the particle run-up's the same way (``particle``), the gauge's raw peak
+    (``raw``), the gauge against Tier 1's damped history (``gauge_damped``); the gauge's own
     reading under a linear first-mode wave (``reading_point``: the exact first mode's elevation
     where the gauge's line, ``GAUGE_OFFSET`` spacings from the bed, meets a level surface,
     ``GAUGE_OFFSET dx / sin(beta)`` in from the shoreline, over its shoreline value, minus 1); and
@@ -179,7 +179,8 @@ def gauge_against_linear(ppd: int, reservoir: dict | None = None, tier2: dict | 
         c, cp = PR.col(f"runup_{side}_m"), PR.col(f"runup_particle_{side}_m")
         gauge = (forced.rows[:n, c] - still.rows[:n, c]).max()
         slope = _shore_slope(forced.section, side)
-        inward = GAUGE_OFFSET * dx * math.hypot(1.0, slope) / slope  # 0.5 dx / sin(beta)
+        sin_beta = 1.0 if math.isinf(slope) else slope / math.hypot(1.0, slope)  # a vertical wall: 1
+        inward = GAUGE_OFFSET * dx / sin_beta
         at = np.interp(xs[0] + inward if side == "left" else xs[-1] - inward, xs, shape) / (shape[0] if side == "left" else shape[-1])
         out[side] = {"gauge": gauge / lin - 1, "particle": (forced.rows[:n, cp] - still.rows[:n, cp]).max() / lin - 1,
                      "raw": forced.rows[:n, c].max() / lin - 1, "gauge_damped": gauge / damped - 1, "reading_point": float(at) - 1,
