@@ -201,6 +201,9 @@ def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path, check_print):
     td = s["tier_discrepancy"]
     assert td["omega_1_rad_s"]["exact_linear"] == pytest.approx(_omega1(), rel=1e-3)
     assert td["statement"]
+    # the undamped linear history beside Tier 1's (run.summarise hands it over): never below the damped one
+    wh = td["wave_height_m"]
+    assert wh["tier1_linear_time_history_undamped"] >= wh["tier1_linear_time_history"] > 0
     # tier2.model both (the default): the shallow-water answer beside SPH, its history and its statement
     sw = s["shallow_water"]
     assert sw["verdict"] in ("PASS", "MARGINAL", "EXCEEDS") and sw["runup_max_m"]["left"] > 0 and len(sw["levels"]) == 2
@@ -346,7 +349,7 @@ def test_the_tier_discrepancy_names_tier1s_damping_where_it_is_the_difference(tm
     excess counted against the undamped history. At the config's smallest damping nothing is said
     of it."""
     from reservoir_slosh.rom.response import modal_time_history
-    from reservoir_slosh.tier2.discrepancy import tier_discrepancy, undamped_peak
+    from reservoir_slosh.tier2.discrepancy import tier_discrepancy
 
     T1 = 2 * math.pi / _omega1()
     rec = _harmonic_record(tmp_path / "h.txt", 0.005, T1, 10 * T1)
@@ -356,18 +359,19 @@ def test_the_tier_discrepancy_names_tier1s_damping_where_it_is_the_difference(tm
         t1 = api.assess(cfg, base)
         lin = modal_time_history(t1.modal, t1.record.acc, t1.record.dt, zeta)
         h_lin = max(lin.eta_left_m.max(), lin.eta_right_m.max())
-        free = undamped_peak(t1, lin)
+        lin0 = modal_time_history(t1.modal, t1.record.acc, t1.record.dt, 0.0)
+        free = max(lin0.eta_left_m.max(), lin0.eta_right_m.max())
         if zeta == 0.0001:
             assert free == pytest.approx(h_lin, rel=0.01)
-            d = tier_discrepancy(t1, lin, 1.3 * free, 0.0, 0, None, None)
+            d = tier_discrepancy(t1, lin, 1.3 * free, 0.0, 0, None, None, linear_undamped_m=free)
             assert d.height_tier1_linear_undamped == pytest.approx(free) and not any("damping" in r for r in d.reasons), d.reasons
             continue
         assert 1.12 < free / h_lin < 1.2 and bool(t1.nonlinearity.any)
-        d = tier_discrepancy(t1, lin, free, 0.0, 0, None, None)
+        d = tier_discrepancy(t1, lin, free, 0.0, 0, None, None, linear_undamped_m=free)
         assert d.governs == "tier2" and d.reasons[0].startswith("Tier 1's damping: its linear history damps the build-up at 0.5 % of critical")
         assert f"undamped, linear theory gives {free:.3f} m (SPH/that 1.00)" in d.statement and "nonlinearity" not in d.statement, d.statement
         assert d.to_json()["wave_height_m"]["tier1_linear_time_history_undamped"] == pytest.approx(free)
-        d = tier_discrepancy(t1, lin, 1.3 * free, 0.0, 0, None, None)
+        d = tier_discrepancy(t1, lin, 1.3 * free, 0.0, 0, None, None, linear_undamped_m=free)
         assert "steep crests run 30 % higher up the slope than undamped linear theory" in d.statement, d.statement
 
 

@@ -47,7 +47,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..rom.response import modal_time_history
 from ..swe.hybrid import CUTOFF_KH as LONG_WAVE_KH
 
 AGREE = 0.15  # |SPH / linear - 1| below this: the tiers agree
@@ -114,14 +113,17 @@ class Discrepancy:
 
 
 def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float, n_events: int, omega_sph: float | None,
-                     damping_sph: float | None, uncertainty_m: float = 0.0, model: str = "SPH") -> Discrepancy:  # fmt: skip
+                     damping_sph: float | None, uncertainty_m: float = 0.0, model: str = "SPH",
+                     linear_undamped_m: float | None = None) -> Discrepancy:  # fmt: skip
     """The discrepancy between a Tier 1 result (:class:`~reservoir_slosh.tier1.results.Tier1Result`),
     its linear modal history under the Tier 2 record (``linear``) and the SPH outcome: the peak
     run-up [m] and its numerical uncertainty [m] (``tier2.uncertainty``), the overflowed volume
     [m^3/m], the number of crest exceedance events and the identified first mode. A difference
     of the heights within the uncertainty is stated as such, with no physical cause named.
     ``model`` names the Tier 2 model in the statement (``SPH``, or ``shallow water`` for the
-    shallow-water answer alone, which has no identified first mode)."""
+    shallow-water answer alone, which has no identified first mode). ``linear_undamped_m``: the
+    peak [m] of the same linear history without damping (``tier2.run.linear_history(...,
+    damping=0.0)``; None: not compared; SPH only, the shallow-water model being damped as Tier 1)."""
     w_exact = float(tier1.modal.omega_rad_s[0])
     w_eq = float(2 * np.pi / tier1.comparison.equivalent_period_1_s)
     pk = linear.peaks()
@@ -129,7 +131,7 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
     h_spec = float(tier1.heights.max_m)
     h_sph = float(runup_max_m)
     ratio = h_sph / h_lin if h_lin > 0 else None
-    h_free = undamped_peak(tier1, linear) if model == "SPH" else None  # the shallow-water model is damped as Tier 1 (swe.hybrid)
+    h_free = linear_undamped_m if model == "SPH" else None  # the shallow-water model is damped as Tier 1 (swe.hybrid)
     zeta = float(tier1.settings.damping)
     damping_named = h_free is not None and h_lin > 0 and h_free > (1 + DAMPING_SHARE) * h_lin
     ratio_free = h_sph / h_free if damping_named and h_free > 0 else ratio  # against the undamped history where the damping matters
@@ -189,20 +191,6 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
         statement = "Tier 2 governs: " + ("; ".join(reasons) if reasons else "the tiers differ by more than 15 %")
     return Discrepancy(w_eq, w_exact, omega_sph, h_spec, h_lin, h_sph, governs, tuple(reasons), statement, uncertainty_m, model=model,
                        height_tier1_linear_undamped=h_free)  # fmt: skip
-
-
-def undamped_peak(tier1, linear) -> float | None:
-    """The peak [m] of Tier 1's linear modal history without damping, under the same record over the
-    same samples as ``linear`` (the record then zeros, as ``Record.padded``); None where Tier 1 has
-    no record or no damping."""
-    rec = getattr(tier1, "record", None)
-    if rec is None or not tier1.settings.damping > 0:
-        return None
-    acc = np.zeros(len(linear.time_s))
-    n = min(rec.acc.size, acc.size)
-    acc[:n] = rec.acc[:n]
-    h = modal_time_history(tier1.modal, acc, rec.dt, 0.0, tier1.settings.g)
-    return float(max(h.eta_left_m.max(), h.eta_right_m.max()))
 
 
 STEEP_BANK_THETA_DEG = 45.0  # a bank steeper than this (theta from the vertical below it): vertical accelerations matter at the shore

@@ -91,5 +91,6 @@ def over_levels(cfg: dict, results: list, folders: list, stop: str | None = None
             verdict = upper
             unc = dataclasses.replace(unc, reason=f"{unc.reason}; the verdict is the band's upper end's ({upper}), the safe side")
     disc = tier_discrepancy(fine.tier1, fine.linear, max(fine.runup_max_m.values()), fine.overflow_m3_per_m, len(fine.exceedance_events),
-                            fine.first_mode.omega_rad_s, fine.first_mode.damping_ratio, unc.uncertainty_m)  # fmt: skip
+                            fine.first_mode.omega_rad_s, fine.first_mode.damping_ratio, unc.uncertainty_m,
+                            linear_undamped_m=fine.discrepancy.height_tier1_linear_undamped)  # fmt: skip
     return dataclasses.replace(fine, uncertainty=unc, discrepancy=disc, folder=folders[-1], verdict=verdict)
