@@ -111,8 +111,8 @@ def render_summary(s, out: Path) -> None:
     d = s.discrepancy
     ws = "n/a" if d.omega_sph is None else f"{d.omega_sph:.4f}"
     con.print(f"omega_1 (rad/s): equivalent tank {d.omega_equivalent_tank:.4f}, exact linear {d.omega_exact_linear:.4f}, SPH {ws}")
-    con.print(f"peak height (m): Tier 1 spectral {d.height_tier1_spectral:.3f}, Tier 1 linear history {d.height_tier1_linear_history:.3f}"
-              f"{_undamped(d)}, SPH {d.height_tier2_runup:.3f}")  # fmt: skip
+    con.print(f"peak height (m): Tier 1 spectral {d.height_tier1_spectral:.3f}, Tier 1 linear history {d.linear_height_text()}, "
+              f"SPH {d.height_tier2_runup:.3f}")  # fmt: skip
     con.print(f"tier discrepancy: {d.statement}")
     w = s.shallow_water
     if w is not None:
@@ -132,11 +132,6 @@ def render_summary(s, out: Path) -> None:
     con.print(f"wrote {out}: report.html, tier2.json, tier1.json, probes.csv, runup.png, snapshots.png, snapshots/")
 
 
-def _undamped(d) -> str:
-    """`` (undamped 0.512)`` after the linear history's height, where Tier 1's damping lowers it (tier2.discrepancy)."""
-    return "" if d.height_tier1_linear_undamped is None else f" (undamped {d.height_tier1_linear_undamped:.3f})"
-
-
 def _render_shallow_water(s, out: Path) -> None:
     """A Tier 2 answer of the shallow-water model alone (tier2.results.ShallowWaterTier2) as terminal lines."""
     con = console()
@@ -149,8 +144,8 @@ def _render_shallow_water(s, out: Path) -> None:
               f"{fb['left']:.3f} / {fb['right']:.3f} m")  # fmt: skip
     v3 = s.overflow_m3
     con.print(f"overflow (long waves): {s.overflow_m3_per_m:.4g} m3 per m of embankment" + (f", {v3:.4g} m3 in total" if v3 is not None else ""))
-    con.print(f"peak height (m): Tier 1 spectral {d.height_tier1_spectral:.3f}, Tier 1 linear history {d.height_tier1_linear_history:.3f}"
-              f"{_undamped(d)}, shallow water {d.height_tier2_runup:.3f}")  # fmt: skip
+    con.print(f"peak height (m): Tier 1 spectral {d.height_tier1_spectral:.3f}, Tier 1 linear history {d.linear_height_text()}, "
+              f"shallow water {d.height_tier2_runup:.3f}")  # fmt: skip
     con.print(f"tier discrepancy: {d.statement}")
     _verdict_lines(con, s)
     con.print(f"wrote {out}: report.html, tier2.json, tier1.json, shallow_water.csv, runup.png")

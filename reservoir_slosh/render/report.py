@@ -272,8 +272,7 @@ def _tier2_html(s, figs: dict) -> str:
     disc = _table(
         [
             ("first-mode frequency omega_1 [rad/s]", f"{d.omega_equivalent_tank:.4f}", "", f"{d.omega_exact_linear:.4f}", *swe_cols[0], ws),
-            ("peak height at the shoreline [m]", "", f"{d.height_tier1_spectral:.3f}", f"{d.height_tier1_linear_history:.3f}"
-             + ("" if d.height_tier1_linear_undamped is None else f" (undamped {d.height_tier1_linear_undamped:.3f})"), *swe_cols[1],
+            ("peak height at the shoreline [m]", "", f"{d.height_tier1_spectral:.3f}", d.linear_height_text(), *swe_cols[1],
              f"{d.height_tier2_runup:.3f} ± {d.uncertainty_m:.3f}"),
         ],
         ["", "equivalent tank (Ono et al. 2008)", "Tier 1: exact modes, spectrum", "exact modes, linear time history", *swe_cols[2], "SPH (run-up gauge)"],

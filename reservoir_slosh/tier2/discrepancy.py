@@ -79,6 +79,11 @@ class Discrepancy:
         h = self.height_tier1_linear_history
         return self.height_tier2_runup / h if h > 0 else None
 
+    def linear_height_text(self) -> str:
+        """Tier 1's linear-history height [m] for a line or a table: ``0.483 (undamped 0.496)``."""
+        u = self.height_tier1_linear_undamped
+        return f"{self.height_tier1_linear_history:.3f}" + ("" if u is None else f" (undamped {u:.3f})")
+
     def short(self) -> str:
         """One line for a table (``screen``'s ``tier_discrepancy`` column)."""
         r = self.height_ratio_tier2_to_linear
