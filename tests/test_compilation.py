@@ -63,10 +63,15 @@ def test_a_tier2_run_of_a_record_needs_no_compilation_beyond_the_warm_ups(tmp_pa
 
 def test_the_cache_check_tells_a_compiled_engine_from_a_fresh_one(tmp_path, monkeypatch):
     """``sph.warmup.compiled``: True after the warm-ups (conftest ran them), False for an engine
-    source with no cache index newer than it (a fresh install, an edited engine); where it is
+    source with no cache index for it (a fresh install, an edited engine, another numba's index),
+    True for an index numba would load even where the source is newer than it (a checkout that
+    touched the file without changing it: the suite failed so in a working copy once); where it is
     False, ``assess --tier 2`` says that the first run compiles the engine before it runs."""
+    import hashlib
+    import pickle
     import shutil
 
+    import numba
     import yaml
     from typer.testing import CliRunner
 
@@ -80,12 +85,22 @@ def test_the_cache_check_tells_a_compiled_engine_from_a_fresh_one(tmp_path, monk
     shutil.copy(ROOT / "reservoir_slosh" / "sph" / "kernels.py", fresh)
     assert not warmup.compiled("default", fresh)
     (fresh.parent / "__pycache__").mkdir()
-    old = fresh.parent / "__pycache__" / "kernels.advance_wendland-949.py311.nbi"
-    old.write_bytes(b"")
-    os.utime(old, (fresh.stat().st_mtime - 60, fresh.stat().st_mtime - 60))  # an index older than its source: stale
+    index = fresh.parent / "__pycache__" / "kernels.advance_wendland-949.py311.nbi"
+
+    def write_index(version, stamp):
+        index.write_bytes(pickle.dumps(version) + pickle.dumps((stamp, {})))
+
+    index.write_bytes(b"")  # unreadable
     assert not warmup.compiled("default", fresh)
-    os.utime(old, (fresh.stat().st_mtime + 60, fresh.stat().st_mtime + 60))
+    write_index(numba.__version__, hashlib.sha256(b"another engine").digest())  # the engine edited since
+    assert not warmup.compiled("default", fresh)
+    write_index("0.1.0", hashlib.sha256(fresh.read_bytes()).digest())  # another numba's
+    assert not warmup.compiled("default", fresh)
+    write_index(numba.__version__, hashlib.sha256(fresh.read_bytes()).digest())
+    os.utime(fresh, (index.stat().st_mtime + 60, index.stat().st_mtime + 60))  # touched after, unchanged
     assert warmup.compiled("default", fresh) and not warmup.compiled("paper", fresh)
+    write_index(numba.__version__, (fresh.stat().st_mtime, fresh.stat().st_size))  # numba's stamp before 0.68 (numba PR 10659)
+    assert warmup.compiled("default", fresh)
 
     monkeypatch.setattr(warmup, "compiled", lambda scheme="default", source=None: False)
     write_harmonic_record(tmp_path / "r.txt", 0.002, 1.5, 1.5, 0.01)

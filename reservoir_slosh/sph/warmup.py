@@ -18,19 +18,36 @@ ENTRY = {"default": "advance_wendland", "paper": "advance_cubic"}  # the time lo
 
 
 def compiled(scheme: str = "default", source: Path | None = None) -> bool:
-    """Is the time loop of ``scheme`` in numba's cache, written after its source was? Read from the
+    """Is the time loop of ``scheme`` in numba's cache for the source as it is now? Read from the
     cache's index files (``kernels.<entry>-*.nbi`` beside the module, or under numba's
-    ``CACHE_DIR``), without loading numba's compiler: True means a run will load the engine in
-    about a second, False that it will most likely compile it first (once per install; the time is
-    in docs/sph.md). A heuristic: an index numba finds stale for another reason reads as True.
-    ``source``: the module file to look for (default: this package's ``kernels.py``; tests)."""
+    ``CACHE_DIR``) as numba reads them, without loading numba's compiler: an index counts if it
+    was written by this numba version for this source, the source's stamp in it being the one numba
+    compares (the SHA-256 of the file's bytes since numba 0.68, its mtime and size before; both are
+    accepted, so a file touched by a checkout but unchanged still counts where numba's does). True
+    means a run will load the engine in about a second, False that it will compile it first (once
+    per install or edit; the time is in docs/sph.md). ``source``: the module file to look for
+    (default: this package's ``kernels.py``; tests)."""
+    import hashlib
+    import pickle
+
     import numba
 
     src = Path(source) if source is not None else Path(__file__).with_name("kernels.py")
-    stamp = src.stat().st_mtime
+    st = src.stat()
+    stamps = (hashlib.sha256(src.read_bytes()).digest(), (st.st_mtime, st.st_size))
     where = [src.parent / "__pycache__"] + ([Path(numba.config.CACHE_DIR)] if numba.config.CACHE_DIR else [])
-    pattern = f"kernels.{ENTRY[scheme]}-*.nbi"
-    return any(idx.stat().st_mtime >= stamp for d in where if d.is_dir() for idx in d.rglob(pattern))
+    pattern = f"{src.stem}.{ENTRY[scheme]}-*.nbi"
+    for idx in (i for d in where if d.is_dir() for i in d.rglob(pattern)):
+        try:
+            with idx.open("rb") as f:
+                if pickle.load(f) != numba.__version__:
+                    continue
+                stamp, _ = pickle.loads(f.read())
+        except Exception:  # noqa: BLE001 - an unreadable or foreign index is not a cache numba would use
+            continue
+        if any(stamp == s for s in stamps):
+            return True
+    return False
 
 
 def warm(scheme: str = "default") -> None:
