@@ -221,10 +221,14 @@ def test_inventory_encoding_named_wrongly_header_only_and_binary(tmp_path):
 
 
 def test_unreachable_scheduler_is_refused_before_anything_is_written(tmp_path):
-    for addr in ("tcp://127.0.0.1:1", str(tmp_path / "no-such-scheduler.json")):
+    """A refused port and a missing scheduler file are refused at once with the reason (the Dask
+    client alone retried the port until its 10 s timeout), a malformed address by the client."""
+    for addr, why in (("tcp://127.0.0.1:1", "(connection refused)"), (str(tmp_path / "no-such-scheduler.json"), "(no such file)"),
+                      ("garbage::x", "(ValueError: invalid address")):  # fmt: skip
         r = runner.invoke(app, ["screen", str(INVENTORY), "--out", str(tmp_path / "o"), "--scheduler", addr,
                                 "--record", str(DATA / "RSN1106_KOBE_KJM000.AT2")])  # fmt: skip
         _one_line_exit_2(r, "--scheduler: must be a reachable Dask scheduler")
+        assert why in r.output, r.output
         assert not (tmp_path / "o").exists()
 
 

@@ -34,12 +34,35 @@ def dask_client(scheduler, workers: int | None = None):
         client = Client(cluster)
         client.close = _closing(client, cluster)
         return client, True
+    if not os.path.isfile(scheduler) and ("://" not in scheduler and (os.sep in scheduler or scheduler.endswith(".json"))):
+        raise InputError("--scheduler", scheduler, "a reachable Dask scheduler address or scheduler file (no such file)")
+    _refuse_a_closed_port(scheduler)
     try:
         if os.path.isfile(scheduler):
             return Client(scheduler_file=scheduler, timeout="10s"), True
         return Client(scheduler, timeout="10s"), True
     except Exception as e:  # noqa: BLE001 -- refused, timed out, a malformed address, or garbage from something that is not Dask
         raise InputError("--scheduler", scheduler, f"a reachable Dask scheduler address or scheduler file ({type(e).__name__}: {str(e)[:200]})") from None
+
+
+def _refuse_a_closed_port(address: str) -> None:
+    """A TCP address whose port refuses the connection is refused at once, with the reason
+    (``distributed.Client`` retries it until its 10 s timeout); anything else (a listener that
+    is not Dask, a host that does not answer, another protocol) is left to the client."""
+    import socket
+
+    if not address.startswith("tcp://"):
+        return
+    host, _, port = address[len("tcp://") :].rpartition(":")
+    host = host.strip("[]")
+    if not host or not port.isdigit() or not 0 < int(port) < 65536:
+        return
+    try:
+        socket.create_connection((host, int(port)), timeout=10.0).close()
+    except ConnectionRefusedError:
+        raise InputError("--scheduler", address, "a reachable Dask scheduler address or scheduler file (connection refused)") from None
+    except (OSError, ValueError, OverflowError):
+        return
 
 
 def _closing(client, cluster):
