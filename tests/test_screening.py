@@ -125,7 +125,7 @@ def test_escalation_budget_and_plots(tmp_path):
     assert [r["id"] for r in q] == ["P0004", "P0005"]  # highest utilisation first
     assert float(q[0]["utilisation"]) >= float(q[1]["utilisation"])
     s2 = run(EXAMPLE, tmp_path / "o2", tier2_budget_hours=0.3)
-    assert s2.tier2_budget_hours <= 0.3
+    assert s2.tier2_queue_estimate_hours <= 0.3
     s3 = run(EXAMPLE, tmp_path / "o3", tier2="never")
     assert s3.tier2_queued == 0
     for f in ("utilisation_hist.png", "period_vs_utilisation.png", "map.png"):

@@ -133,7 +133,7 @@ def _render(s) -> None:
     for w in s.worst:
         t.add_row(str(w["id"]), str(w["name"]), f"{w['period_s']:.2f}", f"{w['wave_height_m']:.3f}", f"{w['freeboard_m']:.2f}", f"{w['utilisation']:.2f}", w["verdict"])
     con.print(t)
-    con.print(f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} in tier2_queue.csv (estimated from Tier 1 at {duration_text(3600 * s.tier2_budget_hours)})")
+    con.print(f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} in tier2_queue.csv (estimated from Tier 1 at {duration_text(3600 * s.tier2_queue_estimate_hours)})")
     if s.tier2_runs or s.tier2_skipped_resume:
         f = s.verdicts_by_tier.get("final", {})
         est = f" against the runs' own plans' estimate of {s.tier2_estimate_s:.0f} s" if s.tier2_estimate_s else ""

@@ -43,7 +43,7 @@ def write_screen_report(s, out: Path, figures: list[Path]) -> Path:
     if s.tier2_runs or s.tier2_skipped_resume:
         t2 = (f"<p>Tier 2: {s.tier2_complete} run, {s.tier2_failed} failed, {s.tier2_skipped_resume} already done; {s.tier2_wall_time_s:.0f} s "
               f"of Tier 2 (SPH or the shallow-water model: results.csv tier2_model) against the runs' own plans' estimate of {s.tier2_estimate_s:.0f} s "
-              f"(the queue's, from Tier 1: {duration_text(3600 * s.tier2_budget_hours)}). "
+              f"(the queue's, from Tier 1: {duration_text(3600 * s.tier2_queue_estimate_hours)}). "
               "Each run's report is in <code>tier2/&lt;id&gt;/report.html</code>.</p>")
     body = f"""<h1>Screening of an inventory: {e(Path(s.out).name)}</h1>
 <p>{s.screened} ponds screened ({s.skipped_resume} already in the store), {s.failed_rows} rows rejected or failed (errors.csv, with each
