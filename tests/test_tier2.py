@@ -19,6 +19,7 @@ from reservoir_slosh.motion.synthetic import write_harmonic_record
 from reservoir_slosh.tier2 import plan as PL
 from reservoir_slosh.tier2 import probes as PR
 from reservoir_slosh.tier2 import run as R
+from reservoir_slosh.validation.experiments import cycle_peak_ratios
 
 G = 9.81
 
@@ -329,11 +330,7 @@ def test_resonant_forcing_grows_at_the_linear_rate_for_the_first_cycles(tmp_path
     s = api.run_tier2(cfg, base, tmp_path / "run")
     rows, lin = s.rows, R.linear_history(s.tier1, s.plan, damping=0.0)
     t = rows[:, 0]
-    ratios = []
-    for c in range(1, 5):
-        sel = (t >= c * T1) & (t < (c + 1) * T1)
-        ls = (lin.time_s >= c * T1) & (lin.time_s < (c + 1) * T1)
-        ratios.append(rows[sel, PR.col("runup_particle_right_m")].max() / lin.eta_right_m[ls].max())
+    ratios = cycle_peak_ratios(t, rows[:, PR.col("runup_particle_right_m")], lin.time_s, lin.eta_right_m, T1, range(1, 5))
     print("cycle peak ratios SPH / inviscid linear:", np.round(ratios, 3))
     r = np.array(ratios[:3])
     assert np.all((r > 0.88) & (r < 0.97)) and np.ptp(r) < 0.03, r

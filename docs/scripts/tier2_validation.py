@@ -110,22 +110,13 @@ def main() -> None:
     _tameike(out, figs, path, plot_runup, plot_peak_snapshots, to_jsonable, api, config)
 
 
-def _cycle_peaks(t, y, lin_t, lin_y, T1, n) -> list[float]:
-    """Each cycle's peak of ``y`` over the linear history's peak in the same cycle."""
-    out = []
-    for c in range(n):
-        sel = (t >= c * T1) & (t < (c + 1) * T1)
-        ls = (lin_t >= c * T1) & (lin_t < (c + 1) * T1)
-        out.append(float(y[sel].max() / lin_y[ls].max()))
-    return out
-
-
 def _resonance(out, d, figs, plt, api, config, PR, T1, rect) -> None:
     """Growth, then departure: the rectangle forced at omega_1 (5 mm, 10 periods, 16 per depth)
     against the inviscid linear modal history (the fluid the engine models) and, beside it, Tier
     1's history at the config's damping (0.5 %), which damps the resonant build-up (by 14 % after
     10 periods) where the inviscid engine has only its numerical damping."""
     from reservoir_slosh.tier2.run import linear_history
+    from reservoir_slosh.validation.experiments import cycle_peak_ratios
 
     rec = _record(d / "res.txt", 0.005, T1, 10 * T1)
     cfg, base = config.load(_cfg(d, rec, rect, {"particles_per_depth": 16, "tail_s": 0.0}))
@@ -135,9 +126,9 @@ def _resonance(out, d, figs, plt, api, config, PR, T1, rect) -> None:
     lin = linear_history(s.tier1, s.plan, damping=0.0)
     t = rows[:, 0]
     y = rows[:, PR.col("runup_particle_right_m")]  # a vertical wall: the particle run-up (docs/tier2.md, Limits)
-    out["resonance"] = {"cycle_peak_ratio_sph_to_linear": _cycle_peaks(t, y, lin.time_s, lin.eta_right_m, T1, 10),
-                        "cycle_peak_ratio_sph_to_linear_damped": _cycle_peaks(t, y, damped.time_s, damped.eta_right_m, T1, 10),
-                        "cycle_peak_ratio_gauge_to_linear": _cycle_peaks(t, rows[:, PR.col("runup_right_m")], lin.time_s, lin.eta_right_m, T1, 10),
+    out["resonance"] = {"cycle_peak_ratio_sph_to_linear": cycle_peak_ratios(t, y, lin.time_s, lin.eta_right_m, T1, range(10)),
+                        "cycle_peak_ratio_sph_to_linear_damped": cycle_peak_ratios(t, y, damped.time_s, damped.eta_right_m, T1, range(10)),
+                        "cycle_peak_ratio_gauge_to_linear": cycle_peak_ratios(t, rows[:, PR.col("runup_right_m")], lin.time_s, lin.eta_right_m, T1, range(10)),
                         "linear_reference": "inviscid (damping 0); _damped: Tier 1's analysis.damping 0.005",
                         "linear_peak_m": float(lin.eta_right_m.max()), "linear_damped_peak_m": float(damped.eta_right_m.max()),
                         "sph_peak_m": float(y.max()), "wall_time_s": time.perf_counter() - t0}  # fmt: skip

@@ -141,6 +141,19 @@ def _crossings(t, eta) -> list[tuple[float, int]]:
     return [(float(t[i] - eta[i] * (t[i + 1] - t[i]) / (eta[i + 1] - eta[i])), 1 if up[i + 1] else -1) for i in k]
 
 
+def cycle_peak_ratios(t, y, ref_t, ref_y, period: float, cycles) -> list[float]:
+    """Each cycle's peak of the series ``y(t)`` over the reference's peak ``ref_y(ref_t)`` in the
+    same cycle (cycle ``c``: ``c period <= t < (c + 1) period`` [s]), for the cycles ``cycles``
+    (indices from 0): a forced build-up against linear theory, cycle by cycle."""
+    t, y, ref_t, ref_y = (np.asarray(a, float) for a in (t, y, ref_t, ref_y))
+    out = []
+    for c in cycles:
+        sel = (t >= c * period) & (t < (c + 1) * period)
+        ref = (ref_t >= c * period) & (ref_t < (c + 1) * period)
+        out.append(float(y[sel].max() / ref_y[ref].max()))
+    return out
+
+
 def compare_extrema(t_exp, eta_exp, t_sph, eta_sph, period: float, threshold: float) -> list[dict]:
     """Each measured crest and trough beside the computed extremum of the same sign within a
     quarter ``period`` of it (the heights [m]), and each zero crossing of the measurement beside
