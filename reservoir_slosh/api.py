@@ -232,7 +232,7 @@ def run_tier2(cfg: dict, base: _Path | None, out: _Path, tier1: Tier1Result | No
     if on_plan is not None:
         on_plan(plan)
     result = tier2_run.execute(cfg, tier1, plan, out, vertical, progress, resume, prov, key)
-    answer = _refined(cfg, base, tier1, result, out, vertical, progress, on_plan, prov) if tier2_resolution.is_auto(cfg) else result
+    answer = _refined(cfg, base, tier1, result, out, vertical, progress, on_plan, prov) if tier2_plan.refines(cfg["tier2"]) else result
     answer = tier2_shallow_water.beside(answer, swe, choice, _Path(out), failure)
     tier2_run.write_summary(_Path(out), answer)
     return answer

@@ -181,8 +181,7 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet, workers=N
     from ..limits import CostEstimate, Limits, enforce
     from ..runfolder import RunFolder
     from ..swe.cost import cost_s
-    from ..tier2.plan import make_plan, refinement_factor
-    from ..tier2.resolution import is_auto
+    from ..tier2.plan import make_plan, refinement_factor, refines
     from .workers import one_thread
 
     cfg = api.scaled_suite_config(cfg, s.scaling)  # the records scaled to the target, as Tier 1 took them
@@ -200,7 +199,7 @@ def _suite_tier2(cfg, base, config_file, s, out, force, resume, quiet, workers=N
         sph = [model != "auto" or api.model_for(ST.record_config(cfg, k), base, r).runs_sph for k, r in enumerate(s.records)]
         plans = {k: api.plan_tier2(ST.record_config(cfg, k), r) for k, r in enumerate(s.records) if sph[k]}
         # each SPH run with the refinements resolution auto is expected to add, by its record's Tier 1 utilisation (as a screen's estimate)
-        auto = is_auto(cfg)  # the records' configs differ from the suite's in their record and thread count only
+        auto = refines(cfg["tier2"])  # the records' configs differ from the suite's in their record and thread count only
         expected = {k: p.wall_time_estimate_s * (float(refinement_factor(s.records[k].check.utilisation, p.particles_per_depth, cfg["tier2"]))
                                                  if auto else 1.0) for k, p in plans.items()}  # fmt: skip
         seconds = [expected[k] if sph[k] else swe_seconds(k, r) for k, r in enumerate(s.records)]

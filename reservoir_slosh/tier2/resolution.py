@@ -23,16 +23,10 @@ import dataclasses
 from . import uncertainty as UN
 from ..rom.response import verdict as verdict_of
 from .discrepancy import tier_discrepancy
-from .plan import refines
 
 RANK = {"PASS": 0, "MARGINAL": 1, "EXCEEDS": 2}
 
 REFINE_DIR = "refinements"
-
-
-def is_auto(cfg: dict) -> bool:
-    """True if the config lets the verdict choose the resolution (:func:`~.plan.refines` of its tier2 block)."""
-    return refines(cfg["tier2"])
 
 
 def level_config(cfg: dict, particles_per_depth: float) -> dict:
