@@ -289,12 +289,24 @@ def _neighbour_pass(x, z, nf, order, start, end, cid, nx, nz, radius, nbr, nnb):
                 if jx < 0 or jx >= nx:
                     continue
                 cc = jz * nx + jx
-                for kk in range(start[cc], end[cc]):  # empty cells have start = end = -1
-                    j = order[kk]
-                    rx = xi - x[j]
-                    rz = zi - z[j]
-                    nbr[i, min(k, cap - 1)] = j
-                    k += (rx * rx + rz * rz < r2max) and (j != i) and (j < nf or not wall_row)
+                if wall_row:
+                    # a wall's list holds fluid only, and a cell lists its fluid first (counting_cells fills it in index
+                    # order, the fluid's indices below nf): the scan stops at the cell's first wall particle
+                    for kk in range(start[cc], end[cc]):
+                        j = order[kk]
+                        if j >= nf:
+                            break
+                        rx = xi - x[j]
+                        rz = zi - z[j]
+                        nbr[i, min(k, cap - 1)] = j
+                        k += rx * rx + rz * rz < r2max
+                else:
+                    for kk in range(start[cc], end[cc]):  # empty cells have start = end = -1
+                        j = order[kk]
+                        rx = xi - x[j]
+                        rz = zi - z[j]
+                        nbr[i, min(k, cap - 1)] = j
+                        k += (rx * rx + rz * rz < r2max) and (j != i)
         nnb[i] = k
 
 
