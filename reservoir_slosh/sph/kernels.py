@@ -266,9 +266,11 @@ def counting_cells(x, z, x0, z0, cell, nx, nz, order, start, end, cid, count):
 @nb.njit(inline="always", cache=True)
 def _neighbour_pass(x, z, nf, order, start, end, cid, nx, nz, radius, nbr, nnb):
     """Neighbours within ``radius`` of every particle (itself excluded), in cell-traversal order;
-    a wall's list (``i >= nf``) holds only fluid particles. Fills ``nbr[i, :nnb[i]]``; candidates
-    are written unconditionally and the count advanced by the test (no branch), so the last
-    column is scratch and a count of ``nbr.shape[1]`` or more means it was too small."""
+    a wall's list (``i >= nf``) holds only fluid particles, and its scan of a cell stops at the
+    cell's first wall particle (:func:`counting_cells` fills a cell in index order: its fluid
+    first). Fills ``nbr[i, :nnb[i]]``; candidates are written unconditionally and the count
+    advanced by the test (no branch), so the last column is scratch and a count of
+    ``nbr.shape[1]`` or more means it was too small."""
     n = x.size
     cap = nbr.shape[1]
     r2max = radius * radius
