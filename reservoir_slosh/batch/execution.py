@@ -48,7 +48,8 @@ def dask_client(scheduler, workers: int | None = None):
 def _refuse_a_closed_port(address: str) -> None:
     """A TCP address whose port refuses the connection is refused at once, with the reason
     (``distributed.Client`` retries it until its 10 s timeout); anything else (a listener that
-    is not Dask, a host that does not answer, another protocol) is left to the client."""
+    is not Dask, a host that does not answer, another protocol) is left to the client. A reachable
+    scheduler logs the probe at INFO ("closed before handshake completed")."""
     import socket
 
     if not address.startswith("tcp://"):
