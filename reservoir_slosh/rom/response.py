@@ -86,6 +86,10 @@ class ModalTimeHistory:
     modal_left_m: np.ndarray  # (n_modes, n_t)
     modal_right_m: np.ndarray
 
+    def rise_m(self) -> float:
+        """The highest rise above still water at either shoreline [m]: what a run-up is compared with."""
+        return float(max(self.eta_left_m.max(), self.eta_right_m.max()))
+
     def peaks(self) -> dict:
         return {
             "left_m": float(np.abs(self.eta_left_m).max()),

@@ -95,7 +95,7 @@ def measure(section, modal, demand, settings, tail_s: float | None, solved: dict
         if rec is None:
             return h, None
         th = resp.modal_time_history(m, rec.acc, rec.dt, settings.damping, settings.g)
-        return h, float(max(th.eta_left_m.max(), th.eta_right_m.max()))
+        return h, th.rise_m()
 
     def solve(n: int):
         if n not in solved:

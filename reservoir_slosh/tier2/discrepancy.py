@@ -132,7 +132,7 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
     w_exact = float(tier1.modal.omega_rad_s[0])
     w_eq = float(2 * np.pi / tier1.comparison.equivalent_period_1_s)
     pk = linear.peaks()
-    h_lin = float(max(linear.eta_left_m.max(), linear.eta_right_m.max()))  # rise above still water, like the run-up
+    h_lin = linear.rise_m()  # rise above still water, like the run-up
     h_spec = float(tier1.heights.max_m)
     h_sph = float(runup_max_m)
     ratio = h_sph / h_lin if h_lin > 0 else None

@@ -387,7 +387,7 @@ def summarise(cfg, tier1, plan: Plan, sim, rows: np.ndarray, timing: Timing, pro
     unc = UN.combine([level], fb, cfg["analysis"]["marginal_utilisation"], cfg["tier2"]["overflow_tolerance"])
     free = linear_history(tier1, plan, damping=0.0)  # the fluid SPH models has no damping (tier2.discrepancy)
     disc = tier_discrepancy(tier1, lin, max(runup_max.values()), vol_m, len(events), fm.omega_rad_s, fm.damping_ratio, unc.uncertainty_m,
-                            linear_undamped_m=float(max(free.eta_left_m.max(), free.eta_right_m.max())))  # fmt: skip
+                            linear_undamped_m=free.rise_m())  # fmt: skip
     return Tier2Result(
         name=cfg.get("name", ""), tier1=tier1, plan=plan, section=section, rows=rows, linear=lin, verdict=verdict, runup_max_m=runup_max,
         utilisation=util, exceedance_events=tuple(events), overflow_m3_per_m_by_side={"left": float(vol[0]), "right": float(vol[1])},
