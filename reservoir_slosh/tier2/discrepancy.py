@@ -139,7 +139,7 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
     h_free = linear_undamped_m if model == "SPH" else None  # the shallow-water model is damped as Tier 1 (swe.hybrid)
     zeta = float(tier1.settings.damping)
     damping_named = h_free is not None and h_lin > 0 and h_free > (1 + DAMPING_SHARE) * h_lin
-    ratio_free = h_sph / h_free if damping_named and h_free > 0 else ratio  # against the undamped history where the damping matters
+    ratio_free = h_sph / h_free if damping_named else ratio  # against the undamped history where the damping matters (never above ratio)
     reasons = []
     nl = tier1.nonlinearity
     overflow = overflow_m3_per_m > 0 or n_events > 0
@@ -153,14 +153,14 @@ def tier_discrepancy(tier1, linear, runup_max_m: float, overflow_m3_per_m: float
             f"Tier 1's damping: its linear history damps the build-up at {100 * zeta:.3g} % of critical (analysis.damping), which the "
             f"inviscid SPH run does not carry; undamped, linear theory gives {h_free:.3f} m (SPH/that {ratio_free:.2f})"
         )
-    if ratio is not None and ratio > 1 + AGREE and ratio_free <= 1 + AGREE:
-        pass  # the excess over the damped history is the damping (named above), not nonlinearity
-    elif ratio is not None and ratio > 1 + AGREE and bool(nl.any):
+    # an excess over the damped history that the undamped one does not show is the damping (named above), not nonlinearity
+    excess = ratio_free is not None and ratio_free > 1 + AGREE
+    if excess and bool(nl.any):
         reasons.append(
             f"nonlinearity: H/h = {nl.height_over_depth:.2f}, Ursell = {nl.ursell:.0f}; steep crests run {100 * (ratio_free - 1):.0f} % "
             "higher up the slope than " + ("undamped " if damping_named else "") + "linear theory"
         )
-    elif ratio is not None and ratio > 1 + AGREE:
+    elif excess:
         reasons.append(f"{model} run-up {100 * (ratio_free - 1):.0f} % above " + ("undamped " if damping_named else "")
                        + "linear although Tier 1's nonlinearity flags are not raised (run-up on the slope)")  # fmt: skip
     tr = getattr(tier1, "truncation", None)
