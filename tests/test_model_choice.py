@@ -143,6 +143,9 @@ def test_assess_with_model_auto_answers_the_tameike_by_the_shallow_water_model(t
     html = (out / "report.html").read_text()
     assert "Tier 2 (the shallow-water model under the record)" in html and "No SPH run was made" in html
     assert "Tier 2 by the shallow-water model" in r.output and "Tier 2 verdict: PASS" in r.output
+    # `probe` re-measures an SPH run's particles: this folder has none, and the refusal says where its histories are
+    r = CliRunner().invoke(app, ["probe", str(out)])
+    assert r.exit_code == 2 and "shallow_water.csv" in r.output and "missing plan.json" not in r.output, r.output
 
 
 def test_a_bad_model_is_refused(tmp_path):

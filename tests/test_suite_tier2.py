@@ -178,6 +178,8 @@ def test_a_suite_under_the_shallow_water_model_runs_it_for_every_record_and_says
         assert td["runup_over_tier1_height"][side] == pytest.approx(s["runup_max_m"][side] / s["tier1"]["wave_height_m"][side], rel=1e-12)
     assert td["governs"] == ("tier2" if s["utilisation"] > s["tier1"]["utilisation"] else "tier1")
     assert "Tier discrepancy of the suite" in html and f"tier discrepancy of the suite: {td['short']}" in " ".join(output.split())
+    r = runner.invoke(app, ["probe", str(out)])  # a suite's folder has no run of its own to probe: the refusal points to its records'
+    assert r.exit_code == 2 and "records/" in r.output and "Traceback" not in r.output, r.output
 
 
 @pytest.mark.xdist_group("swe_suite")

@@ -10,7 +10,7 @@ from .common import console, handle_errors
 
 
 @handle_errors
-def probe(run_dir: Path = typer.Argument(..., metavar="RUN_DIR", help="A Tier 2 run folder (assess --tier 2 / simulate CONFIG).")):
+def probe(run_dir: Path = typer.Argument(..., metavar="RUN_DIR", help="An SPH Tier 2 run folder (assess --tier 2 / simulate CONFIG; one record's folder of a suite).")):
     """Recompute run-up, elevations, exceedance and basin mass from the saved snapshots
     (the same code as during the run); writes probes_from_snapshots.csv."""
     import numpy as np

@@ -400,10 +400,29 @@ def summarise(cfg, tier1, plan: Plan, sim, rows: np.ndarray, timing: Timing, pro
     )  # fmt: skip
 
 
+def _folder_kind(out: Path) -> str | None:
+    """What a run folder's ``tier2.json`` says it holds: ``"swe"`` (the shallow-water model's
+    answer), ``"suite"`` (a record suite's combination), ``"sph"``, or None where there is no
+    readable summary (a run that did not finish, or no run folder)."""
+    try:
+        s = json.loads((out / TIER2_RESULT).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    if not isinstance(s, dict):
+        return None
+    return "suite" if s.get("kind") == "suite" else s.get("model")
+
+
 def reprobe(out: Path) -> Path:
     """Recompute the probes from the saved snapshots with the same code (``reservoir-slosh probe``);
     writes ``probes_from_snapshots.csv`` and returns its path."""
     out = Path(out)
+    kind = _folder_kind(out)
+    if kind == "swe":
+        raise InputError("RUN_DIR", str(out), "an SPH run folder with snapshots (this one holds the shallow-water model's answer: no particles "
+                         "to probe again; its shoreline histories are in shallow_water.csv)")  # fmt: skip
+    if kind == "suite":
+        raise InputError("RUN_DIR", str(out), "one record's run folder (this is a record suite's: each record's run is in records/<record>/)")
     for f in ("plan.json", "reference.json", "section.json"):
         if not (out / f).is_file():
             raise InputError("RUN_DIR", str(out), f"a Tier 2 run folder (missing {f})")
