@@ -46,17 +46,23 @@ def _runup_figure(result, path: Path, sph: dict | None, swe, record_s: float) ->
         if swe is not None:
             ax.plot(swe.time_s, swe.runup_m[:, k], color="C2", lw=0.9 if sph is not None else 1.2, alpha=0.85,
                     label="shallow water + linear short waves")  # fmt: skip
-        ax.axhline(fb[side], color="C3", lw=1.2, label=f"freeboard {fb[side]:.2f} m")
+        ax.axhline(fb[side], color="C3", lw=1.2, label="freeboard (the crest)")
+        ax.annotate(f"{fb[side]:.2f} m", (0.0, fb[side]), xycoords=("axes fraction", "data"), xytext=(3, -2), textcoords="offset points",
+                    fontsize=7, color="C3", va="top")  # fmt: skip
         ax.axvline(record_s, color="0.6", lw=0.8, ls=":")
         for e in events:
             if e["side"] == side:
                 ax.axvspan(e["start_s"], e["end_s"], color="C3", alpha=0.15)
         ax.set_ylabel(f"{side} bank [m]")
         ax.grid(alpha=0.3)
-    axes[0].legend(loc="upper right", fontsize=8)
+    # one legend for both banks, between the title and the axes: inside an axis it hid the peak run-up
+    # where that came late in the run (the example tameike's left bank at 105 s)
+    handles, labels = axes[0].get_legend_handles_labels()
+    fig.legend(handles, labels, loc="upper center", bbox_to_anchor=(0.5, 0.935), ncol=len(labels), fontsize=8, frameon=False)
+    fig.subplots_adjust(top=0.85)
     axes[1].set_xlabel("time [s] (dotted: end of record)")
     model = "" if sph is not None else " (shallow-water model)"
-    fig.suptitle(f"{result.name or 'reservoir'}: Tier 2 verdict {result.verdict}{model}")
+    fig.suptitle(f"{result.name or 'reservoir'}: Tier 2 verdict {result.verdict}{model}", y=0.985)
     save(fig, path)
 
 
