@@ -174,16 +174,24 @@ def _gentle_inventory(tmp_path: Path) -> tuple[Path, Path]:
     return tmp_path / "inv.csv", tmp_path / "rec.yaml"
 
 
-def test_a_screen_takes_the_shallow_water_model_where_it_is_valid_and_keys_the_model(tmp_path):
+def test_a_screen_takes_the_shallow_water_model_where_it_is_valid_and_keys_the_model(tmp_path, monkeypatch):
     """A screen's default model is auto: a long gentle pond's Tier 2 is the shallow-water answer
-    (results.csv says which model, its two grids as its resolutions). The model is an input: the
-    same screen resumed under another --tier2-model runs the pond again rather than answer from the
-    stored row."""
+    (results.csv says which model, its two grids as its resolutions; the Tier 1 against Tier 2
+    figure names that model, not SPH). The model is an input: the same screen resumed under another
+    --tier2-model runs the pond again rather than answer from the stored row."""
+    import matplotlib.axes
+
     inv, rec = _gentle_inventory(tmp_path)
     out = tmp_path / "screen"
-    args = ["screen", str(inv), "--out", str(out), "--record-config", str(rec), "--tier2", "all", "--no-plots", "--workers", "1"]
+    args = ["screen", str(inv), "--out", str(out), "--record-config", str(rec), "--tier2", "all", "--workers", "1"]
+    labels = []
+    real = matplotlib.axes.Axes.set_ylabel
+    monkeypatch.setattr(matplotlib.axes.Axes, "set_ylabel", lambda self, text, *a, **k: labels.append(text) or real(self, text, *a, **k))
     r = CliRunner().invoke(app, args)
     assert r.exit_code == 0, r.output
+    assert (out / "tier1_vs_tier2.png").is_file() and "Tier 2 utilisation (shallow-water run-up / freeboard, record)" in labels, labels
+    monkeypatch.undo()
+    args.append("--no-plots")
     row = next(csv.DictReader((out / "results.csv").open(encoding="utf-8")))
     assert row["tier2_model"] == "swe" and row["tier2_verdict"] == "PASS" and row["tier2_resolutions"] == "100c 200c"
     assert float(row["swe_runup_m"]) == pytest.approx(float(row["runup_max_m"])) and row["final_verdict"] == "PASS"

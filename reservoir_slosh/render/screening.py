@@ -9,6 +9,21 @@ import numpy as np
 from .plots import save
 
 COLOURS = {"PASS": "#2f855a", "MARGINAL": "#d69e2e", "EXCEEDS": "#c53030"}
+#: the Tier 2 models' names in the figures (results.csv's ``tier2_model``)
+MODEL_NAMES = {"sph": "SPH", "swe": "shallow-water"}
+
+
+def _plain_log_ticks(axis) -> None:
+    """A log axis labelled with plain numbers (0.4, 1, 2, 10) instead of 4 x 10^-1: matplotlib's
+    default choice of which ticks carry a label, each written as its value."""
+    from matplotlib.ticker import LogFormatterSciNotation
+
+    class Plain(LogFormatterSciNotation):
+        def __call__(self, x, pos=None):
+            return f"{x:g}" if super().__call__(x, pos) else ""
+
+    axis.set_major_formatter(Plain(10.0))
+    axis.set_minor_formatter(Plain(10.0, labelOnlyBase=False))
 
 
 def plot_screening(result, out: Path) -> list[Path]:
@@ -40,6 +55,7 @@ def plot_screening(result, out: Path) -> list[Path]:
         ax.axvline(top, color="k", ls=":", label=f"no freeboard (utilisation inf): {int(no_freeboard.sum())}")
     ax.set_xlabel("utilisation = wave height / freeboard")
     ax.set_ylabel("ponds (count)")
+    _plain_log_ticks(ax.xaxis)
     ax.legend()
     paths.append(save(fig, out / "utilisation_hist.png"))
 
@@ -64,7 +80,11 @@ def plot_screening(result, out: Path) -> list[Path]:
     ax.set_ylim(min(lo, 0.5) / 1.2, top * 1.3)
     ax.set_xlabel("first-mode period [s]")
     ax.set_ylabel("utilisation")
-    ax.legend(fontsize=8)
+    _plain_log_ticks(ax.xaxis)
+    _plain_log_ticks(ax.yaxis)
+    # the legend right of the axes: inside it hid ponds (the highest utilisations at long periods sit
+    # in its corner), and its best place is searched point by point over a whole inventory
+    ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
     paths.append(save(fig, out / "period_vs_utilisation.png"))
 
     lat = np.array([np.nan if v is None else v for v in res["lat"]], float)
@@ -101,7 +121,8 @@ def plot_screening(result, out: Path) -> list[Path]:
         ax.set_xlim(lim)
         ax.set_ylim(lim)
         ax.set_xlabel("Tier 1 utilisation (linear wave / freeboard, site spectrum)")
-        ax.set_ylabel("Tier 2 utilisation (SPH run-up / freeboard, record)")
+        models = sorted({str(m) for m in np.asarray(res.get("tier2_model", [None] * len(ut)), dtype=object)[sel] if m})
+        ax.set_ylabel(f"Tier 2 utilisation ({' or '.join(MODEL_NAMES.get(m, m) for m in models) or 'Tier 2'} run-up / freeboard, record)")
         ax.set_title("escalated ponds: where the tiers disagree", fontsize=10)
         ax.legend(fontsize=8)
         paths.append(save(fig, out / "tier1_vs_tier2.png"))
