@@ -48,7 +48,7 @@ class ModelChoice:
     def line(self) -> str:
         """One line for the terminal and the plan."""
         name = {"sph": "SPH", "swe": "the shallow-water model"}[self.model]
-        return f"Tier 2 model ({self.requested}): {name}" + (f": {'; '.join(self.reasons)}" if self.reasons else "")
+        return f"Tier 2 model ({self.requested}): {name}" + (f", {'; '.join(self.reasons)}" if self.reasons else "")
 
 
 def requested(cfg: dict) -> str:
@@ -71,7 +71,7 @@ def after(req: str, validity: V.Validity, swe, freeboard_m: dict, marginal: floa
     (:class:`~reservoir_slosh.swe.hybrid.ShallowWaterResult`) is known (module docstring)."""
     band = V.utilisation_band(swe.runup_max_m, swe.uncertainty_m, freeboard_m)
     if req == "both":
-        return ModelChoice(req, "sph", True, ("both: SPH gives the verdict, the shallow-water answer is its cross-check",), validity, band)
+        return ModelChoice(req, "sph", True, ("with the shallow-water answer beside it as a cross-check",), validity, band)
     if req == "swe":
         why = ("tier2.model swe",) + tuple(f"outside the validity rule: {o}" for o in validity.outside)
         return ModelChoice(req, "swe", True, why, validity, band)
