@@ -116,7 +116,7 @@ def render_summary(s, out: Path) -> None:
     con.print(f"tier discrepancy: {d.statement}")
     w = s.shallow_water
     if w is not None:
-        con.print(f"shallow water (long waves, kh < {w.cutoff_kh:g}) + linear modes (short): run-up left {w.runup_max_m['left']:.3f} / right "
+        con.print(f"shallow water (long waves, kh < {w.cutoff_kh:.3g}) + linear modes (short): run-up left {w.runup_max_m['left']:.3f} / right "
                   f"{w.runup_max_m['right']:.3f} m +- {w.uncertainty_m:.3f}, {w.verdict}, {w.wall_time_s:.1f} s")  # fmt: skip
         con.print(f"model discrepancy: {d.swe_statement}")
     u = s.uncertainty
