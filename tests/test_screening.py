@@ -115,6 +115,22 @@ def test_dask_local_cluster_equals_local(tmp_path):
     assert a == b  # row by row
 
 
+def test_the_worst_ponds_are_labelled_where_their_labels_do_not_overlap():
+    """render.screening.labels_apart (period_vs_utilisation.png): the ranked ponds are labelled in
+    rank order, each unless its label's box would overlap one already placed; the worst is always
+    labelled, ponds apart all are, and no two kept labels share a box (on a 3,000-pond inventory
+    the ten worst ids, all written, were one illegible clump)."""
+    from reservoir_slosh.render.screening import labels_apart
+
+    rng = np.random.default_rng(5)
+    clump = np.column_stack([0.5 + 0.05 * rng.random(10), 0.9 + 0.02 * rng.random(10)])
+    kept = labels_apart(clump, 0.09, 0.035)
+    assert kept[0] == 0 and 1 <= len(kept) < 10
+    assert all(abs(clump[i, 0] - clump[j, 0]) >= 0.09 or abs(clump[i, 1] - clump[j, 1]) >= 0.035 for i in kept for j in kept if i < j)
+    apart = np.column_stack([np.linspace(0.05, 0.95, 6), np.linspace(0.1, 0.9, 6)])
+    assert labels_apart(apart, 0.09, 0.035) == list(range(6)) and labels_apart([]) == []
+
+
 def test_escalation_budget_and_plots(tmp_path):
     s = run(EXAMPLE, tmp_path / "o", tier2_max=2)
     from reservoir_slosh.render.screening import plot_screening

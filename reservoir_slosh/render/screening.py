@@ -26,6 +26,20 @@ def _plain_log_ticks(axis) -> None:
     axis.set_minor_formatter(Plain(10.0, labelOnlyBase=False))
 
 
+def labels_apart(points, width: float = 0.09, height: float = 0.035) -> list[int]:
+    """Which of ``points`` (n, 2: axes fractions, in order of importance) get a label: each in turn
+    unless its label (``width`` x ``height`` of the axes, right of and above the point) would
+    overlap one already placed. On an inventory of thousands the worst ponds crowd one corner and
+    their ids, all written, were one illegible clump; the points are all drawn either way."""
+    placed: list = []
+    keep = []
+    for j, (x, y) in enumerate(np.asarray(points, float).reshape(-1, 2)):
+        if all(abs(x - a) >= width or abs(y - b) >= height for a, b in placed):
+            placed.append((x, y))
+            keep.append(j)
+    return keep
+
+
 def plot_screening(result, out: Path) -> list[Path]:
     """The plots of a :class:`~reservoir_slosh.batch.runner.ScreenResult` into ``out``."""
     import matplotlib
@@ -71,13 +85,15 @@ def plot_screening(result, out: Path) -> list[Path]:
     ax.axhline(settings.marginal, color=COLOURS["MARGINAL"], lw=0.8, ls="--", label=f"MARGINAL from {settings.marginal:g}")
     ax.axhline(1.0, color=COLOURS["EXCEEDS"], lw=0.8, ls="--", label="EXCEEDS above 1")
     pos = {pid: k for k, pid in enumerate(res["id"])}
-    for w in result.worst:  # the ranked ponds by id
-        k = pos.get(w["id"])
-        if k is not None and np.isfinite(T[k]):
-            ax.annotate(str(w["id"]), (T[k], min(ut[k], top)), fontsize=6, xytext=(3, 2), textcoords="offset points")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_ylim(min(lo, 0.5) / 1.2, top * 1.3)
+    ranked = [k for k in (pos.get(w["id"]) for w in result.worst) if k is not None and np.isfinite(T[k])]  # the ranked ponds, worst first
+    ax.autoscale_view()
+    at = ax.transAxes.inverted().transform(ax.transData.transform(np.column_stack([T[ranked], np.minimum(ut[ranked], top)]))) if ranked else []
+    for j in labels_apart(at):
+        k = ranked[j]
+        ax.annotate(str(res["id"][k]), (T[k], min(ut[k], top)), fontsize=6, xytext=(3, 2), textcoords="offset points")
     ax.set_xlabel("first-mode period [s]")
     ax.set_ylabel("utilisation")
     _plain_log_ticks(ax.xaxis)
