@@ -189,7 +189,7 @@ def test_a_screen_takes_the_shallow_water_model_where_it_is_valid_and_keys_the_m
     monkeypatch.setattr(matplotlib.axes.Axes, "set_ylabel", lambda self, text, *a, **k: labels.append(text) or real(self, text, *a, **k))
     r = CliRunner().invoke(app, args)
     assert r.exit_code == 0, r.output
-    assert (out / "tier1_vs_tier2.png").is_file() and "Tier 2 utilisation (shallow-water run-up / freeboard, record)" in labels, labels
+    assert (out / "tier1_vs_tier2.png").is_file() and "Tier 2 utilisation (run-up / freeboard, record, by the shallow-water model)" in labels, labels
     monkeypatch.undo()
     args.append("--no-plots")
     row = next(csv.DictReader((out / "results.csv").open(encoding="utf-8")))

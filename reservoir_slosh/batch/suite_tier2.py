@@ -31,6 +31,7 @@ from ..config.keys import read_key
 from ..motion import suite as S
 from ..rom import response as resp
 from ..runfolder import TIER1_RESULT, TIER2_RESULT, RunFolder, read_marker, write_text_atomic
+from ..tier2.model_choice import MODEL_NAMES
 from .tier2 import Job, Outcome, execute, outcome_of, pond_task, safe_name
 
 #: the records' run folders, inside the suite's folder
@@ -86,11 +87,10 @@ class SuiteTier2Result:
     @property
     def models_text(self) -> str:
         """The models in words: "SPH", "the shallow-water model", or "SPH for 2, the shallow-water model for 5"."""
-        names = {"sph": "SPH", "swe": "the shallow-water model"}
         m = self.models
         if len(m) <= 1:
-            return names.get(next(iter(m), "sph"), "SPH")
-        return ", ".join(f"{names.get(k, k)} for {n}" for k, n in m.items())
+            return MODEL_NAMES.get(next(iter(m), "sph"), "SPH")
+        return ", ".join(f"{MODEL_NAMES.get(k, k)} for {n}" for k, n in m.items())
 
     @property
     def tier_discrepancy(self) -> dict | None:

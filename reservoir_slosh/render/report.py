@@ -10,6 +10,7 @@ from pathlib import Path
 
 from ..jsonio import dumps
 from ..runfolder import TIER1_RESULT, write_text_atomic
+from ..tier2.model_choice import MODEL_NAMES
 from . import checkdoc as cd
 from . import plots
 
@@ -317,8 +318,7 @@ def _choice_html(c) -> str:
     if c is None:
         return ""
     e = html.escape
-    name = {"sph": "SPH", "swe": "the shallow-water model"}[c.model]
-    return f"<p><b>Model</b> (tier2.model {e(c.requested)}): {e(name)} gives the verdict. {e('; '.join(c.reasons))}.</p>"
+    return f"<p><b>Model</b> (tier2.model {e(c.requested)}): {e(MODEL_NAMES[c.model])} gives the verdict. {e('; '.join(c.reasons))}.</p>"
 
 
 def _swe_html(s, figs: dict) -> str:

@@ -6,11 +6,10 @@ from pathlib import Path
 
 import numpy as np
 
+from ..tier2.model_choice import MODEL_NAMES
 from .plots import save
 
 COLOURS = {"PASS": "#2f855a", "MARGINAL": "#d69e2e", "EXCEEDS": "#c53030"}
-#: the Tier 2 models' names in the figures (results.csv's ``tier2_model``)
-MODEL_NAMES = {"sph": "SPH", "swe": "shallow-water"}
 
 
 def _plain_log_ticks(axis) -> None:
@@ -90,10 +89,10 @@ def plot_screening(result, out: Path) -> list[Path]:
     ax.set_ylim(min(lo, 0.5) / 1.2, top * 1.3)
     ranked = [k for k in (pos.get(w["id"]) for w in result.worst) if k is not None and np.isfinite(T[k])]  # the ranked ponds, worst first
     ax.autoscale_view()
-    at = ax.transAxes.inverted().transform(ax.transData.transform(np.column_stack([T[ranked], np.minimum(ut[ranked], top)]))) if ranked else []
+    xy = np.column_stack([T[ranked], np.minimum(ut[ranked], top)])
+    at = ax.transAxes.inverted().transform(ax.transData.transform(xy)) if ranked else []
     for j in labels_apart(at):
-        k = ranked[j]
-        ax.annotate(str(res["id"][k]), (T[k], min(ut[k], top)), fontsize=6, xytext=(3, 2), textcoords="offset points")
+        ax.annotate(str(res["id"][ranked[j]]), tuple(xy[j]), fontsize=6, xytext=(3, 2), textcoords="offset points")
     ax.set_xlabel("first-mode period [s]")
     ax.set_ylabel("utilisation")
     _plain_log_ticks(ax.xaxis)
@@ -138,7 +137,8 @@ def plot_screening(result, out: Path) -> list[Path]:
         ax.set_ylim(lim)
         ax.set_xlabel("Tier 1 utilisation (linear wave / freeboard, site spectrum)")
         models = sorted({str(m) for m in np.asarray(res.get("tier2_model", [None] * len(ut)), dtype=object)[sel] if m})
-        ax.set_ylabel(f"Tier 2 utilisation ({' or '.join(MODEL_NAMES.get(m, m) for m in models) or 'Tier 2'} run-up / freeboard, record)")
+        by = f", by {' or '.join(MODEL_NAMES.get(m, m) for m in models)}" if models else ""
+        ax.set_ylabel(f"Tier 2 utilisation (run-up / freeboard, record{by})")
         ax.set_title("escalated ponds: where the tiers disagree", fontsize=10)
         ax.legend(fontsize=8)
         paths.append(save(fig, out / "tier1_vs_tier2.png"))

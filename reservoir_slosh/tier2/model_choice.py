@@ -18,6 +18,9 @@ from dataclasses import dataclass
 from ..rom.response import verdict as verdict_of
 from ..swe import validity as V
 
+#: the models in words (the terminal, the reports, the screen's figures)
+MODEL_NAMES = {"sph": "SPH", "swe": "the shallow-water model"}
+
 MODELS = ("auto", "sph", "swe", "both")
 
 
@@ -47,8 +50,7 @@ class ModelChoice:
 
     def line(self) -> str:
         """One line for the terminal and the plan."""
-        name = {"sph": "SPH", "swe": "the shallow-water model"}[self.model]
-        return f"Tier 2 model ({self.requested}): {name}" + (f", {'; '.join(self.reasons)}" if self.reasons else "")
+        return f"Tier 2 model ({self.requested}): {MODEL_NAMES[self.model]}" + (f", {'; '.join(self.reasons)}" if self.reasons else "")
 
 
 def requested(cfg: dict) -> str:
