@@ -59,7 +59,7 @@ def _fuzz(n: int, *strategies):
 # values a field may be replaced with: extremes, wrong types, markup, text of other scripts
 EXTREMES = [0, -1, -1e-300, 1e-300, 1e300, float("nan"), float("inf"), "", "abc", "[/]", "[bold", ":thumbs_up:", "1:0", "1:-2",
             "90", "溜池", "x" * 500, None, [], {}, [1, 2, 3], True, 1e-3, 0.5, 2, 7, 25]  # fmt: skip
-MARKUP = ["[/]", "[bold red]", ":thumbs_up:", "[link=x]", "\x1b[31m", "%s%n", "{0}", "\u202e", "\r", "\t"]
+MARKUP = ["[/]", "[bold red]", ":thumbs_up:", "[link=x]", "\x1b[31m", "%s%n", "{0}", "\u202e", "\r", "\t", "</style><i>", "$\\frac{x$"]
 ENCODINGS = ["utf-8", "utf-8-sig", "utf-16", "cp932", "latin-1"]
 
 

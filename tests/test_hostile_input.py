@@ -493,3 +493,71 @@ def test_every_scene_field_set_to_a_hostile_value_gives_exit_0_or_2(tmp_path):
     free = yaml.safe_load((ROOT / "configs" / "scenes" / "rectangle_free_decay.yaml").read_text())
     rec = dict(free, excitation={"type": "record", "record": {"file": str(ROOT / "configs" / "records" / "RSN1106_KOBE_KJM000.AT2")}, "duration_s": 5})
     assert not (bad := _hostile_sweep(tmp_path, SCENE, lambda path: (free, rec))), bad
+
+
+# ---------------------------------------------------------------------- HTML, CSS and math-text markup
+#: a user's text that is markup in each place the reports and figures put it: HTML (a tag with a
+#: handler), the CSS string of the print's running title (its quote, ``</style>``), and
+#: matplotlib's math text (an unparsable TeX expression between two ``$``)
+HOSTILE_NAME = 'x</style><img src=x onerror=alert(1)>" } body{display:none} $\\frac{x$ _^'
+
+
+class _Tags(__import__("html.parser").parser.HTMLParser):
+    """The start tags of a page, and the text inside its style elements."""
+
+    def __init__(self):
+        super().__init__()
+        self.tags, self.styles, self._in_style = [], [], False
+
+    def handle_starttag(self, tag, attrs):
+        self.tags.append((tag, dict(attrs)))
+        self._in_style = tag == "style"
+
+    def handle_endtag(self, tag):
+        self._in_style = False
+
+    def handle_data(self, data):
+        if self._in_style:
+            self.styles.append(data)
+
+
+def _assert_text_not_markup(page: Path) -> None:
+    p = _Tags()
+    p.feed(page.read_text(encoding="utf-8"))
+    assert not any("onerror" in a for _, a in p.tags), [t for t in p.tags if "onerror" in t[1]]
+    assert len(p.styles) == 1 and "<" not in p.styles[0], p.styles
+    title = p.styles[0].split('@top-center{content:"', 1)[1]
+    end = next(k for k, c in enumerate(title) if c == '"' and title[k - 1] != "\\")  # the string's end: its first quote not escaped
+    assert title[end:].startswith('";font-size:8pt;color:#555}'), title  # the name did not end the running title's string
+
+
+def test_markup_in_names_and_file_names_stays_text_in_reports_and_figures(tmp_path):
+    """A reservoir's name, a record's file name and a pond's id are the user's text wherever they
+    are shown. Before: a name holding ``</style>`` closed report.html's style element in the
+    print's running title (``content:"..."``, only its quotes replaced) and put its markup into the
+    page, and a record file named ``m$\\frac{x$.txt`` ended ``assess`` with an internal error
+    (exit 1) when matplotlib parsed the figure title as TeX. Here a Tier 1 assessment, a Tier 2 one
+    (the shallow-water model: a second) and a screen with the ids in its figures."""
+    rec = tmp_path / "m$\\frac{x$_^.txt"
+    rec.write_bytes((ROOT / "configs" / "records" / "mexico1985_SCT_t_NS_EW_V_g.txt").read_bytes())
+    data = yaml.safe_load(SCT.read_text())
+    data["name"] = HOSTILE_NAME
+    data["ground_motion"]["record"]["file"] = rec.name
+    data["tier2"] = {"model": "swe"}
+    p = tmp_path / "c.yaml"
+    p.write_text(yaml.safe_dump(data, allow_unicode=True))
+    for tier, out in (("1", tmp_path / "t1"), ("2", tmp_path / "t2")):
+        r = runner.invoke(app, ["assess", str(p), "--tier", tier, "--out", str(out)])
+        assert r.exit_code == 0, r.output
+        _assert_text_not_markup(out / "report.html")
+        assert (out / "spectrum.png").is_file() and (tier == "1" or (out / "runup.png").is_file())
+    lines = INVENTORY.read_text().splitlines()
+    rows = [line.split(",") for line in lines[1:4]]
+    for k, f in enumerate(rows):
+        f[0], f[1] = f"P$\\frac{{{k}$", HOSTILE_NAME.replace(",", " ")
+    inv = tmp_path / "inv.csv"
+    inv.write_text("\n".join([lines[0], *(",".join(f) for f in rows)]) + "\n")
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "s")])
+    assert r.exit_code == 0, r.output
+    _assert_text_not_markup(tmp_path / "s" / "report.html")
+    assert (tmp_path / "s" / "period_vs_utilisation.png").is_file()

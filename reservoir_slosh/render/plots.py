@@ -7,10 +7,15 @@ from pathlib import Path
 import numpy as np
 
 
-def _plt():
+def pyplot():
+    """matplotlib's pyplot as every figure of the package draws with it: the Agg backend (files
+    only), and no math text: a ``$`` in a user's text (a reservoir's name, a pond id, a record's
+    file name) is a character, not the start of a TeX expression that fails to parse (a record
+    named ``m$\\frac{x$.txt`` ended an assessment with an internal error)."""
     import matplotlib
 
     matplotlib.use("Agg")
+    matplotlib.rcParams["text.parse_math"] = False
     import matplotlib.pyplot as plt
 
     return plt
@@ -51,7 +56,7 @@ def _surface_shape(mode, sec, x) -> np.ndarray:
 
 def plot_modes(result, path: str | Path) -> Path:
     """Cross-section with still water and the free-surface shapes of the modes."""
-    plt = _plt()
+    plt = pyplot()
     sec = result.section
     fig, ax = plt.subplots(figsize=(8, 4), constrained_layout=True)
     _draw_section(ax, sec)
@@ -69,7 +74,7 @@ def plot_modes(result, path: str | Path) -> Path:
 
 def plot_record_spectrum(rs, record, path) -> Path:
     """Pseudo-acceleration and displacement spectra of a record."""
-    plt = _plt()
+    plt = pyplot()
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(10, 4), constrained_layout=True)
     a1.loglog(rs.period_s, rs.psa_m_s2, "k-")
     a1.set_xlabel("period T [s]")
@@ -87,7 +92,7 @@ def plot_assessment_spectrum(result, path) -> Path:
     """The site's PSa spectrum with each excited mode's period and PSa marked, and beside each
     mode the freeboard-equivalent PSa of that mode (the PSa at which it alone reaches the crest):
     a marker above its own bar means that mode alone overtops."""
-    plt = _plt()
+    plt = pyplot()
     d = result.demand
     if d.curve is not None and d.curve[0][-1] >= 2 * result.period_1_s:  # a record's spectrum as Tier 1 computed it (not again)
         T, psa = (np.asarray(v, float) for v in d.curve)
@@ -131,7 +136,7 @@ def plot_assessment_spectrum(result, path) -> Path:
 
 def plot_section_wave(result, path) -> Path:
     """Cross-section with still water, crest and the predicted linear wave (mode shapes scaled)."""
-    plt = _plt()
+    plt = pyplot()
     sec = result.section
     fig, ax = plt.subplots(figsize=(9, 3.8), constrained_layout=True)
     _draw_section(ax, sec, "bed / bank", "--")
@@ -172,7 +177,7 @@ def _peaks_kept(t, y, bins: int = 5000):
 
 def plot_time_history(result, path) -> Path:
     """Linear shoreline elevation time histories with the freeboard lines."""
-    plt = _plt()
+    plt = pyplot()
     th = result.time_history
     c = result.check
     fig, ax = plt.subplots(figsize=(9, 3.5), constrained_layout=True)
@@ -192,7 +197,7 @@ def plot_time_history(result, path) -> Path:
 def plot_suite_spectra(suite, path) -> Path:
     """Every record's PSa spectrum of a suite at the sloshing damping, their geometric mean, and
     the modes' periods."""
-    plt = _plt()
+    plt = pyplot()
     r0 = suite.first
     T = np.geomspace(0.05, max(300.0, 2 * r0.period_1_s), 300)
     fig, ax = plt.subplots(figsize=(8, 4.5), constrained_layout=True)
@@ -220,7 +225,7 @@ def plot_section_dimensions(section, azimuth_deg: float, path) -> Path:
     """The section as the config gives it, with its dimensions: surface width, depth, bed width and
     bank slopes (a trapezoid), the freeboard on each side and where each bank lies (``x > 0``
     points along the section azimuth); a surveyed profile shows its points."""
-    plt = _plt()
+    plt = pyplot()
     sec = section
     fig, ax = plt.subplots(figsize=(9, 3.8), constrained_layout=True)
     _draw_section(ax, sec, "bed / bank" if sec.kind == "trapezoid" else f"surveyed bed ({sec.bed.shape[0]} points)")

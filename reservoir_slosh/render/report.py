@@ -382,9 +382,18 @@ filled it (docs/config.md){'; the Tier 2 values not given are in the plan table'
 <p><small>{prov}</small></p>""")
 
 
+def css_string(text: str) -> str:
+    """``text`` as the inside of a double-quoted CSS string in a ``<style>`` element: every
+    character that could end the string or the element (``"``, ``'``, ``\\``, ``<``, ``>``, ``&``)
+    and every control character written as a CSS escape (``\\3c `` for ``<``). A style element's
+    text is not HTML-decoded, so entities would not do, and a reservoir named
+    ``x</style><img onerror=...>`` closed the style there and put its markup into the report."""
+    return "".join(c if c.isprintable() and c not in "\"'\\<>&" else f"\\{ord(c):x} " for c in text)
+
+
 def _page(title: str, body: str) -> str:
     """A self-contained HTML page (the reports' one style, screen and A4 print) around ``body``."""
-    running = title.replace("\\", "").replace('"', "'")
+    running = css_string(title)
     return f"""<!doctype html><html><head><meta charset="utf-8"><title>{html.escape(title)}</title>
 <style>body{{font-family:sans-serif;max-width:1000px;margin:2em auto;padding:0 1em;color:#222;line-height:1.35}}
 table{{border-collapse:collapse;margin:1em 0;max-width:100%}}

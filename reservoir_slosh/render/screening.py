@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 
 from ..tier2.model_choice import MODEL_NAMES
-from .plots import save
+from .plots import pyplot, save
 
 COLOURS = {"PASS": "#2f855a", "MARGINAL": "#d69e2e", "EXCEEDS": "#c53030"}
 
@@ -41,10 +41,7 @@ def labels_apart(points, width: float = 0.09, height: float = 0.035) -> list[int
 
 def plot_screening(result, out: Path) -> list[Path]:
     """The plots of a :class:`~reservoir_slosh.batch.runner.ScreenResult` into ``out``."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     res, settings = result.columns, result.settings
     out = Path(out)

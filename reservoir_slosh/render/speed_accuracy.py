@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .plots import save
+from .plots import pyplot, save
 
 #: the smallest error drawn [%] (a log axis has no zero: the table's exact lookup is drawn here)
 ERROR_FLOOR_PCT = 1e-4
@@ -38,7 +38,7 @@ def chart(rows: list[dict], err_key: str, ylabel: str, title: str, path: Path, c
     ``|row[err_key]|`` [%] against the wall time [s] on log axes (``log_y`` false: a linear
     error axis, where zero is a value), the Pareto front over every point as a dashed step
     line, into ``path``."""
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     use = [r for r in rows if r.get("case") in cases and not r.get("failed") and r.get("wall_time_s") and r.get(err_key) is not None]
     families = list(dict.fromkeys(r["family"] for r in use))

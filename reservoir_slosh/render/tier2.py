@@ -8,7 +8,7 @@ import numpy as np
 
 from ..runfolder import TIER2_RESULT
 from ..tier2 import probes as PR
-from .plots import save
+from .plots import pyplot, save
 
 
 def _snapshots(out: Path) -> list[Path]:
@@ -30,10 +30,7 @@ def plot_runup_shallow_water(result, path: Path) -> None:
 
 
 def _runup_figure(result, path: Path, sph: dict | None, swe, record_s: float) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     lin = result.linear
     fb = result.freeboard_m
@@ -78,10 +75,7 @@ def _draw_state(ax, d, section, title):
 
 def plot_peak_snapshots(result, out: Path, path: Path) -> None:
     """The section at the snapshots nearest the peak run-up on each bank."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     snaps = _snapshots(out)
     if not snaps:
@@ -106,10 +100,7 @@ def plot_peak_snapshots(result, out: Path, path: Path) -> None:
 
 def write_animation(out: Path, path: Path, fps: int = 10) -> None:
     """animation.gif from the snapshots (Pillow writer)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     from matplotlib.animation import FuncAnimation, PillowWriter
 
     snaps = _snapshots(out)

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .plots import save
+from .plots import pyplot, save
 from .speed_accuracy import chart as sa_chart
 
 def write_validation(res: dict, folder: Path) -> None:
@@ -33,10 +33,7 @@ def _without_scatter(v):
 
 
 def _figures(res: dict, figs: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
+    plt = pyplot()
     import matplotlib.ticker
 
 
@@ -148,7 +145,7 @@ def _front_label(name: str) -> str:
 
 def _experiment_figure(res: dict, figs: Path) -> None:
     """Lobovsky et al. (2014) wall pressures, Faltinsen et al. (2000) and Bouscasse et al. (2013) elevations."""
-    import matplotlib.pyplot as plt
+    plt = pyplot()
 
     from ..validation.experiments import experimental_data
 
