@@ -357,15 +357,12 @@ def check(path) -> CheckReport:
     section = None
     if config.clean(errors, sec_key) and isinstance(cfg.get(sec_key), dict):
         section = _rooted(errors, sec_key, lambda: build_section(cfg[sec_key], base))
-    records = {"ground_motion.record": ("ground_motion", "record"), "ground_motion.vertical": ("ground_motion", "vertical"),
-               "excitation.record": ("excitation", "record")}  # fmt: skip
     record = None
-    for path_, (blk, key) in records.items():
-        rec = (cfg.get(blk) or {}).get(key) if isinstance(cfg.get(blk), dict) else None
-        if rec is not None and config.clean(errors, path_):
-            az = cfg[sec_key]["azimuth_deg"] if section is not None and key != "vertical" else 0.0
+    for path_, rec, vertical in _record_blocks(cfg):
+        if config.clean(errors, path_):
+            az = cfg[sec_key]["azimuth_deg"] if section is not None and not vertical else 0.0
             r = _rooted(errors, path_, lambda: load_record(rec, base, az))
-            record = r if key != "vertical" else record
+            record = r if path_ in ("ground_motion.record", "excitation.record") else record  # a suite's records: checked, no single plan
     gm = cfg.get("ground_motion") if kind == "assess" else None
     if isinstance(gm, dict) and gm.get("spectrum") is not None and config.clean(errors, "ground_motion.spectrum"):
         _rooted(errors, "ground_motion.spectrum", lambda: build_spectrum(gm["spectrum"], base))
@@ -423,6 +420,18 @@ def _as_list(e) -> list:
     from .errors import InputErrors
 
     return list(e.errors) if isinstance(e, InputErrors) else [e]
+
+
+def _record_blocks(cfg: dict):
+    """``(config path, record block, is vertical)`` for every record a validated config names: a
+    single record, each record of a suite (``ground_motion.records[i]``), the vertical
+    component, a scene's excitation record."""
+    for blk, key in (("ground_motion", "record"), ("ground_motion", "records"), ("ground_motion", "vertical"), ("excitation", "record")):
+        v = cfg.get(blk).get(key) if isinstance(cfg.get(blk), dict) else None
+        if isinstance(v, dict):
+            yield f"{blk}.{key}", v, key == "vertical"
+        elif isinstance(v, list):
+            yield from ((f"{blk}.{key}[{i}]", r, False) for i, r in enumerate(v) if isinstance(r, dict))
 
 
 def _rooted(errors: list, root: str, build):

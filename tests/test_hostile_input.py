@@ -561,3 +561,40 @@ def test_markup_in_names_and_file_names_stays_text_in_reports_and_figures(tmp_pa
     assert r.exit_code == 0, r.output
     _assert_text_not_markup(tmp_path / "s" / "report.html")
     assert (tmp_path / "s" / "period_vs_utilisation.png").is_file()
+
+
+# ---------------------------------------------------------------------- records' windows, a suite's records in check
+def test_a_window_past_the_records_end_is_refused_not_cut(tmp_path):
+    """``window_s: [25, 850]`` on the 163.4 s SCT record ran on 25-163.4 s without a word, and the
+    report said "window 25-850 s". Now refused by ``check`` and ``assess`` alike: the file, the
+    record's span, the window asked for; exit 2, nothing written."""
+    data = yaml.safe_load(SCT.read_text())
+    data["ground_motion"]["record"]["file"] = str(ROOT / "configs" / data["ground_motion"]["record"]["file"])
+    for window in ([25.0, 850.0], [150.0, 170.0]):
+        data["ground_motion"]["record"]["window_s"] = window
+        p = tmp_path / "c.yaml"
+        p.write_text(yaml.safe_dump(data))
+        for args in (["check", str(p)], ["assess", str(p), "--out", str(tmp_path / "o")]):
+            r = runner.invoke(app, args)
+            _one_line_exit_2(r, f"mexico1985_SCT_t_NS_EW_V_g.txt: window_s: must be a window inside the record (0-163.4 s) with at least 2 samples, got {window}")
+            assert not (tmp_path / "o").exists()
+
+
+def test_check_reads_every_record_of_a_suite(tmp_path):
+    """``check`` read a single record, a vertical one and a scene's, but not a suite's
+    ``ground_motion.records``: a suite whose El Centro record named column 9 of a two-column file
+    passed ``check`` ("ok") and then failed ``assess``. Now each of a suite's records is read as
+    ``assess`` reads it, every bad one reported in the one pass."""
+    data = yaml.safe_load((ROOT / "configs" / "tameike_suite_ec8.yaml").read_text())
+    for rec in data["ground_motion"]["records"]:
+        rec["file"] = str(ROOT / "configs" / rec["file"])
+    p = tmp_path / "suite.yaml"
+    p.write_text(yaml.safe_dump(data))
+    assert runner.invoke(app, ["check", str(p)]).exit_code == 0
+    data["ground_motion"]["records"][6]["column"] = 9
+    data["ground_motion"]["records"][7]["window_s"] = [25.0, 850.0]
+    p.write_text(yaml.safe_dump(data))
+    r = runner.invoke(app, ["check", str(p)])
+    assert r.exit_code == 2 and "Traceback" not in r.output, r.output
+    assert "elcentro1940_NS_g.dat: column: must be in [0, 1], got 9" in r.output, r.output
+    assert "mexico1985_SCT_t_NS_EW_V_g.txt: window_s: must be a window inside the record" in r.output, r.output

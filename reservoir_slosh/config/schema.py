@@ -21,7 +21,7 @@ RECORD = {
     "scale_to_pga": F("number", None, "m/s2", "Scale the (projected) record to this PGA.", gt(0)),
     "scale_to_pga_g": F("number", None, "g", "Scale the (projected) record to this PGA in g.", gt(0)),
     "tail_s": F("number", None, "s", "Free-vibration tail for the time history (default: 3 first-mode periods).", ge(0)),
-    "window_s": F("list", None, "s", "Use only [t_start, t_end] of the record (before baseline correction and scaling)."),
+    "window_s": F("list", None, "s", "Use only [t_start, t_end] of the record (before baseline correction and scaling); inside the record."),
 }
 
 

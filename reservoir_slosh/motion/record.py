@@ -155,11 +155,16 @@ class Record:
         return out
 
     def windowed(self, t_start: float, t_end: float) -> "Record":
-        """Only the samples with ``t_start <= t <= t_end`` [s] (time restarts at 0)."""
+        """Only the samples with ``t_start <= t <= t_end`` [s] (time restarts at 0). A window that
+        reaches past either end of the record (by more than half a sample) is refused, not cut to
+        the record: the motion used would not be the one asked for (a window of 25-850 s on a
+        163 s record ran silently on 25-163 s, and the report said "window 25-850 s")."""
         i0 = max(0, int(math.floor(t_start / self.dt + 1e-9)))
         i1 = min(self.n, int(math.floor(t_end / self.dt + 1e-9)) + 1)
-        if i1 - i0 < 2:
-            raise InputError("record.window_s", [t_start, t_end], f"a window inside the record (0-{self.duration:g} s) with at least 2 samples")
+        outside = not (-0.5 * self.dt <= t_start and t_end <= self.duration + 0.5 * self.dt)
+        if outside or i1 - i0 < 2:
+            raise InputError("window_s", [t_start, t_end], f"a window inside the record (0-{self.duration:g} s) with at least 2 samples",
+                             source=self.source or None)  # fmt: skip
         return self._new(self.acc[i0:i1].copy(), f"window {t_start:g}-{t_end:g} s")
 
     def padded(self, seconds: float) -> "Record":
