@@ -598,3 +598,46 @@ def test_check_reads_every_record_of_a_suite(tmp_path):
     assert r.exit_code == 2 and "Traceback" not in r.output, r.output
     assert "elcentro1940_NS_g.dat: column: must be in [0, 1], got 9" in r.output, r.output
     assert "mexico1985_SCT_t_NS_EW_V_g.txt: window_s: must be a window inside the record" in r.output, r.output
+
+
+# ---------------------------------------------------------------------- motions out of any plausible range
+@pytest.mark.parametrize(("excitation", "needle"), [
+    ({"amplitude_m": 1e9}, "excitation.amplitude_m: must be at most 3.181 m at a period of 1.6 s (a table acceleration A (2 pi / T)^2 of at most 5 g)"),
+    ({"period_s": 1e-6}, "excitation.period_s: must be >= 0.02 s (20 samples per period of the motion's 1 ms table)"),
+    ({"duration_s": 1e7}, "the SPH scene would need"),
+])  # fmt: skip
+def test_a_harmonic_scene_out_of_range_is_refused_before_any_work(tmp_path, excitation, needle):
+    """A harmonic table motion of 1e9 m ran to exit 0 with all the water thrown over the walls; a
+    period of 1 microsecond (aliased by the motion's 1 ms table) blew up at 5.8 s (exit 4); 1e7 s
+    of shaking ran out of memory building the motion's table before the cost guard (exit 4).
+    Each is now refused by ``check`` and ``simulate`` alike, nothing written."""
+    scene = {"name": "s", "section": {"bottom_width": 1.0, "depth": 0.5, "slope": 0, "freeboard": 0.3}, "resolution": {"particles_per_depth": 10},
+             "excitation": dict({"type": "harmonic", "amplitude_m": 0.002, "period_s": 1.6, "duration_s": 6.0, "tail_s": 6.0}, **excitation)}  # fmt: skip
+    p = tmp_path / "s.yaml"
+    p.write_text(yaml.safe_dump(scene))
+    _one_line_exit_2(runner.invoke(app, ["check", str(p)]), needle)
+    _one_line_exit_2(runner.invoke(app, ["simulate", str(p), "--out", str(tmp_path / "o")]), needle)
+    assert not (tmp_path / "o").exists()
+
+
+def test_a_record_stronger_than_any_recorded_is_refused_naming_its_units(tmp_path):
+    """A record scaled to 50 g, or a record written in gal and declared in g (981 times too strong),
+    ran with a warning at most; both are refused once read and scaled (the strongest ground
+    motions recorded reach about 4 g; the bound is 5 g)."""
+    sct = ROOT / "configs" / "records" / "mexico1985_SCT_t_NS_EW_V_g.txt"
+    data = yaml.safe_load(SCT.read_text())
+    data["ground_motion"]["record"]["file"] = str(sct)
+    data["ground_motion"]["record"]["scale_to_pga_g"] = 50
+    p = tmp_path / "c.yaml"
+    p.write_text(yaml.safe_dump(data))
+    for cmd in ("check", "assess"):
+        _one_line_exit_2(runner.invoke(app, [cmd, str(p)]), "PGA: must be at most 5 g once read and scaled")
+    cols = np.loadtxt(sct)
+    cols[:, 1:] *= 981.0  # the same motion in gal
+    np.savetxt(tmp_path / "sct_gal.txt", cols)
+    data["ground_motion"]["record"].update(file="sct_gal.txt", scale_to_pga_g=None)
+    p.write_text(yaml.safe_dump(data))
+    _one_line_exit_2(runner.invoke(app, ["assess", str(p)]), "sct_gal.txt: PGA: must be at most 5 g once read and scaled")
+    data["ground_motion"]["record"]["units"] = "gal"
+    p.write_text(yaml.safe_dump(data))
+    assert runner.invoke(app, ["assess", str(p)]).exit_code == 0

@@ -7,7 +7,10 @@ import math
 from pathlib import Path
 
 from ..errors import InputError, InputErrors
+from ..motion.record import MAX_PGA_G
 from ..motion.suite import RULES
+from ..motion.synthetic import HARMONIC_TABLE_DT_S, MIN_SAMPLES_PER_PERIOD
+from ..units import G
 from .schema import SCENE, SCHEMA
 
 
@@ -209,9 +212,27 @@ def scene_cross_field_errors(cfg: dict, base: Path, errors: list) -> list[InputE
             for k in ("amplitude_m", "period_s", "duration_s"):
                 if ex[k] is None:
                     errs.append(InputError(f"excitation.{k}", "missing", "given for harmonic"))
+            errs += _harmonic_errors(ex)
         if ex["type"] == "record":
             if ex["record"] is None:
                 errs.append(InputError("excitation.record", "missing", "a record block for type record"))
             else:
                 errs += _record_errors(ex["record"], base, "excitation.record", "the scene")
     return errs
+
+
+def _harmonic_errors(ex: dict) -> list[InputError]:
+    """A harmonic table motion's period against its acceleration table (at least
+    ``MIN_SAMPLES_PER_PERIOD`` samples of ``HARMONIC_TABLE_DT_S`` per period: a shorter period is
+    aliased into another motion) and its acceleration amplitude ``A (2 pi / T)^2`` against the
+    records' plausibility bound (``MAX_PGA_G``)."""
+    A, T = ex["amplitude_m"], ex["period_s"]
+    if not (_is_number(A) and _is_number(T) and A > 0 and T > 0):
+        return []  # the fields' own checks say what is wrong
+    lo = MIN_SAMPLES_PER_PERIOD * HARMONIC_TABLE_DT_S
+    if T < lo:
+        return [InputError("excitation.period_s", T, f">= {lo:g} s ({MIN_SAMPLES_PER_PERIOD} samples per period of the motion's {HARMONIC_TABLE_DT_S * 1e3:g} ms table)")]
+    most = MAX_PGA_G * G * (T / (2 * math.pi)) ** 2
+    if A > most:
+        return [InputError("excitation.amplitude_m", A, f"at most {most:.4g} m at a period of {T:g} s (a table acceleration A (2 pi / T)^2 of at most {MAX_PGA_G:g} g)")]
+    return []

@@ -13,6 +13,11 @@ from pathlib import Path
 
 import numpy as np
 
+#: the time step [s] of a harmonic table motion's acceleration table (``sph.solver.Excitation.harmonic``)
+HARMONIC_TABLE_DT_S = 1e-3
+#: the fewest samples of that table per period of the motion: a shorter period is aliased
+MIN_SAMPLES_PER_PERIOD = 20
+
 
 def harmonic_acceleration(amplitude_m: float, period_s: float, duration_s: float, dt: float, phase_rad: float = 0.0) -> tuple[np.ndarray, np.ndarray]:
     """Times [s] from 0 to ``duration_s`` at step ``dt`` and the acceleration [m/s^2] of the

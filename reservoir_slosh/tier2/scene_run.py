@@ -10,6 +10,7 @@ import numpy as np
 
 from ..errors import SolverError
 from ..limits import Limits, enforce
+from ..motion.synthetic import HARMONIC_TABLE_DT_S
 from ..rom.modes import natural_modes
 from ..sph.identify import first_mode
 from ..sph.scene import BED_TOLERANCE, build_particles, crest_bed, impose_surface
@@ -48,7 +49,7 @@ def excitation_of(scene: dict, modal, record=None):
         A = ex["amplitude_m"]
         return (lambda x: A * np.interp(x, m.surface_x_m, m.surface_shape)), solver.Excitation.none(), 0.0, duration
     if ex["type"] == "harmonic":
-        return None, solver.Excitation.harmonic(ex["amplitude_m"], ex["period_s"], ex["duration_s"]), ex["duration_s"], duration
+        return None, solver.Excitation.harmonic(ex["amplitude_m"], ex["period_s"], ex["duration_s"], HARMONIC_TABLE_DT_S), ex["duration_s"], duration
     return None, solver.Excitation.from_record(record), record.duration, duration
 
 
@@ -74,9 +75,9 @@ def run_scene(section, scene: dict, record=None, progress=None) -> SceneResult:
     limits = Limits.from_block(scene.get("limits"))
     modal = natural_modes(section, "exact", max(3, scene["excitation"]["mode"]), limits=limits)
     w1 = modal.omega_rad_s[0]
-    eta0, excitation, forcing, duration = excitation_of(scene, modal, record)
     settings = from_block(dict(scene["settings"], scheme=scene["scheme"]))
-    enforce(scene_cost(section, dx, settings, duration), limits, "tier2")
+    enforce(scene_cost(section, dx, settings, excitation_duration(scene, modal, record)), limits, "tier2")  # before the excitation's table is built
+    eta0, excitation, forcing, duration = excitation_of(scene, modal, record)
     crest = max(max(section.freeboard_left, section.freeboard_right), 2 * dx)
     pack = bool(res.get("pack"))
     # elevation = column height minus the still-water column of the same particle arrangement (removes
