@@ -142,7 +142,7 @@ class Section:
             raise InputError("profile", f"{x.size} points", "at least 3 points")
         bad = np.flatnonzero(~(np.isfinite(x) & np.isfinite(z)))
         if bad.size:
-            raise InputError(f"profile[{bad[0]}]", (x[bad[0]], z[bad[0]]), "finite numbers")
+            raise InputError(f"profile[{bad[0]}]", (float(x[bad[0]]), float(z[bad[0]])), "finite numbers")
         zw = _finite("water_level", water_level)
         if x[0] > x[-1]:
             x, z = x[::-1].copy(), z[::-1].copy()
@@ -171,6 +171,12 @@ class Section:
         fr = float(s[-1]) if fb is None else fb
         sec = cls("polygon", pts, fl, fr)
         _check_simple_polygon(sec.wet_polygon())
+        lo, hi = LENGTH_RANGE_M
+        if not lo <= sec.depth <= hi:
+            raise InputError("profile", f"a depth of {sec.depth:g} m below the water level", f"a depth in [{lo:g}, {hi:g}] m (a physical reservoir section)")
+        span = max(float(np.ptp(x)), float(np.ptp(z)))
+        if not span <= hi:
+            raise InputError("profile", f"points {span:g} m apart", f"within {hi:g} m of each other in x and in z (a physical reservoir section)")
         return sec
 
     # ------------------------------------------------------------------ derived
@@ -368,7 +374,7 @@ def _check_simple_polyline(pts: np.ndarray) -> None:
     seg_len = np.hypot(*np.diff(pts, axis=0).T)
     zero = np.flatnonzero(seg_len == 0)
     if zero.size:
-        raise InputError(f"profile[{zero[0] + 1}]", tuple(pts[zero[0] + 1]), "a point distinct from the previous one")
+        raise InputError(f"profile[{zero[0] + 1}]", tuple(map(float, pts[zero[0] + 1])), "a point distinct from the previous one")
     k = first_spike(pts)
     if k is not None:
         raise InputError(f"profile[{k}]", tuple(map(float, pts[k])), "a bed that does not turn back on itself (the segments before and after "

@@ -90,6 +90,16 @@ def test_polygon_errors():
         Section.from_profile([0, 1], [1, 1], water_level=0.0)
     with pytest.raises(InputError, match="finite"):
         Section.from_profile([0, 1, np.nan], [1, -1, 1], water_level=0.0)
+    # the trapezoid's plausibility ranges (geometry.LENGTH_RANGE_M) hold for a survey too: a 4e12 m deep
+    # profile ended in "tail_s: must be in [0, 399940] s", a field the user never set
+    with pytest.raises(InputError, match=r"profile: must be a depth in \[0.001, 100000\] m .*got 'a depth of 4e\+12 m"):
+        Section.from_profile([-4e12, 0, 4e12], [1, -4e12, 1], water_level=0.0)
+    with pytest.raises(InputError, match=r"profile: must be a depth in \[0.001, 100000\] m .*got 'a depth of 0.0001 m"):
+        Section.from_profile([-1e-4, 0, 1e-4], [1e-4, -1e-4, 1e-4], water_level=0.0)
+    with pytest.raises(InputError, match=r"profile: must be within 100000 m of each other in x and in z .*got 'points 8e\+06 m apart'"):
+        Section.from_profile([-4e6, 0, 4e6], [1, -4, 1], water_level=0.0)
+    with pytest.raises(InputError, match=r"must be a point distinct from the previous one, got \(0.0, -4.0\)"):  # plain numbers, not numpy's repr
+        Section.from_profile([-40, 0, 0, 40], [1, -4, -4, 1], water_level=0.0)
 
 
 def test_profile_reader(tmp_path):
