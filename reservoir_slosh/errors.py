@@ -7,6 +7,8 @@ one line and exit with code 2.
 
 from __future__ import annotations
 
+import numbers
+
 
 class ReservoirSloshError(Exception):
     """Base class of every error this package raises on purpose."""
@@ -60,8 +62,17 @@ def rooted(e: InputError, root: str) -> InputError:
 
 
 def _fmt(value: object) -> str:
-    if isinstance(value, float):
-        return f"{value:g}"
+    """The value as the user would write it: numbers plain (``%g``; numpy's scalars as Python's, not
+    ``np.float64(0.0)``), text quoted, a list or tuple item by item."""
+    if isinstance(value, bool) or value is None:
+        return str(value)
+    if isinstance(value, numbers.Integral):
+        return str(int(value))
+    if isinstance(value, numbers.Real):
+        return f"{float(value):g}"
     if isinstance(value, str):
         return repr(value)
+    if isinstance(value, (list, tuple)):
+        inner = ", ".join(_fmt(v) for v in value)
+        return f"[{inner}]" if isinstance(value, list) else f"({inner}{',' if len(value) == 1 else ''})"
     return str(value)

@@ -98,7 +98,7 @@ def test_polygon_errors():
         Section.from_profile([-1e-4, 0, 1e-4], [1e-4, -1e-4, 1e-4], water_level=0.0)
     with pytest.raises(InputError, match=r"profile: must be within 100000 m of each other in x and in z .*got 'points 8e\+06 m apart'"):
         Section.from_profile([-4e6, 0, 4e6], [1, -4, 1], water_level=0.0)
-    with pytest.raises(InputError, match=r"must be a point distinct from the previous one, got \(0.0, -4.0\)"):  # plain numbers, not numpy's repr
+    with pytest.raises(InputError, match=r"must be a point distinct from the previous one, got \(0, -4\)"):  # plain numbers, not numpy's repr
         Section.from_profile([-40, 0, 0, 40], [1, -4, -4, 1], water_level=0.0)
 
 

@@ -576,7 +576,7 @@ def test_a_window_past_the_records_end_is_refused_not_cut(tmp_path):
         p.write_text(yaml.safe_dump(data))
         for args in (["check", str(p)], ["assess", str(p), "--out", str(tmp_path / "o")]):
             r = runner.invoke(app, args)
-            _one_line_exit_2(r, f"mexico1985_SCT_t_NS_EW_V_g.txt: window_s: must be a window inside the record (0-163.4 s) with at least 2 samples, got {window}")
+            _one_line_exit_2(r, f"mexico1985_SCT_t_NS_EW_V_g.txt: window_s: must be a window inside the record (0-163.4 s) with at least 2 samples, got [{window[0]:g}, {window[1]:g}]")
             assert not (tmp_path / "o").exists()
 
 
