@@ -136,12 +136,15 @@ def test_the_gauge_follows_linear_theory_on_sloping_banks(gauge_8):
     +1.2 / -4.1 %, an error hidden by a reference the run does not model). The still water's own
     drift (the same run without forcing) is taken out: it is the engine's, measured +0.066 / +0.047
     dx over the 5 periods (tolerance 0.1 dx). Measured 2026-12-25, left / right: the gauge -6.3 /
-    -10.5 %, the particle run-up -10.9 / -15.0 %. Of the gauge's, its reading point (0.5 dx /
-    sin(beta) in from the shoreline, where the exact first mode stands at 0.968 / 0.952 of its
-    shoreline value; ``reading_point``) is -3.2 / -4.8 % and the engine's numerical damping (0.196
-    % of critical in the same tank's free oscillation, docs/tier2.md) about -3 %: left
-    -0.2 % and right -3.4 % are unexplained. Tolerances: the measured plus 2 points, and the gauge
-    at least 3 points closer than the particle run-up (measured 4.6 / 4.5 points)."""
+    -10.5 %, the particle run-up -10.9 / -15.0 %. Of the gauge's, its reading point (where its
+    fluid fraction falls to the threshold on the settled still water, 0.63 dx below the shoreline:
+    1.49 / 1.76 dx in from it, where the exact first mode stands at 0.958 / 0.938 of its shoreline
+    value; ``reading_point``) is -4.2 / -6.2 % and the engine's numerical damping (0.196 % of
+    critical in the same tank's free oscillation, docs/tier2.md) about -3 %: left +0.9 and right
+    -1.6 points are unexplained. Tolerances: the measured plus 2 points, the gauge at least 3
+    points closer than the particle run-up (measured 4.6 / 4.5 points), the reading point within
+    0.5 points of the measured (at the nominal point, 0.5 dx / sin(beta) in, where the gauge's line
+    meets a level surface, it would be -3.2 / -4.8 %: not where the gauge reads)."""
     bound = {"left": 0.085, "right": 0.125}
     for side in ("left", "right"):
         g = gauge_8[side]
@@ -149,7 +152,7 @@ def test_the_gauge_follows_linear_theory_on_sloping_banks(gauge_8):
               f"against the damped history {100 * g['gauge_damped']:+.1f} %, still-water drift {g['drift_dx']:+.3f} dx")  # fmt: skip
         assert abs(g["gauge"]) < bound[side] and abs(g["gauge"]) < abs(g["particle"]) - 0.03, (side, g)
         assert abs(g["drift_dx"]) < 0.1
-    assert -0.035 < gauge_8["left"]["reading_point"] < -0.030 and -0.05 < gauge_8["right"]["reading_point"] < -0.045  # 1 - 0.968, 1 - 0.952
+    assert -0.047 < gauge_8["left"]["reading_point"] < -0.037 and -0.067 < gauge_8["right"]["reading_point"] < -0.057  # 1 - 0.958, 1 - 0.938
 
 
 @pytest.mark.slow
@@ -157,8 +160,8 @@ def test_the_gauge_follows_linear_theory_on_sloping_banks(gauge_8):
 @pytest.mark.xfail(
     strict=True,
     reason="issue 22 target not met: the sub-particle run-up within 3 % of the linear shoreline peak at 8 per depth on banks 1:2 and "
-    "1:2.5; measured -6.3 / -10.5 % against inviscid linear theory (the gauge's reading point -3.2 / -4.8 %, the engine's numerical "
-    "damping about -3 %, -0.2 / -3.4 % unexplained; docs/tier2.md, 'The gauge against linear theory')",
+    "1:2.5; measured -6.3 / -10.5 % against inviscid linear theory (the gauge's reading point -4.2 / -6.2 %, the engine's numerical "
+    "damping about -3 %, +0.9 / -1.6 points unexplained; docs/tier2.md, 'The gauge against linear theory')",
 )
 def test_the_gauge_within_3_percent_of_linear_theory_at_8_per_depth(gauge_8):
     """Issue 22's target for the gauge, against the inviscid linear shoreline history (the test above)."""

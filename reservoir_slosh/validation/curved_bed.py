@@ -18,6 +18,7 @@ The bowl ``z = -h + h (x / b)^2`` (h = 0.4 m, b = 5 m: 10 m across at the still 
 
 from __future__ import annotations
 
+import json
 import math
 import tempfile
 import time
@@ -116,7 +117,9 @@ def harmonic_run(ppd: int, periods: float, amplitude_m: float, reservoir: dict |
     """The bowl (or ``reservoir``) through the Tier 2 workflow (packed, settled) shaken as ``A
     sin(w_1 t)`` (``amplitude_m`` [m], the exact first mode's frequency) for ``periods`` periods,
     at ``ppd`` per depth with the ``tier2`` fields given; returns (Tier 2's result, its wall
-    time [s], T_1 [s]). ``amplitude_m = 1e-9``: still water."""
+    time [s], T_1 [s], the gauge's edge on the settled still water per bank (left, right) [m]:
+    the bed's elevation where the gauge reads, from the run's ``reference.json``).
+    ``amplitude_m = 1e-9``: still water."""
     from .. import api
     from ..rom.modes import natural_modes
 
@@ -127,7 +130,9 @@ def harmonic_run(ppd: int, periods: float, amplitude_m: float, reservoir: dict |
         cfg, base = _config(d, res, amplitude_m, T1, ppd, forced_periods=periods, tail_s=0.0, tier2=tier2)
         t0 = time.perf_counter()
         r = api.run_tier2(cfg, base, d / "run")
-        return r, time.perf_counter() - t0, T1
+        wall = time.perf_counter() - t0
+        ref = json.loads((d / "run" / "reference.json").read_text(encoding="utf-8"))
+        return r, wall, T1, tuple(float(e[0]) for e in ref["still_edges_m"])
 
 
 def still_water(ppd: int, periods: float, reservoir: dict | None = None, tier2: dict | None = None) -> dict:
@@ -139,7 +144,7 @@ def still_water(ppd: int, periods: float, reservoir: dict | None = None, tier2: 
     water to move less than 5 % of a 1 cm wave."""
     from ..tier2 import probes as PR
 
-    r, wall, T1 = harmonic_run(ppd, periods, 1e-9, reservoir, tier2)
+    r, wall, T1, _ = harmonic_run(ppd, periods, 1e-9, reservoir, tier2)
     e = r.rows[:, PR.ETA_FIRST : PR.ETA_FIRST + len(r.plan.stations_x_m)]
     banks = {side: {"max_m": float(np.abs(r.rows[:, PR.col(f"runup_{side}_m")]).max()), "end_m": float(r.rows[-1, PR.col(f"runup_{side}_m")])}
              for side in ("left", "right")}  # fmt: skip
@@ -165,8 +170,8 @@ def gauge_against_linear(ppd: int, reservoir: dict | None = None, tier2: dict | 
     from ..tier2.gauge import GAUGE_OFFSET
     from ..tier2.run import linear_history
 
-    forced, _, _ = harmonic_run(ppd, periods, amplitude_m, reservoir or SLOPING_BANKS, tier2)
-    still, _, _ = harmonic_run(ppd, periods, 1e-9, reservoir or SLOPING_BANKS, tier2)
+    forced, _, _, edges = harmonic_run(ppd, periods, amplitude_m, reservoir or SLOPING_BANKS, tier2)
+    still, _, _, _ = harmonic_run(ppd, periods, 1e-9, reservoir or SLOPING_BANKS, tier2)
     n = min(len(forced.rows), len(still.rows))
     t, dx = forced.rows[:n, 0], forced.plan.spacing_m
     inviscid = linear_history(forced.tier1, forced.plan, damping=0.0)
@@ -180,9 +185,15 @@ def gauge_against_linear(ppd: int, reservoir: dict | None = None, tier2: dict | 
         gauge = (forced.rows[:n, c] - still.rows[:n, c]).max()
         slope = _shore_slope(forced.section, side)
         sin_beta = 1.0 if math.isinf(slope) else slope / math.hypot(1.0, slope)  # a vertical wall: 1
-        inward = GAUGE_OFFSET * dx / sin_beta
+        # where the gauge reads: its point on the line above the bed at the still edge's elevation
+        # (the fluid fraction falls to the threshold below the nominal point GAUGE_OFFSET dx / sin(beta) in)
+        edge = edges[0 if side == "left" else 1]
+        inward = (0.0 if math.isinf(slope) else abs(edge) / slope) + GAUGE_OFFSET * dx * sin_beta
         at = np.interp(xs[0] + inward if side == "left" else xs[-1] - inward, xs, shape) / (shape[0] if side == "left" else shape[-1])
+        nominal = GAUGE_OFFSET * dx / sin_beta
+        at_nominal = np.interp(xs[0] + nominal if side == "left" else xs[-1] - nominal, xs, shape) / (shape[0] if side == "left" else shape[-1])
         out[side] = {"gauge": gauge / lin - 1, "particle": (forced.rows[:n, cp] - still.rows[:n, cp]).max() / lin - 1,
                      "raw": forced.rows[:n, c].max() / lin - 1, "gauge_damped": gauge / damped - 1, "reading_point": float(at) - 1,
+                     "reading_in_dx": inward / dx, "still_edge_dx": edge / dx, "reading_point_nominal": float(at_nominal) - 1,
                      "drift_dx": still.rows[n - 1, c] / dx}  # fmt: skip
     return out
