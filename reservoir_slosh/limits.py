@@ -10,6 +10,7 @@ the option that raises it. ``reservoir-slosh check`` applies the same guards.
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass
 
 from .errors import InputError
@@ -35,6 +36,14 @@ class Limits:
         if not block:
             return Limits()
         return Limits(**{k: float(v) for k, v in block.items() if v is not None})
+
+
+def machine_memory_gb() -> float | None:
+    """The machine's physical memory [GB] (``None`` where the system does not say: Windows)."""
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") / 1e9
+    except (AttributeError, ValueError, OSError):
+        return None
 
 
 @dataclass(frozen=True)

@@ -641,3 +641,24 @@ def test_a_record_stronger_than_any_recorded_is_refused_naming_its_units(tmp_pat
     data["ground_motion"]["record"]["units"] = "gal"
     p.write_text(yaml.safe_dump(data))
     assert runner.invoke(app, ["assess", str(p)]).exit_code == 0
+
+
+def test_more_workers_than_the_machine_can_hold_are_refused_before_anything_is_written(tmp_path, monkeypatch):
+    """``--workers 100000`` was taken as asked: a screen with many escalated ponds starts one
+    process per pond up to it (each about ``SPH_BASE_GB`` before its run: 0.3 GB), a few hundred
+    of them more than the machine's memory. Refused with the estimate (made a 3 GB machine here,
+    so at most 10), nothing written; 10 is taken; a machine that does not say its memory is not
+    guarded. The results line names the plots only where they were drawn."""
+    import reservoir_slosh.batch.options as O
+
+    monkeypatch.setattr(O, "machine_memory_gb", lambda: 3.0)
+    out = tmp_path / "s"
+    r = runner.invoke(app, ["screen", str(INVENTORY), "--out", str(out), "--tier2", "never", "--workers", "11"])
+    _one_line_exit_2(r, "--workers: must be at most 10 on this machine: each worker process holds about 0.3 GB before its run "
+                        "(11 would need 3.3 GB; the machine has 3 GB), got 11")  # fmt: skip
+    assert not out.exists()
+    r = runner.invoke(app, ["screen", str(INVENTORY), "--out", str(out), "--tier2", "never", "--workers", "10", "--no-plots"])
+    assert r.exit_code == 2 and "rows rejected" in r.output, r.output  # the example's two bad rows
+    assert r.output.strip().splitlines()[-1].endswith("results.csv, results.sqlite"), r.output  # no plots were drawn
+    monkeypatch.setattr(O, "machine_memory_gb", lambda: None)
+    O.ScreenOptions(workers=100_000).check()

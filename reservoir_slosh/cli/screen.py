@@ -94,7 +94,7 @@ def screen(
     if json_out:
         typer.echo(dumps(s.to_dict()))
     else:
-        _render(s)
+        _render(s, plots=bool(figures))
     if s.failed_rows:
         raise typer.Exit(EXIT_BAD_INPUT)
     if fail_on_exceed and s.verdicts_by_tier.get("final", s.verdicts).get("EXCEEDS"):
@@ -118,7 +118,7 @@ def _tier2_block(path: Path) -> dict:
     return {k: full[k] for k in data}
 
 
-def _render(s) -> None:
+def _render(s, plots: bool = True) -> None:
     from rich.table import Table
 
     con = console()
@@ -145,4 +145,4 @@ def _render(s) -> None:
         con.print(f"warning: {w}", style="yellow")
     if len(s.spectra) > 1:
         con.print("spectra: " + ", ".join(f"{ref} ({n} ponds)" for ref, n in s.spectra.items()))
-    con.print(f"results: {s.out}/report.html, results.csv, results.sqlite, plots" + (", tier2/<id>/" if s.tier2_runs else ""))
+    con.print(f"results: {s.out}/report.html, results.csv, results.sqlite" + (", plots" if plots else "") + (", tier2/<id>/" if s.tier2_runs else ""))
