@@ -662,3 +662,17 @@ def test_more_workers_than_the_machine_can_hold_are_refused_before_anything_is_w
     assert r.output.strip().splitlines()[-1].endswith("results.csv, results.sqlite"), r.output  # no plots were drawn
     monkeypatch.setattr(O, "machine_memory_gb", lambda: None)
     O.ScreenOptions(workers=100_000).check()
+
+
+def test_a_screen_whose_record_is_refused_says_so_not_that_none_was_given(tmp_path):
+    """Every queued pond failing on its record (``--record-config`` scaling it to 50 g) printed
+    "not run: give an accelerogram (--record, or a record column)": one was given. Now the line
+    says how many ponds' records could not be used, errors.csv names why, exit 2."""
+    (tmp_path / "kobe.AT2").write_bytes((ROOT / "configs" / "records" / "RSN1106_KOBE_KJM000.AT2").read_bytes())
+    (tmp_path / "rec.yaml").write_text("file: kobe.AT2\nwindow_s: [2.0, 6.0]\nscale_to_pga_g: 50\n")
+    inv = tmp_path / "inv.csv"
+    inv.write_text("id,name,surface_width,depth,slope,freeboard,length,spectrum\nS01,A,6,1.0,1:2,0.30,20,jra:1:II:A\nS02,B,8,1.2,1:2,0.40,30,jra:1:II:A\n")
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--tier2", "all", "--no-plots", "--record-config", str(tmp_path / "rec.yaml")])
+    assert r.exit_code == 2 and "Traceback" not in r.output, r.output
+    assert "not run: 2 of the queued ponds' records could not be used (errors.csv)" in r.output and "give an accelerogram" not in r.output, r.output
+    assert "PGA: must be at most 5 g once read and scaled" in (tmp_path / "o" / "errors.csv").read_text(encoding="utf-8")

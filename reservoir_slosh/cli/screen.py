@@ -140,7 +140,11 @@ def _render(s, plots: bool = True) -> None:
         con.print(f"  {s.tier2_complete} run, {s.tier2_failed} failed, {s.tier2_skipped_resume} already done; {s.tier2_wall_time_s:.0f} s of Tier 2{est}; "
                   f"final verdicts: PASS {f.get('PASS', 0)}, MARGINAL {f.get('MARGINAL', 0)}, EXCEEDS {f.get('EXCEEDS', 0)}")  # fmt: skip
     elif s.tier2_queued:
-        con.print("  not run: give an accelerogram (--record, or a record column) for the queued ponds")
+        failed = sum(1 for r in s.queue if str(r.get("status", "")).startswith("failed"))
+        waiting = s.tier2_queued - failed
+        said = ([f"{failed} of the queued ponds' records could not be used (errors.csv)"] if failed else []) + \
+               ([f"give an accelerogram (--record, or a record column) for {'the other' if failed else 'the'} {waiting} queued ponds"] if waiting else [])
+        con.print("  not run: " + "; ".join(said))
     for w in s.inventory_warnings:
         con.print(f"warning: {w}", style="yellow")
     if len(s.spectra) > 1:
