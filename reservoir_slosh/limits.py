@@ -46,6 +46,14 @@ def machine_memory_gb() -> float | None:
         return None
 
 
+def most_processes(per_process_gb: float) -> int | None:
+    """How many processes of ``per_process_gb`` [GB] each the machine's memory holds (at least 1;
+    ``None`` where the machine does not say its memory): the bound of a ``--workers`` option, since
+    more processes than that exhaust the memory before their work starts."""
+    mem = machine_memory_gb()
+    return None if mem is None else max(1, int(mem // per_process_gb))
+
+
 @dataclass(frozen=True)
 class CostEstimate:
     """The estimated cost of one piece of work (``time_s`` on one core of the reference 2-core

@@ -650,8 +650,9 @@ def test_more_workers_than_the_machine_can_hold_are_refused_before_anything_is_w
     so at most 10), nothing written; 10 is taken; a machine that does not say its memory is not
     guarded. The results line names the plots only where they were drawn."""
     import reservoir_slosh.batch.options as O
+    import reservoir_slosh.limits as L
 
-    monkeypatch.setattr(O, "machine_memory_gb", lambda: 3.0)
+    monkeypatch.setattr(L, "machine_memory_gb", lambda: 3.0)
     out = tmp_path / "s"
     r = runner.invoke(app, ["screen", str(INVENTORY), "--out", str(out), "--tier2", "never", "--workers", "11"])
     _one_line_exit_2(r, "--workers: must be at most 10 on this machine: each worker process holds about 0.3 GB before its run "
@@ -660,7 +661,7 @@ def test_more_workers_than_the_machine_can_hold_are_refused_before_anything_is_w
     r = runner.invoke(app, ["screen", str(INVENTORY), "--out", str(out), "--tier2", "never", "--workers", "10", "--no-plots"])
     assert r.exit_code == 2 and "rows rejected" in r.output, r.output  # the example's two bad rows
     assert r.output.strip().splitlines()[-1].endswith("results.csv, results.sqlite"), r.output  # no plots were drawn
-    monkeypatch.setattr(O, "machine_memory_gb", lambda: None)
+    monkeypatch.setattr(L, "machine_memory_gb", lambda: None)
     O.ScreenOptions(workers=100_000).check()
 
 
@@ -676,3 +677,19 @@ def test_a_screen_whose_record_is_refused_says_so_not_that_none_was_given(tmp_pa
     assert r.exit_code == 2 and "Traceback" not in r.output, r.output
     assert "not run: 2 of the queued ponds' records could not be used (errors.csv)" in r.output and "give an accelerogram" not in r.output, r.output
     assert "PGA: must be at most 5 g once read and scaled" in (tmp_path / "o" / "errors.csv").read_text(encoding="utf-8")
+
+
+def test_build_table_with_more_workers_than_the_memory_holds_is_refused(tmp_path, monkeypatch):
+    """``build-table --workers 100000`` started a process per worker until the machine's 23 GB
+    were gone (measured: about 4,700 processes, then nothing else could run). Refused with the
+    estimate (a 3 GB machine here: 0.12 GB per worker with its solve, so at most 25), nothing
+    written; within the bound the pool never starts more processes than there are solves."""
+    import reservoir_slosh.limits as L
+    from reservoir_slosh.rom import table
+
+    monkeypatch.setattr(L, "machine_memory_gb", lambda: 3.0)
+    r = runner.invoke(app, ["build-table", "--workers", "100000", "--out", str(tmp_path / "t.npz")])
+    _one_line_exit_2(r, "--workers: must be at most 25 on this machine: each worker process holds about 0.12 GB (its exact solve included; "
+                        "the machine has 3 GB), got 100000")  # fmt: skip
+    assert not (tmp_path / "t.npz").exists()
+    assert table.check_build(tmp_path / "t.npz", 8, 25) == tmp_path / "t.npz"

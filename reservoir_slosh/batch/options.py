@@ -6,7 +6,7 @@ import math
 from dataclasses import dataclass
 
 from ..errors import InputError, InputErrors
-from ..limits import machine_memory_gb
+from .. import limits
 from ..tier2.plan import SPH_BASE_GB
 
 
@@ -58,7 +58,7 @@ class ScreenOptions:
         most = _most_workers()
         if isinstance(self.workers, int) and most is not None and self.workers > most:
             need(False, "--workers", self.workers, f"at most {most} on this machine: each worker process holds about {SPH_BASE_GB:g} GB before its "
-                 f"run ({self.workers:,} would need {self.workers * SPH_BASE_GB:,.1f} GB; the machine has {machine_memory_gb():.3g} GB)")  # fmt: skip
+                 f"run ({self.workers:,} would need {self.workers * SPH_BASE_GB:,.1f} GB; the machine has {limits.machine_memory_gb():.3g} GB)")  # fmt: skip
         for flag, field, v in (("--damping", "damping", self.damping), ("marginal", "marginal_utilisation", self.marginal)):
             why = analysis[field].check(v) if finite(v) else "a finite number"
             need(why is None, flag, v, why)
@@ -86,5 +86,4 @@ def _most_workers() -> int | None:
     """The most Tier 2 worker processes (a local pool's or a LocalCluster's) whose processes alone,
     ``SPH_BASE_GB`` each before their runs, fit in the machine's memory (``None``: unknown). More
     would exhaust it before any run starts (each run's own memory is its cost guard's)."""
-    mem = machine_memory_gb()
-    return None if mem is None else max(1, int(mem // SPH_BASE_GB))
+    return limits.most_processes(SPH_BASE_GB)

@@ -43,6 +43,9 @@ Q_MIN = 1.0 / (1.0 + L_OVER_H_MAX)
 N_T = 41
 N_MODES = 3
 TABLE_FILE = "trapezoid_table.npz"
+#: the memory [GB] of a table worker process before its solve (the package's FE solver, numpy and scipy imported: its
+#: resident set, 2026-12-25); ``check_build`` adds the costliest solve's estimate
+WORKER_BASE_GB = 0.06
 #: FE resolution used to build the table (finer than the exact method's default)
 BUILD_RESOLUTION = 8
 
@@ -98,7 +101,7 @@ def check_build(path: str | Path, resolution: int, workers: int, limits=None) ->
     within ``limits`` (the costliest node estimated, as each solve will be); ``path`` an ``.npz``
     file in a folder that exists and is writable, and, where it exists, a table (this tool's
     file: anything else is not overwritten)."""
-    from ..limits import Limits, enforce
+    from ..limits import Limits, enforce, machine_memory_gb, most_processes
     from ..runfolder import output_file
     from .fem import estimate_cost
 
@@ -109,7 +112,13 @@ def check_build(path: str | Path, resolution: int, workers: int, limits=None) ->
     theta, t = grid()
     costliest = max((Section.trapezoid(max(1.0 / (b * b) - 1.0, 0.0), 1.0, float(a)) for a in theta[1:] for b in t),
                     key=lambda sec: estimate_cost(sec, N_MODES, resolution).time_s)  # fmt: skip
-    enforce(estimate_cost(costliest, N_MODES, resolution), Limits() if limits is None else limits, "tier1")
+    est = estimate_cost(costliest, N_MODES, resolution)
+    enforce(est, Limits() if limits is None else limits, "tier1")
+    per = WORKER_BASE_GB + float(est.memory_gb)
+    most = most_processes(per)
+    if workers > 1 and most is not None and workers > most:
+        raise InputError("--workers", workers, f"at most {most} on this machine: each worker process holds about {per:.2g} GB (its exact solve "
+                         f"included; the machine has {machine_memory_gb():.3g} GB)")  # fmt: skip
     p = output_file(path, "--out", ("npz",))
     if p.exists():
         try:
@@ -144,7 +153,7 @@ def build_checked(path: Path, resolution: int, workers: int = 0, progress=None) 
 
         out = []
         try:
-            with ProcessPoolExecutor(workers, initializer=_quiet_worker) as ex:
+            with ProcessPoolExecutor(min(workers, len(jobs)), initializer=_quiet_worker) as ex:
                 for k, r in enumerate(ex.map(_node_values, jobs, chunksize=8)):
                     out.append(r)
                     if progress:
