@@ -693,3 +693,25 @@ def test_build_table_with_more_workers_than_the_memory_holds_is_refused(tmp_path
                         "the machine has 3 GB), got 100000")  # fmt: skip
     assert not (tmp_path / "t.npz").exists()
     assert table.check_build(tmp_path / "t.npz", 8, 25) == tmp_path / "t.npz"
+
+
+LAUGHS = "".join(f"{k}: &{k} [{', '.join([f'*{p}'] * 9) if p else ', '.join(['lol'] * 9)}]\n"
+                 for p, k in zip(["", *"abcdefgh"], "abcdefghi"))  # 9^9 values from about 600 bytes  # fmt: skip
+
+
+@pytest.mark.parametrize("doc", [LAUGHS + "name: *i\n", "a: &a [1, *a]\nname: x\n"], ids=["billion laughs", "an alias inside itself"])
+def test_a_yaml_whose_aliases_explode_is_refused_at_once(tmp_path, doc):
+    """A kilobyte of nested YAML aliases (9^9 values once expanded) made ``check`` and ``assess``
+    hang until the memory was gone (every walk of the config, its checks and its input key's JSON,
+    expands the aliases); an alias inside itself never ends. Both are refused in one line (the
+    document's values counted up to ``config.yamlio.MAX_VALUES``), wherever a YAML file is read: a
+    config, a scene, a screen's suite."""
+    p = tmp_path / "c.yaml"
+    p.write_text(doc + "reservoir: {surface_width: 80, depth: 4, slope: '1:2.5', freeboard: 1.0}\nground_motion: {spectrum: 'jra:2-I:II:A'}\n")
+    needle = "c.yaml: config: must be a YAML file of at most 100,000 values (docs/config.md)"
+    for cmd in (["check", str(p)], ["assess", str(p)], ["simulate", str(p), "--out", str(tmp_path / "o")]):
+        _one_line_exit_2(runner.invoke(app, cmd), "must be a YAML file of at most 100,000 values")
+    _one_line_exit_2(runner.invoke(app, ["check", str(p)]), needle)
+    r = runner.invoke(app, ["screen", str(INVENTORY), "--out", str(tmp_path / "s"), "--records", str(p)])
+    _one_line_exit_2(r, "must be a YAML file of at most 100,000 values")
+    assert not (tmp_path / "o").exists() and not (tmp_path / "s").exists()

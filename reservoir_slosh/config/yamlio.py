@@ -1,4 +1,5 @@
-"""Reading a YAML input file: any encoding the tool reads, a key given twice refused."""
+"""Reading a YAML input file: any encoding the tool reads, a key given twice refused, and a document
+that its aliases expand past ``MAX_VALUES`` values refused before anything walks it."""
 
 from __future__ import annotations
 
@@ -6,6 +7,12 @@ from pathlib import Path
 from typing import Any
 
 from ..errors import InputError
+
+#: the most values (mappings, lists and scalars, every alias expanded) a YAML input may hold: a
+#: config, a scene or a suite of a hundred records holds a few thousand; a kilobyte of nested
+#: aliases (a "billion laughs" document) expands to hundreds of millions, and every walk of it
+#: (the checks, the input key's JSON) hung until the memory was gone
+MAX_VALUES = 100_000
 
 
 def read_yaml(path: str | Path, what: str) -> tuple[Any, Path]:
@@ -21,13 +28,35 @@ def read_yaml(path: str | Path, what: str) -> tuple[Any, Path]:
         raise InputError(what, str(p), "an existing YAML file" + (" (this is a folder)" if p.is_dir() else ""))
     text = read_text(p, what)
     try:
-        return yaml.load(text, Loader=_loader()), p
+        doc = yaml.load(text, Loader=_loader())
     except yaml.YAMLError as e:
         mark = getattr(e, "problem_mark", None) or getattr(e, "context_mark", None)
         where = f"line {mark.line + 1}" if mark else what
         raise InputError(where, getattr(e, "problem", None) or str(e).splitlines()[0], "valid YAML", source=str(p)) from None
     except RecursionError:
         raise InputError(what, "nesting too deep", "a YAML config (docs/config.md)", source=str(p)) from None
+    if _exceeds(doc, MAX_VALUES):
+        raise InputError(what, f"more than {MAX_VALUES:,} values with its aliases expanded (or an alias inside itself)",
+                         f"a YAML file of at most {MAX_VALUES:,} values (docs/config.md)", source=str(p))  # fmt: skip
+    return doc, p
+
+
+def _exceeds(doc: Any, most: int) -> bool:
+    """True if ``doc`` holds more than ``most`` values counted as a tree (an alias counted at every
+    place it is used; a cycle never ends, so it exceeds any bound): an iterative walk that stops at
+    the bound, so it costs at most ``most`` steps whatever the document."""
+    stack, n = [doc], 0
+    while stack:
+        v = stack.pop()
+        n += 1
+        if n > most:
+            return True
+        if isinstance(v, dict):
+            stack.extend(v.keys())
+            stack.extend(v.values())
+        elif isinstance(v, list):
+            stack.extend(v)
+    return False
 
 
 _LOADER = None
