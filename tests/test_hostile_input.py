@@ -715,3 +715,17 @@ def test_a_yaml_whose_aliases_explode_is_refused_at_once(tmp_path, doc):
     r = runner.invoke(app, ["screen", str(INVENTORY), "--out", str(tmp_path / "s"), "--records", str(p)])
     _one_line_exit_2(r, "must be a YAML file of at most 100,000 values")
     assert not (tmp_path / "o").exists() and not (tmp_path / "s").exists()
+
+
+def test_an_inventory_cell_too_long_is_its_rows_error_not_the_files(tmp_path):
+    """One pond's name of 300,000 characters (beyond csv's 128 KiB field limit) refused the whole
+    inventory ("malformed CSV (field larger than field limit)"): one bad row stopped the others.
+    Now it is that row's error (a value of at most 1,000 characters) and the other ponds are
+    screened; a long value in a column the screen does not read costs its row nothing."""
+    good = "80,4.0,1:2.5,1.0,150,jra:2-I:II:A"
+    inv = tmp_path / "inv.csv"
+    inv.write_text(f"id,name,surface_width,depth,slope,freeboard,length,spectrum,notes\nA1,{'x' * 300_000},{good},\nA2,ok,{good},\nA3,n,{good},{'y' * 300_000}\n")
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots"])
+    assert r.exit_code == 2 and "2 ponds screened" in r.output and "1 rows rejected" in r.output, r.output
+    assert _rows(tmp_path / "o" / "errors.csv") == [{"row": "2", "id": "A1", "column": "name", "value": "300,000 characters",
+                                                      "why": "a value of at most 1,000 characters"}]  # fmt: skip

@@ -47,8 +47,12 @@ import numpy as np
 
 from ..errors import InputError
 from ..runfolder import atomic_writer
-from ..textio import read_text
+from ..textio import MAX_TEXT_BYTES, read_text
 from ..geometry import LENGTH_RANGE_M, trapezoid_bottom_width, trapezoid_surface_width
+
+#: the longest value [characters] an inventory cell may hold (a name, an id, a file path); a longer one is
+#: that row's error, not the file's
+MAX_CELL_CHARS = 1000
 
 COLUMNS = (
     "id", "name", "lat", "lon", "bottom_width", "surface_width", "depth", "water_level", "bottom_level",
@@ -147,10 +151,13 @@ def read_inventory(path: str | Path, default_spectrum: str | None = None, encodi
 def read_table(p: Path, encoding: str | None = None) -> tuple[list[str], list[list[str]]]:
     """The header and the data rows of an inventory CSV (any encoding of :mod:`~reservoir_slosh.textio`)."""
     text = read_text(p, "inventory", encoding)
+    limit = csv.field_size_limit(MAX_TEXT_BYTES)  # a cell longer than csv's 128 KiB default is its row's error (_Columns), not the file's
     try:
         rd = list(csv.reader(io.StringIO(text, newline="")))
     except csv.Error as e:
         raise InputError("inventory", f"malformed CSV ({e})", "a CSV file with a header row", source=str(p)) from None
+    finally:
+        csv.field_size_limit(limit)
     rd = [r for r in rd if any(x.strip() for x in r)]
     if not rd:
         raise InputError("inventory", "an empty file", "a header row and data rows", source=str(p))
@@ -187,6 +194,11 @@ class _Columns:
         for k, r in enumerate(rows):
             if len(r) != self.width:
                 self.fail(k, "*", f"{len(r)} fields", f"expected {self.width} fields like the header")
+            if sum(map(len, r)) <= MAX_CELL_CHARS:
+                continue  # no cell of the row can be too long (the common case, one C-level sum per row)
+            long = next((c for c, i in self.idx.items() if i < len(r) and len(r[i]) > MAX_CELL_CHARS), None)  # the columns the screen reads
+            if long is not None and not self.bad[k]:
+                self.fail(k, long, f"{len(r[self.idx[long]]):,} characters", f"a value of at most {MAX_CELL_CHARS:,} characters")
 
     def fail(self, k: int, column: str, value: str, why: str) -> None:
         self.errors.append(RowError(k + 2, column, value, why))
