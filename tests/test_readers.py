@@ -143,3 +143,25 @@ def test_projection_onto_azimuth():
     np.testing.assert_allclose(p45, (ns.acc + ew.acc) / math.sqrt(2.0))
     with pytest.raises(InputError):
         ns.projected(ew.resampled(0.02), 30.0)
+
+
+@pytest.mark.parametrize(("units", "factor"), [("UNITS OF G", 9.81), ("UNITS OF CM/SEC/SEC", 0.01), ("UNITS OF CM/S/S", 0.01), ("IN CM/S2", 0.01),
+                                               ("UNITS OF M/S/S", 1.0), ("UNITS OF M/SEC**2", 1.0), ("UNITS OF GAL", 0.01)])  # fmt: skip
+def test_an_at2_header_s_units_are_read_as_it_states_them(tmp_path, units, factor):
+    """An AT2 header's units: before, anything but g, cm/s or gal was read as g (a file in m/s/s
+    came in 9.81 times too strong); a title holding " IN " is not a statement of units."""
+    lines = (DATA / "RSN1106_KOBE_KJM000.AT2").read_text().splitlines()
+    lines[1] = "Kobe Japan, recorded IN KOBE, 1/16/1995, KJMA, 0"
+    lines[2] = lines[2].replace("UNITS OF G", units)
+    (tmp_path / "r.AT2").write_text("\n".join(lines) + "\n")
+    g = read_record(DATA / "RSN1106_KOBE_KJM000.AT2")
+    r = read_record(tmp_path / "r.AT2")
+    assert r.pga == pytest.approx(g.pga / 9.81 * factor, rel=1e-12)
+
+
+def test_an_at2_header_s_unknown_units_are_refused(tmp_path):
+    lines = (DATA / "RSN1106_KOBE_KJM000.AT2").read_text().splitlines()
+    lines[2] = lines[2].replace("UNITS OF G", "UNITS OF FURLONGS")
+    (tmp_path / "r.AT2").write_text("\n".join(lines) + "\n")
+    with pytest.raises(InputError, match=r"r.AT2: units: must be an AT2 header's units of G, CM/S/S \(gal\) or M/S/S, got 'FURLONGS'"):
+        read_record(tmp_path / "r.AT2")

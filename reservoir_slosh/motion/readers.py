@@ -174,11 +174,7 @@ def _read_at2(text: str, src: str) -> Record:
         raise InputError(f"line {hline + 1}", lines[hline].strip(), "'NPTS = n, DT = dt SEC' with numbers", source=src) from None
     if not dt > 0:
         raise InputError(f"line {hline + 1}", dt, "DT > 0 s", source=src)
-    units_line = " ".join(lines[:hline]).upper()
-    factor = G
-    if "UNITS OF G" not in units_line and "IN G" not in units_line:
-        if "CM/S" in units_line or "GAL" in units_line:
-            factor = GAL
+    factor, unit = _at2_units(" ".join(lines[:hline]), src)
     vals = []
     for k, line in enumerate(lines[hline + 1 :], start=hline + 2):
         for tok in line.replace(",", " ").split():
@@ -187,7 +183,27 @@ def _read_at2(text: str, src: str) -> Record:
         raise InputError("NPTS", npts, f"equal to the {len(vals)} values in the file (truncated or corrupt?)", source=src)
     title = lines[1].strip() if len(lines) > 1 else ""
     comp = title.split(",")[-1].strip() if "," in title else "unknown"
-    return Record(dt, np.array(vals) * factor, comp, {"format": "at2", "title": title}, src, ("AT2 values x g",))
+    return Record(dt, np.array(vals) * factor, comp, {"format": "at2", "title": title}, src, (f"AT2 values x {unit}",))
+
+
+#: the units an AT2 header may state ("ACCELERATION TIME SERIES IN UNITS OF G"), spelled as
+#: :func:`_at2_units` normalises them, and their factor to m/s^2
+_AT2_UNITS = {"G": (G, "g"), "CM/S/S": (GAL, "gal"), "GAL": (GAL, "gal"), "M/S/S": (1.0, "m/s2")}
+
+
+def _at2_units(header: str, src: str) -> tuple[float, str]:
+    """The factor to m/s^2 and the name of the units an AT2 header states ("IN UNITS OF G", "IN
+    CM/SEC/SEC", ...): g where it states none (PEER's files are in g). Units it states but this
+    reader does not know are refused: before, anything but g or cm/s was read as g (a file in
+    m/s/s came in 9.81 times too strong)."""
+    head = header.upper()
+    m = re.search(r"UNITS\s+OF\s+([A-Z/*^0-9.]+)", head) or re.search(r"\bIN\s+(G|GAL|CM/[A-Z/*^0-9.]+|M/[A-Z/*^0-9.]+)(?![A-Z])", head)
+    if m is None:  # a title's own "IN" is no statement of units: only "UNITS OF x", or "IN" before a unit
+        return G, "g"
+    u = m.group(1).replace("SEC", "S").replace("**2", "2").replace("^2", "2").replace("/S2", "/S/S").rstrip(".")
+    if u not in _AT2_UNITS:
+        raise InputError("units", m.group(1), "an AT2 header's units of G, CM/S/S (gal) or M/S/S", source=src)
+    return _AT2_UNITS[u]
 
 
 def _read_columns(text, src, units, dt, time_column, column) -> Record:
