@@ -19,7 +19,6 @@ from .geometry import LENGTH_RANGE_M, Section, trapezoid_bottom_width
 from .limits import CostError, Limits, enforce
 from .motion import design, site
 from .motion.readers import read_record
-from .motion.record import MAX_PGA_G
 from .profile_io import section_from_profile_file
 from .provenance import provenance
 from .rom.modes import METHODS, ModalResult, natural_modes
@@ -103,10 +102,7 @@ def load_record(rec: dict, base: _Path | None = None, section_azimuth_deg: float
         r = r.scaled_to_pga(rec["scale_to_pga"])
     elif rec.get("scale_to_pga_g") is not None:
         r = r.scaled_to_pga(rec["scale_to_pga_g"] * G)
-    if not r.pga <= MAX_PGA_G * G:
-        raise InputError("PGA", f"{r.pga:.4g} m/s2 ({r.pga / G:.3g} g)", f"at most {MAX_PGA_G:g} g once read and scaled (the strongest ground motions "
-                         "recorded reach about 4 g): check the record's units and scale", source=str(rec["file"]))  # fmt: skip
-    return r
+    return r.plausible()
 
 
 def build_spectrum(sp: dict, base: _Path | None = None):

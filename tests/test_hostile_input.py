@@ -729,3 +729,26 @@ def test_an_inventory_cell_too_long_is_its_rows_error_not_the_files(tmp_path):
     assert r.exit_code == 2 and "2 ponds screened" in r.output and "1 rows rejected" in r.output, r.output
     assert _rows(tmp_path / "o" / "errors.csv") == [{"row": "2", "id": "A1", "column": "name", "value": "300,000 characters",
                                                       "why": "a value of at most 1,000 characters"}]  # fmt: skip
+
+
+def test_a_spectrum_table_or_a_record_reference_stronger_than_plausible_is_refused(tmp_path):
+    """A design-spectrum table of 1e6 g (a table in gal declared in g is 981 x too strong) gave
+    EXCEEDS; now Sa above 15 g (three times the records' 5 g bound) is refused naming the units,
+    and a negative Sa is shown as the file gives it, not converted to m/s2. A screen's
+    ``record:FILE:UNITS`` reference holds the records' bound too: that row's error."""
+    from reservoir_slosh.motion import design
+
+    with pytest.raises(InputError, match=r"spectrum.table.sa: must be at most 15 g .*check the table's units, got '2000 g'"):
+        design.from_table([0.1, 1.0, 10.0], [500.0, 2000.0, 100.0], units="g")
+    with pytest.raises(InputError, match=r"spectrum.table.sa: must be positive Sa values \[g\], got \[0.5, -1, 0.1\]"):
+        design.from_table([0.1, 1.0, 10.0], [0.5, -1.0, 0.1], units="g")
+    assert design.from_table([0.1, 1.0, 10.0], [500.0, 2000.0, 100.0], units="gal").name
+    cols = np.loadtxt(ROOT / "configs" / "records" / "mexico1985_SCT_t_NS_EW_V_g.txt")
+    np.savetxt(tmp_path / "sct.txt", cols[:, :2] * [1.0, 981.0])  # the NS motion in gal
+    inv = tmp_path / "inv.csv"
+    inv.write_text("id,name,surface_width,depth,slope,freeboard,length,spectrum\nA1,gal as g,80,4,1:2.5,1,150,record:sct.txt:g\n"
+                   "A2,gal,80,4,1:2.5,1,150,record:sct.txt:gal\n")  # fmt: skip
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots"])
+    assert r.exit_code == 2 and "1 ponds screened" in r.output, r.output
+    (err,) = _rows(tmp_path / "o" / "errors.csv")
+    assert err["id"] == "A1" and "PGA: must be at most 5 g once read and scaled" in err["why"], err

@@ -86,7 +86,7 @@ def _demand(ref: str, base: str, damping: float, digest: str) -> site.SpectralDe
             else:
                 from ..motion.readers import read_record
 
-                return site.from_record_gridded(read_record(path, units=parts[2] if len(parts) > 2 else None), damping)
+                return site.from_record_gridded(read_record(path, units=parts[2] if len(parts) > 2 else None).plausible(), damping)
     except InputError as e:
         if e.field == "spectrum":
             raise

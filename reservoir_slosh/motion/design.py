@@ -40,6 +40,7 @@ import numpy as np
 from ..errors import InputError, InputErrors
 from ..textio import read_pairs
 from ..units import GAL, G, acceleration_factor
+from .record import MAX_PGA_G
 
 
 @dataclass(frozen=True)
@@ -230,16 +231,25 @@ def jra(level: str = "2-I", ground: str = "II", zone: str = "A") -> DesignSpectr
 
 
 # ---------------------------------------------------------------------- user table
+#: the largest spectral acceleration a user's table may hold [g]: spectra rarely exceed three times the peak
+#: ground acceleration, and a record's is bounded at ``MAX_PGA_G``; beyond it the units are the likely mistake
+MAX_SA_G = 3.0 * MAX_PGA_G
+
+
 def from_table(periods, sa, damping: float = 0.05, units: str = "g", source: str = "table") -> DesignSpectrum:
     """User spectrum: ``periods`` [s] ascending, ``sa`` in ``units`` at ``damping``."""
     T = np.asarray(periods, float)
-    S = np.asarray(sa, float) * acceleration_factor(units, "spectrum.units")
+    given = np.asarray(sa, float)
+    S = given * acceleration_factor(units, "spectrum.units")
     if T.ndim != 1 or T.size < 2 or T.size != S.size:
         raise InputError("spectrum.table", f"{T.size} periods, {S.size} values", "at least 2 (period, Sa) pairs")
     if np.any(~(T > 0)) or np.any(np.diff(T) <= 0):
         raise InputError("spectrum.table.period", T.tolist()[:6], "positive and strictly increasing periods [s]")
     if np.any(~(S > 0)):
-        raise InputError("spectrum.table.sa", S.tolist()[:6], "positive Sa values")
+        raise InputError("spectrum.table.sa", given.tolist()[:6], f"positive Sa values [{units}]")
+    if not S.max() <= MAX_SA_G * G:
+        raise InputError("spectrum.table.sa", f"{given.max():.4g} {units}" + ("" if units == "g" else f" ({S.max() / G:.3g} g)"), f"at most {MAX_SA_G:g} g (three times the "
+                         f"{MAX_PGA_G:g} g bound of a record's peak ground acceleration): check the table's units")  # fmt: skip
     if not (0 < damping < 0.5):
         raise InputError("spectrum.damping", damping, "in (0, 0.5)")
     d0 = damping

@@ -12,6 +12,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 
 from ..errors import InputError
+from ..units import G
 
 #: a record with its free-vibration tail holds at most this many samples (160 MB; 55 hours at 100 Hz)
 #: the largest peak ground acceleration [g] a record may have once read, projected and scaled:
@@ -157,6 +158,14 @@ class Record:
         k = min(int(n), r.n)
         out[:k] = r.acc[:k]
         return out
+
+    def plausible(self) -> "Record":
+        """``self``, if its peak ground acceleration is at most ``MAX_PGA_G`` (else an
+        :class:`InputError` naming the file: its units or its scale are the likely mistake)."""
+        if not self.pga <= MAX_PGA_G * G:
+            raise InputError("PGA", f"{self.pga:.4g} m/s2 ({self.pga / G:.3g} g)", f"at most {MAX_PGA_G:g} g once read and scaled (the strongest "
+                             "ground motions recorded reach about 4 g): check the record's units and scale", source=self.source or None)  # fmt: skip
+        return self
 
     def windowed(self, t_start: float, t_end: float) -> "Record":
         """Only the samples with ``t_start <= t <= t_end`` [s] (time restarts at 0). A window that
