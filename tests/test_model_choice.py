@@ -129,9 +129,10 @@ def test_assess_with_model_auto_answers_the_tameike_by_the_shallow_water_model(t
     """The example tameike (inside the rule, run-up 0.48 m against 1 m of freeboard) under
     --model auto: the shallow-water answer gives the Tier 2 verdict alone, no SPH run is made (no
     particles, probes or checkpoint), and the run folder has its summary, history, figure and report,
-    which say which model and why."""
+    which say which model and why. ``--animate`` (SPH snapshots drawn) is answered with a note, not
+    silence."""
     out = tmp_path / "run"
-    r = CliRunner().invoke(app, ["assess", str(ROOT / "configs" / "tameike_sct1985.yaml"), "--tier", "2", "--model", "auto", "--out", str(out)])
+    r = CliRunner().invoke(app, ["assess", str(ROOT / "configs" / "tameike_sct1985.yaml"), "--tier", "2", "--model", "auto", "--out", str(out), "--animate"])
     assert r.exit_code == 0, r.output
     s = json.loads((out / "tier2.json").read_text())
     assert s["model"] == "swe" and s["verdict"] == "PASS" and s["model_choice"]["model"] == "swe" and s["model_choice"]["validity"]["holds"]
@@ -143,6 +144,8 @@ def test_assess_with_model_auto_answers_the_tameike_by_the_shallow_water_model(t
     html = (out / "report.html").read_text()
     assert "Tier 2 (the shallow-water model under the record)" in html and "No SPH run was made" in html
     assert "Tier 2 by the shallow-water model" in r.output and "Tier 2 verdict: PASS" in r.output
+    assert "note: no animation.gif: they draw the SPH run's snapshots, and the shallow-water model answered without one" in r.output, r.output
+    assert not (out / "animation.gif").exists()
     # `probe` re-measures an SPH run's particles: this folder has none, and the refusal says where its histories are
     r = CliRunner().invoke(app, ["probe", str(out)])
     assert r.exit_code == 2 and "shallow_water.csv" in r.output and "missing plan.json" not in r.output, r.output

@@ -82,8 +82,13 @@ def run_tier2(cfg, base, folder, config_file: Path, quiet: bool, animation: bool
                 if not quiet and choice.requested != "sph" and choice.runs_sph:  # a shallow-water answer alone prints it with the result
                     err.print(choice.line())
 
-            return workflow.tier2(cfg, base, folder, tier1=tier1, progress=cb, on_plan=on_plan, animation=animation, vtk=vtk, config_file=config_file,
-                                  on_choice=on_choice, on_print=on_print)  # fmt: skip
+            result = workflow.tier2(cfg, base, folder, tier1=tier1, progress=cb, on_plan=on_plan, animation=animation, vtk=vtk, config_file=config_file,
+                                    on_choice=on_choice, on_print=on_print)  # fmt: skip
+        asked = [w for w, on in (("animation.gif", animation or cfg["tier2"]["animation"]), ("VTK files", vtk or cfg["tier2"]["vtk"])) if on]
+        if asked and result.model == "swe" and not quiet:  # they draw SPH snapshots, which a shallow-water answer has none of
+            err.print(f"note: no {' and no '.join(asked)}: they draw the SPH run's snapshots, and the shallow-water model answered without one",
+                      style="yellow")  # fmt: skip
+        return result
     except KeyboardInterrupt:
         if (folder.stage / "checkpoint.npz").is_file():
             err.print(f"interrupted: the checkpoint is kept in {folder.out}; continue with the same command and --resume")
