@@ -752,3 +752,18 @@ def test_a_spectrum_table_or_a_record_reference_stronger_than_plausible_is_refus
     assert r.exit_code == 2 and "1 ponds screened" in r.output, r.output
     (err,) = _rows(tmp_path / "o" / "errors.csv")
     assert err["id"] == "A1" and "PGA: must be at most 5 g once read and scaled" in err["why"], err
+
+
+def test_a_pond_length_or_crest_width_beyond_any_pond_is_refused(tmp_path):
+    """``reservoir.length: 1e9`` (a million kilometres of embankment, which only scales the
+    overflow volume) passed ``check``; ``crest_width: 1e9`` was refused by the SPH memory guard as
+    "556 GB for 18,666 particles", a reason that hides the input. Both are held to the section's
+    plausibility bound (geometry.LENGTH_RANGE_M, 100 km), in a config and in an inventory row."""
+    for field in ("length", "crest_width"):
+        p = _cfg(tmp_path, **{f"reservoir__{field}": 1e9})
+        _one_line_exit_2(runner.invoke(app, ["check", str(p)]), f"reservoir.{field}: must be in (0, 100000] m, got 1e+09")
+    inv = tmp_path / "inv.csv"
+    inv.write_text("id,name,surface_width,depth,slope,freeboard,length,spectrum\nA1,a,80,4,1:2.5,1,1e9,jra:2-I:II:A\nA2,b,80,4,1:2.5,1,150,jra:2-I:II:A\n")
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots"])
+    assert r.exit_code == 2 and "1 ponds screened" in r.output, r.output
+    assert _rows(tmp_path / "o" / "errors.csv")[0]["why"] == "in (0, 100000] m (a physical reservoir)"

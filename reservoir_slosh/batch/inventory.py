@@ -130,7 +130,7 @@ def read_inventory(path: str | Path, default_spectrum: str | None = None, encodi
     lat = c.num("lat", check=lambda a: np.abs(a) <= 90, why="latitude in [-90, 90] deg")
     lon = c.num("lon", check=lambda a: np.abs(a) <= 180, why="longitude in [-180, 180] deg")
     dims = _dimensions(c)
-    length = c.num("length", check=lambda a: a > 0, why="> 0 m")
+    length = c.num("length", check=lambda a: (a > 0) & (a <= LENGTH_RANGE_M[1]), why=f"in (0, {LENGTH_RANGE_M[1]:g}] m (a physical reservoir)")
     az = c.num("azimuth_deg", check=lambda a: np.abs(a) <= 360, why="in [-360, 360] deg")
     thl = _slopes(c.text("slope"), "slope", errors, bad, required=True)
     thr = _slopes(c.text("slope_right"), "slope_right", errors, bad, required=False)

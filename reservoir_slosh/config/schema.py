@@ -4,6 +4,7 @@ from these by ``reservoir-slosh schema``."""
 
 from __future__ import annotations
 
+from ..geometry import LENGTH_RANGE_M
 from .fields import REQUIRED, F, between, ge, gt, jra_level, within
 
 
@@ -100,9 +101,9 @@ SCHEMA = {
             "freeboard_right": F("number", None, "m", "Right crest, if different.", ge(0)),
             "profile": F("str", None, "", "Surveyed bed profile CSV (x, z), instead of a trapezoid.", file=True),
             "water_level": F("number", None, "m", "Water level in the profile's datum (with profile)."),
-            "length": F("number", None, "m", "Pond length along the embankment (for volumes).", gt(0)),
+            "length": F("number", None, "m", "Pond length along the embankment (for volumes).", within(0, LENGTH_RANGE_M[1], open_lo=True)),
             "azimuth_deg": F("number", 0.0, "deg", "Azimuth of the section axis (clockwise from north).", between(-360, 360)),
-            "crest_width": F("number", 3.0, "m", "Tier 2: crest width; water that crosses it has overflowed.", gt(0)),
+            "crest_width": F("number", 3.0, "m", "Tier 2: crest width; water that crosses it has overflowed.", within(0, LENGTH_RANGE_M[1], open_lo=True)),
             "lid_height": F("number", None, "m", "Tier 2: a lid (cover) this far above still water, over the whole surface.", gt(0)),
         },
     ),
