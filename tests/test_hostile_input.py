@@ -767,3 +767,16 @@ def test_a_pond_length_or_crest_width_beyond_any_pond_is_refused(tmp_path):
     r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots"])
     assert r.exit_code == 2 and "1 ponds screened" in r.output, r.output
     assert _rows(tmp_path / "o" / "errors.csv")[0]["why"] == "in (0, 100000] m (a physical reservoir)"
+
+
+def test_spectrum_of_a_record_stronger_than_any_recorded_warns_of_its_units(tmp_path):
+    """``spectrum`` only shows a record's spectrum, so a record beyond 5 g is not refused there as
+    ``assess`` refuses it, but the user is told to check ``--units`` (the SCT record in gal read as
+    g: 97.6 g), in the terminal and with ``--json``; the same file in gal draws no warning."""
+    cols = np.loadtxt(ROOT / "configs" / "records" / "mexico1985_SCT_t_NS_EW_V_g.txt")
+    np.savetxt(tmp_path / "sct_gal.txt", cols[:, :2] * [1.0, 981.0])
+    for extra in ([], ["--json"]):
+        r = runner.invoke(app, ["spectrum", str(tmp_path / "sct_gal.txt"), "--units", "g", "--column", "1", *extra])
+        assert r.exit_code == 0 and "warning: PGA 97.6 g is beyond any recorded ground motion" in r.output and "check --units" in r.output, r.output
+    r = runner.invoke(app, ["spectrum", str(tmp_path / "sct_gal.txt"), "--units", "gal", "--column", "1"])
+    assert r.exit_code == 0 and "warning" not in r.output, r.output

@@ -25,6 +25,8 @@ def spectrum(
     """Exact (Nigam-Jennings) response spectrum of a record, free vibration included."""
     from ..errors import InputError
     from ..motion.readers import read_record
+    from ..motion.record import MAX_PGA_G
+    from ..units import G
     from ..motion.spectra import response_spectrum
     from ..jsonio import dumps
 
@@ -37,6 +39,10 @@ def spectrum(
         except ValueError:
             raise InputError("--periods", periods, "comma-separated numbers [s]") from None
     rec = read_record(record_file, format, units, dt, None, column)
+    if not rec.pga <= MAX_PGA_G * G:  # assess and screen refuse such a record; here the spectrum is only looked at
+        err = console(stderr=True)
+        err.print(f"warning: PGA {rec.pga / G:.3g} g is beyond any recorded ground motion (about 4 g; assess refuses more than {MAX_PGA_G:g} g): "
+                  "check --units", style="yellow")  # fmt: skip
     rs = response_spectrum(rec, T, damping)
     d = {"record": rec.describe(), **rs.to_dict()}
     if plot is not None:
@@ -49,7 +55,7 @@ def spectrum(
     from rich.table import Table
 
     con = console()
-    con.print(f"{rec.source}: {rec.n} samples, dt {rec.dt:g} s, PGA {rec.pga:.4g} m/s2 ({rec.pga / 9.81:.4f} g)")
+    con.print(f"{rec.source}: {rec.n} samples, dt {rec.dt:g} s, PGA {rec.pga:.4g} m/s2 ({rec.pga / G:.4f} g)")
     t = Table(title=f"response spectrum, damping {100 * damping:g} %")
     for c in ("T [s]", "Sd [m]", "PSa [m/s2]", "Sa [m/s2]"):
         t.add_column(c, justify="right")
