@@ -666,17 +666,34 @@ def test_more_workers_than_the_machine_can_hold_are_refused_before_anything_is_w
 
 
 def test_a_screen_whose_record_is_refused_says_so_not_that_none_was_given(tmp_path):
-    """Every queued pond failing on its record (``--record-config`` scaling it to 50 g) printed
-    "not run: give an accelerogram (--record, or a record column)": one was given. Now the line
-    says how many ponds' records could not be used, errors.csv names why, exit 2."""
+    """Every queued pond failing on its own record (a ``record`` column naming files that are not
+    records) printed "not run: give an accelerogram (--record, or a record column)": one was
+    given. Now the line says how many ponds' records could not be used, errors.csv names why, exit
+    2. An inventory-wide record that cannot be read (``--record-config`` scaling it to 50 g) is an
+    input of the command: refused before anything is written (before, the screen ran and failed
+    every pond on it)."""
     (tmp_path / "kobe.AT2").write_bytes((ROOT / "configs" / "records" / "RSN1106_KOBE_KJM000.AT2").read_bytes())
-    (tmp_path / "rec.yaml").write_text("file: kobe.AT2\nwindow_s: [2.0, 6.0]\nscale_to_pga_g: 50\n")
+    (tmp_path / "broken.AT2").write_text("PEER NGA STRONG MOTION DATABASE RECORD\nbroken\nACCELERATION TIME SERIES IN UNITS OF G\nNPTS=  100, DT= .0200 SEC\n0.1 0.2\n")
+    (tmp_path / "rec.yaml").write_text("file: kobe.AT2\nwindow_s: [2.0, 6.0]\nscale_to_pga_g: 0.5\n")
     inv = tmp_path / "inv.csv"
-    inv.write_text("id,name,surface_width,depth,slope,freeboard,length,spectrum\nS01,A,6,1.0,1:2,0.30,20,jra:1:II:A\nS02,B,8,1.2,1:2,0.40,30,jra:1:II:A\n")
+    inv.write_text("id,name,surface_width,depth,slope,freeboard,length,spectrum,record\nS01,A,6,1.0,1:2,0.30,20,jra:1:II:A,broken.AT2\n"
+                   "S02,B,8,1.2,1:2,0.40,30,jra:1:II:A,broken.AT2\n")  # fmt: skip
     r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--tier2", "all", "--no-plots", "--record-config", str(tmp_path / "rec.yaml")])
     assert r.exit_code == 2 and "Traceback" not in r.output, r.output
     assert "not run: 2 of the queued ponds' records could not be used (errors.csv)" in r.output and "give an accelerogram" not in r.output, r.output
-    assert "PGA: must be at most 5 g once read and scaled" in (tmp_path / "o" / "errors.csv").read_text(encoding="utf-8")
+    assert "NPTS: must be equal to the 2 values in the file" in (tmp_path / "o" / "errors.csv").read_text(encoding="utf-8")
+    (tmp_path / "rec.yaml").write_text("file: kobe.AT2\nwindow_s: [2.0, 6.0]\nscale_to_pga_g: 50\n")
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o2"), "--tier2", "all", "--no-plots", "--record-config", str(tmp_path / "rec.yaml")])
+    _one_line_exit_2(r, "kobe.AT2: PGA: must be at most 5 g once read and scaled")
+    assert not (tmp_path / "o2").exists()
+    suite = yaml.safe_load((ROOT / "configs" / "tameike_suite_ec8.yaml").read_text())["ground_motion"]
+    for rec in suite["records"]:
+        rec["file"] = str(ROOT / "configs" / rec["file"])
+    suite["records"][7]["window_s"] = [25.0, 850.0]  # the SCT record is 163.4 s long
+    (tmp_path / "suite.yaml").write_text(yaml.safe_dump({"records": suite["records"], "suite_rule": "ec8"}))
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o3"), "--tier2", "all", "--no-plots", "--records", str(tmp_path / "suite.yaml")])
+    _one_line_exit_2(r, "mexico1985_SCT_t_NS_EW_V_g.txt: window_s: must be a window inside the record (0-163.4 s)")
+    assert not (tmp_path / "o3").exists()
 
 
 def test_build_table_with_more_workers_than_the_memory_holds_is_refused(tmp_path, monkeypatch):

@@ -55,6 +55,8 @@ def run(inventory: str | Path, out: str | Path, options: ScreenOptions | None = 
     site_record = config.suite_block(o.records) if o.records is not None else record_block(o.record, o.record_config)
     settings = Settings(damping=o.damping, marginal=o.marginal, base=str(Path(inventory).resolve().parent))
     _check_default_reference(o.spectrum, settings)
+    if site_record is not None and o.tier2 != "never":
+        _check_site_motion(site_record)
     inv, errors, inv_warnings = read_inventory(inventory, o.spectrum, o.encoding)
     ids = dict(zip(inv.row.tolist(), inv.id))  # the good rows' pond ids (a bad row's error has its own)
     inv, ref_errors = _check_references(inv, settings)
@@ -107,6 +109,27 @@ def _check_default_reference(ref: str | None, settings: Settings) -> None:
         references.demand(ref, settings.base, settings.damping)
     except InputError as e:
         raise InputError("--spectrum", ref, e.expected, source=e.source) from None
+
+
+def _check_site_motion(block: dict) -> None:
+    """The inventory-wide record (``--record`` / ``--record-config``) or suite (``--records``) read
+    as a pond's Tier 2 will read it (``api.load_record``: its window inside the record, at most
+    ``MAX_PGA_G``, its columns), once, before anything is written: it is an input of the command,
+    so one that cannot be read is refused (exit 2) instead of failing every pond that has no
+    record of its own (before, the screen ran and wrote its results with each such pond failed)."""
+    from .. import api
+    from ..errors import InputErrors
+
+    errors: list = []
+    for rec in block["records"] if config.is_suite(block) else [block]:
+        try:
+            api.load_record(rec, None, 0.0)
+        except (InputError, InputErrors) as e:
+            errors += list(e.errors) if isinstance(e, InputErrors) else [e]
+    if len(errors) == 1:
+        raise errors[0]
+    if errors:
+        raise InputErrors(errors)
 
 
 def _check_references(inv: Inventory, settings: Settings) -> tuple[Inventory, list[RowError]]:
