@@ -85,9 +85,9 @@ def load_record(rec: dict, base: _Path | None = None, section_azimuth_deg: float
     """Record from a validated ``ground_motion.record`` block: read, project, correct, filter, scale."""
     base = base or _Path(".")
     kw = dict(format=rec["format"], units=rec["units"], dt=rec["dt"], time_column=rec["time_column"], column=rec["column"])
-    r = read_record(base / rec["file"], **kw)
+    r = read_record(base / rec["file"], **kw).plausible()  # as read, before any scaling (a scaled record's PGA is the user's choice)
     if rec.get("file_2"):
-        r2 = read_record(base / rec["file_2"], **kw)
+        r2 = read_record(base / rec["file_2"], **kw).plausible()
         az = rec.get("components_azimuth_deg") or [0.0, 90.0]
         if len(az) != 2 or abs(((az[1] - az[0]) % 180.0) - 90.0) > 1e-6:
             raise InputError("ground_motion.record.components_azimuth_deg", az, "two azimuths 90 degrees apart")
@@ -102,7 +102,7 @@ def load_record(rec: dict, base: _Path | None = None, section_azimuth_deg: float
         r = r.scaled_to_pga(rec["scale_to_pga"])
     elif rec.get("scale_to_pga_g") is not None:
         r = r.scaled_to_pga(rec["scale_to_pga_g"] * G)
-    return r.plausible()
+    return r
 
 
 def build_spectrum(sp: dict, base: _Path | None = None):

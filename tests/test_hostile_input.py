@@ -621,23 +621,29 @@ def test_a_harmonic_scene_out_of_range_is_refused_before_any_work(tmp_path, exci
 
 
 def test_a_record_stronger_than_any_recorded_is_refused_naming_its_units(tmp_path):
-    """A record scaled to 50 g, or a record written in gal and declared in g (981 times too strong),
-    ran with a warning at most; both are refused once read and scaled (the strongest ground
-    motions recorded reach about 4 g; the bound is 5 g)."""
+    """A record written in gal and declared in g (981 times too strong) ran; it is refused as read
+    (the strongest ground motions recorded reach about 4 g; the bound is 5 g). A record the user
+    scales past it (``scale_to_pga_g: 50``; a suite scaled to a long-period target spectrum reaches
+    6-7 g) is the user's choice: it runs, with the scale factor's warning."""
     sct = ROOT / "configs" / "records" / "mexico1985_SCT_t_NS_EW_V_g.txt"
     data = yaml.safe_load(SCT.read_text())
     data["ground_motion"]["record"]["file"] = str(sct)
     data["ground_motion"]["record"]["scale_to_pga_g"] = 50
     p = tmp_path / "c.yaml"
     p.write_text(yaml.safe_dump(data))
-    for cmd in ("check", "assess"):
-        _one_line_exit_2(runner.invoke(app, [cmd, str(p)]), "PGA: must be at most 5 g once read and scaled")
+    r = runner.invoke(app, ["assess", str(p)])
+    assert r.exit_code == 0 and "the record is scaled by x292, outside the 0.25-4 range" in r.output, r.output
     cols = np.loadtxt(sct)
     cols[:, 1:] *= 981.0  # the same motion in gal
     np.savetxt(tmp_path / "sct_gal.txt", cols)
     data["ground_motion"]["record"].update(file="sct_gal.txt", scale_to_pga_g=None)
     p.write_text(yaml.safe_dump(data))
-    _one_line_exit_2(runner.invoke(app, ["assess", str(p)]), "sct_gal.txt: PGA: must be at most 5 g once read and scaled")
+    for cmd in ("check", "assess"):
+        _one_line_exit_2(runner.invoke(app, [cmd, str(p)]), "sct_gal.txt: PGA: must be at most 5 g as read (the strongest ground motions recorded "
+                                                            "reach about 4 g): check the record's units")  # fmt: skip
+    data["ground_motion"]["record"]["scale_to_pga_g"] = 0.4
+    p.write_text(yaml.safe_dump(data))
+    _one_line_exit_2(runner.invoke(app, ["assess", str(p)]), "sct_gal.txt: PGA: must be at most 5 g as read")  # scaling does not hide the units
     data["ground_motion"]["record"]["units"] = "gal"
     p.write_text(yaml.safe_dump(data))
     assert runner.invoke(app, ["assess", str(p)]).exit_code == 0
@@ -669,7 +675,7 @@ def test_a_screen_whose_record_is_refused_says_so_not_that_none_was_given(tmp_pa
     """Every queued pond failing on its own record (a ``record`` column naming files that are not
     records) printed "not run: give an accelerogram (--record, or a record column)": one was
     given. Now the line says how many ponds' records could not be used, errors.csv names why, exit
-    2. An inventory-wide record that cannot be read (``--record-config`` scaling it to 50 g) is an
+    2. An inventory-wide record that cannot be read (``--record-config`` windowing it past its end) is an
     input of the command: refused before anything is written (before, the screen ran and failed
     every pond on it)."""
     (tmp_path / "kobe.AT2").write_bytes((ROOT / "configs" / "records" / "RSN1106_KOBE_KJM000.AT2").read_bytes())
@@ -682,9 +688,9 @@ def test_a_screen_whose_record_is_refused_says_so_not_that_none_was_given(tmp_pa
     assert r.exit_code == 2 and "Traceback" not in r.output, r.output
     assert "not run: 2 of the queued ponds' records could not be used (errors.csv)" in r.output and "give an accelerogram" not in r.output, r.output
     assert "NPTS: must be equal to the 2 values in the file" in (tmp_path / "o" / "errors.csv").read_text(encoding="utf-8")
-    (tmp_path / "rec.yaml").write_text("file: kobe.AT2\nwindow_s: [2.0, 6.0]\nscale_to_pga_g: 50\n")
+    (tmp_path / "rec.yaml").write_text("file: kobe.AT2\nwindow_s: [2.0, 600.0]\nscale_to_pga_g: 0.5\n")  # the record is 150 s long
     r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o2"), "--tier2", "all", "--no-plots", "--record-config", str(tmp_path / "rec.yaml")])
-    _one_line_exit_2(r, "kobe.AT2: PGA: must be at most 5 g once read and scaled")
+    _one_line_exit_2(r, "kobe.AT2: window_s: must be a window inside the record (0-149.98 s)")
     assert not (tmp_path / "o2").exists()
     suite = yaml.safe_load((ROOT / "configs" / "tameike_suite_ec8.yaml").read_text())["ground_motion"]
     for rec in suite["records"]:
@@ -768,7 +774,7 @@ def test_a_spectrum_table_or_a_record_reference_stronger_than_plausible_is_refus
     r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots"])
     assert r.exit_code == 2 and "1 ponds screened" in r.output, r.output
     (err,) = _rows(tmp_path / "o" / "errors.csv")
-    assert err["id"] == "A1" and "PGA: must be at most 5 g once read and scaled" in err["why"], err
+    assert err["id"] == "A1" and "PGA: must be at most 5 g as read" in err["why"], err
 
 
 def test_a_pond_length_or_crest_width_beyond_any_pond_is_refused(tmp_path):

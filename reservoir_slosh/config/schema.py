@@ -13,7 +13,7 @@ RECORD = {
     "file_2": F("str", None, "", "Second horizontal component (for projection onto the section axis).", file=True),
     "components_azimuth_deg": F("list", [0.0, 90.0], "deg", "Azimuths of file and file_2 (clockwise from north)."),
     "format": F("choice", "auto", "", "File format.", choices=("auto", "knet", "at2", "columns")),
-    "units": F("choice", None, "", "Units of a column file (a K-NET or AT2 file states its own; other units given for one are refused); a record above 5 g once read and scaled is refused (its units are the likely mistake).", choices=("g", "gal", "m/s2")),
+    "units": F("choice", None, "", "Units of a column file (a K-NET or AT2 file states its own; other units given for one are refused); a record above 5 g as read (before any scaling) is refused (its units are the likely mistake).", choices=("g", "gal", "m/s2")),
     "dt": F("number", None, "s", "Time step of a column file without a time column.", within(1e-5, 1.0)),
     "column": F("int", None, "", "0-based acceleration column of a column file.", ge(0)),
     "time_column": F("int", None, "", "0-based time column of a column file.", ge(0)),

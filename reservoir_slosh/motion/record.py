@@ -15,9 +15,9 @@ from ..errors import InputError
 from ..units import G
 
 #: a record with its free-vibration tail holds at most this many samples (160 MB; 55 hours at 100 Hz)
-#: the largest peak ground acceleration [g] a record may have once read, projected and scaled:
-#: the strongest recorded ground motions reach about 4 g (KiK-net IWTH25, 2008 Iwate-Miyagi); beyond
-#: it the likely cause is the record's units (a record in gal read as g is 981 times too strong)
+#: the largest peak ground acceleration [g] a record may have as read (before any scaling): the
+#: strongest recorded ground motions reach about 4 g (KiK-net IWTH25, 2008 Iwate-Miyagi); beyond it
+#: the likely cause is the record's units (a record in gal read as g is 981 times too strong)
 MAX_PGA_G = 5.0
 MAX_PADDED_SAMPLES = 20_000_000
 
@@ -160,11 +160,13 @@ class Record:
         return out
 
     def plausible(self) -> "Record":
-        """``self``, if its peak ground acceleration is at most ``MAX_PGA_G`` (else an
-        :class:`InputError` naming the file: its units or its scale are the likely mistake)."""
+        """``self`` as read, if its peak ground acceleration is at most ``MAX_PGA_G`` (else an
+        :class:`InputError` naming the file: its units are the likely mistake). A record scaled
+        afterwards (``scale_to_pga``, a suite scaled to a target spectrum) is the user's choice and
+        carries the scale factor's own warning."""
         if not self.pga <= MAX_PGA_G * G:
-            raise InputError("PGA", f"{self.pga:.4g} m/s2 ({self.pga / G:.3g} g)", f"at most {MAX_PGA_G:g} g once read and scaled (the strongest "
-                             "ground motions recorded reach about 4 g): check the record's units and scale", source=self.source or None)  # fmt: skip
+            raise InputError("PGA", f"{self.pga:.4g} m/s2 ({self.pga / G:.3g} g)", f"at most {MAX_PGA_G:g} g as read (the strongest ground motions "
+                             "recorded reach about 4 g): check the record's units", source=self.source or None)  # fmt: skip
         return self
 
     def windowed(self, t_start: float, t_end: float) -> "Record":
