@@ -803,3 +803,21 @@ def test_spectrum_of_a_record_stronger_than_any_recorded_warns_of_its_units(tmp_
         assert r.exit_code == 0 and "warning: PGA 97.6 g is beyond any recorded ground motion" in r.output and "check --units" in r.output, r.output
     r = runner.invoke(app, ["spectrum", str(tmp_path / "sct_gal.txt"), "--units", "gal", "--column", "1"])
     assert r.exit_code == 0 and "warning" not in r.output, r.output
+
+
+def test_numbers_yaml_reads_as_text_are_numbers_in_lists_as_in_scalars(tmp_path):
+    """YAML 1.1 reads ``8.5e1`` and ``1e-1`` (no dot, or no sign on the exponent) as text. A scalar
+    field took them as numbers; a list field (``window_s``, ``bandpass_hz``, ``scale.periods_s``)
+    refused them with a message about their order ("must be [t_start, t_end] with 0 <= t_start <
+    t_end, got [25, '8.5e1']"). Now an item is read as a number as a scalar is; text that is no
+    number is still refused."""
+    data = yaml.safe_load(SCT.read_text())
+    data["ground_motion"]["record"]["file"] = str(ROOT / "configs" / data["ground_motion"]["record"]["file"])
+    p = tmp_path / "c.yaml"
+    text = yaml.safe_dump(data).replace("- 85.0", "- 8.5e1")
+    assert "8.5e1" in text
+    p.write_text(text)
+    r = runner.invoke(app, ["check", str(p)])
+    assert r.exit_code == 0, r.output
+    p.write_text(text.replace("- 8.5e1", "- abc"))
+    _one_line_exit_2(runner.invoke(app, ["check", str(p)]), "ground_motion.record.window_s: must be [t_start, t_end]")

@@ -147,10 +147,11 @@ def _validate_value(v, f: F, p: str, errors):
             errors.append(InputError(p, v, "a list of blocks (one per entry)"))
             return None
         return [validate_block(item, f.sub, f"{p}[{i}]", errors) for i, item in enumerate(v)]
-    if f.kind == "list":
+    if f.kind == "list":  # every list field is a list of numbers: an item YAML 1.1 read as text (8.5e1) is read as a number, as a scalar is
         if not isinstance(v, (list, tuple)):
             errors.append(InputError(p, v, "a list"))
-        return list(v) if isinstance(v, (list, tuple)) else None
+            return None
+        return [float(x) if isinstance(x, str) and _NUMBER.fullmatch(x.strip()) else x for x in v]
     if f.kind == "str":
         if not isinstance(v, (str, int, float)) or isinstance(v, bool):
             errors.append(InputError(p, v, "a text value"))
