@@ -821,3 +821,23 @@ def test_numbers_yaml_reads_as_text_are_numbers_in_lists_as_in_scalars(tmp_path)
     assert r.exit_code == 0, r.output
     p.write_text(text.replace("- 8.5e1", "- abc"))
     _one_line_exit_2(runner.invoke(app, ["check", str(p)]), "ground_motion.record.window_s: must be [t_start, t_end]")
+
+
+def test_yaml_is_read_by_today_s_rules_an_unquoted_slope_is_a_slope(tmp_path):
+    """PyYAML reads YAML 1.1, whose base-60 numbers made an unquoted ``slope: 1:2.5`` the number
+    62.5: a bank of 62.5 degrees from the vertical instead of 1:2.5 (68.2 degrees), a wrong section
+    (bottom width 64.6 m instead of 60 m) without a word. The reader now takes YAML 1.2's numbers
+    and booleans (config.yamlio): ``1:2.5`` is text (the slope), ``1e-3`` a number, a pond named
+    ``No`` is named "No" (not False); a boolean field still takes yes / no / on / off."""
+    text = CFG.read_text(encoding="utf-8").replace('slope: "1:2.5"', "slope: 1:2.5").replace("name: ", "name: No #", 1)
+    assert "slope: 1:2.5" in text
+    p = tmp_path / "c.yaml"
+    p.write_text(text + "tier2:\n  animation: yes\n", encoding="utf-8")
+    cfg, _ = config.read_yaml(p, "config")
+    assert cfg["reservoir"]["slope"] == "1:2.5" and cfg["name"] == "No" and cfg["tier2"]["animation"] == "yes"
+    r = runner.invoke(app, ["assess", str(p), "--out", str(tmp_path / "o")])
+    assert r.exit_code == 0, r.output
+    t1 = json.loads((tmp_path / "o" / "tier1.json").read_text())
+    assert t1["section"]["theta_left_deg"] == pytest.approx(68.1986, abs=1e-4) and t1["section"]["bottom_width_m"] == pytest.approx(60.0)
+    resolved = json.loads((tmp_path / "o" / "config.resolved.json").read_text())
+    assert resolved["name"] == "No" and resolved["tier2"]["animation"] is True

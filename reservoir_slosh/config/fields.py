@@ -103,11 +103,16 @@ def validate_block(data, schema: dict, path: str, errors: list) -> dict:
     return out
 
 
+_BOOL_WORDS = {"yes": True, "on": True, "true": True, "no": False, "off": False, "false": False}
+
+
 def _validate_value(v, f: F, p: str, errors):
     unit = f" {f.unit}" if f.unit and f.kind in ("number", "int") else ""
     if f.kind == "map":
         return validate_block(v, f.sub, p, errors)
-    if f.kind == "bool":
+    if f.kind == "bool":  # the YAML 1.1 words for a boolean, which the reader leaves as text elsewhere (config.yamlio)
+        if isinstance(v, str) and v.strip().lower() in _BOOL_WORDS:
+            v = _BOOL_WORDS[v.strip().lower()]
         if not isinstance(v, bool):
             errors.append(InputError(p, v, "true or false"))
         return v

@@ -62,14 +62,34 @@ def _exceeds(doc: Any, most: int) -> bool:
 _LOADER = None
 
 
+#: YAML 1.2's core-schema forms of the scalars PyYAML resolves by YAML 1.1 rules, which read
+#: ``slope: 1:2.5`` unquoted as the base-60 number 62.5 (a bank of 62.5 degrees from the vertical
+#: instead of 1:2.5, 68.2 degrees: a wrong section without a word), ``1e7`` as text, and ``no``,
+#: ``on``, ``off`` as booleans. Here a number is decimal (an exponent needs no dot), a boolean is
+#: true or false, and anything else is text, as YAML 1.2 and every other YAML reader today read them.
+_RESOLVERS = {
+    "tag:yaml.org,2002:bool": (r"^(?:true|True|TRUE|false|False|FALSE)$", "tTfF"),
+    "tag:yaml.org,2002:int": (r"^[-+]?(?:0|[1-9][0-9_]*)$", "-+0123456789"),
+    "tag:yaml.org,2002:float": (r"^[-+]?(?:\.[0-9][0-9_]*|[0-9][0-9_]*(?:\.[0-9_]*)?)(?:[eE][-+]?[0-9]+)?$|^[-+]?\.(?:inf|Inf|INF)$|^\.(?:nan|NaN|NAN)$",
+                                "-+0123456789."),
+}
+
+
 def _loader():
-    """yaml's safe loader, refusing a key that appears twice in one mapping."""
+    """yaml's safe loader with YAML 1.2's numbers and booleans (``_RESOLVERS``), refusing a key
+    that appears twice in one mapping."""
     global _LOADER
     if _LOADER is None:
+        import re
+
         import yaml
 
         class Loader(yaml.SafeLoader):
             pass
+
+        Loader.yaml_implicit_resolvers = {first: [r for r in rs if r[0] not in _RESOLVERS] for first, rs in yaml.SafeLoader.yaml_implicit_resolvers.items()}
+        for tag, (pattern, first) in _RESOLVERS.items():
+            Loader.add_implicit_resolver(tag, re.compile(pattern), list(first))
 
         def mapping(loader, node, deep=False):
             seen = set()
