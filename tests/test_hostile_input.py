@@ -841,3 +841,25 @@ def test_yaml_is_read_by_today_s_rules_an_unquoted_slope_is_a_slope(tmp_path):
     assert t1["section"]["theta_left_deg"] == pytest.approx(68.1986, abs=1e-4) and t1["section"]["bottom_width_m"] == pytest.approx(60.0)
     resolved = json.loads((tmp_path / "o" / "config.resolved.json").read_text())
     assert resolved["name"] == "No" and resolved["tier2"]["animation"] is True
+
+
+def test_a_semicolon_inventory_with_decimal_commas_is_read_as_its_spreadsheet_wrote_it(tmp_path):
+    """A spreadsheet in a locale whose decimal mark is the comma saves CSV with ';' and writes 4,0
+    and 1:2,5. Such an inventory was refused whole ("must be a header with an 'id' column, got
+    'id;name;...'"). Now ';' (or a tab) is the separator where the header holds no comma, and the
+    numeric columns' decimal commas are decimal points: the same answers as the comma file; an id
+    or a name keeps its commas."""
+    comma = tmp_path / "comma.csv"
+    comma.write_text("id,name,surface_width,depth,slope,freeboard,length,spectrum\nA1,a,80,4.0,1:2.5,1.0,150,jra:2-I:II:A\n")
+    semi = tmp_path / "semi.csv"
+    semi.write_text("id;name;surface_width;depth;slope;freeboard;length;spectrum\nA1;a,b;80;4,0;1:2,5;1,0;150;jra:2-I:II:A\n")
+    tab = tmp_path / "tab.csv"
+    tab.write_text("id\tname\tsurface_width\tdepth\tslope\tfreeboard\tlength\tspectrum\nA1\ta\t80\t4.0\t1:2.5\t1.0\t150\tjra:2-I:II:A\n")
+    got = {}
+    for f in (comma, semi, tab):
+        r = runner.invoke(app, ["screen", str(f), "--out", str(tmp_path / f.stem), "--no-plots"])
+        assert r.exit_code == 0 and "1 ponds screened" in r.output, r.output
+        got[f.stem] = _rows(tmp_path / f.stem / "results.csv")[0]
+    for k in ("utilisation", "wave_height_m", "period_s", "verdict"):
+        assert got["semi"][k] == got["comma"][k] == got["tab"][k], k
+    assert got["semi"]["name"] == "a,b"

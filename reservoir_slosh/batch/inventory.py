@@ -40,6 +40,7 @@ from __future__ import annotations
 import csv
 import io
 import math
+import re
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -151,19 +152,39 @@ def read_inventory(path: str | Path, default_spectrum: str | None = None, encodi
 def read_table(p: Path, encoding: str | None = None) -> tuple[list[str], list[list[str]]]:
     """The header and the data rows of an inventory CSV (any encoding of :mod:`~reservoir_slosh.textio`)."""
     text = read_text(p, "inventory", encoding)
+    delimiter = _delimiter(text)
     limit = csv.field_size_limit(MAX_TEXT_BYTES)  # a cell longer than csv's 128 KiB default is its row's error (_Columns), not the file's
     try:
-        rd = list(csv.reader(io.StringIO(text, newline="")))
+        rd = list(csv.reader(io.StringIO(text, newline=""), delimiter=delimiter))
     except csv.Error as e:
         raise InputError("inventory", f"malformed CSV ({e})", "a CSV file with a header row", source=str(p)) from None
     finally:
         csv.field_size_limit(limit)
     rd = [r for r in rd if any(x.strip() for x in r)]
+    if delimiter != "," and rd:  # a spreadsheet that separates by ';' writes decimal commas: 4,0 and 1:2,5 are 4.0 and 1:2.5
+        numeric = [k for k, h in enumerate(rd[0]) if _canon(h) in COLUMNS and _canon(h) not in ("id", "name", "spectrum", "record")]
+        for r in rd[1:]:
+            for k in numeric:
+                if k < len(r):
+                    r[k] = _DECIMAL_COMMA.sub(r"\1.\2", r[k])
     if not rd:
         raise InputError("inventory", "an empty file", "a header row and data rows", source=str(p))
     if len(rd) == 1:
         raise InputError("inventory", "a header row only", "a header row and at least one data row (one pond per row)", source=str(p))
     return rd[0], rd[1:]
+
+
+#: a number (or the n of a slope 1:n) written with a decimal comma, the whole cell
+_DECIMAL_COMMA = re.compile(r"^(\s*(?:1\s*:\s*)?[+-]?[0-9]*),([0-9]+\s*)$")
+
+
+def _delimiter(text: str) -> str:
+    """The inventory's separator: a comma, or where the header line holds none, a semicolon or a
+    tab (a spreadsheet in a locale whose decimal mark is the comma saves CSV with ';')."""
+    head = text.split("\n", 1)[0]
+    if "," in head:
+        return ","
+    return max((";", "\t"), key=head.count) if (";" in head or "\t" in head) else ","
 
 
 def _header(header: list[str], p: Path) -> tuple[list[str], list[str]]:
