@@ -181,7 +181,8 @@ _DECIMAL_COMMA = re.compile(r"^(\s*(?:1\s*:\s*)?[+-]?[0-9]*),([0-9]+\s*)$")
 def _delimiter(text: str) -> str:
     """The inventory's separator: a comma, or where the header line holds none, a semicolon or a
     tab (a spreadsheet in a locale whose decimal mark is the comma saves CSV with ';')."""
-    head = text.split("\n", 1)[0]
+    end = text.find("\n")
+    head = text if end < 0 else text[:end]  # the first line only (no copy of the rest of a large file)
     if "," in head:
         return ","
     return max((";", "\t"), key=head.count) if (";" in head or "\t" in head) else ","
