@@ -39,10 +39,11 @@ def spectrum(
         except ValueError:
             raise InputError("--periods", periods, "comma-separated numbers [s]") from None
     rec = read_record(record_file, format, units, dt, None, column)
-    if not rec.pga <= MAX_PGA_G * G:  # assess and screen refuse such a record; here the spectrum is only looked at
-        err = console(stderr=True)
-        err.print(f"warning: PGA {rec.pga / G:.3g} g is beyond any recorded ground motion (about 4 g; assess refuses more than {MAX_PGA_G:g} g): "
-                  "check --units", style="yellow")  # fmt: skip
+    try:
+        rec.plausible()
+    except InputError:  # assess and screen refuse such a record; here the spectrum is only looked at
+        console(stderr=True).print(f"warning: PGA {rec.pga / G:.3g} g is beyond any recorded ground motion (about 4 g; assess refuses more than "
+                                   f"{MAX_PGA_G:g} g): check --units", style="yellow")  # fmt: skip
     rs = response_spectrum(rec, T, damping)
     d = {"record": rec.describe(), **rs.to_dict()}
     if plot is not None:

@@ -118,7 +118,7 @@ def _validate_value(v, f: F, p: str, errors):
         return v
     if f.kind in ("number", "int"):
         if isinstance(v, str) and _NUMBER.fullmatch(v.strip()):
-            v = float(v)  # YAML 1.1 reads 1e7 (no dot, no sign on the exponent) as text
+            v = float(v)  # a number given as text: a caller's mapping (the Python API), or YAML read by another reader's rules
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             errors.append(InputError(p, v, "a number" + unit))
             return None
@@ -152,7 +152,7 @@ def _validate_value(v, f: F, p: str, errors):
             errors.append(InputError(p, v, "a list of blocks (one per entry)"))
             return None
         return [validate_block(item, f.sub, f"{p}[{i}]", errors) for i, item in enumerate(v)]
-    if f.kind == "list":  # every list field is a list of numbers: an item YAML 1.1 read as text (8.5e1) is read as a number, as a scalar is
+    if f.kind == "list":  # every list field is a list of numbers: an item given as text ("8.5e1") is read as a number, as a scalar is
         if not isinstance(v, (list, tuple)):
             errors.append(InputError(p, v, "a list"))
             return None

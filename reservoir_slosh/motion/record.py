@@ -15,11 +15,11 @@ from ..errors import InputError
 from ..units import G
 
 #: a record with its free-vibration tail holds at most this many samples (160 MB; 55 hours at 100 Hz)
+MAX_PADDED_SAMPLES = 20_000_000
 #: the largest peak ground acceleration [g] a record may have as read (before any scaling): the
 #: strongest recorded ground motions reach about 4 g (KiK-net IWTH25, 2008 Iwate-Miyagi); beyond it
 #: the likely cause is the record's units (a record in gal read as g is 981 times too strong)
 MAX_PGA_G = 5.0
-MAX_PADDED_SAMPLES = 20_000_000
 
 
 @dataclass(frozen=True, eq=False)

@@ -163,9 +163,12 @@ def gauge_against_linear(ppd: int, reservoir: dict | None = None, tier2: dict | 
     (``gauge``), the particle run-up's the same way (``particle``), the gauge's raw peak
     (``raw``), the gauge against Tier 1's damped history (``gauge_damped``); the gauge's own
     reading under a linear first-mode wave (``reading_point``: the exact first mode's elevation
-    where the gauge's line, ``GAUGE_OFFSET`` spacings from the bed, meets a level surface,
-    ``GAUGE_OFFSET dx / sin(beta)`` in from the shoreline, over its shoreline value, minus 1); and
-    the unforced run's gauge at the end in spacings (``drift_dx``, the still water's own drift)."""
+    where the gauge reads, over its shoreline value, minus 1: the point of its line,
+    ``GAUGE_OFFSET`` spacings from the bed, above the settled still water's edge, which lies
+    ``still_edge_dx`` spacings below the shoreline, ``reading_in_dx`` in from it;
+    ``reading_point_nominal`` the same where the line meets a level surface, ``GAUGE_OFFSET dx /
+    sin(beta)`` in, where the fluid fraction is below the threshold); and the unforced run's gauge
+    at the end in spacings (``drift_dx``, the still water's own drift)."""
     from ..tier2 import probes as PR
     from ..tier2.gauge import GAUGE_OFFSET
     from ..tier2.run import linear_history
@@ -189,9 +192,10 @@ def gauge_against_linear(ppd: int, reservoir: dict | None = None, tier2: dict | 
         # (the fluid fraction falls to the threshold below the nominal point GAUGE_OFFSET dx / sin(beta) in)
         edge = edges[0 if side == "left" else 1]
         inward = (0.0 if math.isinf(slope) else abs(edge) / slope) + GAUGE_OFFSET * dx * sin_beta
-        at = np.interp(xs[0] + inward if side == "left" else xs[-1] - inward, xs, shape) / (shape[0] if side == "left" else shape[-1])
-        nominal = GAUGE_OFFSET * dx / sin_beta
-        at_nominal = np.interp(xs[0] + nominal if side == "left" else xs[-1] - nominal, xs, shape) / (shape[0] if side == "left" else shape[-1])
+        def shape_in(d: float) -> float:  # the first mode at ``d`` [m] in from this bank's shoreline, over its shoreline value
+            return float(np.interp(xs[0] + d if side == "left" else xs[-1] - d, xs, shape) / (shape[0] if side == "left" else shape[-1]))
+
+        at, at_nominal = shape_in(inward), shape_in(GAUGE_OFFSET * dx / sin_beta)
         out[side] = {"gauge": gauge / lin - 1, "particle": (forced.rows[:n, cp] - still.rows[:n, cp]).max() / lin - 1,
                      "raw": forced.rows[:n, c].max() / lin - 1, "gauge_damped": gauge / damped - 1, "reading_point": float(at) - 1,
                      "reading_in_dx": inward / dx, "still_edge_dx": edge / dx, "reading_point_nominal": float(at_nominal) - 1,
