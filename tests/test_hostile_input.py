@@ -863,3 +863,24 @@ def test_a_semicolon_inventory_with_decimal_commas_is_read_as_its_spreadsheet_wr
     for k in ("utilisation", "wave_height_m", "period_s", "verdict"):
         assert got["semi"][k] == got["comma"][k] == got["tab"][k], k
     assert got["semi"]["name"] == "a,b"
+
+
+def test_pond_ids_that_make_bad_file_names_get_a_folder_of_their_own(tmp_path):
+    """A 300-character id (a file name holds 255 bytes) ended the screen at its first file; ``CON``
+    is a device on Windows; ``Dup`` beside ``dup`` shares their folder on a case-insensitive file
+    system (Windows, macOS), one pond's answer over the other's: the long id and the device name
+    are cut or hashed, the second spelling of an id is its row's error."""
+    long_id = "A" * 300
+    rows = ["id,surface_width,depth,slope,freeboard,spectrum"] + [f"{i},6,1.0,1:2,0.30,jra:1:II:A" for i in (long_id, "CON", "aux.1", "dup", "Dup")]
+    inv = tmp_path / "inv.csv"
+    inv.write_text("\n".join(rows) + "\n")
+    out = tmp_path / "o"
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(out), "--no-plots", "--write-configs", "--tier2", "all"])
+    assert r.exit_code == 2 and "Traceback" not in r.output, r.output  # 2: the row of Dup
+    names = sorted(p.name for p in (out / "configs").iterdir())
+    assert len(names) == 4 and all(len(n) <= 80 for n in names), names
+    assert "dup.yaml" in names and not any(n.split(".")[0].upper() in ("CON", "AUX") for n in names), names
+    errors = list(csv.DictReader(open(out / "errors.csv", encoding="utf-8")))
+    assert [(e["id"], "differing only in case" in e["why"]) for e in errors] == [("Dup", True)], errors
+    queued = [q["id"] for q in csv.DictReader(open(out / "tier2_queue.csv", encoding="utf-8"))]
+    assert sorted(queued) == sorted([long_id, "CON", "aux.1", "dup"])

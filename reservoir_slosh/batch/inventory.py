@@ -267,14 +267,19 @@ class _Columns:
 
 
 def _unique_ids(c: _Columns) -> None:
-    seen: dict[str, int] = {}
+    """Every id given once, compared ignoring case: ids differing only in case would share a
+    pond's folder (tier2/<id>/, configs/<id>.yaml) on a case-insensitive file system (Windows,
+    macOS), one pond's answer written over the other's."""
+    seen: dict[str, tuple[int, str]] = {}
     for k, v in enumerate(c.text("id")):
         if not v:
             c.fail(k, "id", "", "required")
-        elif v in seen:
-            c.fail(k, "id", v, f"unique (also on row {seen[v]})")
+        elif v.casefold() in seen:
+            row, first = seen[v.casefold()]
+            also = f"also on row {row}" if first == v else f"also on row {row} as '{first}': ids differing only in case share a folder on Windows and macOS"
+            c.fail(k, "id", v, f"unique ({also})")
         else:
-            seen[v] = k + 2
+            seen[v.casefold()] = (k + 2, v)
 
 
 def _dimensions(c: _Columns) -> dict:

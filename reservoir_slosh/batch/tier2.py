@@ -139,12 +139,22 @@ def outcome_of(job: Job, run) -> Outcome:
         return Outcome.failed(job, e, time.perf_counter() - t0)
 
 
+#: the longest id kept as its own folder name; a longer one is cut and hashed (a file name holds at
+#: most 255 bytes, and the folder's files add their own names and a temporary suffix to it)
+MAX_NAME_CHARS = 60
+#: names Windows reserves for devices, with or without an extension (case-insensitive)
+WINDOWS_RESERVED = frozenset({"CON", "PRN", "AUX", "NUL", *(f"COM{k}" for k in range(1, 10)), *(f"LPT{k}" for k in range(1, 10))})
+
+
 def safe_name(pond_id: str) -> str:
     """A folder name for a pond id: letters, digits, ``-_.`` kept, anything else as ``_``, and a
-    short hash when that changed the id (two ids never share a folder)."""
+    short hash when that changed the id, when the id is longer than ``MAX_NAME_CHARS`` (cut to it)
+    and with ``_`` before a name Windows reserves (two ids never share a folder)."""
     s = re.sub(r"[^A-Za-z0-9._-]", "_", pond_id).strip(".") or "pond"
-    if s != pond_id:
-        s = f"{s[:60]}-{hashlib.blake2b(pond_id.encode(), digest_size=4).hexdigest()}"
+    if s.split(".")[0].upper() in WINDOWS_RESERVED:  # "aux.1" too: Windows reads the name before the first dot
+        s = f"_{s}"
+    if s != pond_id or len(s) > MAX_NAME_CHARS:
+        s = f"{s[:MAX_NAME_CHARS]}-{hashlib.blake2b(pond_id.encode(), digest_size=4).hexdigest()}"
     return s
 
 
