@@ -884,3 +884,36 @@ def test_pond_ids_that_make_bad_file_names_get_a_folder_of_their_own(tmp_path):
     assert [(e["id"], "differing only in case" in e["why"]) for e in errors] == [("Dup", True)], errors
     queued = [q["id"] for q in csv.DictReader(open(out / "tier2_queue.csv", encoding="utf-8"))]
     assert sorted(queued) == sorted([long_id, "CON", "aux.1", "dup"])
+
+
+def test_a_bank_slope_written_as_its_bare_n_is_warned_and_japanese_forms_are_read(tmp_path):
+    """A ledger's 法勾配 is the n of 1:n: 2.5 there is a 1:2.5 bank, which the tool reads as 2.5
+    degrees from the vertical (the example tameike's section with near-vertical walls: utilisation
+    0.75 instead of 0.57, no word said). Now that reading is warned, in a screen (naming the rows)
+    and in assess; and the forms a Japanese ledger or a full-width spreadsheet writes, 2割5分, 2.5割
+    and 1：２．５, are read as 1:2.5 instead of being the row's error. An angle from a 1:n slope
+    (1:0.05 is 2.862... degrees) is not warned."""
+    from reservoir_slosh.units import parse_slope
+
+    bank = parse_slope("1:2.5")
+    assert all(parse_slope(v) == bank for v in ("2割5分", "２割５分", "2.5割", "１：２．５", " 1 : 2.5 "))
+    assert parse_slope("1割2分5厘") == parse_slope("1:1.25") and parse_slope("2割") == parse_slope("1:2")
+    for bad in ("2割x", "2.5割5分", "割"):
+        with pytest.raises(InputError):
+            parse_slope(bad)
+    inv = tmp_path / "inv.csv"
+    slopes = ("2.5", "1:2.5", "2割5分", "１：２．５", "0", "30", "1:0.05")
+    inv.write_text("ため池番号,満水面幅,水深,法勾配,余裕高,スペクトル\n" + "".join(f"J{k},80,4.0,{s},1.0,jra:2-I:II:A\n" for k, s in enumerate(slopes)),
+                   encoding="utf-8")  # fmt: skip
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots", "--tier2", "never", "--json"])
+    assert r.exit_code == 0, r.output
+    warned = [w for w in json.loads(r.stdout)["inventory_warnings"] if w.startswith("slope:")]
+    assert len(warned) == 1 and "1 row(s)" in warned[0] and "(rows 2)" in warned[0], warned
+    rows = {x["id"]: x for x in csv.DictReader(open(tmp_path / "o" / "results.csv", encoding="utf-8"))}
+    assert rows["J1"]["wave_height_m"] == rows["J2"]["wave_height_m"] == rows["J3"]["wave_height_m"] != rows["J0"]["wave_height_m"]
+    for slope, warns in (("2.5", True), ("'1:2.5'", False), ("'1:0.05'", False), ("0", False)):
+        cfg = tmp_path / "c.yaml"
+        cfg.write_text(f"name: p\nreservoir: {{surface_width: 80, depth: 4, slope: {slope}, freeboard: 1}}\nground_motion: {{spectrum: jra:2-I:II:A}}\n")
+        a = runner.invoke(app, ["assess", str(cfg), "--json"])
+        assert a.exit_code == 0, a.output
+        assert any("degrees from the vertical" in w for w in json.loads(a.stdout)["warnings"]) == warns, (slope, a.stdout[-800:])

@@ -50,6 +50,7 @@ from ..errors import InputError
 from ..runfolder import atomic_writer
 from ..textio import MAX_TEXT_BYTES, read_text
 from ..geometry import LENGTH_RANGE_M, trapezoid_bottom_width, trapezoid_surface_width
+from ..units import NEAR_VERTICAL_DEG, parse_slope
 
 #: the longest value [characters] an inventory cell may hold (a name, an id, a file path); a longer one is
 #: that row's error, not the file's
@@ -133,8 +134,8 @@ def read_inventory(path: str | Path, default_spectrum: str | None = None, encodi
     dims = _dimensions(c)
     length = c.num("length", check=lambda a: (a > 0) & (a <= LENGTH_RANGE_M[1]), why=f"in (0, {LENGTH_RANGE_M[1]:g}] m (a physical reservoir)")
     az = c.num("azimuth_deg", check=lambda a: np.abs(a) <= 360, why="in [-360, 360] deg")
-    thl = _slopes(c.text("slope"), "slope", errors, bad, required=True)
-    thr = _slopes(c.text("slope_right"), "slope_right", errors, bad, required=False)
+    thl = _slopes(c.text("slope"), "slope", errors, bad, True, warnings)
+    thr = _slopes(c.text("slope_right"), "slope_right", errors, bad, False, warnings)
     thr = np.where(np.isnan(thr), thl, thr)
     L, h, fb = _derive(c, dims, thl, thr)
     spec = _spectra(c, default_spectrum)
@@ -175,6 +176,8 @@ def read_table(p: Path, encoding: str | None = None) -> tuple[list[str], list[li
 
 
 #: a number (or the n of a slope 1:n) written with a decimal comma, the whole cell
+#: a slope cell that is a plain number (degrees), not a 1:n or a 割 slope
+_BARE_NUMBER = re.compile(r"[+]?[0-9]*\.?[0-9]+")
 _DECIMAL_COMMA = re.compile(r"^(\s*(?:1\s*:\s*)?[+-]?[0-9]*),([0-9]+\s*)$")
 
 
@@ -338,29 +341,38 @@ def _spectra(c: _Columns, default: str | None) -> list[str]:
     return spec
 
 
-def _slopes(raw: list[str], name: str, errors, bad, required: bool) -> np.ndarray:
-    """Vectorised slope parsing: degrees from vertical, or ``1:n``."""
+def _slopes(raw: list[str], name: str, errors, bad, required: bool, warnings: list[str]) -> np.ndarray:
+    """The column's wall angles [deg from the vertical], each cell read by
+    :func:`~reservoir_slosh.units.parse_slope` (degrees, ``1:n``, ``n割m分``; once per distinct
+    text); a warning for the rows that give a bare number within
+    :data:`~reservoir_slosh.units.NEAR_VERTICAL_DEG` of the vertical (a bank slope 1:2.5 written
+    as 2.5, as a ledger's 法勾配 often is, reads as 2.5 degrees: a near-vertical wall)."""
     out = np.full(len(raw), np.nan)
+    seen: dict[str, float | None] = {}
+    bare: list[int] = []
     for k, s in enumerate(raw):
         if not s:
             if required and not bad[k]:
                 errors.append(RowError(k + 2, name, "", "required (degrees from vertical or 1:n)"))
                 bad[k] = True
             continue
-        try:
-            if ":" in s:
-                a, b = s.split(":", 1)
-                if float(a) != 1.0:
-                    raise ValueError
-                v = math.degrees(math.atan(float(b)))
-            else:
-                v = float(s)
-            if not (0.0 <= v < 90.0):
-                raise ValueError
-            out[k] = v
-        except ValueError:
-            errors.append(RowError(k + 2, name, s, "degrees from vertical in [0, 90) or '1:n'"))
+        if s not in seen:
+            try:
+                seen[s] = parse_slope(s, name)
+            except InputError:
+                seen[s] = None
+        v = seen[s]
+        if v is None:
+            errors.append(RowError(k + 2, name, s, "degrees from vertical in [0, 90), '1:n' or 'n割m分'"))
             bad[k] = True
+            continue
+        out[k] = v
+        if 0.0 < v <= NEAR_VERTICAL_DEG and _BARE_NUMBER.fullmatch(s.strip()):
+            bare.append(k + 2)
+    if bare:
+        shown = ", ".join(map(str, bare[:5])) + (f" and {len(bare) - 5} more" if len(bare) > 5 else "")
+        warnings.append(f"{name}: {len(bare)} row(s) give a bare number of at most {NEAR_VERTICAL_DEG:g} (rows {shown}), read as degrees "
+                        f"from the vertical (a near-vertical wall); a bank slope is written '1:n' or 'n割m分' (法勾配 2.5 is '1:2.5')")
     return out
 
 

@@ -95,7 +95,7 @@ SCHEMA = {
             "bottom_width": F("number", None, "m", "Bed width L (give this or surface_width).", ge(0)),
             "surface_width": F("number", None, "m", "Free-surface width W at still water.", gt(0)),
             "depth": F("number", None, "m", "Still-water depth h.", gt(0)),
-            "slope": F("slope", 0.0, "deg or 1:n", "Wall angle from the vertical, or bank slope '1:n'."),
+            "slope": F("slope", 0.0, "deg or 1:n", "Wall angle from the vertical (a number: 2.5 is 2.5 degrees, a near-vertical wall, and is warned), or bank slope '1:n' (also 'n割m分': 2割5分 is 1:2.5)."),
             "slope_right": F("slope", None, "deg or 1:n", "Right wall, if different."),
             "freeboard": F("number", REQUIRED, "m", "Crest height above still water.", ge(0)),
             "freeboard_right": F("number", None, "m", "Right crest, if different.", ge(0)),

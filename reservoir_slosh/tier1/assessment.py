@@ -55,6 +55,7 @@ def assess(section: Section, demand: SpectralDemand, settings: Tier1Settings = T
     check = freeboard_check(section, heights, settings.marginal_utilisation)
     comparison = method_comparison(section, modal, equivalent, demand, settings, method, check.verdict, responses[0].psa_m_s2)
     nl = resp.nonlinearity(heights.max_m, section.depth, section.surface_width)
+    warnings += checks.section_warnings(section)
     warnings += checks.long_period_rule(responses, demand)
     warnings += checks.nonlinearity_warnings(nl)
     th = None

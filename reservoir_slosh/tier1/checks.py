@@ -8,6 +8,7 @@ import math
 import numpy as np
 
 from ..rom.response import STEEPNESS_LIMIT, URSELL_LIMIT, Nonlinearity
+from ..units import near_vertical_warning
 
 #: fewer first-mode cycles of shaking than this: the record cannot show the resonant build-up
 MIN_RECORD_CYCLES = 4.0
@@ -52,6 +53,19 @@ def long_period_warnings(modes: list[int], t_max_s: float) -> list[str]:
         return []
     return [f"long-period rule used (constant spectral displacement beyond the spectrum's last period {t_max_s:g} s) for mode(s) "
             + ", ".join(map(str, modes))]  # fmt: skip
+
+
+def section_warnings(section) -> list[str]:
+    """A trapezoid's wall a few degrees from the vertical given as a number (a bank slope 1:2.5
+    written as 2.5 reads as 2.5 degrees: :func:`~reservoir_slosh.units.near_vertical_warning`).
+    An angle from a ``1:n`` slope is ``atan(n)``, never a number of three decimals, and is not warned."""
+    if section.kind != "trapezoid":
+        return []
+    walls = (("left", section.theta_left_deg), ("right", section.theta_right_deg))
+    if section.theta_left_deg == section.theta_right_deg:
+        walls = (("left and right", section.theta_left_deg),)
+    out = [near_vertical_warning(t, side) for side, t in walls if t == round(t, 3)]
+    return [w for w in out if w]
 
 
 def nonlinearity_warnings(nl: Nonlinearity) -> list[str]:
