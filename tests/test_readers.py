@@ -165,3 +165,54 @@ def test_an_at2_header_s_unknown_units_are_refused(tmp_path):
     (tmp_path / "r.AT2").write_text("\n".join(lines) + "\n")
     with pytest.raises(InputError, match=r"r.AT2: units: must be an AT2 header's units of G, CM/S/S \(gal\) or M/S/S, got 'FURLONGS'"):
         read_record(tmp_path / "r.AT2")
+
+
+def _columns(path, t, a):
+    path.write_text("".join(f"{x:.6f} {y:.6e}\n" for x, y in zip(t, a)))
+    return path
+
+
+def test_an_uneven_time_axis_is_refused_even_with_dt_given(tmp_path):
+    """A two-column file whose times jump half a step at 5 s, repeat one time, or fall at random
+    was refused "dt: must be given (no time column detected)"; given dt as that asked, the reader
+    took the accelerations as evenly sampled and ignored the times: a spectrum of a record sampled
+    as it was not. Now each is refused at its line, with or without dt, saying to resample. A time
+    axis rounded to its printed digits (300 Hz to 3 decimals) is an even one: read at the dt given,
+    and a dt it contradicts is refused."""
+    t = np.arange(0.0, 20.0, 0.01)
+    a = 0.1 * np.sin(2 * np.pi * t)
+    jump, dup = t.copy(), t.copy()
+    jump[500:] += 0.005
+    dup[100] = dup[99]
+    rand = np.cumsum(np.random.default_rng(1).uniform(0.005, 0.015, t.size))  # steps 0.005-0.015 s
+    for name, times, needle in (("jump", jump, "line 501: must be the record's uniform time step"), ("dup", dup, "line 101: must be a time after"),
+                                ("rand", rand, "resample an uneven one first")):  # fmt: skip
+        f = _columns(tmp_path / f"{name}.txt", times, a)
+        for kw in ({}, {"dt": 0.01}):
+            with pytest.raises(InputError) as e:
+                read_record(f, units="g", **kw)
+            assert needle in str(e.value), (name, kw, str(e.value))
+    t300 = np.arange(0.0, 20.0, 1 / 300)
+    f = tmp_path / "r300.txt"
+    f.write_text("".join(f"{x:.3f} {0.1 * math.sin(2 * math.pi * x):.6e}\n" for x in t300))
+    with pytest.raises(InputError, match="rounded to its printed digits"):
+        read_record(f, units="g")
+    with pytest.raises(InputError, match="the step of the file's time axis"):
+        read_record(f, units="g", dt=0.01)
+    r = read_record(f, units="g", dt=1 / 300)
+    assert r.dt == pytest.approx(1 / 300) and r.acc.size == t300.size
+    even = read_record(_columns(tmp_path / "even.txt", t, a), units="g", dt=0.01)  # an even time axis with dt: as before
+    assert even.dt == 0.01 and even.pga == pytest.approx(0.1 * G, rel=1e-6)
+
+
+def test_a_dt_the_files_time_axis_contradicts_is_refused(tmp_path):
+    """The SCT record's time column steps 0.02 s; given dt 0.01 the reader took dt and ignored the
+    column: the record at twice its speed, every period of its spectrum halved. Now refused naming
+    the file's step; a dt equal to it, and a first column of sample numbers, read as before."""
+    sct = Path(__file__).resolve().parent.parent / "configs" / "records" / "mexico1985_SCT_t_NS_EW_V_g.txt"
+    with pytest.raises(InputError, match=r"column 0: 0\.02 s"):
+        read_record(sct, units="g", dt=0.01)
+    assert read_record(sct, units="g", dt=0.02).dt == read_record(sct, units="g").dt == 0.02
+    f = tmp_path / "numbered.txt"
+    f.write_text("".join(f"{k} {0.1 * math.sin(0.3 * k):.6e}\n" for k in range(1, 200)))
+    assert read_record(f, units="g", dt=0.01).dt == 0.01

@@ -14,7 +14,7 @@ RECORD = {
     "components_azimuth_deg": F("list", [0.0, 90.0], "deg", "Azimuths of file and file_2 (clockwise from north)."),
     "format": F("choice", "auto", "", "File format.", choices=("auto", "knet", "at2", "columns")),
     "units": F("choice", None, "", "Units of a column file (a K-NET or AT2 file states its own; other units given for one are refused); a record above 5 g as read (before any scaling) is refused (its units are the likely mistake).", choices=("g", "gal", "m/s2")),
-    "dt": F("number", None, "s", "Time step of a column file without a time column.", within(1e-5, 1.0)),
+    "dt": F("number", None, "s", "Time step of a column file without a time column (a file with one takes its step from it: a dt it contradicts, and an uneven time axis, are refused).", within(1e-5, 1.0)),
     "column": F("int", None, "", "0-based acceleration column of a column file.", ge(0)),
     "time_column": F("int", None, "", "0-based time column of a column file.", ge(0)),
     "baseline": F("int", 0, "", "Baseline removal: 0 mean, 1 linear, 2 quadratic.", between(0, 2)),

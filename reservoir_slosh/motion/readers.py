@@ -238,6 +238,20 @@ def _read_columns(text, src, units, dt, time_column, column) -> Record:
         raise InputError("data", f"{len(rows)} rows", "at least 2 rows of numbers", source=src)
     data = np.array([r[1] for r in rows])
     ncol = data.shape[1]
+    if time_column is None and ncol >= 2 and column != 0 and _looks_like_uneven_time(data[:, 0]):
+        t0 = data[:, 0]
+        step = float(t0[-1] - t0[0]) / (t0.size - 1)
+        if not _even_within_rounding(t0, step):
+            time_column = 0  # an uneven time axis: refused below whether or not dt is given (with dt, its samples were taken as even)
+        elif dt is None:
+            raise InputError("dt", None, f"given: column 0 is a time axis rounded to its printed digits (a step of about {step:.6g} s)", source=src)
+        elif not _even_within_rounding(t0, float(dt)):
+            raise InputError("dt", dt, f"the step of the file's time axis (column 0, rounded to its printed digits: about {step:.6g} s)", source=src)
+    if time_column is None and dt is not None and ncol >= 2 and column != 0 and _looks_like_time(data[:, 0]):
+        step = float(np.median(np.diff(data[:, 0])))
+        counts = bool(np.all(data[:, 0] == np.round(data[:, 0]))) and step == 1.0  # a column of sample numbers, not of times
+        if not counts and abs(step - dt) > 1e-6 * step:
+            raise InputError("dt", dt, f"the step of the file's time axis (column 0: {step:g} s); leave dt out to take it from the file", source=src)
     if time_column is None and dt is None:
         if ncol >= 2 and _looks_like_time(data[:, 0]):
             time_column = 0
@@ -257,8 +271,9 @@ def _read_columns(text, src, units, dt, time_column, column) -> Record:
             raise InputError(f"line {k}", float(t[np.flatnonzero(steps <= 0)[0] + 1]), "a time after the previous line's", source=src)
         dt_t = float(np.median(steps))
         if np.max(np.abs(steps - dt_t)) > 1e-3 * dt_t:
-            k = rows[int(np.argmax(np.abs(steps - dt_t))) + 1][0]
-            raise InputError(f"line {k}", "uneven time step", f"a uniform time step {dt_t:g} s", source=src)
+            j = int(np.argmax(np.abs(steps - dt_t)))
+            raise InputError(f"line {rows[j + 1][0]}", f"a time step of {steps[j]:g} s", f"the record's uniform time step {dt_t:g} s "
+                             "(the tool reads evenly sampled records: resample an uneven one first)", source=src)  # fmt: skip
         if dt is not None and abs(dt - dt_t) > 1e-6 * dt_t:
             raise InputError("dt", dt, f"equal to the file's time step {dt_t:g} s", source=src)
         dt = float(np.round(dt_t, 12))
@@ -272,6 +287,24 @@ def _is_float(t: str) -> bool:
         return True
     except ValueError:
         return False
+
+
+#: a first column within this many steps of an even time axis is one, rounded to its printed digits
+#: (1/300 s printed to 3 decimals strays 0.15 steps); farther, it is an uneven record's time
+ROUNDED_TIME_STEPS = 0.25
+
+
+def _even_within_rounding(t: np.ndarray, step: float) -> bool:
+    """``t`` lies within ``ROUNDED_TIME_STEPS`` of an even axis of ``step`` from its first time."""
+    return bool(np.max(np.abs(t - t[0] - step * np.arange(t.size))) <= ROUNDED_TIME_STEPS * step)
+
+
+def _looks_like_uneven_time(c: np.ndarray) -> bool:
+    """A first column that never decreases and increases on nearly every line (no acceleration
+    does, over 10 or more samples) but not at an even step: a time axis with a repeated time or an
+    uneven step, whose record must be mended or resampled, not read as evenly sampled."""
+    d = np.diff(c)
+    return bool(c.size >= 10 and np.all(d >= 0) and np.mean(d > 0) > 0.9 and not _looks_like_time(c))
 
 
 def _looks_like_time(c: np.ndarray) -> bool:
