@@ -102,8 +102,9 @@ def test_a_bad_suite_is_refused_before_anything_is_written(tmp_path):
     write_harmonic_record(tmp_path / "r.txt", 0.004, 2.0, 6.0, 0.004)
     rec = {"file": "r.txt", "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}
     cases = {
-        "too few for its rule": {"suite_rule": "asce7-16", "records": [rec] * 3},
-        "a missing file": {"records": [rec, rec, dict(rec, file="nowhere.txt")]},
+        "too few for its rule": {"suite_rule": "asce7-16", "records": [dict(rec, window_s=[0.0, 3.0 + k]) for k in range(3)]},
+        "a missing file": {"records": [rec, dict(rec, window_s=[0.0, 3.0]), dict(rec, file="nowhere.txt")]},
+        "one record repeated": {"records": [rec] * 3},
         "not a suite": {"file": "r.txt"},
     }
     for why, block in cases.items():

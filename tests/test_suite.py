@@ -62,7 +62,7 @@ def test_the_rules_on_records_whose_answers_are_known(tmp_path):
 
 
 def test_a_rule_refuses_too_few_records(tmp_path):
-    recs = _harmonic_suite(tmp_path, [0.01] * 7, 5.0)
+    recs = _harmonic_suite(tmp_path, [0.01 * (1 + k / 10) for k in range(7)], 5.0)
     r = runner.invoke(app, ["assess", str(_cfg(tmp_path, recs, "asce7-16"))])
     assert r.exit_code == 2 and "at least 11 for suite_rule asce7-16" in r.output, r.output
     r = runner.invoke(app, ["assess", str(_cfg(tmp_path, recs[:2], "ec8"))])
@@ -71,6 +71,25 @@ def test_a_rule_refuses_too_few_records(tmp_path):
     assert r.exit_code == 2 and "ground_motion.suite_rule: must be one of ec8" in r.output and "internal" not in r.output, r.output
     r = runner.invoke(app, ["assess", str(_cfg(tmp_path, recs[:3])), "--tier", "2"])  # Tier 2 over a suite needs its folder
     assert r.exit_code == 2 and "--out" in r.output and not (tmp_path / "t2").exists()
+
+
+def test_a_suite_of_one_record_repeated_is_refused(tmp_path):
+    """Seven copies of one record (one file named seven times, or seven files of one content) made
+    an EC8 suite whose mean of 7 was accepted: the code's mean is for 7 records because they
+    differ. Each copy is now refused naming the record it repeats, in one pass with the others;
+    the same file under another component or window is another record."""
+    one = REAL[0]
+    r = runner.invoke(app, ["check", str(_cfg(tmp_path, [one] * 7))])
+    assert r.exit_code == 2 and all(f"records[{k}]: must be a record other than records[0]" in r.output for k in range(1, 7)), r.output
+    copies = []
+    for k in range(7):
+        f = tmp_path / f"copy{k}.NS"
+        f.write_bytes(Path(one["file"]).read_bytes())
+        copies.append({**one, "file": f.name})
+    r = runner.invoke(app, ["assess", str(_cfg(tmp_path, copies[:3] + REAL[1:5]))])
+    assert r.exit_code == 2 and "records[1]: must be a record other than records[0]" in r.output and "records[3]" not in r.output, r.output
+    windows = [{**one, "window_s": [0.0, 40.0 + 5 * k]} for k in range(3)] + REAL[1:5]
+    assert runner.invoke(app, ["check", str(_cfg(tmp_path, windows))]).exit_code == 0
 
 
 def test_seven_real_records_at_tier_1_with_their_plot(tmp_path):
@@ -238,10 +257,11 @@ def test_a_suite_files_every_path_is_its_own_and_its_records_are_checked_as_a_co
     for n in ("a.txt", "b.txt"):
         write_harmonic_record(sub / n, 0.004, 2.0, 6.0, 0.004)
     rec = {"file": "a.txt", "file_2": "b.txt", "format": "columns", "units": "m/s2", "time_column": 0, "column": 1}
-    (sub / "s.yaml").write_text(yaml.safe_dump({"records": [rec] * 3}))
+    recs = [dict(rec, window_s=[0.0, 3.0 + k]) for k in range(3)]  # three records (a suite's copies of one are refused)
+    (sub / "s.yaml").write_text(yaml.safe_dump({"records": recs}))
     got = config.suite_block(sub / "s.yaml")
     assert all(r["file"] == str(sub / "a.txt") and r["file_2"] == str(sub / "b.txt") for r in got["records"])
-    (sub / "s.yaml").write_text(yaml.safe_dump({"records": [dict(rec, scale_to_pga=1.0, scale_to_pga_g=0.1)] + [rec] * 2}))
+    (sub / "s.yaml").write_text(yaml.safe_dump({"records": [dict(rec, scale_to_pga=1.0, scale_to_pga_g=0.1)] + recs[1:]}))
     with pytest.raises(InputErrors) as e:
         config.suite_block(sub / "s.yaml")
     assert any(x.field == "ground_motion.records[0].scale_to_pga" for x in e.value.errors), str(e.value)

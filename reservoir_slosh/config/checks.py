@@ -10,6 +10,7 @@ from ..errors import InputError, InputErrors
 from ..motion.record import MAX_PGA_G
 from ..motion.suite import RULES
 from ..motion.synthetic import HARMONIC_TABLE_DT_S, MIN_SAMPLES_PER_PERIOD
+from ..provenance import file_sha256
 from ..units import G
 from .schema import SCENE, SCHEMA
 
@@ -86,6 +87,7 @@ def suite_errors(gm: dict, base: Path, errors: list, relative_to: str) -> list[I
     if isinstance(suite, list) and clean(errors, "ground_motion.records"):
         for i, rec_i in enumerate(suite):
             errs += _record_errors(rec_i, base, f"ground_motion.records[{i}]", relative_to)
+        errs += _repeated_record_errors(suite, base)
         rule = gm.get("suite_rule") or "ec8"
         if rule in RULES:  # an unknown rule is the field's own error (its choices)
             errs += suite_count_errors(len(suite), rule)
@@ -106,6 +108,28 @@ def suite_errors(gm: dict, base: Path, errors: list, relative_to: str) -> list[I
         if ps is not None and not (isinstance(ps, list) and len(ps) == 2 and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in ps)
                                    and 0 < ps[0] < ps[1]):  # fmt: skip
             errs.append(InputError("ground_motion.scale.periods_s", ps, "[T_min, T_max] with 0 < T_min < T_max (s)"))
+    return errs
+
+
+def _repeated_record_errors(suite: list, base: Path) -> list[InputError]:
+    """A record of a suite that repeats an earlier one: the same files' contents (wherever they
+    lie) and every other field alike. Seven copies of one record made an EC8 suite whose mean is
+    that record's answer, where the code asks for the mean of 7 records only because they differ
+    (EN 1998-1 4.3.3.4.3; with fewer, the most unfavourable)."""
+    errs: list[InputError] = []
+    first: dict = {}
+    for i, rec in enumerate(suite):
+        if not isinstance(rec, dict):
+            continue
+        files = [(base / rec[k]) for k in ("file", "file_2") if rec.get(k) is not None]
+        if not all(f.is_file() for f in files):
+            continue  # a missing file is its field's own error
+        key = (tuple(file_sha256(f) for f in files), repr(sorted((k, repr(v)) for k, v in rec.items() if k not in ("file", "file_2"))))
+        if key in first:
+            errs.append(InputError(f"ground_motion.records[{i}]", rec.get("file"), f"a record other than records[{first[key]}] (the same "
+                                   "file content and fields: a suite's rule counts distinct records)"))  # fmt: skip
+        else:
+            first[key] = i
     return errs
 
 
