@@ -47,7 +47,7 @@ bench: $(STAMP)
 	$(BIN)/python benchmarks/tier2_tameike.py
 
 table: $(STAMP)
-	$(BIN)/reservoir-slosh build-table
+	$(BIN)/reservoir-slosh build-table --out reservoir_slosh/data/trapezoid_table.npz
 
 clean:
 	rm -rf $(VENV) build *.egg-info .pytest_cache

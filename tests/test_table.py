@@ -1,5 +1,7 @@
 """The shipped table of exact modes: accuracy off the nodes, provenance, ranges, properties."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -112,3 +114,8 @@ def test_build_table_refuses_bad_options_before_any_solve(tmp_path):
         r = CliRunner().invoke(app, ["build-table", *(args if "--out" in args else [*args, "--out", str(tmp_path / "t.npz")])])
         assert r.exit_code == 2 and needle in r.output and "Traceback" not in r.output, (args, r.output)
     assert other.read_text() == "the user's own file" and not (tmp_path / "t.npz").exists() and not (tmp_path / "no").exists()
+    # without --out it wrote over the table the tool ships (every later screen's modes) by default: now it asks for one
+    shipped = Path(table.__file__).resolve().parent.parent / "data" / table.TABLE_FILE
+    before = shipped.stat().st_mtime_ns
+    r = CliRunner().invoke(app, ["build-table", "--resolution", "2", "--workers", "1"])
+    assert r.exit_code == 2 and "Missing option '--out'" in r.output and shipped.stat().st_mtime_ns == before, r.output

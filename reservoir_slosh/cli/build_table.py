@@ -11,13 +11,12 @@ from .common import console, handle_errors
 
 @handle_errors
 def build_table(
-    out: Path = typer.Option(
-        Path(__file__).resolve().parent.parent / "data" / "trapezoid_table.npz", "--out", help="Output .npz file."
-    ),
+    out: Path = typer.Option(..., "--out", help="Output .npz file (the table Tier 1 ships is reservoir_slosh/data/trapezoid_table.npz: `make table` rebuilds it)."),
     workers: int = typer.Option(2, "--workers", help="Processes to use."),
     resolution: int = typer.Option(8, "--resolution", help="FE resolution of the exact solves (default 8)."),
 ):
-    """Rebuild the dimensionless table of exact modes for symmetric trapezoids."""
+    """Rebuild the dimensionless table of exact modes for symmetric trapezoids into --out (the tool never writes over its
+    own shipped table unless --out names it)."""
     from rich.progress import Progress
 
     from ..rom import table
