@@ -917,3 +917,28 @@ def test_a_bank_slope_written_as_its_bare_n_is_warned_and_japanese_forms_are_rea
         a = runner.invoke(app, ["assess", str(cfg), "--json"])
         assert a.exit_code == 0, a.output
         assert any("degrees from the vertical" in w for w in json.loads(a.stdout)["warnings"]) == warns, (slope, a.stdout[-800:])
+
+
+def test_a_plot_named_over_a_users_own_file_is_refused_and_the_tools_own_is_rewritten(tmp_path):
+    """``spectrum --plot photo.png`` wrote over the user's photo.png (``frequency --plot`` too),
+    where build-table refused to overwrite a file that is not its table: every figure now carries
+    the tool's mark in its metadata (each format matplotlib writes), and a --plot file is written
+    over only where it holds that mark."""
+    from reservoir_slosh.render.plots import _MARK_KWARGS, is_marked, pyplot, save
+
+    plt = pyplot()
+    for ext in _MARK_KWARGS:
+        fig, ax = plt.subplots()
+        ax.plot([0, 1], [0, 1])
+        assert is_marked(save(fig, tmp_path / f"f.{ext}")), ext
+    record = DATA / "elcentro1940_NS_g.dat"
+    photo = tmp_path / "photo.png"
+    photo.write_bytes(b"\x89PNG the user's own picture")
+    for cmd in (["spectrum", str(record), "--units", "g", "--periods", "1,2"], ["frequency", "--bottom-width", "10", "--depth", "2", "--slope", "30"]):
+        r = runner.invoke(app, [*cmd, "--plot", str(photo)])
+        _one_line_exit_2(r, "not overwritten")
+        assert photo.read_bytes() == b"\x89PNG the user's own picture"
+        mine = tmp_path / "mine.png"
+        for _ in range(2):  # the second run writes over the first's figure
+            assert runner.invoke(app, [*cmd, "--plot", str(mine)]).exit_code == 0 and is_marked(mine)
+        mine.unlink()

@@ -159,10 +159,16 @@ PLOT_FORMATS = ("png", "pdf", "svg", "svgz", "eps", "ps", "jpg", "jpeg", "tif", 
 
 def plot_path(path, option: str = "--plot"):
     """A figure file the user named: a known format by its suffix, in a folder that exists and
-    is writable, not a folder itself (InputError otherwise, before any work is done)."""
+    is writable, not a folder itself, and where a file exists, a figure this tool wrote (its mark,
+    ``render.plots.MARK``: a file of the user's, a photo of the same name, is never written over);
+    InputError otherwise, before any work is done."""
+    from ..render.plots import is_marked
     from ..runfolder import output_file
 
-    return output_file(path, option, PLOT_FORMATS, "a figure file")
+    p = output_file(path, option, PLOT_FORMATS, "a figure file")
+    if p.exists() and not is_marked(p):
+        raise InputError(option, str(p), "a new file or a figure this tool wrote (the file there holds something else: not overwritten)")
+    return p
 
 
 def pdf_printer(pdf: bool, out):

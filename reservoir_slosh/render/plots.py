@@ -21,9 +21,40 @@ def pyplot():
     return plt
 
 
+#: the tool's name, written into every figure's metadata: a figure file the user names (``--plot``)
+#: is written over only where it holds this mark (a file of the user's is never overwritten)
+MARK = "reservoir-slosh"
+#: how each format carries the mark: matplotlib's metadata, or Pillow's keywords for the raster formats it writes
+_MARK_KWARGS = {
+    "png": {"metadata": {"Software": MARK}}, "pdf": {"metadata": {"Creator": MARK}}, "svg": {"metadata": {"Creator": MARK}},
+    "svgz": {"metadata": {"Creator": MARK}}, "eps": {"metadata": {"Creator": MARK}}, "ps": {"metadata": {"Creator": MARK}},
+    "jpg": {"pil_kwargs": {"comment": MARK}}, "jpeg": {"pil_kwargs": {"comment": MARK}},
+    "tif": {"pil_kwargs": {"description": MARK}}, "tiff": {"pil_kwargs": {"description": MARK}},
+    "webp": {"pil_kwargs": {"xmp": MARK.encode()}},
+}  # fmt: skip
+#: a figure file larger than this is not read for the mark (it is not one of this tool's)
+MARK_SCAN_BYTES = 64 * 2**20
+
+
+def is_marked(path) -> bool:
+    """``path`` is a figure this tool wrote (:data:`MARK` in its bytes; an ``.svgz`` read unzipped)."""
+    import gzip
+
+    p = Path(path)
+    try:
+        if p.stat().st_size > MARK_SCAN_BYTES:
+            return False
+        data = p.read_bytes()
+        if p.suffix.lower() == ".svgz":
+            data = gzip.decompress(data)
+    except (OSError, EOFError, ValueError):
+        return False
+    return MARK.encode() in data
+
+
 def save(fig, path, dpi: int = 110) -> Path:
     """Write ``fig`` to ``path`` (its suffix names the format) through a temporary file and a
-    rename, and close it."""
+    rename, and close it; the file carries :data:`MARK`."""
     import os
 
     import matplotlib.pyplot as plt
@@ -31,7 +62,7 @@ def save(fig, path, dpi: int = 110) -> Path:
     path = Path(path)
     tmp = path.with_name(f".{path.stem}.tmp{path.suffix}")
     try:
-        fig.savefig(tmp, dpi=dpi)
+        fig.savefig(tmp, dpi=dpi, **_MARK_KWARGS.get(path.suffix.lower().lstrip("."), {}))
         os.replace(tmp, path)
     finally:
         plt.close(fig)
