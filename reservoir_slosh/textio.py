@@ -41,7 +41,8 @@ def decode(data: bytes, what: str, source: str, encoding: str | None = None, fal
     """Decode ``data`` as :func:`read_text` does."""
     if encoding is not None:
         try:
-            codecs.lookup(encoding)
+            if not getattr(codecs.lookup(encoding), "_is_text_encoding", True):
+                raise LookupError(encoding)  # rot13, base64, zlib: codecs, but not of text into bytes
         except LookupError:
             raise InputError("--encoding", encoding, "a text encoding such as " + ", ".join(ENCODINGS)) from None
         try:

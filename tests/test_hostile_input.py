@@ -942,3 +942,13 @@ def test_a_plot_named_over_a_users_own_file_is_refused_and_the_tools_own_is_rewr
         for _ in range(2):  # the second run writes over the first's figure
             assert runner.invoke(app, [*cmd, "--plot", str(mine)]).exit_code == 0 and is_marked(mine)
         mine.unlink()
+
+
+@pytest.mark.parametrize("encoding", ["rot13", "base64", "zlib", "no-such-codec"])
+def test_an_encoding_that_is_not_of_text_is_refused_in_one_line(tmp_path, encoding):
+    """``screen --encoding rot13`` (a codec Python knows, of text into text) ended in an internal
+    error (LookupError, exit 1); base64 and zlib (bytes into bytes) too. Each is refused as an
+    unknown name is, before anything is written."""
+    r = runner.invoke(app, ["screen", str(INVENTORY), "--out", str(tmp_path / "o"), "--no-plots", "--encoding", encoding])
+    _one_line_exit_2(r, "--encoding: must be a text encoding")
+    assert not (tmp_path / "o").exists()
