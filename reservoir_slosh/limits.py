@@ -73,12 +73,14 @@ class CostEstimate:
 class CostError(InputError):
     """Work refused by a cost guard: the estimate, the limit and the option that raises it."""
 
-    def __init__(self, estimate: CostEstimate, quantity: str, value: str, limit: str, option: str, source: str | None = None):
+    def __init__(self, estimate: CostEstimate, quantity: str, value: str, limit: str, option: str, source: str | None = None,
+                 machine: bool = False):  # fmt: skip
         self.estimate = estimate
         super().__init__(option, value, f"<= {limit}", source=source)
         where = f"{source}: " if source else ""
-        msg = (f"{where}{estimate.work} would need {value} of {quantity} ({estimate.size}), over the limit of {limit}; "
-               f"refused (raise {option} to run it anyway)")  # fmt: skip
+        remedy = ("no limit lets it run on this machine (a coarser run, or a machine with more memory)" if machine
+                  else f"raise {option} to run it anyway")  # fmt: skip
+        msg = f"{where}{estimate.work} would need {value} of {quantity} ({estimate.size}), over the limit of {limit}; refused ({remedy})"
         self.args = (msg,)
 
     def __str__(self) -> str:
@@ -86,11 +88,15 @@ class CostError(InputError):
 
 
 def enforce(estimate: CostEstimate, limits: Limits, time_limit: str) -> None:
-    """Raise :class:`CostError` if ``estimate`` is beyond ``limits``; ``time_limit`` is
-    ``"tier1"`` or ``"tier2"`` (which time limit applies)."""
+    """Raise :class:`CostError` if ``estimate`` is beyond ``limits`` or its memory beyond the
+    machine's, whatever the limit says; ``time_limit`` is ``"tier1"`` or ``"tier2"`` (which time
+    limit applies)."""
     L = limits
     if estimate.memory_gb > L.max_memory_gb:
         raise CostError(estimate, "memory", f"{estimate.memory_gb:.3g} GB", f"{L.max_memory_gb:g} GB", L.option("max_memory_gb"))
+    mem = machine_memory_gb()
+    if mem is not None and estimate.memory_gb > mem:  # a limit raised past the machine: the run would be killed, or the machine with it
+        raise CostError(estimate, "memory", f"{estimate.memory_gb:.3g} GB", f"the machine's {mem:.1f} GB", L.option("max_memory_gb"), machine=True)
     if time_limit == "tier1":
         if estimate.time_s > L.max_tier1_time_s:
             raise CostError(estimate, "time", duration_text(estimate.time_s), f"{L.max_tier1_time_s:g} s", L.option("max_tier1_time_s"))

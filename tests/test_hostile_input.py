@@ -952,3 +952,21 @@ def test_an_encoding_that_is_not_of_text_is_refused_in_one_line(tmp_path, encodi
     r = runner.invoke(app, ["screen", str(INVENTORY), "--out", str(tmp_path / "o"), "--no-plots", "--encoding", encoding])
     _one_line_exit_2(r, "--encoding: must be a text encoding")
     assert not (tmp_path / "o").exists()
+
+
+def test_a_memory_limit_raised_past_the_machine_does_not_let_the_run_exhaust_it(tmp_path, monkeypatch):
+    """``limits.max_memory_gb: 100000`` let through a solve of more memory than the machine has
+    (the run killed by the system, or the machine swapping for everyone on it): the guard now
+    refuses an estimate beyond the machine's memory whatever the limit says, and says that no limit
+    lets it run here. Made a 0.005 GB machine: the example's exact FE solve (about 0.009 GB) is
+    refused by ``check`` and ``assess`` alike; a machine that does not say its memory is not guarded."""
+    import reservoir_slosh.limits as L
+
+    cfg = _cfg(tmp_path, limits__max_memory_gb=100000)
+    monkeypatch.setattr(L, "machine_memory_gb", lambda: 0.005)
+    for cmd in (["check", str(cfg)], ["assess", str(cfg), "--out", str(tmp_path / "o")]):
+        r = runner.invoke(app, cmd)
+        _one_line_exit_2(r, "over the limit of the machine's 0.0 GB; refused (no limit lets it run on this machine")
+    assert not (tmp_path / "o").exists()
+    monkeypatch.setattr(L, "machine_memory_gb", lambda: None)
+    assert runner.invoke(app, ["check", str(cfg)]).exit_code == 0

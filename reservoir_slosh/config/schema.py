@@ -66,7 +66,7 @@ def _sph_numerics(alpha: tuple, cfl: tuple, c0: str) -> dict:
 
 
 LIMITS = {
-    "max_memory_gb": F("number", 4.0, "GB", "Refuse a solve (Tier 1 exact FE or an SPH run) whose estimated peak memory is over this.", gt(0)),
+    "max_memory_gb": F("number", 4.0, "GB", "Refuse a solve (Tier 1 exact FE or an SPH run) whose estimated peak memory is over this (and always one over the machine's memory).", gt(0)),
     "max_tier1_time_s": F("number", 600.0, "s", "Refuse an exact FE solve whose estimated time is over this.", gt(0)),
     "max_tier2_time_h": F("number", 24.0, "h", "Refuse an SPH run whose estimated time (one core) is over this.", gt(0)),
     "max_disk_gb": F("number", 20.0, "GB", "Refuse an SPH run whose snapshots would take more disk than this.", gt(0)),
