@@ -397,3 +397,24 @@ def test_a_worker_that_dies_fails_only_its_own_pond(tmp_path):
     status = {i: (st, err) for i, st, err in seen}
     assert status["B"][0] == "failed" and status["B"][1].startswith("WorkerDied: its worker process died")
     assert all(status[i] == ("complete", None) for i in "ACDEF"), status
+
+
+def test_a_screen_runs_no_more_tier_2_than_its_budget_unasked(tmp_path, monkeypatch):
+    """Without --tier2-budget-hours a screen queued every candidate whatever their total estimate:
+    a prefecture's thousands of escalated ponds are days of SPH started unasked. Now the queue is
+    cut at ``escalation.DEFAULT_BUDGET_H`` (made 0 h here, so that the example's candidates are all
+    over it) and the terminal and summary.json say how many were left out and their estimate;
+    --tier2-budget-hours sets the budget (all of them under 1,000 h)."""
+    import reservoir_slosh.batch.escalation as E
+
+    monkeypatch.setattr(E, "DEFAULT_BUDGET_H", 0.0)
+    inv = Path(__file__).resolve().parent.parent / "configs" / "inventory_example.csv"
+    r = CliRunner().invoke(app, ["screen", str(inv), "--out", str(tmp_path / "a"), "--no-plots", "--tier2", "all", "--json"])
+    s = json.loads(r.stdout)
+    assert s["tier2_candidates"] == 7 and s["tier2_queued"] == 0 and s["tier2_over_budget"] == 7 and not s["tier2_budget_given"], r.stdout
+    assert s["tier2_over_budget_hours"] > 0 and s["tier2_budget_hours"] == 0.0
+    r = CliRunner().invoke(app, ["screen", str(inv), "--out", str(tmp_path / "b"), "--no-plots", "--tier2", "all"], env={"COLUMNS": "250"})
+    assert "7 candidate(s) not queued: about" in r.output and "over the 0 h of the default budget (--tier2-budget-hours to change it)" in r.output, r.output
+    r = CliRunner().invoke(app, ["screen", str(inv), "--out", str(tmp_path / "c"), "--no-plots", "--tier2", "all", "--json", "--tier2-budget-hours", "1000"])
+    s = json.loads(r.stdout)
+    assert s["tier2_queued"] == 7 and s["tier2_over_budget"] == 0 and s["tier2_budget_given"] and s["tier2_budget_hours"] == 1000

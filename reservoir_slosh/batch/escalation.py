@@ -3,7 +3,8 @@
 A pond is a Tier 2 candidate when its Tier 1 utilisation is at least ``tier2_threshold``
 (default 0.8), or at least 0.5 with a nonlinearity flag (H/h > 0.1 or Ursell > 26).
 Candidates are ranked by utilisation (highest risk first) and cut by ``--tier2-max`` and
-``--tier2-budget-hours`` using a cost estimate per run (:func:`tier2_cost_hours`).
+``--tier2-budget-hours`` (:data:`DEFAULT_BUDGET_H` when not given) using a cost estimate per run
+(:func:`tier2_cost_hours`).
 """
 
 from __future__ import annotations
@@ -25,6 +26,11 @@ RUN_FOLDER_S = 1.5
 
 #: a pond with a nonlinearity flag is a Tier 2 candidate from this utilisation on
 NONLINEAR_CANDIDATE_UTILISATION = 0.5
+
+#: the total estimated Tier 2 hours a screen runs when ``--tier2-budget-hours`` is not given (the
+#: limit of one run, ``limits.max_tier2_time_h``): a screen never starts days of Tier 2 unasked;
+#: the candidates past it are counted with their estimate, and ``--tier2-budget-hours`` runs them
+DEFAULT_BUDGET_H = 24.0
 
 
 def tier2_cost_hours(depth, freeboard, surface_width, period_s, duration_s=60.0, wave_height=None, tier2: dict | None = None,
@@ -94,16 +100,20 @@ def escalate(res, mode, threshold, tier2_max, budget_h, inv, durations: dict | N
         cost += np.where(has, run, 0.0)
     rows = []
     total = 0.0
+    budget = DEFAULT_BUDGET_H if budget_h is None else float(budget_h)
+    over, over_h = 0, 0.0  # the candidates the budget leaves out, and their estimate
     for j, k in enumerate(idx):
         if tier2_max is not None and len(rows) >= tier2_max:
             break
-        if budget_h is not None and total + cost[j] > budget_h:
+        if total + cost[j] > budget:
+            over, over_h = over + 1, over_h + float(cost[j])
             continue
         total += cost[j]
         rows.append({"rank": len(rows) + 1, "id": res["id"][k], "utilisation": ut[k], "verdict": res["verdict"][k], "est_cost_h": float(cost[j]),
                      "status": TIER2_QUEUED, "reason": reason(mode, threshold, ut[k], urs[k], hod[k])})  # fmt: skip
         res["tier2"][k] = TIER2_QUEUED
-    return {"candidates": int(idx.size), "rows": rows}
+    return {"candidates": int(idx.size), "rows": rows, "over_budget": over, "over_budget_hours": over_h, "budget_hours": budget,
+            "budget_given": budget_h is not None}  # fmt: skip
 
 
 def reason(mode: str, threshold: float, utilisation: float, ursell: float, height_over_depth: float) -> str:

@@ -40,6 +40,10 @@ class ScreenResult:
     tier2_candidates: int
     tier2_queued: int
     tier2_queue_estimate_hours: float  # the queued ponds' estimated Tier 2 hours (from Tier 1; est_cost_h of tier2_queue.csv), summed
+    tier2_budget_hours: float  # the budget the queue was cut by (--tier2-budget-hours, else escalation.DEFAULT_BUDGET_H)
+    tier2_budget_given: bool  # whether --tier2-budget-hours set it
+    tier2_over_budget: int  # the candidates the budget left out
+    tier2_over_budget_hours: float  # their estimated Tier 2 hours, summed
     wall_time_s: float
     out: str
     worst: list = field(default_factory=list)
@@ -75,7 +79,9 @@ def summary(res, queue, inv, errors, skipped, worst_n, out, wall, settings, inv_
     return ScreenResult(
         rows=len(bad_rows | {int(r) for r in inv.row}), screened=len(res["id"]), skipped_resume=skipped, failed_rows=len(bad_rows),
         verdicts={v: res["verdict"].count(v) for v in VERDICTS}, tier2_candidates=queue["candidates"],
-        tier2_queued=len(queue["rows"]), tier2_queue_estimate_hours=float(sum(r["est_cost_h"] for r in queue["rows"])), wall_time_s=wall,
+        tier2_queued=len(queue["rows"]), tier2_queue_estimate_hours=float(sum(r["est_cost_h"] for r in queue["rows"])),
+        tier2_budget_hours=queue["budget_hours"], tier2_budget_given=queue["budget_given"], tier2_over_budget=queue["over_budget"],
+        tier2_over_budget_hours=queue["over_budget_hours"], wall_time_s=wall,
         out=str(out), worst=worst, inventory_warnings=list(inv_warnings), common_spectrum=common, common_peak_band_s=band, columns=res,
         settings=settings, tier2_runs=t2.runs, tier2_complete=t2.complete, tier2_failed=t2.failed, tier2_skipped_resume=t2.skipped_resume,
         tier2_wall_time_s=t2.wall_time_s, tier2_estimate_s=t2.estimate_s, tier2_utilisation=u2, queue=list(queue["rows"]),

@@ -134,6 +134,10 @@ def _render(s, plots: bool = True) -> None:
         t.add_row(str(w["id"]), str(w["name"]), f"{w['period_s']:.2f}", f"{w['wave_height_m']:.3f}", f"{w['freeboard_m']:.2f}", f"{w['utilisation']:.2f}", w["verdict"])
     con.print(t)
     con.print(f"Tier 2: {s.tier2_candidates} candidates, {s.tier2_queued} in tier2_queue.csv (estimated from Tier 1 at {duration_text(3600 * s.tier2_queue_estimate_hours)})")
+    if s.tier2_over_budget:
+        which = "--tier2-budget-hours" if s.tier2_budget_given else "the default budget (--tier2-budget-hours to change it)"
+        con.print(f"  {s.tier2_over_budget} candidate(s) not queued: about {duration_text(3600 * s.tier2_over_budget_hours)} more of Tier 2, over "
+                  f"the {s.tier2_budget_hours:g} h of {which}", style="yellow", markup=False)  # fmt: skip
     if s.tier2_runs or s.tier2_skipped_resume:
         f = s.verdicts_by_tier.get("final", {})
         est = f" against the runs' own plans' estimate of {s.tier2_estimate_s:.0f} s" if s.tier2_estimate_s else ""
