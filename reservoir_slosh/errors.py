@@ -7,6 +7,7 @@ one line and exit with code 2.
 
 from __future__ import annotations
 
+import math
 import numbers
 
 
@@ -62,14 +63,17 @@ def rooted(e: InputError, root: str) -> InputError:
 
 
 def _fmt(value: object) -> str:
-    """The value as the user would write it: numbers plain (``%g``; numpy's scalars as Python's, not
-    ``np.float64(0.0)``), text quoted, a list or tuple item by item."""
+    """The value as the user would write it: numbers plain (``%g``, or 10 digits where ``%g`` would
+    round it; numpy's scalars as Python's, not ``np.float64(0.0)``), text quoted, a list or tuple
+    item by item."""
     if isinstance(value, bool) or value is None:
         return str(value)
     if isinstance(value, numbers.Integral):
         return str(int(value))
     if isinstance(value, numbers.Real):
-        return f"{float(value):g}"
+        v = float(value)
+        short = f"{v:g}"
+        return short if float(short) == v or not math.isfinite(v) else f"{v:.10g}"  # 100000.006 is not "100000": next to a bound of 1e5
     if isinstance(value, str):
         return repr(value)
     if isinstance(value, (list, tuple)):

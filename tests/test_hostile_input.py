@@ -970,3 +970,13 @@ def test_a_memory_limit_raised_past_the_machine_does_not_let_the_run_exhaust_it(
     assert not (tmp_path / "o").exists()
     monkeypatch.setattr(L, "machine_memory_gb", lambda: None)
     assert runner.invoke(app, ["check", str(cfg)]).exit_code == 0
+
+
+def test_a_value_just_past_a_bound_is_shown_past_it():
+    """A trapezoid 100 km wide at the bottom with 1:3 banks 1 mm deep is 100,000.006 m across: the
+    error said "must be <= 100000 m, got 100000", a value inside its own bound. Numbers are shown
+    with %g where that keeps them, else with 10 digits; numpy's scalars as plain numbers."""
+    r = runner.invoke(app, ["frequency", "--bottom-width", "1e5", "--depth", "0.001", "--slope", "1:3"])
+    _one_line_exit_2(r, "must be <= 100000 m (a physical reservoir section), got 100000.006")
+    assert str(InputError("x", np.float64(0.1) + 0.2, "a number")).endswith("got 0.3")  # round-off is not shown as digits
+    assert str(InputError("x", float("inf"), "finite")).endswith("got inf") and str(InputError("x", 2.5e-7, "big")).endswith("got 2.5e-07")
