@@ -168,7 +168,7 @@ SCHEMA = {
                                     between(0.01, 1.0)),
             "tail_s": F("number", None, "s", "Free decay after the record (default: 2 first-mode periods, enough to identify omega_1).", ge(0)),
             "settle_s": F("number", None, "s", "Damped settling before the record (default 0.6 first-mode periods).", ge(0)),
-            "stations_x_m": F("list", None, "m", "Extra free-surface stations (x from the section centre line)."),
+            "stations_x_m": F("list", None, "m", "Extra free-surface stations (x in the section's coordinates: from a trapezoid's centre line, or a profile's own x)."),
             "snapshot_interval_s": F("number", None, "s", "Snapshot interval (default: T_1 / 8, at least 0.02 s)).", gt(0)),
             "checkpoint_interval_s": F("number", 30.0, "s", "Wall-clock time between checkpoints (for --resume).", gt(0), keyed=False),
             "scheme": F("choice", "default", "", "SPH scheme (docs/sph.md).", choices=("default", "paper")),
