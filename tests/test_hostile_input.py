@@ -980,3 +980,14 @@ def test_a_value_just_past_a_bound_is_shown_past_it():
     _one_line_exit_2(r, "must be <= 100000 m (a physical reservoir section), got 100000.006")
     assert str(InputError("x", np.float64(0.1) + 0.2, "a number")).endswith("got 0.3")  # round-off is not shown as digits
     assert str(InputError("x", float("inf"), "finite")).endswith("got inf") and str(InputError("x", 2.5e-7, "big")).endswith("got 2.5e-07")
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "two"])
+def test_a_numba_thread_count_that_is_no_count_is_refused_before_the_run(tmp_path, monkeypatch, value):
+    """NUMBA_NUM_THREADS=0 (or -1) ended ``assess --tier 2`` in an internal error once the Tier 2
+    run set its threads (exit 1, after Tier 1 was printed); a text value was reported by numba and
+    ignored. Every command now refuses it first, naming the variable, and writes nothing."""
+    monkeypatch.setenv("NUMBA_NUM_THREADS", value)
+    r = runner.invoke(app, ["assess", str(CFG), "--out", str(tmp_path / "o")])
+    _one_line_exit_2(r, f"NUMBA_NUM_THREADS: must be a whole number of threads >= 1 (numba's own setting; unset it to use every core), got '{value}'")
+    assert not (tmp_path / "o").exists()

@@ -40,6 +40,19 @@ def threads_setting(option, configured):
     return configured
 
 
+def check_environment() -> None:
+    """The environment variables the tool's libraries read, checked before a command runs:
+    ``NUMBA_NUM_THREADS`` (numba's thread count: 0 or a negative count ended a Tier 2 run in an
+    internal error, text was reported by numba and then ignored)."""
+    import os
+
+    from ..errors import InputError
+
+    v = os.environ.get("NUMBA_NUM_THREADS")
+    if v is not None and not (v.strip().isdigit() and int(v) >= 1):
+        raise InputError("NUMBA_NUM_THREADS", v, "a whole number of threads >= 1 (numba's own setting; unset it to use every core)")
+
+
 def model_setting(option: str | None, configured: str) -> str:
     """The Tier 2 model of a run: ``--model`` if given (checked), else the config's ``tier2.model``."""
     from ..errors import InputError
@@ -114,6 +127,7 @@ def handle_errors(fn):
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         try:
+            check_environment()
             with terminate_as_interrupt():
                 return fn(*args, **kwargs)
         except (typer.Exit, typer.Abort, SystemExit):
