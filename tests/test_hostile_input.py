@@ -991,3 +991,18 @@ def test_a_numba_thread_count_that_is_no_count_is_refused_before_the_run(tmp_pat
     r = runner.invoke(app, ["assess", str(CFG), "--out", str(tmp_path / "o")])
     _one_line_exit_2(r, f"NUMBA_NUM_THREADS: must be a whole number of threads >= 1 (numba's own setting; unset it to use every core), got '{value}'")
     assert not (tmp_path / "o").exists()
+
+
+def test_a_users_matplotlib_backend_does_not_stop_the_figures(tmp_path):
+    """MPLBACKEND=foo (a misspelt backend, in a user's shell profile) ended every command that draws
+    in an internal error as matplotlib was imported; the tool draws files only and sets Agg itself.
+    Run in a fresh process: matplotlib reads the variable once, at its first import."""
+    import os
+    import subprocess
+    import sys
+
+    env = dict(os.environ, MPLBACKEND="foo")
+    plot = tmp_path / "modes.png"
+    r = subprocess.run([sys.executable, "-m", "reservoir_slosh.cli.main", "frequency", "--bottom-width", "10", "--depth", "2", "--slope", "30",
+                        "--plot", str(plot)], env=env, capture_output=True, text=True, timeout=120)  # fmt: skip
+    assert r.returncode == 0 and plot.is_file(), r.stderr
