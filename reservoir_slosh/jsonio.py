@@ -38,5 +38,7 @@ def to_jsonable(obj):
     return _clean(obj)
 
 
-def dumps(obj, indent: int | None = 2) -> str:
-    return json.dumps(to_jsonable(obj), indent=indent, ensure_ascii=False)
+def dumps(obj, indent: int | None = 2, ascii_only: bool = False) -> str:
+    """JSON text of ``obj`` (:func:`to_jsonable`); non-ASCII characters as they are, or as ``\\u``
+    escapes with ``ascii_only`` (for a stream that cannot encode them)."""
+    return json.dumps(to_jsonable(obj), indent=indent, ensure_ascii=ascii_only)

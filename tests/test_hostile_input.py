@@ -1006,3 +1006,23 @@ def test_a_users_matplotlib_backend_does_not_stop_the_figures(tmp_path):
     r = subprocess.run([sys.executable, "-m", "reservoir_slosh.cli.main", "frequency", "--bottom-width", "10", "--depth", "2", "--slope", "30",
                         "--plot", str(plot)], env=env, capture_output=True, text=True, timeout=120)  # fmt: skip
     assert r.returncode == 0 and plot.is_file(), r.stderr
+
+
+def test_a_terminal_that_cannot_show_a_ponds_name_gets_the_rest_of_the_answer(tmp_path):
+    """A screen of the Japanese inventory on an ASCII or Latin-1 terminal (``PYTHONIOENCODING``, an
+    old system's ``LANG=C``) ended in an internal error at its first pond's name, after the results
+    were written. Now prose shows what the encoding cannot as ``?`` and ``--json`` escapes it:
+    exit 0, and the JSON reads back the names as the inventory gives them. Fresh processes: the
+    encoding is the interpreter's."""
+    import os
+    import subprocess
+    import sys
+
+    names = [r["ため池名"] for r in csv.DictReader(open(JAPANESE, encoding="utf-8-sig"))]
+    for enc in ("ascii", "latin-1"):
+        base = [sys.executable, "-m", "reservoir_slosh.cli.main", "screen", str(JAPANESE), "--no-plots", "--tier2", "never"]
+        env = dict(os.environ, PYTHONIOENCODING=enc)
+        r = subprocess.run([*base, "--out", str(tmp_path / f"{enc}-text")], env=env, capture_output=True, text=True, encoding=enc, errors="strict")
+        assert r.returncode == 0 and "ponds screened" in r.stdout, r.stderr
+        r = subprocess.run([*base, "--out", str(tmp_path / f"{enc}-json"), "--json"], env=env, capture_output=True, text=True, encoding=enc)
+        assert r.returncode == 0 and sorted(w["name"] for w in json.loads(r.stdout)["worst"]) == sorted(names), r.stderr

@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import EXIT_EXCEEDS, EXIT_FAILED, EXIT_INTERRUPTED, console, handle_errors, model_setting, pdf_printer, threads_setting, verdict_style
+from .common import EXIT_EXCEEDS, EXIT_FAILED, EXIT_INTERRUPTED, console, echo_json, handle_errors, model_setting, pdf_printer, threads_setting, verdict_style
 
 
 @handle_errors
@@ -30,7 +30,6 @@ def assess(
     """Sloshing periods, resonance and freeboard check of a reservoir (Tier 1; Tier 2 runs SPH)."""
     from .. import api, config
     from ..errors import InputError
-    from ..jsonio import dumps
 
     if tier not in ("1", "2", "auto"):
         raise InputError("--tier", tier, "1, 2 or auto")
@@ -73,7 +72,7 @@ def assess(
             render_tier1(result, None)
         summary = run_tier2(cfg, base, folder, config_file, json_out, animate, vtk, tier1=result, on_print=on_print)
         if json_out:
-            typer.echo(dumps(summary))
+            echo_json(summary)
         else:
             render_summary(summary, out)
         verdict = summary.verdict
@@ -85,7 +84,7 @@ def assess(
             with folder.staging() as stage:
                 print_report(write_report(stage, result, cfg, config_file), on_print)
         if json_out:
-            typer.echo(dumps(result))
+            echo_json(result)
         else:
             render_tier1(result, out)
             if tier == "auto":
@@ -104,7 +103,6 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
 
     from .. import api
     from ..errors import InputError
-    from ..jsonio import dumps
 
     s = api.assess_suite(cfg, base, config_file)
     run2 = tier == "2" or (tier == "auto" and any(r.tier2_recommended for r in s.records))
@@ -122,7 +120,7 @@ def _assess_suite(cfg, base, config_file, tier, json_out, out, force, fail_on_ex
         with folder.staging() as stage:
             print_report(write_suite_report(stage, s, cfg, config_file), on_print)
     if json_out:
-        typer.echo(dumps(s if t2 is None else {"tier1": s.to_json(), "tier2": t2.to_json()}))
+        echo_json(s if t2 is None else {"tier1": s.to_json(), "tier2": t2.to_json()})
     else:
         con = console()
         r0 = s.first

@@ -53,6 +53,34 @@ def check_environment() -> None:
         raise InputError("NUMBA_NUM_THREADS", v, "a whole number of threads >= 1 (numba's own setting; unset it to use every core)")
 
 
+def tolerant_output() -> None:
+    """Standard output and error write what their encoding cannot as ``?`` instead of failing: a
+    terminal or a pipe in ASCII or Latin-1 (``LANG=C`` on an old system, ``PYTHONIOENCODING``)
+    ended a screen of a Japanese inventory in an internal error at its first pond's name."""
+    import sys
+
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.reconfigure(errors="replace")
+        except (AttributeError, ValueError, OSError):  # a test's or a caller's replacement stream
+            pass
+
+
+def echo_json(obj) -> None:
+    """``obj`` as JSON on standard output, its non-ASCII characters escaped (``\\u6c60``) where the
+    stream's encoding cannot write them: valid JSON either way, never a ``?`` in a name."""
+    import sys
+
+    from ..jsonio import dumps
+
+    text = dumps(obj)
+    try:
+        text.encode(getattr(sys.stdout, "encoding", None) or "utf-8")
+    except (UnicodeEncodeError, LookupError):
+        text = dumps(obj, ascii_only=True)
+    typer.echo(text)
+
+
 def model_setting(option: str | None, configured: str) -> str:
     """The Tier 2 model of a run: ``--model`` if given (checked), else the config's ``tier2.model``."""
     from ..errors import InputError
@@ -127,6 +155,7 @@ def handle_errors(fn):
     @functools.wraps(fn)
     def wrapper(*args, **kwargs):
         try:
+            tolerant_output()
             check_environment()
             with terminate_as_interrupt():
                 return fn(*args, **kwargs)

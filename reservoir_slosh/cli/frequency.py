@@ -8,7 +8,7 @@ from typing import Optional
 
 import typer
 
-from .common import console, handle_errors, plot_path
+from .common import console, echo_json, handle_errors, plot_path
 
 
 @handle_errors
@@ -31,7 +31,6 @@ def frequency(
     from .. import api
     from ..errors import InputError
     from ..geometry import Section
-    from ..jsonio import dumps
     from ..limits import Limits
 
     if plot is not None:
@@ -65,7 +64,7 @@ def frequency(
         first = result if not isinstance(result, dict) else (result.get("exact") or next(iter(result.values())))
         plot_modes(first, plot)
     if json_out:
-        typer.echo(dumps(result))
+        echo_json(result)
         return
     _render(result)
 

@@ -8,7 +8,7 @@ from typing import Optional
 import typer
 
 from ..limits import duration_text
-from .common import EXIT_BAD_INPUT, EXIT_EXCEEDS, EXIT_INTERRUPTED, console, handle_errors, pdf_printer
+from .common import EXIT_BAD_INPUT, EXIT_EXCEEDS, EXIT_INTERRUPTED, console, echo_json, handle_errors, pdf_printer
 
 
 @handle_errors
@@ -47,7 +47,6 @@ def screen(
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from ..batch.runner import ScreenOptions, run
-    from ..jsonio import dumps
 
     on_print = pdf_printer(pdf, out)  # checked before any work
     t2cfg = _tier2_block(tier2_config) if tier2_config is not None else None
@@ -92,7 +91,7 @@ def screen(
 
     print_report(write_screen_report(s, out, figures), on_print)
     if json_out:
-        typer.echo(dumps(s.to_dict()))
+        echo_json(s.to_dict())
     else:
         _render(s, plots=bool(figures))
     if s.failed_rows:

@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import console, handle_errors, model_setting, threads_setting
+from .common import console, echo_json, handle_errors, model_setting, threads_setting
 
 
 @handle_errors
@@ -27,7 +27,6 @@ def simulate(
     from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
 
     from .. import api, config
-    from ..jsonio import dumps
     from ..render.scene import write_scene
     from ..runfolder import RunFolder
 
@@ -44,7 +43,7 @@ def simulate(
             api.check_resume(cfg, base, folder.stage)
         summary = run_tier2(cfg, base, folder, scene_file, json_out, animate, vtk)
         if json_out:
-            typer.echo(dumps(summary))
+            echo_json(summary)
         else:
             render_summary(summary, out)
         return
@@ -68,7 +67,7 @@ def simulate(
     with folder.staging() as stage:
         write_scene(result, scene, stage)
     if json_out:
-        typer.echo(dumps(result))
+        echo_json(result)
         return
     con = console()
     o = result.first_mode.omega_rad_s

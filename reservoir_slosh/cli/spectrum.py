@@ -7,7 +7,7 @@ from typing import Optional
 
 import typer
 
-from .common import console, handle_errors, plot_path
+from .common import console, echo_json, handle_errors, plot_path
 
 
 @handle_errors
@@ -28,7 +28,6 @@ def spectrum(
     from ..motion.record import MAX_PGA_G
     from ..units import G
     from ..motion.spectra import response_spectrum
-    from ..jsonio import dumps
 
     if plot is not None:
         plot = plot_path(plot)
@@ -51,7 +50,7 @@ def spectrum(
 
         plot_record_spectrum(rs, rec, plot)
     if json_out:
-        typer.echo(dumps(d))
+        echo_json(d)
         return
     from rich.table import Table
 
