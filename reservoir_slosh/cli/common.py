@@ -43,10 +43,14 @@ def threads_setting(option, configured):
 def check_environment() -> None:
     """The environment variables the tool's libraries read, checked before a command runs:
     ``NUMBA_NUM_THREADS`` (numba's thread count: 0 or a negative count ended a Tier 2 run in an
-    internal error, text was reported by numba and then ignored)."""
+    internal error, text was reported by numba and then ignored); ``MPLBACKEND`` is set to Agg
+    (the figures are files, ``render.plots``; a user's misspelt backend ended every figure in an
+    internal error as matplotlib was first imported)."""
     import os
 
     from ..errors import InputError
+
+    os.environ["MPLBACKEND"] = "Agg"
 
     v = os.environ.get("NUMBA_NUM_THREADS")
     if v is not None and not (v.strip().isdigit() and int(v) >= 1):

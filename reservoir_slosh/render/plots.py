@@ -11,12 +11,7 @@ def pyplot():
     """matplotlib's pyplot as every figure of the package draws with it: the Agg backend (files
     only), and no math text: a ``$`` in a user's text (a reservoir's name, a pond id, a record's
     file name) is a character, not the start of a TeX expression that fails to parse (a record
-    named ``m$\\frac{x$.txt`` ended an assessment with an internal error). The user's ``MPLBACKEND``
-    (an interactive backend's name, or a misspelt one, which ended every figure in an internal
-    error) does not apply: the tool only writes files."""
-    import os
-
-    os.environ["MPLBACKEND"] = "Agg"  # read when matplotlib is first imported, before matplotlib.use
+    named ``m$\\frac{x$.txt`` ended an assessment with an internal error)."""
     import matplotlib
 
     matplotlib.use("Agg")
