@@ -871,19 +871,20 @@ def test_pond_ids_that_make_bad_file_names_get_a_folder_of_their_own(tmp_path):
     system (Windows, macOS), one pond's answer over the other's: the long id and the device name
     are cut or hashed, the second spelling of an id is its row's error."""
     long_id = "A" * 300
-    rows = ["id,surface_width,depth,slope,freeboard,spectrum"] + [f"{i},6,1.0,1:2,0.30,jra:1:II:A" for i in (long_id, "CON", "aux.1", "dup", "Dup")]
+    ids = (long_id, "CON", "aux.1", "dup", "Dup", "Étang", "étang")  # the last two: hashed folders of their own, both kept
+    rows = ["id,surface_width,depth,slope,freeboard,spectrum"] + [f"{i},6,1.0,1:2,0.30,jra:1:II:A" for i in ids]
     inv = tmp_path / "inv.csv"
-    inv.write_text("\n".join(rows) + "\n")
+    inv.write_text("\n".join(rows) + "\n", encoding="utf-8")
     out = tmp_path / "o"
     r = runner.invoke(app, ["screen", str(inv), "--out", str(out), "--no-plots", "--write-configs", "--tier2", "all"])
     assert r.exit_code == 2 and "Traceback" not in r.output, r.output  # 2: the row of Dup
     names = sorted(p.name for p in (out / "configs").iterdir())
-    assert len(names) == 4 and all(len(n) <= 80 for n in names), names
+    assert len(names) == 6 and all(len(n) <= 80 for n in names), names
     assert "dup.yaml" in names and not any(n.split(".")[0].upper() in ("CON", "AUX") for n in names), names
     errors = list(csv.DictReader(open(out / "errors.csv", encoding="utf-8")))
     assert [(e["id"], "differing only in case" in e["why"]) for e in errors] == [("Dup", True)], errors
     queued = [q["id"] for q in csv.DictReader(open(out / "tier2_queue.csv", encoding="utf-8"))]
-    assert sorted(queued) == sorted([long_id, "CON", "aux.1", "dup"])
+    assert sorted(queued) == sorted([long_id, "CON", "aux.1", "dup", "Étang", "étang"])
 
 
 def test_a_bank_slope_written_as_its_bare_n_is_warned_and_japanese_forms_are_read(tmp_path):

@@ -176,6 +176,8 @@ def read_table(p: Path, encoding: str | None = None) -> tuple[list[str], list[li
 
 
 #: a number (or the n of a slope 1:n) written with a decimal comma, the whole cell
+#: an id kept as its own folder name (batch.tier2.safe_name: any other is hashed)
+_FOLDER_NAME = re.compile(r"[A-Za-z0-9._-]+")
 #: a slope cell that is a plain number (degrees), not a 1:n or a 割 slope
 _BARE_NUMBER = re.compile(r"[+]?[0-9]*\.?[0-9]+")
 _DECIMAL_COMMA = re.compile(r"^(\s*(?:1\s*:\s*)?[+-]?[0-9]*),([0-9]+\s*)$")
@@ -270,19 +272,21 @@ class _Columns:
 
 
 def _unique_ids(c: _Columns) -> None:
-    """Every id given once, compared ignoring case: ids differing only in case would share a
-    pond's folder (tier2/<id>/, configs/<id>.yaml) on a case-insensitive file system (Windows,
-    macOS), one pond's answer written over the other's."""
+    """Every id given once, and an id that is its own folder name (letters, digits, ``-_.``:
+    ``batch.tier2.safe_name`` hashes any other) compared ignoring case: such ids differing only in
+    case would share a pond's folder (tier2/<id>/, configs/<id>.yaml) on a case-insensitive file
+    system (Windows, macOS), one pond's answer written over the other's."""
     seen: dict[str, tuple[int, str]] = {}
     for k, v in enumerate(c.text("id")):
+        key = v.lower() if _FOLDER_NAME.fullmatch(v) else v
         if not v:
             c.fail(k, "id", "", "required")
-        elif v.casefold() in seen:
-            row, first = seen[v.casefold()]
+        elif key in seen:
+            row, first = seen[key]
             also = f"also on row {row}" if first == v else f"also on row {row} as '{first}': ids differing only in case share a folder on Windows and macOS"
             c.fail(k, "id", v, f"unique ({also})")
         else:
-            seen[v.casefold()] = (k + 2, v)
+            seen[key] = (k + 2, v)
 
 
 def _dimensions(c: _Columns) -> dict:
