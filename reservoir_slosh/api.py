@@ -349,6 +349,7 @@ def check(path) -> CheckReport:
     from .rom.fem import estimate_cost
 
     data, p = config.read_yaml(path, "config")
+    config.refuse_other_files(data, p)
     base = p.parent
     kind = "assess" if isinstance(data, dict) and "reservoir" in data else "scene"
     schema = config.SCHEMA if kind == "assess" else config.SCENE

@@ -1027,3 +1027,18 @@ def test_a_terminal_that_cannot_show_a_ponds_name_gets_the_rest_of_the_answer(tm
         assert r.returncode == 0 and "ponds screened" in r.stdout, r.stderr
         r = subprocess.run([*base, "--out", str(tmp_path / f"{enc}-json"), "--json"], env=env, capture_output=True, text=True, encoding=enc)
         assert r.returncode == 0 and sorted(w["name"] for w in json.loads(r.stdout)["worst"]) == sorted(names), r.stderr
+
+
+def test_a_file_that_is_no_config_says_what_it_is(tmp_path):
+    """``check inventory.csv`` said "config: must be a mapping of keys to values, got 'str'", and a
+    screen's --record-config file given to ``check`` listed each of its keys as unknown to a scene:
+    neither said what the file is. Now check, assess and simulate say it in one line: a CSV (an
+    inventory: screen it), a record block, a suite file."""
+    cases = ((INVENTORY, "this reads as an inventory CSV: screen it with reservoir-slosh screen"),
+             (ROOT / "configs" / "records" / "sct_realistic.yaml", "this is a record block"))  # fmt: skip
+    suite = tmp_path / "suite.yaml"
+    suite.write_text(yaml.safe_dump({"records": [{"file": "a.txt"}], "suite_rule": "ec8"}))
+    for path, needle in (*cases, (suite, "this is a record suite file")):
+        for cmd in (["check", str(path)], ["assess", str(path)], ["simulate", str(path), "--out", str(tmp_path / "o")]):
+            _one_line_exit_2(runner.invoke(app, cmd), needle)
+    assert not (tmp_path / "o").exists()

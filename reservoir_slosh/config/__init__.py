@@ -14,7 +14,7 @@ key of a run: every input, files' contents included), :mod:`.markdown` (``docs/c
 from .checks import check_cross_fields, clean, cross_field_errors, refuse_suite, scene_cross_field_errors
 from .fields import REMOVED, REQUIRED, F, parse_threads, validate_block
 from .keys import KEY_FILE, InputKey, key_of, read_key
-from .loading import collect, load, load_any, load_scene, validate
+from .loading import collect, load, load_any, load_scene, refuse_other_files, validate
 from .suite_file import is_suite, suite_block
 from .yamlio import read_yaml
 from .markdown import schema_markdown
@@ -22,6 +22,6 @@ from .schema import LIMITS, RECORD, SCENE, SCHEMA, SPECTRUM
 
 __all__ = [
     "F", "KEY_FILE", "InputKey", "LIMITS", "RECORD", "REMOVED", "REQUIRED", "SCENE", "SCHEMA", "SPECTRUM", "check_cross_fields", "clean", "collect",
-    "cross_field_errors", "is_suite", "key_of", "load", "load_any", "load_scene", "parse_threads", "read_key", "read_yaml", "refuse_suite", "scene_cross_field_errors", "schema_markdown", "suite_block",
+    "cross_field_errors", "is_suite", "key_of", "load", "load_any", "load_scene", "parse_threads", "read_key", "read_yaml", "refuse_other_files", "refuse_suite", "scene_cross_field_errors", "schema_markdown", "suite_block",
     "validate", "validate_block",
 ]  # fmt: skip

@@ -25,10 +25,29 @@ def validate(data: Any, schema: dict | None = None, path: str = "") -> dict:
 
 
 
+#: the keys that mark a file as one of the tool's other YAML files, not a config or a scene
+_OTHER_FILES = (({"records"}, "a record suite file: name it in a config (ground_motion: {suite: FILE}) or give it to screen --records"),
+                ({"file", "format"}, "a record block: it belongs under a config's ground_motion.record, or is a screen's --record-config"))  # fmt: skip
+
+
+def refuse_other_files(data: Any, p: Path) -> None:
+    """One line for a file that is no config or scene at all: a CSV or other text (YAML reads it
+    as one string), or another of the tool's YAML files (a suite, a record block) given where a
+    config is asked for; each field's "unknown key" said nothing of what the file is."""
+    if isinstance(data, str):
+        looks = "an inventory CSV: screen it with reservoir-slosh screen" if "," in data.splitlines()[0] else "plain text"
+        raise InputError("config", p.name, f"a YAML config or scene of blocks (reservoir, ground_motion, ... or section, excitation, ...); this reads as {looks}")
+    if isinstance(data, dict) and not {"reservoir", "section"} & set(data):
+        for keys, what in _OTHER_FILES:
+            if keys <= set(data):
+                raise InputError("config", p.name, f"a config or a scene; this is {what}")
+
+
 def load_any(path: str | Path) -> tuple[str, dict, Path]:
     """An assessment config (``"assess"``, it has a ``reservoir`` block) or an SPH scene
     (``"scene"``), validated; returns (kind, the resolved dict, the file's folder)."""
     data, p = read_yaml(path, "config")
+    refuse_other_files(data, p)
     if isinstance(data, dict) and "reservoir" in data:
         return "assess", *load(p)
     return "scene", *load_scene(p)
@@ -38,6 +57,7 @@ def load(path: str | Path) -> tuple[dict, Path]:
     """Read and validate a YAML config; returns the resolved dict and the config's folder. Every
     problem of the fields and of their combinations is reported at once (:class:`InputErrors`)."""
     data, p = read_yaml(path, "config")
+    refuse_other_files(data, p)
     cfg, errs = collect(data, SCHEMA, p.parent)
     if errs:
         raise InputErrors(errs)
