@@ -1038,7 +1038,9 @@ def test_a_file_that_is_no_config_says_what_it_is(tmp_path):
              (ROOT / "configs" / "records" / "sct_realistic.yaml", "this is a record block"))  # fmt: skip
     suite = tmp_path / "suite.yaml"
     suite.write_text(yaml.safe_dump({"records": [{"file": "a.txt"}], "suite_rule": "ec8"}))
-    for path, needle in (*cases, (suite, "this is a record suite file")):
+    empty = tmp_path / "empty.yaml"
+    empty.write_text('""\n')  # one empty string (the first version of this check failed on it)
+    for path, needle in (*cases, (suite, "this is a record suite file"), (empty, "this reads as plain text")):
         for cmd in (["check", str(path)], ["assess", str(path)], ["simulate", str(path), "--out", str(tmp_path / "o")]):
             _one_line_exit_2(runner.invoke(app, cmd), needle)
     assert not (tmp_path / "o").exists()

@@ -175,11 +175,11 @@ def read_table(p: Path, encoding: str | None = None) -> tuple[list[str], list[li
     return rd[0], rd[1:]
 
 
-#: a number (or the n of a slope 1:n) written with a decimal comma, the whole cell
 #: an id kept as its own folder name (batch.tier2.safe_name: any other is hashed)
 _FOLDER_NAME = re.compile(r"[A-Za-z0-9._-]+")
 #: a slope cell that is a plain number (degrees), not a 1:n or a 割 slope
 _BARE_NUMBER = re.compile(r"[+]?[0-9]*\.?[0-9]+")
+#: a number (or the n of a slope 1:n) written with a decimal comma, the whole cell
 _DECIMAL_COMMA = re.compile(r"^(\s*(?:1\s*:\s*)?[+-]?[0-9]*),([0-9]+\s*)$")
 
 

@@ -35,7 +35,7 @@ def refuse_other_files(data: Any, p: Path) -> None:
     as one string), or another of the tool's YAML files (a suite, a record block) given where a
     config is asked for; each field's "unknown key" said nothing of what the file is."""
     if isinstance(data, str):
-        looks = "an inventory CSV: screen it with reservoir-slosh screen" if "," in data.splitlines()[0] else "plain text"
+        looks = "an inventory CSV: screen it with reservoir-slosh screen" if "," in (data.splitlines() or [""])[0] else "plain text"
         raise InputError("config", p.name, f"a YAML config or scene of blocks (reservoir, ground_motion, ... or section, excitation, ...); this reads as {looks}")
     if isinstance(data, dict) and not {"reservoir", "section"} & set(data):
         for keys, what in _OTHER_FILES:
