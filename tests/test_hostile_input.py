@@ -1044,3 +1044,21 @@ def test_a_file_that_is_no_config_says_what_it_is(tmp_path):
         for cmd in (["check", str(path)], ["assess", str(path)], ["simulate", str(path), "--out", str(tmp_path / "o")]):
             _one_line_exit_2(runner.invoke(app, cmd), needle)
     assert not (tmp_path / "o").exists()
+
+
+def test_an_inventory_row_that_gives_a_dimension_twice_must_agree_with_itself(tmp_path):
+    """A row with a freeboard of 1.0 m and a crest 1.5 m above its water level was screened with
+    1.0 m and the crest ignored; a depth beside levels 3 m apart, a surface width beside a bottom
+    width and banks that make another, the same: an answer for whichever column the code read
+    first (a config accepts one of each). Disagreeing rows are now their rows' errors; rows that
+    agree within a ledger's rounding (2 %, or 5 cm) are screened."""
+    inv = tmp_path / "inv.csv"
+    inv.write_text("id,surface_width,bottom_width,depth,slope,freeboard,crest_level,water_level,bottom_level,spectrum\n"
+                   "A,80,,4,1:2.5,1.0,101.5,100,,jra:2-I:II:A\nB,80,60,4,1:2.5,1.0,,,,jra:2-I:II:A\nC,90,60,4,1:2.5,1.0,,,,jra:2-I:II:A\n"
+                   "D,80,,4,1:2.5,,101,100,96,jra:2-I:II:A\nE,80,,4,1:2.5,,101,100,97,jra:2-I:II:A\nF,80,,4,1:2.5,1.02,101,100,,jra:2-I:II:A\n")  # fmt: skip
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots", "--tier2", "never"])
+    assert r.exit_code == 2 and "3 ponds screened" in r.output, r.output
+    got = [(e["id"], e["column"], e["why"].split(":")[0]) for e in _rows(tmp_path / "o" / "errors.csv")]
+    assert got == [("A", "freeboard", "equal to the row's crest_level - water_level (1.5 m)"),
+                   ("C", "surface_width", "equal to the row's bottom_width + the banks at this depth and slope (80 m)"),
+                   ("E", "depth", "equal to the row's water_level - bottom_level (3 m)")], got  # fmt: skip

@@ -331,7 +331,30 @@ def _derive(c: _Columns, d: dict, thl, thr):
             c.fail(k, "freeboard", "" if np.isnan(fb[k]) else f"{fb[k]:g}", ">= 0 m (give freeboard, or crest_level and water_level)")
         elif fb[k] > hi:
             c.fail(k, "freeboard", f"{fb[k]:g}", rng)
+    _agreement(c, d, L, h, thl, thr)
     return L, h, fb
+
+
+#: a row that gives a dimension twice (depth and the levels, freeboard and the crest level, both
+#: widths) must agree to this fraction, or this many metres (a ledger's rounding)
+AGREE_FRACTION, AGREE_M = 0.02, 0.05
+
+
+def _agreement(c: _Columns, d: dict, L, h, thl, thr) -> None:
+    """Rows that give a dimension twice and disagree are their rows' errors: the screen took one and
+    ignored the other (a depth of 4 m beside levels 3 m apart, a freeboard of 1.0 m beside a crest
+    1.5 m above the water), an answer for whichever section the column order chose. A config
+    accepts exactly one of each (``reservoir``'s fields)."""
+    with np.errstate(invalid="ignore"):
+        width = trapezoid_surface_width(d["L"], h, thl, thr)
+    pairs = (("depth", d["h"], d["wl"] - d["bl"], "water_level - bottom_level"),
+             ("freeboard", d["fb"], d["cl"] - d["wl"], "crest_level - water_level"),
+             ("surface_width", d["W"], width, "bottom_width + the banks at this depth and slope"))  # fmt: skip
+    for name, given, other, what in pairs:
+        with np.errstate(invalid="ignore"):
+            off = np.abs(given - other) > np.maximum(AGREE_M, AGREE_FRACTION * np.abs(given))
+        for k in np.flatnonzero(off & ~c.bad):
+            c.fail(k, name, f"{given[k]:g}", f"equal to the row's {what} ({other[k]:g} m): give one of them, or both alike")
 
 
 def _spectra(c: _Columns, default: str | None) -> list[str]:
