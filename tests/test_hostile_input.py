@@ -1062,3 +1062,23 @@ def test_an_inventory_row_that_gives_a_dimension_twice_must_agree_with_itself(tm
     assert got == [("A", "freeboard", "equal to the row's crest_level - water_level (1.5 m)"),
                    ("C", "surface_width", "equal to the row's bottom_width + the banks at this depth and slope (80 m)"),
                    ("E", "depth", "equal to the row's water_level - bottom_level (3 m)")], got  # fmt: skip
+
+
+def test_a_japanese_documents_roman_numerals_name_the_jra_spectrum(tmp_path):
+    """A Japanese ledger writes JRA's level and ground type with the Roman-numeral characters of its
+    code page (Ⅰ, Ⅱ, Ⅲ) and full-width digits: `jra:2-Ⅰ:Ⅱ:A` refused the whole screen (its two bad
+    parts raised a list of errors the screen's reference check did not catch: one bad reference
+    stopped every pond). Now such forms are read as their ASCII (NFKC), a config's spectrum block
+    too; and a reference with two bad parts is its rows' error, the other rows screened."""
+    inv = tmp_path / "inv.csv"
+    inv.write_text("id,surface_width,depth,slope,freeboard,spectrum\nA,80,4,1:2.5,1.0,jra:2-Ⅰ:Ⅱ:A\nB,80,4,1:2.5,1.0,jra:2-I:II:A\n"
+                   "C,80,4,1:2.5,1.0,jra:9:IV:A\nD,80,4,1:2.5,1.0,jra:２-Ⅱ:Ⅲ:Ｂ\nE,80,4,1:2.5,1.0,jra:2-II:III:B\n", encoding="utf-8")  # fmt: skip
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots", "--tier2", "never"])
+    assert r.exit_code == 2 and "4 ponds screened" in r.output, r.output
+    rows = {x["id"]: x for x in _rows(tmp_path / "o" / "results.csv")}
+    assert rows["A"]["psa_m_s2"] == rows["B"]["psa_m_s2"] and rows["D"]["psa_m_s2"] == rows["E"]["psa_m_s2"] != rows["B"]["psa_m_s2"]
+    assert [(e["id"], "spectrum.level" in e["why"] and "spectrum.ground" in e["why"]) for e in _rows(tmp_path / "o" / "errors.csv")] == [("C", True)]
+    cfg = _cfg(tmp_path, ground_motion__spectrum={"type": "jra", "level": "2-Ⅰ", "ground": "Ⅱ", "zone": "Ａ"})
+    a = runner.invoke(app, ["assess", str(cfg), "--json"])
+    assert a.exit_code == 0, a.output
+    assert json.loads(a.stdout)["modes"][0]["psa_m_s2"] == pytest.approx(float(rows["B"]["psa_m_s2"]), rel=1e-5)  # results.csv: 7 digits

@@ -15,7 +15,7 @@ from dataclasses import replace
 from pathlib import Path
 
 from .. import config
-from ..errors import InputError
+from ..errors import InputError, InputErrors
 from ..jsonio import dumps
 from ..runfolder import RunFolder, write_text_atomic
 from ..textio import detected_encoding
@@ -118,7 +118,6 @@ def _check_site_motion(block: dict) -> None:
     so one that cannot be read is refused (exit 2) instead of failing every pond that has no
     record of its own (before, the screen ran and wrote its results with each such pond failed)."""
     from .. import api
-    from ..errors import InputErrors
 
     errors: list = []
     for rec in block["records"] if config.is_suite(block) else [block]:
@@ -140,6 +139,8 @@ def _check_references(inv: Inventory, settings: Settings) -> tuple[Inventory, li
             references.demand(ref, settings.base, settings.damping)
         except InputError as e:
             bad_refs[ref] = e.expected
+        except InputErrors as e:  # a reference with two bad parts (level and ground): its rows' error, not the screen's
+            bad_refs[ref] = "; ".join(str(x) for x in e.errors)
     if not bad_refs:
         return inv, []
     errors = [RowError(int(inv.row[k]), "spectrum", ref, bad_refs[ref]) for k, ref in enumerate(inv.spectrum) if ref in bad_refs]

@@ -7,6 +7,7 @@ import math
 from pathlib import Path
 
 from ..errors import InputError, InputErrors
+from ..motion.design import ground_type
 from ..motion.record import MAX_PGA_G
 from ..motion.suite import RULES
 from ..motion.synthetic import HARMONIC_TABLE_DT_S, MIN_SAMPLES_PER_PERIOD
@@ -175,9 +176,7 @@ def _spectrum_errors(sp: dict, base: Path, path: str) -> list[InputError]:
         if sp[k] is None:
             errs.append(InputError(f"{path}.{k}", "missing", f"given for type {t}"))
     if t in GROUND_TYPES and sp["ground"] is not None:
-        g = str(sp["ground"]).upper()
-        g = {"1": "I", "2": "II", "3": "III"}.get(g, g) if t == "jra" else g
-        if g not in GROUND_TYPES[t]:
+        if ground_type(t, sp["ground"]) not in GROUND_TYPES[t]:
             errs.append(InputError(f"{path}.ground", sp["ground"], f"one of {', '.join(GROUND_TYPES[t])} for type {t}"))
     if t == "table" and sp["file"] and not (base / sp["file"]).is_file():
         errs.append(InputError(f"{path}.file", sp["file"], "an existing file (relative to the config)"))

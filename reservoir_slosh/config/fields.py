@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import math
 import re
+import unicodedata
 from dataclasses import dataclass
 from typing import Any, Callable
 
@@ -136,8 +137,8 @@ def _validate_value(v, f: F, p: str, errors):
         return v
     if f.kind == "choice":
         key = str(v)
-        if key not in f.choices and key.upper() in f.choices:
-            key = key.upper()
+        if key not in f.choices:  # lower case, or full-width as a Japanese document writes it (NFKC: Ａ is A)
+            key = next((k for k in (key.upper(), unicodedata.normalize("NFKC", key), unicodedata.normalize("NFKC", key).upper()) if k in f.choices), key)
         if key not in f.choices:
             errors.append(InputError(p, v, "one of " + ", ".join(map(str, f.choices))))
         return key

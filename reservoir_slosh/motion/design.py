@@ -113,10 +113,10 @@ def eurocode8(agR_g: float, ground: str = "B", type: int = 1, importance: str = 
     """EN 1998-1 horizontal elastic spectrum; ``agR_g`` reference PGA on rock [g]."""
     if type not in (1, 2):
         raise InputError("spectrum.type", type, "1 or 2")
-    g_ = str(ground).upper()
+    g_ = ground_type("eurocode8", ground)
     if g_ not in EC8_GROUND[type]:
         raise InputError("spectrum.ground", ground, "one of A, B, C, D, E")
-    imp = str(importance).upper()
+    imp = _plain(importance).replace(" ", "")
     if imp not in EC8_IMPORTANCE:
         raise InputError("spectrum.importance", importance, "one of I, II, III, IV")
     if not (0 < agR_g < 2):
@@ -194,10 +194,26 @@ def jra_damping_factor(damping: float) -> float:
     return 1.5 / (40.0 * damping + 1.0) + 0.5
 
 
+def _plain(text) -> str:
+    """``text`` in capitals with its full-width and Roman-numeral characters as ASCII (NFKC: ``Ⅱ`` is
+    ``II``, ``２`` is ``2``), as a Japanese document writes a JRA level or ground type."""
+    import unicodedata
+
+    return unicodedata.normalize("NFKC", str(text)).upper()
+
+
+def ground_type(kind: str, ground) -> str:
+    """A ground type as the spectrum of ``kind`` (``jra``, ``eurocode8``) names it: capitals,
+    full-width and Roman-numeral characters as ASCII, and JRA's 1/2/3 as I/II/III (checked by the
+    caller against the kind's types)."""
+    g = _plain(ground).replace(" ", "")
+    return {"1": "I", "2": "II", "3": "III"}.get(g, g) if kind == "jra" else g
+
+
 def jra_level(level) -> str | None:
     """The JRA level ``"1"``, ``"2-I"`` or ``"2-II"`` written in any usual way (``2-1``, ``L1``,
     ``Type 2-II``), or None."""
-    lv = str(level).upper().replace("TYPE", "").replace("LEVEL", "").replace(" ", "")
+    lv = _plain(level).replace("TYPE", "").replace("LEVEL", "").replace(" ", "")
     return {"1": "1", "L1": "1", "2-I": "2-I", "2I": "2-I", "2-1": "2-I", "L2-I": "2-I", "2-II": "2-II", "2II": "2-II", "2-2": "2-II",
             "L2-II": "2-II"}.get(lv)  # fmt: skip
 
@@ -205,9 +221,8 @@ def jra_level(level) -> str | None:
 def jra(level: str = "2-I", ground: str = "II", zone: str = "A") -> DesignSpectrum:
     """JRA standard acceleration response spectrum; ``level`` ``"1"``, ``"2-I"`` or ``"2-II"``."""
     lv = jra_level(level)
-    gr = str(ground).upper()
-    gr = {"1": "I", "2": "II", "3": "III"}.get(gr, gr)
-    zn = str(zone).upper()
+    gr = ground_type("jra", ground)
+    zn = _plain(zone).replace(" ", "")
     errs = []
     if lv is None:
         errs.append(InputError("spectrum.level", level, "1, 2-I or 2-II"))
