@@ -1082,3 +1082,17 @@ def test_a_japanese_documents_roman_numerals_name_the_jra_spectrum(tmp_path):
     a = runner.invoke(app, ["assess", str(cfg), "--json"])
     assert a.exit_code == 0, a.output
     assert json.loads(a.stdout)["modes"][0]["psa_m_s2"] == pytest.approx(float(rows["B"]["psa_m_s2"]), rel=1e-5)  # results.csv: 7 digits
+
+
+def test_full_width_numbers_of_a_japanese_spreadsheet_are_numbers(tmp_path):
+    """``８０`` was read (Python's float takes full-width digits) but ``４．０``, with the full-width
+    point a Japanese IME writes beside them, was the row's error "a number". Both are read (NFKC);
+    a unit in the cell (``80m``) stays the row's error."""
+    inv = tmp_path / "inv.csv"
+    inv.write_text("id,surface_width,depth,slope,freeboard,spectrum\nA,８０,４．０,1:2.5,１．０,jra:2-I:II:A\nB,80,4.0,1:2.5,1.0,jra:2-I:II:A\n"
+                   "C,80m,4,1:2.5,1.0,jra:2-I:II:A\n", encoding="utf-8")  # fmt: skip
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots", "--tier2", "never"])
+    assert r.exit_code == 2 and "2 ponds screened" in r.output, r.output
+    rows = {x["id"]: x for x in _rows(tmp_path / "o" / "results.csv")}
+    assert rows["A"]["wave_height_m"] == rows["B"]["wave_height_m"]
+    assert [(e["id"], e["column"]) for e in _rows(tmp_path / "o" / "errors.csv")] == [("C", "surface_width")]

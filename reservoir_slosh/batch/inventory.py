@@ -41,6 +41,7 @@ import csv
 import io
 import math
 import re
+import unicodedata
 from dataclasses import dataclass, replace
 from pathlib import Path
 
@@ -253,7 +254,7 @@ class _Columns:
                 if not x:
                     continue
                 try:
-                    v = float(x)
+                    v = float(unicodedata.normalize("NFKC", x))  # ４．０, as a Japanese spreadsheet may write 4.0 (float takes ４０ itself)
                     if not math.isfinite(v):
                         raise ValueError
                     out[k] = v
