@@ -1096,3 +1096,8 @@ def test_full_width_numbers_of_a_japanese_spreadsheet_are_numbers(tmp_path):
     rows = {x["id"]: x for x in _rows(tmp_path / "o" / "results.csv")}
     assert rows["A"]["wave_height_m"] == rows["B"]["wave_height_m"]
     assert [(e["id"], e["column"]) for e in _rows(tmp_path / "o" / "errors.csv")] == [("C", "surface_width")]
+    cfg = tmp_path / "c.yaml"  # a config written the same way
+    cfg.write_text("name: p\nreservoir: {surface_width: ８０, depth: ４．０, slope: '１：２．５', freeboard: １．０}\nground_motion: {spectrum: 'jra:2-I:II:A'}\n",
+                   encoding="utf-8")  # fmt: skip
+    a = runner.invoke(app, ["assess", str(cfg), "--json"])
+    assert a.exit_code == 0 and json.loads(a.stdout)["wave_height_m"]["max"] == pytest.approx(float(rows["B"]["wave_height_m"]), rel=1e-5), a.output

@@ -118,8 +118,9 @@ def _validate_value(v, f: F, p: str, errors):
             errors.append(InputError(p, v, "true or false"))
         return v
     if f.kind in ("number", "int"):
-        if isinstance(v, str) and _NUMBER.fullmatch(v.strip()):
-            v = float(v)  # a number given as text: a caller's mapping (the Python API), or YAML read by another reader's rules
+        if isinstance(v, str) and _NUMBER.fullmatch(unicodedata.normalize("NFKC", v).strip()):
+            v = float(unicodedata.normalize("NFKC", v))  # a number given as text: a caller's mapping (the Python API), YAML read by another
+            # reader's rules, or full-width (４．０) as a Japanese IME writes it
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             errors.append(InputError(p, v, "a number" + unit))
             return None
