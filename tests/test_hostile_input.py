@@ -1101,3 +1101,24 @@ def test_full_width_numbers_of_a_japanese_spreadsheet_are_numbers(tmp_path):
                    encoding="utf-8")  # fmt: skip
     a = runner.invoke(app, ["assess", str(cfg), "--json"])
     assert a.exit_code == 0 and json.loads(a.stdout)["wave_height_m"]["max"] == pytest.approx(float(rows["B"]["wave_height_m"]), rel=1e-5), a.output
+
+
+def test_an_inventory_header_may_carry_its_unit_and_any_other_unit_is_refused(tmp_path):
+    """Headers with their unit (``満水面幅(m)``, ``水深（m）``, ``freeboard_m``, ``余裕高 [m]``), as
+    ledgers and spreadsheets write them, were columns unknown to the screen: ignored with a warning,
+    so every row failed for want of a depth. They are read now; a header in another unit
+    (``depth(cm)``, ``surface_width (ft)``) refuses the file naming each such column, never read
+    as metres, and ``法勾配(割)`` (its bare numbers would read as degrees) too."""
+    good = "J1,80,4.0,1:2.5,1.0,jra:2-I:II:A\n"
+    for header in ("ため池番号,満水面幅(m),水深（m）,法勾配,余裕高 [m],スペクトル", "id,surface_width_m,depth_m,slope,freeboard_m,spectrum",
+                   "ID,Surface Width (m),Depth (m),Slope (deg),Freeboard,Spectrum"):  # fmt: skip
+        inv = tmp_path / "inv.csv"
+        inv.write_text(f"{header}\n{good}", encoding="utf-8")
+        r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots", "--tier2", "never", "--force"])
+        assert r.exit_code == 0 and "1 ponds screened" in r.output and "not used by the screen" not in r.output, (header, r.output)
+    for header, needle in (("id,surface_width (ft),depth(cm),slope,freeboard,spectrum", "'depth(cm)': the screen reads depth in m"),
+                           ("ため池番号,満水面幅,水深,法勾配(割),余裕高,スペクトル", "'法勾配(割)': the screen reads slope as degrees")):  # fmt: skip
+        inv.write_text(f"{header}\n{good}", encoding="utf-8")
+        r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "bad"), "--no-plots"])
+        _one_line_exit_2(r, needle)
+        assert not (tmp_path / "bad").exists()

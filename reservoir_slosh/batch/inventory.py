@@ -119,6 +119,33 @@ def _canon(name: str) -> str:
     return n.lower().replace(" ", "_")
 
 
+#: the unit a column's values are read in, where a header may name it: ``depth (m)``, ``水深（m）``,
+#: ``freeboard_m``, ``azimuth [deg]``
+_LENGTHS = ("bottom_width", "surface_width", "depth", "water_level", "bottom_level", "freeboard", "crest_level", "length")
+UNITS = {**{c: ("m", "メートル") for c in _LENGTHS}, **{c: ("deg", "°", "度") for c in ("lat", "lon", "azimuth_deg", "slope", "slope_right")}}
+_UNIT_SUFFIX = re.compile(r"^(.+?)\s*(?:[(\[]\s*([^)\]]*?)\s*[)\]]|_(m|deg))$")
+
+
+def _column(header: str) -> tuple[str, str | None]:
+    """The schema column a header names, and the problem with its unit (None if none): a header
+    may carry the unit the column is read in (``depth (m)``, ``水深（m）``, ``freeboard_m``); any
+    other unit (``depth (ft)``, ``水深(cm)``) is refused, never read as metres."""
+    c = _canon(header)
+    if c in COLUMNS:
+        return c, None
+    m = _UNIT_SUFFIX.match(unicodedata.normalize("NFKC", header).strip().lstrip("\ufeff"))
+    if m is None:
+        return c, None
+    base, unit = _canon(m.group(1)), (m.group(2) or m.group(3) or "").strip()
+    if base not in UNITS:
+        return c, None
+    if unit.lower() in UNITS[base]:
+        return base, None
+    if base in ("slope", "slope_right"):  # 法勾配(割): its bare numbers would be read as degrees
+        return base, f"{header!r}: the screen reads {base} as degrees from the vertical, or as 1:n or n割m分 written in each cell; name it {base}"
+    return base, f"{header!r}: the screen reads {base} in {UNITS[base][0]}; convert the column, or name it {base}"
+
+
 def read_inventory(path: str | Path, default_spectrum: str | None = None, encoding: str | None = None) -> tuple[Inventory, list[RowError], list[str]]:
     """Read and validate an inventory CSV; returns the good rows, every row error and the
     warnings about the file (columns it does not use). Steps: :func:`read_table` (decoding,
@@ -164,7 +191,7 @@ def read_table(p: Path, encoding: str | None = None) -> tuple[list[str], list[li
         csv.field_size_limit(limit)
     rd = [r for r in rd if any(x.strip() for x in r)]
     if delimiter != "," and rd:  # a spreadsheet that separates by ';' writes decimal commas: 4,0 and 1:2,5 are 4.0 and 1:2.5
-        numeric = [k for k, h in enumerate(rd[0]) if _canon(h) in COLUMNS and _canon(h) not in ("id", "name", "spectrum", "record")]
+        numeric = [k for k, h in enumerate(rd[0]) if _column(h)[0] in COLUMNS and _column(h)[0] not in ("id", "name", "spectrum", "record")]
         for r in rd[1:]:
             for k in numeric:
                 if k < len(r):
@@ -196,7 +223,11 @@ def _delimiter(text: str) -> str:
 
 def _header(header: list[str], p: Path) -> tuple[list[str], list[str]]:
     """Schema names of the header's columns; columns the schema does not have are ignored with a warning."""
-    cols = [_canon(h) for h in header]
+    named = [_column(h) for h in header]
+    units = [why for _, why in named if why]
+    if units:
+        raise InputError("inventory header", "; ".join(units), "columns in the units the screen reads (docs/screening.md)", source=str(p))
+    cols = [c for c, _ in named]
     if "id" not in cols:
         raise InputError("inventory header", ", ".join(header[:8]), "a header with an 'id' column (docs/screening.md)", source=str(p))
     dup = sorted({c for c in cols if c in COLUMNS and cols.count(c) > 1})
