@@ -60,6 +60,15 @@ def _rows(path: Path) -> list[dict]:
         return list(csv.DictReader(f))
 
 
+def _screen_tier1(tmp_path: Path, text: str) -> tuple:
+    """Screen an inventory of ``text`` (UTF-8) at Tier 1 only into ``tmp_path/o``: the CLI's result,
+    results.csv's rows by pond id and errors.csv's rows."""
+    inv = tmp_path / "inv.csv"
+    inv.write_text(text, encoding="utf-8")
+    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots", "--tier2", "never"])
+    return r, {x["id"]: x for x in _rows(tmp_path / "o" / "results.csv")}, _rows(tmp_path / "o" / "errors.csv")
+
+
 # ---------------------------------------------------------------------- batch isolation
 BAD_REFERENCES = ["jra:9:II:A", "record:missing.txt", "record:nan.txt:g", "ec8:0.3:Z:1:II", "asce7:-1:0.6:8", "foo:1", "record:zeros.txt:g"]
 
@@ -1052,13 +1061,12 @@ def test_an_inventory_row_that_gives_a_dimension_twice_must_agree_with_itself(tm
     width and banks that make another, the same: an answer for whichever column the code read
     first (a config accepts one of each). Disagreeing rows are now their rows' errors; rows that
     agree within a ledger's rounding (2 %, or 5 cm) are screened."""
-    inv = tmp_path / "inv.csv"
-    inv.write_text("id,surface_width,bottom_width,depth,slope,freeboard,crest_level,water_level,bottom_level,spectrum\n"
-                   "A,80,,4,1:2.5,1.0,101.5,100,,jra:2-I:II:A\nB,80,60,4,1:2.5,1.0,,,,jra:2-I:II:A\nC,90,60,4,1:2.5,1.0,,,,jra:2-I:II:A\n"
-                   "D,80,,4,1:2.5,,101,100,96,jra:2-I:II:A\nE,80,,4,1:2.5,,101,100,97,jra:2-I:II:A\nF,80,,4,1:2.5,1.02,101,100,,jra:2-I:II:A\n")  # fmt: skip
-    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots", "--tier2", "never"])
+    r, _, errors = _screen_tier1(tmp_path, "id,surface_width,bottom_width,depth,slope,freeboard,crest_level,water_level,bottom_level,spectrum\n"
+                                 "A,80,,4,1:2.5,1.0,101.5,100,,jra:2-I:II:A\nB,80,60,4,1:2.5,1.0,,,,jra:2-I:II:A\nC,90,60,4,1:2.5,1.0,,,,jra:2-I:II:A\n"
+                                 "D,80,,4,1:2.5,,101,100,96,jra:2-I:II:A\nE,80,,4,1:2.5,,101,100,97,jra:2-I:II:A\n"
+                                 "F,80,,4,1:2.5,1.02,101,100,,jra:2-I:II:A\n")  # fmt: skip
     assert r.exit_code == 2 and "3 ponds screened" in r.output, r.output
-    got = [(e["id"], e["column"], e["why"].split(":")[0]) for e in _rows(tmp_path / "o" / "errors.csv")]
+    got = [(e["id"], e["column"], e["why"].split(":")[0]) for e in errors]
     assert got == [("A", "freeboard", "equal to the row's crest_level - water_level (1.5 m)"),
                    ("C", "surface_width", "equal to the row's bottom_width + the banks at this depth and slope (80 m)"),
                    ("E", "depth", "equal to the row's water_level - bottom_level (3 m)")], got  # fmt: skip
@@ -1070,14 +1078,12 @@ def test_a_japanese_documents_roman_numerals_name_the_jra_spectrum(tmp_path):
     parts raised a list of errors the screen's reference check did not catch: one bad reference
     stopped every pond). Now such forms are read as their ASCII (NFKC), a config's spectrum block
     too; and a reference with two bad parts is its rows' error, the other rows screened."""
-    inv = tmp_path / "inv.csv"
-    inv.write_text("id,surface_width,depth,slope,freeboard,spectrum\nA,80,4,1:2.5,1.0,jra:2-Ⅰ:Ⅱ:A\nB,80,4,1:2.5,1.0,jra:2-I:II:A\n"
-                   "C,80,4,1:2.5,1.0,jra:9:IV:A\nD,80,4,1:2.5,1.0,jra:２-Ⅱ:Ⅲ:Ｂ\nE,80,4,1:2.5,1.0,jra:2-II:III:B\n", encoding="utf-8")  # fmt: skip
-    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots", "--tier2", "never"])
+    r, rows, errors = _screen_tier1(tmp_path, "id,surface_width,depth,slope,freeboard,spectrum\nA,80,4,1:2.5,1.0,jra:2-Ⅰ:Ⅱ:A\n"
+                                    "B,80,4,1:2.5,1.0,jra:2-I:II:A\nC,80,4,1:2.5,1.0,jra:9:IV:A\nD,80,4,1:2.5,1.0,jra:２-Ⅱ:Ⅲ:Ｂ\n"
+                                    "E,80,4,1:2.5,1.0,jra:2-II:III:B\n")  # fmt: skip
     assert r.exit_code == 2 and "4 ponds screened" in r.output, r.output
-    rows = {x["id"]: x for x in _rows(tmp_path / "o" / "results.csv")}
     assert rows["A"]["psa_m_s2"] == rows["B"]["psa_m_s2"] and rows["D"]["psa_m_s2"] == rows["E"]["psa_m_s2"] != rows["B"]["psa_m_s2"]
-    assert [(e["id"], "spectrum.level" in e["why"] and "spectrum.ground" in e["why"]) for e in _rows(tmp_path / "o" / "errors.csv")] == [("C", True)]
+    assert [(e["id"], "spectrum.level" in e["why"] and "spectrum.ground" in e["why"]) for e in errors] == [("C", True)]
     cfg = _cfg(tmp_path, ground_motion__spectrum={"type": "jra", "level": "2-Ⅰ", "ground": "Ⅱ", "zone": "Ａ"})
     a = runner.invoke(app, ["assess", str(cfg), "--json"])
     assert a.exit_code == 0, a.output
@@ -1088,14 +1094,11 @@ def test_full_width_numbers_of_a_japanese_spreadsheet_are_numbers(tmp_path):
     """``８０`` was read (Python's float takes full-width digits) but ``４．０``, with the full-width
     point a Japanese IME writes beside them, was the row's error "a number". Both are read (NFKC);
     a unit in the cell (``80m``) stays the row's error."""
-    inv = tmp_path / "inv.csv"
-    inv.write_text("id,surface_width,depth,slope,freeboard,spectrum\nA,８０,４．０,1:2.5,１．０,jra:2-I:II:A\nB,80,4.0,1:2.5,1.0,jra:2-I:II:A\n"
-                   "C,80m,4,1:2.5,1.0,jra:2-I:II:A\n", encoding="utf-8")  # fmt: skip
-    r = runner.invoke(app, ["screen", str(inv), "--out", str(tmp_path / "o"), "--no-plots", "--tier2", "never"])
+    r, rows, errors = _screen_tier1(tmp_path, "id,surface_width,depth,slope,freeboard,spectrum\nA,８０,４．０,1:2.5,１．０,jra:2-I:II:A\n"
+                                    "B,80,4.0,1:2.5,1.0,jra:2-I:II:A\nC,80m,4,1:2.5,1.0,jra:2-I:II:A\n")  # fmt: skip
     assert r.exit_code == 2 and "2 ponds screened" in r.output, r.output
-    rows = {x["id"]: x for x in _rows(tmp_path / "o" / "results.csv")}
     assert rows["A"]["wave_height_m"] == rows["B"]["wave_height_m"]
-    assert [(e["id"], e["column"]) for e in _rows(tmp_path / "o" / "errors.csv")] == [("C", "surface_width")]
+    assert [(e["id"], e["column"]) for e in errors] == [("C", "surface_width")]
     cfg = tmp_path / "c.yaml"  # a config written the same way
     cfg.write_text("name: p\nreservoir: {surface_width: ８０, depth: ４．０, slope: '１：２．５', freeboard: １．０}\nground_motion: {spectrum: 'jra:2-I:II:A'}\n",
                    encoding="utf-8")  # fmt: skip

@@ -191,7 +191,7 @@ def read_table(p: Path, encoding: str | None = None) -> tuple[list[str], list[li
         csv.field_size_limit(limit)
     rd = [r for r in rd if any(x.strip() for x in r)]
     if delimiter != "," and rd:  # a spreadsheet that separates by ';' writes decimal commas: 4,0 and 1:2,5 are 4.0 and 1:2.5
-        numeric = [k for k, h in enumerate(rd[0]) if _column(h)[0] in COLUMNS and _column(h)[0] not in ("id", "name", "spectrum", "record")]
+        numeric = [k for k, c in enumerate(_column(h)[0] for h in rd[0]) if c in COLUMNS and c not in ("id", "name", "spectrum", "record")]
         for r in rd[1:]:
             for k in numeric:
                 if k < len(r):
@@ -363,7 +363,7 @@ def _derive(c: _Columns, d: dict, thl, thr):
             c.fail(k, "freeboard", "" if np.isnan(fb[k]) else f"{fb[k]:g}", ">= 0 m (give freeboard, or crest_level and water_level)")
         elif fb[k] > hi:
             c.fail(k, "freeboard", f"{fb[k]:g}", rng)
-    _agreement(c, d, L, h, thl, thr)
+    _agreement(c, d, width)
     return L, h, fb
 
 
@@ -372,13 +372,12 @@ def _derive(c: _Columns, d: dict, thl, thr):
 AGREE_FRACTION, AGREE_M = 0.02, 0.05
 
 
-def _agreement(c: _Columns, d: dict, L, h, thl, thr) -> None:
+def _agreement(c: _Columns, d: dict, width) -> None:
     """Rows that give a dimension twice and disagree are their rows' errors: the screen took one and
     ignored the other (a depth of 4 m beside levels 3 m apart, a freeboard of 1.0 m beside a crest
-    1.5 m above the water), an answer for whichever section the column order chose. A config
-    accepts exactly one of each (``reservoir``'s fields)."""
-    with np.errstate(invalid="ignore"):
-        width = trapezoid_surface_width(d["L"], h, thl, thr)
+    1.5 m above the water), an answer for whichever section the column order chose. ``width``: the
+    section's surface width as :func:`_derive` built it (from the bottom width where the row gives
+    one, else the surface width itself). A config accepts exactly one of each (``reservoir``'s fields)."""
     pairs = (("depth", d["h"], d["wl"] - d["bl"], "water_level - bottom_level"),
              ("freeboard", d["fb"], d["cl"] - d["wl"], "crest_level - water_level"),
              ("surface_width", d["W"], width, "bottom_width + the banks at this depth and slope"))  # fmt: skip

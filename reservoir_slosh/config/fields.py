@@ -118,9 +118,9 @@ def _validate_value(v, f: F, p: str, errors):
             errors.append(InputError(p, v, "true or false"))
         return v
     if f.kind in ("number", "int"):
-        if isinstance(v, str) and _NUMBER.fullmatch(unicodedata.normalize("NFKC", v).strip()):
-            v = float(unicodedata.normalize("NFKC", v))  # a number given as text: a caller's mapping (the Python API), YAML read by another
-            # reader's rules, or full-width (４．０) as a Japanese IME writes it
+        text = unicodedata.normalize("NFKC", v).strip() if isinstance(v, str) else None  # full-width (４．０) as a Japanese IME writes it
+        if text is not None and _NUMBER.fullmatch(text):
+            v = float(text)  # a number given as text: a caller's mapping (the Python API), or YAML read by another reader's rules
         if isinstance(v, bool) or not isinstance(v, (int, float)):
             errors.append(InputError(p, v, "a number" + unit))
             return None
@@ -139,7 +139,8 @@ def _validate_value(v, f: F, p: str, errors):
     if f.kind == "choice":
         key = str(v)
         if key not in f.choices:  # lower case, or full-width as a Japanese document writes it (NFKC: Ａ is A)
-            key = next((k for k in (key.upper(), unicodedata.normalize("NFKC", key), unicodedata.normalize("NFKC", key).upper()) if k in f.choices), key)
+            plain = unicodedata.normalize("NFKC", key)
+            key = next((k for k in (key.upper(), plain, plain.upper()) if k in f.choices), key)
         if key not in f.choices:
             errors.append(InputError(p, v, "one of " + ", ".join(map(str, f.choices))))
         return key

@@ -47,7 +47,6 @@ def load_any(path: str | Path) -> tuple[str, dict, Path]:
     """An assessment config (``"assess"``, it has a ``reservoir`` block) or an SPH scene
     (``"scene"``), validated; returns (kind, the resolved dict, the file's folder)."""
     data, p = read_yaml(path, "config")
-    refuse_other_files(data, p)
     if isinstance(data, dict) and "reservoir" in data:
         return "assess", *load(p)
     return "scene", *load_scene(p)
@@ -86,6 +85,7 @@ def collect(data: Any, schema: dict, base: Path) -> tuple[dict, list[InputError]
 def load_scene(path: str | Path) -> tuple[dict, Path]:
     """Read and validate an SPH scene YAML (schema ``SCENE``); every problem at once."""
     data, p = read_yaml(path, "scene")
+    refuse_other_files(data, p)
     cfg, errs = collect(data, SCENE, p.parent)
     if errs:
         raise InputErrors(errs)

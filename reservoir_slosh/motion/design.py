@@ -33,6 +33,7 @@ Built-in spectra (parameters chosen by the user):
 from __future__ import annotations
 
 import math
+import unicodedata
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -197,8 +198,6 @@ def jra_damping_factor(damping: float) -> float:
 def _plain(text) -> str:
     """``text`` in capitals with its full-width and Roman-numeral characters as ASCII (NFKC: ``Ⅱ`` is
     ``II``, ``２`` is ``2``), as a Japanese document writes a JRA level or ground type."""
-    import unicodedata
-
     return unicodedata.normalize("NFKC", str(text)).upper()
 
 

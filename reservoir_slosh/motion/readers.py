@@ -238,20 +238,8 @@ def _read_columns(text, src, units, dt, time_column, column) -> Record:
         raise InputError("data", f"{len(rows)} rows", "at least 2 rows of numbers", source=src)
     data = np.array([r[1] for r in rows])
     ncol = data.shape[1]
-    if time_column is None and ncol >= 2 and column != 0 and _looks_like_uneven_time(data[:, 0]):
-        t0 = data[:, 0]
-        step = float(t0[-1] - t0[0]) / (t0.size - 1)
-        if not _even_within_rounding(t0, step):
-            time_column = 0  # an uneven time axis: refused below whether or not dt is given (with dt, its samples were taken as even)
-        elif dt is None:
-            raise InputError("dt", None, f"given: column 0 is a time axis rounded to its printed digits (a step of about {step:.6g} s)", source=src)
-        elif not _even_within_rounding(t0, float(dt)):
-            raise InputError("dt", dt, f"the step of the file's time axis (column 0, rounded to its printed digits: about {step:.6g} s)", source=src)
-    if time_column is None and dt is not None and ncol >= 2 and column != 0 and _looks_like_time(data[:, 0]):
-        step = float(np.median(np.diff(data[:, 0])))
-        counts = bool(np.all(data[:, 0] == np.round(data[:, 0]))) and step == 1.0  # a column of sample numbers, not of times
-        if not counts and abs(step - dt) > 1e-6 * step:
-            raise InputError("dt", dt, f"the step of the file's time axis (column 0: {step:g} s); leave dt out to take it from the file", source=src)
+    if time_column is None and ncol >= 2 and column != 0 and _first_column_is_uneven_time(data[:, 0], dt, src):
+        time_column = 0  # an uneven time axis: refused below at its line, whether or not dt is given
     if time_column is None and dt is None:
         if ncol >= 2 and _looks_like_time(data[:, 0]):
             time_column = 0
@@ -299,12 +287,31 @@ def _even_within_rounding(t: np.ndarray, step: float) -> bool:
     return bool(np.max(np.abs(t - t[0] - step * np.arange(t.size))) <= ROUNDED_TIME_STEPS * step)
 
 
-def _looks_like_uneven_time(c: np.ndarray) -> bool:
-    """A first column that never decreases and increases on nearly every line (no acceleration
-    does, over 10 or more samples) but not at an even step: a time axis with a repeated time or an
-    uneven step, whose record must be mended or resampled, not read as evenly sampled."""
-    d = np.diff(c)
-    return bool(c.size >= 10 and np.all(d >= 0) and np.mean(d > 0) > 0.9 and not _looks_like_time(c))
+def _first_column_is_uneven_time(t0: np.ndarray, dt: float | None, src: str) -> bool:
+    """Whether a first column that is not the acceleration is an uneven time axis (to be refused
+    at its line). It is one where it never decreases and increases on nearly every line (no
+    acceleration does, over 10 or more samples) but strays from an even axis by more than its
+    printed digits would (``ROUNDED_TIME_STEPS``). An even or rounded time axis is checked
+    against a ``dt`` given beside it (refused if they differ; a column of sample numbers aside);
+    a rounded one without dt asks for it."""
+    if _looks_like_time(t0):
+        if dt is not None:
+            step = float(np.median(np.diff(t0)))
+            counts = bool(np.all(t0 == np.round(t0))) and step == 1.0  # a column of sample numbers, not of times
+            if not counts and abs(step - dt) > 1e-6 * step:
+                raise InputError("dt", dt, f"the step of the file's time axis (column 0: {step:g} s); leave dt out to take it from the file", source=src)
+        return False
+    d = np.diff(t0)
+    if not (t0.size >= 10 and np.all(d >= 0) and np.mean(d > 0) > 0.9):
+        return False  # not a time axis at all
+    step = float(t0[-1] - t0[0]) / (t0.size - 1)
+    if not _even_within_rounding(t0, step):
+        return True
+    if dt is None:
+        raise InputError("dt", None, f"given: column 0 is a time axis rounded to its printed digits (a step of about {step:.6g} s)", source=src)
+    if not _even_within_rounding(t0, float(dt)):
+        raise InputError("dt", dt, f"the step of the file's time axis (column 0, rounded to its printed digits: about {step:.6g} s)", source=src)
+    return False
 
 
 def _looks_like_time(c: np.ndarray) -> bool:
