@@ -308,17 +308,24 @@ def _unique_ids(c: _Columns) -> None:
     ``batch.tier2.safe_name`` hashes any other) compared ignoring case: such ids differing only in
     case would share a pond's folder (tier2/<id>/, configs/<id>.yaml) on a case-insensitive file
     system (Windows, macOS), one pond's answer written over the other's."""
-    seen: dict[str, tuple[int, str]] = {}
+    seen: dict[str, int] = {}
     for k, v in enumerate(c.text("id")):
-        key = v.lower() if _FOLDER_NAME.fullmatch(v) else v
         if not v:
             c.fail(k, "id", "", "required")
-        elif key in seen:
-            row, first = seen[key]
-            also = f"also on row {row}" if first == v else f"also on row {row} as '{first}': ids differing only in case share a folder on Windows and macOS"
-            c.fail(k, "id", v, f"unique ({also})")
+        elif v in seen:
+            c.fail(k, "id", v, f"unique (also on row {seen[v]})")
         else:
-            seen[key] = (k + 2, v)
+            seen[v] = k + 2
+    if len({v.lower() for v in seen}) == len(seen):
+        return  # no two ids differ only in case: the common case, one set and no pattern per id
+    first: dict[str, tuple[int, str]] = {}
+    for v, row in seen.items():  # in row order
+        if _FOLDER_NAME.fullmatch(v):
+            if v.lower() in first:
+                was, other = first[v.lower()]
+                c.fail(row - 2, "id", v, f"unique (also on row {was} as '{other}': ids differing only in case share a folder on Windows and macOS)")
+            else:
+                first[v.lower()] = (row, v)
 
 
 def _dimensions(c: _Columns) -> dict:
