@@ -13,6 +13,7 @@ import sys
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 from typer.testing import CliRunner
 
@@ -349,6 +350,16 @@ def test_ctrl_c_during_tier2_keeps_a_checkpoint_exits_130_and_resumes(tmp_path):
 
     key = api.input_key(*config.load(cfg))
     assert not can_resume(out / ".partial-assess", key)  # a screen's pond starts such a run again instead of failing
+    # a checkpoint whose numbers are damaged (a NaN) is refused the same way: it ran on and was
+    # reported as an SPH blow-up with advice to raise the speed of sound (exit 4)
+    ckpt.write_bytes(whole)
+    with np.load(ckpt) as d:
+        state = dict(d)
+    state["x"][3] = np.nan
+    np.savez(ckpt, **state)
+    r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, env=env, timeout=600)
+    assert r.returncode == 2 and "checkpoint.npz: ValueError: the state's x hold numbers that are not finite" in r.stderr, r.stderr
+    assert not (out / "failure.json").exists()
     ckpt.write_bytes(whole)
     assert can_resume(out / ".partial-assess", key)
     r = subprocess.run(cmd + ["--resume"], capture_output=True, text=True, env=env, timeout=600)

@@ -231,8 +231,24 @@ def test_assess_tier2_writes_the_run_folder(quick_cfg, tmp_path, check_print):
         assert a["time_s"][k] == pytest.approx(row["time_s"], abs=1e-3)
         assert a["runup_right_m"][k] == pytest.approx(row["runup_right_m"], abs=1e-4)  # float32 snapshots
         assert a["fluid_mass_kg_per_m"][k] == pytest.approx(row["fluid_mass_kg_per_m"], rel=1e-9)
-    # a damaged snapshot is one line and exit 2 naming it (it was an internal error, exit 1)
+    # a snapshot with a NaN, and a plan.json edited to another spacing or crest, are one line and
+    # exit 2 (they were an internal error, and the edited plan built particles until the memory ran out)
     snap = sorted((out / "snapshots").glob("*.npz"))[1]
+    whole, plan_text = snap.read_bytes(), (out / "plan.json").read_text()
+    with np.load(snap) as d:
+        arrays = dict(d)
+    arrays["z"][0] = np.nan
+    np.savez(snap, **arrays)
+    r = CliRunner().invoke(app, ["probe", str(out)])
+    assert r.exit_code == 2 and f"{snap.name}: ValueError: z not all finite numbers" in r.output, r.output
+    snap.write_bytes(whole)
+    for field, value, says in (("spacing_m", 1e-4, "fills the wet area with about"), ("spacing_m", 0.0, "is no positive length"),
+                               ("crest_m", [1e5, 1e5], "the first snapshot's walls")):  # fmt: skip
+        (out / "plan.json").write_text(json.dumps({**json.loads(plan_text), field: value}))
+        r = CliRunner().invoke(app, ["probe", str(out)])
+        assert r.exit_code == 2 and says in r.output and "Traceback" not in r.output, r.output
+    (out / "plan.json").write_text(plan_text)
+    # a damaged snapshot is one line and exit 2 naming it (it was an internal error, exit 1)
     snap.write_bytes(snap.read_bytes()[:200])
     r = CliRunner().invoke(app, ["probe", str(out)])
     assert r.exit_code == 2 and f"{snap.name}: BadZipFile" in r.output and "Traceback" not in r.output, r.output

@@ -5,7 +5,8 @@ Modules: :mod:`.settings` (the numerical settings, numba-free, and the time step
 segment index, fluid and wall equations, the integrator step; one module because numba's cache
 does not notice changes in helpers imported from other modules), :mod:`.scene` (particles from a
 :class:`~reservoir_slosh.geometry.Section`, packing), :mod:`.solver` (the Python time loop,
-sinks, stability checks, checkpoints), :mod:`.threads` (how many threads a run uses, by
+sinks, stability checks, checkpoints), :mod:`.state` (a saved state's arrays and the check a
+checkpoint passes before the engine gets it, numba-free), :mod:`.threads` (how many threads a run uses, by
 measurement), :mod:`.interrupt` (Ctrl-C deferred out of compiled code), :mod:`.identify`
 (frequency and damping from a free-surface signal).
 """

@@ -24,6 +24,7 @@ from .interrupt import uninterrupted
 from .scene import NEIGHBOUR_CAP as K_NEIGHBOUR_CAP
 from .scene import Particles, max_neighbours
 from .settings import Settings, auto_c0, paper_settings, time_step
+from .state import STATE_ARRAYS, check_state
 from .threads import Policy, set_numba_threads
 
 __all__ = ["Excitation", "RunResult", "Settings", "Simulation", "paper_settings", "run"]
@@ -405,7 +406,7 @@ class Simulation:
         return out
 
     # ------------------------------------------------------------------ checkpoints
-    _STATE = ("x", "z", "u", "w", "rho", "p", "m", "is_wall", "vol", "id")
+    _STATE = STATE_ARRAYS
 
     def save(self, path) -> None:
         """Write the full state to ``path`` (.npz), atomically."""
@@ -424,9 +425,7 @@ class Simulation:
         """Continue from a state written by :meth:`save` (same scene and settings): its path, or
         its arrays as a mapping (read already)."""
         d = np.load(state, allow_pickle=False) if isinstance(state, (str, os.PathLike)) else state
-        n = {d[k].shape for k in self._STATE if k in d} | {d[k].shape for k in ("ax", "az")}
-        if len(n) != 1 or len(next(iter(n))) != 1:
-            raise ValueError(f"the state's arrays differ in shape ({sorted(n)})")  # never handed to the compiled engine
+        check_state(d)  # never handed to the compiled engine otherwise
         P = self.P
         for k in self._STATE:
             if k in d:
