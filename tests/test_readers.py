@@ -167,6 +167,19 @@ def test_an_at2_header_s_unknown_units_are_refused(tmp_path):
         read_record(tmp_path / "r.AT2")
 
 
+def test_a_peer_velocity_or_displacement_file_is_refused_as_no_acceleration(tmp_path):
+    """PEER's .VT2 and .DT2 files share the AT2 layout. Their header's units (CM/S, CM) were
+    refused as unknown units; a header naming the series but no units ("VELOCITY TIME SERIES") was
+    read as an acceleration in g. Now the kind of series is read first."""
+    lines = (DATA / "RSN1106_KOBE_KJM000.AT2").read_text().splitlines()
+    for head, ext in (("VELOCITY TIME SERIES IN UNITS OF CM/S", "VT2"), ("DISPLACEMENT TIME SERIES IN UNITS OF CM", "DT2"),
+                      ("VELOCITY TIME SERIES", "VT2")):  # fmt: skip
+        lines[2] = head
+        (tmp_path / "r.AT2").write_text("\n".join(lines) + "\n")
+        with pytest.raises(InputError, match=rf"r.AT2: header: must be an ACCELERATION TIME SERIES \(this is PEER's \w+ file, .{ext}: give the record's .AT2\)"):
+            read_record(tmp_path / "r.AT2")
+
+
 def _columns(path, t, a):
     path.write_text("".join(f"{x:.6f} {y:.6e}\n" for x, y in zip(t, a)))
     return path

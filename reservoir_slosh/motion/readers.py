@@ -174,6 +174,11 @@ def _read_at2(text: str, src: str) -> Record:
         raise InputError(f"line {hline + 1}", lines[hline].strip(), "'NPTS = n, DT = dt SEC' with numbers", source=src) from None
     if not dt > 0:
         raise InputError(f"line {hline + 1}", dt, "DT > 0 s", source=src)
+    kind = re.search(r"\b(VELOCITY|DISPLACEMENT)\s+TIME\s+SERIES\b", " ".join(lines[:hline]).upper())
+    if kind:  # PEER's .VT2 / .DT2 share the AT2 layout: read as one, a velocity in cm/s without units came in as g
+        ext = {"VELOCITY": "VT2", "DISPLACEMENT": "DT2"}[kind.group(1)]
+        raise InputError("header", kind.group(0), f"an ACCELERATION TIME SERIES (this is PEER's {kind.group(1).lower()} file, .{ext}: give the record's .AT2)",
+                         source=src)  # fmt: skip
     factor, unit = _at2_units(" ".join(lines[:hline]), src)
     vals = []
     for k, line in enumerate(lines[hline + 1 :], start=hline + 2):
