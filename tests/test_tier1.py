@@ -238,6 +238,24 @@ def test_assess_surveyed_profile_and_table_spectrum(tmp_path):
     hl, hr = r["wave_height_m"]["left"], r["wave_height_m"]["right"]
     assert hl != pytest.approx(hr, rel=1e-3)  # asymmetric banks: different run-up factors
     assert r["utilisation"]["max"] == pytest.approx(max(hl, hr) / 0.7)
+    assert not [w for w in r["warnings"] if "surveyed top" in w]  # the freeboard is the survey's ends' height
+
+
+def test_a_freeboard_above_the_surveyed_banks_is_warned():
+    """A profile whose banks end 0.7 m above the water, given a freeboard of 1.2 m: the verdict
+    was against a crest the survey does not show (Tier 2 extends the banks to it), with no word."""
+    from reservoir_slosh.tier1.checks import section_warnings
+
+    x = [0, 6, 20, 28, 31]
+    both = Section.from_profile(x, [101.5, 99, 97, 97, 101.5], 100.8, freeboard=1.2)
+    assert [w for w in section_warnings(both) if "surveyed top" in w] == [
+        "the freeboard 1.2 m is above the left and right banks' surveyed tops (0.7 m above the water level): the answer takes a crest "
+        "the survey does not show (Tier 2 extends the bank along its last surveyed segment up to it); give a survey that reaches "
+        "the crest, or leave freeboard out to take the survey's ends"]  # fmt: skip
+    one = Section.from_profile(x, [101.5, 99, 97, 97, 102.5], 100.8, freeboard=1.2)
+    assert [w.split(":")[0] for w in section_warnings(one)] == ["the freeboard 1.2 m is above the left bank's surveyed top (0.7 m above the water level)"]
+    assert not section_warnings(Section.from_profile(x, [101.5, 99, 97, 97, 102.5], 100.8, freeboard=0.705))  # within the 1 cm of a survey's rounding
+    assert not section_warnings(Section.from_profile(x, [101.5, 99, 97, 97, 102.5], 100.8))  # the ends' own heights
 
 
 def test_assess_tier_2_needs_a_record_and_a_run_folder(tmp_path):

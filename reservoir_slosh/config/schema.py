@@ -99,7 +99,7 @@ SCHEMA = {
             "slope_right": F("slope", None, "deg or 1:n", "Right wall, if different."),
             "freeboard": F("number", REQUIRED, "m", "Crest height above still water.", ge(0)),
             "freeboard_right": F("number", None, "m", "Right crest, if different.", ge(0)),
-            "profile": F("str", None, "", "Surveyed bed profile CSV (x, z), instead of a trapezoid.", file=True),
+            "profile": F("str", None, "", "Surveyed bed profile CSV (x, z), instead of a trapezoid; freeboard then defaults to each end point's height above water_level (one above them is warned).", file=True),
             "water_level": F("number", None, "m", "Water level in the profile's datum (with profile)."),
             "length": F("number", None, "m", "Pond length along the embankment (for volumes).", within(0, LENGTH_RANGE_M[1], open_lo=True)),
             "azimuth_deg": F("number", 0.0, "deg", "Azimuth of the section axis (clockwise from north).", between(-360, 360)),

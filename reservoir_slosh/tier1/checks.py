@@ -58,14 +58,34 @@ def long_period_warnings(modes: list[int], t_max_s: float) -> list[str]:
 def section_warnings(section) -> list[str]:
     """A trapezoid's wall a few degrees from the vertical given as a number (a bank slope 1:2.5
     written as 2.5 reads as 2.5 degrees: :func:`~reservoir_slosh.units.near_vertical_warning`).
-    An angle from a ``1:n`` slope is ``atan(n)``, never a number of three decimals, and is not warned."""
+    An angle from a ``1:n`` slope is ``atan(n)``, never a number of three decimals, and is not warned.
+    A surveyed profile given a freeboard above a bank's surveyed top: the answer takes a crest
+    the survey does not show (:func:`crest_above_survey_warnings`)."""
     if section.kind != "trapezoid":
-        return []
+        return crest_above_survey_warnings(section)
     walls = (("left", section.theta_left_deg), ("right", section.theta_right_deg))
     if section.theta_left_deg == section.theta_right_deg:
         walls = (("left and right", section.theta_left_deg),)
     out = [near_vertical_warning(t, side) for side, t in walls if t == round(t, 3)]
     return [w for w in out if w]
+
+
+#: a freeboard above a surveyed bank's top by more than this [m] (a survey's rounding) is warned
+SURVEY_TOP_TOLERANCE_M = 0.01
+
+
+def crest_above_survey_warnings(section) -> list[str]:
+    """A profile's freeboard (``reservoir.freeboard``) above a bank's surveyed top, the end point
+    of the profile (still water at z = 0): the verdict is against a crest that is not in the survey,
+    and Tier 2 walls the bank up to it along its last surveyed segment."""
+    banks = [(f"{side} bank's surveyed top", f"{fb:.3g}", f"{top:.3g}") for side, top, fb in (("left", float(section.bed[0, 1]), section.freeboard_left),
+                                                                      ("right", float(section.bed[-1, 1]), section.freeboard_right))
+             if fb == fb and fb > top + SURVEY_TOP_TOLERANCE_M]  # fmt: skip
+    if len(banks) == 2 and banks[0][1:] == banks[1][1:]:
+        banks = [("left and right banks' surveyed tops", *banks[0][1:])]
+    return [f"the freeboard {fb} m is above the {what} ({top} m above the water level): the answer takes a crest the "
+            f"survey does not show (Tier 2 extends the bank along its last surveyed segment up to it); give a survey that reaches the "
+            f"crest, or leave freeboard out to take the survey's ends" for what, fb, top in banks]  # fmt: skip
 
 
 def nonlinearity_warnings(nl: Nonlinearity) -> list[str]:
