@@ -101,6 +101,28 @@ def test_short_period_limit_is_pga():
     assert rs.psa_m_s2[0] == pytest.approx(rec.pga, rel=0.02)
 
 
+def test_periods_shorter_than_the_time_step_are_exact():
+    """The recursion is exact for the piecewise-linear record at any period, so a record sampled
+    at 0.05 s and the same polyline sampled at 0.05 / 25 s must give one response at the coarse
+    samples, down to the shortest period allowed (dt / 50). The 20-point quadrature of the step's
+    input integrals could not follow their oscillation below dt / 6: the response was 3 % off at
+    omega dt = 60 and 14 times at 108 (a coarse record's `spectrum` showed PSa 28.7 m/s2 at 0.029 s
+    for a PGA of 1.7). Measured after the fix: 2.4e-12 of the peak at worst; tolerance 1e-9."""
+    full = read_record(DATA / "RSN1106_KOBE_KJM000.AT2")
+    dt, k = 0.05, 25
+    coarse_t = np.arange(0.0, 30.0, dt)
+    coarse = np.interp(coarse_t, full.time, full.acc)
+    fine = np.interp(np.arange(0.0, coarse_t[-1] + 1e-9, dt / k), coarse_t, coarse)
+    for T in np.geomspace(dt / 50, 2.0, 12):
+        w = 2 * math.pi / T
+        u, v = sdof_response(coarse, dt, w, Z)
+        uf, vf = sdof_response(fine, dt / k, w, Z)
+        assert np.abs(u - uf[::k]).max() < 1e-9 * np.abs(uf).max(), (T, w * dt)
+        assert np.abs(v - vf[::k]).max() < 1e-9 * np.abs(vf).max(), (T, w * dt)
+    rs = response_spectrum(Record(dt, coarse), [dt / 50], Z)
+    assert rs.psa_m_s2[0] == pytest.approx(np.abs(coarse).max(), rel=1e-3)  # a rigid oscillator follows the ground
+
+
 def test_free_vibration_after_record_is_included():
     """A 2 s pulse and a 50 s oscillator: the peak comes after the shaking; compare with long zero padding."""
     dt = 0.01

@@ -7,8 +7,9 @@ BSSA 59(2)): ``[u, v]_{i+1} = A [u, v]_i + B0 a_i + B1 a_{i+1}`` (:func:`step_ma
 It is computed in the oscillator's complex modal coordinate ``z = (zeta omega + i omega_d) u + v``,
 which obeys the first-order ``z' = mu z - a_g`` with ``mu = -zeta omega + i omega_d``, so one step
 is ``z_{i+1} = lambda z_i + q0 a_i + q1 a_{i+1}`` with ``lambda = exp(mu dt)`` and ``q0, q1``
-the convolution integrals of the linear input, taken by Gauss-Legendre quadrature (no digits
-lost to cancellation when ``omega dt`` is tiny: periods of 100-1000 s sampled at 100 Hz);
+the convolution integrals of the linear input, taken by Gauss-Legendre quadrature up to
+``omega dt = 2 pi`` (no digits lost to cancellation when ``omega dt`` is tiny: periods of
+100-1000 s sampled at 100 Hz) and in closed form beyond (periods shorter than the time step);
 ``u = Im(z) / omega_d``, ``v = Re(z) - zeta omega u``. The first-order recursion is solved in
 blocks with numpy (:func:`linear_recurrence`: cumulative sums within a block, the carry between
 blocks as a short convolution), all samples at once and without scipy.signal, whose import
@@ -158,8 +159,18 @@ def _powers(loglam: np.ndarray, B: int, split: int = 64) -> np.ndarray:
     return (hi[:, :, None] * lo[:, None, :]).reshape(loglam.shape[0], m * split)[:, 1 : B + 1]
 
 
+#: ``omega dt`` up to which the input integrals are taken by quadrature (to round-off there);
+#: above it, by their closed form (which loses digits only where ``omega dt`` is small). The
+#: 20-point rule cannot follow an integrand of many oscillations: at omega dt = 60 it was 3 %
+#: off, at 108 (a period of dt / 17) 14 times, and PSa with it.
+QUADRATURE_MAX_OMEGA_DT = 2.0 * math.pi
+
+
 def _modal_inputs(omega, zeta: float, dt: float):
-    """``lambda, q0, q1, omega_d`` of the modal recursion (module docstring) for an array of ``omega``."""
+    """``lambda, q0, q1, omega_d`` of the modal recursion (module docstring) for an array of
+    ``omega``: ``q1 = -int_0^dt e^{mu (dt - s)} s/dt ds``, ``q0 = -int_0^dt e^{mu (dt - s)} ds - q1``,
+    by Gauss-Legendre quadrature up to :data:`QUADRATURE_MAX_OMEGA_DT` and in closed form,
+    ``(e^{mu dt} - 1) / mu`` and ``(e^{mu dt} - 1 - mu dt) / (mu^2 dt)``, beyond."""
     omega = np.atleast_1d(np.asarray(omega, float))
     wd = omega * math.sqrt(1.0 - zeta * zeta)
     mu = -zeta * omega + 1j * wd  # (P,)
@@ -168,7 +179,13 @@ def _modal_inputs(omega, zeta: float, dt: float):
     e = np.exp(mu[:, None] * (dt - s_)[None, :])  # e^{mu (dt - s)}
     q1 = -(e * (wq * s_ / dt)).sum(axis=1)  # -int e^{mu (dt - s)} s/dt ds
     q0 = -(e * wq).sum(axis=1) - q1  # -int e^{mu (dt - s)} (1 - s/dt) ds
-    return np.exp(mu * dt), q0, q1, wd
+    lam = np.exp(mu * dt)
+    far = omega * dt > QUADRATURE_MAX_OMEGA_DT
+    if far.any():
+        m, E = mu[far], lam[far]
+        i0, i1 = (E - 1.0) / m, (E - 1.0 - m * dt) / (m * m * dt)
+        q1[far], q0[far] = -i1, -i0 + i1
+    return lam, q0, q1, wd
 
 
 def sdof_responses(acc: np.ndarray, dt: float, omegas, zeta: float) -> tuple[np.ndarray, np.ndarray]:
