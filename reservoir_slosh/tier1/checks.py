@@ -104,10 +104,10 @@ def record_usability(record, period_1_s: float) -> list[str]:
     T1 = period_1_s
     dur = record.duration
     if dur < T1:
-        out.append(f"the record ({dur:.1f} s) is shorter than the first sloshing period ({T1:.1f} s): "
+        out.append(f"the record ({dur:.3g} s) is shorter than the first sloshing period ({T1:.1f} s): "
                    "the response is governed by the free vibration after the shaking")  # fmt: skip
     elif dur < MIN_RECORD_CYCLES * T1:
-        out.append(f"the first sloshing period ({T1:.1f} s) is {100 * T1 / dur:.0f} % of the record's length ({dur:.1f} s): fewer than "
+        out.append(f"the first sloshing period ({T1:.1f} s) is {100 * T1 / dur:.0f} % of the record's length ({dur:.3g} s): fewer than "
                    f"{MIN_RECORD_CYCLES:g} cycles of shaking at resonance, so the build-up that a longer motion would give is not in the answer")  # fmt: skip
     if record.highpass_hz is not None and T1 > 1.0 / record.highpass_hz:
         out.append(f"the first sloshing period ({T1:.1f} s) is past the record's high-pass corner ({record.highpass_hz:g} Hz, "
