@@ -418,3 +418,21 @@ def test_a_screen_runs_no_more_tier_2_than_its_budget_unasked(tmp_path, monkeypa
     r = CliRunner().invoke(app, ["screen", str(inv), "--out", str(tmp_path / "c"), "--no-plots", "--tier2", "all", "--json", "--tier2-budget-hours", "1000"])
     s = json.loads(r.stdout)
     assert s["tier2_queued"] == 7 and s["tier2_over_budget"] == 0 and s["tier2_budget_given"] and s["tier2_budget_hours"] == 1000
+
+
+def test_a_ctrl_c_before_the_store_is_made_says_nothing_was_kept(tmp_path, monkeypatch):
+    """A screen of a large inventory interrupted while it reads the file said "finished work is
+    kept in OUT/results.sqlite; rerun with --resume" where no such file, nor OUT, existed."""
+    import reservoir_slosh.batch.runner as batch_runner
+
+    def interrupted(*a, **k):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(batch_runner, "run", interrupted)  # the CLI imports it at the call
+    out = tmp_path / "o"
+    r = runner.invoke(app, ["screen", str(EXAMPLE), "--out", str(out), "--no-plots"])
+    assert r.exit_code == 130 and f"interrupted before any result was stored: nothing was kept in {out}" in r.output, r.output
+    out.mkdir()
+    (out / "results.sqlite").write_bytes(b"")  # a store there (a previous run's): its work is kept
+    r = runner.invoke(app, ["screen", str(EXAMPLE), "--out", str(out), "--no-plots"])
+    assert r.exit_code == 130 and f"finished work is kept in {out}/results.sqlite; rerun with --resume" in r.output, r.output

@@ -79,7 +79,10 @@ def screen(
             s = run(inventory, out, opts, scheduler=scheduler, resume=resume, force=force, tier2_progress=tier2_progress, worker_init=one_thread, tier2_start=tier2_start,
                     progress=lambda k, n: prog.update(t1, completed=k, total=n))  # fmt: skip
         except KeyboardInterrupt:
-            err.print(f"interrupted: finished work is kept in {out}/results.sqlite; rerun with --resume", style="yellow")
+            if (Path(out) / "results.sqlite").is_file():
+                err.print(f"interrupted: finished work is kept in {out}/results.sqlite; rerun with --resume", style="yellow")
+            else:  # stopped before the store was made (reading or checking the inventory): nothing to resume
+                err.print(f"interrupted before any result was stored: nothing was kept in {out}", style="yellow")
             raise typer.Exit(EXIT_INTERRUPTED) from None
     figures = []
     if not no_plots:
