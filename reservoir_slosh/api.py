@@ -249,7 +249,8 @@ def _choose_model(cfg: dict, tier1: Tier1Result, plan, vertical):
     lid = plan.lid_height_m is not None
     choice, swe, failure = model_choice.before(req, lid), None, None
     if choice is None:
-        validity = swe_validity.check(tier1.section, float(tier1.modal.omega_rad_s[0]), lid, tier1.settings.g)
+        low = None if vertical is None else float(min(vertical.acc.min(), 0.0))
+        validity = swe_validity.check(tier1.section, float(tier1.modal.omega_rad_s[0]), lid, tier1.settings.g, low)
         try:
             swe = tier2_shallow_water.compute(cfg, tier1, plan, vertical)
         except tier2_shallow_water.FAILURES as e:

@@ -41,6 +41,14 @@ def test_the_validity_rule_holds_for_a_long_gentle_pond_only():
     assert one_to_one.holds
     covered = _rule(Section.trapezoid(60.0, 4.0, "1:2.5", freeboard=1.0), lid=True)
     assert not covered.holds and "lid" in covered.outside[0]
+    # a vertical record that throws the water off the bed (the ground falling faster than g) was
+    # inside the rule: the model ran with a negative gravity and its answer stood alone
+    sec = Section.trapezoid(60.0, 4.0, "1:2.5", freeboard=1.0)
+    w1 = float(natural_modes(sec, "exact", 1).omega_rad_s[0])
+    assert V.check(sec, w1, vertical_min_m_s2=-0.9 * 9.81).holds
+    lifted = V.check(sec, w1, vertical_min_m_s2=-1.6 * 9.81)
+    assert not lifted.holds and lifted.outside == ("the vertical ground acceleration exceeds g downwards (-1.60 g): the model's pressure is "
+                                                   "hydrostatic in g + a_v, which has no meaning while the water is thrown off the bed",)  # fmt: skip
 
 
 def test_the_sph_band_a_shallow_water_answer_implies():

@@ -487,3 +487,17 @@ def test_filling_the_staircase_gaps_makes_the_choices_of_the_rescanning_greedy(t
     ax, az = _fill_gaps(px, pz, wet, bed, dx, n_add)
     assert n_add > 5 and len(ref) > 5
     assert np.array_equal(np.column_stack([ax[px.size :], az[px.size :]]), np.array(ref))
+
+
+def test_a_vertical_record_that_throws_the_water_off_the_bed_is_flagged():
+    """A vertical record accelerating the ground downwards faster than g (a record in the wrong
+    units, or an extreme one) turns the tank frame's gravity upwards; the run went on with no word.
+    Now the run's flags say for how long; a record within g says nothing."""
+    P = build_particles(Section.trapezoid(0.2, 0.1, 30.0), 0.02, crest=0.05, threads=1)
+    t = np.arange(0.0, 2.0, 0.01)
+    dip = -1.5 * 9.81 * np.exp(-(((t - 1.0) / 0.05) ** 2))  # below -g for 2 x 0.05 sqrt(ln 1.5) = 0.064 s: 7 samples
+    sim = solver.Simulation(P, solver.Settings(threads=1), solver.Excitation(np.zeros(t.size), dip, 0.01), 0.1)
+    flags = [f for f in sim.flags() if "vertical" in f]
+    assert len(flags) == 1 and flags[0].startswith("the vertical ground acceleration exceeds g downwards (-1.50 g) for 0.07 s in all"), flags
+    sim.excitation = solver.Excitation(np.zeros(t.size), 0.9 * dip / 1.5, 0.01)
+    assert not [f for f in sim.flags() if "vertical" in f]

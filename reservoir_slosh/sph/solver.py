@@ -403,6 +403,12 @@ class Simulation:
         if self.wall_top_sinks and lost > 0.0:
             out.append(f"{lost:.4g} kg/m of water ({100 * lost / self.mass0:.2g} % of it) went over a wall top and left the run: "
                        "the walls end lower than the water reached (raise the crest for a closed tank)")  # fmt: skip
+        av, g = np.asarray(self.excitation.av, float), self.settings.g
+        lifted = g + av < 0.0  # the tank frame's body force -g - a_v points up: the ground falls faster than the water
+        if lifted.any():
+            out.append(f"the vertical ground acceleration exceeds g downwards ({float(av.min()) / g:.2f} g) for {lifted.sum() * self.excitation.dt:.3g} s "
+                       "in all: the water is thrown off the bed then, where this engine (which holds no tension) is untested "
+                       "against experiment; check the vertical record's units and scale")  # fmt: skip
         return out
 
     # ------------------------------------------------------------------ checkpoints

@@ -13,7 +13,10 @@ Tier 1's linear history). The rule holds where
 * neither bank is steeper than 1:1 at the shoreline (theta >= 45 deg from the vertical): at a
   steep bank or a wall the water climbs by vertical acceleration, which the shallow-water
   equations neglect;
-* the basin is open (a lid is a pressure boundary the model does not have).
+* the basin is open (a lid is a pressure boundary the model does not have);
+* a vertical record, if any, never accelerates the ground downwards faster than g: the
+  equations' pressure is hydrostatic in ``g + a_v``, which has no meaning while the water is
+  thrown off the bed.
 
 Within the rule the shallow-water run-up on each bank is taken to be between ``LOW_RATIO`` and
 ``HIGH_RATIO`` times SPH's: the map's bank-by-bank 0.85 and 1.59 widened by a stated margin (0.05
@@ -75,9 +78,11 @@ def one_verdict(utilisation_low, utilisation_high, marginal: float = 0.8):
     return verdicts(utilisation_low, marginal) == verdicts(utilisation_high, marginal)
 
 
-def check(section, omega_1_rad_s: float, lid: bool = False, g: float = 9.81) -> Validity:
+def check(section, omega_1_rad_s: float, lid: bool = False, g: float = 9.81, vertical_min_m_s2: float | None = None) -> Validity:
     """The rule for a :class:`~reservoir_slosh.geometry.Section` whose first mode has the angular
-    frequency ``omega_1_rad_s`` (Tier 1's exact one); ``lid``: the basin is covered."""
+    frequency ``omega_1_rad_s`` (Tier 1's exact one); ``lid``: the basin is covered;
+    ``vertical_min_m_s2``: the vertical record's most negative acceleration [m/s^2] (None: no
+    vertical record)."""
     kh1 = kh_from_omega(omega_1_rad_s, section.depth, g)
     theta = {s: float(section.shore_theta_deg(s)) for s in ("left", "right")}
     outside = []
@@ -89,6 +94,9 @@ def check(section, omega_1_rad_s: float, lid: bool = False, g: float = 9.81) -> 
                        "the water climbs it by vertical acceleration, which the shallow-water equations neglect")  # fmt: skip
     if lid:
         outside.append("a covered basin (tier2 lid): the shallow-water model has no lid")
+    if vertical_min_m_s2 is not None and g + vertical_min_m_s2 <= 0.0:
+        outside.append(f"the vertical ground acceleration exceeds g downwards ({vertical_min_m_s2 / g:.2f} g): the model's pressure is "
+                       "hydrostatic in g + a_v, which has no meaning while the water is thrown off the bed")  # fmt: skip
     return Validity(not outside, tuple(outside), float(kh1), theta, bool(lid))
 
 
