@@ -12,7 +12,7 @@ from typer.testing import CliRunner
 
 from reservoir_slosh import api, config
 from reservoir_slosh.cli.main import app
-from reservoir_slosh.errors import InputErrors
+from reservoir_slosh.errors import InputError, InputErrors
 from reservoir_slosh.geometry import Section
 from reservoir_slosh.motion.readers import read_record
 from reservoir_slosh.motion.spectra import response_spectrum
@@ -292,6 +292,15 @@ def test_record_usability_warnings(tmp_path):
     assert any("scaled by x0.024" in w for w in warnings_of(scale_to_pga_g=0.02))
     assert any("past the record's high-pass corner (0.5 Hz" in w for w in warnings_of(bandpass_hz=[0.5, None]))
     assert any("fewer than 4 cycles of shaking" in w for w in warnings_of(window_s=[0.0, 20.0]))
+    # a window cut mid-motion (2-12 s, baseline-corrected, ends at 18 % of the PGA) is a step the answer feels: warned,
+    # and more so under a high-pass filter (docs/tier1.md, "Record processing"); 0-20 s ends quietly
+    assert not any("cut mid-motion" in w for w in plain + warnings_of(window_s=[0.0, 20.0]))
+    cut = [w for w in warnings_of(window_s=[2.0, 12.0]) if "cut mid-motion" in w]
+    assert len(cut) == 1 and cut[0].startswith("the record ends at 1.43 m/s2 (18 % of its PGA): cut mid-motion") and "high-pass" not in cut[0], cut
+    assert any("cut mid-motion" in w and "a high-pass filter on the cut record multiplies it" in w
+               for w in warnings_of(window_s=[2.0, 12.0], bandpass_hz=[0.1, None]))  # fmt: skip
+    with pytest.raises(InputError, match=r"bandpass.f_low: must be in \[5e-05, 25\) Hz"):
+        warnings_of(bandpass_hz=[1e-9, None])  # was an internal error (scipy: singular matrix)
 
 
 def test_json_names_the_pseudo_spectral_acceleration(tmp_path):

@@ -20,6 +20,11 @@ MAX_PADDED_SAMPLES = 20_000_000
 #: strongest recorded ground motions reach about 4 g (KiK-net IWTH25, 2008 Iwate-Miyagi); beyond it
 #: the likely cause is the record's units (a record in gal read as g is 981 times too strong)
 MAX_PGA_G = 5.0
+#: the lowest band-pass corner, as a fraction of the sampling rate: below about 1e-7 the 4th-order
+#: Butterworth sections stop acting (a corner of 2e-6 Hz on a record at 50 Hz took 35 % off its
+#: peak, one of 2e-7 Hz 6e-6), and below about 1e-10 they cannot be set up (scipy's "singular matrix",
+#: an internal error); 1e-6 keeps a factor 10 (5e-5 Hz at 50 Hz: a period of 5.6 hours)
+MIN_CORNER_PER_SAMPLING_RATE = 1e-6
 
 
 @dataclass(frozen=True, eq=False)
@@ -37,6 +42,9 @@ class Record:
     scale_factor: product of every amplitude scaling applied (1 for the record as read).
     highpass_hz: the high-pass corner [Hz] of a band-pass applied to it (``None``: none);
         content at periods longer than ``1 / highpass_hz`` was filtered out.
+    ends_before_filter: ``(start, end)`` accelerations over the PGA before a band-pass was applied
+        (a zero-phase filter takes the ends to rest, but not the effect of a cut mid-motion);
+        ``None``: not filtered.
     """
 
     dt: float
@@ -47,6 +55,7 @@ class Record:
     history: tuple[str, ...] = ()
     scale_factor: float = 1.0
     highpass_hz: float | None = None
+    ends_before_filter: tuple[float, float] | None = None
 
     def __post_init__(self):
         a = np.asarray(self.acc, dtype=float)
@@ -101,8 +110,10 @@ class Record:
         from scipy.signal import butter, sosfiltfilt
 
         nyq = 0.5 / self.dt
-        if f_low is not None and not (0 < f_low < nyq):
-            raise InputError("bandpass.f_low", f_low, f"in (0, {nyq:g}) Hz")
+        lowest = MIN_CORNER_PER_SAMPLING_RATE / self.dt
+        if f_low is not None and not (lowest <= f_low < nyq):
+            raise InputError("bandpass.f_low", f_low, f"in [{lowest:g}, {nyq:g}) Hz (below {MIN_CORNER_PER_SAMPLING_RATE:g} x the sampling rate a "
+                             "Butterworth filter loses its precision, then cannot be set up: no corner of a real record is there)")  # fmt: skip
         if f_high is not None and not (0 < f_high < nyq):
             raise InputError("bandpass.f_high", f_high, f"in (0, {nyq:g}) Hz (below Nyquist)")
         if f_low is not None and f_high is not None and f_low >= f_high:
@@ -118,7 +129,9 @@ class Record:
             sos = butter(order, f_high, btype="lowpass", fs=fs, output="sos")
         pad = min(self.n - 1, int(3 * fs / (f_low or f_high)))
         hp = self.highpass_hz if f_low is None else max(f_low, self.highpass_hz or 0.0)
-        return self._new(sosfiltfilt(sos, self.acc, padlen=pad), f"butterworth {f_low}-{f_high} Hz order {order}", highpass_hz=hp)
+        ends = self.ends_before_filter or (abs(float(self.acc[0])) / self.pga, abs(float(self.acc[-1])) / self.pga) if self.pga > 0 else (0.0, 0.0)
+        return self._new(sosfiltfilt(sos, self.acc, padlen=pad), f"butterworth {f_low}-{f_high} Hz order {order}", highpass_hz=hp,
+                         ends_before_filter=ends)  # fmt: skip
 
     def scaled(self, factor: float) -> "Record":
         """Multiply the acceleration by ``factor``."""
