@@ -18,6 +18,7 @@ from reservoir_slosh import api, config
 from reservoir_slosh.batch.inventory import read_inventory
 from reservoir_slosh.batch.runner import run, tier2_cost_hours
 from reservoir_slosh.cli.main import app
+from reservoir_slosh.motion.readers import read_record
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLE = ROOT / "configs" / "inventory_example.csv"
@@ -178,6 +179,27 @@ def test_record_and_table_spectrum_references(tmp_path):
     eta = (10 / 5.5) ** 0.5
     assert float(rows["T1"]["psa_m_s2"]) == pytest.approx(0.25 * 9.81 * (4.0 / T1) ** 2 * eta, rel=1e-6)
     assert "long-period rule" in rows["T1"]["warnings"]
+    assert rows["R1"]["warnings"] == "; ".join(w for w in single["warnings"] if w.startswith(("Ursell", "wave height /", "the record", "the first")))
+
+
+def test_a_record_references_own_warnings_reach_its_rows(tmp_path):
+    """A `record:` reference gets the record's warnings of assess (shorter than the pond's first
+    period, cut mid-motion, docs/tier1.md): the screen printed none of them."""
+    full = read_record(ROOT / "tests" / "data" / "RSN1106_KOBE_KJM000.AT2")
+    cut = full.windowed(2.0, 12.0)
+    (tmp_path / "cut.txt").write_text("".join(f"{t:.4f} {a / 9.80665:.6e}\n" for t, a in zip(cut.time, cut.acc)))
+    inv = tmp_path / "inv.csv"
+    inv.write_text("id,surface_width,depth,slope,freeboard,spectrum\nC1,45,3.0,1:2,0.8,record:cut.txt:g\n")
+    run(inv, tmp_path / "o", tier2="never")
+    (row,) = read_csv(tmp_path / "o" / "results.csv")
+    (tmp_path / "c1.yaml").write_text("reservoir: {surface_width: 45, depth: 3.0, slope: '1:2', freeboard: 0.8}\n"
+                                      "ground_motion: {record: {file: cut.txt, format: columns, units: g, time_column: 0, baseline: 0}}\n")  # fmt: skip
+    a = api.assess(*config.load(tmp_path / "c1.yaml"))
+    mine = [w for w in a.warnings if w.startswith(("the record", "the first sloshing period"))]
+    assert len(mine) == 2 and "shorter than the first sloshing period" in mine[0] and "cut mid-motion" in mine[1], mine
+    assert mine[0] in row["warnings"], (mine[0], row["warnings"])
+    # the screen reads the file without removing its mean: the cut's sentence but for the end value's third digit
+    assert mine[1].split(" m/s2 ", 1)[1] in row["warnings"] and "the record ends at 1.4" in row["warnings"], (mine[1], row["warnings"])
 
 
 @pytest.mark.parametrize(

@@ -104,6 +104,7 @@ def screen(inv: Inventory, settings: Settings) -> Chunk:
     ext = np.zeros((3, n), bool)  # PSa of mode j from the long-period rule (an excited mode)
     t_max = np.full(n, np.nan)  # the last period of each row's spectrum [s]
     refs = np.array(inv.spectrum, dtype=object)
+    records = {}  # reference -> its record, for the record's own warnings (tier1.checks.record_usability)
     for ref in sorted(set(inv.spectrum)):
         sel = refs == ref
         try:
@@ -111,6 +112,8 @@ def screen(inv: Inventory, settings: Settings) -> Chunk:
         except InputError as e:  # the runner checks references first; a worker that cannot read a file reports it here
             failed += [(k, "spectrum", ref, e.expected) for k in np.flatnonzero(sel)]
             continue
+        if dem.record is not None:
+            records[ref] = dem.record
         t_max[sel] = dem.t_max_s
         for j in range(3):
             sj = sel & np.isfinite(T[j])
@@ -132,6 +135,8 @@ def screen(inv: Inventory, settings: Settings) -> Chunk:
         wk = notes[k] + list(formula_warnings((float(ferr[k]),)))
         wk += checks.long_period_warnings([j + 1 for j in range(3) if ext[j, k]], float(t_max[k]))
         wk += checks.nonlinearity_warnings(Nonlinearity(float(steep[k]), float(urs[k])))
+        if refs[k] in records and np.isfinite(T1[k]):
+            wk += checks.record_usability(records[refs[k]], float(T1[k]))  # as assess: short, filtered, scaled or cut mid-motion
         warn.append("; ".join(wk))
     cols = {
         "id": list(inv.id),
