@@ -15,7 +15,7 @@ def probe(run_dir: Path = typer.Argument(..., metavar="RUN_DIR", help="An SPH Ti
     (the same code as during the run); writes probes_from_snapshots.csv."""
     import numpy as np
 
-    from ..tier2.run import reprobe
+    from ..tier2.reprobe import reprobe
 
     path = reprobe(run_dir)
     d = np.genfromtxt(path, delimiter=",", names=True)

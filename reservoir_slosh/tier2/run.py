@@ -19,6 +19,8 @@ Run folder::
     inputs.json  config.resolved.yaml  plan.json  section.json  reference.json (the settled still-water zero of the probes)
     probes.csv  tier2.json  checkpoint.npz  checkpoint_probes.npy
     snapshots/NNNNN.npz   (t, x, z, u, w, rho, m, p, is_wall)
+
+``reservoir-slosh probe DIR`` recomputes the probes from the snapshots: :mod:`.reprobe`.
 """
 
 from __future__ import annotations
@@ -43,7 +45,7 @@ from ..rom.response import verdict as verdict_of
 from ..runfolder import TIER2_RESULT, atomic_writer, write_text_atomic
 from ..sph.interrupt import uninterrupted
 from ..sph.identify import first_mode
-from ..sph.scene import build_particles, crest_bed
+from ..sph.scene import build_particles
 from ..sph.state import check_state
 from . import failure
 from . import probes as PR
@@ -113,12 +115,12 @@ def write_inputs(cfg: dict, section: Section, out: Path, key: InputKey | None) -
 
 
 #: what reading a file this tool wrote (JSON, .npy, .npz) raises when the file is damaged, cut short or replaced
-_UNREADABLE = (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile)
+UNREADABLE = (OSError, ValueError, KeyError, TypeError, EOFError, zipfile.BadZipFile)
 
 
-def _npz_arrays(p: Path, keys=None) -> dict:
+def npz_arrays(p: Path, keys=None) -> dict:
     """The arrays ``keys`` (default: all) of the ``.npz`` archive ``p``, every one read (so a
-    damaged archive raises here, one of :data:`_UNREADABLE`); no pickles."""
+    damaged archive raises here, one of :data:`UNREADABLE`); no pickles."""
     with np.load(p, allow_pickle=False) as d:
         return {k: d[k] for k in (d.files if keys is None else keys)}
 
@@ -136,7 +138,7 @@ def _read_checkpoint(out: Path) -> tuple[dict, dict, list]:
         return r.tolist()
 
     def state_of(p: Path) -> dict:
-        d = _npz_arrays(p)
+        d = npz_arrays(p)
         check_state(d)  # its numbers too: a NaN in it ran on as an SPH blow-up
         return d
 
@@ -144,7 +146,7 @@ def _read_checkpoint(out: Path) -> tuple[dict, dict, list]:
     for name, read in (("reference.json", lambda p: json.loads(p.read_text(encoding="utf-8"))), ("checkpoint.npz", state_of), ("checkpoint_probes.npy", rows_of)):
         try:
             got.append(read(out / name))
-        except _UNREADABLE as e:
+        except UNREADABLE as e:
             raise _damaged(out, name, e) from None
     return got[0], got[1], got[2]
 
@@ -216,13 +218,13 @@ def execute(cfg: dict, tier1, plan: Plan, out: Path, vertical=None, progress=Non
     except KeyboardInterrupt:
         with uninterrupted():  # a second Ctrl-C waits for the checkpoint
             _checkpoint(sim, rows, out)
-            _write_probes(out, rows, plan, lid)
+            write_probes(out, rows, plan, lid)
         raise
     except SolverError as e:
-        _write_probes(out, rows, plan, lid)
+        write_probes(out, rows, plan, lid)
         raise _failed(out, plan, str(e), sim) from None
     _checkpoint(sim, rows, out)
-    _write_probes(out, rows, plan, lid)
+    write_probes(out, rows, plan, lid)
     t_end = time.perf_counter()
     timing = Timing(plan.wall_time_estimate_s, t_build, t_settle, t_end - t_loop, t_end - t_start, sim.ready_after_start_s, sim.threads.describe())
     result = summarise(cfg, tier1, plan, sim, np.asarray(rows, float), timing, provenance)
@@ -338,7 +340,7 @@ def _checkpoint(sim, rows, out: Path) -> None:
     tmp.replace(out / "checkpoint_probes.npy")
 
 
-def _write_probes(out: Path, rows, plan: Plan, lid: bool, name: str = "probes.csv") -> Path:
+def write_probes(out: Path, rows, plan: Plan, lid: bool, name: str = "probes.csv") -> Path:
     """Write probe rows as CSV (atomically) and return the path."""
     path = out / name
     with atomic_writer(path) as f:
@@ -404,96 +406,3 @@ def summarise(cfg, tier1, plan: Plan, sim, rows: np.ndarray, timing: Timing, pro
         max_density_variation_time_s=float(sim.max_var_t),
         discrepancy=disc, warnings=tuple(warnings), timing=timing, provenance=provenance, wall=sim.wall_report(), peaks=peaks, uncertainty=unc,
     )  # fmt: skip
-
-
-def _folder_kind(out: Path) -> str | None:
-    """What a run folder's ``tier2.json`` says it holds: ``"swe"`` (the shallow-water model's
-    answer), ``"suite"`` (a record suite's combination), ``"sph"``, or None where there is no
-    readable summary (a run that did not finish, or no run folder)."""
-    try:
-        s = json.loads((out / TIER2_RESULT).read_text(encoding="utf-8"))
-    except (OSError, ValueError):
-        return None
-    if not isinstance(s, dict):
-        return None
-    return "suite" if s.get("kind") == "suite" else s.get("model")
-
-
-def reprobe(out: Path) -> Path:
-    """Recompute the probes from the saved snapshots with the same code (``reservoir-slosh probe``);
-    writes ``probes_from_snapshots.csv`` and returns its path."""
-    out = Path(out)
-    kind = _folder_kind(out)
-    if kind == "swe":
-        raise InputError("RUN_DIR", str(out), "an SPH run folder with snapshots (this one holds the shallow-water model's answer: no particles "
-                         "to probe again; its shoreline histories are in shallow_water.csv)")  # fmt: skip
-    if kind == "suite":
-        raise InputError("RUN_DIR", str(out), "one record's run folder (this is a record suite's: each record's run is in records/<record>/)")
-    for f in ("plan.json", "reference.json", "section.json"):
-        if not (out / f).is_file():
-            raise InputError("RUN_DIR", str(out), f"a Tier 2 run folder (missing {f})")
-    snaps = sorted((out / "snapshots").glob("*.npz"))
-    if not snaps:
-        raise InputError("RUN_DIR", str(out), "a run folder with snapshots/")
-    try:
-        plan = Plan.from_dict(json.loads((out / "plan.json").read_text(encoding="utf-8")))
-        section = Section.from_dict(json.loads((out / "section.json").read_text(encoding="utf-8")))
-        ref = json.loads((out / "reference.json").read_text(encoding="utf-8"))
-        _plan_fits_snapshots(plan, section, _read_snapshot(out, snaps[0]))  # before building particles at the plan's spacing
-        geom = PR.ProbeGeometry.from_plan(section, plan, build_particles(section, plan.spacing_m, crest=plan.crest_m))
-        geom.from_reference(ref)
-    except (ValueError, KeyError, TypeError, OverflowError) as e:
-        raise InputError("RUN_DIR", str(out), f"a Tier 2 run folder written by this tool ({type(e).__name__} reading it: {e})") from None
-    lid = plan.lid_height_m is not None
-    rows = []
-    for sp in snaps:
-        arrays = _read_snapshot(out, sp)
-        m = PR.measure(arrays["x"].astype(float), arrays["z"].astype(float), arrays["rho"].astype(float), arrays["m"], arrays["p"].astype(float),
-                       arrays["is_wall"], geom)  # fmt: skip
-        rows.append(m.row(float(arrays["t"])))
-    return _write_probes(out, rows, plan, lid, "probes_from_snapshots.csv")
-
-
-def _read_snapshot(out: Path, sp: Path) -> dict:
-    """One snapshot as this tool writes it (each field present, one length, every number finite),
-    else an :class:`InputError` naming it."""
-    try:
-        arrays = _npz_arrays(sp, ("x", "z", "rho", "m", "p", "is_wall", "t"))
-        if len({arrays[k].shape for k in ("x", "z", "rho", "m", "p", "is_wall")}) != 1 or arrays["t"].size != 1:
-            raise ValueError("its arrays differ in length")
-        bad = [k for k in ("x", "z", "rho", "m", "p", "t") if not np.isfinite(arrays[k]).all()]
-        if bad:
-            raise ValueError(f"{', '.join(bad)} not all finite numbers")
-    except _UNREADABLE as e:
-        raise InputError("RUN_DIR", str(out), f"a run folder whose snapshots this tool wrote ({sp.name}: {type(e).__name__}: {e})") from None
-    return arrays
-
-
-#: how a run's first snapshot matches its plan: the fluid fills the wet area at the plan's spacing
-#: (the lattice, then packing), within this factor of the area over the spacing squared; the wall
-#: particles lie within this many spacings of the bed polyline's extent (their layers, measured: 3)
-FILL_FACTOR = 2.0
-WALL_REACH = 5.0
-
-
-def _plan_fits_snapshots(plan: Plan, section: Section, first: dict) -> None:
-    """Raise ValueError where ``plan.json`` and ``section.json`` cannot be the snapshots' run (an
-    edited or mixed folder): checked before particles are built from them, which a wrong spacing
-    or crest can make endless or larger than the memory."""
-    dx = float(plan.spacing_m)
-    if not (math.isfinite(dx) and dx > 0):
-        raise ValueError(f"plan.json's spacing_m {dx!r} is no positive length")
-    wall = first["is_wall"].astype(bool)
-    fluid = int((~wall).sum())
-    expected = section.area / dx**2
-    if not expected / FILL_FACTOR <= fluid <= expected * FILL_FACTOR:
-        raise ValueError(f"plan.json's spacing {dx:g} m fills the wet area with about {expected:.3g} particles; the first snapshot holds {fluid:,}")
-    platform = tuple(float(plan.crest_width_m) if z else 0.0 for z in plan.overflow_zone)
-    bed = crest_bed(section, tuple(float(c) for c in plan.crest_m), platform)
-    if not wall.any() or not np.isfinite(bed).all():
-        raise ValueError("the plan's crest and the section make no bed the snapshots' walls follow")
-    x, z = first["x"][wall], first["z"][wall]
-    box, walls = (bed[:, 0].min(), bed[:, 0].max(), bed[:, 1].min(), bed[:, 1].max()), (x.min(), x.max(), z.min(), z.max())
-    if max(abs(float(a) - float(b)) for a, b in zip(box, walls)) > WALL_REACH * dx:
-        raise ValueError(f"the bed of plan.json and section.json spans x {box[0]:.4g}..{box[1]:.4g} m, z {box[2]:.4g}..{box[3]:.4g} m; "
-                         f"the first snapshot's walls x {walls[0]:.4g}..{walls[1]:.4g} m, z {walls[2]:.4g}..{walls[3]:.4g} m")  # fmt: skip
