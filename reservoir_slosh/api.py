@@ -82,7 +82,7 @@ def build_section(res: dict, base: _Path | None = None) -> Section:
 
 
 def load_record(rec: dict, base: _Path | None = None, section_azimuth_deg: float = 0.0):
-    """Record from a validated ``ground_motion.record`` block: read, project, correct, filter, scale."""
+    """Record from a validated ``ground_motion.record`` block: read, project, window, correct, taper, filter, scale."""
     base = base or _Path(".")
     kw = dict(format=rec["format"], units=rec["units"], dt=rec["dt"], time_column=rec["time_column"], column=rec["column"])
     r = read_record(base / rec["file"], **kw).plausible()  # as read, before any scaling (a scaled record's PGA is the user's choice)
@@ -95,6 +95,7 @@ def load_record(rec: dict, base: _Path | None = None, section_azimuth_deg: float
     if rec.get("window_s"):
         r = r.windowed(*rec["window_s"])
     r = r.baseline_corrected(rec.get("baseline", 0) or 0)
+    r = r.tapered(float(rec.get("taper_s") or 0.0))
     bp = rec.get("bandpass_hz")
     if bp:
         r = r.bandpassed(bp[0], bp[1])

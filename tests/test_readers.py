@@ -180,6 +180,17 @@ def test_a_peer_velocity_or_displacement_file_is_refused_as_no_acceleration(tmp_
             read_record(tmp_path / "r.AT2")
 
 
+def test_a_taper_brings_both_ends_to_rest_and_leaves_the_middle():
+    """``taper_s`` (docs/tier1.md, "Record processing"): a half-cosine over 0.5 s at each end."""
+    r = read_record(DATA / "RSN1106_KOBE_KJM000.AT2").windowed(2.0, 12.0)
+    t = r.tapered(0.5)
+    k = int(round(0.5 / r.dt))
+    assert t.acc[0] == 0.0 and t.acc[-1] == 0.0 and abs(r.acc[-1]) > 1.0  # the cut window ended at 1.46 m/s2
+    assert np.array_equal(t.acc[k:-k], r.acc[k:-k])
+    assert np.all(np.abs(t.acc[:k]) <= np.abs(r.acc[:k])) and np.all(np.abs(t.acc[-k:]) <= np.abs(r.acc[-k:]))
+    assert r.tapered(0.0) is r
+
+
 def _columns(path, t, a):
     path.write_text("".join(f"{x:.6f} {y:.6e}\n" for x, y in zip(t, a)))
     return path

@@ -299,6 +299,9 @@ def test_record_usability_warnings(tmp_path):
     assert len(cut) == 1 and cut[0].startswith("the record ends at 1.43 m/s2 (18 % of its PGA): cut mid-motion") and "high-pass" not in cut[0], cut
     assert any("cut mid-motion" in w and "a high-pass filter on the cut record multiplies it" in w
                for w in warnings_of(window_s=[2.0, 12.0], bandpass_hz=[0.1, None]))  # fmt: skip
+    assert not any("cut mid-motion" in w for w in warnings_of(window_s=[2.0, 12.0], taper_s=0.5))  # the remedy the warning names
+    with pytest.raises(InputError, match=r"taper_s: must be in \[0, 5\] s \(half the record.s 10 s"):
+        warnings_of(window_s=[2.0, 12.0], taper_s=6.0)
     with pytest.raises(InputError, match=r"bandpass.f_low: must be in \[5e-05, 25\) Hz"):
         warnings_of(bandpass_hz=[1e-9, None])  # was an internal error (scipy: singular matrix)
 

@@ -23,6 +23,7 @@ RECORD = {
     "scale_to_pga_g": F("number", None, "g", "Scale the (projected) record to this PGA in g.", gt(0)),
     "tail_s": F("number", None, "s", "Free-vibration tail for the time history (default: 3 first-mode periods).", ge(0)),
     "window_s": F("list", None, "s", "Use only [t_start, t_end] of the record (before baseline correction and scaling); inside the record."),
+    "taper_s": F("number", 0.0, "s", "Half-cosine taper over this long at each end, after window_s and the baseline: a window cut mid-motion then comes to rest without a step (docs/tier1.md, 'Record processing').", ge(0)),
 }
 
 

@@ -195,6 +195,21 @@ class Record:
                              source=self.source or None)  # fmt: skip
         return self._new(self.acc[i0:i1].copy(), f"window {t_start:g}-{t_end:g} s")
 
+    def tapered(self, seconds: float) -> "Record":
+        """Bring both ends to rest over ``seconds`` [s] each with a half-cosine (Hann) taper: a
+        window cut mid-motion then ends without a step of ground acceleration (docs/tier1.md,
+        "Record processing"). ``0`` leaves the record as it is."""
+        if not (math.isfinite(seconds) and 0 <= 2 * seconds <= self.duration):
+            raise InputError("taper_s", seconds, f"in [0, {0.5 * self.duration:g}] s (half the record's {self.duration:g} s: a taper at each end)",
+                             source=self.source or None)  # fmt: skip
+        k = int(round(seconds / self.dt))
+        if k == 0:
+            return self
+        ramp = 0.5 * (1.0 - np.cos(np.pi * np.arange(k) / k))  # 0 at the end sample, rising to 1
+        w = np.ones(self.n)
+        w[:k], w[self.n - k :] = ramp, ramp[::-1]
+        return self._new(self.acc * w, f"cosine taper {seconds:g} s at each end")
+
     def padded(self, seconds: float) -> "Record":
         """Append ``seconds`` of zero acceleration (free vibration after the shaking); at most
         ``MAX_PADDED_SAMPLES`` samples in all (a longer tail is refused before it is allocated)."""

@@ -125,7 +125,7 @@ def record_usability(record, period_1_s: float) -> list[str]:
             at = "" if before is not None else f" at {frac * pga:.3g} m/s2"
             out.append(f"the record {end}{at} ({100 * frac:.0f} % of its PGA{' before filtering' if before is not None else ''}): cut mid-motion (window_s?), its jump "
                        f"from or to rest is a step of ground acceleration that adds to the long-period answer{filt} (docs/tier1.md, "
-                       f"'Record processing', measures it); start and end the window where the record is quiet")  # fmt: skip
+                       f"'Record processing', measures it); start and end the window where the record is quiet, or taper its ends (taper_s)")  # fmt: skip
     f = abs(record.scale_factor)
     lo, hi = SCALE_FACTOR_RANGE
     if f > 0 and not (lo <= f <= hi):
