@@ -197,9 +197,8 @@ def test_a_record_references_own_warnings_reach_its_rows(tmp_path):
     a = api.assess(*config.load(tmp_path / "c1.yaml"))
     mine = [w for w in a.warnings if w.startswith(("the record", "the first sloshing period"))]
     assert len(mine) == 2 and "shorter than the first sloshing period" in mine[0] and "cut mid-motion" in mine[1], mine
-    assert mine[0] in row["warnings"], (mine[0], row["warnings"])
-    # the screen reads the file without removing its mean: the cut's sentence but for the end value's third digit
-    assert mine[1].split(" m/s2 ", 1)[1] in row["warnings"] and "the record ends at 1.4" in row["warnings"], (mine[1], row["warnings"])
+    for w in mine:  # the same sentences: the screen reads the record as assess does (its mean removed, baseline 0)
+        assert w in row["warnings"], (w, row["warnings"])
 
 
 @pytest.mark.parametrize(

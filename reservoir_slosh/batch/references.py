@@ -2,7 +2,7 @@
 
 * ``jra:LEVEL:GROUND:ZONE`` (``jra:2-I:II:A``), ``ec8:AGR_G:GROUND:TYPE:IMPORTANCE``
   (``ec8:0.3:C:1:II``), ``asce7:SDS:SD1:TL`` (``asce7:1.0:0.6:8``): design spectra;
-* ``table:FILE[:DAMPING[:UNITS]]``: a spectrum table; ``record:FILE[:UNITS]``: a record whose
+* ``table:FILE[:DAMPING[:UNITS]]``: a spectrum table; ``record:FILE[:UNITS]``: a record (its mean removed, as ``assess`` reads one) whose
   spectrum is computed once on a log grid and interpolated (files relative to the inventory).
 
 Each distinct reference is resolved once per run into a
@@ -86,7 +86,8 @@ def _demand(ref: str, base: str, damping: float, digest: str) -> site.SpectralDe
             else:
                 from ..motion.readers import read_record
 
-                return site.from_record_gridded(read_record(path, units=parts[2] if len(parts) > 2 else None).plausible(), damping)
+                rec = read_record(path, units=parts[2] if len(parts) > 2 else None).plausible()
+                return site.from_record_gridded(rec.baseline_corrected(0), damping)  # as assess reads a record (baseline 0: the mean removed)
     except InputError as e:
         if e.field == "spectrum":
             raise
