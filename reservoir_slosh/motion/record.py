@@ -20,10 +20,9 @@ MAX_PADDED_SAMPLES = 20_000_000
 #: strongest recorded ground motions reach about 4 g (KiK-net IWTH25, 2008 Iwate-Miyagi); beyond it
 #: the likely cause is the record's units (a record in gal read as g is 981 times too strong)
 MAX_PGA_G = 5.0
-#: the lowest band-pass corner, as a fraction of the sampling rate: below about 1e-7 the 4th-order
-#: Butterworth sections stop acting (a corner of 2e-6 Hz on a record at 50 Hz took 35 % off its
-#: peak, one of 2e-7 Hz 6e-6), and below about 1e-10 they cannot be set up (scipy's "singular matrix",
-#: an internal error); 1e-6 keeps a factor 10 (5e-5 Hz at 50 Hz: a period of 5.6 hours)
+#: the lowest band-pass corner, as a fraction of the sampling rate: about ten times below it the
+#: 4th-order Butterworth sections stop acting, and further down they cannot be set up (scipy's
+#: "singular matrix"); docs/tier1.md, "Record processing"
 MIN_CORNER_PER_SAMPLING_RATE = 1e-6
 
 

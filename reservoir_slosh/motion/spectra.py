@@ -160,9 +160,9 @@ def _powers(loglam: np.ndarray, B: int, split: int = 64) -> np.ndarray:
 
 
 #: ``omega dt`` up to which the input integrals are taken by quadrature (to round-off there);
-#: above it, by their closed form (which loses digits only where ``omega dt`` is small). The
-#: 20-point rule cannot follow an integrand of many oscillations: at omega dt = 60 it was 3 %
-#: off, at 108 (a period of dt / 17) 14 times, and PSa with it.
+#: above it, by their closed form (which loses digits only where ``omega dt`` is small): the
+#: 20-point rule cannot follow an integrand of many oscillations (periods below the time step;
+#: tests/test_spectra.py, test_periods_shorter_than_the_time_step_are_exact)
 QUADRATURE_MAX_OMEGA_DT = 2.0 * math.pi
 
 
