@@ -88,6 +88,16 @@ class Record:
         """Peak ground acceleration [m/s^2]."""
         return float(np.abs(self.acc).max())
 
+    @property
+    def end_fractions(self) -> tuple[float, float]:
+        """The record's first and last accelerations over its PGA, as they were before any band-pass
+        (``ends_before_filter``: a zero-phase filter brings the ends to rest but keeps a cut's effect);
+        (0, 0) for an all-zero record. Above a tenth, the record was cut mid-motion (tier1.checks)."""
+        if self.ends_before_filter is not None:
+            return self.ends_before_filter
+        pga = self.pga
+        return (abs(float(self.acc[0])) / pga, abs(float(self.acc[-1])) / pga) if pga > 0 else (0.0, 0.0)
+
     def _new(self, acc: np.ndarray, step: str, **kw) -> "Record":
         return replace(self, acc=np.asarray(acc, float), history=self.history + (step,), **kw)
 
@@ -128,9 +138,8 @@ class Record:
             sos = butter(order, f_high, btype="lowpass", fs=fs, output="sos")
         pad = min(self.n - 1, int(3 * fs / (f_low or f_high)))
         hp = self.highpass_hz if f_low is None else max(f_low, self.highpass_hz or 0.0)
-        ends = self.ends_before_filter or (abs(float(self.acc[0])) / self.pga, abs(float(self.acc[-1])) / self.pga) if self.pga > 0 else (0.0, 0.0)
         return self._new(sosfiltfilt(sos, self.acc, padlen=pad), f"butterworth {f_low}-{f_high} Hz order {order}", highpass_hz=hp,
-                         ends_before_filter=ends)  # fmt: skip
+                         ends_before_filter=self.end_fractions)  # fmt: skip
 
     def scaled(self, factor: float) -> "Record":
         """Multiply the acceleration by ``factor``."""
@@ -192,7 +201,7 @@ class Record:
         if outside or i1 - i0 < 2:
             raise InputError("window_s", [t_start, t_end], f"a window inside the record (0-{self.duration:g} s) with at least 2 samples",
                              source=self.source or None)  # fmt: skip
-        return self._new(self.acc[i0:i1].copy(), f"window {t_start:g}-{t_end:g} s")
+        return self._new(self.acc[i0:i1].copy(), f"window {t_start:g}-{t_end:g} s", ends_before_filter=None)  # a new cut: its own ends count
 
     def tapered(self, seconds: float) -> "Record":
         """Bring both ends to rest over ``seconds`` [s] each with a half-cosine (Hann) taper: a

@@ -116,14 +116,12 @@ def record_usability(record, period_1_s: float) -> list[str]:
         out.append(f"the first sloshing period ({T1:.1f} s) is past the record's high-pass corner ({record.highpass_hz:g} Hz, "
                    f"{1.0 / record.highpass_hz:.1f} s): its content at that period was filtered out and PSa(T1) is underestimated; "
                    "use a record processed with a lower corner")  # fmt: skip
-    pga = record.pga
-    before = record.ends_before_filter  # a zero-phase filter brings the ends to rest but keeps the cut's effect
-    for k, end in enumerate(("starts", "ends")) if pga > 0 else ():
-        frac = before[k] if before is not None else abs(float(record.acc[-k])) / pga
+    filtered = record.ends_before_filter is not None
+    for end, frac in zip(("starts", "ends"), record.end_fractions):
         if frac > ABRUPT_END_FRACTION:
             filt = ", and a high-pass filter on the cut record multiplies it" if record.highpass_hz is not None else ""
-            at = "" if before is not None else f" at {frac * pga:.3g} m/s2"
-            out.append(f"the record {end}{at} ({100 * frac:.0f} % of its PGA{' before filtering' if before is not None else ''}): cut mid-motion (window_s?), its jump "
+            at = "" if filtered else f" at {frac * record.pga:.3g} m/s2"
+            out.append(f"the record {end}{at} ({100 * frac:.0f} % of its PGA{' before filtering' if filtered else ''}): cut mid-motion (window_s?), its jump "
                        f"from or to rest is a step of ground acceleration that adds to the long-period answer{filt} (docs/tier1.md, "
                        f"'Record processing', measures it); start and end the window where the record is quiet, or taper its ends (taper_s)")  # fmt: skip
     f = abs(record.scale_factor)

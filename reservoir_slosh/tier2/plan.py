@@ -83,6 +83,11 @@ class Plan:
     bed_points_modelled: int = 0  # the points the SPH bed keeps (sph.scene.modelled_bed)
     bed_tolerance_m: float = 0.0  # the largest distance of a dropped point from the modelled bed [m]
 
+    @property
+    def platform_m(self) -> tuple[float, float]:
+        """The crest platforms' widths (left, right) [m]: ``crest_width_m`` where an overflow zone is built, else 0."""
+        return tuple(float(self.crest_width_m) if z else 0.0 for z in self.overflow_zone)
+
     def cost(self):
         """The run's :class:`~reservoir_slosh.limits.CostEstimate` (what the cost guard compares)."""
         from ..limits import CostEstimate

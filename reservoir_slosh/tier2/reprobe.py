@@ -53,15 +53,16 @@ def reprobe(out: Path) -> Path:
         plan = Plan.from_dict(json.loads((out / "plan.json").read_text(encoding="utf-8")))
         section = Section.from_dict(json.loads((out / "section.json").read_text(encoding="utf-8")))
         ref = json.loads((out / "reference.json").read_text(encoding="utf-8"))
-        _plan_fits_snapshots(plan, section, _read_snapshot(out, snaps[0]))  # before building particles at the plan's spacing
+        first = _read_snapshot(out, snaps[0])
+        _plan_fits_snapshots(plan, section, first)  # before building particles at the plan's spacing
         geom = PR.ProbeGeometry.from_plan(section, plan, build_particles(section, plan.spacing_m, crest=plan.crest_m))
         geom.from_reference(ref)
     except (ValueError, KeyError, TypeError, OverflowError) as e:
         raise InputError("RUN_DIR", str(out), f"a Tier 2 run folder written by this tool ({type(e).__name__} reading it: {e})") from None
     lid = plan.lid_height_m is not None
     rows = []
-    for sp in snaps:
-        arrays = _read_snapshot(out, sp)
+    for k, sp in enumerate(snaps):
+        arrays = first if k == 0 else _read_snapshot(out, sp)
         m = PR.measure(arrays["x"].astype(float), arrays["z"].astype(float), arrays["rho"].astype(float), arrays["m"], arrays["p"].astype(float),
                        arrays["is_wall"], geom)  # fmt: skip
         rows.append(m.row(float(arrays["t"])))
@@ -102,8 +103,7 @@ def _plan_fits_snapshots(plan: Plan, section: Section, first: dict) -> None:
     expected = section.area / dx**2
     if not expected / FILL_FACTOR <= fluid <= expected * FILL_FACTOR:
         raise ValueError(f"plan.json's spacing {dx:g} m fills the wet area with about {expected:.3g} particles; the first snapshot holds {fluid:,}")
-    platform = tuple(float(plan.crest_width_m) if z else 0.0 for z in plan.overflow_zone)
-    bed = crest_bed(section, tuple(float(c) for c in plan.crest_m), platform)
+    bed = crest_bed(section, tuple(float(c) for c in plan.crest_m), plan.platform_m)
     if not wall.any() or not np.isfinite(bed).all():
         raise ValueError("the plan's crest and the section make no bed the snapshots' walls follow")
     x, z = first["x"][wall], first["z"][wall]

@@ -77,8 +77,7 @@ def build(section, plan: Plan, exc, settle: bool = True):
 
     t0 = time.perf_counter()
     st = solver_settings(plan)
-    platform = tuple(plan.crest_width_m if z else 0.0 for z in plan.overflow_zone)
-    P = build_particles(section, plan.spacing_m, crest=plan.crest_m, platform=platform, lid=plan.lid_height_m, packed=True, h_factor=st.h_factor,
+    P = build_particles(section, plan.spacing_m, crest=plan.crest_m, platform=plan.platform_m, lid=plan.lid_height_m, packed=True, h_factor=st.h_factor,
                         threads=st.threads)  # fmt: skip
     sim = Simulation(P, st, exc, depth=section.depth, sinks=plan.sinks_x_m, margin=4 * 2.2 * st.h_factor * plan.spacing_m)
     sim.ready_after_start_s = since_process_start()
